@@ -1,0 +1,3 @@
+//! Features computed from range images.
+
+pub mod traversability;

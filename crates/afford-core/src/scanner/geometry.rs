@@ -1,0 +1,184 @@
+//! Analytic ray-primitive intersection in the scanner's yaw-aligned frame (origin at the
+//! scanner, x along the robot's heading, z up). Rays start at the origin with unit
+//! direction `d`. Each function returns the smallest `t >= 0` at which the ray enters the solid
+//! (0 when the origin is inside), or `f64::INFINITY` for a miss, like parry's solid casts.
+
+use crate::scene::{SceneObject, Shape};
+
+/// A scene primitive moved into the scanner frame, with what each ray needs precomputed.
+#[derive(Debug, Clone, Copy)]
+pub(crate) enum LocalPrimitive {
+    Sphere { center: [f64; 3], radius_sq: f64 },
+    /// Box with its own frame rotated by `(cos, sin)` of its yaw relative to the scanner frame;
+    /// `origin_local` is the scanner origin in the box frame.
+    Box { cos: f64, sin: f64, origin_local: [f64; 3], half: [f64; 3] },
+    /// Cylinder whose axis is local z; `axis_horizontal` marks a lying cylinder, whose local
+    /// frame is (across, up, along-axis).
+    Cylinder { cos: f64, sin: f64, origin_local: [f64; 3], radius: f64, half_length: f64, axis_horizontal: bool },
+}
+
+impl LocalPrimitive {
+    /// `object` seen from a scanner at `origin` (world, m) with heading `yaw` (rad).
+    pub(crate) fn new(object: &SceneObject, origin: [f64; 3], yaw: f64) -> Self {
+        let [wx, wy, wz] = object.center_m();
+        let (sy, cy) = yaw.sin_cos();
+        let (dx, dy) = (wx - origin[0], wy - origin[1]);
+        // Centre in the scanner frame.
+        let center = [cy * dx + sy * dy, -sy * dx + cy * dy, wz - origin[2]];
+        let rel_yaw = object.yaw - yaw;
+        let (s, c) = rel_yaw.sin_cos();
+        // Scanner origin in a frame rotated by rel_yaw about the centre.
+        let origin_rot = [-(c * center[0] + s * center[1]), -(-s * center[0] + c * center[1]), -center[2]];
+        match object.shape {
+            Shape::Sphere { radius } => LocalPrimitive::Sphere { center, radius_sq: radius * radius },
+            Shape::Box { size } => LocalPrimitive::Box {
+                cos: c,
+                sin: s,
+                origin_local: origin_rot,
+                half: [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]],
+            },
+            Shape::Cylinder { radius, length, lying } => {
+                let origin_local =
+                    if lying { [origin_rot[1], origin_rot[2], origin_rot[0]] } else { origin_rot };
+                LocalPrimitive::Cylinder {
+                    cos: c,
+                    sin: s,
+                    origin_local,
+                    radius,
+                    half_length: 0.5 * length,
+                    axis_horizontal: lying,
+                }
+            }
+        }
+    }
+
+    /// Entry distance of the ray with unit direction `d`, or infinity.
+    #[inline(always)]
+    pub(crate) fn intersect(&self, d: [f64; 3]) -> f64 {
+        match *self {
+            LocalPrimitive::Sphere { center, radius_sq } => ray_sphere(center, radius_sq, d),
+            LocalPrimitive::Box { cos, sin, origin_local, half } => {
+                let dl = [cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1], d[2]];
+                ray_box(origin_local, dl, half)
+            }
+            LocalPrimitive::Cylinder { cos, sin, origin_local, radius, half_length, axis_horizontal } => {
+                let (along, across) = (cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1]);
+                let dl = if axis_horizontal { [across, d[2], along] } else { [along, across, d[2]] };
+                ray_cylinder_z(origin_local, dl, radius, half_length)
+            }
+        }
+    }
+}
+
+#[inline(always)]
+fn ray_sphere(center: [f64; 3], radius_sq: f64, d: [f64; 3]) -> f64 {
+    let b = d[0] * center[0] + d[1] * center[1] + d[2] * center[2];
+    let c = center[0] * center[0] + center[1] * center[1] + center[2] * center[2] - radius_sq;
+    if c <= 0.0 {
+        return 0.0;
+    }
+    if b <= 0.0 {
+        return f64::INFINITY;
+    }
+    let disc = b * b - c;
+    if disc < 0.0 {
+        return f64::INFINITY;
+    }
+    // c / (b + sqrt) is the small root without cancellation.
+    c / (b + disc.sqrt())
+}
+
+#[inline(always)]
+fn ray_box(o: [f64; 3], d: [f64; 3], half: [f64; 3]) -> f64 {
+    let mut t_enter = 0.0_f64;
+    let mut t_exit = f64::INFINITY;
+    for i in 0..3 {
+        if d[i] == 0.0 {
+            if o[i].abs() > half[i] {
+                return f64::INFINITY;
+            }
+            continue;
+        }
+        let inv = 1.0 / d[i];
+        let (a, b) = ((-half[i] - o[i]) * inv, (half[i] - o[i]) * inv);
+        let (near, far) = if a < b { (a, b) } else { (b, a) };
+        t_enter = t_enter.max(near);
+        t_exit = t_exit.min(far);
+        if t_enter > t_exit {
+            return f64::INFINITY;
+        }
+    }
+    t_enter
+}
+
+#[inline(always)]
+fn ray_cylinder_z(o: [f64; 3], d: [f64; 3], radius: f64, half_length: f64) -> f64 {
+    let r2 = radius * radius;
+    // Slab along the axis.
+    let (mut t_enter, mut t_exit) = (0.0_f64, f64::INFINITY);
+    if d[2] == 0.0 {
+        if o[2].abs() > half_length {
+            return f64::INFINITY;
+        }
+    } else {
+        let inv = 1.0 / d[2];
+        let (a, b) = ((-half_length - o[2]) * inv, (half_length - o[2]) * inv);
+        let (near, far) = if a < b { (a, b) } else { (b, a) };
+        t_enter = t_enter.max(near);
+        t_exit = t_exit.min(far);
+    }
+    // Infinite cylinder about the axis.
+    let a = d[0] * d[0] + d[1] * d[1];
+    let b = o[0] * d[0] + o[1] * d[1];
+    let c = o[0] * o[0] + o[1] * o[1] - r2;
+    if a == 0.0 {
+        if c > 0.0 {
+            return f64::INFINITY;
+        }
+    } else {
+        let disc = b * b - a * c;
+        if disc < 0.0 {
+            return f64::INFINITY;
+        }
+        let sq = disc.sqrt();
+        // Stable roots of a t^2 + 2 b t + c = 0.
+        let q = if b > 0.0 { -(b + sq) } else { -b + sq };
+        let (r1, r2) = if q == 0.0 { (0.0, 0.0) } else { (q / a, c / q) };
+        let (near, far) = if r1 < r2 { (r1, r2) } else { (r2, r1) };
+        t_enter = t_enter.max(near);
+        t_exit = t_exit.min(far);
+    }
+    if t_enter <= t_exit {
+        t_enter
+    } else {
+        f64::INFINITY
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sphere_straight_ahead() {
+        let t = ray_sphere([2.0, 0.0, 0.0], 0.25, [1.0, 0.0, 0.0]);
+        assert!((t - 1.5).abs() < 1e-12);
+    }
+
+    #[test]
+    fn box_inside_reads_zero() {
+        assert_eq!(ray_box([0.0, 0.0, 0.0], [1.0, 0.0, 0.0], [1.0, 1.0, 1.0]), 0.0);
+    }
+
+    #[test]
+    fn cylinder_side_and_cap() {
+        // Side: axis z at x = 2, radius 0.5.
+        let t = ray_cylinder_z([-2.0, 0.0, 0.0], [1.0, 0.0, 0.0], 0.5, 1.0);
+        assert!((t - 1.5).abs() < 1e-12);
+        // Cap: looking down the axis from above.
+        let t = ray_cylinder_z([0.0, 0.0, 3.0], [0.0, 0.0, -1.0], 0.5, 1.0);
+        assert!((t - 2.0).abs() < 1e-12);
+        // Miss beside it.
+        assert!(ray_cylinder_z([-2.0, 0.6, 0.0], [1.0, 0.0, 0.0], 0.5, 1.0).is_infinite());
+    }
+}

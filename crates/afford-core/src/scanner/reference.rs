@@ -1,0 +1,58 @@
+//! The reference path: one parry ray per pixel through a BVH of the scene, plus the ground
+//! half-space. Slow and obviously right; the fast path is tested against it.
+
+use parry3d_f64::bounding_volume::Aabb;
+use parry3d_f64::math::{Pose, Vector};
+use parry3d_f64::partitioning::{Bvh, BvhBuildStrategy};
+use parry3d_f64::query::{Ray, RayCast};
+use parry3d_f64::shape::{HalfSpace, SharedShape};
+use rayon::prelude::*;
+
+use super::range_image::{OBJECT_INDEX_GROUND, OBJECT_INDEX_NOTHING};
+use super::{PixelRect, RobotPose, ScannerConfig};
+use crate::scene::Scene;
+
+pub(crate) fn scan_reference(
+    config: &ScannerConfig,
+    scene: &Scene,
+    pose: &RobotPose,
+    origin: [f64; 3],
+    rects: &[PixelRect],
+    t_out: &mut [f64],
+    index_out: &mut [i32],
+) {
+    let shapes: Vec<(Pose, SharedShape)> = scene.objects().iter().map(|o| (o.parry_pose(), o.parry_shape())).collect();
+    let aabbs: Vec<Aabb> = shapes.iter().map(|(pose, shape)| shape.compute_aabb(pose)).collect();
+    let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs);
+    let ground = HalfSpace::new(Vector::Z);
+    let ground_pose = Pose::IDENTITY;
+    let (sin_yaw, cos_yaw) = pose.yaw.sin_cos();
+    let ray_origin = Vector::new(origin[0], origin[1], origin[2]);
+    let w = config.width;
+    t_out.par_chunks_mut(w).zip(index_out.par_chunks_mut(w)).enumerate().for_each(|(r, (t_row, index_row))| {
+        let (sp, cp) = config.row_pitch_rad(r).sin_cos();
+        for rect in rects.iter().filter(|rect| rect.row0 <= r && r < rect.row1) {
+            for c in rect.col0..rect.col1 {
+                let (sy, cy) = config.col_yaw_rad(c).sin_cos();
+                let (lx, ly) = (cp * cy, cp * sy);
+                let dir = Vector::new(cos_yaw * lx - sin_yaw * ly, sin_yaw * lx + cos_yaw * ly, sp);
+                let ray = Ray::new(ray_origin, dir);
+                let mut best = (f64::INFINITY, OBJECT_INDEX_NOTHING);
+                if let Some(t) = ground.cast_ray(&ground_pose, &ray, config.max_range_m, true) {
+                    best = (t, OBJECT_INDEX_GROUND);
+                }
+                let hit = bvh.cast_ray(&ray, config.max_range_m, |leaf, best_so_far| {
+                    let (pose, shape) = &shapes[leaf as usize];
+                    shape.cast_ray(pose, &ray, best_so_far, true)
+                });
+                if let Some((leaf, t)) = hit {
+                    if t < best.0 {
+                        best = (t, leaf as i32);
+                    }
+                }
+                t_row[c] = best.0;
+                index_row[c] = best.1;
+            }
+        }
+    });
+}

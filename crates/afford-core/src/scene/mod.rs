@@ -1,0 +1,15 @@
+//! The scene: primitives resting on flat ground (z = 0).
+//!
+//! Conventions (DESIGN.md): a sphere's centre is at z = r, a box's at z = h/2, an upright
+//! cylinder's at z = length/2, a lying cylinder's at z = r with its axis horizontal along
+//! `yaw` (yaw = 0: axis along x).
+
+mod json;
+mod object;
+mod scene;
+mod shape;
+
+pub use self::json::{scene_from_json, scene_to_json};
+pub use self::object::{SceneObject, MAX_COORDINATE_M, MAX_SIZE_M};
+pub use self::scene::Scene;
+pub use self::shape::Shape;

@@ -1,0 +1,1 @@
+//! The PyO3 module `afford._core`.
