@@ -1,1 +1,24 @@
-//! The PyO3 module `afford._core`.
+//! The PyO3 module `afford._core`: conversion between Python and afford-core types, delegation,
+//! and the one mapping of Rust errors to `afford.AffordError` and its subclasses
+//! ([`errors`]). No algorithm lives here; the documented public API is the `afford` package,
+//! which wraps these classes.
+
+mod errors;
+mod features;
+mod scanner;
+mod scene;
+mod threads;
+
+use pyo3::prelude::*;
+
+/// The native core of afford. Use the `afford` package rather than this module.
+#[pymodule]
+fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add_class::<scene::PySceneObject>()?;
+    m.add_class::<scene::PyScene>()?;
+    m.add_class::<scanner::PyScanner>()?;
+    m.add_class::<scanner::PyRangeImage>()?;
+    features::register(m)?;
+    Ok(())
+}

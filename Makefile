@@ -1,0 +1,51 @@
+# Two commands on a fresh machine (see README.md):
+#   make reproduce   .venv + dependencies + release build of afford._core, then the main job
+#   make test        the same set-up, then cargo test, pytest and the stub check
+# Every step leaves a stamp in .venv/, so a second run only redoes what changed.
+
+PYTHON ?= python3
+VENV := .venv
+VPY := $(VENV)/bin/python
+RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
+OUT ?= results/scan
+
+.PHONY: all setup reproduce test test-rust test-python stubtest bench clean
+
+all: test
+
+$(VENV)/.created:
+	$(PYTHON) -m venv $(VENV)
+	touch $@
+
+# Build and runtime dependencies plus the test extra, read from pyproject.toml.
+$(VENV)/.deps: pyproject.toml tools/pydeps.py $(VENV)/.created
+	$(VPY) -m pip install --quiet --disable-pip-version-check $$($(PYTHON) tools/pydeps.py test)
+	touch $@
+
+# The extension in release mode, installed into the venv (editable: python/ is on the path).
+$(VENV)/.built: $(RUST_SOURCES) pyproject.toml $(VENV)/.deps
+	$(VENV)/bin/maturin develop --release --extras test
+	$(VPY) -c "import afford; print('afford', afford.__version__, 'built')"
+	touch $@
+
+setup: $(VENV)/.built
+
+reproduce: setup
+	$(VENV)/bin/afford reproduce scan --out $(OUT)
+
+test: test-rust test-python stubtest
+
+test-rust:
+	cargo test
+
+test-python: setup
+	$(VPY) -m pytest
+
+stubtest: setup
+	$(VPY) -m mypy.stubtest afford._core --allowlist .mypy-stubtest-allowlist
+
+bench: setup
+	$(VENV)/bin/afford bench scan --peers
+
+clean:
+	rm -rf $(VENV) results

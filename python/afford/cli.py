@@ -1,0 +1,305 @@
+"""The ``afford`` command (also ``python -m afford``).
+
+Commands
+--------
+``afford --version``
+    Print the version.
+``afford reproduce scan --out DIR [--scene PATH]``
+    Scan the standard benchmark scene (or PATH) from the origin and write ``DIR/range_image.png``
+    and ``DIR/report.json``.
+``afford bench scan [--repeats N] [--peers] [--json PATH]``
+    Time the fast scan, the reference scan and the features on the standard scene, on one thread
+    and on all cores; with ``--peers`` also Open3D's ray caster on the same rays.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import platform
+import sys
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import afford
+from afford.scanner import RangeImage, Scanner
+from afford.scene import Scene
+
+__all__ = ["main"]
+
+
+def _versions() -> dict[str, str]:
+    versions = {"afford": afford.__version__, "python": platform.python_version(), "numpy": np.__version__}
+    try:
+        import matplotlib
+
+        versions["matplotlib"] = matplotlib.__version__
+    except ImportError:  # pragma: no cover - a runtime dependency
+        pass
+    versions["platform"] = platform.platform()
+    return versions
+
+
+def _load_scene(path: str | None) -> tuple[Scene, str]:
+    if path is None:
+        return Scene.standard(), "standard_scene.json (shipped with afford)"
+    return Scene.load(path), str(path)
+
+
+# ---------------------------------------------------------------------------------------------
+# reproduce scan
+
+
+def save_range_image_png(image: RangeImage, path: str | os.PathLike[str], *, title: str = "") -> None:
+    """Writes the range image as grey levels, closer darker, misses white (matplotlib Agg)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    ranges = np.where(image.scanned, image.ranges, np.nan).astype(np.float64)
+    vmax = float(np.nanmax(np.where(image.hit, ranges, np.nan))) if image.hit.any() else image.max_range_m
+    shown = np.where(image.hit, ranges, vmax)
+    fig, ax = plt.subplots(figsize=(7.2, 6.4), dpi=100)
+    im = ax.imshow(shown, cmap="gray", vmin=0.0, vmax=vmax, interpolation="nearest")
+    ax.set_xlabel("column (0 = far left)")
+    ax.set_ylabel("row (0 = top)")
+    if title:
+        ax.set_title(title)
+    fig.colorbar(im, ax=ax, label="range (m); misses white")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _reproduce_scan(args: argparse.Namespace) -> int:
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    scene, scene_name = _load_scene(args.scene)
+    scanner = Scanner()
+    pose = (0.0, 0.0, 0.0)
+
+    start = time.perf_counter()
+    image = scanner.scan(scene, pose)
+    fast_s = time.perf_counter() - start
+    start = time.perf_counter()
+    reference = scanner.scan(scene, pose, path="reference")
+    reference_s = time.perf_counter() - start
+    start = time.perf_counter()
+    features = afford.features.traversability(image)
+    features_s = time.perf_counter() - start
+
+    index = image.object_index
+    per_object = [
+        {"index": i, "kind": type(obj).__name__.lower(), "pixels": int(np.count_nonzero(index == i))}
+        for i, obj in enumerate(scene.objects)
+    ]
+    report: dict[str, Any] = {
+        "experiment": "scan",
+        "scene": scene_name,
+        "n_objects": len(scene.objects),
+        "robot_pose": list(pose),
+        "scanner": scanner.config(),
+        "pixels": image.width * image.height,
+        "hit_fraction": float(image.hit.mean()),
+        "ground_pixels": int(np.count_nonzero(index == RangeImage.OBJECT_INDEX_GROUND)),
+        "nothing_pixels": int(np.count_nonzero(index == RangeImage.OBJECT_INDEX_NOTHING)),
+        "object_pixels": per_object,
+        "fast_vs_reference_max_abs_diff_m": float(np.max(np.abs(image.ranges - reference.ranges))),
+        "n_features": int(features.size),
+        "timing_s": {"fast_scan": fast_s, "reference_scan": reference_s, "features": features_s},
+        "threads": os.cpu_count(),
+        "versions": _versions(),
+    }
+    save_range_image_png(image, out / "range_image.png", title=f"range image, {Path(scene_name).name.split()[0]}")
+    (out / "report.json").write_text(json.dumps(report, indent=2) + "\n", encoding="utf-8")
+    print(f"wrote {out / 'range_image.png'} and {out / 'report.json'}")
+    print(
+        f"hit fraction {report['hit_fraction']:.3f}, fast scan {fast_s * 1e3:.2f} ms, "
+        f"reference scan {reference_s * 1e3:.2f} ms, features {features_s * 1e3:.2f} ms"
+    )
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------
+# bench scan
+
+
+def _stats_ms(samples_s: Sequence[float]) -> dict[str, float]:
+    ms = np.asarray(samples_s) * 1e3
+    q1, median, q3 = np.percentile(ms, [25, 50, 75])
+    return {
+        "median_ms": float(median),
+        "min_ms": float(ms.min()),
+        "max_ms": float(ms.max()),
+        "iqr_ms": float(q3 - q1),
+        "repeats": int(ms.size),
+    }
+
+
+def _time(fn: Callable[[], object], repeats: int, warmup: int = 2) -> list[float]:
+    for _ in range(warmup):
+        fn()
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - start)
+    return samples
+
+
+def _open3d_scene(scene: Scene) -> Any:
+    """Open3D RaycastingScene of the same objects (finely tessellated) plus a ground plane."""
+    import open3d as o3d
+
+    def posed(mesh: Any, rotation: np.ndarray, center: Sequence[float]) -> Any:
+        mesh.rotate(rotation, center=(0.0, 0.0, 0.0))
+        mesh.translate(center)
+        return mesh
+
+    def rot_z(yaw: float) -> np.ndarray:
+        c, s = np.cos(yaw), np.sin(yaw)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    rot_y_90 = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # z axis -> x axis
+    raycasting = o3d.t.geometry.RaycastingScene()
+    for obj in scene.objects:
+        center = obj._native.center
+        if isinstance(obj, afford.Box):
+            lx, ly, lz = obj.size
+            mesh = o3d.geometry.TriangleMesh.create_box(width=lx, height=ly, depth=lz)
+            mesh.translate((-lx / 2, -ly / 2, -lz / 2))
+            mesh = posed(mesh, rot_z(obj.yaw), center)
+        elif isinstance(obj, afford.Sphere):
+            mesh = posed(o3d.geometry.TriangleMesh.create_sphere(radius=obj.radius, resolution=60), np.eye(3), center)
+        else:
+            mesh = o3d.geometry.TriangleMesh.create_cylinder(radius=obj.radius, height=obj.length, resolution=120, split=1)
+            rotation = rot_z(obj.yaw) @ rot_y_90 if obj.lying else rot_z(obj.yaw)
+            mesh = posed(mesh, rotation, center)
+        raycasting.add_triangles(o3d.t.geometry.TriangleMesh.from_legacy(mesh))
+    ground = o3d.geometry.TriangleMesh.create_box(width=60.0, height=60.0, depth=0.01)
+    ground.translate((-30.0, -30.0, -0.01))
+    raycasting.add_triangles(o3d.t.geometry.TriangleMesh.from_legacy(ground))
+    return raycasting
+
+
+def _bench_peers(scene: Scene, image: RangeImage, repeats: int, thread_counts: Sequence[int]) -> dict[str, Any]:
+    try:
+        import open3d as o3d
+    except ImportError:
+        return {"open3d": None, "note": "open3d is not importable; `pip install afford[bench]` adds it"}
+    raycasting = _open3d_scene(scene)
+    origins = np.broadcast_to(image.origin, (image.height, image.width, 3))
+    rays = o3d.core.Tensor(np.concatenate([origins, image.directions()], axis=-1).reshape(-1, 6).astype(np.float32))
+    result: dict[str, Any] = {"open3d": o3d.__version__, "rays": int(rays.shape[0])}
+    for n in thread_counts:
+        result[f"raycast_threads_{n}"] = _stats_ms(_time(lambda n=n: raycasting.cast_rays(rays, nthreads=n), repeats))
+    t_hit = raycasting.cast_rays(rays)["t_hit"].numpy().reshape(image.height, image.width)
+    t_hit = np.where(np.isfinite(t_hit) & (t_hit <= image.max_range_m), t_hit, image.max_range_m)
+    result["pixels_within_1cm_of_afford"] = float(np.mean(np.abs(t_hit - image.ranges) < 0.01))
+    return result
+
+
+def _bench_scan(args: argparse.Namespace) -> int:
+    from tqdm import tqdm
+
+    repeats = args.repeats
+    scene = Scene.standard()
+    scanner = Scanner()
+    pose = (0.0, 0.0, 0.0)
+    image = scanner.scan(scene, pose)
+    cores = os.cpu_count() or 1
+    thread_counts = sorted({1, cores})
+    jobs: list[tuple[str, int, Callable[[int], Callable[[], object]]]] = []
+    for n in thread_counts:
+        jobs.append(("fast_scan", n, lambda n: lambda: scanner.scan(scene, pose, threads=n)))
+        jobs.append(("reference_scan", n, lambda n: lambda: scanner.scan(scene, pose, path="reference", threads=n)))
+        jobs.append(("features_720x720", n, lambda n: lambda: afford.features.traversability(image, threads=n)))
+    results: dict[str, Any] = {
+        "scene": "standard_scene.json",
+        "rays": image.width * image.height,
+        "cores": cores,
+        "threads_note": "each measurement runs in a dedicated rayon pool of exactly `threads` threads",
+        "versions": _versions(),
+        "afford": {},
+    }
+    for name, n, make in tqdm(jobs, desc="afford bench scan", unit="case", file=sys.stderr):
+        results["afford"][f"{name}_threads_{n}"] = _stats_ms(_time(make(n), repeats))
+    if args.peers:
+        # Open3D's cast_rays takes nthreads directly; 0 means all cores.
+        results["peers"] = _bench_peers(scene, image, repeats, thread_counts)
+
+    print(f"afford {afford.__version__} bench scan: standard scene, {results['rays']} rays, {repeats} repeats, {cores} cores")
+    print()
+    print("| case | threads | median ms | min ms | max ms | IQR ms |")
+    print("|---|---|---|---|---|---|")
+    rows = [(key.rsplit("_threads_", 1), s) for key, s in results["afford"].items()]
+    peers = results.get("peers", {})
+    rows += [((f"open3d {key.rsplit('_threads_', 1)[0]}", key.rsplit("_threads_", 1)[1]), s)
+             for key, s in peers.items() if key.startswith("raycast_threads_")]
+    for (name, n), s in rows:
+        print(f"| {name} | {n} | {s['median_ms']:.3f} | {s['min_ms']:.3f} | {s['max_ms']:.3f} | {s['iqr_ms']:.3f} |")
+    if args.peers:
+        print()
+        if peers.get("open3d") is None:
+            print(peers["note"])
+        else:
+            for n in thread_counts:
+                ratio = peers[f"raycast_threads_{n}"]["median_ms"] / results["afford"][f"fast_scan_threads_{n}"]["median_ms"]
+                peers[f"ratio_open3d_over_afford_fast_threads_{n}"] = ratio
+                print(f"open3d {peers['open3d']} / afford fast scan, {n} thread(s): {ratio:.1f}x")
+            print(f"open3d ranges within 1 cm of afford's on {peers['pixels_within_1cm_of_afford']:.1%} of pixels")
+    if args.json:
+        Path(args.json).parent.mkdir(parents=True, exist_ok=True)
+        Path(args.json).write_text(json.dumps(results, indent=2) + "\n", encoding="utf-8")
+        print(f"\nwrote {args.json}")
+    return 0
+
+
+# ---------------------------------------------------------------------------------------------
+
+
+def _positive_int(text: str) -> int:
+    value = int(text)
+    if value < 1:
+        raise argparse.ArgumentTypeError(f"must be >= 1, got {value}")
+    return value
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """The argument parser of the ``afford`` command."""
+    parser = argparse.ArgumentParser(prog="afford", description="afford: robots learning affordances.")
+    parser.add_argument("--version", action="version", version=f"afford {afford.__version__}")
+    commands = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    reproduce = commands.add_parser("reproduce", help="run an experiment end to end")
+    experiments = reproduce.add_subparsers(dest="experiment", required=True, metavar="EXPERIMENT")
+    scan = experiments.add_parser("scan", help="scan a scene and write range_image.png and report.json")
+    scan.add_argument("--out", required=True, help="output directory")
+    scan.add_argument("--scene", default=None, help="scene JSON (default: the standard benchmark scene)")
+    scan.set_defaults(run=_reproduce_scan)
+
+    bench = commands.add_parser("bench", help="measure kernels")
+    kernels = bench.add_subparsers(dest="kernel", required=True, metavar="KERNEL")
+    bench_scan = kernels.add_parser("scan", help="scanner and features on the standard scene")
+    bench_scan.add_argument("--repeats", type=_positive_int, default=20, help="timed repetitions per case (default 20)")
+    bench_scan.add_argument("--peers", action="store_true", help="also time Open3D's RaycastingScene if installed")
+    bench_scan.add_argument("--json", default=None, help="also write the results to this JSON file")
+    bench_scan.set_defaults(run=_bench_scan)
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Runs the command line; returns the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return int(args.run(args))
+    except afford.AffordError as e:
+        print(f"afford: error: {e}", file=sys.stderr)
+        return 2

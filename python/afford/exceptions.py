@@ -1,0 +1,45 @@
+"""The exception tree of afford, rooted at :class:`AffordError`.
+
+Every error afford raises on bad input is an :class:`AffordError` and also the builtin a
+caller would expect: invalid values are :class:`ValueError`, wrong types or dtypes are
+:class:`TypeError`. Messages name the offending parameter and its value, e.g.
+``invalid radius = -1: must be in (0, 100]``.
+
+The native module ``afford._core`` raises these classes; its single mapping from the Rust
+error enums lives in ``crates/afford-py/src/errors.rs``.
+"""
+
+from __future__ import annotations
+
+__all__ = [
+    "AffordError",
+    "DTypeError",
+    "InvalidParameterError",
+    "ParseError",
+    "SceneError",
+    "ShapeError",
+]
+
+
+class AffordError(Exception):
+    """Base class of every error afford raises on purpose."""
+
+
+class InvalidParameterError(AffordError, ValueError):
+    """A parameter is NaN, infinite or outside its valid range."""
+
+
+class SceneError(AffordError, ValueError):
+    """A scene is inconsistent: two of its objects interpenetrate."""
+
+
+class ShapeError(AffordError, ValueError):
+    """An array has the wrong shape."""
+
+
+class ParseError(AffordError, ValueError):
+    """A scene file could not be parsed."""
+
+
+class DTypeError(AffordError, TypeError):
+    """An array has the wrong dtype (e.g. complex or strings where reals are needed)."""

@@ -1,0 +1,256 @@
+"""Scene description: primitives resting on flat ground (z = 0).
+
+Conventions (frames right-handed, z up; SI units and radians):
+
+* a sphere's centre is at ``z = radius``;
+* a box's centre is at ``z = lz / 2``; ``size = (lx, ly, lz)`` are full extents along its local
+  axes, turned about z by ``yaw``;
+* an upright cylinder's centre is at ``z = length / 2`` (axis vertical);
+* a lying cylinder's centre is at ``z = radius`` with its axis horizontal along ``yaw``
+  (``yaw = 0``: axis along x, so a robot facing +x pushes it end-on; ``yaw = pi/2``: the axis
+  is across the path and it can roll).
+
+Every class is a frozen, keyword-only dataclass validated at construction by the Rust core
+(:mod:`afford._core`), the one place where the rules live: sizes must be finite and in
+``(0, 100]`` m, centres finite and within 10 km, and no two objects of a :class:`Scene` may
+interpenetrate (touching is allowed).
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from dataclasses import dataclass, field
+from importlib import resources
+from typing import Any, Union
+
+from afford import _core
+
+__all__ = ["Box", "Cylinder", "Scene", "SceneObject", "Sphere"]
+
+
+def _settle(instance: object, native: _core.SceneObject, **values: Any) -> None:
+    """Stores the validated native object and the normalised field values."""
+    object.__setattr__(instance, "_native", native)
+    for name, value in values.items():
+        object.__setattr__(instance, name, value)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Box:
+    """A box resting on the ground.
+
+    Parameters
+    ----------
+    size : tuple of 3 float
+        Full extents ``(lx, ly, lz)`` in metres, each in ``(0, 100]``.
+    x, y : float
+        Centre in the world frame (m).
+    yaw : float, default 0.0
+        Heading about z (rad).
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        A ValueError naming the field, e.g. ``invalid size.lx = -1: must be in (0, 100]``.
+    TypeError
+        A field of the wrong type.
+
+    Examples
+    --------
+    >>> import afford
+    >>> afford.Box(size=(0.3, 0.4, 0.25), x=1.0, y=0.0).size
+    (0.3, 0.4, 0.25)
+    """
+
+    size: tuple[float, float, float]
+    x: float
+    y: float
+    yaw: float = 0.0
+    _native: _core.SceneObject = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        native = _core.SceneObject.box(size=self.size, x=self.x, y=self.y, yaw=self.yaw)
+        _settle(self, native, size=native.size, x=native.x, y=native.y, yaw=native.yaw)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Sphere:
+    """A sphere resting on the ground (centre at ``z = radius``).
+
+    Parameters
+    ----------
+    radius : float
+        Radius (m), in ``(0, 100]``.
+    x, y : float
+        Centre in the world frame (m).
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        A ValueError naming the field.
+    TypeError
+        A field of the wrong type.
+    """
+
+    radius: float
+    x: float
+    y: float
+    _native: _core.SceneObject = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        native = _core.SceneObject.sphere(radius=self.radius, x=self.x, y=self.y)
+        _settle(self, native, radius=native.radius, x=native.x, y=native.y)
+
+
+@dataclass(frozen=True, kw_only=True)
+class Cylinder:
+    """A cylinder resting on the ground, upright or lying on its side.
+
+    Parameters
+    ----------
+    radius : float
+        Radius (m), in ``(0, 100]``.
+    length : float
+        Length along the axis (m), in ``(0, 100]``.
+    x, y : float
+        Centre in the world frame (m).
+    yaw : float, default 0.0
+        Heading about z (rad); for a lying cylinder the direction of its axis.
+    lying : bool, default False
+        Lying on its side (centre at ``z = radius``) instead of upright (``z = length / 2``).
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        A ValueError naming the field.
+    TypeError
+        A field of the wrong type.
+    """
+
+    radius: float
+    length: float
+    x: float
+    y: float
+    yaw: float = 0.0
+    lying: bool = False
+    _native: _core.SceneObject = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.lying, bool):
+            raise TypeError(f"lying must be a bool, not {type(self.lying).__name__}")
+        native = _core.SceneObject.cylinder(
+            radius=self.radius, length=self.length, x=self.x, y=self.y, yaw=self.yaw, lying=self.lying
+        )
+        _settle(
+            self, native, radius=native.radius, length=native.length, x=native.x, y=native.y, yaw=native.yaw
+        )
+
+
+SceneObject = Union[Box, Sphere, Cylinder]
+"""Any scene primitive."""
+
+_KINDS = (Box, Sphere, Cylinder)
+
+
+def _from_native(native: _core.SceneObject) -> SceneObject:
+    if native.kind == "box":
+        assert native.size is not None
+        return Box(size=native.size, x=native.x, y=native.y, yaw=native.yaw)
+    if native.kind == "sphere":
+        assert native.radius is not None
+        return Sphere(radius=native.radius, x=native.x, y=native.y)
+    assert native.radius is not None and native.length is not None
+    return Cylinder(
+        radius=native.radius, length=native.length, x=native.x, y=native.y, yaw=native.yaw, lying=native.lying
+    )
+
+
+@dataclass(frozen=True, kw_only=True)
+class Scene:
+    """Objects on flat ground (the plane z = 0 is implied).
+
+    Parameters
+    ----------
+    objects : sequence of Box, Sphere or Cylinder
+        The primitives; stored as a tuple. No two may interpenetrate.
+    description : str, default ""
+        Free text, kept in the JSON file.
+
+    Raises
+    ------
+    afford.SceneError
+        Two objects overlap (a ValueError naming both indices).
+    afford.InvalidParameterError
+        An object is out of range (``objects[i].x`` etc.).
+    TypeError
+        An element is not a Box, Sphere or Cylinder.
+
+    Examples
+    --------
+    >>> import afford
+    >>> scene = afford.Scene(objects=[afford.Sphere(radius=0.2, x=1.0, y=0.0)])
+    >>> len(scene.objects), len(afford.Scene.standard().objects)
+    (1, 10)
+    """
+
+    objects: tuple[SceneObject, ...] = ()
+    description: str = ""
+    _native: _core.Scene = field(init=False, repr=False, compare=False)
+
+    def __post_init__(self) -> None:
+        if isinstance(self.objects, (str, bytes)) or not hasattr(self.objects, "__iter__"):
+            raise TypeError(f"objects must be a sequence of scene objects, not {type(self.objects).__name__}")
+        objects = tuple(self.objects)
+        for i, obj in enumerate(objects):
+            if not isinstance(obj, _KINDS):
+                raise TypeError(
+                    f"objects[{i}] must be an afford.Box, afford.Sphere or afford.Cylinder, "
+                    f"not {type(obj).__name__}"
+                )
+        if not isinstance(self.description, str):
+            raise TypeError(f"description must be a str, not {type(self.description).__name__}")
+        native = _core.Scene([obj._native for obj in objects])
+        object.__setattr__(self, "objects", objects)
+        object.__setattr__(self, "_native", native)
+
+    @classmethod
+    def from_json(cls, text: str) -> Scene:
+        """Parses a scene from JSON text in the format of ``standard_scene.json``.
+
+        Raises
+        ------
+        afford.ParseError
+            The text is not JSON of that format.
+        """
+        native = _core.Scene.from_json(text)
+        description = json.loads(text).get("description", "")
+        return cls(objects=[_from_native(o) for o in native.objects], description=str(description))
+
+    def to_json(self) -> str:
+        """The scene as JSON text (``{"description": ..., "objects": [...]}``)."""
+        record: dict[str, Any] = {}
+        if self.description:
+            record["description"] = self.description
+        record["objects"] = json.loads(self._native.to_json())["objects"]
+        return json.dumps(record, indent=1) + "\n"
+
+    @classmethod
+    def load(cls, path: str | os.PathLike[str]) -> Scene:
+        """Reads a scene from a JSON file (see :meth:`from_json`)."""
+        with open(path, encoding="utf-8") as f:
+            return cls.from_json(f.read())
+
+    def save(self, path: str | os.PathLike[str]) -> None:
+        """Writes the scene to a JSON file that :meth:`load` reads back equal."""
+        with open(path, "w", encoding="utf-8") as f:
+            f.write(self.to_json())
+
+    @classmethod
+    def standard(cls) -> Scene:
+        """The standard benchmark scene (10 primitives ahead of a robot at the origin facing +x).
+
+        It is shipped in the package as ``afford/data/standard_scene.json``.
+        """
+        text = (resources.files("afford") / "data" / "standard_scene.json").read_text(encoding="utf-8")
+        return cls.from_json(text)
