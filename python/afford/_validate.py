@@ -43,6 +43,15 @@ def real_array(name: str, value: Any) -> NDArray[np.float64]:
     return np.ascontiguousarray(array, dtype=np.float64)
 
 
+def size3(name: str, value: Any) -> tuple[float, float, float]:
+    """Three extents ``(lx, ly, lz)`` as floats (their values are checked by the core)."""
+    array = real_array(name, value)
+    if array.shape != (3,):
+        raise ShapeError(f"{name} has shape {array.shape}, expected (3,) = (lx, ly, lz)")
+    lx, ly, lz = (float(v) for v in array)
+    return (lx, ly, lz)
+
+
 def robot_pose(value: Any, name: str = "robot_pose") -> tuple[float, float, float]:
     """A pose ``(x, y, yaw)`` as three floats."""
     array = real_array(name, value)

@@ -24,7 +24,7 @@ from dataclasses import dataclass, field
 from importlib import resources
 from typing import Any, Union
 
-from afford import _core
+from afford import _core, _validate
 
 __all__ = ["Box", "Cylinder", "Scene", "SceneObject", "Sphere"]
 
@@ -53,6 +53,8 @@ class Box:
     ------
     afford.InvalidParameterError
         A ValueError naming the field, e.g. ``invalid size.lx = -1: must be in (0, 100]``.
+    afford.ShapeError
+        ``size`` is not three numbers.
     TypeError
         A field of the wrong type.
 
@@ -70,7 +72,7 @@ class Box:
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        native = _core.SceneObject.box(size=self.size, x=self.x, y=self.y, yaw=self.yaw)
+        native = _core.SceneObject.box(size=_validate.size3("size", self.size), x=self.x, y=self.y, yaw=self.yaw)
         _settle(self, native, size=native.size, x=native.x, y=native.y, yaw=native.yaw)
 
 

@@ -1,0 +1,153 @@
+# Hand-written stubs of the native module afford._core (crates/afford-py), checked against the
+# binary by `python -m mypy.stubtest afford._core` in `make test`. The documented API is the
+# `afford` package, which wraps these classes; docstrings live there, not here.
+
+from typing import Final, Literal, final
+
+import numpy as np
+from numpy.typing import NDArray
+
+__all__ = [
+    "__version__",
+    "FEATURES_PER_CELL",
+    "FEATURE_GROUPS",
+    "GRID_COLS",
+    "GRID_ROWS",
+    "N_FEATURES",
+    "RangeImage",
+    "Scanner",
+    "Scene",
+    "SceneObject",
+    "feature_layout",
+    "feature_names",
+    "traversability_features",
+]
+
+__version__: Final[str]
+N_FEATURES: Final[int]
+FEATURES_PER_CELL: Final[int]
+GRID_ROWS: Final[int]
+GRID_COLS: Final[int]
+FEATURE_GROUPS: Final[list[str]]
+
+@final
+class SceneObject:
+    @staticmethod
+    def box(*, size: tuple[float, float, float], x: float, y: float, yaw: float = 0.0) -> SceneObject: ...
+    @staticmethod
+    def sphere(*, radius: float, x: float, y: float) -> SceneObject: ...
+    @staticmethod
+    def cylinder(
+        *, radius: float, length: float, x: float, y: float, yaw: float = 0.0, lying: bool = False
+    ) -> SceneObject: ...
+    @property
+    def kind(self) -> Literal["box", "sphere", "cylinder"]: ...
+    @property
+    def x(self) -> float: ...
+    @property
+    def y(self) -> float: ...
+    @property
+    def yaw(self) -> float: ...
+    @property
+    def size(self) -> tuple[float, float, float] | None: ...
+    @property
+    def radius(self) -> float | None: ...
+    @property
+    def length(self) -> float | None: ...
+    @property
+    def lying(self) -> bool: ...
+    @property
+    def center(self) -> tuple[float, float, float]: ...
+    @property
+    def bounding_radius(self) -> float: ...
+
+@final
+class Scene:
+    def __new__(cls, objects: list[SceneObject]) -> Scene: ...
+    @staticmethod
+    def from_json(text: str) -> Scene: ...
+    def to_json(self) -> str: ...
+    @property
+    def objects(self) -> list[SceneObject]: ...
+    def __len__(self) -> int: ...
+
+@final
+class RangeImage:
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    @property
+    def robot_pose(self) -> tuple[float, float, float]: ...
+    @property
+    def max_range_m(self) -> float: ...
+    @property
+    def ranges(self) -> NDArray[np.float32]: ...
+    @property
+    def hit(self) -> NDArray[np.bool_]: ...
+    @property
+    def object_index(self) -> NDArray[np.int32]: ...
+    @property
+    def scanned(self) -> NDArray[np.bool_]: ...
+    @property
+    def origin(self) -> NDArray[np.float64]: ...
+    def directions(self) -> NDArray[np.float64]: ...
+
+@final
+class Scanner:
+    def __new__(
+        cls,
+        *,
+        width: int = 720,
+        height: int = 720,
+        h_fov: float = ...,
+        v_fov: float = ...,
+        pitch_top: float = ...,
+        max_range_m: float = 10.0,
+        mount_forward_m: float = 0.18,
+        mount_height_m: float = 0.4,
+    ) -> Scanner: ...
+    @property
+    def width(self) -> int: ...
+    @property
+    def height(self) -> int: ...
+    @property
+    def h_fov(self) -> float: ...
+    @property
+    def v_fov(self) -> float: ...
+    @property
+    def pitch_top(self) -> float: ...
+    @property
+    def max_range_m(self) -> float: ...
+    @property
+    def mount_forward_m(self) -> float: ...
+    @property
+    def mount_height_m(self) -> float: ...
+    def scan(
+        self,
+        scene: Scene,
+        robot_pose: tuple[float, float, float],
+        *,
+        path: str = "fast",
+        cells: list[tuple[int, int]] | None = None,
+        noise_std_m: float = 0.0,
+        noise_seed: int = 0,
+        threads: int | None = None,
+    ) -> RangeImage: ...
+    def scan_batch(
+        self,
+        scene: Scene,
+        robot_poses: NDArray[np.float64],
+        *,
+        path: str = "fast",
+        cells: list[tuple[int, int]] | None = None,
+        noise_std_m: float = 0.0,
+        noise_seed: int = 0,
+        threads: int | None = None,
+    ) -> list[RangeImage]: ...
+
+def traversability_features(
+    image: RangeImage, cells: list[tuple[int, int]] | None = None, *, threads: int | None = None
+) -> NDArray[np.float32]: ...
+def feature_layout() -> tuple[NDArray[np.uint16], NDArray[np.uint16], NDArray[np.uint8], NDArray[np.uint16]]: ...
+def feature_names() -> list[str]: ...
