@@ -56,22 +56,26 @@ def _load_scene(path: str | None) -> tuple[Scene, str]:
 
 
 def save_range_image_png(image: RangeImage, path: str | os.PathLike[str], *, title: str = "") -> None:
-    """Writes the range image as grey levels, closer darker, misses white (matplotlib Agg)."""
+    """Writes the range image as grey levels, closer darker, far hits and misses white (matplotlib Agg)."""
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
 
-    ranges = np.where(image.scanned, image.ranges, np.nan).astype(np.float64)
-    vmax = float(np.nanmax(np.where(image.hit, ranges, np.nan))) if image.hit.any() else image.max_range_m
+    ranges = image.ranges.astype(np.float64)
+    # Grey scale from 0 to the 95th percentile of hit ranges, so the near objects keep their
+    # contrast against the far ground; farther hits and misses are white, uncast pixels NaN.
+    hits = ranges[image.hit]
+    vmax = float(np.percentile(hits, 95)) if hits.size else image.max_range_m
     shown = np.where(image.hit, ranges, vmax)
+    shown[~image.scanned] = np.nan
     fig, ax = plt.subplots(figsize=(7.2, 6.4), dpi=100)
     im = ax.imshow(shown, cmap="gray", vmin=0.0, vmax=vmax, interpolation="nearest")
     ax.set_xlabel("column (0 = far left)")
     ax.set_ylabel("row (0 = top)")
     if title:
         ax.set_title(title)
-    fig.colorbar(im, ax=ax, label="range (m); misses white")
+    fig.colorbar(im, ax=ax, label="range (m); farther and misses white")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
