@@ -9,7 +9,7 @@ VPY := $(VENV)/bin/python
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
 OUT ?= results/scan
 
-.PHONY: all setup reproduce test test-rust test-python stubtest bench clean
+.PHONY: all setup reproduce test test-rust test-python stubtest typecheck bench clean
 
 all: test
 
@@ -33,7 +33,7 @@ setup: $(VENV)/.built
 reproduce: setup
 	$(VENV)/bin/afford reproduce scan --out $(OUT)
 
-test: test-rust test-python stubtest
+test: test-rust test-python stubtest typecheck
 
 test-rust:
 	cargo test
@@ -43,6 +43,9 @@ test-python: setup
 
 stubtest: setup
 	$(VPY) -m mypy.stubtest afford._core --allowlist .mypy-stubtest-allowlist
+
+typecheck: setup
+	$(VPY) -m mypy
 
 bench: setup
 	$(VENV)/bin/afford bench scan --peers

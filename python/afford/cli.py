@@ -195,14 +195,18 @@ def _open3d_scene(scene: Scene) -> Any:
 def _bench_peers(scene: Scene, image: RangeImage, repeats: int, thread_counts: Sequence[int]) -> dict[str, Any]:
     try:
         import open3d as o3d
-    except ImportError:
-        return {"open3d": None, "note": "open3d is not importable; `pip install afford[bench]` adds it"}
+    except ImportError as e:  # not installed, or a system library it links to is missing
+        return {"open3d": None, "note": f"open3d is not importable ({e}); `pip install afford[bench]` adds it"}
     raycasting = _open3d_scene(scene)
     origins = np.broadcast_to(image.origin, (image.height, image.width, 3))
     rays = o3d.core.Tensor(np.concatenate([origins, image.directions()], axis=-1).reshape(-1, 6).astype(np.float32))
     result: dict[str, Any] = {"open3d": o3d.__version__, "rays": int(rays.shape[0])}
     for n in thread_counts:
-        result[f"raycast_threads_{n}"] = _stats_ms(_time(lambda n=n: raycasting.cast_rays(rays, nthreads=n), repeats))
+
+        def cast(n: int = n) -> object:
+            return raycasting.cast_rays(rays, nthreads=n)
+
+        result[f"raycast_threads_{n}"] = _stats_ms(_time(cast, repeats))
     t_hit = raycasting.cast_rays(rays)["t_hit"].numpy().reshape(image.height, image.width)
     t_hit = np.where(np.isfinite(t_hit) & (t_hit <= image.max_range_m), t_hit, image.max_range_m)
     result["pixels_within_1cm_of_afford"] = float(np.mean(np.abs(t_hit - image.ranges) < 0.01))

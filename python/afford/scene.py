@@ -22,6 +22,7 @@ import json
 import os
 from dataclasses import dataclass, field
 from importlib import resources
+from collections.abc import Sequence
 from typing import Any, Union
 
 from afford import _core, _validate
@@ -196,7 +197,7 @@ class Scene:
     (1, 10)
     """
 
-    objects: tuple[SceneObject, ...] = ()
+    objects: Sequence[SceneObject] = ()
     description: str = ""
     _native: _core.Scene = field(init=False, repr=False, compare=False)
 
