@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import math
+import threading
+import time
 
 import numpy as np
 import pytest
@@ -156,3 +158,20 @@ def test_scanner_properties_and_defaults(scanner: afford.Scanner) -> None:
         "mount_height_m": 0.40,
     }
     assert "Scanner(" in repr(scanner)
+
+
+def test_scan_releases_the_gil(scanner: afford.Scanner, standard_scene: afford.Scene) -> None:
+    done = threading.Event()
+
+    def work() -> None:
+        scanner.scan(standard_scene, path="reference", threads=1)
+        done.set()
+
+    worker = threading.Thread(target=work)
+    ticks = 0
+    worker.start()
+    while not done.is_set():  # runs only if the scan let go of the GIL
+        ticks += 1
+        time.sleep(0.001)
+    worker.join()
+    assert ticks > 10
