@@ -175,3 +175,15 @@ def test_scan_releases_the_gil(scanner: afford.Scanner, standard_scene: afford.S
         time.sleep(0.001)
     worker.join()
     assert ticks > 10
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("seed", range(100, 150))
+def test_fast_equals_reference_many_scenes(small_scanner: afford.Scanner, seed: int) -> None:
+    scene = random_scene(seed, n=10)
+    rng = np.random.default_rng(seed)
+    pose = (float(rng.uniform(-0.3, 0.3)), float(rng.uniform(-0.3, 0.3)), float(rng.uniform(-0.5, 0.5)))
+    fast = small_scanner.scan(scene, pose)
+    reference = small_scanner.scan(scene, pose, path="reference")
+    np.testing.assert_array_equal(fast.hit, reference.hit)
+    assert np.max(np.abs(fast.ranges - reference.ranges)) <= 1e-4
