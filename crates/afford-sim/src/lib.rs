@@ -1,6 +1,10 @@
-//! Rapier worlds of afford (robots, objects, actions, episodes).
+//! afford-sim: Rapier worlds in which a robot learns what its surroundings afford.
 //!
-//! The traversability world arrives with its own issue; this crate already exists so the
-//! workspace layout is final and `cargo test` covers it.
+//! [`traversability::TraversabilityWorld`] is the world of seed 000 (Ugur & Sahin): a
+//! Kurt3D-like differential-drive robot that tries seven moves among boxes, spheres and
+//! cylinders and learns only from what physics does to it.
 
-pub use afford_core;
+pub mod error;
+pub mod traversability;
+
+pub use error::SimError;

@@ -41,6 +41,15 @@ impl Scene {
         Ok(Scene { objects })
     }
 
+    /// Validates every object but not overlaps: for scenes read back from a physics engine,
+    /// whose resting contacts interpenetrate by a few millimetres.
+    pub fn from_physics(objects: Vec<SceneObject>) -> Result<Self, CoreError> {
+        for (i, object) in objects.iter().enumerate() {
+            object.validate(&format!("objects[{i}]."))?;
+        }
+        Ok(Scene { objects })
+    }
+
     /// The objects, in the order given.
     pub fn objects(&self) -> &[SceneObject] {
         &self.objects

@@ -1,0 +1,55 @@
+//! The calibration of the traversability world, in one place.
+//!
+//! One set of numbers serves every scene; nothing depends on an object's kind. Traversability
+//! follows from physics: a sliding object resists with `mu m g` while a rolling one only needs
+//! to be accelerated, so the drive-force cap decides. The lightest object meant to stop the
+//! robot (an end-on lying cylinder of radius 0.12 m and length 0.6 m, 27 kg at 1000 kg/m^3)
+//! needs `0.5 * 27 * 9.81 = 133 N` to slide, well above the 80 N cap; a sphere or a lying
+//! cylinder hit across its axis rolls away under far less. The cap is kept below about
+//! `0.9 mu g m` of the lightest blocker, because the 80 % displacement rule would not notice a
+//! heavy object being pushed slowly (at 130 N the end-on cylinder already slides).
+//!
+//! The robot has zero friction (Min combine rule): with friction against the ground it could
+//! not move, since traction lives only in the drive force, which is a planar force toward the
+//! commanded velocity `F = m (v_des - v) / tau`, clipped to [`MAX_DRIVE_FORCE_N`], and a yaw
+//! torque clipped to [`MAX_YAW_TORQUE_NM`], both applied as impulses every step. The force
+//! also cancels sideways slip, as wheels would. The ground is a half-space (a large fixed
+//! cuboid gave lying cylinders a spurious spin). Margins found when calibrating: the cap
+//! works between 20 and 120 N, object density >= 800 kg/m^3, object friction >= 0.4; an
+//! end-on cylinder blocks only within about 0.15 rad of straight on, beyond that it rolls off
+//! sideways, which is physically right.
+
+/// Physics time step (s).
+pub const DT_S: f32 = 1.0 / 60.0;
+/// Velocity-solver iterations per step.
+pub const SOLVER_ITERATIONS: usize = 4;
+/// Gravitational acceleration (m/s^2).
+pub const GRAVITY_M_S2: f32 = 9.81;
+/// Friction coefficient of the ground and of every object.
+pub const FRICTION: f32 = 0.5;
+/// Density of every object (kg/m^3).
+pub const OBJECT_DENSITY_KG_M3: f32 = 1000.0;
+/// The robot's body: full extents along x (forward), y (left) and z (up) (m).
+pub const ROBOT_SIZE_M: [f64; 3] = [0.45, 0.33, 0.47];
+/// The robot's mass (kg).
+pub const ROBOT_MASS_KG: f32 = 20.0;
+/// Separation of the left and right wheels (m), the body width.
+pub const WHEEL_TRACK_M: f64 = 0.33;
+/// Time constant of the drive controller (s).
+pub const DRIVE_TIME_CONSTANT_S: f32 = 0.05;
+/// Largest planar drive force (N).
+pub const MAX_DRIVE_FORCE_N: f32 = 80.0;
+/// Largest yaw torque (N m).
+pub const MAX_YAW_TORQUE_NM: f32 = 13.2;
+/// Forward speed of every action (m/s).
+pub const ACTION_SPEED_M_S: f64 = 0.4;
+/// Duration of every action (s).
+pub const ACTION_DURATION_S: f64 = 2.0;
+/// An action succeeds when the robot achieves at least this fraction of the displacement the
+/// same action achieves in free space.
+pub const SUCCESS_FRACTION: f64 = 0.8;
+
+/// Physics steps per action.
+pub fn action_steps() -> usize {
+    (ACTION_DURATION_S / f64::from(DT_S)).round() as usize
+}

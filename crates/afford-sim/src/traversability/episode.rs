@@ -1,0 +1,2 @@
+pub use self::inner::*;
+mod inner {}

@@ -1,0 +1,11 @@
+//! The traversability world of seed 000 (sections 3.2, 4 and 5.1).
+
+mod actions;
+pub mod calibration;
+mod episode;
+mod physics;
+mod world;
+
+pub use self::actions::{Action, ACTIONS};
+
+pub use self::world::{ActionOutcome, TraversabilityWorld};

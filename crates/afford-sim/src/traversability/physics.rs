@@ -1,0 +1,164 @@
+//! The Rapier state of a traversability world, cloneable as a whole so that every action can
+//! be tried from the same initial state.
+
+use afford_core::scene::{SceneObject, Shape};
+use rapier3d::prelude::*;
+
+use super::calibration::{
+    DRIVE_TIME_CONSTANT_S, DT_S, FRICTION, GRAVITY_M_S2, MAX_DRIVE_FORCE_N, MAX_YAW_TORQUE_NM,
+    OBJECT_DENSITY_KG_M3, ROBOT_MASS_KG, ROBOT_SIZE_M, SOLVER_ITERATIONS,
+};
+
+/// Everything Rapier needs between steps. The pipeline and CCD solver are workspaces, so a
+/// clone gets fresh ones and continues bit for bit like the original.
+#[derive(Clone)]
+pub(crate) struct PhysicsState {
+    pub(crate) params: IntegrationParameters,
+    pub(crate) islands: IslandManager,
+    pub(crate) broad_phase: BroadPhaseBvh,
+    pub(crate) narrow_phase: NarrowPhase,
+    pub(crate) bodies: RigidBodySet,
+    pub(crate) colliders: ColliderSet,
+    pub(crate) impulse_joints: ImpulseJointSet,
+    pub(crate) multibody_joints: MultibodyJointSet,
+    pub(crate) soft_bodies: SoftBodySet,
+    pub(crate) robot: RigidBodyHandle,
+    pub(crate) objects: Vec<RigidBodyHandle>,
+}
+
+/// The rotation of a scene object's Rapier body (Rapier's cylinders run along local y).
+pub(crate) fn object_rotation(object: &SceneObject) -> Rotation {
+    let yaw = object.yaw as f32;
+    match object.shape {
+        Shape::Box { .. } | Shape::Sphere { .. } => Rotation::from_rotation_z(yaw),
+        Shape::Cylinder { lying: false, .. } => {
+            Rotation::from_rotation_z(yaw) * Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2)
+        }
+        Shape::Cylinder { lying: true, .. } => Rotation::from_rotation_z(yaw - std::f32::consts::FRAC_PI_2),
+    }
+}
+
+fn object_collider(shape: &Shape) -> ColliderBuilder {
+    let builder = match *shape {
+        Shape::Box { size } => {
+            ColliderBuilder::cuboid(0.5 * size[0] as f32, 0.5 * size[1] as f32, 0.5 * size[2] as f32)
+        }
+        Shape::Sphere { radius } => ColliderBuilder::ball(radius as f32),
+        Shape::Cylinder { radius, length, .. } => ColliderBuilder::cylinder(0.5 * length as f32, radius as f32),
+    };
+    builder.density(OBJECT_DENSITY_KG_M3).friction(FRICTION).restitution(0.0)
+}
+
+impl PhysicsState {
+    /// Ground, the robot at `robot_pose = (x, y, yaw)` and the objects at rest.
+    pub(crate) fn new(objects: &[SceneObject], robot_pose: (f64, f64, f64)) -> Self {
+        let mut params = IntegrationParameters::default();
+        params.dt = DT_S;
+        params.num_solver_iterations = SOLVER_ITERATIONS;
+        let mut bodies = RigidBodySet::new();
+        let mut colliders = ColliderSet::new();
+
+        let ground = bodies.insert(RigidBodyBuilder::fixed());
+        colliders.insert_with_parent(
+            ColliderBuilder::new(SharedShape::halfspace(Vector::Z)).friction(FRICTION),
+            ground,
+            &mut bodies,
+        );
+
+        let [lx, ly, lz] = ROBOT_SIZE_M.map(|v| v as f32);
+        let (x, y, yaw) = robot_pose;
+        let robot = bodies.insert(
+            RigidBodyBuilder::dynamic()
+                .translation(Vector::new(x as f32, y as f32, 0.5 * lz))
+                .rotation(Vector::new(0.0, 0.0, yaw as f32))
+                .enabled_rotations(false, false, true)
+                .can_sleep(false),
+        );
+        let robot_volume = lx * ly * lz;
+        colliders.insert_with_parent(
+            ColliderBuilder::cuboid(0.5 * lx, 0.5 * ly, 0.5 * lz)
+                .density(ROBOT_MASS_KG / robot_volume)
+                .friction(0.0)
+                .friction_combine_rule(CoefficientCombineRule::Min)
+                .restitution(0.0),
+            robot,
+            &mut bodies,
+        );
+
+        let objects = objects
+            .iter()
+            .map(|object| {
+                let [cx, cy, cz] = object.center_m();
+                let body = bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .pose(Pose::from_parts(
+                            Vector::new(cx as f32, cy as f32, cz as f32),
+                            object_rotation(object),
+                        ))
+                        .can_sleep(true),
+                );
+                colliders.insert_with_parent(object_collider(&object.shape), body, &mut bodies);
+                body
+            })
+            .collect();
+
+        PhysicsState {
+            params,
+            islands: IslandManager::new(),
+            broad_phase: BroadPhaseBvh::new(),
+            narrow_phase: NarrowPhase::new(),
+            bodies,
+            colliders,
+            impulse_joints: ImpulseJointSet::new(),
+            multibody_joints: MultibodyJointSet::new(),
+            soft_bodies: SoftBodySet::new(),
+            robot,
+            objects,
+        }
+    }
+
+    /// The robot's planar pose `(x, y, yaw)`.
+    pub(crate) fn robot_pose(&self) -> (f64, f64, f64) {
+        let body = &self.bodies[self.robot];
+        let t = body.translation();
+        let heading = body.rotation() * Vector::X;
+        (f64::from(t.x), f64::from(t.y), f64::from(heading.y.atan2(heading.x)))
+    }
+
+    /// Steps `steps` times, driving the robot toward `speed_m_s` along its heading and
+    /// `yaw_rate_rad_s` about z.
+    pub(crate) fn drive(&mut self, pipeline: &mut PhysicsPipeline, speed_m_s: f32, yaw_rate_rad_s: f32, steps: usize) {
+        let mut ccd = CCDSolver::new();
+        let gravity = Vector::new(0.0, 0.0, -GRAVITY_M_S2);
+        let mass = ROBOT_MASS_KG;
+        let [lx, ly, _] = ROBOT_SIZE_M.map(|v| v as f32);
+        let yaw_inertia = mass * (lx * lx + ly * ly) / 12.0;
+        for _ in 0..steps {
+            let body = &mut self.bodies[self.robot];
+            let heading = body.rotation() * Vector::X;
+            let planar_heading = Vector::new(heading.x, heading.y, 0.0).normalize_or_zero();
+            let v = body.linvel();
+            let error = planar_heading * speed_m_s - Vector::new(v.x, v.y, 0.0);
+            let force = (error * (mass / DRIVE_TIME_CONSTANT_S)).clamp_length_max(MAX_DRIVE_FORCE_N);
+            let torque = (yaw_inertia * (yaw_rate_rad_s - body.angvel().z) / DRIVE_TIME_CONSTANT_S)
+                .clamp(-MAX_YAW_TORQUE_NM, MAX_YAW_TORQUE_NM);
+            body.apply_impulse(force * DT_S, true);
+            body.apply_torque_impulse(Vector::new(0.0, 0.0, torque * DT_S), true);
+            pipeline.step(
+                gravity,
+                &self.params,
+                &mut self.islands,
+                &mut self.broad_phase,
+                &mut self.narrow_phase,
+                &mut self.bodies,
+                &mut self.colliders,
+                &mut self.impulse_joints,
+                &mut self.multibody_joints,
+                &mut self.soft_bodies,
+                &mut ccd,
+                &(),
+                &(),
+            );
+        }
+    }
+}

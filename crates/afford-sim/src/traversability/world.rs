@@ -1,0 +1,178 @@
+use std::collections::BTreeSet;
+use std::sync::OnceLock;
+
+use afford_core::prelude::{RangeImage, RobotPose, ScanOptions, Scanner, Scene, SceneObject, Shape};
+use parry3d_f64::math::{Pose as PoseF64, Vector as VectorF64};
+use parry3d_f64::query;
+use parry3d_f64::shape::Cuboid;
+use rapier3d::prelude::{PhysicsPipeline, Vector};
+
+use super::actions::{Action, ACTIONS};
+use super::calibration::{action_steps, ACTION_SPEED_M_S, ROBOT_SIZE_M, SUCCESS_FRACTION};
+use super::physics::PhysicsState;
+use crate::SimError;
+
+/// What one action did.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ActionOutcome {
+    /// The action's name.
+    pub action: &'static str,
+    /// `displacement_m >= SUCCESS_FRACTION * expected_displacement_m`.
+    pub success: bool,
+    /// Planar distance between the robot's start and end positions (m).
+    pub displacement_m: f64,
+    /// The same action's displacement in free space (m).
+    pub expected_displacement_m: f64,
+    /// Indices of the objects the robot touched, ascending.
+    pub contacts: Vec<usize>,
+    /// The robot's pose at the end of the action.
+    pub final_pose: RobotPose,
+}
+
+/// A flat world with a Kurt3D-like robot and objects resting on the ground.
+///
+/// Every action is tried from a clone of the whole Rapier state, so
+/// [`TraversabilityWorld::try_action`] leaves the world unchanged and all seven actions of an
+/// episode start from the same state.
+#[derive(Clone)]
+pub struct TraversabilityWorld {
+    state: PhysicsState,
+    placed: Vec<SceneObject>,
+}
+
+impl TraversabilityWorld {
+    /// The robot at the origin facing +x among `objects`.
+    ///
+    /// # Errors
+    /// Invalid or overlapping objects, or an object overlapping the robot's body.
+    pub fn new(objects: Vec<SceneObject>) -> Result<Self, SimError> {
+        let scene = Scene::new(objects)?;
+        let robot_half = ROBOT_SIZE_M.map(|v| 0.5 * v);
+        let robot_shape = Cuboid::new(VectorF64::new(robot_half[0], robot_half[1], robot_half[2]));
+        let robot_pose = PoseF64::from_translation(VectorF64::new(0.0, 0.0, robot_half[2]));
+        for (index, object) in scene.objects().iter().enumerate() {
+            let shape = object.parry_shape();
+            if let Ok(Some(contact)) = query::contact(&robot_pose, &robot_shape, &object.parry_pose(), &*shape, 0.0) {
+                if contact.dist < 0.0 {
+                    return Err(SimError::OverlapsRobot { index });
+                }
+            }
+        }
+        let placed = scene.objects().to_vec();
+        Ok(TraversabilityWorld { state: PhysicsState::new(&placed, (0.0, 0.0, 0.0)), placed })
+    }
+
+    /// The objects as placed at creation.
+    pub fn objects(&self) -> &[SceneObject] {
+        &self.placed
+    }
+
+    /// The robot's current pose.
+    pub fn robot_pose(&self) -> RobotPose {
+        let (x, y, yaw) = self.state.robot_pose();
+        RobotPose::new(x, y, yaw)
+    }
+
+    /// The objects where they are now, as a scanner scene (each at its rest height, with the
+    /// heading of its body; a lying cylinder's axis and an upright one's stay as they were
+    /// because rotations that would tip them need more force than the robot has).
+    pub fn current_scene(&self) -> Result<Scene, SimError> {
+        let objects = self
+            .placed
+            .iter()
+            .zip(&self.state.objects)
+            .map(|(object, &handle)| {
+                let body = &self.state.bodies[handle];
+                let t = body.translation();
+                let axis = match object.shape {
+                    Shape::Cylinder { lying: true, .. } => body.rotation() * Vector::Y,
+                    _ => body.rotation() * Vector::X,
+                };
+                let yaw = match object.shape {
+                    Shape::Sphere { .. } => object.yaw,
+                    _ => f64::from(axis.y).atan2(f64::from(axis.x)),
+                };
+                SceneObject::new(object.shape, f64::from(t.x), f64::from(t.y), yaw)
+            })
+            .collect();
+        Ok(Scene::from_physics(objects)?)
+    }
+
+    /// Scans the world's current objects from the robot's pose (the robot itself is never seen).
+    pub fn scan(&self, scanner: &Scanner, options: &ScanOptions) -> Result<RangeImage, SimError> {
+        Ok(scanner.scan(&self.current_scene()?, self.robot_pose(), options)?)
+    }
+
+    /// Tries action `name` on a clone of the world; `self` is unchanged.
+    pub fn try_action(&self, name: &str) -> Result<ActionOutcome, SimError> {
+        let (index, _) = Action::by_name(name)?;
+        let mut clone = self.clone();
+        Ok(clone.run(index))
+    }
+
+    /// Tries all seven actions from the current state, in `ACTIONS` order.
+    pub fn try_all_actions(&self) -> Vec<ActionOutcome> {
+        (0..ACTIONS.len()).map(|i| self.clone().run(i)).collect()
+    }
+
+    /// Executes action `name` and moves the world on.
+    pub fn step_action(&mut self, name: &str) -> Result<ActionOutcome, SimError> {
+        let (index, _) = Action::by_name(name)?;
+        Ok(self.run(index))
+    }
+
+    fn run(&mut self, index: usize) -> ActionOutcome {
+        let action = ACTIONS[index];
+        let start = self.state.robot_pose();
+        let robot_collider = self.state.bodies[self.state.robot].colliders()[0];
+        let mut touched = BTreeSet::new();
+        let mut pipeline = PhysicsPipeline::new();
+        for _ in 0..action_steps() {
+            self.state.drive(&mut pipeline, ACTION_SPEED_M_S as f32, action.yaw_rate_rad_s() as f32, 1);
+            for pair in self.state.narrow_phase.contact_pairs_with(robot_collider) {
+                if !pair.has_any_active_contact() {
+                    continue;
+                }
+                let other = if pair.collider1 == robot_collider { pair.collider2 } else { pair.collider1 };
+                let parent = self.state.colliders.get(other).and_then(|c| c.parent());
+                if let Some(i) = parent.and_then(|p| self.state.objects.iter().position(|&h| h == p)) {
+                    touched.insert(i);
+                }
+            }
+        }
+        let end = self.state.robot_pose();
+        let displacement_m = ((end.0 - start.0).powi(2) + (end.1 - start.1).powi(2)).sqrt();
+        let expected_displacement_m = free_space_displacement_m(index);
+        ActionOutcome {
+            action: action.name,
+            success: displacement_m >= SUCCESS_FRACTION * expected_displacement_m,
+            displacement_m,
+            expected_displacement_m,
+            contacts: touched.into_iter().collect(),
+            final_pose: RobotPose::new(end.0, end.1, end.2),
+        }
+    }
+}
+
+/// The displacement action `index` achieves in an empty world, computed once.
+fn free_space_displacement_m(index: usize) -> f64 {
+    static CACHE: OnceLock<Vec<f64>> = OnceLock::new();
+    CACHE.get_or_init(|| {
+        (0..ACTIONS.len())
+            .map(|i| {
+                let mut world = TraversabilityWorld { state: PhysicsState::new(&[], (0.0, 0.0, 0.0)), placed: vec![] };
+                world.run_free(i)
+            })
+            .collect()
+    })[index]
+}
+
+impl TraversabilityWorld {
+    fn run_free(&mut self, index: usize) -> f64 {
+        let action = ACTIONS[index];
+        let mut pipeline = PhysicsPipeline::new();
+        self.state.drive(&mut pipeline, ACTION_SPEED_M_S as f32, action.yaw_rate_rad_s() as f32, action_steps());
+        let (x, y, _) = self.state.robot_pose();
+        (x * x + y * y).sqrt()
+    }
+}

@@ -1,0 +1,109 @@
+//! The calibration holds: physics alone decides what stops the robot (seed 000, section 3.2).
+
+use afford_core::scene::{SceneObject, Shape};
+use afford_sim::traversability::{TraversabilityWorld, ACTIONS};
+
+fn forward(objects: Vec<SceneObject>) -> afford_sim::traversability::ActionOutcome {
+    let world = TraversabilityWorld::new(objects).expect("valid scene");
+    world.try_action("forward").expect("known action")
+}
+
+fn sphere(radius: f64, x: f64, y: f64) -> SceneObject {
+    SceneObject::new(Shape::Sphere { radius }, x, y, 0.0)
+}
+
+fn boxed(size: [f64; 3], x: f64, y: f64, yaw: f64) -> SceneObject {
+    SceneObject::new(Shape::Box { size }, x, y, yaw)
+}
+
+fn cylinder(radius: f64, length: f64, lying: bool, x: f64, y: f64, yaw: f64) -> SceneObject {
+    SceneObject::new(Shape::Cylinder { radius, length, lying }, x, y, yaw)
+}
+
+#[test]
+fn free_space_every_action_succeeds() {
+    let world = TraversabilityWorld::new(vec![]).expect("empty world");
+    for outcome in world.try_all_actions() {
+        assert!(outcome.success, "{outcome:?}");
+        assert!(outcome.expected_displacement_m > 0.6, "{outcome:?}");
+        assert!(outcome.contacts.is_empty());
+    }
+    assert_eq!(ACTIONS[0].name, "forward");
+}
+
+#[test]
+fn a_sphere_rolls_away() {
+    for radius in [0.08, 0.15, 0.25] {
+        let outcome = forward(vec![sphere(radius, 0.5 + radius, 0.0)]);
+        assert!(outcome.success, "sphere r={radius}: {outcome:?}");
+        assert_eq!(outcome.contacts, vec![0], "sphere r={radius} must be touched");
+    }
+}
+
+#[test]
+fn a_box_stops_the_robot() {
+    for size in [[0.3, 0.4, 0.3], [0.5, 0.5, 0.25], [0.3, 0.3, 0.5]] {
+        let outcome = forward(vec![boxed(size, 0.45 + 0.5 * size[0], 0.0, 0.0)]);
+        assert!(!outcome.success, "box {size:?}: {outcome:?}");
+        assert_eq!(outcome.contacts, vec![0]);
+    }
+}
+
+#[test]
+fn an_upright_cylinder_stops_the_robot() {
+    for (radius, length) in [(0.12, 0.4), (0.2, 0.6)] {
+        let outcome = forward(vec![cylinder(radius, length, false, 0.45 + radius, 0.0, 0.0)]);
+        assert!(!outcome.success, "upright cylinder r={radius}: {outcome:?}");
+    }
+}
+
+#[test]
+fn a_lying_cylinder_rolls_across_its_axis_and_blocks_end_on() {
+    let across = forward(vec![cylinder(0.12, 0.6, true, 0.5, 0.0, std::f64::consts::FRAC_PI_2)]);
+    assert!(across.success, "across: {across:?}");
+    assert_eq!(across.contacts, vec![0]);
+    let end_on = forward(vec![cylinder(0.12, 0.6, true, 0.65, 0.0, 0.0)]);
+    assert!(!end_on.success, "end-on: {end_on:?}");
+}
+
+#[test]
+fn a_gap_between_boxes_passes_only_the_robot_wide_enough() {
+    let gap = |width: f64| {
+        let size = [0.4, 0.4, 0.4];
+        let y = 0.5 * width + 0.2;
+        forward(vec![boxed(size, 0.8, y, 0.0), boxed(size, 0.8, -y, 0.0)])
+    };
+    let wide = gap(0.45);
+    assert!(wide.success, "0.45 m gap: {wide:?}");
+    let narrow = gap(0.25);
+    assert!(!narrow.success, "0.25 m gap: {narrow:?}");
+}
+
+#[test]
+fn try_action_leaves_the_world_unchanged_and_clones_step_bit_for_bit() {
+    let objects = vec![sphere(0.15, 0.7, 0.05), boxed([0.3, 0.3, 0.3], 1.0, -0.5, 0.3)];
+    let world = TraversabilityWorld::new(objects).expect("valid");
+    let first = world.try_all_actions();
+    let again = world.try_all_actions();
+    assert_eq!(first, again, "trying actions must not change the world");
+    let mut original = world.clone();
+    let stepped = original.step_action("forward").expect("known");
+    assert_eq!(stepped, first[0], "clone-then-step equals stepping the original");
+    assert_eq!(stepped.displacement_m.to_bits(), first[0].displacement_m.to_bits());
+}
+
+#[test]
+fn unknown_actions_and_overlaps_are_refused() {
+    let world = TraversabilityWorld::new(vec![]).expect("empty");
+    let err = world.try_action("backward").expect_err("unknown");
+    assert!(err.to_string().contains("backward"));
+    assert!(TraversabilityWorld::new(vec![sphere(0.2, 0.1, 0.0)]).is_err());
+}
+
+#[test]
+fn outcomes_have_plausible_displacements() {
+    let free = forward(vec![]);
+    assert!((free.expected_displacement_m - 0.8).abs() < 0.05, "{free:?}");
+    let blocked = forward(vec![boxed([0.4, 0.4, 0.4], 0.65, 0.0, 0.0)]);
+    assert!(blocked.displacement_m < 0.05, "blocked robot moved {blocked:?}");
+}
