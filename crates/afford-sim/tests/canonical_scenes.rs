@@ -105,5 +105,6 @@ fn outcomes_have_plausible_displacements() {
     let free = forward(vec![]);
     assert!((free.expected_displacement_m - 0.8).abs() < 0.05, "{free:?}");
     let blocked = forward(vec![boxed([0.4, 0.4, 0.4], 0.65, 0.0, 0.0)]);
-    assert!(blocked.displacement_m < 0.05, "blocked robot moved {blocked:?}");
+    // The box's near face is 0.225 m ahead of the robot's front: it drives there and stalls.
+    assert!((blocked.displacement_m - 0.225).abs() < 0.03, "blocked robot moved {blocked:?}");
 }
