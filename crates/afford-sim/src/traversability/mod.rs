@@ -6,6 +6,8 @@ mod episode;
 mod physics;
 mod world;
 
+pub use self::episode::{collect_episodes, episode_rng, random_objects, EpisodeConfig, EpisodeRecord, ObjectKind};
+
 pub use self::actions::{Action, ACTIONS};
 
 pub use self::world::{ActionOutcome, TraversabilityWorld};

@@ -95,7 +95,11 @@ impl PhysicsState {
                             Vector::new(cx as f32, cy as f32, cz as f32),
                             object_rotation(object),
                         ))
-                        .can_sleep(true),
+                        // Objects start at rest on the ground, so they start asleep: Rapier
+                        // wakes an island as soon as an awake body touches it, and steps with
+                        // only the robot awake cost a fraction of a full step.
+                        .can_sleep(true)
+                        .sleeping(true),
                 );
                 colliders.insert_with_parent(object_collider(&object.shape), body, &mut bodies);
                 body

@@ -47,16 +47,8 @@ impl TraversabilityWorld {
     /// Invalid or overlapping objects, or an object overlapping the robot's body.
     pub fn new(objects: Vec<SceneObject>) -> Result<Self, SimError> {
         let scene = Scene::new(objects)?;
-        let robot_half = ROBOT_SIZE_M.map(|v| 0.5 * v);
-        let robot_shape = Cuboid::new(VectorF64::new(robot_half[0], robot_half[1], robot_half[2]));
-        let robot_pose = PoseF64::from_translation(VectorF64::new(0.0, 0.0, robot_half[2]));
-        for (index, object) in scene.objects().iter().enumerate() {
-            let shape = object.parry_shape();
-            if let Ok(Some(contact)) = query::contact(&robot_pose, &robot_shape, &object.parry_pose(), &*shape, 0.0) {
-                if contact.dist < 0.0 {
-                    return Err(SimError::OverlapsRobot { index });
-                }
-            }
+        if let Some(index) = scene.objects().iter().position(overlaps_robot_at_origin) {
+            return Err(SimError::OverlapsRobot { index });
         }
         let placed = scene.objects().to_vec();
         Ok(TraversabilityWorld { state: PhysicsState::new(&placed, (0.0, 0.0, 0.0)), placed })
@@ -152,6 +144,22 @@ impl TraversabilityWorld {
             final_pose: RobotPose::new(end.0, end.1, end.2),
         }
     }
+}
+
+/// Whether `object` interpenetrates the robot's body standing at the origin facing +x.
+pub(crate) fn overlaps_robot_at_origin(object: &SceneObject) -> bool {
+    let half = ROBOT_SIZE_M.map(|v| 0.5 * v);
+    let reach = object.shape.bounding_radius_m() + (half[0] * half[0] + half[1] * half[1] + half[2] * half[2]).sqrt();
+    if object.x * object.x + object.y * object.y > reach * reach {
+        return false;
+    }
+    let robot_shape = Cuboid::new(VectorF64::new(half[0], half[1], half[2]));
+    let robot_pose = PoseF64::from_translation(VectorF64::new(0.0, 0.0, half[2]));
+    let shape = object.parry_shape();
+    matches!(
+        query::contact(&robot_pose, &robot_shape, &object.parry_pose(), &*shape, 0.0),
+        Ok(Some(contact)) if contact.dist < 0.0
+    )
 }
 
 /// The displacement action `index` achieves in an empty world, computed once.
