@@ -1,12 +1,16 @@
 //! The fast path: each primitive is intersected analytically with only the pixels inside its
-//! angular footprint (a conservative bound from its bounding sphere), z-buffered over the
-//! ground plane, which depends on the row alone.
+//! angular footprint, z-buffered over the ground plane, which depends on the row alone.
+//!
+//! The footprint is a conservative pitch x yaw rectangle: for a sphere, its cone; for a box or
+//! cylinder, the bounds of its vertical extent over its footprint on the ground (a rectangle
+//! or a disc), widened by one pixel against rounding. Work is split into bands of rows, each
+//! computed independently, so the image does not depend on the thread count.
 
-use std::f64::consts::PI;
+use std::f64::consts::{FRAC_PI_2, PI};
 
 use rayon::prelude::*;
 
-use super::geometry::LocalPrimitive;
+use super::geometry::{ray_box, ray_cylinder_z, ray_sphere, LocalPrimitive};
 use super::range_image::{OBJECT_INDEX_GROUND, OBJECT_INDEX_NOTHING};
 use super::{PixelRect, ScannerConfig};
 
@@ -44,40 +48,119 @@ impl FastTables {
     }
 }
 
-/// The pixel rectangle (possibly several, around the yaw wrap) a bounding sphere can touch.
+/// Pitch and yaw intervals (rad) containing every direction that can hit a primitive.
+struct AngularBounds {
+    pitch: (f64, f64),
+    /// `None`: every yaw.
+    yaw: Option<(f64, f64)>,
+}
+
+/// The pixel rows and up to three column spans (the yaw interval shifted by -2pi, 0, +2pi).
 struct Footprint {
     rows: (usize, usize),
     cols: [(usize, usize); 3],
 }
 
-fn footprint(config: &ScannerConfig, center: [f64; 3], radius: f64) -> Option<Footprint> {
-    let (h, w) = (config.height, config.width);
-    let dist = (center[0] * center[0] + center[1] * center[1] + center[2] * center[2]).sqrt();
-    if dist - radius > config.max_range_m {
-        return None;
-    }
-    // Rows and columns are widened by one pixel against rounding in the bounds.
-    let rows = if dist <= radius * (1.0 + 1e-9) {
-        (0, h)
-    } else {
-        let alpha = (radius / dist).asin();
-        let pitch = (center[2] / dist).asin();
-        pixel_span(config.pitch_top_rad, config.pitch_step_rad(), pitch - alpha, pitch + alpha, h)?
-    };
-    let rho = (center[0] * center[0] + center[1] * center[1]).sqrt();
-    let mut cols = [(0, 0); 3];
-    if rho <= radius * (1.0 + 1e-9) {
-        cols[0] = (0, w);
-    } else {
-        let beta = (radius / rho).asin();
-        let yaw = center[1].atan2(center[0]);
-        for (k, shift) in [-2.0 * PI, 0.0, 2.0 * PI].iter().enumerate() {
-            let span =
-                pixel_span(0.5 * config.h_fov_rad, config.yaw_step_rad(), yaw - beta + shift, yaw + beta + shift, w);
-            cols[k] = span.unwrap_or((0, 0));
+fn norm2(x: f64, y: f64) -> f64 {
+    (x * x + y * y).sqrt()
+}
+
+/// Distance from the origin to segment `a`-`b` in the plane.
+fn segment_distance(a: (f64, f64), b: (f64, f64)) -> f64 {
+    let (dx, dy) = (b.0 - a.0, b.1 - a.1);
+    let len2 = dx * dx + dy * dy;
+    let s = if len2 > 0.0 { (-(a.0 * dx + a.1 * dy) / len2).clamp(0.0, 1.0) } else { 0.0 };
+    norm2(a.0 + s * dx, a.1 + s * dy)
+}
+
+/// Bounds for a solid spanning heights `z` over a planar footprint whose horizontal distance
+/// from the scanner lies in `[rho_min, rho_max]`.
+fn pitch_bounds(z: (f64, f64), rho_min: f64, rho_max: f64) -> (f64, f64) {
+    let hi = if z.1 > 0.0 { z.1.atan2(rho_min) } else { z.1.atan2(rho_max) };
+    let lo = if z.0 < 0.0 { z.0.atan2(rho_min) } else { z.0.atan2(rho_max) };
+    (lo, hi)
+}
+
+fn angular_bounds(primitive: &LocalPrimitive) -> AngularBounds {
+    match *primitive {
+        LocalPrimitive::Sphere { center, radius_sq } => {
+            let radius = radius_sq.sqrt();
+            let dist = (center[0] * center[0] + center[1] * center[1] + center[2] * center[2]).sqrt();
+            if dist <= radius * (1.0 + 1e-9) {
+                return AngularBounds { pitch: (-FRAC_PI_2, FRAC_PI_2), yaw: None };
+            }
+            let alpha = (radius / dist).asin();
+            let pitch = (center[2] / dist).asin();
+            let rho = norm2(center[0], center[1]);
+            let yaw = (rho > radius * (1.0 + 1e-9)).then(|| {
+                let beta = (radius / rho).asin();
+                let yaw = center[1].atan2(center[0]);
+                (yaw - beta, yaw + beta)
+            });
+            AngularBounds { pitch: (pitch - alpha, pitch + alpha), yaw }
         }
-        if cols.iter().all(|&(a, b)| a >= b) {
-            return None;
+        LocalPrimitive::Cylinder { center, radius, half_length, axis_horizontal: false, .. } => {
+            let rho = norm2(center[0], center[1]);
+            let z = (center[2] - half_length, center[2] + half_length);
+            if rho <= radius * (1.0 + 1e-9) {
+                return AngularBounds { pitch: pitch_bounds(z, 0.0, rho + radius), yaw: None };
+            }
+            let beta = (radius / rho).asin();
+            let yaw = center[1].atan2(center[0]);
+            AngularBounds { pitch: pitch_bounds(z, rho - radius, rho + radius), yaw: Some((yaw - beta, yaw + beta)) }
+        }
+        LocalPrimitive::Box { center, cos, sin, half, .. } => {
+            rectangle_bounds(center, cos, sin, half[0], half[1], (center[2] - half[2], center[2] + half[2]))
+        }
+        LocalPrimitive::Cylinder { center, cos, sin, radius, half_length, axis_horizontal: true, .. } => {
+            rectangle_bounds(center, cos, sin, half_length, radius, (center[2] - radius, center[2] + radius))
+        }
+    }
+}
+
+/// Bounds of a solid over the rectangle with half sides `hx` along `(cos, sin)` and `hy`
+/// across, centred at `center`, between heights `z`.
+fn rectangle_bounds(center: [f64; 3], cos: f64, sin: f64, hx: f64, hy: f64, z: (f64, f64)) -> AngularBounds {
+    let corner = |sx: f64, sy: f64| (center[0] + sx * hx * cos - sy * hy * sin, center[1] + sx * hx * sin + sy * hy * cos);
+    let corners = [corner(1.0, 1.0), corner(-1.0, 1.0), corner(-1.0, -1.0), corner(1.0, -1.0)];
+    let rho_max = corners.iter().map(|&(x, y)| norm2(x, y)).fold(0.0, f64::max);
+    // The origin is inside the rectangle iff it lies within both slabs.
+    let (u, v) = (-(center[0] * cos + center[1] * sin), -(-center[0] * sin + center[1] * cos));
+    if u.abs() <= hx * (1.0 + 1e-9) && v.abs() <= hy * (1.0 + 1e-9) {
+        return AngularBounds { pitch: pitch_bounds(z, 0.0, rho_max), yaw: None };
+    }
+    let rho_min = (0..4).map(|i| segment_distance(corners[i], corners[(i + 1) % 4])).fold(f64::INFINITY, f64::min);
+    // Outside a convex polygon its yaw extent is under pi and reached at vertices.
+    let yaw_center = center[1].atan2(center[0]);
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for &(x, y) in &corners {
+        let mut d = y.atan2(x) - yaw_center;
+        if d > PI {
+            d -= 2.0 * PI;
+        } else if d < -PI {
+            d += 2.0 * PI;
+        }
+        lo = lo.min(d);
+        hi = hi.max(d);
+    }
+    AngularBounds { pitch: pitch_bounds(z, rho_min, rho_max), yaw: Some((yaw_center + lo, yaw_center + hi)) }
+}
+
+fn footprint(config: &ScannerConfig, primitive: &LocalPrimitive) -> Option<Footprint> {
+    let (h, w) = (config.height, config.width);
+    let bounds = angular_bounds(primitive);
+    let rows = pixel_span(config.pitch_top_rad, config.pitch_step_rad(), bounds.pitch.0, bounds.pitch.1, h)?;
+    let mut cols = [(0, 0); 3];
+    match bounds.yaw {
+        None => cols[0] = (0, w),
+        Some((lo, hi)) => {
+            for (k, shift) in [-2.0 * PI, 0.0, 2.0 * PI].iter().enumerate() {
+                let span = pixel_span(0.5 * config.h_fov_rad, config.yaw_step_rad(), lo + shift, hi + shift, w);
+                cols[k] = span.unwrap_or((0, 0));
+            }
+            if cols.iter().all(|&(a, b)| a >= b) {
+                return None;
+            }
         }
     }
     Some(Footprint { rows, cols })
@@ -86,72 +169,149 @@ fn footprint(config: &ScannerConfig, center: [f64; 3], radius: f64) -> Option<Fo
 /// Half-open pixel range whose centres `top - (i + 0.5) * step` fall in `[lo, hi]`, widened by
 /// one pixel each way, clipped to `[0, n)`; `None` when empty.
 fn pixel_span(top: f64, step: f64, lo: f64, hi: f64, n: usize) -> Option<(usize, usize)> {
-    let first = ((top - hi) / step - 0.5).ceil() - 1.0;
-    let last = ((top - lo) / step - 0.5).floor() + 1.0;
-    let first = first.max(0.0);
-    let last = last.min(n as f64 - 1.0);
+    let first = (((top - hi) / step - 0.5).ceil() - 1.0).max(0.0);
+    let last = (((top - lo) / step - 0.5).floor() + 1.0).min(n as f64 - 1.0);
     if first > last {
         return None;
     }
     Some((first as usize, last as usize + 1))
 }
 
-/// Fills `t_out` / `index_out` (row-major, the full image) for the pixels inside `rects`.
+/// The scan's output arrays, row-major over the whole image, filled with the unscanned
+/// reading (NaN, no hit, `OBJECT_INDEX_UNSCANNED`, not scanned) before a kernel runs.
+pub(crate) struct ImageOut<'a> {
+    pub(crate) ranges: &'a mut [f32],
+    pub(crate) hit: &'a mut [bool],
+    pub(crate) object_index: &'a mut [i32],
+    pub(crate) scanned: &'a mut [bool],
+}
+
+/// One band of the output: rows `row0..row0 + ranges.len() / width`. The z-buffer is the
+/// output itself: a pixel's current range, valid where `hit`.
+struct Band<'a> {
+    row0: usize,
+    width: usize,
+    ranges: &'a mut [f32],
+    hit: &'a mut [bool],
+    index: &'a mut [i32],
+}
+
+impl Band<'_> {
+    /// Z-buffers `intersect` (entry distance of a scanner-frame unit direction) into rows
+    /// `r0..r1` and columns `c0..c1`; generic so each primitive kind gets its own tight loop.
+    /// Depths are compared after rounding to f32, so two surfaces within f32 rounding of each
+    /// other may swap `object_index`, never the range.
+    #[inline(always)]
+    #[allow(clippy::too_many_arguments)]
+    fn rasterize<F: Fn([f64; 3]) -> f64>(
+        &mut self,
+        tables: &FastTables,
+        max_range_m: f64,
+        code: i32,
+        rows: (usize, usize),
+        cols: (usize, usize),
+        intersect: F,
+    ) {
+        let col_sin_cos = &tables.col_sin_cos[cols.0..cols.1];
+        for r in rows.0..rows.1 {
+            let (sp, cp) = tables.row_sin_cos[r];
+            let span = (r - self.row0) * self.width + cols.0..(r - self.row0) * self.width + cols.1;
+            let pixels = self.ranges[span.clone()]
+                .iter_mut()
+                .zip(self.hit[span.clone()].iter_mut())
+                .zip(self.index[span].iter_mut())
+                .zip(col_sin_cos);
+            for (((range, hit), index), &(sy, cy)) in pixels {
+                let t = intersect([cp * cy, cp * sy, sp]);
+                if t <= max_range_m && (!*hit || (t as f32) < *range) {
+                    (*range, *hit, *index) = (t as f32, true, code);
+                }
+            }
+        }
+    }
+    fn rasterize_primitive(
+        &mut self,
+        tables: &FastTables,
+        max_range_m: f64,
+        code: i32,
+        primitive: &LocalPrimitive,
+        rows: (usize, usize),
+        cols: (usize, usize),
+    ) {
+        match *primitive {
+            LocalPrimitive::Sphere { center, radius_sq } => {
+                self.rasterize(tables, max_range_m, code, rows, cols, |d| ray_sphere(center, radius_sq, d))
+            }
+            LocalPrimitive::Box { cos, sin, origin_local, half, .. } => {
+                self.rasterize(tables, max_range_m, code, rows, cols, |d| {
+                    ray_box(origin_local, [cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1], d[2]], half)
+                })
+            }
+            LocalPrimitive::Cylinder { cos, sin, origin_local, radius, half_length, axis_horizontal: false, .. } => {
+                self.rasterize(tables, max_range_m, code, rows, cols, |d| {
+                    let dl = [cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1], d[2]];
+                    ray_cylinder_z(origin_local, dl, radius, half_length)
+                })
+            }
+            LocalPrimitive::Cylinder { cos, sin, origin_local, radius, half_length, axis_horizontal: true, .. } => {
+                self.rasterize(tables, max_range_m, code, rows, cols, |d| {
+                    let dl = [-sin * d[0] + cos * d[1], d[2], cos * d[0] + sin * d[1]];
+                    ray_cylinder_z(origin_local, dl, radius, half_length)
+                })
+            }
+        }
+    }
+}
+
+/// Scans the pixels inside `rects` into `out`; the others read as unscanned.
 pub(crate) fn scan_fast(
     config: &ScannerConfig,
     tables: &FastTables,
-    primitives: &[(LocalPrimitive, [f64; 3], f64)],
+    primitives: &[LocalPrimitive],
     rects: &[PixelRect],
-    t_out: &mut [f64],
-    index_out: &mut [i32],
+    out: ImageOut<'_>,
 ) {
     let w = config.width;
-    let footprints: Vec<Option<Footprint>> =
-        primitives.iter().map(|(_, center, radius)| footprint(config, *center, *radius)).collect();
-    t_out
-        .par_chunks_mut(ROWS_PER_BAND * w)
-        .zip(index_out.par_chunks_mut(ROWS_PER_BAND * w))
+    let band_len = ROWS_PER_BAND * w;
+    let footprints: Vec<Option<Footprint>> = primitives.iter().map(|p| footprint(config, p)).collect();
+    let max_range = config.max_range_m as f32;
+    out.ranges
+        .par_chunks_mut(band_len)
+        .zip(out.hit.par_chunks_mut(band_len))
+        .zip(out.object_index.par_chunks_mut(band_len))
+        .zip(out.scanned.par_chunks_mut(band_len))
         .enumerate()
-        .for_each(|(band, (t_band, index_band))| {
-            let row0 = band * ROWS_PER_BAND;
-            let row1 = row0 + t_band.len() / w;
+        .for_each(|(band_id, (((ranges, hit), index), scanned))| {
+            let row0 = band_id * ROWS_PER_BAND;
+            let row1 = row0 + ranges.len() / w;
             for rect in rects {
-                let (r0, r1) = (rect.row0.max(row0), rect.row1.min(row1));
-                for r in r0..r1 {
+                for r in rect.row0.max(row0)..rect.row1.min(row1) {
                     let ground = tables.row_ground_t[r];
-                    let code = if ground.is_finite() { OBJECT_INDEX_GROUND } else { OBJECT_INDEX_NOTHING };
-                    let base = (r - row0) * w;
-                    t_band[base + rect.col0..base + rect.col1].fill(ground);
-                    index_band[base + rect.col0..base + rect.col1].fill(code);
+                    let (range, is_hit, code) = if ground.is_finite() {
+                        (ground as f32, true, OBJECT_INDEX_GROUND)
+                    } else {
+                        (max_range, false, OBJECT_INDEX_NOTHING)
+                    };
+                    let span = (r - row0) * w + rect.col0..(r - row0) * w + rect.col1;
+                    ranges[span.clone()].fill(range);
+                    hit[span.clone()].fill(is_hit);
+                    index[span.clone()].fill(code);
+                    scanned[span].fill(true);
                 }
             }
-            for (i, ((primitive, _, _), fp)) in primitives.iter().zip(&footprints).enumerate() {
+            let mut band = Band { row0, width: w, ranges, hit, index };
+            for (i, (primitive, fp)) in primitives.iter().zip(&footprints).enumerate() {
                 let Some(fp) = fp else { continue };
                 let (fr0, fr1) = (fp.rows.0.max(row0), fp.rows.1.min(row1));
-                if fr0 >= fr1 {
-                    continue;
-                }
                 for rect in rects {
-                    let (r0, r1) = (fr0.max(rect.row0), fr1.min(rect.row1));
+                    let rows = (fr0.max(rect.row0), fr1.min(rect.row1));
+                    if rows.0 >= rows.1 {
+                        continue;
+                    }
                     for &(fc0, fc1) in &fp.cols {
-                        let (c0, c1) = (fc0.max(rect.col0), fc1.min(rect.col1));
-                        if c0 >= c1 {
-                            continue;
-                        }
-                        for r in r0..r1 {
-                            let (sp, cp) = tables.row_sin_cos[r];
-                            let base = (r - row0) * w;
-                            let t_row = &mut t_band[base + c0..base + c1];
-                            let index_row = &mut index_band[base + c0..base + c1];
-                            for ((t_best, index), &(sy, cy)) in
-                                t_row.iter_mut().zip(index_row.iter_mut()).zip(&tables.col_sin_cos[c0..c1])
-                            {
-                                let t = primitive.intersect([cp * cy, cp * sy, sp]);
-                                if t < *t_best && t <= config.max_range_m {
-                                    *t_best = t;
-                                    *index = i as i32;
-                                }
-                            }
+                        let cols = (fc0.max(rect.col0), fc1.min(rect.col1));
+                        if cols.0 < cols.1 {
+                            band.rasterize_primitive(tables, config.max_range_m, i as i32, primitive, rows, cols);
                         }
                     }
                 }

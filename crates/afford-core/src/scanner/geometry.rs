@@ -11,10 +11,18 @@ pub(crate) enum LocalPrimitive {
     Sphere { center: [f64; 3], radius_sq: f64 },
     /// Box with its own frame rotated by `(cos, sin)` of its yaw relative to the scanner frame;
     /// `origin_local` is the scanner origin in the box frame.
-    Box { cos: f64, sin: f64, origin_local: [f64; 3], half: [f64; 3] },
+    Box { center: [f64; 3], cos: f64, sin: f64, origin_local: [f64; 3], half: [f64; 3] },
     /// Cylinder whose axis is local z; `axis_horizontal` marks a lying cylinder, whose local
     /// frame is (across, up, along-axis).
-    Cylinder { cos: f64, sin: f64, origin_local: [f64; 3], radius: f64, half_length: f64, axis_horizontal: bool },
+    Cylinder {
+        center: [f64; 3],
+        cos: f64,
+        sin: f64,
+        origin_local: [f64; 3],
+        radius: f64,
+        half_length: f64,
+        axis_horizontal: bool,
+    },
 }
 
 impl LocalPrimitive {
@@ -32,6 +40,7 @@ impl LocalPrimitive {
         match object.shape {
             Shape::Sphere { radius } => LocalPrimitive::Sphere { center, radius_sq: radius * radius },
             Shape::Box { size } => LocalPrimitive::Box {
+                center,
                 cos: c,
                 sin: s,
                 origin_local: origin_rot,
@@ -41,6 +50,7 @@ impl LocalPrimitive {
                 let origin_local =
                     if lying { [origin_rot[1], origin_rot[2], origin_rot[0]] } else { origin_rot };
                 LocalPrimitive::Cylinder {
+                    center,
                     cos: c,
                     sin: s,
                     origin_local,
@@ -51,27 +61,10 @@ impl LocalPrimitive {
             }
         }
     }
-
-    /// Entry distance of the ray with unit direction `d`, or infinity.
-    #[inline(always)]
-    pub(crate) fn intersect(&self, d: [f64; 3]) -> f64 {
-        match *self {
-            LocalPrimitive::Sphere { center, radius_sq } => ray_sphere(center, radius_sq, d),
-            LocalPrimitive::Box { cos, sin, origin_local, half } => {
-                let dl = [cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1], d[2]];
-                ray_box(origin_local, dl, half)
-            }
-            LocalPrimitive::Cylinder { cos, sin, origin_local, radius, half_length, axis_horizontal } => {
-                let (along, across) = (cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1]);
-                let dl = if axis_horizontal { [across, d[2], along] } else { [along, across, d[2]] };
-                ray_cylinder_z(origin_local, dl, radius, half_length)
-            }
-        }
-    }
 }
 
 #[inline(always)]
-fn ray_sphere(center: [f64; 3], radius_sq: f64, d: [f64; 3]) -> f64 {
+pub(crate) fn ray_sphere(center: [f64; 3], radius_sq: f64, d: [f64; 3]) -> f64 {
     let b = d[0] * center[0] + d[1] * center[1] + d[2] * center[2];
     let c = center[0] * center[0] + center[1] * center[1] + center[2] * center[2] - radius_sq;
     if c <= 0.0 {
@@ -89,7 +82,7 @@ fn ray_sphere(center: [f64; 3], radius_sq: f64, d: [f64; 3]) -> f64 {
 }
 
 #[inline(always)]
-fn ray_box(o: [f64; 3], d: [f64; 3], half: [f64; 3]) -> f64 {
+pub(crate) fn ray_box(o: [f64; 3], d: [f64; 3], half: [f64; 3]) -> f64 {
     let mut t_enter = 0.0_f64;
     let mut t_exit = f64::INFINITY;
     for i in 0..3 {
@@ -112,7 +105,7 @@ fn ray_box(o: [f64; 3], d: [f64; 3], half: [f64; 3]) -> f64 {
 }
 
 #[inline(always)]
-fn ray_cylinder_z(o: [f64; 3], d: [f64; 3], radius: f64, half_length: f64) -> f64 {
+pub(crate) fn ray_cylinder_z(o: [f64; 3], d: [f64; 3], radius: f64, half_length: f64) -> f64 {
     let r2 = radius * radius;
     // Slab along the axis.
     let (mut t_enter, mut t_exit) = (0.0_f64, f64::INFINITY);

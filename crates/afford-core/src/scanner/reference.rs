@@ -8,6 +8,7 @@ use parry3d_f64::query::{Ray, RayCast};
 use parry3d_f64::shape::{HalfSpace, SharedShape};
 use rayon::prelude::*;
 
+use super::fast::ImageOut;
 use super::range_image::{OBJECT_INDEX_GROUND, OBJECT_INDEX_NOTHING};
 use super::{PixelRect, RobotPose, ScannerConfig};
 use crate::scene::Scene;
@@ -18,8 +19,7 @@ pub(crate) fn scan_reference(
     pose: &RobotPose,
     origin: [f64; 3],
     rects: &[PixelRect],
-    t_out: &mut [f64],
-    index_out: &mut [i32],
+    out: ImageOut<'_>,
 ) {
     let shapes: Vec<(Pose, SharedShape)> = scene.objects().iter().map(|o| (o.parry_pose(), o.parry_shape())).collect();
     let aabbs: Vec<Aabb> = shapes.iter().map(|(pose, shape)| shape.compute_aabb(pose)).collect();
@@ -29,7 +29,13 @@ pub(crate) fn scan_reference(
     let (sin_yaw, cos_yaw) = pose.yaw.sin_cos();
     let ray_origin = Vector::new(origin[0], origin[1], origin[2]);
     let w = config.width;
-    t_out.par_chunks_mut(w).zip(index_out.par_chunks_mut(w)).enumerate().for_each(|(r, (t_row, index_row))| {
+    let rows = out
+        .ranges
+        .par_chunks_mut(w)
+        .zip(out.hit.par_chunks_mut(w))
+        .zip(out.object_index.par_chunks_mut(w))
+        .zip(out.scanned.par_chunks_mut(w));
+    rows.enumerate().for_each(|(r, (((ranges, hit), object_index), scanned))| {
         let (sp, cp) = config.row_pitch_rad(r).sin_cos();
         for rect in rects.iter().filter(|rect| rect.row0 <= r && r < rect.row1) {
             for c in rect.col0..rect.col1 {
@@ -41,17 +47,18 @@ pub(crate) fn scan_reference(
                 if let Some(t) = ground.cast_ray(&ground_pose, &ray, config.max_range_m, true) {
                     best = (t, OBJECT_INDEX_GROUND);
                 }
-                let hit = bvh.cast_ray(&ray, config.max_range_m, |leaf, best_so_far| {
+                let object_hit = bvh.cast_ray(&ray, config.max_range_m, |leaf, best_so_far| {
                     let (pose, shape) = &shapes[leaf as usize];
                     shape.cast_ray(pose, &ray, best_so_far, true)
                 });
-                if let Some((leaf, t)) = hit {
+                if let Some((leaf, t)) = object_hit {
                     if t < best.0 {
                         best = (t, leaf as i32);
                     }
                 }
-                t_row[c] = best.0;
-                index_row[c] = best.1;
+                let is_hit = best.0.is_finite();
+                ranges[c] = if is_hit { best.0 as f32 } else { config.max_range_m as f32 };
+                (hit[c], object_index[c], scanned[c]) = (is_hit, best.1, true);
             }
         }
     });

@@ -1,4 +1,4 @@
-use super::fast::{scan_fast, FastTables};
+use super::fast::{scan_fast, FastTables, ImageOut};
 use super::geometry::LocalPrimitive;
 use super::noise::add_range_noise;
 use super::range_image::{sensor_origin_m, OBJECT_INDEX_UNSCANNED};
@@ -66,47 +66,23 @@ impl Scanner {
             Some(cells) => cells.pixel_rects(h, w)?,
         };
         let origin = sensor_origin_m(&self.config, &pose);
-        let mut t = vec![f64::NAN; h * w];
-        let mut object_index = vec![OBJECT_INDEX_UNSCANNED; h * w];
+        let max_range = self.config.max_range_m;
+        // A full scan writes every pixel, so zeroed (lazily mapped) buffers suffice; a
+        // restricted one starts from the unscanned reading.
+        let restricted = options.cells.is_some();
+        let mut ranges = vec![if restricted { f32::NAN } else { 0.0 }; h * w];
+        let mut hit = vec![false; h * w];
+        let mut object_index = vec![if restricted { OBJECT_INDEX_UNSCANNED } else { 0 }; h * w];
+        let mut scanned = vec![false; h * w];
+        let out = ImageOut { ranges: &mut ranges, hit: &mut hit, object_index: &mut object_index, scanned: &mut scanned };
         match options.path {
             ScanPath::Fast => {
-                let primitives: Vec<_> = scene
-                    .objects()
-                    .iter()
-                    .map(|o| {
-                        let local = LocalPrimitive::new(o, origin, pose.yaw);
-                        let [x, y, z] = o.center_m();
-                        let (s, c) = pose.yaw.sin_cos();
-                        let (dx, dy) = (x - origin[0], y - origin[1]);
-                        (local, [c * dx + s * dy, -s * dx + c * dy, z - origin[2]], o.shape.bounding_radius_m())
-                    })
-                    .collect();
-                scan_fast(&self.config, &self.tables, &primitives, &rects, &mut t, &mut object_index);
+                let primitives: Vec<_> =
+                    scene.objects().iter().map(|o| LocalPrimitive::new(o, origin, pose.yaw)).collect();
+                scan_fast(&self.config, &self.tables, &primitives, &rects, out);
             }
-            ScanPath::Reference => {
-                scan_reference(&self.config, scene, &pose, origin, &rects, &mut t, &mut object_index);
-            }
+            ScanPath::Reference => scan_reference(&self.config, scene, &pose, origin, &rects, out),
         }
-        let max_range = self.config.max_range_m;
-        let mut ranges = vec![0.0_f32; h * w];
-        let mut hit = vec![false; h * w];
-        let mut scanned = vec![false; h * w];
-        ranges
-            .par_iter_mut()
-            .zip(hit.par_iter_mut())
-            .zip(scanned.par_iter_mut())
-            .zip(t.par_iter())
-            .zip(object_index.par_iter())
-            .with_min_len(4096)
-            .for_each(|((((range, hit), scanned), &t), &index)| {
-                if index == OBJECT_INDEX_UNSCANNED {
-                    *range = f32::NAN;
-                } else if t.is_finite() {
-                    (*range, *hit, *scanned) = (t as f32, true, true);
-                } else {
-                    (*range, *scanned) = (max_range as f32, true);
-                }
-            });
         if options.noise_std_m > 0.0 {
             add_range_noise(&mut ranges, &hit, w, options.noise_std_m, options.noise_seed, max_range);
         }
