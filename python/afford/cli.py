@@ -233,6 +233,7 @@ def _bench_scan(args: argparse.Namespace) -> int:
         "rays": image.width * image.height,
         "cores": cores,
         "threads_note": "each measurement runs in a dedicated rayon pool of exactly `threads` threads",
+        "timing_note": "wall time of one Python call (GIL released inside), after 2 warm-up calls",
         "versions": _versions(),
         "afford": {},
     }
@@ -252,6 +253,9 @@ def _bench_scan(args: argparse.Namespace) -> int:
              for key, s in peers.items() if key.startswith("raycast_threads_")]
     for (name, n), s in rows:
         print(f"| {name} | {n} | {s['median_ms']:.3f} | {s['min_ms']:.3f} | {s['max_ms']:.3f} | {s['iqr_ms']:.3f} |")
+    print()
+    print("targets (issue 2, 2 cores): fast_scan <= 3 ms on 1 thread, features_720x720 <= 2 ms")
+    print(f"times: {results['timing_note']}")
     if args.peers:
         print()
         if peers.get("open3d") is None:
