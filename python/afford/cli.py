@@ -88,15 +88,13 @@ def _reproduce_scan(args: argparse.Namespace) -> int:
     scanner = Scanner()
     pose = (0.0, 0.0, 0.0)
 
-    start = time.perf_counter()
     image = scanner.scan(scene, pose)
-    fast_s = time.perf_counter() - start
-    start = time.perf_counter()
     reference = scanner.scan(scene, pose, path="reference")
-    reference_s = time.perf_counter() - start
-    start = time.perf_counter()
     features = afford.features.traversability(image)
-    features_s = time.perf_counter() - start
+    # Medians of a few calls after the ones above (the first call also starts rayon's pool).
+    fast_s = float(np.median(_time(lambda: scanner.scan(scene, pose), 5, warmup=0)))
+    reference_s = float(np.median(_time(lambda: scanner.scan(scene, pose, path="reference"), 3, warmup=0)))
+    features_s = float(np.median(_time(lambda: afford.features.traversability(image), 5, warmup=0)))
 
     index = image.object_index
     per_object = [
@@ -117,6 +115,7 @@ def _reproduce_scan(args: argparse.Namespace) -> int:
         "fast_vs_reference_max_abs_diff_m": float(np.max(np.abs(image.ranges - reference.ranges))),
         "n_features": int(features.size),
         "timing_s": {"fast_scan": fast_s, "reference_scan": reference_s, "features": features_s},
+        "timing_note": "median wall time of 5 (reference: 3) calls on rayon's global pool",
         "threads": os.cpu_count(),
         "versions": _versions(),
     }
