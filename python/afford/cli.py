@@ -198,7 +198,9 @@ def _bench_peers(scene: Scene, image: RangeImage, repeats: int, thread_counts: S
         return {"open3d": None, "note": f"open3d is not importable ({e}); `pip install afford[bench]` adds it"}
     raycasting = _open3d_scene(scene)
     origins = np.broadcast_to(image.origin, (image.height, image.width, 3))
-    rays = o3d.core.Tensor(np.concatenate([origins, image.directions()], axis=-1).reshape(-1, 6).astype(np.float32))
+    rays = o3d.core.Tensor.from_numpy(
+        np.ascontiguousarray(np.concatenate([origins, image.directions()], axis=-1).reshape(-1, 6), dtype=np.float32)
+    )
     result: dict[str, Any] = {"open3d": o3d.__version__, "rays": int(rays.shape[0])}
     for n in thread_counts:
 
