@@ -11,6 +11,7 @@ from __future__ import annotations
 from afford import _core
 from afford.exceptions import (
     AffordError,
+    DatasetError,
     DTypeError,
     InvalidParameterError,
     ParseError,
@@ -19,7 +20,7 @@ from afford.exceptions import (
 )
 from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere
 from afford.scanner import RangeImage, Scanner
-from afford import features
+from afford import data, features, sim
 
 __version__: str = _core.__version__
 """The afford version (the Rust crates and the Python package share it)."""
@@ -27,6 +28,7 @@ __version__: str = _core.__version__
 __all__ = [
     "AffordError",
     "Box",
+    "DatasetError",
     "Cylinder",
     "DTypeError",
     "InvalidParameterError",
@@ -39,5 +41,7 @@ __all__ = [
     "ShapeError",
     "Sphere",
     "__version__",
+    "data",
     "features",
+    "sim",
 ]

@@ -2,7 +2,7 @@
 # binary by `python -m mypy.stubtest afford._core` in `make test`. The documented API is the
 # `afford` package, which wraps these classes; docstrings live there, not here.
 
-from typing import Final, Literal, final
+from typing import Any, Final, Literal, final
 
 import numpy as np
 from numpy.typing import NDArray
@@ -18,8 +18,12 @@ __all__ = [
     "Scanner",
     "Scene",
     "SceneObject",
+    "TRAVERSABILITY_ACTIONS",
+    "TraversabilityWorld",
+    "collect_traversability",
     "feature_layout",
     "feature_names",
+    "random_traversability_objects",
     "traversability_features",
 ]
 
@@ -151,3 +155,37 @@ def traversability_features(
 ) -> NDArray[np.float32]: ...
 def feature_layout() -> tuple[NDArray[np.uint16], NDArray[np.uint16], NDArray[np.uint8], NDArray[np.uint16]]: ...
 def feature_names() -> list[str]: ...
+
+# afford-sim: the traversability world (documented in afford.sim).
+
+TRAVERSABILITY_ACTIONS: Final[list[str]]
+
+@final
+class TraversabilityWorld:
+    def __new__(cls, scene: Scene) -> TraversabilityWorld: ...
+    @property
+    def robot_pose(self) -> tuple[float, float, float]: ...
+    def current_scene(self) -> Scene: ...
+    def try_action(self, name: str) -> dict[str, Any]: ...
+    def try_all_actions(self) -> list[dict[str, Any]]: ...
+    def step_action(self, name: str) -> dict[str, Any]: ...
+
+def random_traversability_objects(
+    *,
+    root_seed: int,
+    episode_id: int = 0,
+    n_objects: int = 10,
+    kinds: list[str],
+    min_distance_m: float = 0.5,
+    max_distance_m: float = 2.0,
+) -> list[SceneObject]: ...
+def collect_traversability(
+    episode_ids: list[int],
+    *,
+    root_seed: int,
+    n_objects: int = 10,
+    kinds: list[str],
+    min_distance_m: float = 0.5,
+    max_distance_m: float = 2.0,
+    threads: int | None = None,
+) -> dict[str, Any]: ...

@@ -7,6 +7,11 @@ Commands
 ``afford reproduce scan --out DIR [--scene PATH]``
     Scan the standard benchmark scene (or PATH) from the origin and write ``DIR/range_image.png``
     and ``DIR/report.json``.
+``afford collect traversability --episodes N --seed S --out DIR [--workers K] [--objects 10] [--kinds ...]``
+    Collect (or complete, after an interruption) a seed-000 dataset: Parquet shards, manifest,
+    config (see :mod:`afford.data`).
+``afford bench episode [--episodes N] [--repeats R] [--json PATH]``
+    Episodes per second (scan + features + seven actions) on one thread and on all cores.
 ``afford bench scan [--repeats N] [--peers] [--json PATH]``
     Time the fast scan, the reference scan and the features on the standard scene, on one thread
     and on all cores; with ``--peers`` also Open3D's ray caster on the same rays.
@@ -297,6 +302,18 @@ def build_parser() -> argparse.ArgumentParser:
     scan.add_argument("--scene", default=None, help="scene JSON (default: the standard benchmark scene)")
     scan.set_defaults(run=_reproduce_scan)
 
+    collect = commands.add_parser("collect", help="collect a dataset of episodes (resumable)")
+    datasets = collect.add_subparsers(dest="dataset", required=True, metavar="DATASET")
+    trav = datasets.add_parser("traversability", help="seed 000 episodes: initial scan features + seven outcomes")
+    trav.add_argument("--episodes", type=_positive_int, default=3000, help="episodes (default 3000)")
+    trav.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
+    trav.add_argument("--out", required=True, help="dataset directory (completed if it exists)")
+    trav.add_argument("--workers", type=_positive_int, default=None, help="threads (default: all cores)")
+    trav.add_argument("--objects", type=int, default=10, help="objects per episode (default 10)")
+    trav.add_argument("--kinds", nargs="+", default=None, help="object kinds (default: all four)")
+    trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard (default 100)")
+    trav.set_defaults(run=_collect_traversability)
+
     bench = commands.add_parser("bench", help="measure kernels")
     kernels = bench.add_subparsers(dest="kernel", required=True, metavar="KERNEL")
     bench_scan = kernels.add_parser("scan", help="scanner and features on the standard scene")
@@ -304,7 +321,44 @@ def build_parser() -> argparse.ArgumentParser:
     bench_scan.add_argument("--peers", action="store_true", help="also time Open3D's RaycastingScene if installed")
     bench_scan.add_argument("--json", default=None, help="also write the results to this JSON file")
     bench_scan.set_defaults(run=_bench_scan)
+    bench_episode = kernels.add_parser("episode", help="traversability episodes per second (scan + features + 7 actions)")
+    bench_episode.add_argument("--episodes", type=_positive_int, default=300, help="episodes per repetition (default 300)")
+    bench_episode.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per thread count (default 3)")
+    bench_episode.add_argument("--json", default=None, help="also write the results to this JSON file")
+    bench_episode.set_defaults(run=_bench_episode)
     return parser
+
+
+def _collect_traversability(args: argparse.Namespace) -> int:
+    from afford.collect import TraversabilityCollectConfig, collect_traversability
+    from afford.sim import OBJECT_KINDS
+
+    config = TraversabilityCollectConfig(
+        episodes=args.episodes,
+        seed=args.seed,
+        n_objects=args.objects,
+        kinds=list(args.kinds) if args.kinds else list(OBJECT_KINDS),
+        shard_size=args.shard_size,
+    )
+    start = time.perf_counter()
+    out = collect_traversability(args.out, config, workers=args.workers)
+    print(f"{config.episodes} episodes in {out} ({time.perf_counter() - start:.1f} s)")
+    return 0
+
+
+def _bench_episode(args: argparse.Namespace) -> int:
+    from afford.collect import bench_episodes
+
+    result = bench_episodes(episodes=args.episodes, repeats=args.repeats)
+    for row in result["cases"]:
+        print(
+            f"{row['threads']} thread(s): {row['episodes_per_s_median']:.1f} episodes/s median "
+            f"(min {row['episodes_per_s_min']:.1f}, max {row['episodes_per_s_max']:.1f}); "
+            f"3,000 episodes in {row['projected_3000_s']:.1f} s"
+        )
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2))
+    return 0
 
 
 def main(argv: Sequence[str] | None = None) -> int:

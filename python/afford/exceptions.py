@@ -14,6 +14,7 @@ from __future__ import annotations
 __all__ = [
     "AffordError",
     "DTypeError",
+    "DatasetError",
     "InvalidParameterError",
     "ParseError",
     "SceneError",
@@ -43,3 +44,7 @@ class ParseError(AffordError, ValueError):
 
 class DTypeError(AffordError, TypeError):
     """An array has the wrong dtype (e.g. complex or strings where reals are needed)."""
+
+
+class DatasetError(AffordError, ValueError):
+    """A dataset directory is not a dataset, holds another config, or a shard is missing or corrupt."""

@@ -218,6 +218,16 @@ class Scene:
         object.__setattr__(self, "_native", native)
 
     @classmethod
+    def _wrap(cls, native: _core.Scene) -> Scene:
+        """A Scene around a native scene that is valid already (e.g. read back from physics,
+        whose resting contacts interpenetrate by millimetres); no second overlap check."""
+        scene = object.__new__(cls)
+        object.__setattr__(scene, "objects", tuple(_from_native(o) for o in native.objects))
+        object.__setattr__(scene, "description", "")
+        object.__setattr__(scene, "_native", native)
+        return scene
+
+    @classmethod
     def from_json(cls, text: str) -> Scene:
         """Parses a scene from JSON text in the format of ``standard_scene.json``.
 

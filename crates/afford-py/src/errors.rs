@@ -9,9 +9,13 @@
 //! | `CoreError::Overlap`              | `afford.SceneError` (ValueError)               |
 //! | `CoreError::Shape`                | `afford.ShapeError` (ValueError)               |
 //! | `CoreError::Parse`                | `afford.ParseError` (ValueError)               |
+//! | `SimError::Core(e)`               | as `e` above                                   |
+//! | `SimError::UnknownAction`         | `afford.InvalidParameterError` (ValueError)    |
+//! | `SimError::OverlapsRobot`         | `afford.SceneError` (ValueError)               |
 //! | a thread pool that cannot start   | `afford.AffordError`                           |
 
 use afford_core::CoreError;
+use afford_sim::SimError;
 use pyo3::exceptions::PyRuntimeError;
 use pyo3::prelude::*;
 use pyo3::types::PyType;
@@ -23,6 +27,8 @@ pub enum BindError {
     Core(CoreError),
     /// A rayon pool of the requested size could not be built.
     ThreadPool(String),
+    /// An error of afford-sim other than a wrapped core error.
+    Sim(SimError),
     /// A Python exception raised while converting arguments or results.
     Py(PyErr),
 }
@@ -30,6 +36,15 @@ pub enum BindError {
 impl From<CoreError> for BindError {
     fn from(e: CoreError) -> Self {
         BindError::Core(e)
+    }
+}
+
+impl From<SimError> for BindError {
+    fn from(e: SimError) -> Self {
+        match e {
+            SimError::Core(core) => BindError::Core(core),
+            other => BindError::Sim(other),
+        }
     }
 }
 
@@ -69,6 +84,13 @@ impl From<BindError> for PyErr {
                     CoreError::Parse { .. } => "ParseError",
                 };
                 afford_exception(py, class, core.to_string())
+            }
+            BindError::Sim(sim) => {
+                let class = match &sim {
+                    SimError::OverlapsRobot { .. } => "SceneError",
+                    SimError::UnknownAction { .. } | SimError::Core(_) => "InvalidParameterError",
+                };
+                afford_exception(py, class, sim.to_string())
             }
             BindError::ThreadPool(message) => afford_exception(py, "AffordError", message),
             BindError::Py(err) => err,

@@ -7,6 +7,7 @@ mod errors;
 mod features;
 mod scanner;
 mod scene;
+mod sim;
 mod threads;
 
 use pyo3::prelude::*;
@@ -20,5 +21,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scanner::PyScanner>()?;
     m.add_class::<scanner::PyRangeImage>()?;
     features::register(m)?;
+    sim::register(m)?;
     Ok(())
 }

@@ -40,15 +40,16 @@ fn pool(threads: usize) -> BindResult<Arc<ThreadPool>> {
 
 /// Runs `f` with the GIL released: on rayon's global pool (`threads = None`) or on a pool of
 /// exactly `threads` threads.
-pub fn detached<T, F>(py: Python<'_>, threads: Option<usize>, f: F) -> BindResult<T>
+pub fn detached<T, E, F>(py: Python<'_>, threads: Option<usize>, f: F) -> BindResult<T>
 where
     T: Send,
-    F: FnOnce() -> Result<T, CoreError> + Send,
+    E: Into<BindError> + Send,
+    F: FnOnce() -> Result<T, E> + Send,
 {
     let pool = threads.map(pool).transpose()?;
     let result = py.detach(move || match pool {
         None => f(),
         Some(pool) => pool.install(f),
     });
-    result.map_err(BindError::from)
+    result.map_err(Into::into)
 }

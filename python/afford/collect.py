@@ -1,0 +1,217 @@
+"""Dataset collection: ``afford collect traversability``.
+
+Episodes are simulated in Rust (rayon over episodes, GIL released) a shard at a time and
+written with :mod:`afford.data`. Every episode is a pure function of (root seed, episode id),
+and shard boundaries are fixed by ``shard_size`` alone, so the shards are byte-identical
+whatever ``workers`` is, and a run killed at any point resumes where it stopped.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pyarrow as pa
+
+import afford
+from afford import _core
+from afford import data as store
+from afford.exceptions import InvalidParameterError
+from afford.sim import ACTIONS, OBJECT_KINDS
+
+__all__ = ["TraversabilityCollectConfig", "bench_episodes", "collect_traversability", "episode_table"]
+
+SHARD_SIZE = 100
+"""Episodes per shard: small enough that a kill loses little, large enough for good Parquet."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class TraversabilityCollectConfig:
+    """What ``afford collect traversability`` collects (CLI flags override these)."""
+
+    episodes: int = 3000
+    seed: int = 0
+    n_objects: int = 10
+    kinds: Sequence[str] = field(default_factory=lambda: list(OBJECT_KINDS))
+    min_distance_m: float = 0.5
+    max_distance_m: float = 2.0
+    shard_size: int = SHARD_SIZE
+
+    def validate(self) -> None:
+        for name in ("episodes", "n_objects", "shard_size"):
+            value = getattr(self, name)
+            if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < (1 if name != "n_objects" else 0):
+                raise InvalidParameterError(f"invalid {name} = {value!r}: must be a positive integer")
+        if not isinstance(self.seed, (int, np.integer)) or not 0 <= self.seed < 2**64:
+            raise InvalidParameterError(f"invalid seed = {self.seed!r}: must be an integer in [0, 2**64)")
+        unknown = [k for k in self.kinds if k not in OBJECT_KINDS]
+        if unknown or not self.kinds:
+            raise InvalidParameterError(f"invalid kinds = {list(self.kinds)!r}: choose from {', '.join(OBJECT_KINDS)}")
+
+    def to_toml(self) -> dict[str, dict[str, Any]]:
+        """The resolved config as written to ``config.toml``."""
+        return {
+            "dataset": {
+                "kind": "traversability",
+                "format_version": store.FORMAT_VERSION,
+                "episodes": int(self.episodes),
+                "seed": int(self.seed),
+                "shard_size": int(self.shard_size),
+            },
+            "episode": {
+                "n_objects": int(self.n_objects),
+                "kinds": list(self.kinds),
+                "min_distance_m": float(self.min_distance_m),
+                "max_distance_m": float(self.max_distance_m),
+            },
+            "scanner": {
+                "width": 720,
+                "height": 720,
+                "h_fov_deg": 180.0,
+                "v_fov_deg": 82.8,
+                "pitch_top_deg": 10.0,
+                "max_range_m": 10.0,
+            },
+        }
+
+
+def episode_table(batch: dict[str, Any], root_seed: int) -> pa.Table:
+    """The Arrow table of one batch returned by ``_core.collect_traversability``."""
+    n = len(batch["episode_id"])
+    features = np.ascontiguousarray(batch["features"], dtype=np.float32)
+    width = features.shape[1]
+    columns: dict[str, pa.Array] = {
+        "episode_id": pa.array(batch["episode_id"], type=pa.uint64()),
+        "root_seed": pa.array(np.full(n, root_seed, dtype=np.uint64), type=pa.uint64()),
+        "scene_json": pa.array(batch["scene_json"], type=pa.string()),
+        "features": pa.FixedSizeListArray.from_arrays(pa.array(features.reshape(-1), type=pa.float32()), width),
+    }
+    poses = np.asarray(batch["final_pose"], dtype=np.float64)
+    for a, action in enumerate(ACTIONS):
+        columns[f"success_{action}"] = pa.array(np.asarray(batch["success"])[:, a], type=pa.bool_())
+        columns[f"displacement_m_{action}"] = pa.array(np.asarray(batch["displacement_m"])[:, a], type=pa.float64())
+        columns[f"final_pose_{action}"] = pa.FixedSizeListArray.from_arrays(
+            pa.array(poses[:, a, :].reshape(-1), type=pa.float64()), 3
+        )
+        columns[f"contacts_{action}"] = pa.array([c[a] for c in batch["contacts"]], type=pa.list_(pa.int32()))
+    return pa.table(columns)
+
+
+def _missing_shards(config: TraversabilityCollectConfig, committed: Mapping[int, store.ShardRecord]) -> list[tuple[int, int, int]]:
+    """(shard id, first episode, end) of every shard not yet committed whole. A short last
+    shard of a smaller earlier run is regenerated whole; its new manifest line supersedes the old."""
+    size = config.shard_size
+    shards = []
+    for shard_id in range((config.episodes + size - 1) // size):
+        start, stop = shard_id * size, min((shard_id + 1) * size, config.episodes)
+        record = committed.get(shard_id)
+        if record is None or record.rows != stop - start:
+            shards.append((shard_id, start, stop))
+    return shards
+
+
+def collect_traversability(
+    out: str | os.PathLike[str],
+    config: TraversabilityCollectConfig = TraversabilityCollectConfig(),
+    *,
+    workers: int | None = None,
+    progress: bool = True,
+) -> Path:
+    """Collects (or completes) the traversability dataset in ``out``.
+
+    Parameters
+    ----------
+    out : path
+        The dataset directory; created if needed. If it already holds shards of the same
+        config, only the missing ones are collected.
+    config : TraversabilityCollectConfig
+    workers : int, optional
+        Threads to simulate on (default: all cores). The result does not depend on it.
+    progress : bool, default True
+        Show a tqdm progress bar (in episodes).
+
+    Returns
+    -------
+    pathlib.Path
+        ``out``.
+
+    Raises
+    ------
+    afford.DatasetError
+        ``out`` holds a dataset of another config.
+    afford.InvalidParameterError
+        Invalid counts, seed or kinds.
+    """
+    from tqdm import tqdm
+
+    config.validate()
+    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
+        raise InvalidParameterError(f"invalid workers = {workers!r}: must be a positive integer")
+    root = Path(out)
+    toml = config.to_toml()
+    committed = store.prepare_directory(root, toml)
+    digest = store.config_hash(toml)
+    todo = _missing_shards(config, committed)
+    done_episodes = config.episodes - sum(stop - start for _, start, stop in todo)
+    with tqdm(total=config.episodes, initial=done_episodes, unit="episode", disable=not progress, desc="collect") as bar:
+        for shard_id, start, stop in todo:
+            batch = _core.collect_traversability(
+                list(range(start, stop)),
+                root_seed=int(config.seed),
+                n_objects=int(config.n_objects),
+                kinds=list(config.kinds),
+                min_distance_m=float(config.min_distance_m),
+                max_distance_m=float(config.max_distance_m),
+                threads=workers,
+            )
+            store.write_shard(
+                root,
+                shard_id,
+                start,
+                episode_table(batch, int(config.seed)),
+                afford_version=afford.__version__,
+                config_digest=digest,
+            )
+            bar.update(stop - start)
+    return root
+
+
+def bench_episodes(*, episodes: int = 300, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
+    """Times episode collection in memory (scan + features + seven actions, no writing) on one
+    thread and on all cores; medians and spread of episodes per second over ``repeats`` runs."""
+    import statistics
+    import time
+
+    cores = os.cpu_count() or 1
+    config = TraversabilityCollectConfig(episodes=episodes, seed=seed)
+    cases = []
+    for threads in sorted({1, cores}):
+        rates = []
+        for _ in range(repeats):
+            start = time.perf_counter()
+            _core.collect_traversability(
+                list(range(episodes)),
+                root_seed=seed,
+                n_objects=config.n_objects,
+                kinds=list(config.kinds),
+                min_distance_m=config.min_distance_m,
+                max_distance_m=config.max_distance_m,
+                threads=threads,
+            )
+            rates.append(episodes / (time.perf_counter() - start))
+        median = statistics.median(rates)
+        cases.append(
+            {
+                "threads": threads,
+                "episodes_per_s_median": median,
+                "episodes_per_s_min": min(rates),
+                "episodes_per_s_max": max(rates),
+                "projected_3000_s": 3000 / median,
+                "rates": rates,
+            }
+        )
+    return {"episodes": episodes, "repeats": repeats, "cores": cores, "cases": cases}
