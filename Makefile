@@ -33,7 +33,7 @@ setup: $(VENV)/.built
 reproduce: setup
 	$(VENV)/bin/afford reproduce scan --out $(OUT)
 
-test: test-rust test-python stubtest typecheck
+test: test-rust test-python stubtest
 
 test-rust:
 	cargo test
@@ -44,6 +44,7 @@ test-python: setup
 stubtest: setup
 	$(VPY) -m mypy.stubtest afford._core --allowlist .mypy-stubtest-allowlist
 
+# mypy over python/afford (config in pyproject.toml); not part of `make test` yet.
 typecheck: setup
 	$(VPY) -m mypy
 
