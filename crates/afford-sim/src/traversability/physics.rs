@@ -129,40 +129,42 @@ impl PhysicsState {
         (f64::from(t.x), f64::from(t.y), f64::from(heading.y.atan2(heading.x)))
     }
 
-    /// Steps `steps` times, driving the robot toward `speed_m_s` along its heading and
-    /// `yaw_rate_rad_s` about z.
-    pub(crate) fn drive(&mut self, pipeline: &mut PhysicsPipeline, speed_m_s: f32, yaw_rate_rad_s: f32, steps: usize) {
-        let mut ccd = CCDSolver::new();
-        let gravity = Vector::new(0.0, 0.0, -GRAVITY_M_S2);
+    /// One physics step, driving the robot toward `speed_m_s` along its heading and
+    /// `yaw_rate_rad_s` about z. `pipeline` and `ccd` are workspaces reused across steps.
+    pub(crate) fn drive_step(
+        &mut self,
+        pipeline: &mut PhysicsPipeline,
+        ccd: &mut CCDSolver,
+        speed_m_s: f32,
+        yaw_rate_rad_s: f32,
+    ) {
         let mass = ROBOT_MASS_KG;
         let [lx, ly, _] = ROBOT_SIZE_M.map(|v| v as f32);
         let yaw_inertia = mass * (lx * lx + ly * ly) / 12.0;
-        for _ in 0..steps {
-            let body = &mut self.bodies[self.robot];
-            let heading = body.rotation() * Vector::X;
-            let planar_heading = Vector::new(heading.x, heading.y, 0.0).normalize_or_zero();
-            let v = body.linvel();
-            let error = planar_heading * speed_m_s - Vector::new(v.x, v.y, 0.0);
-            let force = (error * (mass / DRIVE_TIME_CONSTANT_S)).clamp_length_max(MAX_DRIVE_FORCE_N);
-            let torque = (yaw_inertia * (yaw_rate_rad_s - body.angvel().z) / DRIVE_TIME_CONSTANT_S)
-                .clamp(-MAX_YAW_TORQUE_NM, MAX_YAW_TORQUE_NM);
-            body.apply_impulse(force * DT_S, true);
-            body.apply_torque_impulse(Vector::new(0.0, 0.0, torque * DT_S), true);
-            pipeline.step(
-                gravity,
-                &self.params,
-                &mut self.islands,
-                &mut self.broad_phase,
-                &mut self.narrow_phase,
-                &mut self.bodies,
-                &mut self.colliders,
-                &mut self.impulse_joints,
-                &mut self.multibody_joints,
-                &mut self.soft_bodies,
-                &mut ccd,
-                &(),
-                &(),
-            );
-        }
+        let body = &mut self.bodies[self.robot];
+        let heading = body.rotation() * Vector::X;
+        let planar_heading = Vector::new(heading.x, heading.y, 0.0).normalize_or_zero();
+        let v = body.linvel();
+        let error = planar_heading * speed_m_s - Vector::new(v.x, v.y, 0.0);
+        let force = (error * (mass / DRIVE_TIME_CONSTANT_S)).clamp_length_max(MAX_DRIVE_FORCE_N);
+        let torque = (yaw_inertia * (yaw_rate_rad_s - body.angvel().z) / DRIVE_TIME_CONSTANT_S)
+            .clamp(-MAX_YAW_TORQUE_NM, MAX_YAW_TORQUE_NM);
+        body.apply_impulse(force * DT_S, true);
+        body.apply_torque_impulse(Vector::new(0.0, 0.0, torque * DT_S), true);
+        pipeline.step(
+            Vector::new(0.0, 0.0, -GRAVITY_M_S2),
+            &self.params,
+            &mut self.islands,
+            &mut self.broad_phase,
+            &mut self.narrow_phase,
+            &mut self.bodies,
+            &mut self.colliders,
+            &mut self.impulse_joints,
+            &mut self.multibody_joints,
+            &mut self.soft_bodies,
+            ccd,
+            &(),
+            &(),
+        );
     }
 }

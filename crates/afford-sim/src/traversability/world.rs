@@ -5,7 +5,7 @@ use afford_core::prelude::{RangeImage, RobotPose, ScanOptions, Scanner, Scene, S
 use parry3d_f64::math::{Pose as PoseF64, Vector as VectorF64};
 use parry3d_f64::query;
 use parry3d_f64::shape::Cuboid;
-use rapier3d::prelude::{PhysicsPipeline, Vector};
+use rapier3d::prelude::{CCDSolver, PhysicsPipeline, Vector};
 
 use super::actions::{Action, ACTIONS};
 use super::calibration::{action_steps, ACTION_SPEED_M_S, ROBOT_SIZE_M, SUCCESS_FRACTION};
@@ -114,13 +114,32 @@ impl TraversabilityWorld {
     }
 
     fn run(&mut self, index: usize) -> ActionOutcome {
+        let (displacement_m, contacts, final_pose) = self.simulate(index);
+        let expected_displacement_m = free_space_displacement_m(index);
+        ActionOutcome {
+            action: ACTIONS[index].name,
+            success: displacement_m >= SUCCESS_FRACTION * expected_displacement_m,
+            displacement_m,
+            expected_displacement_m,
+            contacts,
+            final_pose,
+        }
+    }
+
+    /// Drives action `index` for its whole duration: (displacement, objects touched, end pose).
+    ///
+    /// No early stop: neither a stall nor being clear of every object makes the outcome
+    /// certain, since a pushed object can come to rest against another and stop the robot
+    /// later, and a stalled robot can still slide off a corner; the full 2 s is always run.
+    fn simulate(&mut self, index: usize) -> (f64, Vec<usize>, RobotPose) {
         let action = ACTIONS[index];
         let start = self.state.robot_pose();
         let robot_collider = self.state.bodies[self.state.robot].colliders()[0];
         let mut touched = BTreeSet::new();
-        let mut pipeline = PhysicsPipeline::new();
+        // A fresh pipeline and CCD solver per action: they are workspaces, not state.
+        let (mut pipeline, mut ccd) = (PhysicsPipeline::new(), CCDSolver::new());
         for _ in 0..action_steps() {
-            self.state.drive(&mut pipeline, ACTION_SPEED_M_S as f32, action.yaw_rate_rad_s() as f32, 1);
+            self.state.drive_step(&mut pipeline, &mut ccd, ACTION_SPEED_M_S as f32, action.yaw_rate_rad_s() as f32);
             for pair in self.state.narrow_phase.contact_pairs_with(robot_collider) {
                 if !pair.has_any_active_contact() {
                     continue;
@@ -134,15 +153,7 @@ impl TraversabilityWorld {
         }
         let end = self.state.robot_pose();
         let displacement_m = ((end.0 - start.0).powi(2) + (end.1 - start.1).powi(2)).sqrt();
-        let expected_displacement_m = free_space_displacement_m(index);
-        ActionOutcome {
-            action: action.name,
-            success: displacement_m >= SUCCESS_FRACTION * expected_displacement_m,
-            displacement_m,
-            expected_displacement_m,
-            contacts: touched.into_iter().collect(),
-            final_pose: RobotPose::new(end.0, end.1, end.2),
-        }
+        (displacement_m, touched.into_iter().collect(), RobotPose::new(end.0, end.1, end.2))
     }
 }
 
@@ -162,25 +173,15 @@ pub(crate) fn overlaps_robot_at_origin(object: &SceneObject) -> bool {
     )
 }
 
-/// The displacement action `index` achieves in an empty world, computed once.
+/// The displacement action `index` achieves in an empty world, computed once per process.
 fn free_space_displacement_m(index: usize) -> f64 {
     static CACHE: OnceLock<Vec<f64>> = OnceLock::new();
     CACHE.get_or_init(|| {
         (0..ACTIONS.len())
             .map(|i| {
                 let mut world = TraversabilityWorld { state: PhysicsState::new(&[], (0.0, 0.0, 0.0)), placed: vec![] };
-                world.run_free(i)
+                world.simulate(i).0
             })
             .collect()
     })[index]
-}
-
-impl TraversabilityWorld {
-    fn run_free(&mut self, index: usize) -> f64 {
-        let action = ACTIONS[index];
-        let mut pipeline = PhysicsPipeline::new();
-        self.state.drive(&mut pipeline, ACTION_SPEED_M_S as f32, action.yaw_rate_rad_s() as f32, action_steps());
-        let (x, y, _) = self.state.robot_pose();
-        (x * x + y * y).sqrt()
-    }
 }
