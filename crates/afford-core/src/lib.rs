@@ -18,6 +18,7 @@
 //! # Ok::<(), afford_core::CoreError>(())
 //! ```
 
+pub mod cluster;
 pub mod error;
 pub mod features;
 pub mod scanner;
