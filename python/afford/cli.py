@@ -7,6 +7,14 @@ Commands
 ``afford reproduce scan --out DIR [--scene PATH]``
     Scan the standard benchmark scene (or PATH) from the origin and write ``DIR/range_image.png``
     and ``DIR/report.json``.
+``afford reproduce traversability --out DIR [--episodes 3000] [--seed 0]``
+    Seed 000, section 5.1: dataset, ReliefF + linear SVM per action, report, Figures 1 and 4.
+``afford reproduce wander --model DIR --out DIR2 [--objects 40] [--steps 300] [--seed S]``
+    Seed 000, section 5.2: the motivation controller in a cluttered room.
+``afford reproduce generalization --out DIR``
+    Seed 000, section 5.3: Table 1 (novel objects).
+``afford reproduce apertures --out DIR [--model DIR]``
+    Seed 000, section 5.4: Figure 8 (gaps between two boxes).
 ``afford collect traversability --episodes N --seed S --out DIR [--workers K] [--objects 10] [--kinds ...]``
     Collect (or complete, after an interruption) a seed-000 dataset: Parquet shards, manifest,
     config (see :mod:`afford.data`).
@@ -34,6 +42,7 @@ import numpy as np
 import afford
 from afford.scanner import RangeImage, Scanner
 from afford.scene import Scene
+from afford.viz import save_range_image_png
 
 __all__ = ["main"]
 
@@ -58,32 +67,6 @@ def _load_scene(path: str | None) -> tuple[Scene, str]:
 
 # ---------------------------------------------------------------------------------------------
 # reproduce scan
-
-
-def save_range_image_png(image: RangeImage, path: str | os.PathLike[str], *, title: str = "") -> None:
-    """Writes the range image as grey levels, closer darker, far hits and misses white (matplotlib Agg)."""
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-
-    ranges = image.ranges.astype(np.float64)
-    # Grey scale from 0 to the 95th percentile of hit ranges, so the near objects keep their
-    # contrast against the far ground; farther hits and misses are white, uncast pixels NaN.
-    hits = ranges[image.hit]
-    vmax = float(np.percentile(hits, 95)) if hits.size else image.max_range_m
-    shown = np.where(image.hit, ranges, vmax)
-    shown[~image.scanned] = np.nan
-    fig, ax = plt.subplots(figsize=(7.2, 6.4), dpi=100)
-    im = ax.imshow(shown, cmap="gray", vmin=0.0, vmax=vmax, interpolation="nearest")
-    ax.set_xlabel("column (0 = far left)")
-    ax.set_ylabel("row (0 = top)")
-    if title:
-        ax.set_title(title)
-    fig.colorbar(im, ax=ax, label="range (m); farther and misses white")
-    fig.tight_layout()
-    fig.savefig(path)
-    plt.close(fig)
 
 
 def _reproduce_scan(args: argparse.Namespace) -> int:
@@ -301,6 +284,30 @@ def build_parser() -> argparse.ArgumentParser:
     scan.add_argument("--out", required=True, help="output directory")
     scan.add_argument("--scene", default=None, help="scene JSON (default: the standard benchmark scene)")
     scan.set_defaults(run=_reproduce_scan)
+    trav_exp = experiments.add_parser("traversability", help="seed 000 section 5.1: ReliefF + linear SVM per action")
+    trav_exp.add_argument("--out", required=True, help="output directory (its dataset/ is reused)")
+    trav_exp.add_argument("--episodes", type=_positive_int, default=3000, help="episodes (default 3000)")
+    trav_exp.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
+    trav_exp.add_argument("--workers", type=_positive_int, default=None, help="threads (default: all cores)")
+    trav_exp.set_defaults(run=_reproduce_traversability)
+    wander = experiments.add_parser("wander", help="seed 000 section 5.2: wandering with the learned models")
+    wander.add_argument("--model", required=True, help="output directory of `reproduce traversability` (or its model/)")
+    wander.add_argument("--out", required=True, help="output directory")
+    wander.add_argument("--objects", type=int, default=40, help="objects in the room (default 40)")
+    wander.add_argument("--steps", type=_positive_int, default=300, help="controller steps (default 300)")
+    wander.add_argument("--seed", type=int, default=0, help="seed of the room and the random actions (default 0)")
+    wander.set_defaults(run=_reproduce_wander)
+    gen = experiments.add_parser("generalization", help="seed 000 section 5.3, Table 1: novel objects")
+    gen.add_argument("--out", required=True, help="output directory")
+    gen.add_argument("--per-kind", type=_positive_int, default=400, help="episodes per object kind (default 400)")
+    gen.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
+    gen.set_defaults(run=_reproduce_generalization)
+    ap = experiments.add_parser("apertures", help="seed 000 section 5.4, Figure 8: gaps between two boxes")
+    ap.add_argument("--out", required=True, help="output directory")
+    ap.add_argument("--model", default=None, help="output of `reproduce traversability` (default: run it into OUT/traversability)")
+    ap.add_argument("--episodes", type=_positive_int, default=3000, help="episodes if the model is trained here (default 3000)")
+    ap.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
+    ap.set_defaults(run=_reproduce_apertures)
 
     collect = commands.add_parser("collect", help="collect a dataset of episodes (resumable)")
     datasets = collect.add_subparsers(dest="dataset", required=True, metavar="DATASET")
@@ -327,6 +334,52 @@ def build_parser() -> argparse.ArgumentParser:
     bench_episode.add_argument("--json", default=None, help="also write the results to this JSON file")
     bench_episode.set_defaults(run=_bench_episode)
     return parser
+
+
+def _reproduce_traversability(args: argparse.Namespace) -> int:
+    from afford.experiments.traversability import main_summary, run_traversability
+
+    report = run_traversability(args.out, episodes=args.episodes, seed=args.seed, workers=args.workers)
+    print(main_summary(report))
+    print(f"wrote {Path(args.out) / 'report.json'}, report.md, relevant_grids.png, range_image.png, model/")
+    return 0
+
+
+def _reproduce_wander(args: argparse.Namespace) -> int:
+    from afford.experiments.wander import run_wander
+
+    r = run_wander(args.model, args.out, objects=args.objects, steps=args.steps, seed=args.seed)
+    print(
+        f"{r['steps']} steps: {r['actual_success_rate']:.1%} of executed actions succeeded, {r['stalls']} stalls, "
+        f"{r['random_actions']} random actions, contacts {r['contacts']}"
+    )
+    print(f"wrote {Path(args.out) / 'wander.json'} and trajectory.png")
+    return 0
+
+
+def _reproduce_generalization(args: argparse.Namespace) -> int:
+    from afford.experiments.generalization import run_generalization
+
+    r = run_generalization(args.out, per_kind=args.per_kind, seed=args.seed)
+    print(f"16 cases in {r['timings_s']['total']:.1f} s; wrote {Path(args.out) / 'report.json'} and report.md")
+    return 0
+
+
+def _reproduce_apertures(args: argparse.Namespace) -> int:
+    from afford.experiments.apertures import run_apertures
+
+    model = args.model
+    if model is None:
+        from afford.experiments.traversability import run_traversability
+
+        model = Path(args.out) / "traversability"
+        if not (model / "model" / "model.json").exists():
+            run_traversability(model, episodes=args.episodes, seed=args.seed)
+    r = run_apertures(model, args.out, seed=args.seed)
+    for s in r["sweeps"]:
+        print(f"boxes {s['distance_m']:.1f} m ahead: predicted flip {s['predicted_flip_width_m']} m, actual {s['actual_flip_width_m']} m")
+    print(f"robot width {r['robot_width_m']} m; wrote {Path(args.out) / 'report.json'}, report.md, apertures.png")
+    return 0
 
 
 def _collect_traversability(args: argparse.Namespace) -> int:

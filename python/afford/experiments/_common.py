@@ -1,0 +1,38 @@
+"""What the experiments share: versions and JSON writing."""
+
+from __future__ import annotations
+
+import json
+import platform
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import afford
+
+
+def versions() -> dict[str, str]:
+    """Versions of afford, Python and the libraries a report's numbers depend on."""
+    out = {"afford": afford.__version__, "python": platform.python_version(), "numpy": np.__version__}
+    for module in ("sklearn", "skops", "matplotlib", "pyarrow"):
+        try:
+            out[module] = __import__(module).__version__
+        except ImportError:  # pragma: no cover - runtime dependencies
+            pass
+    out["platform"] = platform.platform()
+    return out
+
+
+def _default(value: Any) -> Any:
+    if isinstance(value, np.generic):
+        return value.item()
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, Path):
+        return str(value)
+    raise TypeError(f"cannot write {type(value).__name__} to JSON")
+
+
+def write_json(path: str | Path, document: Any) -> None:
+    Path(path).write_text(json.dumps(document, indent=2, default=_default) + "\n", encoding="utf-8")

@@ -1,0 +1,33 @@
+"""Learning affordances: ReliefF feature selection and the per-action SVM protocol of seed 000.
+
+:class:`ReliefF` is a scikit-learn selector on the Rust ReliefF kernel; :mod:`afford.learn.protocol`
+holds the protocol of sections 4.2 / 5.1 and the pickle-free model files (:func:`load`).
+"""
+
+from __future__ import annotations
+
+from afford.learn.protocol import (
+    K_GRID,
+    ActionModel,
+    ProtocolConfig,
+    Splits,
+    TraversabilityModel,
+    fit_action,
+    fit_traversability,
+    load,
+    split_episodes,
+)
+from afford.learn.relief import ReliefF
+
+__all__ = [
+    "K_GRID",
+    "ActionModel",
+    "ProtocolConfig",
+    "ReliefF",
+    "Splits",
+    "TraversabilityModel",
+    "fit_action",
+    "fit_traversability",
+    "load",
+    "split_episodes",
+]
