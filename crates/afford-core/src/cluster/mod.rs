@@ -87,8 +87,8 @@
 //!
 //! Training is sequential in row order and bit-reproducible. Prediction is parallel over rows
 //! (rayon) and each row's result is independent of the thread count. The nearest-centre search
-//! is a linear scan over at most `max_clusters` centres padded to 16 lanes, which the compiler
-//! vectorises; see `benches/cluster.rs`.
+//! is a linear scan over at most `max_clusters` centres stored by dimension, in blocks of 64
+//! that the compiler vectorises; see `benches/cluster.rs`.
 
 use rayon::prelude::*;
 
@@ -100,9 +100,8 @@ pub const N_HEIGHT_BINS: usize = 5;
 pub const N_TEXTURE_BINS: usize = 8;
 /// Dimensions of a feature: 13.
 pub const N_DIMS: usize = N_HEIGHT_BINS + N_TEXTURE_BINS;
-/// Lanes of the padded storage (13 values and 3 zeros).
-const LANES: usize = 16;
-type Lanes = [f32; LANES];
+/// Clusters per block of the vectorised nearest-centre search.
+const BLOCK: usize = 64;
 
 /// Parameters of the clusterer and classifier (defaults: the paper's where it gives them).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -162,12 +161,11 @@ impl ClusterConfig {
         Ok(())
     }
 
-    /// Per-lane factors: `w / 2` on the texture lanes, `(1 - w) / 2` on the height lanes, 0 on
-    /// the padding.
-    fn lane_weights(&self) -> Lanes {
-        let mut w = [0.0; LANES];
-        for (j, lane) in w.iter_mut().enumerate().take(N_DIMS) {
-            *lane = if j < N_HEIGHT_BINS { (1.0 - self.weight) * 0.5 } else { self.weight * 0.5 };
+    /// Per-dimension factors: `(1 - w) / 2` on the height bins, `w / 2` on the texture bins.
+    fn dim_weights(&self) -> [f32; N_DIMS] {
+        let mut w = [0.0; N_DIMS];
+        for (j, v) in w.iter_mut().enumerate() {
+            *v = if j < N_HEIGHT_BINS { (1.0 - self.weight) * 0.5 } else { self.weight * 0.5 };
         }
         w
     }
@@ -255,37 +253,22 @@ pub struct CellVote {
 }
 
 /// The weighted chi-square distance `D(f, c)` of section III-D between two 13-D features
-/// (`weight` = `w` on the texture bins `5..13`, `1 - w` on the height bins `0..5`).
+/// (`weight` = `w` on the texture bins `5..13`, `1 - w` on the height bins `0..5`), summed in
+/// index order exactly as the clusterer sums it.
 pub fn chi_square(f: &[f32; N_DIMS], c: &[f32; N_DIMS], weight: f32) -> f32 {
-    let config = ClusterConfig { weight, ..ClusterConfig::default() };
-    chi_square_lanes(&pad(f), &pad(c), &config.lane_weights())
+    let w = ClusterConfig { weight, ..ClusterConfig::default() }.dim_weights();
+    let mut acc = 0.0f32;
+    for j in 0..N_DIMS {
+        acc += term(f[j], c[j], w[j]);
+    }
+    acc
 }
 
-fn pad(f: &[f32; N_DIMS]) -> Lanes {
-    let mut out = [0.0; LANES];
-    out[..N_DIMS].copy_from_slice(f);
-    out
-}
-
-/// `Σ_j w_j (a_j − b_j)^2 / (a_j + b_j)`, 0 where `a_j + b_j = 0` (inputs are non-negative),
-/// summed as a fixed tree so that the compiler may vectorise it without changing the result.
+/// `w (a − b)^2 / (a + b)`, 0 where `a + b = 0` (inputs are non-negative).
 #[inline(always)]
-fn chi_square_lanes(a: &Lanes, b: &Lanes, w: &Lanes) -> f32 {
-    let mut t = [0.0f32; LANES];
-    for j in 0..LANES {
-        let d = a[j] - b[j];
-        let s = (a[j] + b[j]).max(f32::MIN_POSITIVE);
-        t[j] = w[j] * d * d / s;
-    }
-    let mut h8 = [0.0f32; 8];
-    for j in 0..8 {
-        h8[j] = t[j] + t[j + 8];
-    }
-    let mut h4 = [0.0f32; 4];
-    for j in 0..4 {
-        h4[j] = h8[j] + h8[j + 4];
-    }
-    (h4[0] + h4[2]) + (h4[1] + h4[3])
+fn term(a: f32, b: f32, w: f32) -> f32 {
+    let d = a - b;
+    w * d * d / (a + b).max(f32::MIN_POSITIVE)
 }
 
 /// Largest accepted feature value (histogram bins are at most 1; the bound keeps distances finite).
@@ -314,12 +297,15 @@ fn check_matrix(name: &str, x: &[f32]) -> Result<usize, CoreError> {
 }
 
 /// The on-line clusterer of Algorithm 1 with its classifier (see the module docs).
+///
+/// Centres are stored by dimension (13 columns of `n_clusters` values), so the distance from a
+/// feature to a block of centres is a loop over contiguous values that the compiler vectorises.
 #[derive(Debug, Clone, PartialEq)]
 pub struct OnlineClusterer {
     config: ClusterConfig,
-    lane_weights: Lanes,
+    weights: [f32; N_DIMS],
     radius: f32,
-    centers: Vec<Lanes>,
+    columns: [Vec<f32>; N_DIMS],
     traversable: Vec<bool>,
     counts: Vec<u32>,
     n_seen: u64,
@@ -331,9 +317,9 @@ impl OnlineClusterer {
         config.validate()?;
         Ok(OnlineClusterer {
             config,
-            lane_weights: config.lane_weights(),
+            weights: config.dim_weights(),
             radius: config.radius,
-            centers: Vec::with_capacity(config.max_clusters.min(1 << 16)),
+            columns: std::array::from_fn(|_| Vec::new()),
             traversable: Vec::new(),
             counts: Vec::new(),
             n_seen: 0,
@@ -356,9 +342,8 @@ impl OnlineClusterer {
             if c.count == 0 {
                 return Err(CoreError::invalid(format!("cluster_counts[{i}]"), 0, "must be at least 1"));
             }
-            model.centers.push(pad(&c.center));
-            model.traversable.push(c.traversable);
-            model.counts.push(c.count);
+            model.push(&c.center, c.traversable);
+            model.counts[i] = c.count;
         }
         model.n_seen = n_seen;
         Ok(model)
@@ -376,7 +361,7 @@ impl OnlineClusterer {
 
     /// Number of clusters (both labels), at most `max_clusters`.
     pub fn n_clusters(&self) -> usize {
-        self.centers.len()
+        self.counts.len()
     }
 
     /// Number of clusters of each label: `(traversable, non_traversable)`.
@@ -385,39 +370,89 @@ impl OnlineClusterer {
         (t, self.traversable.len() - t)
     }
 
-    /// Features given to [`update`](Self::update) so far.
+    /// Features given to [`update`](Self::update) or [`partial_fit`](Self::partial_fit) so far.
     pub fn n_seen(&self) -> u64 {
         self.n_seen
     }
 
+    /// The centre of cluster `i`.
+    fn center(&self, i: usize) -> [f32; N_DIMS] {
+        std::array::from_fn(|j| self.columns[j][i])
+    }
+
     /// The clusters, oldest first.
     pub fn clusters(&self) -> Vec<Cluster> {
-        (0..self.centers.len())
-            .map(|i| {
-                let mut center = [0.0; N_DIMS];
-                center.copy_from_slice(&self.centers[i][..N_DIMS]);
-                Cluster { center, traversable: self.traversable[i], count: self.counts[i] }
-            })
-            .collect()
+        (0..self.n_clusters()).map(|i| Cluster { center: self.center(i), traversable: self.traversable[i], count: self.counts[i] }).collect()
+    }
+
+    /// Distances from `f` to centres `start .. start + out.len()` (at most [`BLOCK`]), summed in
+    /// index order `j = 0..13` like [`chi_square`].
+    #[inline(always)]
+    fn block_distances(&self, f: &[f32; N_DIMS], start: usize, out: &mut [f32]) {
+        let n = out.len();
+        out.fill(0.0);
+        for j in 0..N_DIMS {
+            let (fj, wj) = (f[j], self.weights[j]);
+            let column = &self.columns[j][start..start + n];
+            for (acc, &c) in out.iter_mut().zip(column) {
+                *acc += term(fj, c, wj);
+            }
+        }
     }
 
     /// Index and distance of the nearest centre over both labels (ties: the lowest index).
-    #[inline]
-    fn nearest(&self, f: &Lanes) -> Option<(usize, f32)> {
+    fn nearest(&self, f: &[f32; N_DIMS]) -> Option<(usize, f32)> {
         let mut best: Option<(usize, f32)> = None;
-        let mut best_d = f32::INFINITY;
-        for (i, c) in self.centers.iter().enumerate() {
-            let d = chi_square_lanes(f, c, &self.lane_weights);
-            if d < best_d || best.is_none() {
-                best_d = d;
-                best = Some((i, d));
+        let mut buffer = [0.0f32; BLOCK];
+        let k = self.n_clusters();
+        let mut start = 0;
+        while start < k {
+            let n = BLOCK.min(k - start);
+            let out = &mut buffer[..n];
+            self.block_distances(f, start, out);
+            for (t, &d) in out.iter().enumerate() {
+                if best.is_none_or(|(_, b)| d < b) {
+                    best = Some((start + t, d));
+                }
             }
+            start += n;
         }
         best
     }
 
+    /// `(d_T, d_NT)`: the distances to the nearest centre of each label.
+    fn label_distances(&self, f: &[f32; N_DIMS]) -> (f32, f32) {
+        let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
+        let mut buffer = [0.0f32; BLOCK];
+        let k = self.n_clusters();
+        let mut start = 0;
+        while start < k {
+            let n = BLOCK.min(k - start);
+            let out = &mut buffer[..n];
+            self.block_distances(f, start, out);
+            for (&d, &t) in out.iter().zip(&self.traversable[start..start + n]) {
+                if t {
+                    dt = dt.min(d);
+                } else {
+                    dnt = dnt.min(d);
+                }
+            }
+            start += n;
+        }
+        (dt, dnt)
+    }
+
+    fn push(&mut self, f: &[f32; N_DIMS], traversable: bool) -> Action {
+        for (column, &v) in self.columns.iter_mut().zip(f) {
+            column.push(v);
+        }
+        self.traversable.push(traversable);
+        self.counts.push(1);
+        Action::Created(self.counts.len() - 1)
+    }
+
     /// Algorithm 1 on one feature with its label (`true`: traversable). Validates `f` (finite,
-    /// non-negative) and leaves the model unchanged on error.
+    /// in `[0, MAX_VALUE]`) and leaves the model unchanged on error.
     pub fn update(&mut self, f: &[f32; N_DIMS], traversable: bool) -> Result<Step, CoreError> {
         check_row("f", 0, f).map_err(|e| match e {
             CoreError::InvalidParameter { name, value, reason } => {
@@ -425,27 +460,20 @@ impl OnlineClusterer {
             }
             other => other,
         })?;
-        Ok(self.update_unchecked(&pad(f), traversable))
+        Ok(self.update_unchecked(f, traversable))
     }
 
-    fn create(&mut self, f: &Lanes, traversable: bool) -> Action {
-        self.centers.push(*f);
-        self.traversable.push(traversable);
-        self.counts.push(1);
-        Action::Created(self.centers.len() - 1)
-    }
-
-    fn update_unchecked(&mut self, f: &Lanes, traversable: bool) -> Step {
+    fn update_unchecked(&mut self, f: &[f32; N_DIMS], traversable: bool) -> Step {
         self.n_seen += 1;
         // Step 1: no cluster yet.
         let Some((i, d)) = self.nearest(f) else {
-            return Step { action: self.create(f, traversable), doublings: 0 };
+            return Step { action: self.push(f, traversable), doublings: 0 };
         };
         let mut doublings = 0;
         if d > self.radius {
-            if self.centers.len() < self.config.max_clusters {
+            if self.n_clusters() < self.config.max_clusters {
                 // Step 5: far from every centre, room for one more.
-                return Step { action: self.create(f, traversable), doublings };
+                return Step { action: self.push(f, traversable), doublings };
             }
             // Step 2: at the cap, r = 2 r until f is within r of its nearest centre.
             while d > self.radius {
@@ -457,9 +485,9 @@ impl OnlineClusterer {
             // Step 3: same label within r: running mean.
             let n = self.counts[i] + 1;
             let inv = 1.0 / n as f32;
-            let c = &mut self.centers[i];
-            for j in 0..LANES {
-                c[j] += (f[j] - c[j]) * inv;
+            for (column, &v) in self.columns.iter_mut().zip(f) {
+                let c = &mut column[i];
+                *c += (v - *c) * inv;
             }
             self.counts[i] = n;
             Action::Updated(i)
@@ -467,7 +495,9 @@ impl OnlineClusterer {
             // Step 4: other label within r: one example fewer; remove at zero.
             self.counts[i] -= 1;
             if self.counts[i] == 0 {
-                self.centers.remove(i);
+                for column in &mut self.columns {
+                    column.remove(i);
+                }
                 self.traversable.remove(i);
                 self.counts.remove(i);
                 Action::Removed(i)
@@ -487,29 +517,12 @@ impl OnlineClusterer {
             return Err(CoreError::Shape { name: "y".into(), got: format!("({},)", traversable.len()), expected: format!("({n},) to match X") });
         }
         for (row, &label) in x.chunks_exact(N_DIMS).zip(traversable) {
-            let mut f = [0.0; LANES];
-            f[..N_DIMS].copy_from_slice(row);
-            self.update_unchecked(&f, label);
+            self.update_unchecked(as_feature(row), label);
         }
         Ok(n)
     }
 
-    /// `(d_T, d_NT)` for one padded feature.
-    #[inline]
-    fn label_distances(&self, f: &Lanes) -> (f32, f32) {
-        let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
-        for (c, &t) in self.centers.iter().zip(&self.traversable) {
-            let d = chi_square_lanes(f, c, &self.lane_weights);
-            if t {
-                dt = dt.min(d);
-            } else {
-                dnt = dnt.min(d);
-            }
-        }
-        (dt, dnt)
-    }
-
-    fn predict_lanes(&self, f: &Lanes) -> FeaturePrediction {
+    fn predict_feature(&self, f: &[f32; N_DIMS]) -> FeaturePrediction {
         let (dt, dnt) = self.label_distances(f);
         let unknown_radius = self.config.unknown_radius.unwrap_or(self.radius);
         let score = match (dt.is_finite(), dnt.is_finite()) {
@@ -538,20 +551,13 @@ impl OnlineClusterer {
     /// The classifier's answer for one feature (validated).
     pub fn predict_one(&self, f: &[f32; N_DIMS]) -> Result<FeaturePrediction, CoreError> {
         check_row("f", 0, f)?;
-        Ok(self.predict_lanes(&pad(f)))
+        Ok(self.predict_feature(f))
     }
 
     /// The classifier's answer for each row of `x` (row-major, 13 a row), in parallel over rows.
     pub fn predict(&self, x: &[f32]) -> Result<Vec<FeaturePrediction>, CoreError> {
         check_matrix("X", x)?;
-        Ok(x.par_chunks_exact(N_DIMS)
-            .with_min_len(256)
-            .map(|row| {
-                let mut f = [0.0; LANES];
-                f[..N_DIMS].copy_from_slice(row);
-                self.predict_lanes(&f)
-            })
-            .collect())
+        Ok(x.par_chunks_exact(N_DIMS).with_min_len(256).map(|row| self.predict_feature(as_feature(row))).collect())
     }
 
     /// Equation 1 for cells `0..n_cells`: `cells[i]` is the cell of row `i` of `x` (a negative
@@ -569,6 +575,13 @@ impl OnlineClusterer {
         let predictions = self.predict(x)?;
         Ok(vote_cells(&predictions, cells, n_cells, self.config.vote_threshold))
     }
+}
+
+/// A row of exactly 13 values as a feature.
+#[inline]
+fn as_feature(row: &[f32]) -> &[f32; N_DIMS] {
+    // chunks_exact(N_DIMS) guarantees the length.
+    row.try_into().unwrap_or(&[0.0; N_DIMS])
 }
 
 /// Equation 1 given per-feature predictions (see [`OnlineClusterer::classify_cells`]); cell ids

@@ -1,3 +1,4 @@
 //! Features computed from range images.
 
 pub mod traversability;
+pub mod patches;
