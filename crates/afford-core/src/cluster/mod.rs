@@ -258,8 +258,8 @@ pub struct CellVote {
 pub fn chi_square(f: &[f32; N_DIMS], c: &[f32; N_DIMS], weight: f32) -> f32 {
     let w = ClusterConfig { weight, ..ClusterConfig::default() }.dim_weights();
     let mut acc = 0.0f32;
-    for j in 0..N_DIMS {
-        acc += term(f[j], c[j], w[j]);
+    for ((&a, &b), &wj) in f.iter().zip(c).zip(&w) {
+        acc += term(a, b, wj);
     }
     acc
 }
@@ -286,7 +286,7 @@ fn check_row(name: &str, row_index: usize, row: &[f32]) -> Result<(), CoreError>
 
 /// Checks that `x` holds whole rows of 13 and returns the number of rows.
 fn check_matrix(name: &str, x: &[f32]) -> Result<usize, CoreError> {
-    if x.len() % N_DIMS != 0 {
+    if !x.len().is_multiple_of(N_DIMS) {
         return Err(CoreError::Shape { name: name.into(), got: format!("({},)", x.len()), expected: format!("(n * {N_DIMS},)") });
     }
     let n = x.len() / N_DIMS;
@@ -391,10 +391,8 @@ impl OnlineClusterer {
     fn block_distances(&self, f: &[f32; N_DIMS], start: usize, out: &mut [f32]) {
         let n = out.len();
         out.fill(0.0);
-        for j in 0..N_DIMS {
-            let (fj, wj) = (f[j], self.weights[j]);
-            let column = &self.columns[j][start..start + n];
-            for (acc, &c) in out.iter_mut().zip(column) {
+        for ((&fj, &wj), column) in f.iter().zip(&self.weights).zip(&self.columns) {
+            for (acc, &c) in out.iter_mut().zip(&column[start..start + n]) {
                 *acc += term(fj, c, wj);
             }
         }

@@ -497,8 +497,8 @@ mod tests {
                 counts[bins[r * w + c] as usize] += 1;
             }
         }
-        for b in 0..8 {
-            assert_eq!(out.features[4][5 + b], counts[b] as f32 / 144.0);
+        for (b, &count) in counts.iter().enumerate() {
+            assert_eq!(out.features[4][5 + b], count as f32 / 144.0);
         }
     }
 

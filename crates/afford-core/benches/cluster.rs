@@ -1,0 +1,85 @@
+//! On-line clusterer speed (seed 003, Algorithm 1): feature updates per second on one core, and
+//! prediction. `cargo bench -p afford-core --bench cluster`
+//!
+//! The stream mimics patch features: six terrain "classes" (a height-histogram and a
+//! texture-histogram prototype each), jittered per patch and sampled with 144 pixels per
+//! histogram like a real 12 x 12 patch, labelled by class.
+//! Before timing, the model has seen 50,000 features, so it works at its steady-state size; each
+//! iteration then feeds 100,000 further features (or predicts them).
+
+use afford_core::cluster::{ClusterConfig, OnlineClusterer, N_DIMS};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+
+/// xorshift64: a tiny deterministic generator for the bench data.
+struct Rng(u64);
+
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+
+    /// A histogram of 144 pixels drawn from `p` jittered by a factor in [0.5, 1.5) per bin.
+    fn patch_histogram(&mut self, p: &[f32]) -> Vec<f32> {
+        let jittered: Vec<f32> = p.iter().map(|&v| v * (0.5 + self.next()) + 0.005).collect();
+        let total: f32 = jittered.iter().sum();
+        let mut counts = vec![0.0f32; p.len()];
+        for _ in 0..144 {
+            let mut u = self.next() * total;
+            let mut k = 0;
+            while k + 1 < p.len() && u >= jittered[k] {
+                u -= jittered[k];
+                k += 1;
+            }
+            counts[k] += 1.0;
+        }
+        counts.iter().map(|c| c / 144.0).collect()
+    }
+}
+
+fn stream(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
+    let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let prototypes: Vec<([f32; 5], [f32; 8], bool)> = vec![
+        ([0.9, 0.1, 0.0, 0.0, 0.0], [0.3, 0.3, 0.1, 0.1, 0.05, 0.05, 0.05, 0.05], true), // ground
+        ([0.1, 0.1, 0.2, 0.3, 0.3], [0.05, 0.05, 0.1, 0.3, 0.1, 0.3, 0.05, 0.05], true), // tall grass
+        ([0.1, 0.1, 0.2, 0.3, 0.3], [0.05, 0.1, 0.1, 0.25, 0.1, 0.3, 0.05, 0.05], false), // dense grass
+        ([0.3, 0.2, 0.5, 0.0, 0.0], [0.4, 0.1, 0.3, 0.05, 0.05, 0.05, 0.03, 0.02], false), // log
+        ([0.1, 0.0, 0.1, 0.2, 0.6], [0.1, 0.5, 0.05, 0.2, 0.05, 0.05, 0.03, 0.02], false), // tree
+        ([0.6, 0.3, 0.1, 0.0, 0.0], [0.2, 0.2, 0.2, 0.1, 0.1, 0.1, 0.05, 0.05], true), // rough ground
+    ];
+    let mut x = Vec::with_capacity(n * N_DIMS);
+    let mut y = Vec::with_capacity(n);
+    for _ in 0..n {
+        let k = ((rng.next() * prototypes.len() as f32) as usize).min(prototypes.len() - 1);
+        let (h, t, label) = &prototypes[k];
+        x.extend(rng.patch_histogram(h));
+        x.extend(rng.patch_histogram(t));
+        y.push(*label);
+    }
+    (x, y)
+}
+
+fn bench_cluster(c: &mut Criterion) {
+    let (warm_x, warm_y) = stream(50_000, 1);
+    let (x, y) = stream(100_000, 2);
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
+    for max_clusters in [50, 100, 200, 400] {
+        let config = ClusterConfig { max_clusters, ..ClusterConfig::default() };
+        let mut warm = OnlineClusterer::new(config).expect("config");
+        warm.partial_fit(&warm_x, &warm_y).expect("valid");
+        let mut group = c.benchmark_group(format!("cluster/max_clusters_{max_clusters}"));
+        group.throughput(Throughput::Elements(y.len() as u64));
+        group.sample_size(10);
+        group.bench_function("partial_fit_100k", |b| {
+            b.iter_batched(|| warm.clone(), |mut m| m.partial_fit(&x, &y).expect("valid"), criterion::BatchSize::LargeInput)
+        });
+        group.bench_function("predict_100k_1_thread", |b| b.iter(|| one.install(|| warm.predict(&x).expect("valid"))));
+        group.finish();
+        eprintln!("max_clusters {max_clusters}: {} clusters after warm-up, radius {}", warm.n_clusters(), warm.radius());
+    }
+}
+
+criterion_group!(benches, bench_cluster);
+criterion_main!(benches);
