@@ -13,7 +13,9 @@ __all__ = [
     "FEATURE_GROUPS",
     "GRID_COLS",
     "GRID_ROWS",
+    "LAWS_MASK_NAMES",
     "N_FEATURES",
+    "OnlineClusterer",
     "RangeImage",
     "Scanner",
     "Scene",
@@ -23,6 +25,9 @@ __all__ = [
     "collect_traversability",
     "feature_layout",
     "feature_names",
+    "laws_masks",
+    "laws_responses",
+    "patch_features",
     "random_traversability_objects",
     "traversability_features",
 ]
@@ -189,3 +194,67 @@ def collect_traversability(
     max_distance_m: float = 2.0,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+
+# Seed 003: the on-line clusterer and patch features (crates/afford-py/src/cluster.rs).
+LAWS_MASK_NAMES: Final[list[str]]
+
+@final
+class OnlineClusterer:
+    def __new__(
+        cls,
+        *,
+        radius: float = 0.05,
+        max_clusters: int = 1000,
+        weight: float = 0.7,
+        ratio_threshold: float = 1.0,
+        vote_threshold: float = 0.5,
+        unknown_radius: float | None = None,
+    ) -> OnlineClusterer: ...
+    @staticmethod
+    def from_state(
+        centers: NDArray[np.float32],
+        traversable: NDArray[np.bool_],
+        counts: NDArray[np.uint32],
+        *,
+        current_radius: float,
+        n_seen: int,
+        radius: float = 0.05,
+        max_clusters: int = 1000,
+        weight: float = 0.7,
+        ratio_threshold: float = 1.0,
+        vote_threshold: float = 0.5,
+        unknown_radius: float | None = None,
+    ) -> OnlineClusterer: ...
+    def partial_fit(self, x: NDArray[np.float32], traversable: NDArray[np.bool_]) -> int: ...
+    def predict(
+        self, x: NDArray[np.float32], *, threads: int | None = None
+    ) -> tuple[NDArray[np.int8], NDArray[np.float32], NDArray[np.float32], NDArray[np.float32]]: ...
+    def classify_cells(
+        self, x: NDArray[np.float32], cells: NDArray[np.int64], n_cells: int, *, threads: int | None = None
+    ) -> tuple[NDArray[np.int8], NDArray[np.uint32], NDArray[np.uint32], NDArray[np.uint32]]: ...
+    @property
+    def current_radius(self) -> float: ...
+    @property
+    def n_clusters(self) -> int: ...
+    @property
+    def n_seen(self) -> int: ...
+    @property
+    def centers(self) -> NDArray[np.float32]: ...
+    @property
+    def traversable(self) -> NDArray[np.bool_]: ...
+    @property
+    def counts(self) -> NDArray[np.uint32]: ...
+
+def patch_features(
+    points: NDArray[np.float32],
+    valid: NDArray[np.bool_],
+    grey: NDArray[np.float32],
+    heights: NDArray[np.float32] | None = None,
+    *,
+    patch_size: int = 12,
+    min_valid_fraction: float = 0.5,
+    height_edges_m: tuple[float, float, float, float] = ...,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
+def laws_responses(grey: NDArray[np.float32]) -> NDArray[np.float32]: ...
+def laws_masks() -> NDArray[np.float32]: ...

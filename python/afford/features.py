@@ -1,4 +1,5 @@
-"""Traversability features of seed 000 (Ugur & Sahin, section 4.1).
+"""Traversability features of seed 000 (Ugur & Sahin, section 4.1), and the 13-D patch
+features of seed 003 (Kim et al., section III-F; :func:`patches`, at the end of this module).
 
 From a range image (the standard is 720 x 720):
 
@@ -29,6 +30,7 @@ e.g. ``r12c15_dist_min`` or ``r12c15_phi_b07``.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
 from functools import lru_cache
 from typing import Any
 
@@ -36,6 +38,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from afford import _core, _validate
+from afford import exceptions as afford_exceptions
 from afford.scanner import RangeImage
 
 __all__ = [
@@ -43,8 +46,13 @@ __all__ = [
     "FEATURE_GROUPS",
     "GRID_COLS",
     "GRID_ROWS",
+    "LAWS_MASK_NAMES",
     "N_FEATURES",
+    "PatchFeatures",
     "feature_index",
+    "laws_masks",
+    "laws_responses",
+    "patches",
     "traversability",
     "traversability_layout",
 ]
@@ -144,3 +152,133 @@ def traversability_layout() -> NDArray[Any]:
     ['r00c00_dist_min', 'r00c00_phi_b07', 'r29c29_theta_b17']
     """
     return _layout()
+
+
+# --- Seed 003: patch features (Kim et al., section III-F) -------------------------------------
+
+LAWS_MASK_NAMES: tuple[str, ...] = tuple(_core.LAWS_MASK_NAMES)
+"""The eight Laws masks in texture-bin order: ``L5E5, E5L5, L5S5, S5L5, L5W5, W5L5, L5R5, R5L5``."""
+
+
+@dataclass(frozen=True)
+class PatchFeatures:
+    """The 13-D features of the kept patches of one image, in row-major patch order."""
+
+    features: NDArray[np.float32]
+    """``(K, 13)``: the 5-bin height histogram, then the 8-bin Laws-texture histogram."""
+    centers_xy: NDArray[np.float32]
+    """``(K, 2)``: mean ``(x, y)`` of each patch's valid points (m), to find its local-map cell."""
+    rows: NDArray[np.int32]
+    """``(K,)``: patch row in the grid (0 at the top)."""
+    cols: NDArray[np.int32]
+    """``(K,)``: patch column in the grid (0 at the left)."""
+    valid_fraction: NDArray[np.float32]
+    """``(K,)``: fraction of the patch's pixels with a range return (> ``min_valid_fraction``)."""
+    grid_shape: tuple[int, int]
+    """``(rows, cols)`` of the whole grid: ``(16, 21)`` at 192 x 256."""
+    grid_offset: tuple[int, int]
+    """Pixel ``(row, col)`` of the top-left corner of patch ``(0, 0)``: ``(0, 2)`` at 192 x 256."""
+
+
+def _image(name: str, value: ArrayLike, dtype: type, shape: tuple[int, ...] | None) -> NDArray[Any]:
+    array = np.asarray(value)
+    if dtype is np.bool_:
+        if array.dtype != np.bool_:
+            raise TypeError(f"{name} must be a boolean array, got dtype {array.dtype}")
+    else:
+        array = _validate.real_array(name, array)
+    if shape is not None and array.shape != shape:
+        raise afford_exceptions.ShapeError(f"{name} has shape {array.shape}, expected {shape}")
+    return np.ascontiguousarray(array, dtype=dtype)
+
+
+def patches(
+    points: ArrayLike,
+    valid: ArrayLike,
+    grey: ArrayLike,
+    *,
+    heights: ArrayLike | None = None,
+    patch_size: int = 12,
+    min_valid_fraction: float = 0.5,
+    height_edges_m: tuple[float, float, float, float] = (0.05, 0.15, 0.30, 0.60),
+) -> PatchFeatures:
+    """The 13-D patch features of seed 003 (Kim et al., section III-F) of one camera frame.
+
+    The image is cut into a centred grid of ``patch_size`` x ``patch_size`` patches
+    (``H // p`` x ``W // p``; 192 x 256 gives 16 x 21 = 336 patches, columns 2..254). A patch is
+    kept iff strictly more than ``min_valid_fraction`` of its pixels are valid. Its features are
+    a 5-bin histogram of the valid pixels' heights (bin edges ``height_edges_m``: below 0.05 m,
+    0.05-0.15, 0.15-0.30, 0.30-0.60, 0.60 m and above) and an 8-bin histogram, over all its
+    pixels, of the Laws mask with the largest absolute response (:data:`LAWS_MASK_NAMES`; the
+    unit-norm masks are convolved over the whole grey image with reflected borders, as
+    ``scipy.ndimage.convolve(grey, mask, mode="reflect")``), each normalised to sum 1. The full
+    definition is in the Rust module ``afford_core::features::patches``.
+
+    Parameters
+    ----------
+    points : array_like of float, shape (H, W, 3)
+        Per-pixel ``(x, y, z)`` in metres in the robot or world frame (z up); ignored (may be
+        NaN) where ``valid`` is False.
+    valid : array_like of bool, shape (H, W)
+        True where the range sensor returned a point.
+    grey : array_like of float, shape (H, W)
+        Grey levels (the camera gives ``[0, 1]``), finite everywhere.
+    heights : array_like of float, shape (H, W), optional
+        Heights (m) to histogram instead of ``points[..., 2]``, e.g. above the local ground plane.
+    patch_size, min_valid_fraction, height_edges_m
+        The paper's 12, 0.5 and afford's bin edges.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        Non-finite grey levels, or points / heights where valid (naming the pixel); bad parameters.
+    afford.ShapeError
+        Arrays of mismatched shapes.
+
+    Examples
+    --------
+    >>> import numpy as np, afford
+    >>> h, w = 192, 256
+    >>> points = np.zeros((h, w, 3), np.float32); valid = np.ones((h, w), bool)
+    >>> grey = np.random.default_rng(0).random((h, w), dtype=np.float32)
+    >>> out = afford.features.patches(points, valid, grey)
+    >>> out.features.shape, out.grid_shape, out.grid_offset
+    ((336, 13), (16, 21), (0, 2))
+    """
+    pts = _image("points", points, np.float32, None)
+    if pts.ndim != 3 or pts.shape[2] != 3:
+        raise afford_exceptions.ShapeError(f"points has shape {pts.shape}, expected (H, W, 3)")
+    hw = (pts.shape[0], pts.shape[1])
+    mask = _image("valid", valid, np.bool_, hw)
+    grey_array = _image("grey", grey, np.float32, hw)
+    height_array = None if heights is None else _image("heights", heights, np.float32, hw)
+    edges = _validate.real_array("height_edges_m", height_edges_m)
+    if edges.shape != (4,):
+        raise afford_exceptions.ShapeError(f"height_edges_m has shape {edges.shape}, expected (4,)")
+    e0, e1, e2, e3 = (float(v) for v in edges)
+    out = _core.patch_features(
+        pts, mask, grey_array, height_array,
+        patch_size=_validate.integer("patch_size", patch_size, minimum=1),
+        min_valid_fraction=float(min_valid_fraction),
+        height_edges_m=(e0, e1, e2, e3),
+    )
+    rows, cols, row_offset, col_offset = out["grid"]
+    return PatchFeatures(
+        features=out["features"], centers_xy=out["centers_xy"], rows=out["rows"], cols=out["cols"],
+        valid_fraction=out["valid_fraction"], grid_shape=(rows, cols), grid_offset=(row_offset, col_offset),
+    )
+
+
+def laws_masks() -> NDArray[np.float32]:
+    """The eight unit-norm 5 x 5 Laws masks in texture-bin order, shape ``(8, 5, 5)``:
+    ``mask[i] = outer(A, B) / (|A| |B|)`` for the pairs of :data:`LAWS_MASK_NAMES`."""
+    return _core.laws_masks()
+
+
+def laws_responses(grey: ArrayLike) -> NDArray[np.float32]:
+    """The signed responses of the eight masks over a grey image, shape ``(8, H, W)``: equal to
+    ``scipy.ndimage.convolve(grey, laws_masks()[i], mode="reflect")``."""
+    array = _validate.real_array("grey", grey)
+    if array.ndim != 2:
+        raise afford_exceptions.ShapeError(f"grey has shape {array.shape}, expected (H, W)")
+    return _core.laws_responses(np.ascontiguousarray(array, dtype=np.float32))

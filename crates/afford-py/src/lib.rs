@@ -3,6 +3,7 @@
 //! ([`errors`]). No algorithm lives here; the documented public API is the `afford` package,
 //! which wraps these classes.
 
+mod cluster;
 mod errors;
 mod features;
 mod scanner;
@@ -21,6 +22,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scanner::PyScanner>()?;
     m.add_class::<scanner::PyRangeImage>()?;
     features::register(m)?;
+    cluster::register(m)?;
     sim::register(m)?;
     Ok(())
 }

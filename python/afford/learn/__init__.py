@@ -17,11 +17,13 @@ from afford.learn.protocol import (
     load,
     split_episodes,
 )
+from afford.learn.online import OnlineTraversability
 from afford.learn.relief import ReliefF
 
 __all__ = [
     "K_GRID",
     "ActionModel",
+    "OnlineTraversability",
     "ProtocolConfig",
     "ReliefF",
     "Splits",

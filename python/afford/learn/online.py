@@ -1,0 +1,292 @@
+"""The on-line traversability classifier of seed 003 (Kim et al., sections III-D and III-E).
+
+A scikit-learn style wrapper of the Rust kernel ``afford_core::cluster`` (Algorithm 1, the
+weighted chi-square distance, equations 1 and 2). Reading of the paper, in short (the Rust module
+documentation gives it line by line):
+
+* **Features** are the 13-D patch vectors of :func:`afford.features.patches`: 5 height bins
+  (columns 0..5) then 8 Laws-texture bins (columns 5..13), each summing to 1.
+* **Distance** ``D(f, c) = w * chi2(texture) + (1 - w) * chi2(height)`` with
+  ``chi2(a, b) = sum (a_j - b_j)^2 / (2 (a_j + b_j))``: the weight ``w`` (0.7) goes to the eight
+  appearance bins, as the paper's sum over eight terms and its sentence ("the appearance features
+  have more discriminative characteristics") say. ``D`` is in ``[0, 1]``.
+* **Algorithm 1** per feature, in row order: no cluster -> new centre (step 1); nearest centre
+  (over both labels) within ``r`` and the same label -> running-mean update (step 3); within
+  ``r`` and the other label -> its count drops by one, and the cluster goes at zero (step 4);
+  farther than ``r`` -> new centre (step 5), unless the count has reached ``max_clusters``:
+  then ``r`` doubles until the feature is within ``r`` (step 2), so memory never exceeds the cap.
+* **Prediction** (equation 2): with ``d_T``, ``d_NT`` the distances to the nearest traversable
+  and non-traversable centres, a feature is *unknown* (-1) when both exceed the unknown radius
+  (``unknown_radius``, default: the current ``r``), else traversable (1) iff
+  ``d_NT >= ratio_threshold * d_T``, else non-traversable (0).
+  :meth:`~OnlineTraversability.decision_function` is ``(d_NT - d_T) / (d_NT + d_T)`` in
+  ``[-1, 1]``, a monotone function of the ratio: use it for ROC curves.
+* **Cells** (equation 1): ``H(g) = 1`` iff the fraction of a cell's known features predicted
+  traversable is ``>= vote_threshold``; unknown features abstain, and a cell with no known
+  feature is unknown (-1).
+"""
+
+from __future__ import annotations
+
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+from sklearn.base import BaseEstimator
+from sklearn.utils.validation import check_is_fitted, validate_data
+
+from afford import _core, _validate
+from afford.exceptions import InvalidParameterError, ShapeError
+
+__all__ = ["N_FEATURES", "NON_TRAVERSABLE", "TRAVERSABLE", "UNKNOWN", "OnlineTraversability"]
+
+N_FEATURES = 13
+"""Columns of a feature matrix: 5 height bins, then 8 texture bins."""
+TRAVERSABLE = 1
+"""Prediction code: traversable (``h(f) = 1``)."""
+NON_TRAVERSABLE = 0
+"""Prediction code: non-traversable (``h(f) = 0``)."""
+UNKNOWN = -1
+"""Prediction code: far from every cluster (or a cell without a known feature)."""
+
+
+def _labels(y: ArrayLike, n: int) -> NDArray[np.bool_]:
+    array = np.asarray(y)
+    if array.ndim != 1 or array.shape[0] != n:
+        raise ShapeError(f"y has shape {array.shape}, expected ({n},) to match X")
+    if array.dtype == np.bool_:
+        return np.ascontiguousarray(array)
+    if array.dtype.kind not in "iuf":
+        raise TypeError(f"y must hold 0/1 or bool labels, got dtype {array.dtype}")
+    bad = ~np.isin(array, (0, 1))
+    if bad.any():
+        i = int(np.flatnonzero(bad)[0])
+        raise InvalidParameterError(f"invalid y[{i}] = {array[i]!r}: must be 0 (non-traversable) or 1 (traversable)")
+    return np.ascontiguousarray(array == 1)
+
+
+class OnlineTraversability(BaseEstimator):  # type: ignore[misc]
+    """On-line chi-square clusterer and majority-vote cell classifier (seed 003, Algorithm 1).
+
+    Parameters
+    ----------
+    radius : float, default 0.05
+        Initial cluster radius ``r`` (the paper's 0.05); doubles whenever a feature would
+        otherwise add a cluster beyond ``max_clusters``.
+    max_clusters : int, default 1000
+        Cap on the number of clusters of both labels together (finite memory).
+    weight : float, default 0.7
+        ``w`` of the distance: the weight of the 8 texture bins; the 5 height bins get ``1 - w``.
+    ratio_threshold : float, default 1.0
+        ``theta'`` of equation 2: traversable iff ``d_NT / d_T >= ratio_threshold``.
+    vote_threshold : float, default 0.5
+        ``theta`` of equation 1: a cell is traversable iff at least this fraction of its known
+        features is.
+    unknown_radius : float, optional
+        A feature farther than this from every cluster is unknown; default: the current radius.
+    threads : int, optional
+        Predict on a rayon pool of exactly this many threads (training is sequential).
+
+    Attributes
+    ----------
+    cluster_centers_ : ndarray of float32, shape (n_clusters, 13)
+    cluster_traversable_ : ndarray of bool, shape (n_clusters,)
+    cluster_counts_ : ndarray of uint32, shape (n_clusters,)
+    radius_ : float
+        The current radius (``radius`` times a power of two).
+    n_clusters_ : int
+    n_seen_ : int
+        Features given to :meth:`partial_fit` so far.
+    classes_ : ndarray
+        ``[0, 1]``.
+    n_features_in_ : int
+        13.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from afford.learn import OnlineTraversability
+    >>> ground = np.r_[[1, 0, 0, 0, 0], [1, 0, 0, 0, 0, 0, 0, 0]]
+    >>> trunk = np.r_[[0, 0, 0, 0, 1], [0, 0, 0, 1, 0, 0, 0, 0]]
+    >>> model = OnlineTraversability().partial_fit([ground, trunk], [1, 0])
+    >>> model.predict([ground, trunk, np.r_[[0.5, 0.5, 0, 0, 0], [0, 0, 0, 0, 0, 0, 0, 1]]]).tolist()
+    [1, 0, -1]
+    >>> model.predict_cells([ground, ground, trunk], cells=[0, 0, 2], n_cells=4).tolist()
+    [1, -1, 0, -1]
+    """
+
+    def __init__(
+        self,
+        radius: float = 0.05,
+        max_clusters: int = 1000,
+        weight: float = 0.7,
+        ratio_threshold: float = 1.0,
+        vote_threshold: float = 0.5,
+        unknown_radius: float | None = None,
+        threads: int | None = None,
+    ) -> None:
+        self.radius = radius
+        self.max_clusters = max_clusters
+        self.weight = weight
+        self.ratio_threshold = ratio_threshold
+        self.vote_threshold = vote_threshold
+        self.unknown_radius = unknown_radius
+        self.threads = threads
+
+    def _config(self) -> dict[str, Any]:
+        def real(name: str) -> float:
+            value = getattr(self, name)
+            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
+                raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
+            return float(value)
+
+        return {
+            "radius": real("radius"),
+            "max_clusters": _validate.integer("max_clusters", self.max_clusters, minimum=1),
+            "weight": real("weight"),
+            "ratio_threshold": real("ratio_threshold"),
+            "vote_threshold": real("vote_threshold"),
+            "unknown_radius": None if self.unknown_radius is None else real("unknown_radius"),
+        }
+
+    def _X(self, X: ArrayLike, *, reset: bool) -> NDArray[np.float32]:
+        # NaN and negative values are checked by the core, which names the row and column.
+        array = validate_data(self, X, dtype=np.float32, ensure_all_finite=False, reset=reset, ensure_min_samples=0)
+        if array.shape[1] != N_FEATURES:
+            raise ShapeError(f"X has shape {array.shape}, expected (n, {N_FEATURES}): 5 height bins then 8 texture bins")
+        return np.ascontiguousarray(array, dtype=np.float32)
+
+    def partial_fit(self, X: ArrayLike, y: ArrayLike) -> OnlineTraversability:
+        """Algorithm 1 over the rows of ``X`` in order, with labels ``y`` (1 or True: traversable,
+        0 or False: non-traversable). The first call starts an empty model. On an error the model
+        is unchanged.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            NaN, infinite or negative features (naming ``X[i, j]``), labels other than 0/1, bad
+            parameters.
+        afford.ShapeError
+            ``X`` not ``(n, 13)`` or ``y`` not ``(n,)``.
+        """
+        first = not hasattr(self, "_model")
+        if first:
+            model = _core.OnlineClusterer(**self._config())
+        x = self._X(X, reset=first)
+        labels = _labels(y, x.shape[0])
+        if first:
+            self._model = model
+            self.classes_ = np.array([NON_TRAVERSABLE, TRAVERSABLE])
+        self._model.partial_fit(x, labels)
+        return self
+
+    def fit(self, X: ArrayLike, y: ArrayLike) -> OnlineTraversability:
+        """Forgets everything, then :meth:`partial_fit`."""
+        if hasattr(self, "_model"):
+            del self._model
+        return self.partial_fit(X, y)
+
+    def _predict_all(self, X: ArrayLike) -> tuple[NDArray[np.int8], NDArray[np.float32], NDArray[np.float32], NDArray[np.float32]]:
+        check_is_fitted(self, "_model")
+        labels, scores, d_t, d_nt = self._model.predict(self._X(X, reset=False), threads=_validate.threads(self.threads))
+        return labels, scores, d_t, d_nt
+
+    def predict(self, X: ArrayLike) -> NDArray[np.int8]:
+        """Per row: 1 traversable, 0 non-traversable, -1 unknown (equation 2)."""
+        return self._predict_all(X)[0]
+
+    def decision_function(self, X: ArrayLike) -> NDArray[np.float64]:
+        """Per row ``(d_NT - d_T) / (d_NT + d_T)`` in ``[-1, 1]``: higher is more traversable
+        (+1: only traversable clusters exist; -1: only non-traversable ones; 0: no cluster)."""
+        return self._predict_all(X)[1].astype(np.float64)
+
+    def distances(self, X: ArrayLike) -> tuple[NDArray[np.float32], NDArray[np.float32]]:
+        """``(d_T, d_NT)``: per row, the distance to the nearest traversable and non-traversable
+        centre (``inf`` when there is none)."""
+        _, _, d_t, d_nt = self._predict_all(X)
+        return d_t, d_nt
+
+    def cell_votes(self, X: ArrayLike, cells: ArrayLike, n_cells: int | None = None) -> dict[str, NDArray[Any]]:
+        """Equation 1 with its counts: ``label`` (int8, 1 / 0 / -1), ``n_traversable``,
+        ``n_known`` and ``n_features`` (uint32), each of shape ``(n_cells,)``.
+
+        ``cells[i]`` is the local-map cell of row ``i`` (a flat index ``< n_cells``; negative: the
+        row is outside the map and ignored). ``n_cells`` defaults to ``max(cells) + 1``.
+        """
+        check_is_fitted(self, "_model")
+        x = self._X(X, reset=False)
+        ids = np.asarray(cells)
+        if ids.ndim != 1 or ids.shape[0] != x.shape[0]:
+            raise ShapeError(f"cells has shape {ids.shape}, expected ({x.shape[0]},) to match X")
+        if ids.size and ids.dtype.kind not in "iu":
+            raise TypeError(f"cells must hold integer cell ids, got dtype {ids.dtype}")
+        ids = np.ascontiguousarray(ids, dtype=np.int64)
+        if n_cells is None:
+            n_cells = int(ids.max()) + 1 if ids.size and ids.max() >= 0 else 0
+        n = _validate.integer("n_cells", n_cells)
+        label, n_t, n_known, n_features = self._model.classify_cells(x, ids, n, threads=_validate.threads(self.threads))
+        return {"label": label, "n_traversable": n_t, "n_known": n_known, "n_features": n_features}
+
+    def predict_cells(self, X: ArrayLike, cells: ArrayLike, n_cells: int | None = None) -> NDArray[np.int8]:
+        """``H(g)`` of equation 1 per cell ``0..n_cells``: 1 traversable, 0 non-traversable,
+        -1 unknown (no known feature in the cell). See :meth:`cell_votes`."""
+        return self.cell_votes(X, cells, n_cells)["label"]
+
+    @property
+    def cluster_centers_(self) -> NDArray[np.float32]:
+        check_is_fitted(self, "_model")
+        centers: NDArray[np.float32] = self._model.centers
+        return centers
+
+    @property
+    def cluster_traversable_(self) -> NDArray[np.bool_]:
+        check_is_fitted(self, "_model")
+        traversable: NDArray[np.bool_] = self._model.traversable
+        return traversable
+
+    @property
+    def cluster_counts_(self) -> NDArray[np.uint32]:
+        check_is_fitted(self, "_model")
+        counts: NDArray[np.uint32] = self._model.counts
+        return counts
+
+    @property
+    def radius_(self) -> float:
+        check_is_fitted(self, "_model")
+        return float(self._model.current_radius)
+
+    @property
+    def n_clusters_(self) -> int:
+        check_is_fitted(self, "_model")
+        return int(self._model.n_clusters)
+
+    @property
+    def n_seen_(self) -> int:
+        check_is_fitted(self, "_model")
+        return int(self._model.n_seen)
+
+    def __sklearn_is_fitted__(self) -> bool:
+        return hasattr(self, "_model")
+
+    def __getstate__(self) -> dict[str, Any]:
+        state = dict(self.__dict__)
+        model = state.pop("_model", None)
+        if model is not None:
+            state["_model_state"] = {
+                "centers": model.centers,
+                "traversable": model.traversable,
+                "counts": model.counts,
+                "current_radius": float(model.current_radius),
+                "n_seen": int(model.n_seen),
+            }
+        return state
+
+    def __setstate__(self, state: dict[str, Any]) -> None:
+        state = dict(state)
+        saved = state.pop("_model_state", None)
+        self.__dict__.update(state)
+        if saved is not None:
+            self._model = _core.OnlineClusterer.from_state(
+                saved["centers"], saved["traversable"], saved["counts"],
+                current_radius=saved["current_radius"], n_seen=saved["n_seen"], **self._config(),
+            )
