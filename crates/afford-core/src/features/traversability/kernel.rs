@@ -150,6 +150,8 @@ struct Grid {
     cell_cols: usize,
     /// The directions of the downscaled pixels.
     directions: Arc<Directions>,
+    /// `frequency[k] = k / (cell_rows * cell_cols)`, the histogram value of `k` normals.
+    frequency: Vec<f32>,
 }
 
 /// Pitch and yaw of the downscaled pixels of one scanner geometry.
@@ -233,11 +235,14 @@ impl Grid {
                 });
             }
         }
+        let (cell_rows, cell_cols) = (h / (2 * GRID_ROWS), w / (2 * GRID_COLS));
+        let n_pixels = cell_rows * cell_cols;
         Ok(Grid {
             width: w,
-            cell_rows: h / (2 * GRID_ROWS),
-            cell_cols: w / (2 * GRID_COLS),
+            cell_rows,
+            cell_cols,
             directions: Directions::of(&config),
+            frequency: (0..=n_pixels).map(|k| k as f32 / n_pixels as f32).collect(),
         })
     }
 
@@ -340,11 +345,12 @@ impl Grid {
                 }
             }
         }
-        let n_pixels = n_pixels as f32;
+        // Each count is at most the cell's pixels, so it indexes the frequencies.
+        let frequency = |count: u32| self.frequency.get(count as usize).copied().unwrap_or(1.0);
+        let [(phi0, theta0), (phi1, theta1)] = &histograms;
         for b in 0..N_BINS {
-            let [(phi0, theta0), (phi1, theta1)] = &histograms;
-            out[PHI_OFFSET + b] = (phi0[b] + phi1[b]) as f32 / n_pixels;
-            out[THETA_OFFSET + b] = (theta0[b] + theta1[b]) as f32 / n_pixels;
+            out[PHI_OFFSET + b] = frequency(phi0[b] + phi1[b]);
+            out[THETA_OFFSET + b] = frequency(theta0[b] + theta1[b]);
         }
         Ok(())
     }
