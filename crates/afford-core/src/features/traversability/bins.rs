@@ -11,10 +11,9 @@
 //!   `[-pi, pi]`: with `f = n_x / (|n_x| + |n_y|)`, `q = 2 +- (1 - f)` with the sign of `n_y`
 //!   (see [`longitude_key`]).
 //!
-//! A lookup table on `key * 2^m` gives the bin of the table entry nearest the key; the table is
-//! fine enough that edges are more than two entries apart, so at most one edge lies between
-//! the entry and the key, and comparing the key with the two edges of the entry's bin finishes
-//! the job.
+//! A lookup table on `key * 2^m`, rounded, gives the bin of the keys near the key's; the table
+//! is fine enough that edges are more than two entries apart, so at most one edge lies among
+//! the keys of an entry, and one comparison with it finishes the job.
 
 use std::sync::OnceLock;
 
@@ -33,20 +32,20 @@ const TABLE_LEN: usize = 1024;
 /// Adding 2^52 to a number in `[0, 2^51)` leaves its nearest integer in the low mantissa bits.
 const ROUNDING_MAGIC: f64 = 4_503_599_627_370_496.0;
 
-/// One lookup-table entry: the bin of the entry's key and that bin's edges.
+/// One lookup-table entry: the bin of the keys the entry stands for, except that those at or
+/// above `edge` are in the next bin.
 #[derive(Debug, Clone, Copy)]
 struct Entry {
-    /// Lowest key of the bin (`-inf` for bin 0).
-    lower: f64,
-    /// Lowest key of the next bin (`+inf` for the last).
-    upper: f64,
+    /// The one bin edge among the entry's keys, or `+inf` if there is none.
+    edge: f64,
+    /// The bin of the entry's keys below `edge`.
     bin: u32,
 }
 
 /// The edges of one angle, as keys, with the lookup table.
 #[derive(Debug)]
 struct Table {
-    /// Entry `j` is for the key `(j - offset) / scale`.
+    /// Entry `j` stands for the keys that round to `j` in `key * scale + offset`.
     offset: f64,
     scale: f64,
     entries: Box<[Entry; TABLE_LEN]>,
@@ -62,21 +61,36 @@ impl Table {
     /// `inner`: the keys of the 17 inner bin edges, increasing; `lowest`, `highest`: the key
     /// range.
     fn new(inner: &[f64], lowest: f64, highest: f64, scale: f64) -> Self {
-        let mut edges = [f64::INFINITY; N_BINS + 1];
-        edges[0] = f64::NEG_INFINITY;
-        edges[1..N_BINS].copy_from_slice(inner);
         let offset = -(lowest * scale).floor();
         let used = ((highest * scale).floor() + offset) as usize + 1;
-        let entry = |bin: usize| Entry {
-            lower: edges[bin],
-            upper: edges[bin + 1],
-            bin: bin as u32,
-        };
-        let mut entries = Box::new([entry(N_BINS - 1); TABLE_LEN]);
+        let mut entries = Box::new(
+            [Entry {
+                edge: f64::INFINITY,
+                bin: (N_BINS - 1) as u32,
+            }; TABLE_LEN],
+        );
         for (j, e) in entries.iter_mut().enumerate().take(used) {
-            let key = (j as f64 - offset) / scale;
-            *e = entry(inner.iter().filter(|&&b| b <= key).count());
+            // The keys rounding to `j`, widened by a hair: edges are more than two entries
+            // apart, so at most one lies among them.
+            let margin = 1e-9 / scale;
+            let low = (j as f64 - 0.5 - offset) / scale - margin;
+            let high = (j as f64 + 0.5 - offset) / scale + margin;
+            *e = Entry {
+                edge: inner
+                    .iter()
+                    .copied()
+                    .find(|&b| b >= low && b <= high)
+                    .unwrap_or(f64::INFINITY),
+                bin: inner.iter().filter(|&&b| b < low).count() as u32,
+            };
         }
+        #[cfg(test)]
+        let edges = {
+            let mut edges = [f64::INFINITY; N_BINS + 1];
+            edges[0] = f64::NEG_INFINITY;
+            edges[1..N_BINS].copy_from_slice(inner);
+            edges
+        };
         Table {
             offset,
             scale,
@@ -91,12 +105,13 @@ impl Table {
     /// The bin of `key`, in `0..18`; any input is safe, keys within the range are exact.
     #[inline(always)]
     fn bin(&self, key: f64) -> usize {
-        // The entry nearest the key: at most one edge lies between them, so comparing the key
-        // with the edges of the entry's bin corrects it. (NaN reads entry 0.)
-        let j = ((key * self.scale + self.offset + ROUNDING_MAGIC).to_bits() as usize)
+        // Adding the magic number rounds `key * scale + offset` once, to the nearest integer
+        // (`key * scale` is exact: the scale is a power of two), and leaves it in the low bits.
+        // NaN reads entry 0.
+        let j = ((key * self.scale + (self.offset + ROUNDING_MAGIC)).to_bits() as usize)
             & (TABLE_LEN - 1);
         let e = &self.entries[j];
-        (e.bin + u32::from(key >= e.upper) - u32::from(key < e.lower)) as usize
+        (e.bin + u32::from(key >= e.edge)) as usize
     }
 }
 
