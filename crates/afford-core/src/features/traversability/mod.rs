@@ -17,7 +17,11 @@
 //!    the four hit. Its range is the mean of the readings of the children that hit; if none
 //!    hit, the mean of all four readings (misses read `max_range_m`, so such a pixel reads
 //!    `max_range_m`). Where all four hit, which is almost everywhere, this is the paper's plain
-//!    four-pixel mean.
+//!    four-pixel mean. (Why not always the mean of all four: at a silhouette against empty
+//!    space that would put a point between the object and `max_range_m`, where there is no
+//!    surface, and give it a spurious normal; the mean of the hits stays on the surface seen.)
+//!    Sums are in f64, column by column: `(top-left + bottom-left) + (top-right + bottom-right)`,
+//!    a miss adding 0 to the sum of hits.
 //! 3. **Points.** In the *scanner frame* (the robot frame translated to the scanner: x forward,
 //!    y left, z up) downscaled pixel `(R, C)` is the point `p = range * d` with
 //!    `d = (cos(pitch) cos(yaw), cos(pitch) sin(yaw), sin(pitch))`, where
@@ -43,9 +47,9 @@
 //!    `min(17, floor((theta + pi) / (2 pi/18)))` (20 degrees each). So phi bin 17 is
 //!    `[80, 90]` degrees (flat ground: normals point up), bin 9 `[0, 10)` and bin 8 `[-10, 0)`;
 //!    theta bin 0 is `[-180, -160)`, bin 9 `[0, 20)` and bin 17 `[160, 180]`. A vertical
-//!    surface has `phi = 0`, and one facing the scanner squarely from ahead has
-//!    `theta = +-180` degrees: both lie on a bin edge (8 | 9 and 17 | 0), and range noise decides
-//!    the side. The kernel bins without trigonometry, by comparisons with precomputed boundary
+//!    surface has `phi = 0`, and one facing the scanner squarely from ahead (normal along `-x`)
+//!    has `theta = +-180` degrees: both lie on a bin edge (8 | 9 and 17 | 0), where rounding and
+//!    range noise decide the side (a box face seen straight on splits about half and half). The kernel bins without trigonometry, by comparisons with precomputed boundary
 //!    values, which gives the same bins as the formulas except for normals within about 1e-15
 //!    rad of a boundary.
 //! 7. **Features of a cell**, [`FEATURES_PER_CELL`] = 39 values in this order:
@@ -54,6 +58,12 @@
 //!    `theta_b00 .. theta_b17`, the number of normals in each bin divided by the number of
 //!    pixels in the cell (144): frequencies, so a cell without normals gives zeros and a
 //!    histogram sums to at most 1.
+//!
+//! # Computation
+//!
+//! Cells are computed independently on the current rayon pool (in chunks of at least one grid
+//! row), each into its own block of the output, so the result is bit-identical whatever the
+//! thread count. `benches/features.rs` times a 720 x 720 image on one thread and on all cores.
 //!
 //! # Layout
 //!
