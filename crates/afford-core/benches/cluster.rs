@@ -47,7 +47,7 @@ fn stream(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
         ([0.1, 0.1, 0.2, 0.3, 0.3], [0.05, 0.1, 0.1, 0.25, 0.1, 0.3, 0.05, 0.05], false), // dense grass
         ([0.3, 0.2, 0.5, 0.0, 0.0], [0.4, 0.1, 0.3, 0.05, 0.05, 0.05, 0.03, 0.02], false), // log
         ([0.1, 0.0, 0.1, 0.2, 0.6], [0.1, 0.5, 0.05, 0.2, 0.05, 0.05, 0.03, 0.02], false), // tree
-        ([0.6, 0.3, 0.1, 0.0, 0.0], [0.2, 0.2, 0.2, 0.1, 0.1, 0.1, 0.05, 0.05], true), // rough ground
+        ([0.6, 0.3, 0.1, 0.0, 0.0], [0.2, 0.2, 0.2, 0.1, 0.1, 0.1, 0.05, 0.05], true),   // rough ground
     ];
     let mut x = Vec::with_capacity(n * N_DIMS);
     let mut y = Vec::with_capacity(n);
@@ -73,11 +73,19 @@ fn bench_cluster(c: &mut Criterion) {
         group.throughput(Throughput::Elements(y.len() as u64));
         group.sample_size(10);
         group.bench_function("partial_fit_100k", |b| {
-            b.iter_batched(|| warm.clone(), |mut m| m.partial_fit(&x, &y).expect("valid"), criterion::BatchSize::LargeInput)
+            b.iter_batched(
+                || warm.clone(),
+                |mut m| m.partial_fit(&x, &y).expect("valid"),
+                criterion::BatchSize::LargeInput,
+            )
         });
         group.bench_function("predict_100k_1_thread", |b| b.iter(|| one.install(|| warm.predict(&x).expect("valid"))));
         group.finish();
-        eprintln!("max_clusters {max_clusters}: {} clusters after warm-up, radius {}", warm.n_clusters(), warm.radius());
+        eprintln!(
+            "max_clusters {max_clusters}: {} clusters after warm-up, radius {}",
+            warm.n_clusters(),
+            warm.radius()
+        );
     }
 }
 

@@ -13,9 +13,7 @@ fn standard_scan() -> RangeImage {
     let text = include_str!("../../../python/afford/data/standard_scene.json");
     let scene = afford_core::scene::scene_from_json(text).expect("standard scene parses");
     let scanner = Scanner::new(ScannerConfig::default()).expect("default config");
-    scanner
-        .scan(&scene, RobotPose::default(), &ScanOptions::default())
-        .expect("scan")
+    scanner.scan(&scene, RobotPose::default(), &ScanOptions::default()).expect("scan")
 }
 
 fn features(c: &mut Criterion) {
@@ -23,14 +21,9 @@ fn features(c: &mut Criterion) {
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let mut group = c.benchmark_group("traversability_features_720x720");
     for threads in [1, cores] {
-        let pool = rayon::ThreadPoolBuilder::new()
-            .num_threads(threads)
-            .build()
-            .expect("thread pool");
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
         group.bench_function(format!("{threads}_threads"), |b| {
-            pool.install(|| {
-                b.iter(|| traversability_features(black_box(&image), None).expect("features"))
-            })
+            pool.install(|| b.iter(|| traversability_features(black_box(&image), None).expect("features")))
         });
     }
     group.finish();

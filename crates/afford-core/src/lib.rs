@@ -29,8 +29,6 @@ pub use error::CoreError;
 /// The names most users need, in one import.
 pub mod prelude {
     pub use crate::error::CoreError;
-    pub use crate::scanner::{
-        CellSelection, RangeImage, RobotPose, ScanOptions, ScanPath, Scanner, ScannerConfig,
-    };
+    pub use crate::scanner::{CellSelection, RangeImage, RobotPose, ScanOptions, ScanPath, Scanner, ScannerConfig};
     pub use crate::scene::{Scene, SceneObject, Shape};
 }

@@ -10,9 +10,15 @@ fn random_scene(rng: &mut ChaCha8Rng, n: usize) -> Scene {
     let mut objects: Vec<SceneObject> = Vec::new();
     while objects.len() < n {
         let shape = match rng.random_range(0..4) {
-            0 => Shape::Box { size: [rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0)] },
+            0 => Shape::Box {
+                size: [rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0)],
+            },
             1 => Shape::Sphere { radius: rng.random_range(0.03..0.6) },
-            k => Shape::Cylinder { radius: rng.random_range(0.03..0.5), length: rng.random_range(0.05..1.2), lying: k == 3 },
+            k => Shape::Cylinder {
+                radius: rng.random_range(0.03..0.5),
+                length: rng.random_range(0.05..1.2),
+                lying: k == 3,
+            },
         };
         let object = SceneObject::new(
             shape,
@@ -69,7 +75,8 @@ fn fast_equals_reference_on_1000_random_scenes() {
         let config = random_config(&mut rng);
         let n = rng.random_range(0..12);
         let scene = random_scene(&mut rng, n);
-        let pose = RobotPose::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-4.0..4.0));
+        let pose =
+            RobotPose::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-4.0..4.0));
         let scanner = Scanner::new(config).expect("valid config");
         let fast = scanner.scan(&scene, pose, &ScanOptions::default()).expect("fast scan");
         let reference = scanner

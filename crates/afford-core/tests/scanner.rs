@@ -60,9 +60,8 @@ fn a_batch_equals_single_scans_whatever_the_thread_count() {
     let poses = [RobotPose::default(), RobotPose::new(0.2, 0.1, 0.3), RobotPose::new(-0.5, 0.0, -1.0)];
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
     let batch = scanner.scan_batch(&scene, &poses, &ScanOptions::default()).expect("batch");
-    let single: Vec<_> = one.install(|| {
-        poses.iter().map(|&p| scanner.scan(&scene, p, &ScanOptions::default()).expect("scan")).collect()
-    });
+    let single: Vec<_> = one
+        .install(|| poses.iter().map(|&p| scanner.scan(&scene, p, &ScanOptions::default()).expect("scan")).collect());
     assert_eq!(batch, single);
 }
 

@@ -2,9 +2,14 @@
 //! features of seed 003; see `afford.learn.OnlineTraversability` and `afford.features.patches`.
 
 use afford_core::cluster::{Cluster, ClusterConfig, OnlineClusterer, N_DIMS};
-use afford_core::features::patches::{laws_masks, laws_responses, patch_features, PatchConfig, PatchImage, LAWS_MASK_NAMES};
+use afford_core::features::patches::{
+    laws_masks, laws_responses, patch_features, PatchConfig, PatchImage, LAWS_MASK_NAMES,
+};
 use afford_core::CoreError;
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
+use numpy::{
+    PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyReadonlyArray3,
+    PyUntypedArrayMethods,
+};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -41,7 +46,14 @@ pub struct PyOnlineClusterer {
 }
 
 #[allow(clippy::too_many_arguments)] // the documented keywords
-fn config(radius: f32, max_clusters: usize, weight: f32, ratio_threshold: f32, vote_threshold: f32, unknown_radius: Option<f32>) -> ClusterConfig {
+fn config(
+    radius: f32,
+    max_clusters: usize,
+    weight: f32,
+    ratio_threshold: f32,
+    vote_threshold: f32,
+    unknown_radius: Option<f32>,
+) -> ClusterConfig {
     ClusterConfig { radius, max_clusters, weight, ratio_threshold, vote_threshold, unknown_radius }
 }
 
@@ -51,9 +63,23 @@ impl PyOnlineClusterer {
     #[new]
     #[pyo3(signature = (*, radius = 0.05, max_clusters = 1000, weight = 0.7, ratio_threshold = 1.0, vote_threshold = 0.5,
         unknown_radius = None))]
-    fn new(radius: f32, max_clusters: usize, weight: f32, ratio_threshold: f32, vote_threshold: f32, unknown_radius: Option<f32>) -> BindResult<Self> {
+    fn new(
+        radius: f32,
+        max_clusters: usize,
+        weight: f32,
+        ratio_threshold: f32,
+        vote_threshold: f32,
+        unknown_radius: Option<f32>,
+    ) -> BindResult<Self> {
         Ok(PyOnlineClusterer {
-            inner: OnlineClusterer::new(config(radius, max_clusters, weight, ratio_threshold, vote_threshold, unknown_radius))?,
+            inner: OnlineClusterer::new(config(
+                radius,
+                max_clusters,
+                weight,
+                ratio_threshold,
+                vote_threshold,
+                unknown_radius,
+            ))?,
         })
     }
 
@@ -79,7 +105,12 @@ impl PyOnlineClusterer {
         let (t, n) = (slice1("traversable", &traversable)?, slice1("counts", &counts)?);
         let k = c.len() / N_DIMS;
         if t.len() != k || n.len() != k {
-            return Err(shape_error("traversable / counts", &[t.len(), n.len()], &format!("({k},) each, to match centers")).into());
+            return Err(shape_error(
+                "traversable / counts",
+                &[t.len(), n.len()],
+                &format!("({k},) each, to match centers"),
+            )
+            .into());
         }
         let clusters: Vec<Cluster> = (0..k)
             .map(|i| {
@@ -94,7 +125,12 @@ impl PyOnlineClusterer {
 
     /// Algorithm 1 over the rows of `x` ((n, 13) float32) with labels `traversable` ((n,) bool),
     /// in order, GIL released. Returns n.
-    fn partial_fit(&mut self, py: Python<'_>, x: PyReadonlyArray2<'_, f32>, traversable: PyReadonlyArray1<'_, bool>) -> BindResult<usize> {
+    fn partial_fit(
+        &mut self,
+        py: Python<'_>,
+        x: PyReadonlyArray2<'_, f32>,
+        traversable: PyReadonlyArray1<'_, bool>,
+    ) -> BindResult<usize> {
         let (x, y) = (rows13("X", &x)?, slice1("y", &traversable)?);
         let inner = &mut self.inner;
         detached(py, None, || inner.partial_fit(x, y))
@@ -108,7 +144,12 @@ impl PyOnlineClusterer {
         py: Python<'py>,
         x: PyReadonlyArray2<'_, f32>,
         threads: Option<usize>,
-    ) -> BindResult<(Bound<'py, PyArray1<i8>>, Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>, Bound<'py, PyArray1<f32>>)> {
+    ) -> BindResult<(
+        Bound<'py, PyArray1<i8>>,
+        Bound<'py, PyArray1<f32>>,
+        Bound<'py, PyArray1<f32>>,
+        Bound<'py, PyArray1<f32>>,
+    )> {
         let x = rows13("X", &x)?;
         let inner = &self.inner;
         let p = detached(py, threads, || inner.predict(x))?;
@@ -130,7 +171,12 @@ impl PyOnlineClusterer {
         cells: PyReadonlyArray1<'_, i64>,
         n_cells: usize,
         threads: Option<usize>,
-    ) -> BindResult<(Bound<'py, PyArray1<i8>>, Bound<'py, PyArray1<u32>>, Bound<'py, PyArray1<u32>>, Bound<'py, PyArray1<u32>>)> {
+    ) -> BindResult<(
+        Bound<'py, PyArray1<i8>>,
+        Bound<'py, PyArray1<u32>>,
+        Bound<'py, PyArray1<u32>>,
+        Bound<'py, PyArray1<u32>>,
+    )> {
         let (x, cells) = (rows13("X", &x)?, slice1("cells", &cells)?);
         let inner = &self.inner;
         let v = detached(py, threads, || inner.classify_cells(x, cells, n_cells))?;
@@ -228,7 +274,10 @@ pub fn patch_features_py<'py>(
 /// The signed responses of the eight Laws masks over a grey image: (8, H, W) float32.
 #[pyfunction]
 #[pyo3(name = "laws_responses")]
-pub fn laws_responses_py<'py>(py: Python<'py>, grey: PyReadonlyArray2<'_, f32>) -> BindResult<Bound<'py, PyArray3<f32>>> {
+pub fn laws_responses_py<'py>(
+    py: Python<'py>,
+    grey: PyReadonlyArray2<'_, f32>,
+) -> BindResult<Bound<'py, PyArray3<f32>>> {
     let (h, w) = (grey.shape()[0], grey.shape()[1]);
     let g = image("grey", &grey, h, w)?;
     let planes = detached(py, None, || laws_responses(g, h, w))?;

@@ -66,7 +66,8 @@ fn afford_exception(py: Python<'_>, name: &str, message: String) -> PyErr {
         Ok(class) => PyErr::from_type(class, message),
         // The package is broken (exceptions.py missing): say so rather than hide the error.
         Err(import_error) => {
-            let err = PyRuntimeError::new_err(format!("{message} (and afford.exceptions.{name} could not be imported)"));
+            let err =
+                PyRuntimeError::new_err(format!("{message} (and afford.exceptions.{name} could not be imported)"));
             err.set_cause(py, Some(import_error));
             err
         }

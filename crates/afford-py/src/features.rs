@@ -1,8 +1,8 @@
 //! Traversability features (seed 000, section 4.1) and their index layout.
 
 use afford_core::features::traversability::{
-    feature_info, feature_name, traversability_features as core_features, FeatureGroup, FEATURES_PER_CELL, GRID_COLS, GRID_ROWS,
-    N_FEATURES,
+    feature_info, feature_name, traversability_features as core_features, FeatureGroup, FEATURES_PER_CELL, GRID_COLS,
+    GRID_ROWS, N_FEATURES,
 };
 use afford_core::CoreError;
 use numpy::PyArray1;
@@ -13,8 +13,13 @@ use crate::scanner::{cell_selection, PyRangeImage};
 use crate::threads::detached;
 
 /// The groups in the order of the integer codes of [`feature_layout`].
-const GROUPS: [FeatureGroup; 5] =
-    [FeatureGroup::DistanceMin, FeatureGroup::DistanceMax, FeatureGroup::DistanceMean, FeatureGroup::Phi, FeatureGroup::Theta];
+const GROUPS: [FeatureGroup; 5] = [
+    FeatureGroup::DistanceMin,
+    FeatureGroup::DistanceMax,
+    FeatureGroup::DistanceMean,
+    FeatureGroup::Phi,
+    FeatureGroup::Theta,
+];
 
 fn group_code(group: FeatureGroup) -> u8 {
     match group {
@@ -48,9 +53,18 @@ pub fn traversability_features<'py>(
 #[allow(clippy::type_complexity)] // four parallel arrays, documented above
 pub fn feature_layout<'py>(
     py: Python<'py>,
-) -> BindResult<(Bound<'py, PyArray1<u16>>, Bound<'py, PyArray1<u16>>, Bound<'py, PyArray1<u8>>, Bound<'py, PyArray1<u16>>)> {
-    let (mut rows, mut cols, mut groups, mut bins) =
-        (Vec::with_capacity(N_FEATURES), Vec::with_capacity(N_FEATURES), Vec::with_capacity(N_FEATURES), Vec::with_capacity(N_FEATURES));
+) -> BindResult<(
+    Bound<'py, PyArray1<u16>>,
+    Bound<'py, PyArray1<u16>>,
+    Bound<'py, PyArray1<u8>>,
+    Bound<'py, PyArray1<u16>>,
+)> {
+    let (mut rows, mut cols, mut groups, mut bins) = (
+        Vec::with_capacity(N_FEATURES),
+        Vec::with_capacity(N_FEATURES),
+        Vec::with_capacity(N_FEATURES),
+        Vec::with_capacity(N_FEATURES),
+    );
     for index in 0..N_FEATURES {
         let info = feature_info(index).ok_or_else(|| CoreError::invalid("index", index, "has no feature"))?;
         // Grid sizes and bin counts are far below u16::MAX.
@@ -59,7 +73,12 @@ pub fn feature_layout<'py>(
         groups.push(group_code(info.group));
         bins.push(info.bin as u16);
     }
-    Ok((PyArray1::from_vec(py, rows), PyArray1::from_vec(py, cols), PyArray1::from_vec(py, groups), PyArray1::from_vec(py, bins)))
+    Ok((
+        PyArray1::from_vec(py, rows),
+        PyArray1::from_vec(py, cols),
+        PyArray1::from_vec(py, groups),
+        PyArray1::from_vec(py, bins),
+    ))
 }
 
 /// The names of all 35,100 features, e.g. `"r12c15_phi_b07"`.

@@ -191,7 +191,12 @@ pub struct PyRangeImage {
     pub(crate) inner: RangeImage,
 }
 
-fn image_array<'py, T: numpy::Element>(py: Python<'py>, data: Vec<T>, h: usize, w: usize) -> PyResult<Bound<'py, PyArray2<T>>> {
+fn image_array<'py, T: numpy::Element>(
+    py: Python<'py>,
+    data: Vec<T>,
+    h: usize,
+    w: usize,
+) -> PyResult<Bound<'py, PyArray2<T>>> {
     PyArray1::from_vec(py, data).reshape([h, w])
 }
 

@@ -1,7 +1,7 @@
 //! `afford._core.TraversabilityWorld` and batch episode collection (afford-sim).
 
-use afford_core::scene::Scene;
 use afford_core::scanner::{Scanner, ScannerConfig};
+use afford_core::scene::Scene;
 use afford_sim::traversability::{
     collect_episodes, episode_rng, random_objects, ActionOutcome, EpisodeConfig, ObjectKind, TraversabilityWorld,
     ACTIONS,

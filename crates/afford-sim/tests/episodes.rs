@@ -15,7 +15,8 @@ fn same_seed_same_episodes_for_one_and_two_threads() {
     let one = collect_with_threads(1, &ids);
     let two = collect_with_threads(2, &ids);
     assert_eq!(one, two);
-    let bits = |r: &afford_sim::traversability::EpisodeRecord| r.features.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
+    let bits =
+        |r: &afford_sim::traversability::EpisodeRecord| r.features.iter().map(|f| f.to_bits()).collect::<Vec<_>>();
     assert!(one.iter().zip(&two).all(|(a, b)| bits(a) == bits(b)));
     // An episode does not depend on which batch it was collected in.
     let alone = collect_with_threads(2, &[4]);

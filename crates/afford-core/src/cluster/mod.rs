@@ -125,7 +125,14 @@ pub struct ClusterConfig {
 
 impl Default for ClusterConfig {
     fn default() -> Self {
-        ClusterConfig { radius: 0.05, max_clusters: 1000, weight: 0.7, ratio_threshold: 1.0, vote_threshold: 0.5, unknown_radius: None }
+        ClusterConfig {
+            radius: 0.05,
+            max_clusters: 1000,
+            weight: 0.7,
+            ratio_threshold: 1.0,
+            vote_threshold: 0.5,
+            unknown_radius: None,
+        }
     }
 }
 
@@ -278,7 +285,11 @@ pub const MAX_VALUE: f32 = 1.0e4;
 fn check_row(name: &str, row_index: usize, row: &[f32]) -> Result<(), CoreError> {
     for (j, &v) in row.iter().enumerate() {
         if !(0.0..=MAX_VALUE).contains(&v) {
-            return Err(CoreError::invalid(format!("{name}[{row_index}, {j}]"), v, format!("must be finite and in [0, {MAX_VALUE}]")));
+            return Err(CoreError::invalid(
+                format!("{name}[{row_index}, {j}]"),
+                v,
+                format!("must be finite and in [0, {MAX_VALUE}]"),
+            ));
         }
     }
     Ok(())
@@ -287,7 +298,11 @@ fn check_row(name: &str, row_index: usize, row: &[f32]) -> Result<(), CoreError>
 /// Checks that `x` holds whole rows of 13 and returns the number of rows.
 fn check_matrix(name: &str, x: &[f32]) -> Result<usize, CoreError> {
     if !x.len().is_multiple_of(N_DIMS) {
-        return Err(CoreError::Shape { name: name.into(), got: format!("({},)", x.len()), expected: format!("(n * {N_DIMS},)") });
+        return Err(CoreError::Shape {
+            name: name.into(),
+            got: format!("({},)", x.len()),
+            expected: format!("(n * {N_DIMS},)"),
+        });
     }
     let n = x.len() / N_DIMS;
     for (i, row) in x.chunks_exact(N_DIMS).enumerate() {
@@ -328,13 +343,26 @@ impl OnlineClusterer {
 
     /// A clusterer in a saved state: `radius` (the current, possibly doubled, radius), the
     /// clusters in order and the number of features seen so far.
-    pub fn from_state(config: ClusterConfig, radius: f32, clusters: &[Cluster], n_seen: u64) -> Result<Self, CoreError> {
+    pub fn from_state(
+        config: ClusterConfig,
+        radius: f32,
+        clusters: &[Cluster],
+        n_seen: u64,
+    ) -> Result<Self, CoreError> {
         let mut model = OnlineClusterer::new(config)?;
         if !(radius.is_finite() && radius >= config.radius) {
-            return Err(CoreError::invalid("radius_", radius, format!("must be finite and >= radius = {}", config.radius)));
+            return Err(CoreError::invalid(
+                "radius_",
+                radius,
+                format!("must be finite and >= radius = {}", config.radius),
+            ));
         }
         if clusters.len() > config.max_clusters {
-            return Err(CoreError::invalid("n_clusters", clusters.len(), format!("must be at most max_clusters = {}", config.max_clusters)));
+            return Err(CoreError::invalid(
+                "n_clusters",
+                clusters.len(),
+                format!("must be at most max_clusters = {}", config.max_clusters),
+            ));
         }
         model.radius = radius;
         for (i, c) in clusters.iter().enumerate() {
@@ -382,7 +410,9 @@ impl OnlineClusterer {
 
     /// The clusters, oldest first.
     pub fn clusters(&self) -> Vec<Cluster> {
-        (0..self.n_clusters()).map(|i| Cluster { center: self.center(i), traversable: self.traversable[i], count: self.counts[i] }).collect()
+        (0..self.n_clusters())
+            .map(|i| Cluster { center: self.center(i), traversable: self.traversable[i], count: self.counts[i] })
+            .collect()
     }
 
     /// Distances from `f` to centres `start .. start + out.len()` (at most [`BLOCK`]), summed in
@@ -512,7 +542,11 @@ impl OnlineClusterer {
     pub fn partial_fit(&mut self, x: &[f32], traversable: &[bool]) -> Result<usize, CoreError> {
         let n = check_matrix("X", x)?;
         if traversable.len() != n {
-            return Err(CoreError::Shape { name: "y".into(), got: format!("({},)", traversable.len()), expected: format!("({n},) to match X") });
+            return Err(CoreError::Shape {
+                name: "y".into(),
+                got: format!("({},)", traversable.len()),
+                expected: format!("({n},) to match X"),
+            });
         }
         for (row, &label) in x.chunks_exact(N_DIMS).zip(traversable) {
             self.update_unchecked(as_feature(row), label);
@@ -563,11 +597,19 @@ impl OnlineClusterer {
     pub fn classify_cells(&self, x: &[f32], cells: &[i64], n_cells: usize) -> Result<Vec<CellVote>, CoreError> {
         let n = check_matrix("X", x)?;
         if cells.len() != n {
-            return Err(CoreError::Shape { name: "cells".into(), got: format!("({},)", cells.len()), expected: format!("({n},) to match X") });
+            return Err(CoreError::Shape {
+                name: "cells".into(),
+                got: format!("({},)", cells.len()),
+                expected: format!("({n},) to match X"),
+            });
         }
         for (i, &c) in cells.iter().enumerate() {
             if c >= 0 && c as u64 >= n_cells as u64 {
-                return Err(CoreError::invalid(format!("cells[{i}]"), c, format!("must be < n_cells = {n_cells} (or negative: ignored)")));
+                return Err(CoreError::invalid(
+                    format!("cells[{i}]"),
+                    c,
+                    format!("must be < n_cells = {n_cells} (or negative: ignored)"),
+                ));
             }
         }
         let predictions = self.predict(x)?;
@@ -584,7 +626,12 @@ fn as_feature(row: &[f32]) -> &[f32; N_DIMS] {
 
 /// Equation 1 given per-feature predictions (see [`OnlineClusterer::classify_cells`]); cell ids
 /// must be `< n_cells` or negative (ignored).
-pub fn vote_cells(predictions: &[FeaturePrediction], cells: &[i64], n_cells: usize, vote_threshold: f32) -> Vec<CellVote> {
+pub fn vote_cells(
+    predictions: &[FeaturePrediction],
+    cells: &[i64],
+    n_cells: usize,
+    vote_threshold: f32,
+) -> Vec<CellVote> {
     let mut votes = vec![CellVote { label: Prediction::Unknown, n_traversable: 0, n_known: 0, n_features: 0 }; n_cells];
     for (p, &c) in predictions.iter().zip(cells) {
         let Ok(c) = usize::try_from(c) else { continue };

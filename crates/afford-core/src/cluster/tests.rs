@@ -108,7 +108,8 @@ fn step5_a_feature_farther_than_r_becomes_a_new_centre() {
     let mut exact = OnlineClusterer::new(ClusterConfig { radius: d, ..ClusterConfig::default() }).expect("valid");
     exact.update(&a, true).expect("valid");
     assert_eq!(exact.update(&b, true).expect("valid").action, Action::Updated(0));
-    let mut below = OnlineClusterer::new(ClusterConfig { radius: d * 0.999, ..ClusterConfig::default() }).expect("valid");
+    let mut below =
+        OnlineClusterer::new(ClusterConfig { radius: d * 0.999, ..ClusterConfig::default() }).expect("valid");
     below.update(&a, true).expect("valid");
     assert_eq!(below.update(&b, true).expect("valid").action, Action::Created(1));
 }
@@ -220,7 +221,8 @@ fn cells_vote_by_equation_1_and_unknown_features_abstain() {
     let u = tex(2, 1.0);
     // cell 0: T T N -> 2/3 >= 0.5 traversable; cell 1: T N N -> non; cell 2: U U -> unknown;
     // cell 3: none -> unknown; cell 4: T N -> tie, traversable at 0.5; cell 5: U N -> non.
-    let rows = [(t, 0), (t, 0), (n, 0), (t, 1), (n, 1), (n, 1), (u, 2), (u, 2), (t, 4), (n, 4), (u, 5), (n, 5), (t, -1)];
+    let rows =
+        [(t, 0), (t, 0), (n, 0), (t, 1), (n, 1), (n, 1), (u, 2), (u, 2), (t, 4), (n, 4), (u, 5), (n, 5), (t, -1)];
     let x: Vec<f32> = rows.iter().flat_map(|(f, _)| f.iter().copied()).collect();
     let cells: Vec<i64> = rows.iter().map(|&(_, c)| c).collect();
     let votes = m.classify_cells(&x, &cells, 6).expect("valid");
@@ -230,9 +232,15 @@ fn cells_vote_by_equation_1_and_unknown_features_abstain() {
     assert_eq!(votes[0], CellVote { label: Traversable, n_traversable: 2, n_known: 3, n_features: 3 });
     assert_eq!(votes[5], CellVote { label: NonTraversable, n_traversable: 0, n_known: 1, n_features: 2 });
     // A stricter theta: 2/3 < 0.7 makes cell 0 non-traversable, and the tie of cell 4 too.
-    let strict = OnlineClusterer::from_state(ClusterConfig { vote_threshold: 0.7, ..ClusterConfig::default() }, 0.05, &m.clusters(), 0)
-        .expect("valid");
-    let labels: Vec<Prediction> = strict.classify_cells(&x, &cells, 6).expect("valid").iter().map(|v| v.label).collect();
+    let strict = OnlineClusterer::from_state(
+        ClusterConfig { vote_threshold: 0.7, ..ClusterConfig::default() },
+        0.05,
+        &m.clusters(),
+        0,
+    )
+    .expect("valid");
+    let labels: Vec<Prediction> =
+        strict.classify_cells(&x, &cells, 6).expect("valid").iter().map(|v| v.label).collect();
     assert_eq!(labels, vec![NonTraversable, NonTraversable, Unknown, Unknown, NonTraversable, NonTraversable]);
     let err = m.classify_cells(&x, &cells, 5).expect_err("cell 5 is outside");
     assert!(err.to_string().contains("cells[10]"), "{err}");
@@ -288,7 +296,11 @@ fn memory_is_bounded_by_the_cap_and_training_is_deterministic() {
     let p2 = two.install(|| a.predict(&x)).expect("valid");
     assert_eq!(p1, p2);
     // And they separate the two classes of this stream.
-    let correct = p1.iter().zip(&y).filter(|(p, &t)| p.label == if t { Prediction::Traversable } else { Prediction::NonTraversable }).count();
+    let correct = p1
+        .iter()
+        .zip(&y)
+        .filter(|(p, &t)| p.label == if t { Prediction::Traversable } else { Prediction::NonTraversable })
+        .count();
     assert!(correct as f64 > 0.7 * y.len() as f64, "{correct} of {}", y.len());
 }
 

@@ -1,4 +1,4 @@
 //! Features computed from range images.
 
-pub mod traversability;
 pub mod patches;
+pub mod traversability;

@@ -72,7 +72,8 @@ const W5: [f32; 5] = [-1.0, 2.0, 0.0, -2.0, 1.0];
 const R5: [f32; 5] = [1.0, -4.0, 6.0, -4.0, 1.0];
 
 /// `(vertical, horizontal)` 1-D kernels of each mask in bin order.
-const MASK_FACTORS: [([f32; 5], [f32; 5]); 8] = [(L5, E5), (E5, L5), (L5, S5), (S5, L5), (L5, W5), (W5, L5), (L5, R5), (R5, L5)];
+const MASK_FACTORS: [([f32; 5], [f32; 5]); 8] =
+    [(L5, E5), (E5, L5), (L5, S5), (S5, L5), (L5, W5), (W5, L5), (L5, R5), (R5, L5)];
 
 fn norm(v: &[f32; 5]) -> f32 {
     v.iter().map(|a| a * a).sum::<f32>().sqrt()
@@ -114,7 +115,11 @@ fn pass(src: &[f32], h: usize, w: usize, k: &[f32; 5], vertical: bool) -> Vec<f3
             for (t, &kt) in k.iter().enumerate() {
                 // out[i] = Σ_t k[t] in[i + 2 - t]
                 let o = 2 - t as isize;
-                let v = if vertical { src[reflect(r as isize + o, h) * w + c] } else { src[r * w + reflect(c as isize + o, w)] };
+                let v = if vertical {
+                    src[reflect(r as isize + o, h) * w + c]
+                } else {
+                    src[r * w + reflect(c as isize + o, w)]
+                };
                 acc += kt * v;
             }
             out[r * w + c] = acc;
@@ -128,7 +133,11 @@ fn check_grey(grey: &[f32], h: usize, w: usize) -> Result<(), CoreError> {
         return Err(CoreError::invalid("grey", format!("{h} x {w}"), "must be at least 2 x 2 pixels"));
     }
     if grey.len() != h * w {
-        return Err(CoreError::Shape { name: "grey".into(), got: format!("({},)", grey.len()), expected: format!("({h} * {w},)") });
+        return Err(CoreError::Shape {
+            name: "grey".into(),
+            got: format!("({},)", grey.len()),
+            expected: format!("({h} * {w},)"),
+        });
     }
     if let Some(i) = grey.iter().position(|v| !v.is_finite()) {
         return Err(CoreError::invalid(format!("grey[{}, {}]", i / w, i % w), grey[i], "must be finite"));
@@ -215,7 +224,11 @@ impl PatchConfig {
         }
         let e = self.height_edges_m;
         if !e.iter().all(|v| v.is_finite()) || !e.windows(2).all(|p| p[0] < p[1]) {
-            return Err(CoreError::invalid("height_edges_m", format!("{e:?}"), "must be 4 finite, strictly increasing values"));
+            return Err(CoreError::invalid(
+                "height_edges_m",
+                format!("{e:?}"),
+                "must be 4 finite, strictly increasing values",
+            ));
         }
         Ok(())
     }
@@ -283,14 +296,22 @@ pub fn patch_features(image: &PatchImage<'_>, config: &PatchConfig) -> Result<Pa
     config.validate()?;
     let (h, w, p) = (image.height, image.width, config.patch_size);
     if h < p || w < p {
-        return Err(CoreError::invalid("image", format!("{h} x {w}"), format!("must be at least patch_size = {p} pixels on each side")));
+        return Err(CoreError::invalid(
+            "image",
+            format!("{h} x {w}"),
+            format!("must be at least patch_size = {p} pixels on each side"),
+        ));
     }
     let n = h * w;
     let shape = |name: &str, len: usize, per: &str| {
         if len == n {
             Ok(())
         } else {
-            Err(CoreError::Shape { name: name.into(), got: format!("{len} pixels"), expected: format!("{h} x {w}{per}") })
+            Err(CoreError::Shape {
+                name: name.into(),
+                got: format!("{len} pixels"),
+                expected: format!("{h} x {w}{per}"),
+            })
         }
     };
     shape("points", image.points.len(), " x 3")?;
@@ -305,11 +326,19 @@ pub fn patch_features(image: &PatchImage<'_>, config: &PatchConfig) -> Result<Pa
             continue;
         }
         if let Some(k) = pt.iter().position(|v| !v.is_finite()) {
-            return Err(CoreError::invalid(format!("points[{}, {}, {k}]", i / w, i % w), pt[k], "must be finite where valid"));
+            return Err(CoreError::invalid(
+                format!("points[{}, {}, {k}]", i / w, i % w),
+                pt[k],
+                "must be finite where valid",
+            ));
         }
         if let Some(heights) = image.heights {
             if !heights[i].is_finite() {
-                return Err(CoreError::invalid(format!("heights[{}, {}]", i / w, i % w), heights[i], "must be finite where valid"));
+                return Err(CoreError::invalid(
+                    format!("heights[{}, {}]", i / w, i % w),
+                    heights[i],
+                    "must be finite where valid",
+                ));
             }
         }
     }
@@ -459,14 +488,23 @@ mod tests {
     }
 
     fn camera(h: usize, w: usize) -> Owned {
-        let points = (0..h * w).map(|i| [(i / w) as f32 * 0.1, (i % w) as f32 * 0.01, ((i % w) as f32) * 0.01 + 0.001]).collect();
+        let points = (0..h * w)
+            .map(|i| [(i / w) as f32 * 0.1, (i % w) as f32 * 0.01, ((i % w) as f32) * 0.01 + 0.001])
+            .collect();
         Owned { points, valid: vec![true; h * w], grey: image(h, w) }
     }
 
     #[test]
     fn the_paper_image_gives_336_patches_on_a_centred_16_by_21_grid() {
         let cam = camera(192, 256);
-        let input = PatchImage { height: 192, width: 256, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
+        let input = PatchImage {
+            height: 192,
+            width: 256,
+            points: &cam.points,
+            valid: &cam.valid,
+            grey: &cam.grey,
+            heights: None,
+        };
         let out = patch_features(&input, &PatchConfig::default()).expect("valid");
         assert_eq!(out.grid, PatchGrid { rows: 16, cols: 21, row_offset: 0, col_offset: 2, patch_size: 12 });
         assert_eq!(out.features.len(), 336);
@@ -479,7 +517,11 @@ mod tests {
         let f = out.features[0];
         assert!((f[0] - 3.0 / 12.0).abs() < 1e-6 && (f[1] - 9.0 / 12.0).abs() < 1e-6, "{f:?}");
         // Its centre: mean x of rows 0..12, mean y of columns 2..14.
-        assert!((out.centers_xy[0][0] - 0.55).abs() < 1e-5 && (out.centers_xy[0][1] - 0.075).abs() < 1e-5, "{:?}", out.centers_xy[0]);
+        assert!(
+            (out.centers_xy[0][0] - 0.55).abs() < 1e-5 && (out.centers_xy[0][1] - 0.075).abs() < 1e-5,
+            "{:?}",
+            out.centers_xy[0]
+        );
         assert_eq!((out.patch_rows[22], out.patch_cols[22]), (1, 1));
     }
 
@@ -487,7 +529,8 @@ mod tests {
     fn texture_histogram_counts_the_argmax_of_each_patch_pixel() {
         let (h, w) = (24, 36);
         let cam = camera(h, w);
-        let input = PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
+        let input =
+            PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
         let out = patch_features(&input, &PatchConfig::default()).expect("valid");
         let bins = laws_argmax(&cam.grey, h, w).expect("valid");
         let (pi, pj) = (out.patch_rows[4] as usize, out.patch_cols[4] as usize);
@@ -517,7 +560,14 @@ mod tests {
             }
         }
         let heights = vec![0.7f32; h * w];
-        let input = PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: Some(&heights) };
+        let input = PatchImage {
+            height: h,
+            width: w,
+            points: &cam.points,
+            valid: &cam.valid,
+            grey: &cam.grey,
+            heights: Some(&heights),
+        };
         let out = patch_features(&input, &PatchConfig::default()).expect("valid");
         assert_eq!(out.patch_cols, vec![1]);
         assert!((out.valid_fraction[0] - 73.0 / 144.0).abs() < 1e-7);
@@ -530,9 +580,12 @@ mod tests {
     fn bad_input_names_the_argument() {
         let (h, w) = (12, 12);
         let mut cam = camera(h, w);
-        let good = PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
+        let good =
+            PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
         let short = PatchImage { valid: &cam.valid[1..], ..good };
-        assert!(matches!(patch_features(&short, &PatchConfig::default()), Err(CoreError::Shape { ref name, .. }) if name == "valid"));
+        assert!(
+            matches!(patch_features(&short, &PatchConfig::default()), Err(CoreError::Shape { ref name, .. }) if name == "valid")
+        );
         let small = PatchImage { height: 6, width: 24, ..good };
         assert!(patch_features(&small, &PatchConfig::default()).expect_err("too small").to_string().contains("image"));
         for (config, name) in [
@@ -540,14 +593,22 @@ mod tests {
             (PatchConfig { min_valid_fraction: 1.0, ..PatchConfig::default() }, "min_valid_fraction"),
             (PatchConfig { height_edges_m: [0.1, 0.1, 0.2, 0.3], ..PatchConfig::default() }, "height_edges_m"),
         ] {
-            assert!(patch_features(&good, &config).expect_err(name).to_string().starts_with(&format!("invalid {name}")));
+            assert!(patch_features(&good, &config)
+                .expect_err(name)
+                .to_string()
+                .starts_with(&format!("invalid {name}")));
         }
         cam.points[13][2] = f32::NAN;
         cam.grey[5] = f32::INFINITY;
-        let bad = PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
+        let bad =
+            PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
         assert!(patch_features(&bad, &PatchConfig::default()).expect_err("inf").to_string().contains("grey[0, 5]"));
         cam.grey[5] = 0.5;
-        let bad = PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
-        assert!(patch_features(&bad, &PatchConfig::default()).expect_err("nan").to_string().contains("points[1, 1, 2]"));
+        let bad =
+            PatchImage { height: h, width: w, points: &cam.points, valid: &cam.valid, grey: &cam.grey, heights: None };
+        assert!(patch_features(&bad, &PatchConfig::default())
+            .expect_err("nan")
+            .to_string()
+            .contains("points[1, 1, 2]"));
     }
 }

@@ -52,7 +52,11 @@ impl CellSelection {
 
     /// The pixel rectangles of the cells on a `height x width` image.
     pub fn pixel_rects(&self, height: usize, width: usize) -> Result<Vec<PixelRect>, CoreError> {
-        if height % GRID_ROWS != 0 || width % GRID_COLS != 0 || height / GRID_ROWS % 2 != 0 || width / GRID_COLS % 2 != 0 {
+        if height % GRID_ROWS != 0
+            || width % GRID_COLS != 0
+            || height / GRID_ROWS % 2 != 0
+            || width / GRID_COLS % 2 != 0
+        {
             return Err(CoreError::invalid(
                 "cells",
                 format!("{height}x{width} image"),

@@ -121,7 +121,8 @@ fn angular_bounds(primitive: &LocalPrimitive) -> AngularBounds {
 /// Bounds of a solid over the rectangle with half sides `hx` along `(cos, sin)` and `hy`
 /// across, centred at `center`, between heights `z`.
 fn rectangle_bounds(center: [f64; 3], cos: f64, sin: f64, hx: f64, hy: f64, z: (f64, f64)) -> AngularBounds {
-    let corner = |sx: f64, sy: f64| (center[0] + sx * hx * cos - sy * hy * sin, center[1] + sx * hx * sin + sy * hy * cos);
+    let corner =
+        |sx: f64, sy: f64| (center[0] + sx * hx * cos - sy * hy * sin, center[1] + sx * hx * sin + sy * hy * cos);
     let corners = [corner(1.0, 1.0), corner(-1.0, 1.0), corner(-1.0, -1.0), corner(1.0, -1.0)];
     let rho_max = corners.iter().map(|&(x, y)| norm2(x, y)).fold(0.0, f64::max);
     // The origin is inside the rectangle iff it lies within both slabs.
@@ -247,18 +248,17 @@ impl Band<'_> {
                     ray_box(origin_local, [cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1], d[2]], half)
                 })
             }
-            LocalPrimitive::Cylinder { cos, sin, origin_local, radius, half_length, axis_horizontal: false, .. } => {
-                self.rasterize(tables, max_range_m, code, rows, cols, |d| {
-                    let dl = [cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1], d[2]];
-                    ray_cylinder_z(origin_local, dl, radius, half_length)
-                })
-            }
-            LocalPrimitive::Cylinder { cos, sin, origin_local, radius, half_length, axis_horizontal: true, .. } => {
-                self.rasterize(tables, max_range_m, code, rows, cols, |d| {
+            LocalPrimitive::Cylinder {
+                cos, sin, origin_local, radius, half_length, axis_horizontal: false, ..
+            } => self.rasterize(tables, max_range_m, code, rows, cols, |d| {
+                let dl = [cos * d[0] + sin * d[1], -sin * d[0] + cos * d[1], d[2]];
+                ray_cylinder_z(origin_local, dl, radius, half_length)
+            }),
+            LocalPrimitive::Cylinder { cos, sin, origin_local, radius, half_length, axis_horizontal: true, .. } => self
+                .rasterize(tables, max_range_m, code, rows, cols, |d| {
                     let dl = [-sin * d[0] + cos * d[1], d[2], cos * d[0] + sin * d[1]];
                     ray_cylinder_z(origin_local, dl, radius, half_length)
-                })
-            }
+                }),
         }
     }
 }

@@ -8,10 +8,19 @@ use crate::scene::{SceneObject, Shape};
 /// A scene primitive moved into the scanner frame, with what each ray needs precomputed.
 #[derive(Debug, Clone, Copy)]
 pub(crate) enum LocalPrimitive {
-    Sphere { center: [f64; 3], radius_sq: f64 },
+    Sphere {
+        center: [f64; 3],
+        radius_sq: f64,
+    },
     /// Box with its own frame rotated by `(cos, sin)` of its yaw relative to the scanner frame;
     /// `origin_local` is the scanner origin in the box frame.
-    Box { center: [f64; 3], cos: f64, sin: f64, origin_local: [f64; 3], half: [f64; 3] },
+    Box {
+        center: [f64; 3],
+        cos: f64,
+        sin: f64,
+        origin_local: [f64; 3],
+        half: [f64; 3],
+    },
     /// Cylinder whose axis is local z; `axis_horizontal` marks a lying cylinder, whose local
     /// frame is (across, up, along-axis).
     Cylinder {
@@ -47,8 +56,7 @@ impl LocalPrimitive {
                 half: [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]],
             },
             Shape::Cylinder { radius, length, lying } => {
-                let origin_local =
-                    if lying { [origin_rot[1], origin_rot[2], origin_rot[0]] } else { origin_rot };
+                let origin_local = if lying { [origin_rot[1], origin_rot[2], origin_rot[0]] } else { origin_rot };
                 LocalPrimitive::Cylinder {
                     center,
                     cos: c,

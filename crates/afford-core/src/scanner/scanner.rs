@@ -74,7 +74,8 @@ impl Scanner {
         let mut hit = vec![false; h * w];
         let mut object_index = vec![if restricted { OBJECT_INDEX_UNSCANNED } else { 0 }; h * w];
         let mut scanned = vec![false; h * w];
-        let out = ImageOut { ranges: &mut ranges, hit: &mut hit, object_index: &mut object_index, scanned: &mut scanned };
+        let out =
+            ImageOut { ranges: &mut ranges, hit: &mut hit, object_index: &mut object_index, scanned: &mut scanned };
         match options.path {
             ScanPath::Fast => {
                 let primitives: Vec<_> =

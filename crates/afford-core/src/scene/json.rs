@@ -42,11 +42,7 @@ pub fn scene_from_json(text: &str) -> Result<Scene, CoreError> {
 /// Writes a scene as pretty JSON in the same format.
 pub fn scene_to_json(scene: &Scene) -> String {
     let record = SceneRecordOut {
-        objects: scene
-            .objects()
-            .iter()
-            .map(|o| ObjectRecord { shape: o.shape, x: o.x, y: o.y, yaw: o.yaw })
-            .collect(),
+        objects: scene.objects().iter().map(|o| ObjectRecord { shape: o.shape, x: o.x, y: o.y, yaw: o.yaw }).collect(),
     };
     // Serialising plain numbers and strings cannot fail.
     serde_json::to_string_pretty(&record).unwrap_or_default()

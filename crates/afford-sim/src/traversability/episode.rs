@@ -119,9 +119,9 @@ pub fn episode_rng(root_seed: u64, episode_id: u64) -> ChaCha8Rng {
 
 fn random_shape(rng: &mut ChaCha8Rng, kind: ObjectKind) -> Shape {
     match kind {
-        ObjectKind::Box => Shape::Box {
-            size: [rng.random_range(0.26..0.5), rng.random_range(0.26..0.5), rng.random_range(0.26..0.5)],
-        },
+        ObjectKind::Box => {
+            Shape::Box { size: [rng.random_range(0.26..0.5), rng.random_range(0.26..0.5), rng.random_range(0.26..0.5)] }
+        }
         ObjectKind::Sphere => Shape::Sphere { radius: rng.random_range(0.08..0.25) },
         ObjectKind::UprightCylinder => {
             Shape::Cylinder { radius: rng.random_range(0.12..0.2), length: rng.random_range(0.4..0.6), lying: false }

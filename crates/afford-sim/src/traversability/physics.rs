@@ -5,8 +5,8 @@ use afford_core::scene::{SceneObject, Shape};
 use rapier3d::prelude::*;
 
 use super::calibration::{
-    DRIVE_TIME_CONSTANT_S, DT_S, FRICTION, GRAVITY_M_S2, MAX_DRIVE_FORCE_N, MAX_YAW_TORQUE_NM,
-    OBJECT_DENSITY_KG_M3, ROBOT_MASS_KG, ROBOT_SIZE_M, SOLVER_ITERATIONS,
+    DRIVE_TIME_CONSTANT_S, DT_S, FRICTION, GRAVITY_M_S2, MAX_DRIVE_FORCE_N, MAX_YAW_TORQUE_NM, OBJECT_DENSITY_KG_M3,
+    ROBOT_MASS_KG, ROBOT_SIZE_M, SOLVER_ITERATIONS,
 };
 
 /// Everything Rapier needs between steps. The pipeline and CCD solver are workspaces, so a
@@ -91,10 +91,7 @@ impl PhysicsState {
                 let [cx, cy, cz] = object.center_m();
                 let body = bodies.insert(
                     RigidBodyBuilder::dynamic()
-                        .pose(Pose::from_parts(
-                            Vector::new(cx as f32, cy as f32, cz as f32),
-                            object_rotation(object),
-                        ))
+                        .pose(Pose::from_parts(Vector::new(cx as f32, cy as f32, cz as f32), object_rotation(object)))
                         // Objects start at rest on the ground, so they start asleep: Rapier
                         // wakes an island as soon as an awake body touches it, and steps with
                         // only the robot awake cost a fraction of a full step.

@@ -63,12 +63,7 @@ impl Table {
     fn new(inner: &[f64], lowest: f64, highest: f64, scale: f64) -> Self {
         let offset = -(lowest * scale).floor();
         let used = ((highest * scale).floor() + offset) as usize + 1;
-        let mut entries = Box::new(
-            [Entry {
-                edge: f64::INFINITY,
-                bin: (N_BINS - 1) as u32,
-            }; TABLE_LEN],
-        );
+        let mut entries = Box::new([Entry { edge: f64::INFINITY, bin: (N_BINS - 1) as u32 }; TABLE_LEN]);
         for (j, e) in entries.iter_mut().enumerate().take(used) {
             // The keys rounding to `j`, widened by a hair: edges are more than two entries
             // apart, so at most one lies among them.
@@ -76,11 +71,7 @@ impl Table {
             let low = (j as f64 - 0.5 - offset) / scale - margin;
             let high = (j as f64 + 0.5 - offset) / scale + margin;
             *e = Entry {
-                edge: inner
-                    .iter()
-                    .copied()
-                    .find(|&b| b >= low && b <= high)
-                    .unwrap_or(f64::INFINITY),
+                edge: inner.iter().copied().find(|&b| b >= low && b <= high).unwrap_or(f64::INFINITY),
                 bin: inner.iter().filter(|&&b| b < low).count() as u32,
             };
         }
@@ -108,8 +99,7 @@ impl Table {
         // Adding the magic number rounds `key * scale + offset` once, to the nearest integer
         // (`key * scale` is exact: the scale is a power of two), and leaves it in the low bits.
         // NaN reads entry 0.
-        let j = ((key * self.scale + (self.offset + ROUNDING_MAGIC)).to_bits() as usize)
-            & (TABLE_LEN - 1);
+        let j = ((key * self.scale + (self.offset + ROUNDING_MAGIC)).to_bits() as usize) & (TABLE_LEN - 1);
         let e = &self.entries[j];
         (e.bin + u32::from(key >= e.edge)) as usize
     }
@@ -141,11 +131,7 @@ pub(crate) fn latitude_key(nz: f64, norm2: f64) -> f64 {
 #[inline(always)]
 pub(crate) fn longitude_key(x: f64, y: f64) -> f64 {
     let denominator = x.abs() + y.abs();
-    let f = if denominator > 0.0 {
-        x / denominator
-    } else {
-        1.0_f64.copysign(x)
-    };
+    let f = if denominator > 0.0 { x / denominator } else { 1.0_f64.copysign(x) };
     2.0 + (1.0 - f).copysign(y)
 }
 
@@ -158,17 +144,8 @@ pub(crate) fn angle_keys<const L: usize>(n: [[f64; L]; 3], n2: [f64; L]) -> ([f6
     let denominator: [f64; L] = std::array::from_fn(|i| x[i].abs() + y[i].abs());
     let latitude = std::array::from_fn(|i| z[i] * z[i].abs() / n2[i]);
     let f: [f64; L] = std::array::from_fn(|i| x[i] / denominator[i]);
-    let f: [f64; L] = std::array::from_fn(|i| {
-        if denominator[i] > 0.0 {
-            f[i]
-        } else {
-            1.0_f64.copysign(x[i])
-        }
-    });
-    (
-        latitude,
-        std::array::from_fn(|i| 2.0 + (1.0 - f[i]).copysign(y[i])),
-    )
+    let f: [f64; L] = std::array::from_fn(|i| if denominator[i] > 0.0 { f[i] } else { 1.0_f64.copysign(x[i]) });
+    (latitude, std::array::from_fn(|i| 2.0 + (1.0 - f[i]).copysign(y[i])))
 }
 
 impl AngleBins {
@@ -188,10 +165,7 @@ impl AngleBins {
                     longitude_key(c, s)
                 })
                 .collect();
-            AngleBins {
-                phi: Table::new(&phi, -1.0, 1.0, PHI_SCALE),
-                theta: Table::new(&theta, 0.0, 4.0, THETA_SCALE),
-            }
+            AngleBins { phi: Table::new(&phi, -1.0, 1.0, PHI_SCALE), theta: Table::new(&theta, 0.0, 4.0, THETA_SCALE) }
         })
     }
 
@@ -239,11 +213,7 @@ mod tests {
         if theta_near {
             skipped += 1;
         } else {
-            assert_eq!(
-                bins.theta_bin(longitude_key(n[0], n[1])),
-                theta,
-                "theta of {n:?}"
-            );
+            assert_eq!(bins.theta_bin(longitude_key(n[0], n[1])), theta, "theta of {n:?}");
         }
         skipped
     }
@@ -265,11 +235,7 @@ mod tests {
         let mut rng = ChaCha8Rng::seed_from_u64(7);
         let mut skipped = 0;
         for i in 0..1_000_000 {
-            let mut n = [
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-                rng.random_range(-1.0..1.0),
-            ];
+            let mut n = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0)];
             // Also near the axes and the poles, and at every scale.
             if i % 4 == 1 {
                 n[rng.random_range(0..3)] *= 1e-4;
@@ -280,10 +246,7 @@ mod tests {
             let scale = 10f64.powi(rng.random_range(-6..6));
             skipped += check(bins, n.map(|v| v * scale));
         }
-        assert!(
-            skipped < 5_000,
-            "{skipped} of 2,000,000 angles skipped as near an edge"
-        );
+        assert!(skipped < 5_000, "{skipped} of 2,000,000 angles skipped as near an edge");
         // Exactly on the boundary directions, a hair either side.
         for k in 0..=N_BINS {
             for eps in [-1e-5, 1e-5] {
@@ -311,10 +274,7 @@ mod tests {
             );
         }
         for (x, y) in [(0.0, 0.0), (-0.0, 0.0), (0.0, -0.0), (-0.0, -0.0)] {
-            assert_eq!(
-                angle_keys([[x], [y], [1.0]], [1.0]).1[0],
-                longitude_key(x, y)
-            );
+            assert_eq!(angle_keys([[x], [y], [1.0]], [1.0]).1[0], longitude_key(x, y));
         }
     }
 
@@ -334,11 +294,7 @@ mod tests {
             (-0.0, 0.0, 17),
             (-0.0, -0.0, 0),
         ] {
-            assert_eq!(
-                bins.theta_bin(longitude_key(nx, ny)),
-                bin,
-                "theta of ({nx}, {ny})"
-            );
+            assert_eq!(bins.theta_bin(longitude_key(nx, ny)), bin, "theta of ({nx}, {ny})");
             let theta: f64 = f64::atan2(ny, nx);
             let expected = (((theta + PI) / (PI / 9.0)).floor() as usize).min(17);
             // theta = 0 is an edge where the formula's own rounding decides.

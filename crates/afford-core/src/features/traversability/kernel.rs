@@ -29,10 +29,7 @@ const THETA_OFFSET: usize = 3 + N_BINS;
 /// scanner configuration is invalid, a scanned range is NaN, infinite or negative, or (without
 /// `cells`) the image is not fully scanned; naming `"cells"` if a pixel of a requested cell was
 /// not scanned. [`CoreError::Shape`] if an array's length is not `height * width`.
-pub fn traversability_features(
-    image: &RangeImage,
-    cells: Option<&CellSelection>,
-) -> Result<Vec<f32>, CoreError> {
+pub fn traversability_features(image: &RangeImage, cells: Option<&CellSelection>) -> Result<Vec<f32>, CoreError> {
     let grid = Grid::new(image)?;
     let cells_given = cells.is_some();
     let all;
@@ -64,10 +61,7 @@ pub fn traversability_features(
 #[derive(Debug)]
 enum BadPixel {
     /// Full-resolution pixel `pixel` of cell `cell` was not scanned.
-    Unscanned {
-        cell: (usize, usize),
-        pixel: (usize, usize),
-    },
+    Unscanned { cell: (usize, usize), pixel: (usize, usize) },
     /// Full-resolution pixel `pixel` reads `value`, which is not a range.
     Range { pixel: (usize, usize), value: f32 },
 }
@@ -78,9 +72,7 @@ impl BadPixel {
             BadPixel::Unscanned { cell, pixel } if cells_given => CoreError::invalid(
                 "cells",
                 format!("{cell:?}"),
-                format!(
-                    "pixel {pixel:?} of the cell was not scanned; scan these cells (or the whole image) first"
-                ),
+                format!("pixel {pixel:?} of the cell was not scanned; scan these cells (or the whole image) first"),
             ),
             BadPixel::Unscanned { pixel, .. } => CoreError::invalid(
                 "image",
@@ -184,16 +176,10 @@ impl Directions {
                 return Arc::clone(found);
             }
         }
-        let half = ScannerConfig {
-            height: config.height / 2,
-            width: config.width / 2,
-            ..*config
-        };
+        let half = ScannerConfig { height: config.height / 2, width: config.width / 2, ..*config };
         let directions = Arc::new(Directions {
             key,
-            rows: (0..half.height)
-                .map(|r| half.row_pitch_rad(r).sin_cos())
-                .collect(),
+            rows: (0..half.height).map(|r| half.row_pitch_rad(r).sin_cos()).collect(),
             cos_yaw: (0..half.width).map(|c| half.col_yaw_rad(c).cos()).collect(),
             sin_yaw: (0..half.width).map(|c| half.col_yaw_rad(c).sin()).collect(),
         });
@@ -265,48 +251,23 @@ impl Grid {
             // A non-short-circuiting test vectorises; the search runs only on failure.
             if !scanned.iter().fold(true, |all, &s| all & s) {
                 let x = scanned.iter().position(|&s| !s).unwrap_or(0);
-                return Err(BadPixel::Unscanned {
-                    cell: (row, col),
-                    pixel: (y, x0 + x),
-                });
+                return Err(BadPixel::Unscanned { cell: (row, col), pixel: (y, x0 + x) });
             }
         }
 
         // Downscale, points, distances.
         let stride = cw + 2;
         let n_pixels = ch * cw;
-        let Scratch {
-            x,
-            y,
-            z,
-            valid,
-            column_sum,
-            column_hits,
-        } = scratch;
-        let mut totals = Totals {
-            min: f64::INFINITY,
-            max: f64::NEG_INFINITY,
-            sum: 0.0,
-            bits: 0,
-            valid: 0,
-        };
+        let Scratch { x, y, z, valid, column_sum, column_hits } = scratch;
+        let mut totals = Totals { min: f64::INFINITY, max: f64::NEG_INFINITY, sum: 0.0, bits: 0, valid: 0 };
         for rr in 0..ch {
             let full_row = 2 * (r0 + rr);
             let base = (rr + 1) * stride + 1;
             downscale_row(
-                [
-                    &image.ranges[full_row * w + x0..][..span],
-                    &image.ranges[(full_row + 1) * w + x0..][..span],
-                ],
-                [
-                    &image.hit[full_row * w + x0..][..span],
-                    &image.hit[(full_row + 1) * w + x0..][..span],
-                ],
+                [&image.ranges[full_row * w + x0..][..span], &image.ranges[(full_row + 1) * w + x0..][..span]],
+                [&image.hit[full_row * w + x0..][..span], &image.hit[(full_row + 1) * w + x0..][..span]],
                 self.directions.rows[r0 + rr],
-                [
-                    &self.directions.cos_yaw[c0..][..cw],
-                    &self.directions.sin_yaw[c0..][..cw],
-                ],
+                [&self.directions.cos_yaw[c0..][..cw], &self.directions.sin_yaw[c0..][..cw]],
                 &mut x[base..][..cw],
                 &mut y[base..][..cw],
                 &mut z[base..][..cw],
@@ -357,18 +318,12 @@ impl Grid {
 
     /// The first (row-major) pixel of a cell whose reading is not a range.
     fn first_unreadable(&self, image: &RangeImage, r0: usize, c0: usize) -> Option<BadPixel> {
-        let (ys, xs) = (
-            2 * r0..2 * (r0 + self.cell_rows),
-            2 * c0..2 * (c0 + self.cell_cols),
-        );
+        let (ys, xs) = (2 * r0..2 * (r0 + self.cell_rows), 2 * c0..2 * (c0 + self.cell_cols));
         for y in ys.clone() {
             for x in xs.clone() {
                 let value = image.ranges[y * self.width + x];
                 if !(0.0..f32::INFINITY).contains(&value) {
-                    return Some(BadPixel::Range {
-                        pixel: (y, x),
-                        value,
-                    });
+                    return Some(BadPixel::Range { pixel: (y, x), value });
                 }
             }
         }
@@ -401,12 +356,8 @@ fn downscale_row(
     totals: &mut Totals,
 ) {
     let cw = valid.len();
-    let (top, bottom, top_hit, bottom_hit) = (
-        &top[..2 * cw],
-        &bottom[..2 * cw],
-        &top_hit[..2 * cw],
-        &bottom_hit[..2 * cw],
-    );
+    let (top, bottom, top_hit, bottom_hit) =
+        (&top[..2 * cw], &bottom[..2 * cw], &top_hit[..2 * cw], &bottom_hit[..2 * cw]);
     totals.bits |= unreadable_bits(top) | unreadable_bits(bottom);
     let (column_sum, column_hits) = (&mut column_sum[..2 * cw], &mut column_hits[..2 * cw]);
     for x in 0..2 * cw {
@@ -415,8 +366,7 @@ fn downscale_row(
     }
     let (cos_yaw, sin_yaw) = (&cos_yaw[..cw], &sin_yaw[..cw]);
     let (px, py, pz) = (&mut px[..cw], &mut py[..cw], &mut pz[..cw]);
-    let (mut min, mut max, mut sum, mut n_valid) =
-        (totals.min, totals.max, totals.sum, totals.valid);
+    let (mut min, mut max, mut sum, mut n_valid) = (totals.min, totals.max, totals.sum, totals.valid);
     for cc in 0..cw {
         let all_sum = column_sum[2 * cc] + column_sum[2 * cc + 1];
         let n_hits = column_hits[2 * cc] + column_hits[2 * cc + 1];
@@ -428,11 +378,7 @@ fn downscale_row(
             let hit = |i: usize| {
                 let (t, b) = (2 * cc + i, 2 * cc + i);
                 let t = if top_hit[t] { f64::from(top[t]) } else { 0.0 };
-                let b = if bottom_hit[b] {
-                    f64::from(bottom[b])
-                } else {
-                    0.0
-                };
+                let b = if bottom_hit[b] { f64::from(bottom[b]) } else { 0.0 };
                 t + b
             };
             (hit(0) + hit(1)) / f64::from(n_hits)
@@ -489,9 +435,7 @@ fn add_normals<const L: usize>(
 ) {
     let dh: Points<L> = std::array::from_fn(|a| lanes(|i| right[a][i] - left[a][i]));
     let dv: Points<L> = std::array::from_fn(|a| lanes(|i| down[a][i] - up[a][i]));
-    let dot = |p: &Points<L>, q: &Points<L>| {
-        lanes::<L>(|i| p[0][i] * q[0][i] + p[1][i] * q[1][i] + p[2][i] * q[2][i])
-    };
+    let dot = |p: &Points<L>, q: &Points<L>| lanes::<L>(|i| p[0][i] * q[0][i] + p[1][i] * q[1][i] + p[2][i] * q[2][i]);
     let n: Points<L> = [
         lanes(|i| dh[1][i] * dv[2][i] - dh[2][i] * dv[1][i]),
         lanes(|i| dh[2][i] * dv[0][i] - dh[0][i] * dv[2][i]),
@@ -542,13 +486,7 @@ fn histogram_full_row(
     let last = cw - 1;
     for i in [0, last] {
         let (l, r) = (i.saturating_sub(1), (i + 1).min(last));
-        add_normals::<1>(
-            bins,
-            at(c, i),
-            [at(c, r), at(c, l)],
-            [at(d, i), at(u, i)],
-            histograms,
-        );
+        add_normals::<1>(bins, at(c, i), [at(c, r), at(c, l)], [at(d, i), at(u, i)], histograms);
         if last == 0 {
             return;
         }
@@ -556,23 +494,11 @@ fn histogram_full_row(
     // The interior two columns at a time.
     let mut i = 1;
     while i + 1 < last {
-        add_normals::<2>(
-            bins,
-            at(c, i),
-            [at(c, i + 1), at(c, i - 1)],
-            [at(d, i), at(u, i)],
-            histograms,
-        );
+        add_normals::<2>(bins, at(c, i), [at(c, i + 1), at(c, i - 1)], [at(d, i), at(u, i)], histograms);
         i += 2;
     }
     if i < last {
-        add_normals::<1>(
-            bins,
-            at(c, i),
-            [at(c, i + 1), at(c, i - 1)],
-            [at(d, i), at(u, i)],
-            histograms,
-        );
+        add_normals::<1>(bins, at(c, i), [at(c, i + 1), at(c, i - 1)], [at(d, i), at(u, i)], histograms);
     }
 }
 
@@ -595,12 +521,6 @@ fn histogram_row(
             let j = if valid[j] != 0 { j } else { k };
             [[x[j]], [y[j]], [z[j]]]
         };
-        add_normals::<1>(
-            bins,
-            at(k),
-            [at(k + 1), at(k - 1)],
-            [at(k + stride), at(k - stride)],
-            histograms,
-        );
+        add_normals::<1>(bins, at(k), [at(k + 1), at(k - 1)], [at(k + stride), at(k - stride)], histograms);
     }
 }

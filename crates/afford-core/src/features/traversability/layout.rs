@@ -66,12 +66,7 @@ pub fn feature_info(index: usize) -> Option<FeatureInfo> {
         k if k < 3 + N_BINS => (FeatureGroup::Phi, k - 3),
         k => (FeatureGroup::Theta, k - 3 - N_BINS),
     };
-    Some(FeatureInfo {
-        row,
-        col,
-        group,
-        bin,
-    })
+    Some(FeatureInfo { row, col, group, bin })
 }
 
 /// The name of feature `index`, e.g. `r12c15_dist_min` or `r12c15_phi_b07` (row, column and
