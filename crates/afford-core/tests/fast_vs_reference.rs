@@ -1,39 +1,13 @@
 //! The fast scanner equals the parry reference on every pixel of random scenes.
 
+mod common;
+
 use afford_core::prelude::*;
+use common::random_scene;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 const TOLERANCE_M: f32 = 1e-4;
-
-fn random_scene(rng: &mut ChaCha8Rng, n: usize) -> Scene {
-    let mut objects: Vec<SceneObject> = Vec::new();
-    while objects.len() < n {
-        let shape = match rng.random_range(0..4) {
-            0 => Shape::Box {
-                size: [rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0)],
-            },
-            1 => Shape::Sphere { radius: rng.random_range(0.03..0.6) },
-            k => Shape::Cylinder {
-                radius: rng.random_range(0.03..0.5),
-                length: rng.random_range(0.05..1.2),
-                lying: k == 3,
-            },
-        };
-        let object = SceneObject::new(
-            shape,
-            rng.random_range(-4.0..4.0),
-            rng.random_range(-4.0..4.0),
-            rng.random_range(-4.0..4.0),
-        );
-        let mut candidate = objects.clone();
-        candidate.push(object);
-        if Scene::new(candidate.clone()).is_ok() {
-            objects = candidate;
-        }
-    }
-    Scene::new(objects).expect("validated above")
-}
 
 fn random_config(rng: &mut ChaCha8Rng) -> ScannerConfig {
     let v_fov = rng.random_range(0.2..std::f64::consts::PI);
@@ -91,8 +65,7 @@ fn fast_equals_reference_on_1000_random_scenes() {
 
 #[test]
 fn fast_equals_reference_on_the_standard_scene_at_full_resolution() {
-    let text = include_str!("../../../python/afford/data/standard_scene.json");
-    let scene = afford_core::scene::scene_from_json(text).expect("standard scene parses");
+    let scene = common::standard_scene();
     let scanner = Scanner::new(ScannerConfig::default()).expect("default config");
     for pose in [RobotPose::default(), RobotPose::new(0.3, -0.2, 0.4)] {
         let fast = scanner.scan(&scene, pose, &ScanOptions::default()).expect("fast scan");

@@ -1,5 +1,8 @@
 //! The traversability features against a naive reference, on canonical and random scenes.
 
+mod common;
+
+use common::{random_scene, standard_scene};
 use std::f64::consts::{FRAC_PI_2, PI};
 
 use afford_core::features::traversability::{
@@ -221,35 +224,6 @@ fn assert_matches_reference(image: &RangeImage, what: &str) -> (u32, usize) {
 // ---------------------------------------------------------------------------------------------
 // Scenes.
 
-fn random_scene(rng: &mut ChaCha8Rng, n: usize) -> Scene {
-    let mut objects: Vec<SceneObject> = Vec::new();
-    while objects.len() < n {
-        let shape = match rng.random_range(0..4) {
-            0 => Shape::Box {
-                size: [rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0)],
-            },
-            1 => Shape::Sphere { radius: rng.random_range(0.03..0.6) },
-            k => Shape::Cylinder {
-                radius: rng.random_range(0.03..0.5),
-                length: rng.random_range(0.05..1.2),
-                lying: k == 3,
-            },
-        };
-        let object = SceneObject::new(
-            shape,
-            rng.random_range(-4.0..4.0),
-            rng.random_range(-4.0..4.0),
-            rng.random_range(-4.0..4.0),
-        );
-        let mut candidate = objects.clone();
-        candidate.push(object);
-        if Scene::new(candidate.clone()).is_ok() {
-            objects = candidate;
-        }
-    }
-    Scene::new(objects).expect("validated above")
-}
-
 fn random_config(rng: &mut ChaCha8Rng) -> ScannerConfig {
     let v_fov = rng.random_range(0.3..PI);
     let top = rng.random_range(-FRAC_PI_2 + v_fov..=FRAC_PI_2);
@@ -264,11 +238,6 @@ fn random_config(rng: &mut ChaCha8Rng) -> ScannerConfig {
         mount_forward_m: rng.random_range(-0.3..0.3),
         mount_height_m: rng.random_range(0.05..1.5),
     }
-}
-
-fn standard_scene() -> Scene {
-    let text = include_str!("../../../python/afford/data/standard_scene.json");
-    afford_core::scene::scene_from_json(text).expect("standard scene parses")
 }
 
 fn scan(scene: &Scene, config: ScannerConfig, pose: RobotPose, options: &ScanOptions) -> RangeImage {

@@ -1,12 +1,12 @@
 //! Scanner behaviour beyond fast == reference: restricted scans, noise, batches, bad input.
 
+mod common;
+
 use afford_core::prelude::*;
 use afford_core::scanner::{OBJECT_INDEX_GROUND, OBJECT_INDEX_UNSCANNED};
 
 fn standard() -> (Scene, Scanner) {
-    let text = include_str!("../../../python/afford/data/standard_scene.json");
-    let scene = afford_core::scene::scene_from_json(text).expect("standard scene parses");
-    (scene, Scanner::new(ScannerConfig::default()).expect("default scanner"))
+    (common::standard_scene(), Scanner::new(ScannerConfig::default()).expect("default scanner"))
 }
 
 #[test]
