@@ -7,7 +7,7 @@ PYTHON ?= python3
 VENV := .venv
 VPY := $(VENV)/bin/python
 RUST_SOURCES := $(shell find crates -name '*.rs' -o -name Cargo.toml) Cargo.toml Cargo.lock
-OUT ?= results/scan
+OUT ?= results/traversability
 
 .PHONY: all setup reproduce test test-rust test-python stubtest typecheck bench clean
 
@@ -31,7 +31,7 @@ $(VENV)/.built: $(RUST_SOURCES) pyproject.toml $(VENV)/.deps
 setup: $(VENV)/.built
 
 reproduce: setup
-	$(VENV)/bin/afford reproduce scan --out $(OUT)
+	$(VENV)/bin/afford reproduce traversability --out $(OUT)
 
 test: test-rust test-python stubtest
 

@@ -29,6 +29,7 @@ __all__ = [
     "laws_responses",
     "patch_features",
     "random_traversability_objects",
+    "relieff",
     "traversability_features",
 ]
 
@@ -194,6 +195,15 @@ def collect_traversability(
     max_distance_m: float = 2.0,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+
+def relieff(
+    x: NDArray[np.float32],
+    y: NDArray[np.int64],
+    *,
+    n_neighbors: int = 10,
+    discrete_threshold: int = 10,
+    threads: int | None = None,
+) -> NDArray[np.float64]: ...
 
 # Seed 003: the on-line clusterer and patch features (crates/afford-py/src/cluster.rs).
 LAWS_MASK_NAMES: Final[list[str]]

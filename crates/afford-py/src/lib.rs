@@ -6,6 +6,7 @@
 mod cluster;
 mod errors;
 mod features;
+mod learn;
 mod scanner;
 mod scene;
 mod sim;
@@ -24,5 +25,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     features::register(m)?;
     cluster::register(m)?;
     sim::register(m)?;
+    learn::register(m)?;
     Ok(())
 }
