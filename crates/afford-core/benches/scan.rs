@@ -21,6 +21,13 @@ fn bench_scan(c: &mut Criterion) {
         group.bench_function("fast", |b| {
             b.iter(|| pool.install(|| scanner.scan(&scene, RobotPose::default(), &fast).expect("scan")))
         });
+        // The kernel alone: the 5.2 MB image is reused, so no fresh pages are mapped and zeroed.
+        let mut image = scanner.scan(&scene, RobotPose::default(), &fast).expect("scan");
+        group.bench_function("fast_reused_image", |b| {
+            b.iter(|| {
+                pool.install(|| scanner.scan_into(&scene, RobotPose::default(), &fast, &mut image).expect("scan"))
+            })
+        });
         group.sample_size(10);
         group.bench_function("reference", |b| {
             b.iter(|| pool.install(|| scanner.scan(&scene, RobotPose::default(), &reference).expect("scan")))

@@ -1,6 +1,6 @@
 //! Scans the standard benchmark scene `N` times and prints the median time per scan.
 //!
-//! `cargo run --release -p afford-core --example scan_standard_scene -- 50 [reference|empty]`
+//! `cargo run --release -p afford-core --example scan_standard_scene -- 50 [reference|empty] [reuse]`
 
 use afford_core::prelude::*;
 
@@ -14,14 +14,20 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let scene = if mode == "empty" { Scene::default() } else { afford_core::scene::scene_from_json(text)? };
     let scanner = Scanner::new(ScannerConfig::default())?;
     let options = ScanOptions { path, ..ScanOptions::default() };
+    // `reuse` scans into one image again and again (Scanner::scan_into), as a loop would.
+    let reuse = std::env::args().any(|a| a == "reuse");
     let mut times = Vec::with_capacity(n);
-    let mut hits = 0;
+    let mut image = scanner.scan(&scene, RobotPose::default(), &options)?;
     for _ in 0..n {
         let start = std::time::Instant::now();
-        let image = scanner.scan(&scene, RobotPose::default(), &options)?;
+        if reuse {
+            scanner.scan_into(&scene, RobotPose::default(), &options, &mut image)?;
+        } else {
+            image = scanner.scan(&scene, RobotPose::default(), &options)?;
+        }
         times.push(start.elapsed().as_secs_f64() * 1e3);
-        hits = image.hit.iter().filter(|&&h| h).count();
     }
+    let hits = image.hit.iter().filter(|&&h| h).count();
     times.sort_by(f64::total_cmp);
     println!("{path:?}: median {:.3} ms over {n} scans ({hits} hit pixels)", times[n / 2]);
     Ok(())

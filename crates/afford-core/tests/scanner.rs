@@ -96,3 +96,28 @@ fn bad_configs_and_poses_are_refused_by_name() {
     assert!(err.to_string().contains("robot_pose.x"));
     assert!(CellSelection::new(vec![(30, 0)]).is_err());
 }
+
+#[test]
+fn scanning_into_a_reused_image_equals_a_fresh_scan() {
+    let (scene, scanner) = standard();
+    let cells =
+        ScanOptions { cells: Some(CellSelection::new(vec![(15, 15)]).expect("cells")), ..ScanOptions::default() };
+    let poses = [RobotPose::default(), RobotPose::new(0.3, 0.2, 0.5)];
+    let mut reused = scanner.scan(&scene, poses[1], &ScanOptions::default()).expect("scan");
+    // Full after full, restricted after full, full after restricted: stale pixels never leak.
+    for (pose, options) in
+        [(poses[0], ScanOptions::default()), (poses[1], cells.clone()), (poses[0], ScanOptions::default())]
+    {
+        scanner.scan_into(&scene, pose, &options, &mut reused).expect("scan");
+        let fresh = scanner.scan(&scene, pose, &options).expect("scan");
+        assert_eq!(reused.robot_pose, fresh.robot_pose);
+        assert_eq!(reused.hit, fresh.hit);
+        assert_eq!(reused.object_index, fresh.object_index);
+        assert_eq!(reused.scanned, fresh.scanned);
+        assert!(reused.ranges.iter().zip(&fresh.ranges).all(|(a, b)| a.to_bits() == b.to_bits()));
+    }
+    // A bad pose leaves the image as it was.
+    let before = reused.clone();
+    assert!(scanner.scan_into(&scene, RobotPose::new(f64::NAN, 0.0, 0.0), &cells, &mut reused).is_err());
+    assert_eq!(reused.object_index, before.object_index);
+}

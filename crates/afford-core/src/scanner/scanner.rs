@@ -55,6 +55,31 @@ impl Scanner {
     /// # Errors
     /// A bad pose, noise level or cell selection.
     pub fn scan(&self, scene: &Scene, pose: RobotPose, options: &ScanOptions) -> Result<RangeImage, CoreError> {
+        let mut image = RangeImage {
+            config: self.config,
+            robot_pose: pose,
+            ranges: Vec::new(),
+            hit: Vec::new(),
+            object_index: Vec::new(),
+            scanned: Vec::new(),
+        };
+        self.scan_into(scene, pose, options, &mut image)?;
+        Ok(image)
+    }
+
+    /// [`Scanner::scan`] into an existing image, reusing its buffers: for loops that scan
+    /// again and again. A fresh 720 x 720 image is 5.2 MB that the OS maps and zeroes on first
+    /// touch, which costs about as much as the scan itself; reused buffers skip that.
+    ///
+    /// # Errors
+    /// As [`Scanner::scan`]; on error `image` is left unchanged.
+    pub fn scan_into(
+        &self,
+        scene: &Scene,
+        pose: RobotPose,
+        options: &ScanOptions,
+        image: &mut RangeImage,
+    ) -> Result<(), CoreError> {
         pose.validate()?;
         finite("noise_std_m", options.noise_std_m)?;
         if options.noise_std_m < 0.0 {
@@ -67,15 +92,19 @@ impl Scanner {
         };
         let origin = sensor_origin_m(&self.config, &pose);
         let max_range = self.config.max_range_m;
-        // A full scan writes every pixel, so zeroed (lazily mapped) buffers suffice; a
-        // restricted one starts from the unscanned reading.
-        let restricted = options.cells.is_some();
-        let mut ranges = vec![if restricted { f32::NAN } else { 0.0 }; h * w];
-        let mut hit = vec![false; h * w];
-        let mut object_index = vec![if restricted { OBJECT_INDEX_UNSCANNED } else { 0 }; h * w];
-        let mut scanned = vec![false; h * w];
-        let out =
-            ImageOut { ranges: &mut ranges, hit: &mut hit, object_index: &mut object_index, scanned: &mut scanned };
+        let RangeImage { ranges, hit, object_index, scanned, .. } = image;
+        // A full scan writes every pixel; a restricted one starts from the unscanned reading.
+        hit.resize(h * w, false);
+        scanned.resize(h * w, false);
+        ranges.resize(h * w, f32::NAN);
+        object_index.resize(h * w, OBJECT_INDEX_UNSCANNED);
+        if options.cells.is_some() {
+            ranges.fill(f32::NAN);
+            hit.fill(false);
+            object_index.fill(OBJECT_INDEX_UNSCANNED);
+            scanned.fill(false);
+        }
+        let out = ImageOut { ranges, hit, object_index, scanned };
         match options.path {
             ScanPath::Fast => {
                 let primitives: Vec<_> =
@@ -85,9 +114,11 @@ impl Scanner {
             ScanPath::Reference => scan_reference(&self.config, scene, &pose, origin, &rects, out),
         }
         if options.noise_std_m > 0.0 {
-            add_range_noise(&mut ranges, &hit, w, options.noise_std_m, options.noise_seed, max_range);
+            add_range_noise(ranges, hit, w, options.noise_std_m, options.noise_seed, max_range);
         }
-        Ok(RangeImage { config: self.config, robot_pose: pose, ranges, hit, object_index, scanned })
+        image.config = self.config;
+        image.robot_pose = pose;
+        Ok(())
     }
 
     /// Scans `scene` from every pose in `poses`, in parallel; results come back in order and

@@ -1,7 +1,7 @@
 //! Random episodes (seed 000, section 5.1) and their parallel collection.
 
 use afford_core::features::traversability::traversability_features;
-use afford_core::prelude::{ScanOptions, Scanner, Scene, SceneObject, Shape};
+use afford_core::prelude::{RangeImage, ScanOptions, Scanner, Scene, SceneObject, Shape};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -191,14 +191,25 @@ pub fn collect_episodes(
     config.validate()?;
     episode_ids
         .par_iter()
-        .map(|&episode_id| {
-            let mut rng = episode_rng(root_seed, episode_id);
-            let objects = random_objects(&mut rng, config)?;
-            let world = TraversabilityWorld::new(objects.clone())?;
-            let image = world.scan(scanner, &ScanOptions::default())?;
-            let features = traversability_features(&image, None)?;
-            let outcomes = world.try_all_actions();
-            Ok(EpisodeRecord { episode_id, root_seed, objects, features, outcomes })
-        })
+        // One image buffer per worker: a fresh 720 x 720 image costs as much in page faults
+        // as the scan itself.
+        .map_init(
+            || None,
+            |image: &mut Option<RangeImage>, &episode_id| {
+                let mut rng = episode_rng(root_seed, episode_id);
+                let objects = random_objects(&mut rng, config)?;
+                let world = TraversabilityWorld::new(objects.clone())?;
+                let image = match image {
+                    Some(image) => {
+                        world.scan_into(scanner, &ScanOptions::default(), image)?;
+                        image
+                    }
+                    None => image.insert(world.scan(scanner, &ScanOptions::default())?),
+                };
+                let features = traversability_features(image, None)?;
+                let outcomes = world.try_all_actions();
+                Ok(EpisodeRecord { episode_id, root_seed, objects, features, outcomes })
+            },
+        )
         .collect()
 }

@@ -95,6 +95,11 @@ impl TraversabilityWorld {
         Ok(scanner.scan(&self.current_scene()?, self.robot_pose(), options)?)
     }
 
+    /// [`TraversabilityWorld::scan`] into an existing image, reusing its buffers.
+    pub fn scan_into(&self, scanner: &Scanner, options: &ScanOptions, image: &mut RangeImage) -> Result<(), SimError> {
+        Ok(scanner.scan_into(&self.current_scene()?, self.robot_pose(), options, image)?)
+    }
+
     /// Tries action `name` on a clone of the world; `self` is unchanged.
     pub fn try_action(&self, name: &str) -> Result<ActionOutcome, SimError> {
         let (index, _) = Action::by_name(name)?;
