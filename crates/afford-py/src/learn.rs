@@ -29,7 +29,9 @@ pub fn relieff<'py>(
     };
     let y: Vec<i64> = y.as_array().iter().copied().collect();
     let config = ReliefFConfig { n_neighbors, discrete_threshold };
-    let weights = detached(py, threads, || -> Result<Vec<f64>, CoreError> { core_relieff(&x, n_samples, n_features, &y, &config) })?;
+    let weights = detached(py, threads, || -> Result<Vec<f64>, CoreError> {
+        core_relieff(&x, n_samples, n_features, &y, &config)
+    })?;
     Ok(PyArray1::from_vec(py, weights))
 }
 
