@@ -33,7 +33,7 @@ setup: $(VENV)/.built
 reproduce: setup
 	$(VENV)/bin/afford reproduce traversability --out $(OUT)
 
-test: test-rust test-python stubtest
+test: test-rust test-python stubtest typecheck
 
 test-rust:
 	cargo test

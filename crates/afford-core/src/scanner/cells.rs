@@ -52,11 +52,8 @@ impl CellSelection {
 
     /// The pixel rectangles of the cells on a `height x width` image.
     pub fn pixel_rects(&self, height: usize, width: usize) -> Result<Vec<PixelRect>, CoreError> {
-        if height % GRID_ROWS != 0
-            || width % GRID_COLS != 0
-            || height / GRID_ROWS % 2 != 0
-            || width / GRID_COLS % 2 != 0
-        {
+        // Each cell must cover whole 2x2 blocks of the downscale.
+        if !height.is_multiple_of(2 * GRID_ROWS) || !width.is_multiple_of(2 * GRID_COLS) {
             return Err(CoreError::invalid(
                 "cells",
                 format!("{height}x{width} image"),

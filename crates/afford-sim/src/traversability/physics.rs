@@ -52,9 +52,11 @@ fn object_collider(shape: &Shape) -> ColliderBuilder {
 impl PhysicsState {
     /// Ground, the robot at `robot_pose = (x, y, yaw)` and the objects at rest.
     pub(crate) fn new(objects: &[SceneObject], robot_pose: (f64, f64, f64)) -> Self {
-        let mut params = IntegrationParameters::default();
-        params.dt = DT_S;
-        params.num_solver_iterations = SOLVER_ITERATIONS;
+        let params = IntegrationParameters {
+            dt: DT_S,
+            num_solver_iterations: SOLVER_ITERATIONS,
+            ..IntegrationParameters::default()
+        };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
 
