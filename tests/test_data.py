@@ -98,3 +98,16 @@ def test_sigkill_then_rerun_completes_byte_identically(tmp_path: Path) -> None:
     assert len(afford.data.open(out, verify=True)) == 30
     lines = manifest.read_text().splitlines()
     assert sorted(int(l.split('"shard_id": ')[1].split(",")[0].rstrip("}")) for l in lines) == list(range(6))
+
+
+def test_a_torn_manifest_line_is_ignored_by_readers_and_cut_by_the_writer(tmp_path: Path) -> None:
+    collect_traversability(tmp_path, SMALL, progress=False)
+    manifest = tmp_path / "manifest.jsonl"
+    lines = manifest.read_text().splitlines(keepends=True)
+    torn = "".join(lines[:2]) + lines[2][:25]  # the third append cut short
+    manifest.write_text(torn)
+    assert sorted(afford.data.committed_shards(tmp_path)) == [0, 1]
+    assert manifest.read_text() == torn  # a reader never writes
+    collect_traversability(tmp_path, SMALL, progress=False)
+    assert manifest.read_text().count("\n") == 3 and manifest.read_text().endswith("\n")
+    assert len(afford.data.open(tmp_path, verify=True)) == 12

@@ -151,11 +151,13 @@ class ShardRecord:
         )
 
 
-def committed_shards(directory: str | os.PathLike[str]) -> dict[int, ShardRecord]:
-    """The shards whose manifest line was committed, by shard id.
+def committed_shards(directory: str | os.PathLike[str], *, repair: bool = False) -> dict[int, ShardRecord]:
+    """The shards whose manifest line was committed, by shard id (a later line for the same
+    shard supersedes an earlier one).
 
-    A final line without its newline is an append cut short by a kill: it is dropped from the
-    file (its shard is regenerated).
+    A final line without its newline is an append cut short by a kill, or one a running
+    collection is writing right now: it is ignored, and with ``repair=True`` (what a resuming
+    writer does) cut from the file so that its shard is regenerated.
     """
     path = Path(directory) / _MANIFEST
     if not path.exists():
@@ -163,8 +165,9 @@ def committed_shards(directory: str | os.PathLike[str]) -> dict[int, ShardRecord
     text = path.read_text()
     if text and not text.endswith("\n"):
         cut = text.rfind("\n") + 1
-        with path.open("r+") as f:
-            f.truncate(cut)
+        if repair:
+            with path.open("r+") as f:
+                f.truncate(cut)
         text = text[:cut]
     records: dict[int, ShardRecord] = {}
     for number, line in enumerate(text.splitlines(), start=1):
@@ -205,7 +208,7 @@ def prepare_directory(directory: str | os.PathLike[str], config: Mapping[str, Ma
         config_path.write_text(dump_toml(config))
     for stray in (root / _SHARDS).glob(f"*{_TMP_SUFFIX}"):
         stray.unlink()
-    records = committed_shards(root)
+    records = committed_shards(root, repair=True)
     for record in records.values():
         if record.config_hash != wanted:
             raise DatasetError(f"{root / _MANIFEST}: shard {record.shard_id} has config hash {record.config_hash}, expected {wanted}")
