@@ -21,6 +21,8 @@ __all__ = [
     "Scene",
     "SceneObject",
     "TRAVERSABILITY_ACTIONS",
+    "TRAVERSABILITY_EPISODE_DEFAULTS",
+    "TRAVERSABILITY_OBJECT_KINDS",
     "TraversabilityWorld",
     "collect_traversability",
     "feature_layout",
@@ -165,6 +167,8 @@ def feature_names() -> list[str]: ...
 # afford-sim: the traversability world (documented in afford.sim).
 
 TRAVERSABILITY_ACTIONS: Final[list[str]]
+TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
+TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
 
 @final
 class TraversabilityWorld:
@@ -180,19 +184,19 @@ def random_traversability_objects(
     *,
     root_seed: int,
     episode_id: int = 0,
-    n_objects: int = 10,
-    kinds: list[str],
-    min_distance_m: float = 0.5,
-    max_distance_m: float = 2.0,
+    n_objects: int | None = None,
+    kinds: list[str] | None = None,
+    min_distance_m: float | None = None,
+    max_distance_m: float | None = None,
 ) -> list[SceneObject]: ...
 def collect_traversability(
     episode_ids: list[int],
     *,
     root_seed: int,
-    n_objects: int = 10,
-    kinds: list[str],
-    min_distance_m: float = 0.5,
-    max_distance_m: float = 2.0,
+    n_objects: int | None = None,
+    kinds: list[str] | None = None,
+    min_distance_m: float | None = None,
+    max_distance_m: float | None = None,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 

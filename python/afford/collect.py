@@ -21,12 +21,15 @@ import afford
 from afford import _core
 from afford import data as store
 from afford.exceptions import InvalidParameterError
+from afford.scanner import Scanner
 from afford.sim import ACTIONS, OBJECT_KINDS
 
 __all__ = ["TraversabilityCollectConfig", "bench_episodes", "collect_traversability", "episode_table"]
 
 SHARD_SIZE = 100
 """Episodes per shard: small enough that a kill loses little, large enough for good Parquet."""
+
+_EPISODE_DEFAULTS: dict[str, Any] = dict(_core.TRAVERSABILITY_EPISODE_DEFAULTS)
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -35,10 +38,11 @@ class TraversabilityCollectConfig:
 
     episodes: int = 3000
     seed: int = 0
-    n_objects: int = 10
+    # Episode defaults come from afford-sim's EpisodeConfig, their one home.
+    n_objects: int = int(_EPISODE_DEFAULTS["n_objects"])
     kinds: Sequence[str] = field(default_factory=lambda: list(OBJECT_KINDS))
-    min_distance_m: float = 0.5
-    max_distance_m: float = 2.0
+    min_distance_m: float = float(_EPISODE_DEFAULTS["min_distance_m"])
+    max_distance_m: float = float(_EPISODE_DEFAULTS["max_distance_m"])
     shard_size: int = SHARD_SIZE
 
     def validate(self) -> None:
@@ -68,14 +72,8 @@ class TraversabilityCollectConfig:
                 "min_distance_m": float(self.min_distance_m),
                 "max_distance_m": float(self.max_distance_m),
             },
-            "scanner": {
-                "width": 720,
-                "height": 720,
-                "h_fov_deg": 180.0,
-                "v_fov_deg": 82.8,
-                "pitch_top_deg": 10.0,
-                "max_range_m": 10.0,
-            },
+            # The collection scans with the default scanner; record its geometry.
+            "scanner": Scanner().config(),
         }
 
 
@@ -99,6 +97,19 @@ def episode_table(batch: dict[str, Any], root_seed: int) -> pa.Table:
         )
         columns[f"contacts_{action}"] = pa.array([c[a] for c in batch["contacts"]], type=pa.list_(pa.int32()))
     return pa.table(columns)
+
+
+def _collect_batch(config: TraversabilityCollectConfig, episode_ids: list[int], threads: int | None) -> dict[str, Any]:
+    """Episodes ``episode_ids`` of ``config``, simulated in Rust with the GIL released."""
+    return _core.collect_traversability(
+        episode_ids,
+        root_seed=int(config.seed),
+        n_objects=int(config.n_objects),
+        kinds=list(config.kinds),
+        min_distance_m=float(config.min_distance_m),
+        max_distance_m=float(config.max_distance_m),
+        threads=threads,
+    )
 
 
 def _missing_shards(config: TraversabilityCollectConfig, committed: Mapping[int, store.ShardRecord]) -> list[tuple[int, int, int]]:
@@ -159,15 +170,7 @@ def collect_traversability(
     done_episodes = config.episodes - sum(stop - start for _, start, stop in todo)
     with tqdm(total=config.episodes, initial=done_episodes, unit="episode", disable=not progress, desc="collect") as bar:
         for shard_id, start, stop in todo:
-            batch = _core.collect_traversability(
-                list(range(start, stop)),
-                root_seed=int(config.seed),
-                n_objects=int(config.n_objects),
-                kinds=list(config.kinds),
-                min_distance_m=float(config.min_distance_m),
-                max_distance_m=float(config.max_distance_m),
-                threads=workers,
-            )
+            batch = _collect_batch(config, list(range(start, stop)), workers)
             store.write_shard(
                 root,
                 shard_id,
@@ -193,15 +196,7 @@ def bench_episodes(*, episodes: int = 300, repeats: int = 3, seed: int = 0) -> d
         rates = []
         for _ in range(repeats):
             start = time.perf_counter()
-            _core.collect_traversability(
-                list(range(episodes)),
-                root_seed=seed,
-                n_objects=config.n_objects,
-                kinds=list(config.kinds),
-                min_distance_m=config.min_distance_m,
-                max_distance_m=config.max_distance_m,
-                threads=threads,
-            )
+            _collect_batch(config, list(range(episodes)), threads)
             rates.append(episodes / (time.perf_counter() - start))
         median = statistics.median(rates)
         cases.append(

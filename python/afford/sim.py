@@ -36,7 +36,7 @@ ACTIONS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_ACTIONS)
 """The seven actions in wandering priority order: ``forward``, then turns to either side by a
 heading change of 30, 60 and 90 degrees over the action (``left_30``, ``right_30``, ...)."""
 
-OBJECT_KINDS: tuple[str, ...] = ("box", "sphere", "upright_cylinder", "lying_cylinder")
+OBJECT_KINDS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_OBJECT_KINDS)
 """The object kinds random episodes are drawn from (used to generate scenes and to break
 results down, never to decide an outcome)."""
 

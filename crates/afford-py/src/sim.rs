@@ -76,30 +76,41 @@ impl PyTraversabilityWorld {
     }
 }
 
+/// An episode config; `None` fields take afford-sim's defaults (their one home).
 fn episode_config(
-    n_objects: usize,
-    kinds: &[String],
-    min_distance_m: f64,
-    max_distance_m: f64,
+    n_objects: Option<usize>,
+    kinds: Option<Vec<String>>,
+    min_distance_m: Option<f64>,
+    max_distance_m: Option<f64>,
 ) -> Result<EpisodeConfig, SimError> {
-    let kinds = kinds.iter().map(|k| ObjectKind::from_name(k)).collect::<Result<Vec<_>, _>>()?;
-    let config = EpisodeConfig { n_objects, kinds, min_distance_m, max_distance_m };
+    let defaults = EpisodeConfig::default();
+    let kinds = match kinds {
+        None => defaults.kinds,
+        Some(names) => names.iter().map(|k| ObjectKind::from_name(k)).collect::<Result<Vec<_>, _>>()?,
+    };
+    let config = EpisodeConfig {
+        n_objects: n_objects.unwrap_or(defaults.n_objects),
+        kinds,
+        min_distance_m: min_distance_m.unwrap_or(defaults.min_distance_m),
+        max_distance_m: max_distance_m.unwrap_or(defaults.max_distance_m),
+    };
     config.validate()?;
     Ok(config)
 }
 
 /// The objects of episode `episode_id` under `root_seed` (seed 000, section 5.1).
 #[pyfunction]
-#[pyo3(signature = (*, root_seed, episode_id = 0, n_objects = 10, kinds, min_distance_m = 0.5, max_distance_m = 2.0))]
+#[pyo3(signature = (*, root_seed, episode_id = 0, n_objects = None, kinds = None, min_distance_m = None,
+    max_distance_m = None))]
 fn random_traversability_objects(
     root_seed: u64,
     episode_id: u64,
-    n_objects: usize,
-    kinds: Vec<String>,
-    min_distance_m: f64,
-    max_distance_m: f64,
+    n_objects: Option<usize>,
+    kinds: Option<Vec<String>>,
+    min_distance_m: Option<f64>,
+    max_distance_m: Option<f64>,
 ) -> BindResult<Vec<PySceneObject>> {
-    let config = episode_config(n_objects, &kinds, min_distance_m, max_distance_m)?;
+    let config = episode_config(n_objects, kinds, min_distance_m, max_distance_m)?;
     let objects = random_objects(&mut episode_rng(root_seed, episode_id), &config)?;
     Ok(objects.into_iter().map(|inner| PySceneObject { inner }).collect())
 }
@@ -107,20 +118,20 @@ fn random_traversability_objects(
 /// Collects episodes `episode_ids` in parallel with the GIL released; returns a dict of
 /// arrays (see `afford.collect.episode_table` for the columns).
 #[pyfunction]
-#[pyo3(signature = (episode_ids, *, root_seed, n_objects = 10, kinds, min_distance_m = 0.5,
-    max_distance_m = 2.0, threads = None))]
+#[pyo3(signature = (episode_ids, *, root_seed, n_objects = None, kinds = None, min_distance_m = None,
+    max_distance_m = None, threads = None))]
 #[allow(clippy::too_many_arguments)] // the documented keywords of a collection run
 fn collect_traversability<'py>(
     py: Python<'py>,
     episode_ids: Vec<u64>,
     root_seed: u64,
-    n_objects: usize,
-    kinds: Vec<String>,
-    min_distance_m: f64,
-    max_distance_m: f64,
+    n_objects: Option<usize>,
+    kinds: Option<Vec<String>>,
+    min_distance_m: Option<f64>,
+    max_distance_m: Option<f64>,
     threads: Option<usize>,
 ) -> BindResult<Bound<'py, PyDict>> {
-    let config = episode_config(n_objects, &kinds, min_distance_m, max_distance_m)?;
+    let config = episode_config(n_objects, kinds, min_distance_m, max_distance_m)?;
     let scanner = Scanner::new(ScannerConfig::default()).map_err(SimError::from)?;
     let records = detached(py, threads, || collect_episodes(&config, root_seed, &episode_ids, &scanner))?;
     let n = records.len();
@@ -145,14 +156,11 @@ fn collect_traversability<'py>(
         let scene = Scene::from_physics(record.objects.clone()).map_err(SimError::from)?;
         scenes.append(afford_core::scene::scene_to_json(&scene))?;
     }
-    let expected: Vec<f64> =
-        records.first().map(|r| r.outcomes.iter().map(|o| o.expected_displacement_m).collect()).unwrap_or_default();
     let out = PyDict::new(py);
     out.set_item("episode_id", episode_ids.into_pyarray(py))?;
     out.set_item("features", PyArray1::from_vec(py, features).reshape([n, width])?)?;
     out.set_item("success", PyArray1::from_vec(py, success).reshape([n, n_actions])?)?;
     out.set_item("displacement_m", PyArray1::from_vec(py, displacement).reshape([n, n_actions])?)?;
-    out.set_item("expected_displacement_m", expected.into_pyarray(py))?;
     out.set_item("final_pose", PyArray1::from_vec(py, poses).reshape([n, n_actions, 3])?)?;
     out.set_item("contacts", contacts)?;
     out.set_item("scene_json", scenes)?;
@@ -165,5 +173,12 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(random_traversability_objects, m)?)?;
     m.add_function(wrap_pyfunction!(collect_traversability, m)?)?;
     m.add("TRAVERSABILITY_ACTIONS", ACTIONS.iter().map(|a| a.name).collect::<Vec<_>>())?;
+    m.add("TRAVERSABILITY_OBJECT_KINDS", ObjectKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
+    let defaults = EpisodeConfig::default();
+    let d = PyDict::new(m.py());
+    d.set_item("n_objects", defaults.n_objects)?;
+    d.set_item("min_distance_m", defaults.min_distance_m)?;
+    d.set_item("max_distance_m", defaults.max_distance_m)?;
+    m.add("TRAVERSABILITY_EPISODE_DEFAULTS", d)?;
     Ok(())
 }

@@ -14,6 +14,7 @@ mod noise;
 mod pose;
 mod range_image;
 mod reference;
+#[allow(clippy::module_inception)] // one file per type, named after it (rapier style)
 mod scanner;
 
 pub use self::cells::{CellSelection, PixelRect};

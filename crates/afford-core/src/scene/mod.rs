@@ -6,6 +6,7 @@
 
 mod json;
 mod object;
+#[allow(clippy::module_inception)] // one file per type, named after it (rapier style)
 mod scene;
 mod shape;
 
