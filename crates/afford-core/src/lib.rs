@@ -24,6 +24,7 @@ pub mod features;
 pub mod relief;
 pub mod scanner;
 pub mod scene;
+pub mod terrain;
 
 pub use error::CoreError;
 

@@ -1,0 +1,249 @@
+//! The outdoor terrain of seed 003 (Kim et al.): a height field with a surface class per cell
+//! (bare ground, tall grass, dense grass) and solid obstacles standing on it (logs, trees).
+//!
+//! This is the one description both consumers share: the stereo-like camera in afford-core
+//! ray-casts it, and afford-sim's outdoor world builds its Rapier colliders and grass drag from
+//! it. Nothing here knows about physics or learning; the classes are the world's truth, used by
+//! the simulator and by evaluation only, never by the learner.
+//!
+//! # Grid
+//!
+//! The height field samples the ground at `nx x ny` **nodes** `(origin_m[0] + ix cell_m,
+//! origin_m[1] + iy cell_m)`, stored row-major with x fastest (`iy * nx + ix`), and is bilinear
+//! between them. The `(nx - 1) x (ny - 1)` **cells** between nodes each carry one
+//! [`SurfaceClass`], stored the same way (`iy * (nx - 1) + ix`). Vegetation stands on its cell
+//! from the ground up to [`SurfaceClass::vegetation_height_m`].
+
+use serde::{Deserialize, Serialize};
+
+use crate::error::CoreError;
+
+/// What covers the ground of one cell.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SurfaceClass {
+    /// Bare ground.
+    Ground,
+    /// Tall, sparse grass: range sensing sees tall structure, the robot drives through.
+    TallGrass,
+    /// Dense grass: looks almost like tall grass and stops the robot.
+    DenseGrass,
+}
+
+impl SurfaceClass {
+    /// All surface classes in code order.
+    pub const ALL: [SurfaceClass; 3] = [SurfaceClass::Ground, SurfaceClass::TallGrass, SurfaceClass::DenseGrass];
+
+    /// The name used in JSON, Python and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            SurfaceClass::Ground => "ground",
+            SurfaceClass::TallGrass => "tall_grass",
+            SurfaceClass::DenseGrass => "dense_grass",
+        }
+    }
+
+    /// Height of the vegetation above the ground (m); zero for bare ground.
+    pub fn vegetation_height_m(self) -> f64 {
+        match self {
+            SurfaceClass::Ground => 0.0,
+            SurfaceClass::TallGrass => 0.8,
+            SurfaceClass::DenseGrass => 0.75,
+        }
+    }
+}
+
+/// The kind of a solid obstacle.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum ObstacleKind {
+    /// A log lying on the ground, its axis horizontal along the obstacle's yaw.
+    Log,
+    /// A small tree: an upright trunk.
+    Tree,
+}
+
+impl ObstacleKind {
+    /// The name used in JSON, Python and reports.
+    pub fn name(self) -> &'static str {
+        match self {
+            ObstacleKind::Log => "log",
+            ObstacleKind::Tree => "tree",
+        }
+    }
+}
+
+/// A solid cylinder resting on the terrain: a log lies with its axis horizontal along `yaw_rad`
+/// and its lowest line on the ground at `(x_m, y_m)`; a tree stands upright with its base on the
+/// ground at `(x_m, y_m)`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Obstacle {
+    /// Log or tree.
+    pub kind: ObstacleKind,
+    /// Centre, world x (m).
+    pub x_m: f64,
+    /// Centre, world y (m).
+    pub y_m: f64,
+    /// Axis heading of a log (rad); ignored for trees.
+    pub yaw_rad: f64,
+    /// Radius (m).
+    pub radius_m: f64,
+    /// Length along the axis: a log's length, a tree's height (m).
+    pub length_m: f64,
+}
+
+/// A height field with a surface class per cell and obstacles on it. See the module docs for
+/// the grid layout.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Terrain {
+    /// World `(x, y)` of node `(0, 0)` (m).
+    pub origin_m: [f64; 2],
+    /// Node spacing (m).
+    pub cell_m: f64,
+    /// Nodes along x.
+    pub nx: usize,
+    /// Nodes along y.
+    pub ny: usize,
+    /// Ground height at each node (m), `iy * nx + ix`.
+    pub heights_m: Vec<f32>,
+    /// Surface class of each cell, `iy * (nx - 1) + ix`.
+    pub surface: Vec<SurfaceClass>,
+    /// Logs and trees.
+    pub obstacles: Vec<Obstacle>,
+    /// Seed of the procedural appearance (grey-level texture) of every class.
+    pub texture_seed: u64,
+}
+
+impl Terrain {
+    /// Checks sizes and values.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        if !(self.cell_m.is_finite() && self.cell_m > 0.0) {
+            return Err(CoreError::invalid("cell_m", self.cell_m, "must be finite and positive"));
+        }
+        if self.nx < 2 || self.ny < 2 {
+            return Err(CoreError::invalid(
+                "nx, ny",
+                format!("{}, {}", self.nx, self.ny),
+                "need at least 2 nodes each way",
+            ));
+        }
+        if !self.origin_m.iter().all(|v| v.is_finite()) {
+            return Err(CoreError::invalid("origin_m", format!("{:?}", self.origin_m), "must be finite"));
+        }
+        if self.heights_m.len() != self.nx * self.ny {
+            return Err(CoreError::Shape {
+                name: "heights_m".into(),
+                got: format!("({},)", self.heights_m.len()),
+                expected: format!("({},) = nx * ny", self.nx * self.ny),
+            });
+        }
+        if let Some(i) = self.heights_m.iter().position(|h| !h.is_finite()) {
+            return Err(CoreError::invalid(format!("heights_m[{i}]"), self.heights_m[i], "must be finite"));
+        }
+        if self.surface.len() != (self.nx - 1) * (self.ny - 1) {
+            return Err(CoreError::Shape {
+                name: "surface".into(),
+                got: format!("({},)", self.surface.len()),
+                expected: format!("({},) = (nx - 1) * (ny - 1)", (self.nx - 1) * (self.ny - 1)),
+            });
+        }
+        for (i, o) in self.obstacles.iter().enumerate() {
+            let ok = [o.x_m, o.y_m, o.yaw_rad].iter().all(|v| v.is_finite())
+                && o.radius_m.is_finite()
+                && o.radius_m > 0.0
+                && o.length_m.is_finite()
+                && o.length_m > 0.0;
+            if !ok {
+                return Err(CoreError::invalid(
+                    format!("obstacles[{i}]"),
+                    format!("{o:?}"),
+                    "need finite values and positive radius_m, length_m",
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// World extent `[x_min, y_min, x_max, y_max]` (m).
+    pub fn bounds_m(&self) -> [f64; 4] {
+        let [x0, y0] = self.origin_m;
+        [x0, y0, x0 + (self.nx - 1) as f64 * self.cell_m, y0 + (self.ny - 1) as f64 * self.cell_m]
+    }
+
+    /// The cell `(ix, iy)` holding world `(x, y)`, or `None` outside the terrain.
+    pub fn cell_of(&self, x_m: f64, y_m: f64) -> Option<(usize, usize)> {
+        let fx = (x_m - self.origin_m[0]) / self.cell_m;
+        let fy = (y_m - self.origin_m[1]) / self.cell_m;
+        if !(fx >= 0.0 && fy >= 0.0) {
+            return None;
+        }
+        let (ix, iy) = (fx.floor() as usize, fy.floor() as usize);
+        (ix < self.nx - 1 && iy < self.ny - 1).then_some((ix, iy))
+    }
+
+    /// Surface class at world `(x, y)`; bare ground outside the terrain.
+    pub fn surface_at(&self, x_m: f64, y_m: f64) -> SurfaceClass {
+        self.cell_of(x_m, y_m).map_or(SurfaceClass::Ground, |(ix, iy)| self.surface[iy * (self.nx - 1) + ix])
+    }
+
+    /// Bilinear ground height at world `(x, y)` (m), clamped to the edge outside the terrain.
+    pub fn height_at(&self, x_m: f64, y_m: f64) -> f64 {
+        let fx = ((x_m - self.origin_m[0]) / self.cell_m).clamp(0.0, (self.nx - 1) as f64);
+        let fy = ((y_m - self.origin_m[1]) / self.cell_m).clamp(0.0, (self.ny - 1) as f64);
+        let ix = (fx.floor() as usize).min(self.nx - 2);
+        let iy = (fy.floor() as usize).min(self.ny - 2);
+        let (tx, ty) = (fx - ix as f64, fy - iy as f64);
+        let h = |i: usize, j: usize| f64::from(self.heights_m[j * self.nx + i]);
+        let bottom = h(ix, iy) * (1.0 - tx) + h(ix + 1, iy) * tx;
+        let top = h(ix, iy + 1) * (1.0 - tx) + h(ix + 1, iy + 1) * tx;
+        bottom * (1.0 - ty) + top * ty
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn flat(nx: usize, ny: usize) -> Terrain {
+        Terrain {
+            origin_m: [-1.0, -2.0],
+            cell_m: 0.5,
+            nx,
+            ny,
+            heights_m: (0..nx * ny).map(|i| (i % nx) as f32 * 0.1).collect(),
+            surface: vec![SurfaceClass::Ground; (nx - 1) * (ny - 1)],
+            obstacles: vec![],
+            texture_seed: 0,
+        }
+    }
+
+    #[test]
+    fn height_is_bilinear_in_the_nodes() {
+        let t = flat(5, 4);
+        t.validate().unwrap();
+        // Heights grow 0.1 m per node along x: 0.2 m per metre.
+        assert!((t.height_at(-1.0, -2.0) - 0.0).abs() < 1e-9);
+        assert!((t.height_at(-0.75, 0.0) - 0.05).abs() < 1e-6);
+        assert!((t.height_at(10.0, 0.0) - 0.4).abs() < 1e-6, "clamped to the edge");
+    }
+
+    #[test]
+    fn cells_and_bounds() {
+        let t = flat(5, 4);
+        assert_eq!(t.bounds_m(), [-1.0, -2.0, 1.0, -0.5]);
+        assert_eq!(t.cell_of(-0.9, -1.9), Some((0, 0)));
+        assert_eq!(t.cell_of(0.99, -0.51), Some((3, 2)));
+        assert_eq!(t.cell_of(1.01, -1.0), None);
+        assert_eq!(t.cell_of(f64::NAN, 0.0), None);
+    }
+
+    #[test]
+    fn bad_sizes_are_refused() {
+        let mut t = flat(5, 4);
+        t.surface.pop();
+        assert!(matches!(t.validate(), Err(CoreError::Shape { .. })));
+        let mut t = flat(5, 4);
+        t.heights_m[3] = f32::NAN;
+        assert!(t.validate().unwrap_err().to_string().contains("heights_m[3]"));
+    }
+}
