@@ -21,6 +21,7 @@
 pub mod cluster;
 pub mod error;
 pub mod features;
+pub mod planning;
 pub mod relief;
 pub mod scanner;
 pub mod scene;

@@ -7,6 +7,7 @@ mod cluster;
 mod errors;
 mod features;
 mod learn;
+mod planning;
 mod scanner;
 mod scene;
 mod sim;
@@ -26,5 +27,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     cluster::register(m)?;
     sim::register(m)?;
     learn::register(m)?;
+    planning::register(m)?;
     Ok(())
 }
