@@ -1,0 +1,357 @@
+"""The seed-003 navigation loop (Kim et al. IV-C, IV-D): perceive, learn, plan, drive.
+
+:func:`run_navigation` drives a world to its goal in one of two modes:
+
+* ``"conventional"`` -- the cost map comes from range sensing alone (tall things are
+  obstacles) plus the cells the robot got stuck in; the classifier is not used;
+* ``"learning"`` -- the on-line classifier's per-cell votes override range obstacles, and the
+  classifier is trained on-line from the robot's own experience.
+
+One iteration per camera frame (``frame_period_s`` of simulated time):
+
+1. render a frame at the robot's pose and re-register its range points with the *localized*
+   pose (the camera physically sits at the true pose, but the robot only knows the localized
+   one, so its map inherits the GPS/IMU error, as on the real robot);
+2. patch features -> a new local map in the queue; range points -> the elevation map;
+   (learning) classifier votes -> the prediction map;
+3. cost map -> A* from the localized pose to the goal (or to the reachable cell nearest to it);
+4. pure pursuit along the path (or the backing-up recovery after a stall) for one period;
+5. the step report -> :class:`~afford.online.labelling.ExperienceLabeller` -> labels for the
+   queued features whose cells the robot drove over or got stuck in -> (learning)
+   ``classifier.partial_fit``; stuck cells go into the experience map in both modes.
+
+What the learner may see: frames (range, grey), the localized pose, wheel odometry, bumper,
+drive saturation. ``truth_class`` of a frame and the report's true ``pose`` /
+``true_progress_m`` are used **only** for evaluation (the true trajectory, a per-feature truth
+tag for label-noise statistics) and to place the camera.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from afford.exceptions import InvalidParameterError
+from afford.learn.online import UNKNOWN
+from afford.online._geometry import as_pose3, as_pose6
+from afford.online.follower import PurePursuit, StuckRecovery
+from afford.online.labelling import ExperienceLabeller
+from afford.online.local_map import LocalMapQueue
+from afford.online.maps import CostConfig, ElevationMap, ExperienceMap, PredictionMap, WorldGrid, conventional_cost, learning_cost
+from afford.online.planning import plan_to_goal
+
+__all__ = ["MODES", "PATCH_PX", "NavigationResult", "Snapshot", "pixel_patch_rows", "run_navigation"]
+
+MODES = ("conventional", "learning")
+PATCH_PX = 12
+"""Side of an image patch in pixels (the camera's 336 patches of 192 x 256 pixels)."""
+NO_FEATURE = -2
+"""Patch-label code of a patch without a feature (too few valid range pixels)."""
+
+PatchFeatures = Callable[[dict[str, Any]], tuple[NDArray[Any], NDArray[Any], NDArray[Any]]]
+
+
+@dataclass
+class Snapshot:
+    """A frame as the robot saw and classified it, for figures (Figs. 6 and 8 of the paper).
+
+    ``patch_labels`` (rows, cols) int8: 1 traversable, 0 non-traversable, -1 unknown,
+    -2 no feature; all -1 while the classifier is unfitted or unused (conventional mode)."""
+
+    sim_time_s: float
+    pose_xy_yaw: NDArray[np.float64]
+    grey: NDArray[np.float32]
+    patch_labels: NDArray[np.int8]
+
+
+@dataclass
+class NavigationResult:
+    """What one run did. Evaluation fields (true trajectory, true goal distance, feature
+    truth tags) come from the simulator, never from the robot's estimate."""
+
+    mode: str
+    reached: bool
+    reason: Literal["reached", "timeout", "no_path"]
+    sim_time_s: float
+    path_length_m: float
+    stalls: int
+    bumps: int
+    frames: int
+    events: list[dict[str, Any]]
+    trajectory_xy_m: NDArray[np.float64]
+    localized_xy_m: NDArray[np.float64]
+    final_goal_distance_m: float
+    labelled_features: NDArray[np.float32]
+    labelled_traversable: NDArray[np.bool_]
+    labelled_truth: NDArray[np.int64]
+    snapshots: list[Snapshot] = field(default_factory=list)
+
+    @property
+    def interactions(self) -> int:
+        """Stall and bumper events (each one starts a recovery)."""
+        return self.stalls + self.bumps
+
+    @property
+    def n_labelled(self) -> int:
+        return int(self.labelled_features.shape[0])
+
+    def summary(self) -> dict[str, Any]:
+        """The per-seed entry of the report."""
+        return {
+            "reached": self.reached,
+            "reason": self.reason,
+            "path_length_m": self.path_length_m,
+            "sim_time_s": self.sim_time_s,
+            "stalls": self.stalls,
+            "bumps": self.bumps,
+            "interactions": self.interactions,
+            "frames": self.frames,
+            "labelled_features": self.n_labelled,
+            "labelled_traversable": int(self.labelled_traversable.sum()),
+            "final_goal_distance_m": self.final_goal_distance_m,
+            "events": self.events,
+        }
+
+
+def pixel_patch_rows(shape: tuple[int, int], patch_index: NDArray[Any], patch_px: int = PATCH_PX) -> NDArray[np.int64]:
+    """Per pixel of an (H, W) frame, the row of its patch in the features (-1: none). Patches
+    are numbered row-major over the ``(H // patch_px, W // patch_px)`` grid."""
+    h, w = shape
+    rows, cols = h // patch_px, w // patch_px
+    row_of_patch = np.full(rows * cols, -1, dtype=np.int64)
+    row_of_patch[np.asarray(patch_index, dtype=np.int64)] = np.arange(len(patch_index))
+    r = np.arange(h) // patch_px
+    c = np.arange(w) // patch_px
+    pid = r[:, None] * cols + c[None, :]
+    inside = (r[:, None] < rows) & (c[None, :] < cols)
+    return np.where(inside, row_of_patch[np.minimum(pid, rows * cols - 1)], -1)
+
+
+def _patch_truth(truth_class: NDArray[Any], pixel_rows: NDArray[np.int64], n: int) -> NDArray[np.int64]:
+    """Majority truth class per feature row (evaluation only)."""
+    ok = pixel_rows >= 0
+    if n == 0 or not ok.any():
+        return np.full(n, -1, dtype=np.int64)
+    classes = np.asarray(truth_class, dtype=np.int64)[ok]
+    k = int(classes.max()) + 1
+    counts = np.bincount(pixel_rows[ok] * k + classes, minlength=n * k).reshape(n, k)
+    return np.where(counts.sum(1) > 0, counts.argmax(1), -1)
+
+
+def _reregister(points_m: NDArray[Any], true_pose6: NDArray[np.float64], localized: NDArray[np.float64]) -> NDArray[np.float32]:
+    """World points rendered from the true pose, re-expressed through the localized pose."""
+    p = np.asarray(points_m, dtype=np.float64)
+    dyaw = localized[2] - true_pose6[3]
+    c, s = math.cos(dyaw), math.sin(dyaw)
+    dx, dy = p[..., 0] - true_pose6[0], p[..., 1] - true_pose6[1]
+    out = p.copy()
+    out[..., 0] = localized[0] + c * dx - s * dy
+    out[..., 1] = localized[1] + s * dx + c * dy
+    return out.astype(np.float32)
+
+
+def _is_fitted(classifier: Any) -> bool:
+    check = getattr(classifier, "__sklearn_is_fitted__", None)
+    return bool(check()) if check is not None else hasattr(classifier, "n_seen_")
+
+
+def _default_patch_features() -> PatchFeatures:
+    from afford.camera import patch_features_of  # type: ignore[attr-defined]  # the camera branch
+
+    fn: PatchFeatures = patch_features_of
+    return fn
+
+
+def _default_terrain(arrays: dict[str, Any]) -> Any:
+    from afford.camera import Terrain  # type: ignore[attr-defined]  # the camera branch
+
+    return Terrain(**arrays)
+
+
+def run_navigation(
+    world: Any,
+    camera: Any,
+    mode: str,
+    classifier: Any = None,
+    *,
+    max_sim_time_s: float = 240.0,
+    frame_period_s: float = 0.5,
+    goal_tolerance_m: float = 0.5,
+    queue_size: int = 50,
+    give_up_after_s: float = 60.0,
+    cost: CostConfig = CostConfig(),
+    follower: PurePursuit | None = None,
+    recovery: StuckRecovery | None = None,
+    labeller: ExperienceLabeller | None = None,
+    snapshot_times_s: Sequence[float] = (),
+    terrain: Any = None,
+    patch_features: PatchFeatures | None = None,
+    reset: bool = True,
+    progress: bool = False,
+) -> NavigationResult:
+    """Runs one navigation episode (see the module documentation) and returns its result.
+
+    Parameters
+    ----------
+    world : afford.sim.OutdoorWorld or alike
+        ``step``, ``pose``, ``reset``, ``start``, ``goal``, ``terrain_arrays``.
+    camera : afford.camera.StereoCamera or alike
+        ``render(terrain, robot_pose6, frame_index) -> frame dict``.
+    mode : "conventional" or "learning"
+    classifier : afford.learn.OnlineTraversability, optional
+        Required in learning mode, where it is trained in place (pass a fresh one per run,
+        or a trained one to carry experience over); ignored in conventional mode.
+    max_sim_time_s, frame_period_s, goal_tolerance_m
+        Time budget, one frame and one command per period, arrival radius (localized pose).
+    queue_size : int
+        N, the local maps kept for labelling.
+    give_up_after_s : float
+        Stop (``reason="no_path"``) after this long without any path to the goal.
+    snapshot_times_s : sequence of float
+        Keep a :class:`Snapshot` of the first frame at or after each of these times.
+    terrain, patch_features
+        The camera's terrain (default ``afford.camera.Terrain(**world.terrain_arrays())``)
+        and the feature extractor (default ``afford.camera.patch_features_of``).
+    reset : bool
+        Call ``world.reset()`` first.
+    """
+    if mode not in MODES:
+        raise InvalidParameterError(f"invalid mode = {mode!r}: must be one of {MODES}")
+    learning = mode == "learning"
+    if learning and classifier is None:
+        raise InvalidParameterError("invalid classifier = None: the learning mode needs one (e.g. OnlineTraversability())")
+    for name, value in (("max_sim_time_s", max_sim_time_s), ("frame_period_s", frame_period_s), ("goal_tolerance_m", goal_tolerance_m)):
+        if not (np.isfinite(value) and value > 0):
+            raise InvalidParameterError(f"invalid {name} = {value!r}: must be finite and > 0")
+    follower = follower or PurePursuit()
+    recovery = recovery or StuckRecovery()
+    labeller = labeller or ExperienceLabeller()
+    features_of = patch_features or _default_patch_features()
+
+    if reset:
+        world.reset()
+    arrays = world.terrain_arrays()
+    grid = WorldGrid.of_terrain(arrays)
+    scene = terrain if terrain is not None else _default_terrain(arrays)
+    goal = np.asarray(world.goal, dtype=np.float64)[:2]
+    localized = as_pose3(world.start, "world.start")
+    labeller.reset(localized)
+    queue = LocalMapQueue(queue_size, cell_m=grid.cell_m)
+    elevation, prediction, experience = ElevationMap(grid), PredictionMap(grid), ExperienceMap(grid)
+
+    true_pose = as_pose6(world.pose(), "world.pose()")
+    trajectory = [true_pose[:2].copy()]
+    localized_track = [localized[:2].copy()]
+    events: list[dict[str, Any]] = []
+    labelled_x: list[NDArray[np.float32]] = []
+    labelled_y: list[NDArray[np.bool_]] = []
+    labelled_t: list[NDArray[np.int64]] = []
+    snapshots: list[Snapshot] = []
+    pending_snapshots = sorted(float(t) for t in snapshot_times_s)
+    sim_time = 0.0
+    stalls = bumps = frames = 0
+    last_goal_path_s = 0.0
+    reason: Literal["reached", "timeout", "no_path"] = "timeout"
+
+    while True:
+        if np.hypot(*(localized[:2] - goal)) <= goal_tolerance_m:
+            reason = "reached"
+            break
+        if sim_time >= max_sim_time_s:
+            break
+        if sim_time - last_goal_path_s >= give_up_after_s:
+            reason = "no_path"
+            break
+
+        # 1-2. Perceive: the frame, its features, the maps.
+        frame = camera.render(scene, true_pose, frames)
+        points = _reregister(frame["points_m"], true_pose, localized)
+        registered = dict(frame)
+        registered["points_m"] = points
+        x, centres, patch_index = features_of(registered)
+        x = np.asarray(x, dtype=np.float32)
+        pixel_rows = pixel_patch_rows(np.asarray(frame["valid"]).shape, np.asarray(patch_index))
+        truth = _patch_truth(frame["truth_class"], pixel_rows, x.shape[0]) if "truth_class" in frame else None
+        queue.push(x, centres, localized, tags=truth)
+        elevation.update(points, frame["valid"], frame["height_above_ground_m"])
+        fitted = learning and _is_fitted(classifier)
+        if fitted and x.shape[0]:
+            prediction.update(classifier, x, pixel_rows, points, frame["valid"])
+        if pending_snapshots and sim_time >= pending_snapshots[0]:
+            while pending_snapshots and sim_time >= pending_snapshots[0]:
+                pending_snapshots.pop(0)
+            h, w = np.asarray(frame["valid"]).shape
+            labels = np.full((h // PATCH_PX) * (w // PATCH_PX), NO_FEATURE, dtype=np.int8)
+            labels[np.asarray(patch_index, dtype=np.int64)] = classifier.predict(x) if fitted and x.shape[0] else UNKNOWN
+            grey = np.asarray(frame.get("grey", np.zeros((h, w))), dtype=np.float32)
+            snapshots.append(Snapshot(sim_time, localized.copy(), grey, labels.reshape(h // PATCH_PX, w // PATCH_PX)))
+
+        # 3-4. Plan and act.
+        command = recovery.command(localized, frame_period_s) if recovery.active else None
+        if command is None:
+            costs = learning_cost(elevation, prediction, experience, cost) if learning else conventional_cost(elevation, experience, cost)
+            plan = plan_to_goal(costs, grid, localized[:2], goal)
+            if plan.reaches_goal:
+                last_goal_path_s = sim_time
+            if not plan.reaches_goal and plan.waypoints_xy_m.shape[0] <= 2:
+                command = (0.0, 0.5)  # at the nearest reachable cell: turn to look for a way
+            else:
+                command = follower.command(plan.waypoints_xy_m, localized)
+        v, omega = command
+        report = world.step(float(v), float(omega), float(frame_period_s))
+        frames += 1
+        sim_time = float(report.get("sim_time_s", sim_time + frame_period_s))
+        localized = as_pose3(report["localized_pose"], "report['localized_pose']")
+        true_pose = as_pose6(report["pose"], "report['pose']")
+        trajectory.append(true_pose[:2].copy())
+        localized_track.append(localized[:2].copy())
+
+        # 5. Experience -> labels -> learning.
+        exp = labeller.update(report, float(v))
+        for points_xy, value in ((exp.traversable_xy_m, True), (exp.non_traversable_xy_m, False)):
+            if points_xy.shape[0]:
+                fx, tags = queue.label_with_tags(points_xy, value)
+                if fx.shape[0]:
+                    labelled_x.append(fx)
+                    labelled_y.append(np.full(fx.shape[0], value))
+                    labelled_t.append(tags)
+                    if learning:
+                        classifier.partial_fit(fx, np.full(fx.shape[0], int(value)))
+        if exp.event in ("stall", "bumper") and not recovery.active:
+            experience.mark_blocked(exp.non_traversable_xy_m)
+            stalls += exp.event == "stall"
+            bumps += exp.event == "bumper"
+            events.append({"sim_time_s": sim_time, "kind": exp.event, "x_m": float(localized[0]), "y_m": float(localized[1])})
+            recovery.start(localized)
+            labeller.clear_window()
+        if progress and frames % 20 == 0:
+            print(f"\r  {mode}: t = {sim_time:6.1f} s, {len(events)} events", end="", file=sys.stderr, flush=True)
+    if progress:
+        print(file=sys.stderr)
+
+    track = np.asarray(trajectory)
+    dims = x.shape[1] if frames else 13
+    return NavigationResult(
+        mode=mode,
+        reached=reason == "reached",
+        reason=reason,
+        sim_time_s=sim_time,
+        path_length_m=float(np.hypot(*np.diff(track, axis=0).T).sum()) if len(track) > 1 else 0.0,
+        stalls=stalls,
+        bumps=bumps,
+        frames=frames,
+        events=events,
+        trajectory_xy_m=track,
+        localized_xy_m=np.asarray(localized_track),
+        final_goal_distance_m=float(np.hypot(*(track[-1] - goal))),
+        labelled_features=np.concatenate(labelled_x) if labelled_x else np.zeros((0, dims), dtype=np.float32),
+        labelled_traversable=np.concatenate(labelled_y) if labelled_y else np.zeros(0, dtype=bool),
+        labelled_truth=np.concatenate(labelled_t) if labelled_t else np.zeros(0, dtype=np.int64),
+        snapshots=snapshots,
+    )
