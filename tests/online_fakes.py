@@ -109,7 +109,7 @@ class FakeWorld:
 class FakeCamera:
     """A fan of rays: rows from 6.5 m (top) to 0.8 m (bottom), columns over +-0.6 rad."""
 
-    def __init__(self, world: FakeWorld, width: int = 96, height: int = 48, seed: int = 0) -> None:
+    def __init__(self, world: FakeWorld, width: int = 192, height: int = 96, seed: int = 0) -> None:
         self.world = world
         self.width, self.height = width, height
         self.rng = np.random.default_rng(seed)
@@ -173,8 +173,8 @@ def grass_ring_world(seed: int = 0) -> FakeWorld:
 
 
 def log_world(seed: int = 0) -> FakeWorld:
-    """12 m x 8 m; a log across the way (x = 5 m, y from -1.5 to 1.5 m), free round its ends."""
+    """12 m x 8 m; a log across the way (x = 5.0 to 5.5 m, y from -1.5 to 1.5 m), free round its ends."""
     nx, ny = 120, 80
     classes = np.zeros((ny, nx), dtype=np.uint8)
-    classes[25:55, 50:53] = 3
+    classes[25:55, 50:55] = 3
     return FakeWorld(classes, start=(1.0, 0.0, 0.0), goal=(9.0, 0.0), origin_m=(0.0, -4.0), seed=seed)
