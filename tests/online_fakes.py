@@ -103,13 +103,14 @@ class FakeWorld:
             "surface": np.minimum(self.classes, 2),
             "obstacles": [],
             "texture_seed": 0,
+            "fake_world": self,  # lets a terrain factory hand the fake camera its world
         }
 
 
 class FakeCamera:
     """A fan of rays: rows from 6.5 m (top) to 0.8 m (bottom), columns over +-0.6 rad."""
 
-    def __init__(self, world: FakeWorld, width: int = 192, height: int = 96, seed: int = 0) -> None:
+    def __init__(self, world: FakeWorld | None = None, width: int = 192, height: int = 96, seed: int = 0) -> None:
         self.world = world
         self.width, self.height = width, height
         self.rng = np.random.default_rng(seed)
@@ -117,14 +118,15 @@ class FakeCamera:
         self.angle = np.ones((height, 1)) * np.linspace(0.6, -0.6, width)[None, :]
 
     def render(self, terrain: Any, robot_pose6: Any, frame_index: int) -> dict[str, Any]:
+        world = self.world if self.world is not None else terrain
         x, y, _, yaw = (float(v) for v in np.asarray(robot_pose6)[:4])
         px = x + self.distance * np.cos(yaw + self.angle)
         py = y + self.distance * np.sin(yaw + self.angle)
         xy = np.stack([px, py], axis=-1)
-        ix = np.floor((px - self.world.origin_m[0]) / CELL_M)
-        iy = np.floor((py - self.world.origin_m[1]) / CELL_M)
-        valid = (ix >= 0) & (ix < self.world.classes.shape[1]) & (iy >= 0) & (iy < self.world.classes.shape[0])
-        cls = self.world.class_at(xy)
+        ix = np.floor((px - world.origin_m[0]) / CELL_M)
+        iy = np.floor((py - world.origin_m[1]) / CELL_M)
+        valid = (ix >= 0) & (ix < world.classes.shape[1]) & (iy >= 0) & (iy < world.classes.shape[0])
+        cls = world.class_at(xy)
         height = np.where(valid, HEIGHT_M[cls], 0.0).astype(np.float32)
         points = np.concatenate([xy, height[..., None]], axis=-1).astype(np.float32)
         return {
@@ -170,6 +172,11 @@ def grass_ring_world(seed: int = 0) -> FakeWorld:
     d = np.hypot(xs[None, :] - 10.0, ys[:, None])
     classes = np.where((d >= 1.5) & (d <= 3.0), 1, 0).astype(np.uint8)
     return FakeWorld(classes, start=(1.0, 0.0, 0.0), goal=(10.0, 0.0), origin_m=(0.0, -5.0), seed=seed)
+
+
+def fake_world(scenario: str, seed: int) -> FakeWorld:
+    """The experiment driver's world factory: tall_grass -> the grass ring, obstacles -> the log."""
+    return grass_ring_world(seed) if scenario == "tall_grass" else log_world(seed)
 
 
 def log_world(seed: int = 0) -> FakeWorld:

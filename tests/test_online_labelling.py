@@ -72,6 +72,15 @@ def test_sideways_gps_jump_is_not_progress() -> None:
     assert lab.update(report(0.0, 0.25, y=0.3), 0.5).event == "stall"
 
 
+def test_cumulative_odometry_is_differenced() -> None:
+    lab = ExperienceLabeller(cumulative_odometry=True)
+    lab.reset((0.0, 0.0, 0.0))
+    lab.update(report(0.0, 10.0), 0.5)  # the first total only sets the reference
+    assert lab.update(report(0.25, 10.25), 0.5).event == "progress"
+    assert lab.update(report(0.26, 10.5), 0.5).event == "none"
+    assert lab.update(report(0.265, 10.75), 0.5).event == "stall"
+
+
 def test_invalid_parameters() -> None:
     with pytest.raises(InvalidParameterError, match="progress_fraction"):
         ExperienceLabeller(progress_fraction=1.5)

@@ -30,6 +30,7 @@ __all__ = [
     "laws_masks",
     "laws_responses",
     "patch_features",
+    "plan_grid_path",
     "random_traversability_objects",
     "relieff",
     "traversability_features",

@@ -15,6 +15,9 @@ Commands
     Seed 000, section 5.3: Table 1 (novel objects).
 ``afford reproduce apertures --out DIR [--model DIR]``
     Seed 000, section 5.4: Figure 8 (gaps between two boxes).
+``afford reproduce online-traversability --out DIR [--seeds 10]``
+    Seed 003, sections IV-B to IV-D: both scenarios in both planner modes per seed, the ROC of
+    Fig. 4 on held-out seeds' experience, report, Figs. 4-8.
 ``afford collect traversability --episodes N --seed S --out DIR [--workers K] [--objects 10] [--kinds ...]``
     Collect (or complete, after an interruption) a seed-000 dataset: Parquet shards, manifest,
     config (see :mod:`afford.data`).
@@ -309,6 +312,12 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--seed", type=int, default=0, help="root seed (default 0)")
     ap.set_defaults(run=_reproduce_apertures)
 
+    online = experiments.add_parser("online-traversability", help="seed 003: on-line traversability learning and navigation")
+    online.add_argument("--out", required=True, help="output directory")
+    online.add_argument("--seeds", type=_positive_int, default=10, help="seeds 0..N-1 (default 10)")
+    online.add_argument("--max-sim-time", type=float, default=240.0, help="simulated seconds per run (default 240)")
+    online.set_defaults(run=_reproduce_online_traversability)
+
     collect = commands.add_parser("collect", help="collect a dataset of episodes (resumable)")
     datasets = collect.add_subparsers(dest="dataset", required=True, metavar="DATASET")
     trav = datasets.add_parser("traversability", help="seed 000 episodes: initial scan features + seven outcomes")
@@ -379,6 +388,17 @@ def _reproduce_apertures(args: argparse.Namespace) -> int:
     for s in r["sweeps"]:
         print(f"boxes {s['distance_m']:.1f} m ahead: predicted flip {s['predicted_flip_width_m']} m, actual {s['actual_flip_width_m']} m")
     print(f"robot width {r['robot_width_m']} m; wrote {Path(args.out) / 'report.json'}, report.md, apertures.png")
+    return 0
+
+
+def _reproduce_online_traversability(args: argparse.Namespace) -> int:
+    from afford.experiments.online_traversability import run_online_traversability
+
+    r = run_online_traversability(args.out, seeds=args.seeds, max_sim_time_s=args.max_sim_time)
+    for scenario, modes in r["summary"].items():
+        print(", ".join(f"{scenario} {mode}: reached {m['reached']}/{m['runs']}" for mode, m in modes.items()))
+    print(f"TPR at 10 % FPR {r['roc']['tpr_at_fpr_0.10']}, AUC {r['roc']['auc']}")
+    print(f"wrote {Path(args.out) / 'report.json'}, report.md, roc.png, trajectories.png, patches.png")
     return 0
 
 

@@ -12,7 +12,17 @@ from numpy.typing import ArrayLike
 
 from afford.scanner import RangeImage
 
-__all__ = ["KIND_COLORS", "save_range_image_png", "save_relevance_grids_png", "save_trajectory_png"]
+__all__ = [
+    "KIND_COLORS",
+    "PATCH_COLORS",
+    "SURFACE_COLORS",
+    "save_online_trajectories_png",
+    "save_patch_predictions_png",
+    "save_range_image_png",
+    "save_relevance_grids_png",
+    "save_roc_png",
+    "save_trajectory_png",
+]
 
 KIND_COLORS: dict[str, str] = {
     "box": "tab:red",
@@ -145,6 +155,137 @@ def save_trajectory_png(
     ax.set_xlabel("x (m)")
     ax.set_ylabel("y (m)")
     ax.set_title(title or "wandering")
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+# ---------------------------------------------------------------------------------------------
+# Seed 003: on-line traversability (afford.experiments.online_traversability)
+
+SURFACE_COLORS = ("#d9c9a3", "#9acd32", "#2e6b1f")
+"""Colour of the surface codes 0 ground, 1 tall grass, 2 dense grass."""
+PATCH_COLORS = {1: (0.0, 0.8, 0.0), 0: (0.9, 0.0, 0.0), -1: (0.1, 0.3, 1.0)}
+"""Patch overlay colours of Figs. 6 and 8: traversable green, non-traversable red, unknown blue."""
+
+
+def save_roc_png(curves: Sequence[Mapping[str, Any]], path: str | os.PathLike[str], *, title: str = "") -> None:
+    """Fig. 4 of seed 003: one ROC curve per training amount (``fpr``, ``tpr``, ``n_train``,
+    ``auc``), with the 10 % false-positive line."""
+    plt = _pyplot()
+    fig, ax = plt.subplots(figsize=(5.5, 5), dpi=100)
+    colors = plt.cm.viridis(np.linspace(0.1, 0.9, max(1, len(curves))))
+    for curve, color in zip(curves, colors):
+        if curve.get("fpr") is None:
+            continue
+        ax.plot(curve["fpr"], curve["tpr"], color=color, lw=1.4, label=f"{curve['n_train']} train (AUC {curve['auc']:.3f})")
+    ax.axvline(0.10, color="grey", ls=":", lw=1)
+    ax.plot([0, 1], [0, 1], color="lightgrey", lw=0.8)
+    ax.set_xlim(0, 1)
+    ax.set_ylim(0, 1.01)
+    ax.set_xlabel("false positive rate")
+    ax.set_ylabel("true positive rate (traversable)")
+    ax.set_title(title or "held-out patches, labels from experience")
+    ax.legend(loc="lower right", fontsize=7)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def _draw_terrain(ax: Any, terrain: Mapping[str, Any]) -> None:
+    from matplotlib.colors import ListedColormap
+    from matplotlib.patches import Circle, Polygon
+
+    surface = np.asarray(terrain["surface"])
+    ox, oy = (float(v) for v in np.asarray(terrain["origin_m"]).reshape(-1)[:2])
+    cell = float(terrain["cell_m"])
+    extent = (ox, ox + surface.shape[1] * cell, oy, oy + surface.shape[0] * cell)
+    ax.imshow(surface, origin="lower", extent=extent, cmap=ListedColormap(SURFACE_COLORS), vmin=0, vmax=2, interpolation="nearest")
+    for obj in terrain.get("obstacles", []):
+        x, y, r = float(obj["x_m"]), float(obj["y_m"]), float(obj.get("radius_m", 0.1))
+        if obj.get("kind") == "tree":
+            ax.add_patch(Circle((x, y), r, color="saddlebrown"))
+        else:  # a log lying along its yaw
+            half, yaw = float(obj.get("length_m", 1.0)) / 2, float(obj.get("yaw_rad", 0.0))
+            c, s = math.cos(yaw), math.sin(yaw)
+            corners = [(x + c * a - s * b, y + s * a + c * b) for a, b in ((half, r), (-half, r), (-half, -r), (half, -r))]
+            ax.add_patch(Polygon(corners, closed=True, color="sienna"))
+
+
+def save_online_trajectories_png(
+    panels: Sequence[Mapping[str, Any]], path: str | os.PathLike[str], *, title: str = ""
+) -> None:
+    """Figs. 5 and 7 of seed 003: per panel (``title``, ``terrain`` = ``terrain_arrays()``,
+    ``start``, ``goal``, ``runs`` = {mode: (k, 2) true trajectory}, optional ``events`` =
+    {mode: [{x_m, y_m, kind}]}), the surface classes and obstacles (evaluation only) with the
+    conventional (red) and learning-based (blue) trajectories."""
+    plt = _pyplot()
+    from matplotlib.lines import Line2D
+
+    fig, axes = plt.subplots(1, max(1, len(panels)), figsize=(6 * max(1, len(panels)), 6), dpi=100, squeeze=False)
+    colors = {"conventional": "tab:red", "learning": "tab:blue"}
+    for ax, panel in zip(axes[0], panels):
+        _draw_terrain(ax, panel["terrain"])
+        for mode, xy in panel["runs"].items():
+            xy = np.asarray(xy).reshape(-1, 2)
+            ax.plot(xy[:, 0], xy[:, 1], "-", color=colors.get(mode, "black"), lw=1.6)
+            for e in panel.get("events", {}).get(mode, []):
+                ax.plot(e["x_m"], e["y_m"], "x", color=colors.get(mode, "black"), ms=7, mew=2)
+        sx, sy = panel["start"][0], panel["start"][1]
+        ax.plot(sx, sy, "o", color="black", ms=8)
+        ax.plot(panel["goal"][0], panel["goal"][1], "*", color="gold", mec="black", ms=16)
+        allxy = np.concatenate([np.asarray(v).reshape(-1, 2) for v in panel["runs"].values()] + [np.array([[sx, sy], panel["goal"][:2]])])
+        lo, hi = allxy.min(axis=0) - 3.0, allxy.max(axis=0) + 3.0
+        ax.set_xlim(lo[0], hi[0])
+        ax.set_ylim(lo[1], hi[1])
+        ax.set_aspect("equal")
+        ax.set_title(panel.get("title", ""))
+        ax.set_xlabel("x (m)")
+        ax.set_ylabel("y (m)")
+    handles = [Line2D([], [], color=c, label=m) for m, c in colors.items()]
+    handles += [Line2D([], [], marker="s", ls="", color=c, label=n) for n, c in zip(("ground", "tall grass", "dense grass"), SURFACE_COLORS)]
+    handles += [Line2D([], [], marker="x", ls="", color="black", label="stall / bump"), Line2D([], [], marker="*", ls="", color="gold", label="goal")]
+    axes[0][-1].legend(handles=handles, loc="upper right", fontsize=7)
+    if title:
+        fig.suptitle(title)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+
+
+def save_patch_predictions_png(
+    rows: Sequence[Sequence[Mapping[str, Any]]], path: str | os.PathLike[str], *, patch_px: int = 12, title: str = ""
+) -> None:
+    """Figs. 6 and 8 of seed 003: grey frames with each patch tinted by the classifier's
+    prediction (green traversable, red non-traversable, blue unknown; untinted: no feature).
+    ``rows`` of cells with ``grey`` (H, W), ``patch_labels`` (H // patch_px, W // patch_px) and
+    a ``title``."""
+    plt = _pyplot()
+    n_rows = max(1, len(rows))
+    n_cols = max([len(r) for r in rows] + [1])
+    fig, axes = plt.subplots(n_rows, n_cols, figsize=(3.2 * n_cols, 2.6 * n_rows), dpi=100, squeeze=False)
+    for ax in axes.ravel():
+        ax.axis("off")
+    for i, row in enumerate(rows):
+        for j, cell in enumerate(row):
+            grey = np.asarray(cell["grey"], dtype=np.float64)
+            g = (grey - grey.min()) / max(float(np.ptp(grey)), 1e-9)
+            rgb = np.repeat(g[..., None], 3, axis=-1)
+            labels = np.asarray(cell["patch_labels"])
+            full = np.kron(labels, np.ones((patch_px, patch_px), dtype=labels.dtype))
+            tint = np.zeros_like(rgb)
+            mask = np.zeros(g.shape, dtype=bool)
+            h, w = min(full.shape[0], g.shape[0]), min(full.shape[1], g.shape[1])
+            for code, color in PATCH_COLORS.items():
+                m = np.zeros(g.shape, dtype=bool)
+                m[:h, :w] = full[:h, :w] == code
+                tint[m] = color
+                mask |= m
+            rgb[mask] = 0.55 * rgb[mask] + 0.45 * tint[mask]
+            axes[i][j].imshow(rgb, interpolation="nearest")
+            axes[i][j].set_title(cell.get("title", ""), fontsize=8)
+    if title:
+        fig.suptitle(title)
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)

@@ -22,8 +22,9 @@ Rules (per step, while driving forward):
 * In between, and when backing up or turning on the spot (odometry below
   ``min_odometry_m``), nothing is labelled: an ambiguous step teaches nothing.
 
-``wheel_odometry_m`` is read as the distance the wheels turned during that step (not a
-running total); its sign is ignored, the command's sign says which way the robot drove.
+``wheel_odometry_m`` is read as the distance the wheels turned during that step; with
+``cumulative_odometry=True`` as a running total, differenced here. Its sign is ignored: the
+command's sign says which way the robot drove.
 """
 
 from __future__ import annotations
@@ -92,6 +93,7 @@ class ExperienceLabeller:
         length_m: float = ROBOT_LENGTH_M,
         width_m: float = ROBOT_WIDTH_M,
         cell_m: float = 0.1,
+        cumulative_odometry: bool = False,
     ) -> None:
         for name, value, lo, hi in (
             ("progress_fraction", progress_fraction, 0.0, 1.0),
@@ -113,6 +115,8 @@ class ExperienceLabeller:
         self.length_m = length_m
         self.width_m = width_m
         self.cell_m = cell_m
+        self.cumulative_odometry = cumulative_odometry
+        self._odometry_total: float | None = None
         self._pose: NDArray[np.float64] | None = None
         self._window: deque[tuple[float, float]] = deque(maxlen=window_steps)
 
@@ -120,6 +124,7 @@ class ExperienceLabeller:
         """Starts over at the localized ``pose`` ``(x, y, yaw)`` (e.g. ``world.start``)."""
         self._pose = as_pose3(pose)
         self._window.clear()
+        self._odometry_total = None
 
     def clear_window(self) -> None:
         """Forgets the recent steps (after a recovery manoeuvre, so a stall is not re-counted)."""
@@ -131,7 +136,12 @@ class ExperienceLabeller:
         pose = as_pose3(report["localized_pose"], "report['localized_pose']")
         previous = pose if self._pose is None else self._pose
         self._pose = pose
-        odometry = abs(float(report["wheel_odometry_m"]))
+        odometry = float(report["wheel_odometry_m"])
+        if self.cumulative_odometry:
+            total = odometry
+            odometry = 0.0 if self._odometry_total is None else total - self._odometry_total
+            self._odometry_total = total
+        odometry = abs(odometry)
         heading = np.array([np.cos(previous[2]), np.sin(previous[2])])
         progress = float(np.dot(pose[:2] - previous[:2], heading))
         bumper = bool(report.get("bumper", False))

@@ -162,16 +162,17 @@ def _is_fitted(classifier: Any) -> bool:
 
 
 def _default_patch_features() -> PatchFeatures:
-    from afford.camera import patch_features_of  # type: ignore[attr-defined]  # the camera branch
+    from afford.camera import patch_features_of  # type: ignore[import-not-found, attr-defined, unused-ignore]  # the camera branch
 
     fn: PatchFeatures = patch_features_of
     return fn
 
 
 def _default_terrain(arrays: dict[str, Any]) -> Any:
-    from afford.camera import Terrain  # type: ignore[attr-defined]  # the camera branch
+    from afford.camera import Terrain  # type: ignore[import-not-found, attr-defined, unused-ignore]  # the camera branch
 
-    return Terrain(**arrays)
+    keys = ("origin_m", "cell_m", "heights_m", "surface", "obstacles", "texture_seed")
+    return Terrain(**{k: arrays[k] for k in keys})
 
 
 def run_navigation(

@@ -1,0 +1,385 @@
+"""``afford reproduce online-traversability``: seed 003 (Kim et al.), sections IV-B to IV-D.
+
+For each seed, both scenarios (``tall_grass``: a goal enclosed by passable tall grass, with a
+dense-grass patch on the way; ``obstacles``: logs and small trees round the goal) are driven
+in both planner modes by :func:`afford.online.run_navigation`, each learning run with a fresh
+:class:`~afford.learn.OnlineTraversability`. Then the off-line ROC experiment of Fig. 4: the
+patches the robot labelled from its own experience in the *training* seeds train fresh
+classifiers on growing amounts of data, and each is scored (``decision_function``) on the
+experience-labelled patches of the *held-out* seeds. Labels everywhere come from experience;
+the camera's truth classes only give an extra ROC "against truth" and the label-agreement
+figures, never a training label.
+
+Writes ``DIR/report.json``, ``DIR/report.md``, ``DIR/roc.png`` (Fig. 4), ``DIR/trajectories.png``
+(Figs. 5 and 7) and ``DIR/patches.png`` (Figs. 6 and 8).
+
+The world and camera default to ``afford.sim.OutdoorWorld`` and ``afford.camera``; the
+factories let tests (and other worlds) substitute their own.
+"""
+
+from __future__ import annotations
+
+import sys
+import time
+from collections.abc import Callable, Sequence
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from afford.experiments._common import versions, write_json
+from afford.learn import OnlineTraversability
+from afford.online.maps import CostConfig
+from afford.online.navigation import MODES, NavigationResult, PatchFeatures, run_navigation
+
+__all__ = ["PAPER", "SCENARIOS", "TARGETS", "render_markdown", "roc_evaluation", "run_online_traversability"]
+
+SCENARIOS = ("tall_grass", "obstacles")
+PAPER: dict[str, Any] = {
+    "tpr_at_fpr_0.10": 0.92,
+    "tall_grass": {"learning": "reaches the goal", "conventional": "does not reach the goal"},
+    "obstacles": {"learning": "reaches; interacts with logs and trees at first, then no more", "conventional": "reaches"},
+}
+"""The paper's results (Fig. 4 and section IV-D)."""
+TARGETS: dict[str, Any] = {
+    "tpr_at_fpr_0.10": 0.95,
+    "tall_grass": {"learning_min_reached_fraction": 0.9, "conventional_max_reached_fraction": 0.1},
+    "obstacles": {"learning_min_reached_fraction": 0.9, "conventional_min_reached_fraction": 0.9},
+}
+TRAVERSABLE_TRUTH = (0, 1)
+"""Camera truth classes that are traversable (ground, tall grass); 2 dense grass, 3 log and
+4 tree are not; 5 (sky) and -1 (none) are left out. Evaluation only."""
+
+WorldFactory = Callable[[str, int], Any]
+CameraFactory = Callable[[int], Any]
+TerrainFactory = Callable[[dict[str, Any]], Any]
+
+
+def _default_world(scenario: str, seed: int) -> Any:
+    from afford.sim import OutdoorWorld  # type: ignore[attr-defined, unused-ignore]  # the simulator branch
+
+    return OutdoorWorld(scenario=scenario, seed=seed)
+
+
+def _default_camera(seed: int) -> Any:
+    from afford.camera import StereoCamera  # type: ignore[import-not-found, attr-defined, unused-ignore]  # the camera branch
+
+    return StereoCamera(seed=seed)
+
+
+def _tpr_at(fpr: NDArray[np.float64], tpr: NDArray[np.float64], at: float) -> float:
+    # The ROC of a scored classifier is a staircase: take the best TPR reachable at FPR <= at.
+    ok = fpr <= at + 1e-12
+    return float(tpr[ok].max()) if ok.any() else 0.0
+
+
+def _roc(y: NDArray[np.bool_], score: NDArray[np.float64]) -> dict[str, Any] | None:
+    from sklearn.metrics import auc, roc_curve
+
+    if y.size == 0 or y.all() or not y.any():
+        return None
+    fpr, tpr, _ = roc_curve(y, score)
+    return {"auc": float(auc(fpr, tpr)), "tpr_at_fpr_0.10": _tpr_at(fpr, tpr, 0.10), "fpr": fpr.tolist(), "tpr": tpr.tolist()}
+
+
+def roc_evaluation(
+    train: tuple[NDArray[np.float32], NDArray[np.bool_]],
+    test: tuple[NDArray[np.float32], NDArray[np.bool_], NDArray[np.int64]],
+    *,
+    fractions: Sequence[float] = (0.05, 0.1, 0.25, 0.5, 1.0),
+    classifier: Callable[[], OnlineTraversability] = OnlineTraversability,
+    seed: int = 0,
+) -> dict[str, Any]:
+    """Fig. 4: fresh classifiers on nested random subsets (``fraction`` of the training pool,
+    one seeded permutation) scored on the test patches against their experience labels
+    (``curves``) and, beside, against their truth tags (``curves_truth``, evaluation only).
+    The headline ``tpr_at_fpr_0.10`` and ``auc`` are those of the largest amount, against
+    experience. Random subsets, not prefixes of the experience stream: a prefix of one run
+    holds only traversable labels (the robot meets obstacles later), so its ROC says nothing
+    about the amount of data. Within a subset the rows keep their experienced order."""
+    order = np.random.default_rng(seed).permutation(train[0].shape[0])
+    x_train, y_train = train
+    x_test, y_test, truth_test = test
+    keep = np.isin(truth_test, (0, 1, 2, 3, 4))
+    truth_y = np.isin(truth_test[keep], TRAVERSABLE_TRUTH)
+    curves: list[dict[str, Any]] = []
+    curves_truth: list[dict[str, Any]] = []
+    clusters: list[dict[str, Any]] = []
+    for fraction in fractions:
+        n = max(1, int(round(fraction * x_train.shape[0]))) if x_train.shape[0] else 0
+        if n == 0 or x_test.shape[0] == 0:
+            continue
+        rows = np.sort(order[:n])
+        model = classifier().partial_fit(x_train[rows], y_train[rows].astype(int))
+        score = model.decision_function(x_test)
+        for target, labels, s in ((curves, y_test, score), (curves_truth, truth_y, score[keep])):
+            entry: dict[str, Any] = {"n_train": n, "fraction": fraction}
+            r = _roc(labels, s)
+            entry.update(r if r is not None else {"auc": None, "tpr_at_fpr_0.10": None, "fpr": None, "tpr": None})
+            target.append(entry)
+        clusters.append({"n_train": n, "n_clusters": model.n_clusters_, "n_traversable": int(model.cluster_traversable_.sum()),
+                         "radius": model.radius_})
+    final = curves[-1] if curves else {"auc": None, "tpr_at_fpr_0.10": None}
+    return {
+        "tpr_at_fpr_0.10": final["tpr_at_fpr_0.10"],
+        "auc": final["auc"],
+        "curves": curves,
+        "curves_truth": curves_truth,
+        "n_train": int(x_train.shape[0]),
+        "n_test": int(x_test.shape[0]),
+        "test_traversable_fraction": float(np.mean(y_test)) if y_test.size else None,
+        "clusters": clusters,
+    }
+
+
+def _split_seeds(seeds: Sequence[int], test_fraction: float) -> tuple[list[int], list[int]]:
+    if len(seeds) < 2:
+        return list(seeds), []
+    n_test = min(len(seeds) - 1, max(1, int(round(test_fraction * len(seeds)))))
+    return list(seeds[:-n_test]), list(seeds[-n_test:])
+
+
+def _stack(results: Sequence[NavigationResult]) -> tuple[NDArray[np.float32], NDArray[np.bool_], NDArray[np.int64]]:
+    if not results:
+        return np.zeros((0, 13), np.float32), np.zeros(0, bool), np.zeros(0, np.int64)
+    return (
+        np.concatenate([r.labelled_features for r in results]),
+        np.concatenate([r.labelled_traversable for r in results]),
+        np.concatenate([r.labelled_truth for r in results]),
+    )
+
+
+def _label_agreement(y: NDArray[np.bool_], truth: NDArray[np.int64]) -> dict[str, Any]:
+    keep = np.isin(truth, (0, 1, 2, 3, 4))
+    t = np.isin(truth[keep], TRAVERSABLE_TRUTH)
+    e = y[keep]
+    return {
+        "n": int(keep.sum()),
+        "agreement": float(np.mean(e == t)) if keep.any() else None,
+        "traversable_labels_truly_traversable": float(np.mean(t[e])) if e.any() else None,
+        "non_traversable_labels_truly_non_traversable": float(np.mean(~t[~e])) if (~e).any() else None,
+    }
+
+
+def run_online_traversability(
+    out: str | Path,
+    *,
+    seeds: int | Sequence[int] = 10,
+    scenarios: Sequence[str] = SCENARIOS,
+    max_sim_time_s: float = 240.0,
+    frame_period_s: float = 0.5,
+    give_up_after_s: float = 60.0,
+    cost: CostConfig = CostConfig(),
+    test_fraction: float = 0.3,
+    fractions: Sequence[float] = (0.05, 0.1, 0.25, 0.5, 1.0),
+    snapshot_times_s: Sequence[float] = (1.0, 15.0, 40.0),
+    world_factory: WorldFactory | None = None,
+    camera_factory: CameraFactory | None = None,
+    terrain_factory: TerrainFactory | None = None,
+    patch_features: PatchFeatures | None = None,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Runs the experiment (see the module documentation), writes its files into ``out`` and
+    returns the report."""
+    from afford.viz import save_online_trajectories_png, save_patch_predictions_png, save_roc_png
+
+    t0 = time.perf_counter()
+    root = Path(out)
+    root.mkdir(parents=True, exist_ok=True)
+    seed_list = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
+    make_world = world_factory or _default_world
+    make_camera = camera_factory or _default_camera
+
+    navigation: dict[str, dict[str, list[dict[str, Any]]]] = {s: {m: [] for m in MODES} for s in scenarios}
+    clusters: dict[str, list[dict[str, Any]]] = {s: [] for s in scenarios}
+    by_seed: dict[int, list[NavigationResult]] = {s: [] for s in seed_list}
+    panels: list[dict[str, Any]] = []
+    patch_rows: list[list[dict[str, Any]]] = []
+    jobs = [(seed, scenario, mode) for seed in seed_list for scenario in scenarios for mode in MODES]
+    bar = _progress(len(jobs), "online-traversability runs", progress)
+    t_nav = time.perf_counter()
+    for seed, scenario, mode in jobs:
+        world = make_world(scenario, seed)
+        camera = make_camera(seed)
+        arrays = world.terrain_arrays()
+        terrain = terrain_factory(arrays) if terrain_factory is not None else None
+        model = OnlineTraversability() if mode == "learning" else None
+        result = run_navigation(
+            world, camera, mode, model, max_sim_time_s=max_sim_time_s, frame_period_s=frame_period_s,
+            give_up_after_s=give_up_after_s, cost=cost, terrain=terrain, patch_features=patch_features,
+            snapshot_times_s=snapshot_times_s if (mode == "learning" and seed == seed_list[0]) else (),
+        )
+        navigation[scenario][mode].append({"seed": seed, **result.summary()})
+        by_seed[seed].append(result)
+        if model is not None:
+            fitted = model.__sklearn_is_fitted__()
+            clusters[scenario].append({
+                "seed": seed,
+                "n_clusters": model.n_clusters_ if fitted else 0,
+                "n_traversable": int(model.cluster_traversable_.sum()) if fitted else 0,
+                "n_seen": model.n_seen_ if fitted else 0,
+                "radius": model.radius_ if fitted else model.radius,
+            })
+        if seed == seed_list[0]:
+            if mode == MODES[0]:
+                panels.append({"title": f"{scenario} (seed {seed})", "terrain": arrays, "start": list(world.start), "goal": list(world.goal),
+                               "runs": {}, "events": {}})
+            panels[-1]["runs"][mode] = result.trajectory_xy_m
+            panels[-1]["events"][mode] = result.events
+            if mode == "learning":
+                patch_rows.append([{"grey": s.grey, "patch_labels": s.patch_labels, "title": f"{scenario}, t = {s.sim_time_s:.1f} s"}
+                                   for s in result.snapshots])
+        bar(f"seed {seed} {scenario} {mode}: {'reached' if result.reached else result.reason}")
+    t_nav = time.perf_counter() - t_nav
+
+    t_roc = time.perf_counter()
+    train_seeds, test_seeds = _split_seeds(seed_list, test_fraction)
+    train_x, train_y, train_truth = _stack([r for s in train_seeds for r in by_seed[s]])
+    if test_seeds:
+        test = _stack([r for s in test_seeds for r in by_seed[s]])
+        split_note = f"train on seeds {train_seeds}, test on held-out seeds {test_seeds}"
+    else:  # one seed: the last 30 % of its experience, in time, is the test set
+        cut = int(round((1 - test_fraction) * train_x.shape[0]))
+        test = (train_x[cut:], train_y[cut:], train_truth[cut:])
+        train_x, train_y, train_truth = train_x[:cut], train_y[:cut], train_truth[:cut]
+        split_note = f"one seed: the first {1 - test_fraction:.0%} of its experience trains, the rest tests (not held out across seeds)"
+    roc = roc_evaluation((train_x, train_y), test, fractions=fractions)
+    roc["split"] = split_note
+    all_x, all_y, all_truth = _stack([r for rs in by_seed.values() for r in rs])
+    t_roc = time.perf_counter() - t_roc
+
+    save_roc_png([c for c in roc["curves"] if c.get("fpr") is not None], root / "roc.png")
+    save_online_trajectories_png(panels, root / "trajectories.png")
+    save_patch_predictions_png(patch_rows, root / "patches.png")
+
+    summary = {
+        s: {m: {"reached": sum(e["reached"] for e in navigation[s][m]), "runs": len(navigation[s][m]),
+                "interactions": [e["interactions"] for e in navigation[s][m]]} for m in MODES}
+        for s in scenarios
+    }
+    report: dict[str, Any] = {
+        "experiment": "online-traversability",
+        "roc": roc,
+        "navigation": navigation,
+        "summary": summary,
+        "clusters": clusters,
+        "label_agreement": _label_agreement(all_y, all_truth),
+        "timings_s": {"navigation": t_nav, "roc": t_roc, "total": time.perf_counter() - t0},
+        "config": {
+            "scenarios": list(scenarios),
+            "modes": list(MODES),
+            "max_sim_time_s": max_sim_time_s,
+            "frame_period_s": frame_period_s,
+            "give_up_after_s": give_up_after_s,
+            "cost": cost.__dict__,
+            "test_fraction": test_fraction,
+            "fractions": list(fractions),
+            "classifier": OnlineTraversability().get_params(),
+            "queue_size": 50,
+            "local_map": "6 m x 6 m, 10 cm cells",
+        },
+        "seeds": seed_list,
+        "paper": PAPER,
+        "targets": TARGETS,
+        "versions": versions(),
+        "files": ["report.json", "report.md", "roc.png", "trajectories.png", "patches.png"],
+    }
+    write_json(root / "report.json", report)
+    (root / "report.md").write_text(render_markdown(report), encoding="utf-8")
+    return report
+
+
+def _progress(total: int, desc: str, enabled: bool) -> Callable[[str], None]:
+    if not enabled:
+        return lambda _note: None
+    from tqdm import tqdm
+
+    bar = tqdm(total=total, desc=desc, unit="run", file=sys.stderr)
+
+    def advance(note: str) -> None:
+        bar.set_postfix_str(note, refresh=False)
+        bar.update(1)
+        if bar.n >= total:
+            bar.close()
+
+    return advance
+
+
+def _fmt(value: Any, spec: str = ".3f") -> str:
+    return "-" if value is None else format(value, spec)
+
+
+def render_markdown(report: dict[str, Any]) -> str:
+    """The report as Markdown: results beside the paper's and the targets."""
+    roc = report["roc"]
+    seeds = report["seeds"]
+    lines = [
+        "# Seed 003: on-line self-supervised traversability (Kim et al.)",
+        "",
+        f"{len(seeds)} seed(s) {seeds}; per seed both scenarios in both planner modes, each learning run with a fresh classifier. "
+        "Every training label comes from the robot's own experience (progress, stall / slip, bumper); truth classes are "
+        "used only for the columns marked *truth*.",
+        "",
+        "## Off-line classification (Fig. 4)",
+        "",
+        f"{roc['split']}: {roc['n_train']} training and {roc['n_test']} test patches, labels from experience.",
+        "",
+        "| training patches | AUC | TPR at 10 % FPR | AUC (truth) | TPR at 10 % FPR (truth) |",
+        "|---|---|---|---|---|",
+    ]
+    truth = {c["n_train"]: c for c in roc.get("curves_truth", [])}
+    for c in roc["curves"]:
+        t = truth.get(c["n_train"], {})
+        lines.append(f"| {c['n_train']} | {_fmt(c['auc'])} | {_fmt(c['tpr_at_fpr_0.10'])} | {_fmt(t.get('auc'))} | {_fmt(t.get('tpr_at_fpr_0.10'))} |")
+    lines += [
+        "",
+        f"Paper: TPR {PAPER['tpr_at_fpr_0.10']} at 10 % FPR (hand-filtered labels, 215,602 training patches); "
+        f"target here: >= {TARGETS['tpr_at_fpr_0.10']} (unfiltered experience labels). Ours: {_fmt(roc['tpr_at_fpr_0.10'])}.",
+        "",
+    ]
+    agree = report["label_agreement"]
+    if agree["n"]:
+        lines += [f"Experience labels agree with the truth classes on {_fmt(agree['agreement'])} of {agree['n']} patches "
+                  f"(traversable labels truly traversable: {_fmt(agree['traversable_labels_truly_traversable'])}; "
+                  f"non-traversable truly non-traversable: {_fmt(agree['non_traversable_labels_truly_non_traversable'])}).", ""]
+    lines += ["## On-line navigation (Figs. 5 and 7)", "",
+              "| scenario | mode | reached | mean path m | mean time s | stalls | interactions per run | paper |",
+              "|---|---|---|---|---|---|---|---|"]
+    for scenario, modes in report["navigation"].items():
+        for mode, runs in modes.items():
+            n = len(runs)
+            reached = sum(r["reached"] for r in runs)
+            mean = lambda k: float(np.mean([r[k] for r in runs])) if runs else float("nan")  # noqa: E731
+            lines.append(
+                f"| {scenario} | {mode} | {reached}/{n} | {mean('path_length_m'):.1f} | {mean('sim_time_s'):.1f} | "
+                f"{sum(r['stalls'] for r in runs)} | {[r['interactions'] for r in runs]} | {PAPER.get(scenario, {}).get(mode, '-')} |"
+            )
+    lines += ["", "Figures: `roc.png`, `trajectories.png` (true trajectories over the surface classes, evaluation only), "
+              "`patches.png` (patch predictions of the first seed's learning runs: green traversable, red non-traversable, "
+              "blue unknown).", "", "## Clusters", ""]
+    for scenario, entries in report["clusters"].items():
+        counts = ", ".join(f"seed {e['seed']}: {e['n_clusters']} ({e['n_traversable']} traversable)" for e in entries)
+        lines.append(f"- {scenario}: {counts or '-'}")
+    t = report["timings_s"]
+    lines += ["", "## Timings", "", f"navigation {t['navigation']:.1f} s, ROC {t['roc']:.1f} s, total {t['total']:.1f} s.", "", "## Targets", ""]
+    notes = []
+    if roc["tpr_at_fpr_0.10"] is None or roc["tpr_at_fpr_0.10"] < TARGETS["tpr_at_fpr_0.10"]:
+        notes.append(f"- TPR at 10 % FPR {_fmt(roc['tpr_at_fpr_0.10'])} is below the {TARGETS['tpr_at_fpr_0.10']} target.")
+    nav = report["navigation"]
+    checks = [
+        ("tall_grass", "learning", ">=", 0.9), ("tall_grass", "conventional", "<=", 0.1),
+        ("obstacles", "learning", ">=", 0.9), ("obstacles", "conventional", ">=", 0.9),
+    ]
+    for scenario, mode, op, bound in checks:
+        runs = nav.get(scenario, {}).get(mode, [])
+        if not runs:
+            continue
+        frac = sum(r["reached"] for r in runs) / len(runs)
+        if (op == ">=" and frac < bound) or (op == "<=" and frac > bound):
+            notes.append(f"- {scenario} {mode}: reached in {frac:.0%} of runs, target {op} {bound:.0%}.")
+    if len(seeds) < 10:
+        notes.append(f"- only {len(seeds)} seed(s) (the targets are stated for 10).")
+    lines += notes or ["All targets met."]
+    lines.append("")
+    return "\n".join(lines)

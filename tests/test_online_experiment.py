@@ -1,0 +1,75 @@
+"""afford.experiments.online_traversability on the fakes: report fields, figures, CLI wiring."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from afford.cli import build_parser
+from afford.experiments.online_traversability import roc_evaluation, run_online_traversability
+from online_fakes import FakeCamera, fake_patch_features, fake_world
+
+PNG = b"\x89PNG\r\n\x1a\n"
+
+
+@pytest.fixture(scope="module")
+def report_dir(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("online")
+    run_online_traversability(
+        out, seeds=2, max_sim_time_s=40.0, give_up_after_s=12.0, snapshot_times_s=(0.0, 8.0),
+        world_factory=fake_world, camera_factory=lambda seed: FakeCamera(seed=seed),
+        terrain_factory=lambda arrays: arrays["fake_world"], patch_features=fake_patch_features, progress=False,
+    )
+    return out
+
+
+def test_report_fields(report_dir: Path) -> None:
+    report = json.loads((report_dir / "report.json").read_text())
+    assert set(report) >= {"roc", "navigation", "clusters", "timings_s", "config", "seeds", "versions"}
+    roc = report["roc"]
+    assert {"tpr_at_fpr_0.10", "auc", "curves"} <= set(roc)
+    assert 0.0 <= roc["auc"] <= 1.0 and 0.0 <= roc["tpr_at_fpr_0.10"] <= 1.0
+    assert [c["n_train"] for c in roc["curves"]] == sorted(c["n_train"] for c in roc["curves"])
+    assert "held-out seeds [1]" in roc["split"]
+    assert set(report["navigation"]) == {"tall_grass", "obstacles"}
+    for scenario in ("tall_grass", "obstacles"):
+        assert set(report["navigation"][scenario]) == {"conventional", "learning"}
+        for runs in report["navigation"][scenario].values():
+            assert [r["seed"] for r in runs] == [0, 1]
+            for r in runs:
+                assert {"reached", "path_length_m", "sim_time_s", "stalls", "interactions"} <= set(r)
+    nav = report["navigation"]
+    assert all(r["reached"] for r in nav["tall_grass"]["learning"])
+    assert not any(r["reached"] for r in nav["tall_grass"]["conventional"])
+    assert all(r["reached"] for r in nav["obstacles"]["conventional"])
+    assert [e["seed"] for e in report["clusters"]["tall_grass"]] == [0, 1]
+    assert report["seeds"] == [0, 1] and "afford" in report["versions"]
+    for png in ("roc.png", "trajectories.png", "patches.png"):
+        assert (report_dir / png).read_bytes()[:8] == PNG
+    md = (report_dir / "report.md").read_text()
+    assert "0.92" in md and "## Targets" in md and "only 2 seed(s)" in md
+
+
+def test_roc_evaluation_separable_data() -> None:
+    rng = np.random.default_rng(0)
+
+    def sample(n: int, trav: bool) -> np.ndarray:
+        f = np.zeros((n, 13), np.float32)
+        f[:, 0 if trav else 4] = 1
+        f[:, 5 if trav else 12] = 1
+        return f + rng.random((n, 13)).astype(np.float32) * 0.01
+
+    x = np.concatenate([sample(50, True), sample(50, False)])
+    y = np.r_[np.ones(50, bool), np.zeros(50, bool)]
+    order = rng.permutation(100)
+    roc = roc_evaluation((x[order], y[order]), (x, y, np.where(y, 0, 3)), fractions=(0.5, 1.0))
+    assert roc["auc"] == pytest.approx(1.0) and roc["tpr_at_fpr_0.10"] == pytest.approx(1.0)
+    assert len(roc["curves"]) == 2 and roc["curves_truth"][-1]["auc"] == pytest.approx(1.0)
+
+
+def test_cli_has_the_subcommand() -> None:
+    args = build_parser().parse_args(["reproduce", "online-traversability", "--out", "x", "--seeds", "3"])
+    assert args.seeds == 3 and args.run.__name__ == "_reproduce_online_traversability"
