@@ -56,3 +56,22 @@ def test_mode_errors() -> None:
         run_navigation(world, FakeCamera(world), "greedy", **RUN)
     with pytest.raises(InvalidParameterError, match="classifier"):
         run_navigation(world, FakeCamera(world), "learning", None, **RUN)
+
+
+def test_poses_given_as_mappings() -> None:
+    """The world may report poses as dicts with named fields."""
+    from online_fakes import FakeWorld
+
+    class DictWorld(FakeWorld):
+        def step(self, v_m_s: float, omega_rad_s: float, duration_s: float) -> dict:
+            r = super().step(v_m_s, omega_rad_s, duration_s)
+            r["pose"] = dict(zip(("x", "y", "z", "yaw", "pitch", "roll"), r["pose"]))
+            r["localized_pose"] = dict(zip(("x", "y", "yaw"), r["localized_pose"]))
+            return r
+
+    base = log_world()
+    world = DictWorld(base.classes, start=base.start, goal=base.goal, origin_m=base.origin_m)
+    world.goal = {"x": 9.0, "y": 0.0}  # type: ignore[assignment]
+    result = run_navigation(world, FakeCamera(world), "conventional", max_sim_time_s=3.0, terrain=object(),
+                            patch_features=fake_patch_features)
+    assert result.frames == 6 and result.trajectory_xy_m[-1, 0] > 1.5

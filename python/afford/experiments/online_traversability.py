@@ -30,6 +30,7 @@ from numpy.typing import NDArray
 
 from afford.experiments._common import versions, write_json
 from afford.learn import OnlineTraversability
+from afford.online._geometry import as_pose3, as_xy
 from afford.online.maps import CostConfig
 from afford.online.navigation import MODES, NavigationResult, PatchFeatures, run_navigation
 
@@ -223,7 +224,7 @@ def run_online_traversability(
             })
         if seed == seed_list[0]:
             if mode == MODES[0]:
-                panels.append({"title": f"{scenario} (seed {seed})", "terrain": arrays, "start": list(world.start), "goal": list(world.goal),
+                panels.append({"title": f"{scenario} (seed {seed})", "terrain": arrays, "start": as_pose3(world.start).tolist(), "goal": as_xy(world.goal).tolist(),
                                "runs": {}, "events": {}})
             panels[-1]["runs"][mode] = result.trajectory_xy_m
             panels[-1]["events"][mode] = result.events

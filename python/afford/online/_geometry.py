@@ -14,7 +14,7 @@ from numpy.typing import ArrayLike, NDArray
 
 from afford.exceptions import InvalidParameterError, ShapeError
 
-__all__ = ["ROBOT_LENGTH_M", "ROBOT_WIDTH_M", "as_pose3", "as_pose6", "to_robot", "to_world"]
+__all__ = ["ROBOT_LENGTH_M", "ROBOT_WIDTH_M", "as_pose3", "as_pose6", "as_xy", "to_robot", "to_world"]
 
 ROBOT_LENGTH_M = 0.9
 """Length of the seed-003 robot (front to back)."""
@@ -41,6 +41,13 @@ def _vector(name: str, value: Any, keys: tuple[str, ...]) -> NDArray[np.float64]
 def as_pose3(value: Any, name: str = "pose") -> NDArray[np.float64]:
     """``(x, y, yaw)`` from a sequence of 3 numbers or a mapping with those keys."""
     return _vector(name, value, ("x", "y", "yaw"))
+
+
+def as_xy(value: Any, name: str = "point") -> NDArray[np.float64]:
+    """``(x, y)`` from a sequence of 2 (or more: the rest is ignored) numbers or a mapping."""
+    if isinstance(value, Mapping):
+        return _vector(name, value, ("x", "y"))
+    return _vector(name, np.asarray(value, dtype=np.float64).reshape(-1)[:2], ("x", "y"))
 
 
 def as_pose6(value: Any, name: str = "pose") -> NDArray[np.float64]:

@@ -154,9 +154,10 @@ class PredictionMap:
         flat, ok = _frame_cells(self.grid, np.asarray(points_m), np.asarray(valid, dtype=bool) & (patch >= 0))
         if not ok.any() or x.shape[0] == 0:
             return 0
-        pairs = np.unique(np.column_stack([flat[ok], patch[ok]]), axis=0)  # one row per (cell, patch)
-        cells, inverse = np.unique(pairs[:, 0], return_inverse=True)
-        votes = np.asarray(classifier.predict_cells(x[pairs[:, 1]], cells=inverse.ravel(), n_cells=cells.size), dtype=np.int8)
+        n = x.shape[0]
+        pairs = np.unique(flat[ok] * n + patch[ok])  # one row per distinct (cell, patch)
+        cells, inverse = np.unique(pairs // n, return_inverse=True)
+        votes = np.asarray(classifier.predict_cells(x[pairs % n], cells=inverse.ravel(), n_cells=cells.size), dtype=np.int8)
         self.label.reshape(-1)[cells] = votes
         return int(cells.size)
 

@@ -39,7 +39,7 @@ from numpy.typing import NDArray
 
 from afford.exceptions import InvalidParameterError
 from afford.learn.online import UNKNOWN
-from afford.online._geometry import as_pose3, as_pose6
+from afford.online._geometry import as_pose3, as_pose6, as_xy
 from afford.online.follower import PurePursuit, StuckRecovery
 from afford.online.labelling import ExperienceLabeller
 from afford.online.local_map import LocalMapQueue
@@ -240,7 +240,7 @@ def run_navigation(
     arrays = world.terrain_arrays()
     grid = WorldGrid.of_terrain(arrays)
     scene = terrain if terrain is not None else _default_terrain(arrays)
-    goal = np.asarray(world.goal, dtype=np.float64)[:2]
+    goal = as_xy(world.goal, "world.goal")
     localized = as_pose3(world.start, "world.start")
     labeller.reset(localized)
     queue = LocalMapQueue(queue_size, cell_m=grid.cell_m)

@@ -68,7 +68,11 @@ fn check_grid(cost: &[f32], nx: usize, ny: usize) -> Result<f32, CoreError> {
 
 fn check_cell(name: &str, cell: (usize, usize), nx: usize, ny: usize) -> Result<(), CoreError> {
     if cell.0 >= nx || cell.1 >= ny {
-        return Err(CoreError::invalid(name, format!("({}, {})", cell.0, cell.1), format!("must be (x, y) with x < {nx}, y < {ny}")));
+        return Err(CoreError::invalid(
+            name,
+            format!("({}, {})", cell.0, cell.1),
+            format!("must be (x, y) with x < {nx}, y < {ny}"),
+        ));
     }
     Ok(())
 }
@@ -99,7 +103,8 @@ pub fn plan_grid_path(
         return Ok(None);
     }
     let unit = SCALE / f64::from(min);
-    let step_cost = |a: f32, b: f32, length: f64| -> u64 { ((f64::from(a) + f64::from(b)) * 0.5 * length * unit).ceil() as u64 };
+    let step_cost =
+        |a: f32, b: f32, length: f64| -> u64 { ((f64::from(a) + f64::from(b)) * 0.5 * length * unit).ceil() as u64 };
     let successors = |&(x, y): &(usize, usize)| {
         let here = at((x, y));
         NEIGHBOURS.iter().filter_map(move |&(dx, dy)| {

@@ -136,9 +136,8 @@ fn planning_equals_dijkstra_on_random_grids() {
         let nx = rng.random_range(2..30);
         let ny = rng.random_range(2..30);
         let blocked = rng.random_range(0.0..0.4);
-        let cost: Vec<f32> = (0..nx * ny)
-            .map(|_| if rng.random_bool(blocked) { INF } else { rng.random_range(0.5f32..20.0) })
-            .collect();
+        let cost: Vec<f32> =
+            (0..nx * ny).map(|_| if rng.random_bool(blocked) { INF } else { rng.random_range(0.5f32..20.0) }).collect();
         let start = (rng.random_range(0..nx), rng.random_range(0..ny));
         let goal = (rng.random_range(0..nx), rng.random_range(0..ny));
         let got = plan_grid_path(&cost, nx, ny, start, goal).unwrap();
@@ -159,11 +158,17 @@ fn planning_equals_dijkstra_on_random_grids() {
 fn planning_rejects_bad_input() {
     let cost = vec![1.0f32; 6];
     assert!(matches!(plan_grid_path(&cost, 4, 2, (0, 0), (1, 1)), Err(CoreError::Shape { .. })));
-    assert!(matches!(plan_grid_path(&cost, 3, 2, (3, 0), (1, 1)), Err(CoreError::InvalidParameter { name, .. }) if name == "start"));
-    assert!(matches!(plan_grid_path(&cost, 3, 2, (0, 0), (0, 2)), Err(CoreError::InvalidParameter { name, .. }) if name == "goal"));
+    assert!(
+        matches!(plan_grid_path(&cost, 3, 2, (3, 0), (1, 1)), Err(CoreError::InvalidParameter { name, .. }) if name == "start")
+    );
+    assert!(
+        matches!(plan_grid_path(&cost, 3, 2, (0, 0), (0, 2)), Err(CoreError::InvalidParameter { name, .. }) if name == "goal")
+    );
     let mut bad = cost.clone();
     bad[4] = f32::NAN;
-    assert!(matches!(plan_grid_path(&bad, 3, 2, (0, 0), (1, 1)), Err(CoreError::InvalidParameter { name, .. }) if name == "cost[1, 1]"));
+    assert!(
+        matches!(plan_grid_path(&bad, 3, 2, (0, 0), (1, 1)), Err(CoreError::InvalidParameter { name, .. }) if name == "cost[1, 1]")
+    );
     bad[4] = 0.0;
     assert!(plan_grid_path(&bad, 3, 2, (0, 0), (1, 1)).is_err());
     bad[4] = -1.0;
