@@ -75,7 +75,7 @@ fn dijkstra(cost: &[f32], nx: usize, ny: usize, start: (usize, usize), goal: (us
 #[test]
 fn planning_straight_line_on_uniform_grid() {
     let cost = vec![1.0f32; 10 * 5];
-    let path = plan_grid_path(&cost, 10, 5, (0, 2), (9, 2)).unwrap().unwrap();
+    let path = plan_grid_path(&cost, 10, 5, (0, 2), (9, 2)).expect("valid grid").expect("reachable");
     assert_eq!(path.len(), 10);
     assert!((path_cost(&cost, 10, &path) - 9.0).abs() < 1e-9);
 }
@@ -91,10 +91,10 @@ fn planning_wall_with_gap() {
         }
     }
     let (start, goal) = ((0, 2), (10, 2));
-    let path = plan_grid_path(&cost, nx, ny, start, goal).unwrap().unwrap();
+    let path = plan_grid_path(&cost, nx, ny, start, goal).expect("valid grid").expect("reachable");
     assert_valid(&cost, nx, &path, start, goal);
     assert!(path.contains(&(5, 8)), "the path must go through the gap: {path:?}");
-    let best = dijkstra(&cost, nx, ny, start, goal).unwrap();
+    let best = dijkstra(&cost, nx, ny, start, goal).expect("reachable");
     assert!((path_cost(&cost, nx, &path) - best).abs() < 1e-3);
 }
 
@@ -105,16 +105,16 @@ fn planning_unreachable_goal_is_none() {
     for y in 0..ny {
         cost[y * nx + 4] = INF;
     }
-    assert_eq!(plan_grid_path(&cost, nx, ny, (0, 0), (7, 7)).unwrap(), None);
+    assert_eq!(plan_grid_path(&cost, nx, ny, (0, 0), (7, 7)).expect("valid grid"), None);
 }
 
 #[test]
 fn planning_blocked_start_or_goal_is_none() {
     let mut cost = vec![1.0f32; 25];
     cost[0] = INF;
-    assert_eq!(plan_grid_path(&cost, 5, 5, (0, 0), (4, 4)).unwrap(), None);
-    assert_eq!(plan_grid_path(&cost, 5, 5, (4, 4), (0, 0)).unwrap(), None);
-    assert_eq!(plan_grid_path(&cost, 5, 5, (2, 2), (2, 2)).unwrap(), Some(vec![(2, 2)]));
+    assert_eq!(plan_grid_path(&cost, 5, 5, (0, 0), (4, 4)).expect("valid grid"), None);
+    assert_eq!(plan_grid_path(&cost, 5, 5, (4, 4), (0, 0)).expect("valid grid"), None);
+    assert_eq!(plan_grid_path(&cost, 5, 5, (2, 2), (2, 2)).expect("valid grid"), Some(vec![(2, 2)]));
 }
 
 #[test]
@@ -125,7 +125,7 @@ fn planning_prefers_cheap_detour_over_costly_cells() {
     for y in 0..7 {
         cost[y * nx + 4] = 100.0;
     }
-    let path = plan_grid_path(&cost, nx, ny, (0, 0), (8, 0)).unwrap().unwrap();
+    let path = plan_grid_path(&cost, nx, ny, (0, 0), (8, 0)).expect("valid grid").expect("reachable");
     assert!(path.iter().all(|&(x, y)| !(x == 4 && y < 7)), "{path:?}");
 }
 
@@ -140,7 +140,7 @@ fn planning_equals_dijkstra_on_random_grids() {
             (0..nx * ny).map(|_| if rng.random_bool(blocked) { INF } else { rng.random_range(0.5f32..20.0) }).collect();
         let start = (rng.random_range(0..nx), rng.random_range(0..ny));
         let goal = (rng.random_range(0..nx), rng.random_range(0..ny));
-        let got = plan_grid_path(&cost, nx, ny, start, goal).unwrap();
+        let got = plan_grid_path(&cost, nx, ny, start, goal).expect("valid grid");
         let best = dijkstra(&cost, nx, ny, start, goal);
         match (got, best) {
             (None, None) => {}
