@@ -73,3 +73,15 @@ def test_roc_evaluation_separable_data() -> None:
 def test_cli_has_the_subcommand() -> None:
     args = build_parser().parse_args(["reproduce", "online-traversability", "--out", "x", "--seeds", "3"])
     assert args.seeds == 3 and args.run.__name__ == "_reproduce_online_traversability"
+
+
+def test_one_seed_splits_its_experience_in_time(tmp_path: Path) -> None:
+    report = run_online_traversability(
+        tmp_path, seeds=[4], scenarios=("obstacles",), max_sim_time_s=30.0, give_up_after_s=10.0, snapshot_times_s=(),
+        world_factory=fake_world, camera_factory=lambda seed: FakeCamera(seed=seed),
+        terrain_factory=lambda arrays: arrays["fake_world"], patch_features=fake_patch_features, progress=False,
+    )
+    assert report["seeds"] == [4] and "not held out across seeds" in report["roc"]["split"]
+    assert report["roc"]["n_train"] > report["roc"]["n_test"] > 0
+    assert list(report["navigation"]) == ["obstacles"]
+    assert (tmp_path / "patches.png").read_bytes()[:8] == PNG  # no snapshots: an empty figure

@@ -174,10 +174,9 @@ def save_roc_png(curves: Sequence[Mapping[str, Any]], path: str | os.PathLike[st
     ``auc``), with the 10 % false-positive line."""
     plt = _pyplot()
     fig, ax = plt.subplots(figsize=(5.5, 5), dpi=100)
-    colors = plt.cm.viridis(np.linspace(0.1, 0.9, max(1, len(curves))))
-    for curve, color in zip(curves, colors):
-        if curve.get("fpr") is None:
-            continue
+    drawn = [c for c in curves if c.get("fpr") is not None]
+    colors = plt.cm.viridis(np.linspace(0.1, 0.9, max(1, len(drawn))))
+    for curve, color in zip(drawn, colors):
         ax.plot(curve["fpr"], curve["tpr"], color=color, lw=1.4, label=f"{curve['n_train']} train (AUC {curve['auc']:.3f})")
     ax.axvline(0.10, color="grey", ls=":", lw=1)
     ax.plot([0, 1], [0, 1], color="lightgrey", lw=0.8)
@@ -186,7 +185,10 @@ def save_roc_png(curves: Sequence[Mapping[str, Any]], path: str | os.PathLike[st
     ax.set_xlabel("false positive rate")
     ax.set_ylabel("true positive rate (traversable)")
     ax.set_title(title or "held-out patches, labels from experience")
-    ax.legend(loc="lower right", fontsize=7)
+    if drawn:
+        ax.legend(loc="lower right", fontsize=7)
+    else:  # e.g. test patches of one label only: no ROC is defined
+        ax.text(0.5, 0.5, "no ROC: the test labels have one class", ha="center", va="center")
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
