@@ -153,3 +153,26 @@ def test_pure_pursuit_and_recovery() -> None:
     r.start((1.0, 0.0, 0.0))
     assert r.active and r.command((1.0, 0.0, 0.0), 0.5) == (-0.3, 0.0)
     assert r.command((0.45, 0.0, 0.0), 0.5) is None and not r.active
+
+
+def test_elevation_keeps_the_latest_observation() -> None:
+    e = ElevationMap(GRID)
+    points = np.array([[[1.05, 1.05, 0.0], [1.06, 1.04, 0.0], [2.05, 2.05, 0.0]]])
+    assert e.update(points, np.ones((1, 3), bool), np.array([[0.5, 0.7, 0.1]])) == 2
+    assert e.height_m[10, 10] == pytest.approx(0.7) and e.height_m[20, 20] == pytest.approx(0.1)
+    # A later frame sees the first cell lower (the grass bent): the latest wins, the rest stays.
+    assert e.update(points[:, :1], np.ones((1, 1), bool), np.array([[0.05]])) == 1
+    assert e.height_m[10, 10] == pytest.approx(0.05) and e.height_m[20, 20] == pytest.approx(0.1)
+    assert np.isnan(e.height_m[0, 0])
+    # Invalid pixels and points off the grid are ignored.
+    assert e.update(np.array([[[1.05, 1.05, 0], [99.0, 0, 0]]]), np.array([[False, True]]), np.ones((1, 2))) == 0
+
+
+def test_points_are_registered_with_the_localized_pose() -> None:
+    from afford.online.navigation import _reregister
+
+    true6 = np.array([1.0, 2.0, 0.0, 0.0, 0.0, 0.0])
+    points = np.array([[[3.0, 2.0, 0.4]]])  # 2 m ahead of the true pose
+    # The robot believes it is at (1, 2.5) facing +y: the point is 2 m ahead of that belief.
+    out = _reregister(points, true6, np.array([1.0, 2.5, np.pi / 2]))
+    assert out[0, 0].tolist() == pytest.approx([1.0, 4.5, 0.4], abs=1e-6)
