@@ -1,4 +1,5 @@
-"""Simulated worlds. :class:`TraversabilityWorld` is the world of seed 000 (Ugur & Sahin).
+"""Simulated worlds. :class:`TraversabilityWorld` is the world of seed 000 (Ugur & Sahin);
+:class:`OutdoorWorld` is the outdoor world of seed 003 (Kim et al.).
 
 A Kurt3D-like differential-drive robot (0.45 x 0.33 x 0.47 m, 20 kg) stands at the origin
 facing +x among boxes, spheres and cylinders resting on flat ground, simulated by Rapier. It
@@ -18,6 +19,14 @@ True
 >>> world = TraversabilityWorld(objects=[afford.Box(size=(0.4, 0.4, 0.4), x=0.65, y=0.0)])
 >>> world.try_action("forward").success    # the box is too heavy to push
 False
+
+The outdoor world is driven by velocity commands; outcomes come from its forces and contacts:
+
+>>> from afford.sim import OutdoorWorld
+>>> world = OutdoorWorld("tall_grass", seed=0)
+>>> report = world.step(0.8, 0.0, 2.0)
+>>> round(report.wheel_odometry_m, 2), report.bumper
+(1.6, False)
 """
 
 from __future__ import annotations
@@ -26,11 +35,23 @@ from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
+from numpy.typing import NDArray
+
 from afford import _core
 from afford.scanner import RangeImage, Scanner
 from afford.scene import Scene, SceneObject, _from_native
 
-__all__ = ["ACTIONS", "OBJECT_KINDS", "ActionOutcome", "TraversabilityWorld"]
+__all__ = [
+    "ACTIONS",
+    "OBJECT_KINDS",
+    "OUTDOOR_SCENARIOS",
+    "SURFACE_CLASSES",
+    "ActionOutcome",
+    "OutdoorStepReport",
+    "OutdoorWorld",
+    "TraversabilityWorld",
+]
 
 ACTIONS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_ACTIONS)
 """The seven actions in wandering priority order: ``forward``, then turns to either side by a
@@ -181,3 +202,159 @@ class TraversabilityWorld:
 
     def __repr__(self) -> str:
         return f"TraversabilityWorld(<{len(self._scene.objects)} objects>, robot_pose={self.robot_pose})"
+
+
+OUTDOOR_SCENARIOS: tuple[str, ...] = tuple(_core.OUTDOOR_SCENARIOS)
+"""The scenarios of :class:`OutdoorWorld`: ``tall_grass`` (a goal enclosed by tall grass, a
+dense-grass patch on the way) and ``obstacles`` (logs and small trees around the goal and across
+the straight line)."""
+
+SURFACE_CLASSES: tuple[str, ...] = tuple(_core.OUTDOOR_SURFACE_CLASSES)
+"""The surface classes in code order: the values of ``terrain_arrays()["surface"]`` index this."""
+
+Pose6 = tuple[float, float, float, float, float, float]
+
+
+@dataclass(frozen=True, kw_only=True)
+class OutdoorStepReport:
+    """What the robot sensed over one :meth:`OutdoorWorld.step` call. Nothing here reveals a
+    surface class or an obstacle kind.
+
+    Attributes
+    ----------
+    sim_time_s : float
+        Simulated time at the end of the call (s).
+    steps : int
+        Physics steps of 1/60 s taken.
+    pose : tuple of float
+        True ``(x, y, z, yaw, pitch, roll)`` (m, rad; pitch positive nose down, roll positive
+        left side up).
+    localized_pose : tuple of float
+        ``(x, y, yaw)``: the true planar pose plus seeded Gaussian noise (3 cm, 0.5 deg), as
+        GPS + IMU would give it.
+    wheel_odometry_m : float
+        How far the wheels turned (m, signed): the commanded speed integrated, since the wheels
+        keep turning (slipping) when the body is held.
+    true_progress_m : float
+        How far the body actually moved along its heading (m, signed).
+    bumper : bool
+        The front face touched a log or a trunk during the call.
+    drive_saturation : float
+        Fraction of the physics steps with the drive force at its traction cap (the motor
+        current cue).
+    """
+
+    sim_time_s: float
+    steps: int
+    pose: Pose6
+    localized_pose: tuple[float, float, float]
+    wheel_odometry_m: float
+    true_progress_m: float
+    bumper: bool
+    drive_saturation: float
+
+    @classmethod
+    def _from_native(cls, native: dict[str, Any]) -> OutdoorStepReport:
+        return cls(
+            sim_time_s=float(native["sim_time_s"]),
+            steps=int(native["steps"]),
+            pose=tuple(float(v) for v in native["pose"]),  # type: ignore[arg-type]
+            localized_pose=tuple(float(v) for v in native["localized_pose"]),  # type: ignore[arg-type]
+            wheel_odometry_m=float(native["wheel_odometry_m"]),
+            true_progress_m=float(native["true_progress_m"]),
+            bumper=bool(native["bumper"]),
+            drive_saturation=float(native["drive_saturation"]),
+        )
+
+
+def _readonly(array: NDArray[Any]) -> NDArray[Any]:
+    array.setflags(write=False)
+    return array
+
+
+class OutdoorWorld:
+    """The outdoor world of seed 003: scenario ``scenario`` generated from ``seed``.
+
+    A 24 m x 16 m height field (0.1 m cells, gentle relief) with tall grass, dense grass, logs
+    and trees, and a 0.9 x 0.7 x 0.5 m, 50 kg robot at ``start`` facing +x, driven by
+    ``(v, omega)`` commands and simulated by Rapier. Tall grass slows it (about 20-25 %),
+    dense grass stalls it with the wheels turning, logs and trunks stop it by contact. The
+    calibration is documented in ``crates/afford-sim/src/outdoor/calibration.rs``.
+
+    Parameters
+    ----------
+    scenario : str, default "tall_grass"
+        One of :data:`OUTDOOR_SCENARIOS`.
+    seed : int, default 0
+        Seed of the terrain and of the localization noise.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        An unknown ``scenario``.
+    """
+
+    def __init__(self, scenario: str = "tall_grass", seed: int = 0) -> None:
+        self._native = _core.OutdoorWorld(str(scenario), int(seed))
+
+    def step(self, v_m_s: float, omega_rad_s: float, duration_s: float) -> OutdoorStepReport:
+        """Drives at forward speed ``v_m_s`` (m/s) and yaw rate ``omega_rad_s`` (rad/s) for
+        ``duration_s`` (s, rounded to whole 1/60 s steps) and reports what the robot sensed.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            A non-finite or out-of-range argument (``|v_m_s| <= 2``, ``|omega_rad_s| <= 2``,
+            ``0 <= duration_s <= 600``); the world is unchanged then.
+        """
+        return OutdoorStepReport._from_native(self._native.step(float(v_m_s), float(omega_rad_s), float(duration_s)))
+
+    def pose(self) -> Pose6:
+        """The true ``(x, y, z, yaw, pitch, roll)`` (m, rad)."""
+        return self._native.pose()
+
+    def reset(self) -> None:
+        """Back to the start pose at time zero; what follows repeats a fresh world exactly."""
+        self._native.reset()
+
+    @property
+    def sim_time_s(self) -> float:
+        """Simulated time since construction or the last :meth:`reset` (s)."""
+        return self._native.sim_time_s
+
+    @property
+    def start(self) -> tuple[float, float, float]:
+        """The start pose ``(x, y, yaw)``."""
+        return self._native.start
+
+    @property
+    def goal(self) -> tuple[float, float]:
+        """The goal point ``(x, y)`` (m)."""
+        return self._native.goal
+
+    @property
+    def scenario_name(self) -> str:
+        """The scenario, one of :data:`OUTDOOR_SCENARIOS`."""
+        return self._native.scenario_name
+
+    @property
+    def seed(self) -> int:
+        """The seed the scenario was generated from."""
+        return self._native.seed
+
+    def terrain_arrays(self) -> dict[str, Any]:
+        """The terrain (the world's truth, for cameras and evaluation, not for the learner).
+
+        Returns a dict: ``origin_m`` (world ``(x, y)`` of node ``(0, 0)``), ``cell_m``,
+        ``heights_m`` (read-only float32 ``(ny, nx)``, node ``[iy, ix]`` at ``origin_m +
+        (ix, iy) * cell_m``), ``surface`` (read-only uint8 ``(ny - 1, nx - 1)``, indices into
+        :data:`SURFACE_CLASSES`), ``obstacles`` (list of dicts with ``kind`` ("log" or "tree"),
+        ``x_m``, ``y_m``, ``yaw_rad``, ``radius_m``, ``length_m``) and ``texture_seed``.
+        """
+        arrays = self._native.terrain_arrays()
+        arrays["heights_m"] = _readonly(np.asarray(arrays["heights_m"]))
+        arrays["surface"] = _readonly(np.asarray(arrays["surface"]))
+        return arrays
+
+    def __repr__(self) -> str:
+        return f"OutdoorWorld({self.scenario_name!r}, seed={self.seed}, sim_time_s={self.sim_time_s:.3f})"

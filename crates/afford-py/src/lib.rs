@@ -7,6 +7,7 @@ mod cluster;
 mod errors;
 mod features;
 mod learn;
+mod outdoor;
 mod scanner;
 mod scene;
 mod sim;
@@ -25,6 +26,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     features::register(m)?;
     cluster::register(m)?;
     sim::register(m)?;
+    outdoor::register(m)?;
     learn::register(m)?;
     Ok(())
 }
