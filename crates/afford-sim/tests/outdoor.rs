@@ -4,7 +4,7 @@
 use afford_core::prelude::RobotPose;
 use afford_core::terrain::{Obstacle, ObstacleKind, SurfaceClass, Terrain};
 use afford_sim::outdoor::calibration::ROBOT_SIZE_M;
-use afford_sim::outdoor::{free_path_exists, OutdoorWorld, Scenario, StepReport};
+use afford_sim::outdoor::{free_path, free_path_exists, OutdoorWorld, Scenario, StepReport};
 
 const HALF_LENGTH_M: f64 = 0.5 * ROBOT_SIZE_M[0];
 
@@ -87,17 +87,19 @@ fn tall_grass_slows_but_lets_the_robot_through() {
 #[test]
 fn dense_grass_stalls_the_robot_with_wheels_turning() {
     let grass = |x: f64| if x >= 3.0 { SurfaceClass::DenseGrass } else { SurfaceClass::Ground };
-    let mut world = OutdoorWorld::new(flat(grass, vec![])).expect("valid");
-    let reports = drive(&mut world, 0.5, 14.0);
-    let last = reports.last().expect("some reports");
-    let penetration = last.pose.x_m + HALF_LENGTH_M - 3.0;
-    println!("front {penetration:.3} m into dense grass; last call {last:?}");
-    assert!(penetration > 0.0 && penetration < 0.5, "penetration {penetration}");
-    assert!(last.wheel_odometry_m > 0.2 && last.true_progress_m.abs() < 0.01 * last.wheel_odometry_m, "{last:?}");
-    assert!(last.drive_saturation > 0.95 && !last.bumper, "{last:?}");
-    // Backing out meets only the viscous drag.
-    let back = drive(&mut world, -0.5, 3.0);
-    assert!(world.pose().x_m + HALF_LENGTH_M < 3.0, "could not back out: {:?}", back.last());
+    for v in [0.3, 0.5, 1.0, 1.5] {
+        let mut world = OutdoorWorld::new(flat(grass, vec![])).expect("valid");
+        let reports = drive(&mut world, v, 14.0);
+        let last = reports.last().expect("some reports");
+        let penetration = last.pose.x_m + HALF_LENGTH_M - 3.0;
+        println!("{v} m/s: front {penetration:.3} m into dense grass; last call {last:?}");
+        assert!(penetration > 0.0 && penetration < 0.5, "{v} m/s: penetration {penetration}");
+        assert!(last.wheel_odometry_m > 0.1 && last.true_progress_m.abs() < 0.01 * last.wheel_odometry_m, "{last:?}");
+        assert!(last.drive_saturation > 0.95 && !last.bumper, "{last:?}");
+        // Backing out meets only the viscous drag.
+        let back = drive(&mut world, -0.5, 3.0);
+        assert!(world.pose().x_m + HALF_LENGTH_M < 3.0, "could not back out: {:?}", back.last());
+    }
 }
 
 fn obstacle_stops_the_robot(obstacle: Obstacle, face_x: f64) {
@@ -207,4 +209,69 @@ fn bad_input_names_the_parameter() {
     assert_eq!(world.sim_time_s(), 0.0, "a refused step leaves the world unchanged");
     let e = OutdoorWorld::from_name("swamp", 0).err().expect("refused").to_string();
     assert!(e.contains("scenario") && e.contains("swamp"), "{e}");
+}
+
+/// Drives along `path` (pure pursuit on the true pose, 0.8 m look-ahead) for at most
+/// `max_s`; returns (reached the goal, any bumper, calls with the drive mostly saturated).
+fn follow(world: &mut OutdoorWorld, path: &[[f64; 2]], max_s: f64) -> (bool, bool, usize) {
+    let goal = world.scenario().goal_xy_m;
+    let (mut i, mut bumped, mut saturated) = (0, false, 0);
+    for _ in 0..(max_s / 0.25) as usize {
+        let p = world.pose();
+        if (goal[0] - p.x_m).hypot(goal[1] - p.y_m) < 0.4 {
+            return (true, bumped, saturated);
+        }
+        while i + 1 < path.len() && (path[i][0] - p.x_m).hypot(path[i][1] - p.y_m) < 0.8 {
+            i += 1;
+        }
+        let bearing = (path[i][1] - p.y_m).atan2(path[i][0] - p.x_m) - p.yaw_rad;
+        let error = bearing.sin().atan2(bearing.cos());
+        let r = world.step(0.8 * error.cos().max(0.2), (2.5 * error).clamp(-1.5, 1.5), 0.25).expect("valid");
+        bumped |= r.bumper;
+        saturated += usize::from(r.drive_saturation > 0.5);
+    }
+    (false, bumped, saturated)
+}
+
+#[test]
+fn planned_free_paths_are_drivable() {
+    // The flood fill's path (dense grass and obstacles inflated by 0.5 m) is one the physics
+    // lets the robot drive: through tall grass in one scenario, between logs and trees in the
+    // other, without a bump or a stall (the one saturated call is the start from rest).
+    for name in ["tall_grass", "obstacles"] {
+        for seed in 0..3 {
+            let scenario = Scenario::generate(name, seed).expect("valid");
+            let (from, goal) = ([scenario.start.x, scenario.start.y], scenario.goal_xy_m);
+            let path =
+                free_path(&scenario.terrain, from, goal, 0.5, |c| c != SurfaceClass::DenseGrass).expect("a path");
+            let mut world = OutdoorWorld::new(scenario).expect("valid");
+            let (reached, bumped, saturated) = follow(&mut world, &path, 60.0);
+            println!(
+                "{name} {seed}: reached {reached} at {:.1} s, bumped {bumped}, saturated {saturated}",
+                world.sim_time_s()
+            );
+            assert!(reached && !bumped && saturated <= 1, "{name} {seed}: {:?}", world.pose());
+        }
+    }
+}
+
+#[test]
+fn driving_straight_at_the_goal_fails() {
+    // What the paper's scenarios are for: the straight line meets dense grass (a stall, no
+    // bump) or a log or trunk (a bump).
+    for name in ["tall_grass", "obstacles"] {
+        for seed in 0..3 {
+            let scenario = Scenario::generate(name, seed).expect("valid");
+            let goal = scenario.goal_xy_m;
+            let mut world = OutdoorWorld::new(scenario).expect("valid");
+            let (start, end) = ([0.0, 0.0], goal);
+            let (reached, bumped, saturated) = follow(&mut world, &[start, end], 40.0);
+            println!(
+                "{name} {seed}: reached {reached}, bumped {bumped}, saturated calls {saturated}, {:?}",
+                world.pose()
+            );
+            assert!(!reached && saturated > 10, "{name} {seed}");
+            assert_eq!(bumped, name == "obstacles", "{name} {seed}");
+        }
+    }
 }

@@ -31,5 +31,5 @@ mod physics;
 pub mod scenario;
 mod world;
 
-pub use self::scenario::{free_path_exists, Scenario, ScenarioConfig, ScenarioKind};
+pub use self::scenario::{free_path, free_path_exists, Scenario, ScenarioConfig, ScenarioKind};
 pub use self::world::{OutdoorWorld, Pose6, StepReport};

@@ -394,10 +394,7 @@ fn obstacle_gap_m(a: &Obstacle, b: &Obstacle) -> f64 {
 }
 
 /// Whether a robot of half-width `half_width_m` can get from `from_xy_m` to `to_xy_m` over
-/// cells whose class is `passable`: a 4-connected flood fill over cell centres, where a cell
-/// is blocked when its centre lies within `half_width_m` of an impassable cell's centre, of an
-/// obstacle footprint, or of the terrain's edge. Used by the generator and by tests; never by
-/// the physics.
+/// cells whose class is `passable`: [`free_path`] found one.
 pub fn free_path_exists(
     terrain: &Terrain,
     from_xy_m: [f64; 2],
@@ -405,6 +402,22 @@ pub fn free_path_exists(
     half_width_m: f64,
     passable: impl Fn(SurfaceClass) -> bool,
 ) -> bool {
+    free_path(terrain, from_xy_m, to_xy_m, half_width_m, passable).is_some()
+}
+
+/// A shortest 4-connected path of cell centres from `from_xy_m` to `to_xy_m` (both ends'
+/// cells included) over cells whose class is `passable`, or `None`: a breadth-first flood fill
+/// where a cell is blocked when its centre lies within `half_width_m` of an impassable cell's
+/// centre, of an obstacle footprint, or of the terrain's edge. Used by the generator and by
+/// tests (it reads the classes, so it is the world's truth, not a learner's); never by the
+/// physics.
+pub fn free_path(
+    terrain: &Terrain,
+    from_xy_m: [f64; 2],
+    to_xy_m: [f64; 2],
+    half_width_m: f64,
+    passable: impl Fn(SurfaceClass) -> bool,
+) -> Option<Vec<[f64; 2]>> {
     let (n, m) = (terrain.nx - 1, terrain.ny - 1);
     let cell = terrain.cell_m;
     let reach = (half_width_m / cell).ceil() as i64;
@@ -437,18 +450,30 @@ pub fn free_path_exists(
     }
     let (Some(a), Some(b)) = (terrain.cell_of(from_xy_m[0], from_xy_m[1]), terrain.cell_of(to_xy_m[0], to_xy_m[1]))
     else {
-        return false;
+        return None;
     };
     let (a, b) = (a.1 * n + a.0, b.1 * n + b.0);
     if blocked[a] || blocked[b] {
-        return false;
+        return None;
     }
-    let mut seen = vec![false; n * m];
+    // parent[i] = the cell i was reached from; a is its own parent.
+    let mut parent = vec![usize::MAX; n * m];
     let mut queue = VecDeque::from([a]);
-    seen[a] = true;
+    parent[a] = a;
     while let Some(i) = queue.pop_front() {
         if i == b {
-            return true;
+            let mut path = vec![];
+            let mut j = b;
+            loop {
+                let (x, y) = cell_centre(terrain, j % n, j / n);
+                path.push([x, y]);
+                if j == a {
+                    break;
+                }
+                j = parent[j];
+            }
+            path.reverse();
+            return Some(path);
         }
         let (ix, iy) = (i % n, i / n);
         let neighbours = [
@@ -458,13 +483,13 @@ pub fn free_path_exists(
             (iy + 1 < m).then(|| i + n),
         ];
         for j in neighbours.into_iter().flatten() {
-            if !seen[j] && !blocked[j] {
-                seen[j] = true;
+            if parent[j] == usize::MAX && !blocked[j] {
+                parent[j] = i;
                 queue.push_back(j);
             }
         }
     }
-    false
+    None
 }
 
 #[cfg(test)]
