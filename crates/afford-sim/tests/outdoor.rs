@@ -275,3 +275,30 @@ fn driving_straight_at_the_goal_fails() {
         }
     }
 }
+
+#[test]
+fn logs_are_never_climbed() {
+    // The thinnest scenario log hit at the top speed, and a thick one hit obliquely: the flat
+    // front face meets the log where its surface is vertical, so nothing lifts the body. An
+    // oblique log deflects the robot along it (the contact is frictionless), never over it.
+    for (radius_m, yaw_rad, v) in [(0.12, std::f64::consts::FRAC_PI_2, 2.0), (0.2, 2.2, 1.0), (0.15, 1.0, 1.0)] {
+        let log = Obstacle { kind: ObstacleKind::Log, x_m: 3.0, y_m: 0.0, yaw_rad, radius_m, length_m: 2.5 };
+        let mut world = OutdoorWorld::new(flat(|_| SurfaceClass::Ground, vec![log])).expect("valid");
+        let reports = drive(&mut world, v, 6.0);
+        let highest = reports.iter().map(|r| r.pose.z_m).fold(f64::MIN, f64::max);
+        let steepest = reports.iter().map(|r| r.pose.pitch_rad.abs()).fold(0.0, f64::max);
+        let p = world.pose();
+        println!("r {radius_m} yaw {yaw_rad} v {v}: highest z {highest:.3}, steepest pitch {steepest:.3}, end {p:?}");
+        assert!(reports.iter().any(|r| r.bumper), "no bump");
+        assert!(highest < 0.5 * ROBOT_SIZE_M[2] + 0.03 && steepest < 0.1, "climbing");
+        assert!(footprint_side(&log, &p) < 0.0, "got past the log: {p:?}");
+    }
+}
+
+/// Which side of a log's axis line the robot's centre is on (negative: the start's side).
+fn footprint_side(log: &Obstacle, p: &afford_sim::outdoor::Pose6) -> f64 {
+    let (nx, ny) = (-log.yaw_rad.sin(), log.yaw_rad.cos());
+    let side = (p.x_m - log.x_m) * nx + (p.y_m - log.y_m) * ny;
+    let start = (0.0 - log.x_m) * nx + (0.0 - log.y_m) * ny;
+    side * start.signum() * -1.0
+}

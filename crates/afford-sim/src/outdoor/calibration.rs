@@ -32,12 +32,16 @@
 //! body to rest, never push it backwards (a static resistance, like friction).
 //!
 //! * Tall, sparse grass: 20 N plus 200 N s/m. With the traction stiffness of 800 N s/m the
-//!   steady speed is `(k v - 20) / (k + 200)`: 24 % slower at 0.5 m/s, 22 % at 1 m/s; the
-//!   drive needs `20 + 200 v` (176 N at 1 m/s), below its cap, so tall grass never saturates it.
+//!   steady speed is `(k v - 20) / (k + 200)`: 24 % slower at 0.5 m/s (25 % measured in
+//!   `tests/outdoor.rs`), 22 % at 1 m/s; the drive needs `20 + 200 v` (176 N at 1 m/s), below
+//!   its cap, so tall grass at up to about 1.1 m/s never saturates it.
 //! * Dense grass: 700 N plus 400 N s/m, 3.5 times the drive cap at full cover. The robot stalls
 //!   as soon as `700 f >= 200`, i.e. once `f = 0.29` of its footprint (its front 0.26 m) is in
-//!   dense grass, plus the little its momentum carries it: it stops within about 0.4 m of the
-//!   edge with the wheels still turning.
+//!   dense grass, plus the little its momentum carries it: measured, its front stops 0.25,
+//!   0.28, 0.36 and 0.43 m into the patch at 0.3, 0.5, 1 and 1.5 m/s, the wheels still turning.
+//!   A robot brushing a patch with a narrow strip of its footprint (under 0.29) is only slowed.
+//!
+//! Grass does not resist yaw: the robot can turn on the spot inside dense grass.
 //!
 //! # Logs and trees
 //!
@@ -46,7 +50,10 @@
 //! horizontal and gives no lift at all: no log can be climbed by this body, whatever its
 //! radius (the scenario logs have 0.12-0.2 m). A trunk stops it the same way. The 200 N cap
 //! cannot move a fixed collider; the robot stalls against it and its bumper (the front face)
-//! reports the contact.
+//! reports the contact. The contact is frictionless (the robot's zero friction, Min rule), so
+//! a log hit obliquely or a trunk hit off-centre turns the robot square to it, or lets it slide
+//! along, rather than holding its heading; measured at 2 m/s into a 0.12 m log, the body rises
+//! 1.2 cm on impact and pitches under 2 deg.
 
 /// Physics time step (s).
 pub const DT_S: f32 = 1.0 / 60.0;

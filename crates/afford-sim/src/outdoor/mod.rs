@@ -25,6 +25,12 @@
 //! Rapier's contact manifolds, and the fraction of steps with the drive at its cap (motor
 //! current). No report field is computed from a surface class or an obstacle kind; the
 //! classes act only through forces and colliders.
+//!
+//! # Limits
+//!
+//! The terrain has no walls: a robot driven past its edge falls off the height field (the
+//! scenarios put 6-8 m of ground around the goal). Grass resists translation, not yaw. The
+//! body is a box with no wheels or suspension, so nothing is climbable, however low.
 
 pub mod calibration;
 mod physics;
