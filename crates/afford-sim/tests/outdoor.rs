@@ -291,14 +291,14 @@ fn logs_are_never_climbed() {
         println!("r {radius_m} yaw {yaw_rad} v {v}: highest z {highest:.3}, steepest pitch {steepest:.3}, end {p:?}");
         assert!(reports.iter().any(|r| r.bumper), "no bump");
         assert!(highest < 0.5 * ROBOT_SIZE_M[2] + 0.03 && steepest < 0.1, "climbing");
-        assert!(footprint_side(&log, &p) < 0.0, "got past the log: {p:?}");
+        assert!(on_start_side(&log, &p), "got past the log: {p:?}");
     }
 }
 
-/// Which side of a log's axis line the robot's centre is on (negative: the start's side).
-fn footprint_side(log: &Obstacle, p: &afford_sim::outdoor::Pose6) -> f64 {
+/// Whether the robot's centre is on the same side of the log's axis line as the start (0, 0).
+fn on_start_side(log: &Obstacle, p: &afford_sim::outdoor::Pose6) -> bool {
     let (nx, ny) = (-log.yaw_rad.sin(), log.yaw_rad.cos());
     let side = (p.x_m - log.x_m) * nx + (p.y_m - log.y_m) * ny;
     let start = (0.0 - log.x_m) * nx + (0.0 - log.y_m) * ny;
-    side * start.signum() * -1.0
+    side * start > 0.0
 }
