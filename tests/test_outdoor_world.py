@@ -71,9 +71,17 @@ def test_bad_step_names_the_parameter(args: tuple[float, float, float], name: st
     assert world.sim_time_s == 0.0
 
 
-def test_unknown_scenario_names_the_parameter() -> None:
+def test_bad_construction_names_the_parameter() -> None:
     with pytest.raises(afford.InvalidParameterError, match="scenario.*swamp"):
         OutdoorWorld("swamp")
+    with pytest.raises(afford.InvalidParameterError, match="seed"):
+        OutdoorWorld(seed=-1)
+    with pytest.raises(TypeError, match="seed"):
+        OutdoorWorld(seed=1.5)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="scenario"):
+        OutdoorWorld(3)  # type: ignore[arg-type]
+    with pytest.raises(TypeError, match="duration_s"):
+        OutdoorWorld().step(0.5, 0.0, "1")  # type: ignore[arg-type]
 
 
 def test_determinism() -> None:

@@ -38,7 +38,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from afford import _core
+from afford import _core, _validate
 from afford.scanner import RangeImage, Scanner
 from afford.scene import Scene, SceneObject, _from_native
 
@@ -267,6 +267,13 @@ class OutdoorStepReport:
         )
 
 
+def _real(name: str, value: Any) -> float:
+    """A real scalar as a float (its value is checked by the core)."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
+    return float(value)
+
+
 def _readonly(array: NDArray[Any]) -> NDArray[Any]:
     array.setflags(write=False)
     return array
@@ -291,11 +298,15 @@ class OutdoorWorld:
     Raises
     ------
     afford.InvalidParameterError
-        An unknown ``scenario``.
+        An unknown ``scenario`` or a negative ``seed``.
+    TypeError
+        A ``scenario`` that is not a str or a ``seed`` that is not an int.
     """
 
     def __init__(self, scenario: str = "tall_grass", seed: int = 0) -> None:
-        self._native = _core.OutdoorWorld(str(scenario), int(seed))
+        if not isinstance(scenario, str):
+            raise TypeError(f"scenario must be a str, not {type(scenario).__name__}")
+        self._native = _core.OutdoorWorld(scenario, _validate.integer("seed", seed, maximum=2**64 - 1))
 
     def step(self, v_m_s: float, omega_rad_s: float, duration_s: float) -> OutdoorStepReport:
         """Drives at forward speed ``v_m_s`` (m/s) and yaw rate ``omega_rad_s`` (rad/s) for
@@ -306,8 +317,13 @@ class OutdoorWorld:
         afford.InvalidParameterError
             A non-finite or out-of-range argument (``|v_m_s| <= 2``, ``|omega_rad_s| <= 2``,
             ``0 <= duration_s <= 600``); the world is unchanged then.
+        TypeError
+            An argument that is not a real number.
         """
-        return OutdoorStepReport._from_native(self._native.step(float(v_m_s), float(omega_rad_s), float(duration_s)))
+        v = _real("v_m_s", v_m_s)
+        omega = _real("omega_rad_s", omega_rad_s)
+        duration = _real("duration_s", duration_s)
+        return OutdoorStepReport._from_native(self._native.step(v, omega, duration))
 
     def pose(self) -> Pose6:
         """The true ``(x, y, z, yaw, pitch, roll)`` (m, rad)."""
