@@ -49,7 +49,8 @@ pub struct StepReport {
     pub steps: usize,
     /// The true pose at the end of the call.
     pub pose: Pose6,
-    /// The true planar pose plus seeded Gaussian noise (GPS + IMU): a few cm, 0.5 deg.
+    /// The true planar pose at the end of the call plus seeded Gaussian noise (GPS + IMU):
+    /// 3 cm in x and y, 0.5 deg in yaw, drawn afresh each call (white, no drift).
     pub localized_pose: RobotPose,
     /// How far the wheels turned (m, signed, forward positive): the commanded speed
     /// integrated, since the wheels are speed-controlled and slip when the body is held.
