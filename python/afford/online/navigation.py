@@ -28,6 +28,7 @@ tag for label-noise statistics) and to place the camera.
 
 from __future__ import annotations
 
+import dataclasses
 import math
 import sys
 from collections.abc import Callable, Sequence
@@ -306,6 +307,8 @@ def run_navigation(
                 command = follower.command(plan.waypoints_xy_m, localized)
         v, omega = command
         report = world.step(float(v), float(omega), float(frame_period_s))
+        if dataclasses.is_dataclass(report) and not isinstance(report, type):
+            report = dataclasses.asdict(report)  # afford.sim.OutdoorStepReport
         frames += 1
         sim_time = float(report.get("sim_time_s", sim_time + frame_period_s))
         localized = as_pose3(report["localized_pose"], "report['localized_pose']")
