@@ -18,6 +18,7 @@
 //! # Ok::<(), afford_core::CoreError>(())
 //! ```
 
+pub mod camera;
 pub mod cluster;
 pub mod error;
 pub mod features;
@@ -30,7 +31,9 @@ pub use error::CoreError;
 
 /// The names most users need, in one import.
 pub mod prelude {
+    pub use crate::camera::{Camera, CameraConfig, CameraFrame, PixelClass};
     pub use crate::error::CoreError;
     pub use crate::scanner::{CellSelection, RangeImage, RobotPose, ScanOptions, ScanPath, Scanner, ScannerConfig};
     pub use crate::scene::{Scene, SceneObject, Shape};
+    pub use crate::terrain::{Obstacle, ObstacleKind, SurfaceClass, Terrain};
 }

@@ -8,9 +8,10 @@
 
 mod cells;
 mod config;
+mod directions;
 mod fast;
-mod geometry;
-mod noise;
+pub(crate) mod geometry;
+pub(crate) mod noise;
 mod pose;
 mod range_image;
 mod reference;
@@ -19,6 +20,9 @@ mod scanner;
 
 pub use self::cells::{CellSelection, PixelRect};
 pub use self::config::{ScannerConfig, MAX_IMAGE_SIDE};
+pub use self::directions::{
+    compose, pinhole_directions, pinhole_focal_px, rotate, rotate_inverse, rotation_zyx, Rotation3,
+};
 pub use self::pose::RobotPose;
 pub use self::range_image::{RangeImage, OBJECT_INDEX_GROUND, OBJECT_INDEX_NOTHING, OBJECT_INDEX_UNSCANNED};
 pub use self::scanner::{ScanOptions, ScanPath, Scanner};

@@ -200,6 +200,49 @@ impl Terrain {
     }
 }
 
+impl Terrain {
+    /// The four node heights `[h(ix, iy), h(ix + 1, iy), h(ix, iy + 1), h(ix + 1, iy + 1)]` of
+    /// cell `(ix, iy)` (m); the caller keeps `ix < nx - 1`, `iy < ny - 1`.
+    #[inline]
+    pub fn cell_corner_heights_m(&self, ix: usize, iy: usize) -> [f64; 4] {
+        let k = iy * self.nx + ix;
+        let h = &self.heights_m;
+        [f64::from(h[k]), f64::from(h[k + 1]), f64::from(h[k + self.nx]), f64::from(h[k + self.nx + 1])]
+    }
+
+    /// Ground height at world `(x, y)` (m) on the **triangulated** surface, clamped to the edge
+    /// outside the terrain: each cell is split into two triangles along the diagonal from node
+    /// `(ix, iy + 1)` to node `(ix + 1, iy)`, exactly as parry's (and so Rapier's) `HeightField`
+    /// without zig-zag subdivision splits it, when parry's local x runs along our x and its local
+    /// z along our y. This is the surface a collider built from the terrain has and the one the
+    /// camera ray-casts; it equals the bilinear [`Terrain::height_at`] at the nodes and on
+    /// planar cells, and differs from it by at most a quarter of the cell's twist elsewhere.
+    pub fn surface_height_at(&self, x_m: f64, y_m: f64) -> f64 {
+        let fx = ((x_m - self.origin_m[0]) / self.cell_m).clamp(0.0, (self.nx - 1) as f64);
+        let fy = ((y_m - self.origin_m[1]) / self.cell_m).clamp(0.0, (self.ny - 1) as f64);
+        let ix = (fx.floor() as usize).min(self.nx - 2);
+        let iy = (fy.floor() as usize).min(self.ny - 2);
+        let (u, v) = (fx - ix as f64, fy - iy as f64);
+        let [h00, h10, h01, h11] = self.cell_corner_heights_m(ix, iy);
+        if u + v <= 1.0 {
+            h00 + (h10 - h00) * u + (h01 - h00) * v
+        } else {
+            h11 + (h11 - h01) * (u - 1.0) + (h11 - h10) * (v - 1.0)
+        }
+    }
+
+    /// Centre of an obstacle's solid cylinder in the world (m): a log's axis lies `radius_m`
+    /// above the triangulated ground at `(x_m, y_m)`, a tree's centre `length_m / 2` above it.
+    pub fn obstacle_center_m(&self, obstacle: &Obstacle) -> [f64; 3] {
+        let ground = self.surface_height_at(obstacle.x_m, obstacle.y_m);
+        let lift = match obstacle.kind {
+            ObstacleKind::Log => obstacle.radius_m,
+            ObstacleKind::Tree => 0.5 * obstacle.length_m,
+        };
+        [obstacle.x_m, obstacle.y_m, ground + lift]
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -225,6 +268,19 @@ mod tests {
         assert!((t.height_at(-1.0, -2.0) - 0.0).abs() < 1e-9);
         assert!((t.height_at(-0.75, 0.0) - 0.05).abs() < 1e-6);
         assert!((t.height_at(10.0, 0.0) - 0.4).abs() < 1e-6, "clamped to the edge");
+    }
+
+    #[test]
+    fn triangulated_height_matches_the_nodes_and_the_split() {
+        let mut t = flat(3, 3);
+        t.heights_m = vec![1.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0];
+        // Cell (0, 0) has h00 = 1: the triangle (0,0)-(1,0)-(0,1) carries it, the other is flat
+        // (where the bilinear surface is not).
+        let (x0, y0) = (t.origin_m[0], t.origin_m[1]);
+        assert!((t.surface_height_at(x0, y0) - 1.0).abs() < 1e-12);
+        assert!((t.surface_height_at(x0 + 0.25, y0 + 0.1) - 0.3).abs() < 1e-12);
+        assert!(t.surface_height_at(x0 + 0.4, y0 + 0.4).abs() < 1e-12);
+        assert!(t.height_at(x0 + 0.4, y0 + 0.4) > 0.03);
     }
 
     #[test]

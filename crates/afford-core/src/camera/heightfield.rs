@@ -1,0 +1,367 @@
+//! The height-field ray caster: a two-level 2-D DDA (tiles of `TILE` x `TILE` cells with their
+//! maximum height, then cells) and, in each cell, the exact intersection of the ray with the
+//! cell's two triangles (parry's `HeightField` triangulation, see
+//! [`Terrain::surface_height_at`]) and with its vegetation volume.
+//!
+//! # Vegetation
+//!
+//! Grass is a participating volume from the ground up to
+//! [`SurfaceClass::vegetation_height_m`]. It is made of world-fixed **blade columns**: the plane
+//! is cut into `BLADE_CELL_M` squares, and a square of a grass cell holds a blade with
+//! probability `1 - exp(-rate BLADE_CELL_M)` (so a ray crossing the grass horizontally meets
+//! blades at about `rate` per metre), up to a height of 55-100 % of the vegetation height, all
+//! drawn from a hash of `(texture_seed, square)`. A ray is stopped by the first blade column it
+//! is inside of below the blade's top: the hit is exact for the column model, deterministic and
+//! stable across frames and viewpoints (it depends on world position only). Tall grass
+//! ([`TALL_GRASS_RATE_PER_M`]) is sparser than dense grass ([`DENSE_GRASS_RATE_PER_M`]); both
+//! return ranges up to the vegetation top, i.e. they look like tall structure to range sensing.
+//!
+//! Rays are cast only over the terrain's extent: beyond its edge nothing is seen.
+
+use crate::terrain::{SurfaceClass, Terrain};
+
+use super::texture::{hash3, unit};
+
+/// Cells per tile side of the coarse maximum-height grid.
+const TILE: usize = 8;
+/// Side of a blade column (m).
+pub const BLADE_CELL_M: f64 = 0.03;
+/// Blades met per metre by a ray crossing tall grass horizontally (1/m): a mean free path of
+/// 0.33 m.
+pub const TALL_GRASS_RATE_PER_M: f64 = 3.0;
+/// Blades met per metre in dense grass (1/m): a mean free path of 0.11 m.
+pub const DENSE_GRASS_RATE_PER_M: f64 = 9.0;
+/// Rounding tolerance of the ground crossing test (m).
+const GROUND_EPS_M: f64 = 1e-9;
+/// Salt of the blade hash, so blades are independent of the grey-level patterns.
+const BLADE_SALT: u64 = 0x6a09_e667_f3bc_c909;
+
+/// What a height-field ray hit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) enum FieldHit {
+    /// The ground, with the triangle's upward unit normal.
+    Ground { t: f64, normal: [f64; 3] },
+    /// A grass blade: `blade_u` is the blade's brightness hash in `[0, 1)`, `height_fraction`
+    /// the hit's height above the ground over the vegetation height.
+    Grass { t: f64, class: SurfaceClass, blade_u: f64, height_fraction: f64 },
+}
+
+impl FieldHit {
+    /// Ray parameter (m along a unit direction).
+    pub(crate) fn t(&self) -> f64 {
+        match *self {
+            FieldHit::Ground { t, .. } | FieldHit::Grass { t, .. } => t,
+        }
+    }
+}
+
+/// A terrain prepared for ray casting.
+pub(crate) struct FieldTracer<'a> {
+    terrain: &'a Terrain,
+    /// Cells along x and y.
+    ncx: usize,
+    ncy: usize,
+    inv_cell: f64,
+    /// Tiles along x and y.
+    ntx: usize,
+    nty: usize,
+    /// Highest ground-or-vegetation top of each tile (m), `ty * ntx + tx`.
+    tile_top: Vec<f64>,
+    /// Highest top overall (m).
+    top: f64,
+    /// Blade probability per surface class (code order).
+    blade_p: [f64; 3],
+    /// Vegetation height per surface class (m).
+    veg_h: [f64; 3],
+    seed: u64,
+}
+
+fn class_index(c: SurfaceClass) -> usize {
+    match c {
+        SurfaceClass::Ground => 0,
+        SurfaceClass::TallGrass => 1,
+        SurfaceClass::DenseGrass => 2,
+    }
+}
+
+/// Ray parameters where a 2-D DDA over a grid of `spacing` starting at `origin` leaves cell
+/// `i` along one axis.
+#[inline]
+fn next_boundary(o: f64, inv_d: f64, origin: f64, spacing: f64, i: i64, step: i64) -> f64 {
+    if step == 0 {
+        return f64::INFINITY;
+    }
+    let edge = origin + (i + i64::from(step > 0)) as f64 * spacing;
+    (edge - o) * inv_d
+}
+
+/// Walks the cells of a grid (`origin`, `spacing`, cell indices in `lo..hi` per axis, or
+/// unbounded when `bounds` is `None`) crossed by the ray `o + t d` for `t` in `[ta, tb]`, calling
+/// `visit(ix, iy, t_enter, t_exit)` until it returns `Some`.
+#[inline]
+fn dda<R>(
+    o: [f64; 3],
+    d: [f64; 3],
+    inv_d: [f64; 2],
+    ta: f64,
+    tb: f64,
+    origin: [f64; 2],
+    spacing: f64,
+    bounds: Option<([i64; 2], [i64; 2])>,
+    mut visit: impl FnMut(i64, i64, f64, f64) -> Option<R>,
+) -> Option<R> {
+    let inv_s = 1.0 / spacing;
+    let (px, py) = (o[0] + d[0] * ta, o[1] + d[1] * ta);
+    let mut ix = ((px - origin[0]) * inv_s).floor() as i64;
+    let mut iy = ((py - origin[1]) * inv_s).floor() as i64;
+    if let Some((lo, hi)) = bounds {
+        ix = ix.clamp(lo[0], hi[0] - 1);
+        iy = iy.clamp(lo[1], hi[1] - 1);
+    }
+    let sx = if d[0] > 0.0 {
+        1
+    } else if d[0] < 0.0 {
+        -1
+    } else {
+        0
+    };
+    let sy = if d[1] > 0.0 {
+        1
+    } else if d[1] < 0.0 {
+        -1
+    } else {
+        0
+    };
+    let mut t = ta;
+    loop {
+        let nx = next_boundary(o[0], inv_d[0], origin[0], spacing, ix, sx);
+        let ny = next_boundary(o[1], inv_d[1], origin[1], spacing, iy, sy);
+        let t_exit = nx.min(ny).min(tb).max(t);
+        if let Some(r) = visit(ix, iy, t, t_exit) {
+            return Some(r);
+        }
+        if t_exit >= tb {
+            return None;
+        }
+        if nx < ny {
+            ix += sx;
+        } else {
+            iy += sy;
+        }
+        t = t_exit;
+        if let Some((lo, hi)) = bounds {
+            if ix < lo[0] || ix >= hi[0] || iy < lo[1] || iy >= hi[1] {
+                return None;
+            }
+        }
+    }
+}
+
+impl<'a> FieldTracer<'a> {
+    /// Prepares `terrain` (validated by the caller).
+    pub(crate) fn new(terrain: &'a Terrain) -> Self {
+        let (ncx, ncy) = (terrain.nx - 1, terrain.ny - 1);
+        let veg_h = SurfaceClass::ALL.map(SurfaceClass::vegetation_height_m);
+        let rate = |c: SurfaceClass| match c {
+            SurfaceClass::Ground => 0.0,
+            SurfaceClass::TallGrass => TALL_GRASS_RATE_PER_M,
+            SurfaceClass::DenseGrass => DENSE_GRASS_RATE_PER_M,
+        };
+        let blade_p = SurfaceClass::ALL.map(|c| 1.0 - (-rate(c) * BLADE_CELL_M).exp());
+        let (ntx, nty) = (ncx.div_ceil(TILE), ncy.div_ceil(TILE));
+        let mut tile_top = vec![f64::NEG_INFINITY; ntx * nty];
+        for iy in 0..ncy {
+            for ix in 0..ncx {
+                let corners = terrain.cell_corner_heights_m(ix, iy);
+                let top = corners.iter().copied().fold(f64::NEG_INFINITY, f64::max)
+                    + veg_h[class_index(terrain.surface[iy * ncx + ix])];
+                let k = (iy / TILE) * ntx + ix / TILE;
+                tile_top[k] = tile_top[k].max(top);
+            }
+        }
+        let top = tile_top.iter().copied().fold(f64::NEG_INFINITY, f64::max);
+        FieldTracer {
+            terrain,
+            ncx,
+            ncy,
+            inv_cell: 1.0 / terrain.cell_m,
+            ntx,
+            nty,
+            tile_top,
+            top,
+            blade_p,
+            veg_h,
+            seed: terrain.texture_seed ^ BLADE_SALT,
+        }
+    }
+
+    /// The first hit of the ray `o + t d` (`d` unit) with `t` in `[0, t_max]`, if any.
+    pub(crate) fn cast(&self, o: [f64; 3], d: [f64; 3], t_max: f64) -> Option<FieldHit> {
+        let [x0, y0, x1, y1] = self.terrain.bounds_m();
+        let (mut ta, mut tb) = (0.0_f64, t_max);
+        // Slabs of the terrain's footprint and of the height range below the top.
+        for (o, d, lo, hi) in [(o[0], d[0], x0, x1), (o[1], d[1], y0, y1)] {
+            if d == 0.0 {
+                if o < lo || o > hi {
+                    return None;
+                }
+            } else {
+                let (a, b) = ((lo - o) / d, (hi - o) / d);
+                ta = ta.max(a.min(b));
+                tb = tb.min(a.max(b));
+            }
+        }
+        if d[2] > 0.0 {
+            tb = tb.min((self.top - o[2]) / d[2]);
+        } else if d[2] < 0.0 {
+            ta = ta.max((self.top - o[2]) / d[2]);
+        } else if o[2] > self.top {
+            return None;
+        }
+        if !(ta <= tb) {
+            return None;
+        }
+        let inv_d = [1.0 / d[0], 1.0 / d[1]];
+        let cell = self.terrain.cell_m;
+        let tile_m = cell * TILE as f64;
+        let origin = self.terrain.origin_m;
+        let tiles = Some(([0, 0], [self.ntx as i64, self.nty as i64]));
+        dda(o, d, inv_d, ta, tb, origin, tile_m, tiles, |tx, ty, t0, t1| {
+            let low = (o[2] + d[2] * t0).min(o[2] + d[2] * t1);
+            if low > self.tile_top[ty as usize * self.ntx + tx as usize] {
+                return None;
+            }
+            let lo = [tx * TILE as i64, ty * TILE as i64];
+            let hi = [((tx + 1) * TILE as i64).min(self.ncx as i64), ((ty + 1) * TILE as i64).min(self.ncy as i64)];
+            dda(o, d, inv_d, t0, t1, origin, cell, Some((lo, hi)), |ix, iy, c0, c1| {
+                self.cell(o, d, ix as usize, iy as usize, c0, c1)
+            })
+        })
+    }
+
+    /// The first hit inside cell `(ix, iy)` for `t` in `[c0, c1]`.
+    #[inline]
+    fn cell(&self, o: [f64; 3], d: [f64; 3], ix: usize, iy: usize, c0: f64, c1: f64) -> Option<FieldHit> {
+        let [h00, h10, h01, h11] = self.terrain.cell_corner_heights_m(ix, iy);
+        let class = self.terrain.surface[iy * self.ncx + ix];
+        let veg = self.veg_h[class_index(class)];
+        let low = (o[2] + d[2] * c0).min(o[2] + d[2] * c1);
+        if low > h00.max(h10).max(h01).max(h11) + veg {
+            return None;
+        }
+        let cell = self.terrain.cell_m;
+        let xc = self.terrain.origin_m[0] + ix as f64 * cell;
+        let yc = self.terrain.origin_m[1] + iy as f64 * cell;
+        // Local cell coordinates u, v in [0, 1] are affine in t; so is s = u + v - 1, whose sign
+        // picks the triangle, and so is the height of either triangle's plane.
+        let u0 = (o[0] - xc) * self.inv_cell;
+        let v0 = (o[1] - yc) * self.inv_cell;
+        let (du, dv) = (d[0] * self.inv_cell, d[1] * self.inv_cell);
+        let s_at = |t: f64| (u0 + v0 - 1.0) + (du + dv) * t;
+        let (s0, s1) = (s_at(c0), s_at(c1));
+        let mut cuts = [c0, c1, c1];
+        let mut pieces = 1;
+        if (s0 < 0.0 && s1 > 0.0) || (s0 > 0.0 && s1 < 0.0) {
+            cuts[1] = (c0 + (c1 - c0) * s0 / (s0 - s1)).clamp(c0, c1);
+            pieces = 2;
+        }
+        for k in 0..pieces {
+            let (sa, sb) = (cuts[k], cuts[k + 1]);
+            let first = s_at(0.5 * (sa + sb)) <= 0.0;
+            // Plane height h = a + b t along the ray and its gradient (per metre).
+            let (a, b, gx, gy) = if first {
+                let (ex, ey) = (h10 - h00, h01 - h00);
+                (h00 + ex * u0 + ey * v0, ex * du + ey * dv, ex, ey)
+            } else {
+                let (ex, ey) = (h11 - h01, h11 - h10);
+                (h11 + ex * (u0 - 1.0) + ey * (v0 - 1.0), ex * du + ey * dv, ex, ey)
+            };
+            let ga = (o[2] - a) + (d[2] - b) * sa;
+            let gb = (o[2] - a) + (d[2] - b) * sb;
+            // A crossing of the surface either way (parry's triangles are two-sided); a ray
+            // that enters the footprint under the ground and stays there sees nothing. The
+            // tolerance catches a crossing that rounding moved onto a cell boundary.
+            let ground_t = if (-GROUND_EPS_M..=0.0).contains(&ga) {
+                Some(sa)
+            } else if (ga > 0.0 && gb <= 0.0) || (ga < 0.0 && gb >= 0.0) {
+                Some(sa + (sb - sa) * ga / (ga - gb))
+            } else {
+                None
+            };
+            if veg > 0.0 && sb > sa {
+                let end = ground_t.unwrap_or(sb);
+                if let Some(hit) = self.grass(o, d, class, veg, sa, sb, ga, gb, end) {
+                    return Some(hit);
+                }
+            }
+            if let Some(t) = ground_t {
+                let (gx, gy) = (gx * self.inv_cell, gy * self.inv_cell);
+                let n = (gx * gx + gy * gy + 1.0).sqrt();
+                return Some(FieldHit::Ground { t, normal: [-gx / n, -gy / n, 1.0 / n] });
+            }
+        }
+        None
+    }
+
+    /// The first blade hit for `t` in `[sa, end]` (`end <= sb`) of a sub-segment `[sa, sb]` on
+    /// which the height above the ground is affine, `ga` at `sa` and `gb` at `sb`.
+    #[allow(clippy::too_many_arguments)]
+    #[inline]
+    fn grass(
+        &self,
+        o: [f64; 3],
+        d: [f64; 3],
+        class: SurfaceClass,
+        veg: f64,
+        sa: f64,
+        sb: f64,
+        ga: f64,
+        gb: f64,
+        end: f64,
+    ) -> Option<FieldHit> {
+        let slope = (gb - ga) / (sb - sa);
+        let g_at = |t: f64| ga + slope * (t - sa);
+        // The part of [sa, end] inside the vegetation: 0 <= g < veg.
+        let (mut va, mut vb) = (sa, end);
+        if slope == 0.0 {
+            if !(0.0..veg).contains(&ga) {
+                return None;
+            }
+        } else {
+            let (t_top, t_ground) = (sa + (veg - ga) / slope, sa - ga / slope);
+            if slope > 0.0 {
+                va = va.max(t_ground);
+                vb = vb.min(t_top);
+            } else {
+                va = va.max(t_top);
+                vb = vb.min(t_ground);
+            }
+        }
+        if !(va < vb) {
+            return None;
+        }
+        let p = self.blade_p[class_index(class)];
+        let inv_d = [1.0 / d[0], 1.0 / d[1]];
+        dda(o, d, inv_d, va, vb, [0.0, 0.0], BLADE_CELL_M, None, |bx, by, b0, b1| {
+            let h = hash3(self.seed, bx, by, class_index(class) as i64);
+            if unit(h) >= p {
+                return None;
+            }
+            let blade_top = veg * (0.55 + 0.45 * unit(h.rotate_left(21)));
+            let t = if g_at(b0) < blade_top {
+                b0
+            } else if g_at(b1) < blade_top {
+                b0 + (blade_top - g_at(b0)) / slope
+            } else {
+                return None;
+            };
+            let t = t.clamp(b0, b1);
+            Some(FieldHit::Grass {
+                t,
+                class,
+                blade_u: unit(h.rotate_left(42)),
+                height_fraction: (g_at(t) / veg).clamp(0.0, 1.0),
+            })
+        })
+    }
+}
