@@ -9,7 +9,7 @@
 //! [`SurfaceClass::vegetation_height_m`]. It is made of world-fixed **blade columns**: the plane
 //! is cut into `BLADE_CELL_M` squares, and a square of a grass cell holds a blade with
 //! probability `1 - exp(-rate BLADE_CELL_M)` (so a ray crossing the grass horizontally meets
-//! blades at about `rate` per metre), up to a height of 55-100 % of the vegetation height, all
+//! blades at about `rate` per metre), up to a height of 75-100 % of the vegetation height, all
 //! drawn from a hash of `(texture_seed, square)`. A ray is stopped by the first blade column it
 //! is inside of below the blade's top: the hit is exact for the column model, deterministic and
 //! stable across frames and viewpoints (it depends on world position only). Tall grass
@@ -20,7 +20,7 @@
 
 use crate::terrain::{SurfaceClass, Terrain};
 
-use super::texture::{hash3, unit};
+use super::texture::{floor_i64, hash2, unit};
 
 /// Cells per tile side of the coarse maximum-height grid.
 const TILE: usize = 8;
@@ -31,6 +31,8 @@ pub const BLADE_CELL_M: f64 = 0.03;
 pub const TALL_GRASS_RATE_PER_M: f64 = 3.0;
 /// Blades met per metre in dense grass (1/m): a mean free path of 0.11 m.
 pub const DENSE_GRASS_RATE_PER_M: f64 = 9.0;
+/// Shortest blade as a fraction of the vegetation height (heights are uniform up to 1).
+const BLADE_MIN_HEIGHT: f64 = 0.75;
 /// Rounding tolerance of the ground crossing test (m).
 const GROUND_EPS_M: f64 = 1e-9;
 /// Salt of the blade hash, so blades are independent of the grey-level patterns.
@@ -112,8 +114,8 @@ fn dda<R>(
 ) -> Option<R> {
     let inv_s = 1.0 / spacing;
     let (px, py) = (o[0] + d[0] * ta, o[1] + d[1] * ta);
-    let mut ix = ((px - origin[0]) * inv_s).floor() as i64;
-    let mut iy = ((py - origin[1]) * inv_s).floor() as i64;
+    let mut ix = floor_i64((px - origin[0]) * inv_s);
+    let mut iy = floor_i64((py - origin[1]) * inv_s);
     if let Some((lo, hi)) = bounds {
         ix = ix.clamp(lo[0], hi[0] - 1);
         iy = iy.clamp(lo[1], hi[1] - 1);
@@ -234,14 +236,24 @@ impl<'a> FieldTracer<'a> {
             let lo = [tx * TILE as i64, ty * TILE as i64];
             let hi = [((tx + 1) * TILE as i64).min(self.ncx as i64), ((ty + 1) * TILE as i64).min(self.ncy as i64)];
             dda(o, d, inv_d, t0, t1, origin, cell, Some((lo, hi)), |ix, iy, c0, c1| {
-                self.cell(o, d, ix as usize, iy as usize, c0, c1)
+                self.cell(o, d, inv_d, ix as usize, iy as usize, c0, c1)
             })
         })
     }
 
     /// The first hit inside cell `(ix, iy)` for `t` in `[c0, c1]`.
     #[inline]
-    fn cell(&self, o: [f64; 3], d: [f64; 3], ix: usize, iy: usize, c0: f64, c1: f64) -> Option<FieldHit> {
+    #[allow(clippy::too_many_arguments)]
+    fn cell(
+        &self,
+        o: [f64; 3],
+        d: [f64; 3],
+        inv_d: [f64; 2],
+        ix: usize,
+        iy: usize,
+        c0: f64,
+        c1: f64,
+    ) -> Option<FieldHit> {
         let [h00, h10, h01, h11] = self.terrain.cell_corner_heights_m(ix, iy);
         let class = self.terrain.surface[iy * self.ncx + ix];
         let veg = self.veg_h[class_index(class)];
@@ -290,7 +302,7 @@ impl<'a> FieldTracer<'a> {
             };
             if veg > 0.0 && sb > sa {
                 let end = ground_t.unwrap_or(sb);
-                if let Some(hit) = self.grass(o, d, class, veg, sa, sb, ga, gb, end) {
+                if let Some(hit) = self.grass(o, d, inv_d, class, veg, [sa, sb, end], ga, gb) {
                     return Some(hit);
                 }
             }
@@ -311,13 +323,12 @@ impl<'a> FieldTracer<'a> {
         &self,
         o: [f64; 3],
         d: [f64; 3],
+        inv_d: [f64; 2],
         class: SurfaceClass,
         veg: f64,
-        sa: f64,
-        sb: f64,
+        [sa, sb, end]: [f64; 3],
         ga: f64,
         gb: f64,
-        end: f64,
     ) -> Option<FieldHit> {
         let slope = (gb - ga) / (sb - sa);
         let g_at = |t: f64| ga + slope * (t - sa);
@@ -341,13 +352,13 @@ impl<'a> FieldTracer<'a> {
             return None;
         }
         let p = self.blade_p[class_index(class)];
-        let inv_d = [1.0 / d[0], 1.0 / d[1]];
+        let salt = self.seed ^ class_index(class) as u64;
         dda(o, d, inv_d, va, vb, [0.0, 0.0], BLADE_CELL_M, None, |bx, by, b0, b1| {
-            let h = hash3(self.seed, bx, by, class_index(class) as i64);
+            let h = hash2(salt, bx, by);
             if unit(h) >= p {
                 return None;
             }
-            let blade_top = veg * (0.55 + 0.45 * unit(h.rotate_left(21)));
+            let blade_top = veg * (BLADE_MIN_HEIGHT + (1.0 - BLADE_MIN_HEIGHT) * unit(h.rotate_left(21)));
             let t = if g_at(b0) < blade_top {
                 b0
             } else if g_at(b1) < blade_top {

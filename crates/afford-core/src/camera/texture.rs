@@ -28,6 +28,24 @@ pub(crate) fn mix64(mut z: u64) -> u64 {
     z ^ (z >> 31)
 }
 
+/// `floor(x)` as an integer without a libm call (exact for |x| < 2^62; the targets' baseline
+/// x86-64 has no rounding instruction).
+#[inline(always)]
+pub(crate) fn floor_i64(x: f64) -> i64 {
+    let i = x as i64;
+    if (i as f64) > x {
+        i - 1
+    } else {
+        i
+    }
+}
+
+/// A cheap hash of a seed and two lattice coordinates (one splitmix64 round).
+#[inline(always)]
+pub(crate) fn hash2(seed: u64, a: i64, b: i64) -> u64 {
+    mix64(seed ^ (a as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (b as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f))
+}
+
 /// A hash of a seed and three lattice coordinates.
 #[inline]
 pub(crate) fn hash3(seed: u64, a: i64, b: i64, c: i64) -> u64 {
@@ -51,10 +69,9 @@ fn smooth(t: f64) -> f64 {
 /// 2-D value noise in `[0, 1)`: smoothly interpolated lattice hashes of period `scale_m`.
 fn value_noise2(seed: u64, x: f64, y: f64, scale_m: f64) -> f64 {
     let (fx, fy) = (x / scale_m, y / scale_m);
-    let (ix, iy) = (fx.floor(), fy.floor());
-    let (tx, ty) = (smooth(fx - ix), smooth(fy - iy));
-    let (ix, iy) = (ix as i64, iy as i64);
-    let v = |a: i64, b: i64| unit(hash3(seed, a, b, 0));
+    let (ix, iy) = (floor_i64(fx), floor_i64(fy));
+    let (tx, ty) = (smooth(fx - ix as f64), smooth(fy - iy as f64));
+    let v = |a: i64, b: i64| unit(hash2(seed, a, b));
     let bottom = v(ix, iy) * (1.0 - tx) + v(ix + 1, iy) * tx;
     let top = v(ix, iy + 1) * (1.0 - tx) + v(ix + 1, iy + 1) * tx;
     bottom * (1.0 - ty) + top * ty
@@ -63,10 +80,9 @@ fn value_noise2(seed: u64, x: f64, y: f64, scale_m: f64) -> f64 {
 /// 1-D value noise in `[0, 1)`.
 fn value_noise1(seed: u64, x: f64, scale_m: f64) -> f64 {
     let f = x / scale_m;
-    let i = f.floor();
-    let t = smooth(f - i);
-    let i = i as i64;
-    unit(hash3(seed, i, 0, 1)) * (1.0 - t) + unit(hash3(seed, i + 1, 0, 1)) * t
+    let i = floor_i64(f);
+    let t = smooth(f - i as f64);
+    unit(hash2(seed, i, -1)) * (1.0 - t) + unit(hash2(seed, i + 1, -1)) * t
 }
 
 /// Lambert shading with some ambient light.
