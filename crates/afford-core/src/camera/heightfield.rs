@@ -27,10 +27,10 @@ const TILE: usize = 8;
 /// Side of a blade column (m).
 pub const BLADE_CELL_M: f64 = 0.03;
 /// Blades met per metre by a ray crossing tall grass horizontally (1/m): a mean free path of
-/// 0.33 m.
-pub const TALL_GRASS_RATE_PER_M: f64 = 3.0;
-/// Blades met per metre in dense grass (1/m): a mean free path of 0.11 m.
-pub const DENSE_GRASS_RATE_PER_M: f64 = 9.0;
+/// 0.25 m.
+pub const TALL_GRASS_RATE_PER_M: f64 = 4.0;
+/// Blades met per metre in dense grass (1/m): a mean free path of 0.08 m.
+pub const DENSE_GRASS_RATE_PER_M: f64 = 12.0;
 /// Shortest blade as a fraction of the vegetation height (heights are uniform up to 1).
 const BLADE_MIN_HEIGHT: f64 = 0.75;
 /// Rounding tolerance of the ground crossing test (m).
@@ -71,8 +71,8 @@ pub(crate) struct FieldTracer<'a> {
     tile_top: Vec<f64>,
     /// Highest top overall (m).
     top: f64,
-    /// Blade probability per surface class (code order).
-    blade_p: [f64; 3],
+    /// Blade probability per surface class (code order), as a threshold on a 64-bit hash.
+    blade_p: [u64; 3],
     /// Vegetation height per surface class (m).
     veg_h: [f64; 3],
     seed: u64,
@@ -86,21 +86,31 @@ fn class_index(c: SurfaceClass) -> usize {
     }
 }
 
-/// Ray parameters where a 2-D DDA over a grid of `spacing` starting at `origin` leaves cell
-/// `i` along one axis.
-#[inline]
-fn next_boundary(o: f64, inv_d: f64, origin: f64, spacing: f64, i: i64, step: i64) -> f64 {
-    if step == 0 {
-        return f64::INFINITY;
+#[inline(always)]
+fn fmin(a: f64, b: f64) -> f64 {
+    if a < b {
+        a
+    } else {
+        b
     }
-    let edge = origin + (i + i64::from(step > 0)) as f64 * spacing;
-    (edge - o) * inv_d
+}
+
+#[inline(always)]
+fn fmax(a: f64, b: f64) -> f64 {
+    if a > b {
+        a
+    } else {
+        b
+    }
 }
 
 /// Walks the cells of a grid (`origin`, `spacing`, cell indices in `lo..hi` per axis, or
 /// unbounded when `bounds` is `None`) crossed by the ray `o + t d` for `t` in `[ta, tb]`, calling
-/// `visit(ix, iy, t_enter, t_exit)` until it returns `Some`.
-#[inline]
+/// `visit(ix, iy, t_enter, t_exit)` until it returns `Some`. The boundary crossings are
+/// accumulated (Amanatides & Woo); their rounding only moves where one cell hands over to the
+/// next, and the surface is continuous there.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
 fn dda<R>(
     o: [f64; 3],
     d: [f64; 3],
@@ -109,36 +119,31 @@ fn dda<R>(
     tb: f64,
     origin: [f64; 2],
     spacing: f64,
+    inv_spacing: f64,
     bounds: Option<([i64; 2], [i64; 2])>,
     mut visit: impl FnMut(i64, i64, f64, f64) -> Option<R>,
 ) -> Option<R> {
-    let inv_s = 1.0 / spacing;
     let (px, py) = (o[0] + d[0] * ta, o[1] + d[1] * ta);
-    let mut ix = floor_i64((px - origin[0]) * inv_s);
-    let mut iy = floor_i64((py - origin[1]) * inv_s);
+    let mut ix = floor_i64((px - origin[0]) * inv_spacing);
+    let mut iy = floor_i64((py - origin[1]) * inv_spacing);
     if let Some((lo, hi)) = bounds {
         ix = ix.clamp(lo[0], hi[0] - 1);
         iy = iy.clamp(lo[1], hi[1] - 1);
     }
-    let sx = if d[0] > 0.0 {
-        1
-    } else if d[0] < 0.0 {
-        -1
-    } else {
-        0
+    let axis = |o: f64, d: f64, inv: f64, origin: f64, i: i64| -> (i64, f64, f64) {
+        if d > 0.0 {
+            (1, (origin + (i + 1) as f64 * spacing - o) * inv, spacing * inv)
+        } else if d < 0.0 {
+            (-1, (origin + i as f64 * spacing - o) * inv, -spacing * inv)
+        } else {
+            (0, f64::INFINITY, f64::INFINITY)
+        }
     };
-    let sy = if d[1] > 0.0 {
-        1
-    } else if d[1] < 0.0 {
-        -1
-    } else {
-        0
-    };
+    let (sx, mut nx, dtx) = axis(o[0], d[0], inv_d[0], origin[0], ix);
+    let (sy, mut ny, dty) = axis(o[1], d[1], inv_d[1], origin[1], iy);
     let mut t = ta;
     loop {
-        let nx = next_boundary(o[0], inv_d[0], origin[0], spacing, ix, sx);
-        let ny = next_boundary(o[1], inv_d[1], origin[1], spacing, iy, sy);
-        let t_exit = nx.min(ny).min(tb).max(t);
+        let t_exit = fmax(fmin(fmin(nx, ny), tb), t);
         if let Some(r) = visit(ix, iy, t, t_exit) {
             return Some(r);
         }
@@ -147,8 +152,10 @@ fn dda<R>(
         }
         if nx < ny {
             ix += sx;
+            nx += dtx;
         } else {
             iy += sy;
+            ny += dty;
         }
         t = t_exit;
         if let Some((lo, hi)) = bounds {
@@ -169,7 +176,7 @@ impl<'a> FieldTracer<'a> {
             SurfaceClass::TallGrass => TALL_GRASS_RATE_PER_M,
             SurfaceClass::DenseGrass => DENSE_GRASS_RATE_PER_M,
         };
-        let blade_p = SurfaceClass::ALL.map(|c| 1.0 - (-rate(c) * BLADE_CELL_M).exp());
+        let blade_p = SurfaceClass::ALL.map(|c| ((1.0 - (-rate(c) * BLADE_CELL_M).exp()) * u64::MAX as f64) as u64);
         let (ntx, nty) = (ncx.div_ceil(TILE), ncy.div_ceil(TILE));
         let mut tile_top = vec![f64::NEG_INFINITY; ntx * nty];
         for iy in 0..ncy {
@@ -228,14 +235,14 @@ impl<'a> FieldTracer<'a> {
         let tile_m = cell * TILE as f64;
         let origin = self.terrain.origin_m;
         let tiles = Some(([0, 0], [self.ntx as i64, self.nty as i64]));
-        dda(o, d, inv_d, ta, tb, origin, tile_m, tiles, |tx, ty, t0, t1| {
-            let low = (o[2] + d[2] * t0).min(o[2] + d[2] * t1);
+        dda(o, d, inv_d, ta, tb, origin, tile_m, 1.0 / tile_m, tiles, |tx, ty, t0, t1| {
+            let low = fmin(o[2] + d[2] * t0, o[2] + d[2] * t1);
             if low > self.tile_top[ty as usize * self.ntx + tx as usize] {
                 return None;
             }
             let lo = [tx * TILE as i64, ty * TILE as i64];
             let hi = [((tx + 1) * TILE as i64).min(self.ncx as i64), ((ty + 1) * TILE as i64).min(self.ncy as i64)];
-            dda(o, d, inv_d, t0, t1, origin, cell, Some((lo, hi)), |ix, iy, c0, c1| {
+            dda(o, d, inv_d, t0, t1, origin, cell, self.inv_cell, Some((lo, hi)), |ix, iy, c0, c1| {
                 self.cell(o, d, inv_d, ix as usize, iy as usize, c0, c1)
             })
         })
@@ -257,8 +264,8 @@ impl<'a> FieldTracer<'a> {
         let [h00, h10, h01, h11] = self.terrain.cell_corner_heights_m(ix, iy);
         let class = self.terrain.surface[iy * self.ncx + ix];
         let veg = self.veg_h[class_index(class)];
-        let low = (o[2] + d[2] * c0).min(o[2] + d[2] * c1);
-        if low > h00.max(h10).max(h01).max(h11) + veg {
+        let low = fmin(o[2] + d[2] * c0, o[2] + d[2] * c1);
+        if low > fmax(fmax(h00, h10), fmax(h01, h11)) + veg {
             return None;
         }
         let cell = self.terrain.cell_m;
@@ -277,10 +284,15 @@ impl<'a> FieldTracer<'a> {
             cuts[1] = (c0 + (c1 - c0) * s0 / (s0 - s1)).clamp(c0, c1);
             pieces = 2;
         }
+        // The exact ground crossing, and the height above the ground at the entry and at the
+        // crossing (or the exit).
+        let mut g_entry = f64::NAN;
+        let mut g_end = f64::NAN;
+        let mut ground = None;
         for k in 0..pieces {
             let (sa, sb) = (cuts[k], cuts[k + 1]);
             let first = s_at(0.5 * (sa + sb)) <= 0.0;
-            // Plane height h = a + b t along the ray and its gradient (per metre).
+            // Plane height h = a + b t along the ray and its gradient (per cell).
             let (a, b, gx, gy) = if first {
                 let (ex, ey) = (h10 - h00, h01 - h00);
                 (h00 + ex * u0 + ey * v0, ex * du + ey * dv, ex, ey)
@@ -290,29 +302,35 @@ impl<'a> FieldTracer<'a> {
             };
             let ga = (o[2] - a) + (d[2] - b) * sa;
             let gb = (o[2] - a) + (d[2] - b) * sb;
+            if k == 0 {
+                g_entry = ga;
+            }
+            g_end = gb;
             // A crossing of the surface either way (parry's triangles are two-sided); a ray
             // that enters the footprint under the ground and stays there sees nothing. The
             // tolerance catches a crossing that rounding moved onto a cell boundary.
-            let ground_t = if (-GROUND_EPS_M..=0.0).contains(&ga) {
-                Some(sa)
+            let t = if (-GROUND_EPS_M..=0.0).contains(&ga) {
+                sa
             } else if (ga > 0.0 && gb <= 0.0) || (ga < 0.0 && gb >= 0.0) {
-                Some(sa + (sb - sa) * ga / (ga - gb))
+                sa + (sb - sa) * ga / (ga - gb)
             } else {
-                None
+                continue;
             };
-            if veg > 0.0 && sb > sa {
-                let end = ground_t.unwrap_or(sb);
-                if let Some(hit) = self.grass(o, d, inv_d, class, veg, [sa, sb, end], ga, gb) {
-                    return Some(hit);
-                }
-            }
-            if let Some(t) = ground_t {
-                let (gx, gy) = (gx * self.inv_cell, gy * self.inv_cell);
-                let n = (gx * gx + gy * gy + 1.0).sqrt();
-                return Some(FieldHit::Ground { t, normal: [-gx / n, -gy / n, 1.0 / n] });
+            g_end = 0.0;
+            let (gx, gy) = (gx * self.inv_cell, gy * self.inv_cell);
+            let n = (gx * gx + gy * gy + 1.0).sqrt();
+            ground = Some((t, [-gx / n, -gy / n, 1.0 / n]));
+            break;
+        }
+        let end = ground.map_or(c1, |(t, _)| t);
+        if veg > 0.0 && end > c0 {
+            // Blades stand on the straight line between the ground under the entry and under the
+            // end (the surface's kink at the diagonal is ignored for blade heights only).
+            if let Some(hit) = self.grass(o, d, inv_d, class, veg, [c0, end, end], g_entry, g_end) {
+                return Some(hit);
             }
         }
-        None
+        ground.map(|(t, normal)| FieldHit::Ground { t, normal })
     }
 
     /// The first blade hit for `t` in `[sa, end]` (`end <= sb`) of a sub-segment `[sa, sb]` on
@@ -341,11 +359,11 @@ impl<'a> FieldTracer<'a> {
         } else {
             let (t_top, t_ground) = (sa + (veg - ga) / slope, sa - ga / slope);
             if slope > 0.0 {
-                va = va.max(t_ground);
-                vb = vb.min(t_top);
+                va = fmax(va, t_ground);
+                vb = fmin(vb, t_top);
             } else {
-                va = va.max(t_top);
-                vb = vb.min(t_ground);
+                va = fmax(va, t_top);
+                vb = fmin(vb, t_ground);
             }
         }
         if !(va < vb) {
@@ -353,9 +371,9 @@ impl<'a> FieldTracer<'a> {
         }
         let p = self.blade_p[class_index(class)];
         let salt = self.seed ^ class_index(class) as u64;
-        dda(o, d, inv_d, va, vb, [0.0, 0.0], BLADE_CELL_M, None, |bx, by, b0, b1| {
+        dda(o, d, inv_d, va, vb, [0.0, 0.0], BLADE_CELL_M, 1.0 / BLADE_CELL_M, None, |bx, by, b0, b1| {
             let h = hash2(salt, bx, by);
-            if unit(h) >= p {
+            if h >= p {
                 return None;
             }
             let blade_top = veg * (BLADE_MIN_HEIGHT + (1.0 - BLADE_MIN_HEIGHT) * unit(h.rotate_left(21)));

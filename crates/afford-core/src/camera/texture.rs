@@ -18,7 +18,7 @@
 pub(crate) const SKY_GREY: f32 = 0.92;
 
 /// Unit direction towards the sun (world).
-const SUN: [f64; 3] = [0.394_055_7, 0.295_541_8, 0.870_285_7];
+const SUN: [f64; 3] = [0.394_191_227, 0.295_643_42, 0.870_177_134];
 
 /// splitmix64's finaliser.
 #[inline]
@@ -44,15 +44,6 @@ pub(crate) fn floor_i64(x: f64) -> i64 {
 #[inline(always)]
 pub(crate) fn hash2(seed: u64, a: i64, b: i64) -> u64 {
     mix64(seed ^ (a as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15) ^ (b as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f))
-}
-
-/// A hash of a seed and three lattice coordinates.
-#[inline]
-pub(crate) fn hash3(seed: u64, a: i64, b: i64, c: i64) -> u64 {
-    let mut h = mix64(seed ^ 0x9e37_79b9_7f4a_7c15);
-    h = mix64(h ^ (a as u64).wrapping_mul(0x9e37_79b9_7f4a_7c15));
-    h = mix64(h ^ (b as u64).wrapping_mul(0xc2b2_ae3d_27d4_eb4f));
-    mix64(h ^ (c as u64).wrapping_mul(0x1656_67b1_9e37_79f9))
 }
 
 /// The top 53 bits of `h` as a uniform value in `[0, 1)`.
@@ -163,7 +154,7 @@ mod tests {
 
     #[test]
     fn hashes_are_uniform_enough() {
-        let mean = (0..10_000).map(|i| unit(hash3(7, i, -i, 3))).sum::<f64>() / 10_000.0;
+        let mean = (0..10_000).map(|i| unit(hash2(7, i, -i))).sum::<f64>() / 10_000.0;
         assert!((mean - 0.5).abs() < 0.02);
         let n = SUN.iter().map(|v| v * v).sum::<f64>();
         assert!((n - 1.0).abs() < 1e-6);
