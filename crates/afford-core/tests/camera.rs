@@ -57,10 +57,10 @@ const POSE: [f64; 6] = [0.0, 0.0, 0.2, 0.0, 0.0, 0.0];
 fn flat_ground_range_is_the_pinhole_plane_intersection() {
     let mut t = flat(SurfaceClass::Ground);
     t.heights_m.iter_mut().for_each(|h| *h = 0.3);
-    let camera = Camera::new(noiseless()).unwrap();
+    let camera = Camera::new(noiseless()).expect("valid input");
     let pose = [0.5, -0.3, 0.4, 0.3, 0.05, -0.04];
-    let frame = camera.render(&t, pose, 0).unwrap();
-    let (o, r) = camera.camera_pose(pose).unwrap();
+    let frame = camera.render(&t, pose, 0).expect("valid input");
+    let (o, r) = camera.camera_pose(pose).expect("valid input");
     let [x0, y0, x1, y1] = t.bounds_m();
     let mut checked = 0;
     for (i, dir) in camera.directions().iter().enumerate() {
@@ -196,9 +196,9 @@ fn band(class: SurfaceClass) -> Terrain {
 
 #[test]
 fn grass_returns_look_like_tall_structure() {
-    let camera = Camera::new(CameraConfig::default()).unwrap();
+    let camera = Camera::new(CameraConfig::default()).expect("valid input");
     for class in [SurfaceClass::TallGrass, SurfaceClass::DenseGrass] {
-        let frame = camera.render(&band(class), POSE, 0).unwrap();
+        let frame = camera.render(&band(class), POSE, 0).expect("valid input");
         let code = if class == SurfaceClass::TallGrass { PixelClass::TallGrass } else { PixelClass::DenseGrass };
         let heights: Vec<f32> = (0..frame.grey.len())
             .filter(|&i| frame.valid[i] && frame.truth_class[i] == code.code())
@@ -228,7 +228,7 @@ fn class_histogram(frame: &CameraFrame, class: PixelClass) -> (Vec<f64>, usize) 
         heights: Some(&frame.height_above_ground_m),
     };
     let config = PatchConfig { min_valid_fraction: 0.0, ..PatchConfig::default() };
-    let out = patch_features(&image, &config).unwrap();
+    let out = patch_features(&image, &config).expect("valid input");
     let g = out.grid;
     let mut sum = vec![0.0; 8];
     let mut n = 0;
@@ -287,7 +287,7 @@ fn class_scene(class: PixelClass, variant: usize) -> Terrain {
 
 #[test]
 fn texture_histograms_separate_the_classes_but_barely_the_grasses() {
-    let camera = Camera::new(CameraConfig::default()).unwrap();
+    let camera = Camera::new(CameraConfig::default()).expect("valid input");
     let classes =
         [PixelClass::Ground, PixelClass::TallGrass, PixelClass::DenseGrass, PixelClass::Log, PixelClass::Tree];
     let mut means = Vec::new();
@@ -297,7 +297,7 @@ fn texture_histograms_separate_the_classes_but_barely_the_grasses() {
         let mut hists = Vec::new();
         for variant in 0..2 {
             let pose = [0.3 * variant as f64, 0.5 * variant as f64, 0.2, 0.1 * variant as f64, 0.0, 0.0];
-            let frame = camera.render(&class_scene(class, variant), pose, variant as u64).unwrap();
+            let frame = camera.render(&class_scene(class, variant), pose, variant as u64).expect("valid input");
             let (h, n) = class_histogram(&frame, class);
             assert!(n >= 20, "{class:?}: only {n} patches");
             eprintln!(
@@ -336,9 +336,9 @@ fn texture_histograms_separate_the_classes_but_barely_the_grasses() {
 #[test]
 fn noise_grows_with_range() {
     let t = flat(SurfaceClass::Ground);
-    let clean = Camera::new(CameraConfig { disparity_noise_px: 0.0, ..CameraConfig::default() }).unwrap();
-    let noisy = Camera::new(CameraConfig::default()).unwrap();
-    let (a, b) = (clean.render(&t, POSE, 4).unwrap(), noisy.render(&t, POSE, 4).unwrap());
+    let clean = Camera::new(CameraConfig { disparity_noise_px: 0.0, ..CameraConfig::default() }).expect("valid input");
+    let noisy = Camera::new(CameraConfig::default()).expect("valid input");
+    let (a, b) = (clean.render(&t, POSE, 4).expect("valid input"), noisy.render(&t, POSE, 4).expect("valid input"));
     assert_eq!(a.valid, b.valid, "dropouts do not depend on the noise level");
     let (mut near, mut far) = (Vec::new(), Vec::new());
     for i in 0..a.valid.len() {
@@ -374,7 +374,9 @@ fn clean_range(_camera: &Camera, t: &Terrain, i: usize) -> Option<f32> {
     }
     FRAME.with(|f| {
         let mut f = f.borrow_mut();
-        let frame = f.get_or_insert_with(|| Camera::new(noiseless()).unwrap().render(t, POSE, 4).unwrap());
+        let frame = f.get_or_insert_with(|| {
+            Camera::new(noiseless()).expect("valid input").render(t, POSE, 4).expect("valid input")
+        });
         frame.valid[i].then_some(frame.range_m[i])
     })
 }
@@ -398,10 +400,10 @@ fn frames_repeat_bit_identically_at_any_thread_count() {
         radius_m: 0.15,
         length_m: 3.0,
     });
-    let camera = Camera::new(CameraConfig { seed: 9, ..CameraConfig::default() }).unwrap();
+    let camera = Camera::new(CameraConfig { seed: 9, ..CameraConfig::default() }).expect("valid input");
     let run = |threads: usize, frame: u64| {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().unwrap();
-        pool.install(|| camera.render(&t, POSE, frame).unwrap())
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("valid input");
+        pool.install(|| camera.render(&t, POSE, frame).expect("valid input"))
     };
     let bits = |f: &CameraFrame| -> Vec<u32> {
         f.points_m
@@ -426,7 +428,7 @@ fn frames_repeat_bit_identically_at_any_thread_count() {
 #[test]
 fn bad_values_are_refused_by_name() {
     let check = |config: CameraConfig, name: &str| {
-        let e = Camera::new(config).unwrap_err().to_string();
+        let e = Camera::new(config).expect_err("refused").to_string();
         assert!(e.contains(name), "{e}");
     };
     let d = CameraConfig::default();
@@ -439,13 +441,13 @@ fn bad_values_are_refused_by_name() {
     check(CameraConfig { dropout_base: 1.5, ..d }, "dropout_base");
     check(CameraConfig { disparity_noise_px: -0.1, ..d }, "disparity_noise_px");
     check(CameraConfig { baseline_m: 0.0, ..d }, "baseline_m");
-    let camera = Camera::new(d).unwrap();
+    let camera = Camera::new(d).expect("valid input");
     let t = flat(SurfaceClass::Ground);
-    let e = camera.render(&t, [0.0, 0.0, 0.0, f64::NAN, 0.0, 0.0], 0).unwrap_err().to_string();
+    let e = camera.render(&t, [0.0, 0.0, 0.0, f64::NAN, 0.0, 0.0], 0).expect_err("refused").to_string();
     assert!(e.contains("robot_pose[3] (yaw)"), "{e}");
-    let e = camera.render(&t, [0.0, 0.0, 0.0, 0.0, 2.0, 0.0], 0).unwrap_err().to_string();
+    let e = camera.render(&t, [0.0, 0.0, 0.0, 0.0, 2.0, 0.0], 0).expect_err("refused").to_string();
     assert!(e.contains("robot_pose[4] (pitch)"), "{e}");
     let mut bad = t.clone();
     bad.heights_m[5] = f32::INFINITY;
-    assert!(camera.render(&bad, POSE, 0).unwrap_err().to_string().contains("heights_m[5]"));
+    assert!(camera.render(&bad, POSE, 0).expect_err("refused").to_string().contains("heights_m[5]"));
 }

@@ -3,6 +3,7 @@
 //! ([`errors`]). No algorithm lives here; the documented public API is the `afford` package,
 //! which wraps these classes.
 
+mod camera;
 mod cluster;
 mod errors;
 mod features;
@@ -22,6 +23,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyScene>()?;
     m.add_class::<scanner::PyScanner>()?;
     m.add_class::<scanner::PyRangeImage>()?;
+    camera::register(m)?;
     features::register(m)?;
     cluster::register(m)?;
     sim::register(m)?;

@@ -227,7 +227,7 @@ impl<'a> FieldTracer<'a> {
         } else if o[2] > self.top {
             return None;
         }
-        if !(ta <= tb) {
+        if ta > tb || ta.is_nan() || tb.is_nan() {
             return None;
         }
         let inv_d = [1.0 / d[0], 1.0 / d[1]];
@@ -366,7 +366,7 @@ impl<'a> FieldTracer<'a> {
                 vb = fmin(vb, t_ground);
             }
         }
-        if !(va < vb) {
+        if va >= vb || va.is_nan() || vb.is_nan() {
             return None;
         }
         let p = self.blade_p[class_index(class)];

@@ -53,13 +53,13 @@ impl PreparedObstacle {
 
     /// `v` (world) in the local frame.
     #[inline]
-    pub(crate) fn to_local(&self, v: [f64; 3]) -> [f64; 3] {
+    pub(crate) fn local_of(&self, v: [f64; 3]) -> [f64; 3] {
         [dot(self.axes[0], v), dot(self.axes[1], v), dot(self.axes[2], v)]
     }
 
     /// `v` (local) in the world frame.
     #[inline]
-    pub(crate) fn to_world(&self, v: [f64; 3]) -> [f64; 3] {
+    pub(crate) fn world_of(&self, v: [f64; 3]) -> [f64; 3] {
         let a = &self.axes;
         [
             a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
@@ -72,7 +72,7 @@ impl PreparedObstacle {
     #[inline]
     pub(crate) fn cast(&self, o: [f64; 3], d: [f64; 3]) -> f64 {
         let rel = [o[0] - self.center[0], o[1] - self.center[1], o[2] - self.center[2]];
-        ray_cylinder_z(self.to_local(rel), self.to_local(d), self.radius, self.half_length)
+        ray_cylinder_z(self.local_of(rel), self.local_of(d), self.radius, self.half_length)
     }
 
     /// Unit outward normal (local frame) at local point `p` on the surface, and whether `p` is
@@ -99,7 +99,7 @@ impl PreparedObstacle {
                 if k & 2 == 0 { -self.radius } else { self.radius },
                 if k & 4 == 0 { -self.half_length } else { self.half_length },
             ];
-            let w = self.to_world(l);
+            let w = self.world_of(l);
             *corner = [w[0] + self.center[0], w[1] + self.center[1], w[2] + self.center[2]];
         }
         out

@@ -202,7 +202,7 @@ impl Camera {
                     let u: f64 = rng.random();
                     let i = row * w + col;
                     let p = pixels[i];
-                    if !(p.range <= c.max_range_m) {
+                    if p.range > c.max_range_m {
                         continue;
                     }
                     let g = grey[i];
@@ -282,9 +282,9 @@ impl Camera {
             None if best.1 != usize::MAX => {
                 let (t, ob) = (best.0, &obstacles[best.1]);
                 let p = at(t);
-                let local = ob.to_local([p[0] - ob.center[0], p[1] - ob.center[1], p[2] - ob.center[2]]);
+                let local = ob.local_of([p[0] - ob.center[0], p[1] - ob.center[1], p[2] - ob.center[2]]);
                 let (n_local, on_cap) = ob.local_normal(local);
-                let normal = ob.to_world(n_local);
+                let normal = ob.world_of(n_local);
                 let theta = local[1].atan2(local[0]);
                 let radial = (local[0] * local[0] + local[1] * local[1]).sqrt();
                 match ob.kind {

@@ -108,6 +108,7 @@ pub(crate) fn grass_grey(blade_u: f64, height_fraction: f64, dense: bool) -> f32
 
 /// A log's bark at angle `theta_rad` around its axis and `along_m` along it, or its end cap at
 /// `radial_m` from the axis (`on_cap`); `log_index` decorrelates logs.
+#[allow(clippy::too_many_arguments)] // the bark coordinates of one hit
 pub(crate) fn log_grey(
     seed: u64,
     log_index: usize,
