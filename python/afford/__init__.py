@@ -20,7 +20,7 @@ from afford.exceptions import (
 )
 from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere
 from afford.scanner import RangeImage, Scanner
-from afford import data, features, sim
+from afford import camera, data, features, sim
 
 __version__: str = _core.__version__
 """The afford version (the Rust crates and the Python package share it)."""
@@ -41,6 +41,7 @@ __all__ = [
     "ShapeError",
     "Sphere",
     "__version__",
+    "camera",
     "data",
     "features",
     "sim",

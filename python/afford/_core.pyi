@@ -16,13 +16,17 @@ __all__ = [
     "LAWS_MASK_NAMES",
     "N_FEATURES",
     "OnlineClusterer",
+    "PIXEL_CLASSES",
     "RangeImage",
+    "SURFACE_CLASSES",
     "Scanner",
     "Scene",
     "SceneObject",
+    "StereoCamera",
     "TRAVERSABILITY_ACTIONS",
     "TRAVERSABILITY_EPISODE_DEFAULTS",
     "TRAVERSABILITY_OBJECT_KINDS",
+    "Terrain",
     "TraversabilityWorld",
     "collect_traversability",
     "feature_layout",
@@ -41,6 +45,8 @@ FEATURES_PER_CELL: Final[int]
 GRID_ROWS: Final[int]
 GRID_COLS: Final[int]
 FEATURE_GROUPS: Final[list[str]]
+SURFACE_CLASSES: Final[list[str]]
+PIXEL_CLASSES: Final[list[str]]
 
 @final
 class SceneObject:
@@ -272,3 +278,64 @@ def patch_features(
 ) -> dict[str, Any]: ...
 def laws_responses(grey: NDArray[np.float32]) -> NDArray[np.float32]: ...
 def laws_masks() -> NDArray[np.float32]: ...
+
+@final
+class Terrain:
+    def __new__(
+        cls,
+        origin_m: tuple[float, float],
+        cell_m: float,
+        heights_m: NDArray[np.float32],
+        surface: NDArray[np.uint8],
+        obstacles: list[dict[str, Any]],
+        texture_seed: int = 0,
+    ) -> Terrain: ...
+    @property
+    def origin_m(self) -> tuple[float, float]: ...
+    @property
+    def cell_m(self) -> float: ...
+    @property
+    def texture_seed(self) -> int: ...
+    @property
+    def bounds_m(self) -> tuple[float, float, float, float]: ...
+    @property
+    def heights_m(self) -> NDArray[np.float32]: ...
+    @property
+    def surface(self) -> NDArray[np.uint8]: ...
+    @property
+    def obstacles(self) -> list[dict[str, Any]]: ...
+    def surface_height_at(self, x_m: float, y_m: float) -> float: ...
+
+@final
+class StereoCamera:
+    def __new__(
+        cls,
+        *,
+        width: int = 256,
+        height: int = 192,
+        h_fov_rad: float = ...,
+        mount_forward_m: float = 0.3,
+        mount_height_m: float = 1.0,
+        mount_pitch_down_rad: float = ...,
+        max_range_m: float = 12.0,
+        render_range_m: float = 40.0,
+        baseline_m: float = 0.12,
+        disparity_noise_px: float = 0.1,
+        dropout_base: float = 0.02,
+        dropout_far: float = 0.3,
+        dropout_untextured: float = 0.5,
+        texture_contrast_ref: float = 0.01,
+        seed: int = 0,
+    ) -> StereoCamera: ...
+    @property
+    def config(self) -> dict[str, Any]: ...
+    @property
+    def focal_px(self) -> float: ...
+    def render(
+        self,
+        terrain: Terrain,
+        robot_pose: tuple[float, float, float, float, float, float],
+        frame_index: int = 0,
+        *,
+        threads: int | None = None,
+    ) -> dict[str, NDArray[Any]]: ...
