@@ -69,6 +69,8 @@ pub(crate) struct FieldTracer<'a> {
     nty: usize,
     /// Highest ground-or-vegetation top of each tile (m), `ty * ntx + tx`.
     tile_top: Vec<f64>,
+    /// Highest ground-or-vegetation top of each cell (m), `iy * ncx + ix`.
+    cell_top: Vec<f64>,
     /// Highest top overall (m).
     top: f64,
     /// Blade probability per surface class (code order), as a threshold on a 64-bit hash.
@@ -179,11 +181,13 @@ impl<'a> FieldTracer<'a> {
         let blade_p = SurfaceClass::ALL.map(|c| ((1.0 - (-rate(c) * BLADE_CELL_M).exp()) * u64::MAX as f64) as u64);
         let (ntx, nty) = (ncx.div_ceil(TILE), ncy.div_ceil(TILE));
         let mut tile_top = vec![f64::NEG_INFINITY; ntx * nty];
+        let mut cell_top = vec![f64::NEG_INFINITY; ncx * ncy];
         for iy in 0..ncy {
             for ix in 0..ncx {
                 let corners = terrain.cell_corner_heights_m(ix, iy);
                 let top = corners.iter().copied().fold(f64::NEG_INFINITY, f64::max)
                     + veg_h[class_index(terrain.surface[iy * ncx + ix])];
+                cell_top[iy * ncx + ix] = top;
                 let k = (iy / TILE) * ntx + ix / TILE;
                 tile_top[k] = tile_top[k].max(top);
             }
@@ -197,6 +201,7 @@ impl<'a> FieldTracer<'a> {
             ntx,
             nty,
             tile_top,
+            cell_top,
             top,
             blade_p,
             veg_h,
@@ -261,13 +266,13 @@ impl<'a> FieldTracer<'a> {
         c0: f64,
         c1: f64,
     ) -> Option<FieldHit> {
+        let low = fmin(o[2] + d[2] * c0, o[2] + d[2] * c1);
+        if low > self.cell_top[iy * self.ncx + ix] {
+            return None;
+        }
         let [h00, h10, h01, h11] = self.terrain.cell_corner_heights_m(ix, iy);
         let class = self.terrain.surface[iy * self.ncx + ix];
         let veg = self.veg_h[class_index(class)];
-        let low = fmin(o[2] + d[2] * c0, o[2] + d[2] * c1);
-        if low > fmax(fmax(h00, h10), fmax(h01, h11)) + veg {
-            return None;
-        }
         let cell = self.terrain.cell_m;
         let xc = self.terrain.origin_m[0] + ix as f64 * cell;
         let yc = self.terrain.origin_m[1] + iy as f64 * cell;

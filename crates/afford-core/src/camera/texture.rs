@@ -58,8 +58,10 @@ fn smooth(t: f64) -> f64 {
 }
 
 /// 2-D value noise in `[0, 1)`: smoothly interpolated lattice hashes of period `scale_m`.
+#[inline(always)]
 fn value_noise2(seed: u64, x: f64, y: f64, scale_m: f64) -> f64 {
-    let (fx, fy) = (x / scale_m, y / scale_m);
+    let inv = 1.0 / scale_m; // a constant at every call site
+    let (fx, fy) = (x * inv, y * inv);
     let (ix, iy) = (floor_i64(fx), floor_i64(fy));
     let (tx, ty) = (smooth(fx - ix as f64), smooth(fy - iy as f64));
     let v = |a: i64, b: i64| unit(hash2(seed, a, b));
@@ -69,8 +71,9 @@ fn value_noise2(seed: u64, x: f64, y: f64, scale_m: f64) -> f64 {
 }
 
 /// 1-D value noise in `[0, 1)`.
+#[inline(always)]
 fn value_noise1(seed: u64, x: f64, scale_m: f64) -> f64 {
-    let f = x / scale_m;
+    let f = x * (1.0 / scale_m);
     let i = floor_i64(f);
     let t = smooth(f - i as f64);
     unit(hash2(seed, i, -1)) * (1.0 - t) + unit(hash2(seed, i + 1, -1)) * t
