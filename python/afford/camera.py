@@ -92,7 +92,6 @@ class Terrain:
         heights_m: ArrayLike,
         surface: ArrayLike,
         obstacles: Sequence[Mapping[str, Any]] = (),
-        *,
         texture_seed: int = 0,
     ) -> None:
         origin = _validate.real_array("origin_m", origin_m)
