@@ -451,3 +451,58 @@ fn bad_values_are_refused_by_name() {
     bad.heights_m[5] = f32::INFINITY;
     assert!(camera.render(&bad, POSE, 0).expect_err("refused").to_string().contains("heights_m[5]"));
 }
+
+#[test]
+fn every_pixel_is_the_nearest_of_all_casts() {
+    // The obstacle pre-filter and the composition of casts against brute force: every obstacle
+    // and the height field cast for every pixel.
+    let mut rng = ChaCha8Rng::seed_from_u64(8);
+    let mut t = relief(&mut rng, 121, 81, 0.1);
+    for iy in 0..t.ny - 1 {
+        for ix in 0..t.nx - 1 {
+            t.surface[iy * (t.nx - 1) + ix] = SurfaceClass::ALL[(ix / 20 + iy / 20) % 3];
+        }
+    }
+    for k in 0..25 {
+        t.obstacles.push(Obstacle {
+            kind: if k % 2 == 0 { ObstacleKind::Log } else { ObstacleKind::Tree },
+            x_m: rng.random_range(-1.5..9.0),
+            y_m: rng.random_range(-3.5..3.5),
+            yaw_rad: rng.random_range(-3.2..3.2),
+            radius_m: rng.random_range(0.05..0.3),
+            length_m: rng.random_range(0.5..3.0),
+        });
+    }
+    let camera = Camera::new(noiseless()).expect("config");
+    let pose = [-1.0, 0.3, 0.1, 0.2, -0.05, 0.03];
+    let frame = camera.render(&t, pose, 0).expect("render");
+    let (o, r) = camera.camera_pose(pose).expect("pose");
+    let mut obstacle_pixels = 0;
+    for (i, dir) in camera.directions().iter().enumerate() {
+        let d = afford_core::scanner::rotate(&r, *dir);
+        let (mut best, mut class) = (40.0, PixelClass::Sky);
+        for (k, ob) in t.obstacles.iter().enumerate() {
+            let tk = cast_obstacle(&t, k, o, d);
+            if tk < best {
+                best = tk;
+                class = if ob.kind == ObstacleKind::Log { PixelClass::Log } else { PixelClass::Tree };
+            }
+        }
+        if let Some((tf, ground)) = cast_height_field(&t, o, d, best) {
+            best = tf;
+            class = if ground { PixelClass::Ground } else { PixelClass::TallGrass };
+        }
+        let got = frame.truth_class[i];
+        match class {
+            PixelClass::TallGrass => assert!(got == 1 || got == 2, "pixel {i}: {got}"),
+            c => assert_eq!(got, c.code(), "pixel {i}"),
+        }
+        if matches!(class, PixelClass::Log | PixelClass::Tree) {
+            obstacle_pixels += 1;
+        }
+        if best <= 12.0 {
+            assert!((f64::from(frame.range_m[i]) - best).abs() < 1e-4 * best.max(1.0), "pixel {i}");
+        }
+    }
+    assert!(obstacle_pixels > 1000, "{obstacle_pixels}");
+}
