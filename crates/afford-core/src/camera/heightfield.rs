@@ -168,6 +168,98 @@ fn dda<R>(
     }
 }
 
+/// A 2-D DDA over the blade squares that persists along one ray, so that consecutive
+/// vegetation intervals (one per terrain cell) continue the walk instead of restarting it.
+struct BladeWalker {
+    active: bool,
+    ix: i64,
+    iy: i64,
+    /// Ray parameters of the next x and y square boundaries.
+    nx: f64,
+    ny: f64,
+    sx: i64,
+    sy: i64,
+    dtx: f64,
+    dty: f64,
+}
+
+impl BladeWalker {
+    fn idle() -> Self {
+        BladeWalker { active: false, ix: 0, iy: 0, nx: 0.0, ny: 0.0, sx: 0, sy: 0, dtx: 0.0, dty: 0.0 }
+    }
+
+    /// Starts the walk at the square holding the ray's point at `t`.
+    #[inline]
+    fn start(&mut self, o: [f64; 3], d: [f64; 3], inv_d: [f64; 2], t: f64) {
+        let s = BLADE_CELL_M;
+        let inv_s = 1.0 / BLADE_CELL_M;
+        self.ix = floor_i64((o[0] + d[0] * t) * inv_s);
+        self.iy = floor_i64((o[1] + d[1] * t) * inv_s);
+        let axis = |o: f64, d: f64, inv: f64, i: i64| -> (i64, f64, f64) {
+            if d > 0.0 {
+                (1, ((i + 1) as f64 * s - o) * inv, s * inv)
+            } else if d < 0.0 {
+                (-1, (i as f64 * s - o) * inv, -s * inv)
+            } else {
+                (0, f64::INFINITY, f64::INFINITY)
+            }
+        };
+        (self.sx, self.nx, self.dtx) = axis(o[0], d[0], inv_d[0], self.ix);
+        (self.sy, self.ny, self.dty) = axis(o[1], d[1], inv_d[1], self.iy);
+        self.active = true;
+    }
+
+    /// Exit parameter of the current square.
+    #[inline(always)]
+    fn exit(&self) -> f64 {
+        fmin(self.nx, self.ny)
+    }
+
+    #[inline(always)]
+    fn step(&mut self) {
+        if self.nx < self.ny {
+            self.ix += self.sx;
+            self.nx += self.dtx;
+        } else {
+            self.iy += self.sy;
+            self.ny += self.dty;
+        }
+    }
+
+    /// Visits the squares crossed for `t` in `[va, vb]` (after any earlier interval of the same
+    /// ray) until `visit(ix, iy, t0, t1)` returns `Some`.
+    #[inline(always)]
+    fn walk<R>(
+        &mut self,
+        o: [f64; 3],
+        d: [f64; 3],
+        inv_d: [f64; 2],
+        va: f64,
+        vb: f64,
+        mut visit: impl FnMut(i64, i64, f64, f64) -> Option<R>,
+    ) -> Option<R> {
+        // Continue from the last square when the gap is a few squares at most; restart otherwise.
+        if !self.active || va - self.exit() > 3.0 * BLADE_CELL_M {
+            self.start(o, d, inv_d, va);
+        }
+        while self.exit() <= va {
+            self.step();
+        }
+        let mut t = va;
+        loop {
+            let t_exit = fmax(fmin(self.exit(), vb), t);
+            if let Some(r) = visit(self.ix, self.iy, t, t_exit) {
+                return Some(r);
+            }
+            if t_exit >= vb {
+                return None;
+            }
+            self.step();
+            t = t_exit;
+        }
+    }
+}
+
 impl<'a> FieldTracer<'a> {
     /// Prepares `terrain` (validated by the caller).
     pub(crate) fn new(terrain: &'a Terrain) -> Self {
@@ -240,6 +332,7 @@ impl<'a> FieldTracer<'a> {
         let tile_m = cell * TILE as f64;
         let origin = self.terrain.origin_m;
         let tiles = Some(([0, 0], [self.ntx as i64, self.nty as i64]));
+        let mut blades = BladeWalker::idle();
         dda(o, d, inv_d, ta, tb, origin, tile_m, 1.0 / tile_m, tiles, |tx, ty, t0, t1| {
             let low = fmin(o[2] + d[2] * t0, o[2] + d[2] * t1);
             if low > self.tile_top[ty as usize * self.ntx + tx as usize] {
@@ -248,7 +341,7 @@ impl<'a> FieldTracer<'a> {
             let lo = [tx * TILE as i64, ty * TILE as i64];
             let hi = [((tx + 1) * TILE as i64).min(self.ncx as i64), ((ty + 1) * TILE as i64).min(self.ncy as i64)];
             dda(o, d, inv_d, t0, t1, origin, cell, self.inv_cell, Some((lo, hi)), |ix, iy, c0, c1| {
-                self.cell(o, d, inv_d, ix as usize, iy as usize, c0, c1)
+                self.cell(o, d, inv_d, &mut blades, ix as usize, iy as usize, c0, c1)
             })
         })
     }
@@ -261,6 +354,7 @@ impl<'a> FieldTracer<'a> {
         o: [f64; 3],
         d: [f64; 3],
         inv_d: [f64; 2],
+        blades: &mut BladeWalker,
         ix: usize,
         iy: usize,
         c0: f64,
@@ -331,7 +425,7 @@ impl<'a> FieldTracer<'a> {
         if veg > 0.0 && end > c0 {
             // Blades stand on the straight line between the ground under the entry and under the
             // end (the surface's kink at the diagonal is ignored for blade heights only).
-            if let Some(hit) = self.grass(o, d, inv_d, class, veg, [c0, end, end], g_entry, g_end) {
+            if let Some(hit) = self.grass(o, d, inv_d, blades, class, veg, [c0, end, end], g_entry, g_end) {
                 return Some(hit);
             }
         }
@@ -347,6 +441,7 @@ impl<'a> FieldTracer<'a> {
         o: [f64; 3],
         d: [f64; 3],
         inv_d: [f64; 2],
+        blades: &mut BladeWalker,
         class: SurfaceClass,
         veg: f64,
         [sa, sb, end]: [f64; 3],
@@ -376,7 +471,7 @@ impl<'a> FieldTracer<'a> {
         }
         let p = self.blade_p[class_index(class)];
         let salt = self.seed ^ class_index(class) as u64;
-        dda(o, d, inv_d, va, vb, [0.0, 0.0], BLADE_CELL_M, 1.0 / BLADE_CELL_M, None, |bx, by, b0, b1| {
+        blades.walk(o, d, inv_d, va, vb, |bx, by, b0, b1| {
             let h = hash2(salt, bx, by);
             if h >= p {
                 return None;
