@@ -55,7 +55,9 @@ PATCH_PX = 12
 NO_FEATURE = -2
 """Patch-label code of a patch without a feature (too few valid range pixels)."""
 
-PatchFeatures = Callable[[dict[str, Any]], tuple[NDArray[Any], NDArray[Any], NDArray[Any]]]
+PatchFeatures = Callable[[Any], tuple[NDArray[Any], NDArray[Any], NDArray[Any]]]
+"""A frame (an :class:`afford.camera.CameraFrame` or a mapping of its fields) -> (features,
+centres_xy_m, patch_index)."""
 
 
 @dataclass
@@ -155,6 +157,22 @@ def _reregister(points_m: NDArray[Any], true_pose6: NDArray[np.float64], localiz
     out[..., 0] = localized[0] + c * dx - s * dy
     out[..., 1] = localized[1] + s * dx + c * dy
     return out.astype(np.float32)
+
+
+def _fields(frame: Any) -> dict[str, Any]:
+    """A frame's arrays by name, for an :class:`afford.camera.CameraFrame` or a mapping."""
+    if dataclasses.is_dataclass(frame) and not isinstance(frame, type):
+        return {f.name: getattr(frame, f.name) for f in dataclasses.fields(frame)}
+    return dict(frame)
+
+
+def _with_points(frame: Any, points_m: NDArray[np.float32]) -> Any:
+    """The same frame with its range points replaced (the re-registered ones)."""
+    if dataclasses.is_dataclass(frame) and not isinstance(frame, type):
+        return dataclasses.replace(frame, points_m=points_m)  # type: ignore[type-var]
+    out = dict(frame)
+    out["points_m"] = points_m
+    return out
 
 
 def _is_fitted(classifier: Any) -> bool:
@@ -272,11 +290,10 @@ def run_navigation(
             break
 
         # 1-2. Perceive: the frame, its features, the maps.
-        frame = camera.render(scene, true_pose, frames)
+        rendered = camera.render(scene, true_pose, frames)
+        frame = _fields(rendered)
         points = _reregister(frame["points_m"], true_pose, localized)
-        registered = dict(frame)
-        registered["points_m"] = points
-        x, centres, patch_index = features_of(registered)
+        x, centres, patch_index = features_of(_with_points(rendered, points))
         x = np.asarray(x, dtype=np.float32)
         pixel_rows = pixel_patch_rows(np.asarray(frame["valid"]).shape, np.asarray(patch_index))
         truth = _patch_truth(frame["truth_class"], pixel_rows, x.shape[0]) if "truth_class" in frame else None
