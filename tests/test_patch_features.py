@@ -7,6 +7,7 @@ import pytest
 from scipy import ndimage
 
 import afford
+import afford.learn  # the clusterer test below uses afford.learn.OnlineTraversability
 from afford import features
 
 H, W = 192, 256

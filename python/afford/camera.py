@@ -113,7 +113,7 @@ class Terrain:
             np.ascontiguousarray(heights, dtype=np.float32),
             np.ascontiguousarray(codes, dtype=np.uint8),
             [dict(o) for o in obstacles],
-            _validate.integer("texture_seed", texture_seed),
+            _validate.integer("texture_seed", texture_seed, maximum=2**64 - 1),
         )
 
     origin_m = property(lambda self: self._native.origin_m, doc="World (x, y) of node (0, 0) (m).")

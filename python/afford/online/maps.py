@@ -83,9 +83,13 @@ class WorldGrid:
     def cell_of(self, xy_m: ArrayLike) -> tuple[NDArray[np.int64], NDArray[np.int64], NDArray[np.bool_]]:
         """``(ix, iy, inside)`` of world points ``(..., 2)``; ix, iy are clipped where outside."""
         p = np.asarray(xy_m, dtype=np.float64)
-        ix = np.floor((p[..., 0] - self.origin_m[0]) / self.cell_m).astype(np.int64)
-        iy = np.floor((p[..., 1] - self.origin_m[1]) / self.cell_m).astype(np.int64)
-        inside = (ix >= 0) & (ix < self.shape[1]) & (iy >= 0) & (iy < self.shape[0])
+        fx = np.floor((p[..., 0] - self.origin_m[0]) / self.cell_m)
+        fy = np.floor((p[..., 1] - self.origin_m[1]) / self.cell_m)
+        # NaN points (a camera's invalid pixels) are outside; cast them only after masking.
+        finite = np.isfinite(fx) & np.isfinite(fy)
+        ix = np.where(finite, fx, -1).astype(np.int64)
+        iy = np.where(finite, fy, -1).astype(np.int64)
+        inside = finite & (ix >= 0) & (ix < self.shape[1]) & (iy >= 0) & (iy < self.shape[0])
         return np.clip(ix, 0, self.shape[1] - 1), np.clip(iy, 0, self.shape[0] - 1), inside
 
     def flat_of(self, xy_m: ArrayLike) -> NDArray[np.int64]:

@@ -106,23 +106,36 @@ fn reflect(i: isize, n: usize) -> usize {
     j as usize
 }
 
-/// 1-D convolution (kernel flipped, centre tap 2) along rows (`vertical`) or columns.
+/// 1-D convolution (kernel flipped, centre tap 2) along rows (`vertical`) or columns:
+/// `out[i] = Σ_t k[t] in[i + 2 − t]`, summed in tap order. Only the two pixels next to each
+/// border need the reflection; everything else is straight slices the compiler vectorises.
 fn pass(src: &[f32], h: usize, w: usize, k: &[f32; 5], vertical: bool) -> Vec<f32> {
     let mut out = vec![0.0f32; h * w];
-    for r in 0..h {
-        for c in 0..w {
-            let mut acc = 0.0f32;
+    if vertical {
+        for (r, dst) in out.chunks_exact_mut(w).enumerate() {
             for (t, &kt) in k.iter().enumerate() {
-                // out[i] = Σ_t k[t] in[i + 2 - t]
-                let o = 2 - t as isize;
-                let v = if vertical {
-                    src[reflect(r as isize + o, h) * w + c]
-                } else {
-                    src[r * w + reflect(c as isize + o, w)]
-                };
-                acc += kt * v;
+                let row = reflect(r as isize + 2 - t as isize, h);
+                for (d, &v) in dst.iter_mut().zip(&src[row * w..(row + 1) * w]) {
+                    *d += kt * v;
+                }
             }
-            out[r * w + c] = acc;
+        }
+    } else {
+        for (row, dst) in src.chunks_exact(w).zip(out.chunks_exact_mut(w)) {
+            let tap = |c: usize, t: usize| row[reflect(c as isize + 2 - t as isize, w)];
+            for (c, d) in dst.iter_mut().enumerate() {
+                let mut acc = 0.0f32;
+                if c >= 2 && c + 2 < w {
+                    for (t, &kt) in k.iter().enumerate() {
+                        acc += kt * row[c + 2 - t];
+                    }
+                } else {
+                    for (t, &kt) in k.iter().enumerate() {
+                        acc += kt * tap(c, t);
+                    }
+                }
+                *d = acc;
+            }
         }
     }
     out
