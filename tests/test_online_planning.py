@@ -81,6 +81,16 @@ def test_plan_to_goal_falls_back_to_the_nearest_reachable_cell() -> None:
     assert plan.waypoints_xy_m[-1, 0] == pytest.approx(2.65) and plan.waypoints_xy_m[-1, 1] == pytest.approx(2.05)
 
 
+def test_a_robot_at_a_wall_does_not_creep_into_it() -> None:
+    # The robot stands at the wall's inflated edge: the disc cleared round it reaches into
+    # the wall, but the fallback target stays the free cell nearest the goal, where it is.
+    cost = conventional_cost(wall_elevation(), ExperienceMap(GRID))
+    for x in (2.65, 2.75):
+        plan = plan_to_goal(cost, GRID, (x, 2.05), (5.0, 2.0))
+        assert not plan.reaches_goal
+        assert plan.waypoints_xy_m[-1, 0] <= 2.65 + 1e-9, plan.waypoints_xy_m
+
+
 def test_plan_to_goal_clears_the_cells_under_the_robot() -> None:
     cost = np.ones(GRID.shape, dtype=np.float32)
     cost[18:23, 8:13] = INF  # the robot sits in an inflated margin
@@ -155,14 +165,17 @@ def test_pure_pursuit_and_recovery() -> None:
     assert r.command((0.45, 0.0, 0.0), 0.5) is None and not r.active
 
 
-def test_elevation_keeps_the_latest_observation() -> None:
+def test_elevation_keeps_the_highest_observation() -> None:
     e = ElevationMap(GRID)
     points = np.array([[[1.05, 1.05, 0.0], [1.06, 1.04, 0.0], [2.05, 2.05, 0.0]]])
     assert e.update(points, np.ones((1, 3), bool), np.array([[0.5, 0.7, 0.1]])) == 2
     assert e.height_m[10, 10] == pytest.approx(0.7) and e.height_m[20, 20] == pytest.approx(0.1)
-    # A later frame sees the first cell lower (the grass bent): the latest wins, the rest stays.
+    # A later frame sees the first cell lower (between the stems): the highest stays; a higher
+    # one raises it.
     assert e.update(points[:, :1], np.ones((1, 1), bool), np.array([[0.05]])) == 1
-    assert e.height_m[10, 10] == pytest.approx(0.05) and e.height_m[20, 20] == pytest.approx(0.1)
+    assert e.height_m[10, 10] == pytest.approx(0.7) and e.height_m[20, 20] == pytest.approx(0.1)
+    assert e.update(points[:, :1], np.ones((1, 1), bool), np.array([[0.9]])) == 1
+    assert e.height_m[10, 10] == pytest.approx(0.9)
     assert np.isnan(e.height_m[0, 0])
     # Invalid pixels and points off the grid are ignored.
     assert e.update(np.array([[[1.05, 1.05, 0], [99.0, 0, 0]]]), np.array([[False, True]]), np.ones((1, 2))) == 0

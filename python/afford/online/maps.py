@@ -111,8 +111,12 @@ def _frame_cells(grid: WorldGrid, points_m: NDArray[Any], valid: NDArray[np.bool
 
 
 class ElevationMap:
-    """Per cell, the largest height above the ground of the range points that fell in it in
-    the most recent frame that saw it (NaN: never observed)."""
+    """Per cell, the largest height above the ground of all the range points that ever fell in
+    it (NaN: never observed).
+
+    The maximum, not the latest frame's: through sparse vegetation a frame often sees the
+    ground between the stems of a cell, and a map that let such a frame clear the cell would
+    open corridors through grass that range sensing, taken over time, sees as a wall."""
 
     def __init__(self, grid: WorldGrid) -> None:
         self.grid = grid
@@ -131,7 +135,8 @@ class ElevationMap:
         latest = np.full(self.grid.n_cells, -np.inf, dtype=np.float32)
         np.maximum.at(latest, cells, heights)
         seen = np.isfinite(latest)
-        self.height_m.reshape(-1)[seen] = latest[seen]
+        flat = self.height_m.reshape(-1)
+        flat[seen] = np.fmax(flat[seen], latest[seen])
         return int(seen.sum())
 
     def obstacles(self, max_height_m: float) -> NDArray[np.bool_]:

@@ -4,8 +4,8 @@
 of its two cells' costs times its length in cells, ``inf`` is blocked, cells are ``(x, y)`` =
 (column, row). :func:`plan_to_goal` adds what a robot needs around it: the start cells
 under the robot are never blocked (it must be able to drive out of an inflated margin it is
-already in), and when the goal cannot be reached it plans to the reachable cell nearest to
-the goal instead, so the robot keeps looking for a way in (the paper's conventional run).
+already in), and when the goal cannot be reached it plans to the reachable free cell nearest
+to the goal instead, so the robot keeps looking for a way in (the paper's conventional run).
 """
 
 from __future__ import annotations
@@ -73,9 +73,13 @@ def plan_to_goal(
     path = plan_grid_path(work, start, goal)
     reaches = path is not None
     if path is None:
-        # The reachable cell nearest to the goal (8-connected component of the start).
+        # The reachable cell nearest to the goal (8-connected component of the start), among
+        # the cells that are free in their own right: a target inside the disc cleared round
+        # the robot would let it creep through an obstacle one disc at a time.
         components, _ = ndimage.label(np.isfinite(work), structure=np.ones((3, 3), dtype=bool))
-        mine = components == components[start[1], start[0]]
+        mine = (components == components[start[1], start[0]]) & finite
+        if not mine.any():
+            mine[start[1], start[0]] = True
         iy, ix = np.nonzero(mine)
         nearest = int(np.argmin((ix - goal[0]) ** 2 + (iy - goal[1]) ** 2))
         path = plan_grid_path(work, start, (int(ix[nearest]), int(iy[nearest])))
