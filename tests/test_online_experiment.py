@@ -8,8 +8,9 @@ from pathlib import Path
 import numpy as np
 import pytest
 
+import afford
 from afford.cli import build_parser
-from afford.experiments.online_traversability import roc_evaluation, run_online_traversability
+from afford.experiments.online_traversability import filter_label_noise, roc_evaluation, run_online_traversability
 from online_fakes import FakeCamera, fake_patch_features, fake_world
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -75,13 +76,20 @@ def test_cli_has_the_subcommand() -> None:
     assert args.seeds == 3 and args.run.__name__ == "_reproduce_online_traversability"
 
 
-def test_one_seed_splits_its_experience_in_time(tmp_path: Path) -> None:
-    report = run_online_traversability(
-        tmp_path, seeds=[4], scenarios=("obstacles",), max_sim_time_s=30.0, give_up_after_s=10.0, snapshot_times_s=(),
-        world_factory=fake_world, camera_factory=lambda seed: FakeCamera(seed=seed),
-        terrain_factory=lambda arrays: arrays["fake_world"], patch_features=fake_patch_features, progress=False,
-    )
-    assert report["seeds"] == [4] and "not held out across seeds" in report["roc"]["split"]
-    assert report["roc"]["n_train"] > report["roc"]["n_test"] > 0
-    assert list(report["navigation"]) == ["obstacles"]
-    assert (tmp_path / "patches.png").read_bytes()[:8] == PNG  # no snapshots: an empty figure
+def test_one_seed_is_refused_before_any_run(tmp_path: Path) -> None:
+    # The ROC tests on held-out seeds; with one seed there are none.
+    with pytest.raises(afford.InvalidParameterError, match="seeds"):
+        run_online_traversability(
+            tmp_path, seeds=[4], scenarios=("obstacles",), max_sim_time_s=30.0, give_up_after_s=10.0, snapshot_times_s=(),
+            world_factory=fake_world, camera_factory=lambda seed: FakeCamera(seed=seed),
+            terrain_factory=lambda arrays: arrays["fake_world"], patch_features=fake_patch_features, progress=False,
+        )
+
+
+def test_label_noise_filter_drops_disagreeing_rows_and_sets_no_label() -> None:
+    x = np.arange(12, dtype=np.float32).reshape(6, 2)
+    y = np.array([True, True, False, False, True, False])
+    truth = np.array([0, 3, 3, 1, 5, 4])  # ground, log, log, tall grass, sky, tree
+    fx, fy, ft = filter_label_noise(x, y, truth)
+    assert fy.tolist() == [True, False, False] and ft.tolist() == [0, 3, 4]
+    assert fx.tolist() == [x[0].tolist(), x[2].tolist(), x[5].tolist()]

@@ -20,10 +20,10 @@ def test_footprint_and_block_geometry() -> None:
     assert fp.shape == (9 * 7, 2)
     assert fp[:, 0].min() == pytest.approx(0.6) and fp[:, 0].max() == pytest.approx(1.4)
     assert fp[:, 1].min() == pytest.approx(1.7) and fp[:, 1].max() == pytest.approx(2.3)
-    block = blocked_block_points((0.0, 0.0, np.pi / 2))  # facing +y: the block is at y 0.5 .. 0.9
+    block = blocked_block_points((0.0, 0.0, np.pi / 2))  # facing +y: 3 deep at y 0.5 .. 0.7, 5 across
     assert block.shape == (15, 2)
-    assert sorted(set(np.round(block[:, 1], 6))) == pytest.approx([0.5, 0.6, 0.7, 0.8, 0.9])
-    assert sorted(set(np.round(block[:, 0], 6))) == pytest.approx([-0.1, 0.0, 0.1])
+    assert sorted(set(np.round(block[:, 1], 6))) == pytest.approx([0.5, 0.6, 0.7])
+    assert sorted(set(np.round(block[:, 0], 6))) == pytest.approx([-0.2, -0.1, 0.0, 0.1, 0.2])
 
 
 def test_progress_labels_the_footprint_traversable() -> None:

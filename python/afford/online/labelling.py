@@ -17,8 +17,12 @@ Rules (per step, while driving forward):
   (0.25) of the wheel odometry (the wheels turn, the robot does not move), or the drive was
   at its force cap for at least ``saturation_threshold`` (0.5) of the last step while
   progress stayed below ``progress_fraction`` (it pushes and does not get through), or the
-  bumper closed: a 3 x 5 block of cells (3 across, 5 ahead, ``cell_m`` apart) just ahead of
-  the robot's front is *non-traversable*.
+  bumper closed: a 3 x 5 block of cells just ahead of the robot's front is *non-traversable*.
+  The paper does not say which way the block lies; afford reads it as 5 across and 3 deep
+  (0.5 m of the 0.7 m front, 0.3 m ahead): what stops a robot touches its front across its
+  width, and a block 5 deep would reach past a log into ground the robot never tried (in our
+  runs 26 % of the non-traversable labels fell on traversable patches with 3 across x 5 deep,
+  24 % with 5 across x 3 deep).
 * In between, and when backing up or turning on the spot (odometry below
   ``min_odometry_m``), nothing is labelled: an ambiguous step teaches nothing.
 
@@ -55,7 +59,7 @@ def footprint_points(pose: Any, *, length_m: float = ROBOT_LENGTH_M, width_m: fl
 
 
 def blocked_block_points(
-    pose: Any, *, length_m: float = ROBOT_LENGTH_M, cell_m: float = 0.1, across: int = 3, ahead: int = 5
+    pose: Any, *, length_m: float = ROBOT_LENGTH_M, cell_m: float = 0.1, across: int = 5, ahead: int = 3
 ) -> NDArray[np.float64]:
     """World points ``(across * ahead, 2)``: the block of cells just ahead of the front."""
     forward = length_m / 2 + cell_m / 2 + cell_m * np.arange(ahead)

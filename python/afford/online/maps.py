@@ -135,8 +135,8 @@ class ElevationMap:
         latest = np.full(self.grid.n_cells, -np.inf, dtype=np.float32)
         np.maximum.at(latest, cells, heights)
         seen = np.isfinite(latest)
-        flat = self.height_m.reshape(-1)
-        flat[seen] = np.fmax(flat[seen], latest[seen])
+        heights_flat = self.height_m.reshape(-1)
+        heights_flat[seen] = np.fmax(heights_flat[seen], latest[seen])
         return int(seen.sum())
 
     def obstacles(self, max_height_m: float) -> NDArray[np.bool_]:
