@@ -23,6 +23,8 @@ Commands
     config (see :mod:`afford.data`).
 ``afford bench episode [--episodes N] [--repeats R] [--json PATH]``
     Episodes per second (scan + features + seven actions) on one thread and on all cores.
+``afford bench navigation [--seeds N] [--json PATH]``
+    Whole seed-003 navigation runs (both scenarios, both modes) against simulated time.
 ``afford bench scan [--repeats N] [--peers] [--json PATH]``
     Time the fast scan, the reference scan and the features on the standard scene, on one thread
     and on all cores; with ``--peers`` also Open3D's ray caster on the same rays.
@@ -342,6 +344,10 @@ def build_parser() -> argparse.ArgumentParser:
     bench_episode.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per thread count (default 3)")
     bench_episode.add_argument("--json", default=None, help="also write the results to this JSON file")
     bench_episode.set_defaults(run=_bench_episode)
+    bench_nav = kernels.add_parser("navigation", help="seed-003 navigation runs: wall time against simulated time")
+    bench_nav.add_argument("--seeds", type=_positive_int, default=2, help="seeds 0 .. N-1, each both scenarios x both modes (default 2)")
+    bench_nav.add_argument("--json", default=None, help="also write the results to this JSON file")
+    bench_nav.set_defaults(run=_bench_navigation)
     return parser
 
 
@@ -429,6 +435,24 @@ def _bench_episode(args: argparse.Namespace) -> int:
             f"(min {row['episodes_per_s_min']:.1f}, max {row['episodes_per_s_max']:.1f}); "
             f"3,000 episodes in {row['projected_3000_s']:.1f} s"
         )
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2))
+    return 0
+
+
+def _bench_navigation(args: argparse.Namespace) -> int:
+    from afford.experiments.online_traversability import bench_navigation
+
+    result = bench_navigation(seeds=range(args.seeds))
+    for row in result["runs"]:
+        print(
+            f"seed {row['seed']} {row['scenario']:10s} {row['mode']:12s}: {row['sim_time_s']:6.1f} s simulated in "
+            f"{row['wall_s']:5.2f} s ({row['speedup']:.1f}x, {row['ms_per_frame']:.1f} ms per frame)"
+        )
+    print(
+        f"median {result['speedup_median']:.1f}x faster than simulated time (min {result['speedup_min']:.1f}, "
+        f"max {result['speedup_max']:.1f}; target {result['target_speedup']:.0f}x), {result['cores']} cores"
+    )
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))
     return 0

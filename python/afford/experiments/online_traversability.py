@@ -35,7 +35,16 @@ from afford.online._geometry import as_pose3, as_xy
 from afford.online.maps import CostConfig
 from afford.online.navigation import MODES, NavigationResult, PatchFeatures, run_navigation
 
-__all__ = ["PAPER", "SCENARIOS", "TARGETS", "render_markdown", "roc_evaluation", "run_online_traversability"]
+__all__ = [
+    "PAPER",
+    "SCENARIOS",
+    "TARGETS",
+    "bench_navigation",
+    "filter_label_noise",
+    "render_markdown",
+    "roc_evaluation",
+    "run_online_traversability",
+]
 
 SCENARIOS = ("tall_grass", "obstacles")
 PAPER: dict[str, Any] = {
@@ -154,6 +163,35 @@ def _stack(results: Sequence[NavigationResult]) -> tuple[NDArray[np.float32], ND
         np.concatenate([r.labelled_traversable for r in results]),
         np.concatenate([r.labelled_truth for r in results]),
     )
+
+
+SURFACE_NAMES = ("ground", "tall_grass", "dense_grass")
+
+
+def what_stopped_the_robot(event: dict[str, Any], terrain: dict[str, Any], *, reach_m: float = 0.6) -> str:
+    """Evaluation only: what the robot met at an interaction -- the surface class just ahead of
+    its front if that is grass, else the kind of the nearest log or tree within ``reach_m`` of
+    that point, else ``"unknown"``."""
+    ahead = 0.55  # half the 0.9 m body plus a cell
+    x = event["x_m"] + ahead * np.cos(event.get("yaw_rad", 0.0))
+    y = event["y_m"] + ahead * np.sin(event.get("yaw_rad", 0.0))
+    origin, cell = terrain["origin_m"], float(terrain["cell_m"])
+    surface = np.asarray(terrain["surface"])
+    ix, iy = int(np.floor((x - origin[0]) / cell)), int(np.floor((y - origin[1]) / cell))
+    if 0 <= iy < surface.shape[0] and 0 <= ix < surface.shape[1] and surface[iy, ix] != 0:
+        return SURFACE_NAMES[int(surface[iy, ix])]
+    best, kind = reach_m, "unknown"
+    for o in terrain["obstacles"]:
+        if o["kind"] == "log":  # distance to the axis segment
+            u = np.array([np.cos(o["yaw_rad"]), np.sin(o["yaw_rad"])])
+            d = np.array([x - o["x_m"], y - o["y_m"]])
+            t = float(np.clip(d @ u, -o["length_m"] / 2, o["length_m"] / 2))
+            gap = float(np.hypot(*(d - t * u))) - o["radius_m"]
+        else:
+            gap = float(np.hypot(x - o["x_m"], y - o["y_m"])) - o["radius_m"]
+        if gap < best:
+            best, kind = gap, o["kind"]
+    return str(kind)
 
 
 def _label_agreement(y: NDArray[np.bool_], truth: NDArray[np.int64]) -> dict[str, Any]:
@@ -275,7 +313,17 @@ def run_online_traversability(
             give_up_after_s=give_up_after_s, cost=cost, terrain=terrain, patch_features=patch_features,
             snapshot_times_s=snapshot_times_s if (mode == "learning" and seed == seed_list[0]) else (),
         )
-        navigation[scenario][mode].append({"seed": seed, **result.summary()})
+        entry = {"seed": seed, **result.summary()}
+        # Evaluation only: what each interaction was with, and how many repeated a kind the
+        # robot had already met ("its stalls stop after its first encounters").
+        met: set[str] = set()
+        repeats = 0
+        for event in entry["events"]:
+            event["met"] = what_stopped_the_robot(event, arrays)
+            repeats += event["met"] in met
+            met.add(event["met"])
+        entry["repeat_interactions"] = repeats
+        navigation[scenario][mode].append(entry)
         experience.setdefault((seed, scenario), []).append(result)
         if model is not None:
             fitted = model.__sklearn_is_fitted__()
@@ -348,6 +396,32 @@ def run_online_traversability(
     return report
 
 
+def bench_navigation(
+    *, seeds: Sequence[int] = (0, 1), scenarios: Sequence[str] = SCENARIOS, max_sim_time_s: float = 240.0, progress: bool = True
+) -> dict[str, Any]:
+    """Wall time of whole navigation runs (world physics, camera, features, maps, planning,
+    labelling and learning) against the simulated time they cover, per run and as the median,
+    min and max of the ratio (the target: at least 20 times faster than simulated time)."""
+    import os
+
+    rows = []
+    jobs = [(seed, scenario, mode) for seed in seeds for scenario in scenarios for mode in MODES]
+    bar = _progress(len(jobs), "afford bench navigation", progress)
+    for seed, scenario, mode in jobs:
+        world, camera = _default_world(scenario, seed), _default_camera(seed)
+        model = OnlineTraversability() if mode == "learning" else None
+        start = time.perf_counter()
+        result = run_navigation(world, camera, mode, model, max_sim_time_s=max_sim_time_s)
+        wall = time.perf_counter() - start
+        rows.append({"seed": seed, "scenario": scenario, "mode": mode, "sim_time_s": result.sim_time_s, "wall_s": wall,
+                     "frames": result.frames, "ms_per_frame": 1e3 * wall / max(1, result.frames),
+                     "speedup": result.sim_time_s / wall})
+        bar(f"{scenario} {mode}: {result.sim_time_s / wall:.1f}x")
+    ratios = np.array([r["speedup"] for r in rows])
+    return {"runs": rows, "speedup_median": float(np.median(ratios)), "speedup_min": float(ratios.min()),
+            "speedup_max": float(ratios.max()), "cores": os.cpu_count(), "target_speedup": 20.0, "versions": versions()}
+
+
 def _progress(total: int, desc: str, enabled: bool) -> Callable[[str], None]:
     if not enabled:
         return lambda _note: None
@@ -413,8 +487,8 @@ def render_markdown(report: dict[str, Any]) -> str:
                   f"(traversable labels truly traversable: {_fmt(agree['traversable_labels_truly_traversable'])}; "
                   f"non-traversable truly non-traversable: {_fmt(agree['non_traversable_labels_truly_non_traversable'])}).", ""]
     lines += ["## On-line navigation (Figs. 5 and 7)", "",
-              "| scenario | mode | reached | mean path m | mean time s | stalls | interactions per run | paper |",
-              "|---|---|---|---|---|---|---|---|"]
+              "| scenario | mode | reached | mean path m | mean time s | stalls | interactions per run | repeats per run | paper |",
+              "|---|---|---|---|---|---|---|---|---|"]
     for scenario, modes in report["navigation"].items():
         for mode, runs in modes.items():
             n = len(runs)
@@ -422,9 +496,12 @@ def render_markdown(report: dict[str, Any]) -> str:
             mean = lambda k: float(np.mean([r[k] for r in runs])) if runs else float("nan")  # noqa: E731
             lines.append(
                 f"| {scenario} | {mode} | {reached}/{n} | {mean('path_length_m'):.1f} | {mean('sim_time_s'):.1f} | "
-                f"{sum(r['stalls'] for r in runs)} | {[r['interactions'] for r in runs]} | {PAPER.get(scenario, {}).get(mode, '-')} |"
+                f"{sum(r['stalls'] for r in runs)} | {[r['interactions'] for r in runs]} | "
+                f"{[r.get('repeat_interactions', 0) for r in runs]} | {PAPER.get(scenario, {}).get(mode, '-')} |"
             )
-    lines += ["", "Figures: `roc.png`, `trajectories.png` (true trajectories over the surface classes, evaluation only), "
+    lines += ["", "*Repeats*: interactions with a kind of thing (log, tree, dense grass; found afterwards from the "
+              "world's truth, for evaluation only) the robot had already run into in that run.", "",
+              "Figures: `roc.png`, `trajectories.png` (true trajectories over the surface classes, evaluation only), "
               "`patches.png` (patch predictions of the first seed's learning runs: green traversable, red non-traversable, "
               "blue unknown).", "", "## Clusters", ""]
     for scenario, entries in report["clusters"].items():

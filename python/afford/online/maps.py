@@ -104,8 +104,12 @@ class WorldGrid:
         return np.column_stack([np.ravel(x), np.ravel(y)])
 
 
-def _frame_cells(grid: WorldGrid, points_m: NDArray[Any], valid: NDArray[np.bool_]) -> tuple[NDArray[np.int64], NDArray[np.bool_]]:
-    flat = grid.flat_of(np.asarray(points_m)[..., :2])
+def _frame_cells(
+    grid: WorldGrid, points_m: NDArray[Any], valid: NDArray[np.bool_], flat: NDArray[np.int64] | None = None
+) -> tuple[NDArray[np.int64], NDArray[np.bool_]]:
+    # ``flat``: the points' cells when the caller has them already (one frame feeds two maps).
+    if flat is None:
+        flat = grid.flat_of(np.asarray(points_m)[..., :2])
     ok = np.asarray(valid, dtype=bool) & (flat >= 0)
     return flat, ok
 
@@ -122,15 +126,18 @@ class ElevationMap:
         self.grid = grid
         self.height_m = np.full(grid.shape, np.nan, dtype=np.float32)
 
-    def update(self, points_m: ArrayLike, valid: ArrayLike, height_above_ground_m: ArrayLike) -> int:
+    def update(
+        self, points_m: ArrayLike, valid: ArrayLike, height_above_ground_m: ArrayLike, *, flat: NDArray[np.int64] | None = None
+    ) -> int:
         """Adds one frame (``points_m`` (H, W, 3) world frame, ``valid`` and
-        ``height_above_ground_m`` (H, W)); returns the number of cells it observed."""
+        ``height_above_ground_m`` (H, W)); returns the number of cells it observed. ``flat``:
+        ``grid.flat_of(points_m[..., :2])`` if already computed."""
         p = np.asarray(points_m)
         h = np.asarray(height_above_ground_m, dtype=np.float32)
         v = np.asarray(valid, dtype=bool)
         if p.shape[:-1] != v.shape or h.shape != v.shape or p.shape[-1] < 2:
             raise ShapeError(f"points_m {p.shape}, valid {v.shape}, height_above_ground_m {h.shape} do not match")
-        flat, ok = _frame_cells(self.grid, p, v & np.isfinite(h))
+        flat, ok = _frame_cells(self.grid, p, v & np.isfinite(h), flat)
         cells, heights = flat[ok], h[ok]
         latest = np.full(self.grid.n_cells, -np.inf, dtype=np.float32)
         np.maximum.at(latest, cells, heights)
@@ -153,19 +160,33 @@ class PredictionMap:
         self.grid = grid
         self.label = np.full(grid.shape, NOT_PREDICTED, dtype=np.int8)
 
-    def update(self, classifier: Any, features: ArrayLike, pixel_patch: ArrayLike, points_m: ArrayLike, valid: ArrayLike) -> int:
+    def update(
+        self,
+        classifier: Any,
+        features: ArrayLike,
+        pixel_patch: ArrayLike,
+        points_m: ArrayLike,
+        valid: ArrayLike,
+        *,
+        flat: NDArray[np.int64] | None = None,
+    ) -> int:
         """Votes of one frame. ``pixel_patch`` (H, W) gives each pixel's row in ``features``
         (-1: its patch has no feature); every valid pixel puts its patch's feature into the
         world cell its range point hits, and ``classifier.predict_cells`` takes the majority
         over the distinct patches seen in each cell (equation 1). Returns the cells voted."""
         x = np.asarray(features, dtype=np.float32)
         patch = np.asarray(pixel_patch, dtype=np.int64)
-        flat, ok = _frame_cells(self.grid, np.asarray(points_m), np.asarray(valid, dtype=bool) & (patch >= 0))
+        flat, ok = _frame_cells(self.grid, np.asarray(points_m), np.asarray(valid, dtype=bool) & (patch >= 0), flat)
         if not ok.any() or x.shape[0] == 0:
             return 0
         n = x.shape[0]
-        pairs = np.unique(flat[ok] * n + patch[ok])  # one row per distinct (cell, patch)
-        cells, inverse = np.unique(pairs // n, return_inverse=True)
+        pairs = np.unique(flat[ok] * n + patch[ok])  # one row per distinct (cell, patch), sorted
+        # Sorted pairs have sorted cells: their runs give the distinct cells and each pair's
+        # index among them without a second sort.
+        pair_cells = pairs // n
+        starts = np.flatnonzero(np.r_[True, pair_cells[1:] != pair_cells[:-1]])
+        cells = pair_cells[starts]
+        inverse = np.cumsum(np.r_[False, pair_cells[1:] != pair_cells[:-1]])
         votes = np.asarray(classifier.predict_cells(x[pairs % n], cells=inverse.ravel(), n_cells=cells.size), dtype=np.int8)
         self.label.reshape(-1)[cells] = votes
         return int(cells.size)

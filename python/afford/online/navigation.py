@@ -149,14 +149,15 @@ def _patch_truth(truth_class: NDArray[Any], pixel_rows: NDArray[np.int64], n: in
 
 def _reregister(points_m: NDArray[Any], true_pose6: NDArray[np.float64], localized: NDArray[np.float64]) -> NDArray[np.float32]:
     """World points rendered from the true pose, re-expressed through the localized pose."""
-    p = np.asarray(points_m, dtype=np.float64)
+    out = np.array(points_m, dtype=np.float32, copy=True)
     dyaw = localized[2] - true_pose6[3]
-    c, s = math.cos(dyaw), math.sin(dyaw)
-    dx, dy = p[..., 0] - true_pose6[0], p[..., 1] - true_pose6[1]
-    out = p.copy()
-    out[..., 0] = localized[0] + c * dx - s * dy
-    out[..., 1] = localized[1] + s * dx + c * dy
-    return out.astype(np.float32)
+    c, s = np.float32(math.cos(dyaw)), np.float32(math.sin(dyaw))
+    # float32 is enough: 24 m of world in float32 is resolved to a few micrometres.
+    dx = out[..., 0] - np.float32(true_pose6[0])
+    dy = out[..., 1] - np.float32(true_pose6[1])
+    out[..., 0] = np.float32(localized[0]) + c * dx - s * dy
+    out[..., 1] = np.float32(localized[1]) + s * dx + c * dy
+    return out
 
 
 def _fields(frame: Any) -> dict[str, Any]:
@@ -298,10 +299,11 @@ def run_navigation(
         pixel_rows = pixel_patch_rows(np.asarray(frame["valid"]).shape, np.asarray(patch_index))
         truth = _patch_truth(frame["truth_class"], pixel_rows, x.shape[0]) if "truth_class" in frame else None
         queue.push(x, centres, localized, tags=truth)
-        elevation.update(points, frame["valid"], frame["height_above_ground_m"])
+        cells = grid.flat_of(points[..., :2])
+        elevation.update(points, frame["valid"], frame["height_above_ground_m"], flat=cells)
         fitted = learning and _is_fitted(classifier)
         if fitted and x.shape[0]:
-            prediction.update(classifier, x, pixel_rows, points, frame["valid"])
+            prediction.update(classifier, x, pixel_rows, points, frame["valid"], flat=cells)
         if pending_snapshots and sim_time >= pending_snapshots[0]:
             while pending_snapshots and sim_time >= pending_snapshots[0]:
                 pending_snapshots.pop(0)
@@ -348,7 +350,8 @@ def run_navigation(
             experience.mark_blocked(exp.non_traversable_xy_m)
             stalls += exp.event == "stall"
             bumps += exp.event == "bumper"
-            events.append({"sim_time_s": sim_time, "kind": exp.event, "x_m": float(localized[0]), "y_m": float(localized[1])})
+            events.append({"sim_time_s": sim_time, "kind": exp.event, "x_m": float(localized[0]), "y_m": float(localized[1]),
+                           "yaw_rad": float(localized[2])})
             recovery.start(localized)
             labeller.clear_window()
         if progress and frames % 20 == 0:
