@@ -32,3 +32,14 @@ def test_readme_python_example() -> None:
     with contextlib.redirect_stdout(out):
         exec(compile(code.group(1), str(README), "exec"), {})
     assert out.getvalue() == printed.group(1)
+
+
+def test_readme_outdoor_example_prints_its_comment() -> None:
+    text = README.read_text()
+    block = next(b for b in re.findall(r"```python\n(.*?)```", text, re.S) if "run_navigation" in b)
+    expected = re.search(r"print\(.*\)\s+# (.*)\n", block)
+    assert expected
+    out = io.StringIO()
+    with contextlib.redirect_stdout(out):
+        exec(compile(block, str(README), "exec"), {})
+    assert out.getvalue().strip() == expected.group(1).strip()

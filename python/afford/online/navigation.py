@@ -303,7 +303,11 @@ def run_navigation(
         elevation.update(points, frame["valid"], frame["height_above_ground_m"], flat=cells)
         fitted = learning and _is_fitted(classifier)
         if fitted and x.shape[0]:
-            prediction.update(classifier, x, pixel_rows, points, frame["valid"], flat=cells)
+            # Every other pixel each way: a 2 x 2 block of pixels spans a few centimetres on the
+            # ground, well inside one 10 cm cell, so the cells a patch votes for are the same
+            # and the vote costs a quarter.
+            sub = (slice(None, None, 2), slice(None, None, 2))
+            prediction.update(classifier, x, pixel_rows[sub], points[sub], np.asarray(frame["valid"])[sub], flat=cells[sub])
         if pending_snapshots and sim_time >= pending_snapshots[0]:
             while pending_snapshots and sim_time >= pending_snapshots[0]:
                 pending_snapshots.pop(0)
