@@ -60,3 +60,17 @@ def test_bench_scan_runs(tmp_path: Path) -> None:
     results = json.loads(path.read_text())
     assert results["afford"]["fast_scan_threads_1"]["repeats"] == 1
     assert "peers" in results
+
+
+def test_bench_relief_runs_side_by_side_with_skrebate(tmp_path: Path) -> None:
+    path = tmp_path / "relief.json"
+    result = _afford("bench", "relief", "--samples", "60", "--features", "300", "--repeats", "1", "--peers", "--peer-features", "40", "--json", str(path))
+    assert result.returncode == 0, result.stderr
+    report = json.loads(path.read_text())
+    assert report["features"] == 300 and [c["threads"] for c in report["cases"]][0] == 1
+    peers = report["peers"]
+    if peers.get("skrebate", True) is None:  # skrebate not installed: the note says so
+        assert "not importable" in peers["note"]
+    else:
+        assert peers["slice_features"] == 40 and peers["max_abs_weight_difference"] < 1e-6
+        assert peers["speedup_1_thread"] > 0

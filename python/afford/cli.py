@@ -25,6 +25,10 @@ Commands
     Episodes per second (scan + features + seven actions) on one thread and on all cores.
 ``afford bench navigation [--seeds N] [--json PATH]``
     Whole seed-003 navigation runs (both scenarios, both modes) against simulated time.
+``afford bench relief [--samples N] [--features M] [--repeats R] [--peers] [--peer-features K] [--json PATH]``
+    ReliefF on random mixed data (1,000 x 35,100 by default) on one thread and on all cores;
+    with ``--peers`` also skrebate's ReliefF on the first K columns, side by side with afford
+    on the same slice.
 ``afford bench scan [--repeats N] [--peers] [--json PATH]``
     Time the fast scan, the reference scan and the features on the standard scene, on one thread
     and on all cores; with ``--peers`` also Open3D's ray caster on the same rays.
@@ -344,6 +348,17 @@ def build_parser() -> argparse.ArgumentParser:
     bench_episode.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per thread count (default 3)")
     bench_episode.add_argument("--json", default=None, help="also write the results to this JSON file")
     bench_episode.set_defaults(run=_bench_episode)
+    bench_relief = kernels.add_parser("relief", help="ReliefF weights (1,000 x 35,100), optionally against skrebate")
+    bench_relief.add_argument("--samples", type=_positive_int, default=1000, help="rows (default 1000)")
+    bench_relief.add_argument("--features", type=_positive_int, default=35100, help="columns (default 35100)")
+    bench_relief.add_argument("--repeats", type=_positive_int, default=3, help="timed repetitions per case (default 3)")
+    bench_relief.add_argument("--peers", action="store_true", help="also time skrebate's ReliefF if installed")
+    bench_relief.add_argument(
+        "--peer-features", type=_positive_int, default=351,
+        help="columns skrebate is timed on (default 351; it needs about 74 s for 3,510 here, linear in the width)",
+    )
+    bench_relief.add_argument("--json", default=None, help="also write the results to this JSON file")
+    bench_relief.set_defaults(run=_bench_relief)
     bench_nav = kernels.add_parser("navigation", help="seed-003 navigation runs: wall time against simulated time")
     bench_nav.add_argument("--seeds", type=_positive_int, default=2, help="seeds 0 .. N-1, each both scenarios x both modes (default 2)")
     bench_nav.add_argument("--json", default=None, help="also write the results to this JSON file")
@@ -435,6 +450,89 @@ def _bench_episode(args: argparse.Namespace) -> int:
             f"(min {row['episodes_per_s_min']:.1f}, max {row['episodes_per_s_max']:.1f}); "
             f"3,000 episodes in {row['projected_3000_s']:.1f} s"
         )
+    if args.json:
+        Path(args.json).write_text(json.dumps(result, indent=2))
+    return 0
+
+
+def relief_bench_data(samples: int, features: int, seed: int = 0) -> tuple[Any, Any]:
+    """Random mixed data like the criterion bench's: 40 % continuous columns, 40 % discrete with
+    2-8 levels, 20 % constant; balanced binary labels."""
+    import numpy as np
+
+    rng = np.random.default_rng(seed)
+    kind = rng.choice(3, size=features, p=[0.4, 0.4, 0.2])
+    x = rng.normal(size=(samples, features)).astype(np.float32)
+    levels = rng.integers(2, 9, size=features)
+    discrete = rng.integers(0, 1 << 30, size=(samples, features)) % levels
+    x = np.where(kind == 1, discrete.astype(np.float32), x)
+    x = np.where(kind == 2, np.float32(1.0), x)
+    y = rng.permutation(np.arange(samples) % 2)
+    return x, y
+
+
+def _bench_relief(args: argparse.Namespace) -> int:
+    import numpy as np
+
+    from afford.learn import ReliefF
+
+    def timed(fn: Any) -> tuple[list[float], Any]:
+        times, out = [], None
+        for _ in range(args.repeats):
+            start = time.perf_counter()
+            out = fn()
+            times.append(time.perf_counter() - start)
+        return times, out
+
+    def row(name: str, times: list[float]) -> dict[str, Any]:
+        return {"case": name, "median_s": float(np.median(times)), "min_s": min(times), "max_s": max(times)}
+
+    cores = os.cpu_count() or 1
+    x, y = relief_bench_data(args.samples, args.features)
+    rows = []
+    for threads in sorted({1, cores}):
+        times, _ = timed(lambda: ReliefF(n_neighbors=10, threads=threads).fit(x, y))
+        rows.append({**row(f"afford, {args.samples} x {args.features}, {threads} thread(s)", times), "threads": threads})
+    result: dict[str, Any] = {"samples": args.samples, "features": args.features, "cores": cores, "repeats": args.repeats, "cases": rows}
+    if args.peers:
+        try:
+            import skrebate  # type: ignore[import-untyped]
+        except ImportError as e:
+            result["peers"] = {"skrebate": None, "note": f"skrebate is not importable ({e}); the test extra installs it"}
+        else:
+            import inspect
+
+            k = min(args.peer_features, args.features)
+            xs = np.ascontiguousarray(x[:, :k])
+            threshold = "categorical_threshold" if "categorical_threshold" in inspect.signature(skrebate.ReliefF).parameters else "discrete_threshold"
+            theirs_t, theirs = timed(lambda: skrebate.ReliefF(n_neighbors=10, n_jobs=1, **{threshold: 10}).fit(xs.astype(np.float64), y))
+            ours_t, ours = timed(lambda: ReliefF(n_neighbors=10, threads=1).fit(xs, y))
+            ours_all_t, _ = timed(lambda: ReliefF(n_neighbors=10, threads=cores).fit(xs, y))
+            result["peers"] = {
+                "slice_features": k,
+                "cases": [row(f"skrebate {skrebate.__version__ if hasattr(skrebate, '__version__') else ''}, {args.samples} x {k}, n_jobs=1", theirs_t),
+                          row(f"afford, {args.samples} x {k}, 1 thread", ours_t), row(f"afford, {args.samples} x {k}, {cores} threads", ours_all_t)],
+                "speedup_1_thread": float(np.median(theirs_t) / np.median(ours_t)),
+                f"speedup_{cores}_threads": float(np.median(theirs_t) / np.median(ours_all_t)),
+                "max_abs_weight_difference": float(np.max(np.abs(ours.feature_importances_ - theirs.feature_importances_))),
+                "skrebate_full_width_estimate_s": float(np.median(theirs_t) * args.features / k),
+                "note": "skrebate is timed on the first slice_features columns (its cost is linear in the width); "
+                "the full-width estimate scales its median by features / slice_features",
+            }
+    print(f"afford {afford.__version__} bench relief: {args.samples} x {args.features}, n_neighbors 10, {args.repeats} repeats, {cores} cores")
+    print("| case | median s | min s | max s |\n|---|---|---|---|")
+    for r in rows + (result.get("peers", {}).get("cases") or []):
+        print(f"| {r['case']} | {r['median_s']:.3f} | {r['min_s']:.3f} | {r['max_s']:.3f} |")
+    peers = result.get("peers")
+    if peers and "speedup_1_thread" in peers:
+        full_1 = peers["skrebate_full_width_estimate_s"] / rows[0]["median_s"]
+        print(
+            f"on {peers['slice_features']} columns: afford {peers['speedup_1_thread']:.0f}x faster on 1 thread, "
+            f"{peers[f'speedup_{cores}_threads']:.0f}x on {cores}; weights equal within {peers['max_abs_weight_difference']:.1e}; "
+            f"at full width skrebate would need about {peers['skrebate_full_width_estimate_s']:.0f} s, {full_1:.0f}x afford's 1-thread time"
+        )
+    elif peers:
+        print(peers["note"])
     if args.json:
         Path(args.json).write_text(json.dumps(result, indent=2))
     return 0
