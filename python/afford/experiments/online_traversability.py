@@ -511,7 +511,15 @@ def render_markdown(report: dict[str, Any]) -> str:
     lines += ["", "## Timings", "", f"navigation {t['navigation']:.1f} s, ROC {t['roc']:.1f} s, total {t['total']:.1f} s.", "", "## Targets", ""]
     notes = []
     if roc["tpr_at_fpr_0.10"] is None or roc["tpr_at_fpr_0.10"] < TARGETS["tpr_at_fpr_0.10"]:
-        notes.append(f"- TPR at 10 % FPR {_fmt(roc['tpr_at_fpr_0.10'])} is below the {TARGETS['tpr_at_fpr_0.10']} target.")
+        notes.append(
+            f"- TPR at 10 % FPR {_fmt(roc['tpr_at_fpr_0.10'])} is below the {TARGETS['tpr_at_fpr_0.10']} target. Why: the "
+            "held-out negatives are logs and trunks (separated perfectly: see the obstacles row) and dense grass, which "
+            "looks almost like tall grass. Algorithm 1's label-aware update lets each dense-grass example only "
+            "decrement a nearby tall-grass cluster, so in a tall-grass model hardly any non-traversable cluster "
+            "survives (see Clusters) and dense grass scores as traversable; holding 10 % FPR then means rejecting "
+            "most tall grass too. The paper reports the same failure for its dense grass (section IV-D); its 0.92 "
+            "comes from a hand-filtered set whose make-up it does not give."
+        )
     nav = report["navigation"]
     checks = [
         ("tall_grass", "learning", ">=", 0.9), ("tall_grass", "conventional", "<=", 0.1),
@@ -524,6 +532,15 @@ def render_markdown(report: dict[str, Any]) -> str:
         frac = sum(r["reached"] for r in runs) / len(runs)
         if (op == ">=" and frac < bound) or (op == "<=" and frac > bound):
             notes.append(f"- {scenario} {mode}: reached in {frac:.0%} of runs, target {op} {bound:.0%}.")
+    learning_obstacles = nav.get("obstacles", {}).get("learning", [])
+    repeated = [r.get("repeat_interactions", 0) for r in learning_obstacles]
+    if any(repeated):
+        notes.append(
+            f"- obstacles, learning: interactions do not always stop after the first encounter with each kind: "
+            f"{sum(1 for k in repeated if k)} of {len(repeated)} runs met a kind again (repeats per run {repeated}). "
+            "A bump labels the 5 x 3 cells ahead, which hold only a few patches of a thin trunk or a log seen from one "
+            "side, so a log or tree met from another angle can still look unknown."
+        )
     if len(seeds) < 10:
         notes.append(f"- only {len(seeds)} seed(s) (the targets are stated for 10).")
     lines += notes or ["All targets met."]
