@@ -47,7 +47,7 @@ fn bare_relief_reaches_the_speed_and_follows_the_ground() {
     let reports = drive(&mut world, 0.8, 7.0);
     let mut worst_gap: f64 = 0.0;
     for r in &reports {
-        let gap = r.pose.z_m - 0.5 * ROBOT_SIZE_M[2] - terrain.height_at(r.pose.x_m, r.pose.y_m);
+        let gap = r.pose.z_m - 0.5 * ROBOT_SIZE_M[2] - terrain.surface_height_at(r.pose.x_m, r.pose.y_m);
         worst_gap = worst_gap.max(gap.abs());
     }
     let last = reports.last().expect("some reports");

@@ -9,8 +9,8 @@
 //! # Grid
 //!
 //! The height field samples the ground at `nx x ny` **nodes** `(origin_m[0] + ix cell_m,
-//! origin_m[1] + iy cell_m)`, stored row-major with x fastest (`iy * nx + ix`), and is bilinear
-//! between them. The `(nx - 1) x (ny - 1)` **cells** between nodes each carry one
+//! origin_m[1] + iy cell_m)`, stored row-major with x fastest (`iy * nx + ix`); between them the
+//! ground is two triangles per cell, as in parry's `HeightField` ([`Terrain::surface_height_at`]). The `(nx - 1) x (ny - 1)` **cells** between nodes each carry one
 //! [`SurfaceClass`], stored the same way (`iy * (nx - 1) + ix`). Vegetation stands on its cell
 //! from the ground up to [`SurfaceClass::vegetation_height_m`].
 
@@ -185,19 +185,6 @@ impl Terrain {
     pub fn surface_at(&self, x_m: f64, y_m: f64) -> SurfaceClass {
         self.cell_of(x_m, y_m).map_or(SurfaceClass::Ground, |(ix, iy)| self.surface[iy * (self.nx - 1) + ix])
     }
-
-    /// Bilinear ground height at world `(x, y)` (m), clamped to the edge outside the terrain.
-    pub fn height_at(&self, x_m: f64, y_m: f64) -> f64 {
-        let fx = ((x_m - self.origin_m[0]) / self.cell_m).clamp(0.0, (self.nx - 1) as f64);
-        let fy = ((y_m - self.origin_m[1]) / self.cell_m).clamp(0.0, (self.ny - 1) as f64);
-        let ix = (fx.floor() as usize).min(self.nx - 2);
-        let iy = (fy.floor() as usize).min(self.ny - 2);
-        let (tx, ty) = (fx - ix as f64, fy - iy as f64);
-        let h = |i: usize, j: usize| f64::from(self.heights_m[j * self.nx + i]);
-        let bottom = h(ix, iy) * (1.0 - tx) + h(ix + 1, iy) * tx;
-        let top = h(ix, iy + 1) * (1.0 - tx) + h(ix + 1, iy + 1) * tx;
-        bottom * (1.0 - ty) + top * ty
-    }
 }
 
 impl Terrain {
@@ -215,8 +202,8 @@ impl Terrain {
     /// `(ix, iy + 1)` to node `(ix + 1, iy)`, exactly as parry's (and so Rapier's) `HeightField`
     /// without zig-zag subdivision splits it, when parry's local x runs along our x and its local
     /// z along our y. This is the surface a collider built from the terrain has and the one the
-    /// camera ray-casts; it equals the bilinear [`Terrain::height_at`] at the nodes and on
-    /// planar cells, and differs from it by at most a quarter of the cell's twist elsewhere.
+    /// camera ray-casts; it is the one ground height of afford (physics placement, camera,
+    /// heights above ground).
     pub fn surface_height_at(&self, x_m: f64, y_m: f64) -> f64 {
         let fx = ((x_m - self.origin_m[0]) / self.cell_m).clamp(0.0, (self.nx - 1) as f64);
         let fy = ((y_m - self.origin_m[1]) / self.cell_m).clamp(0.0, (self.ny - 1) as f64);
@@ -261,13 +248,13 @@ mod tests {
     }
 
     #[test]
-    fn height_is_bilinear_in_the_nodes() {
+    fn height_follows_a_planar_ramp_and_clamps() {
         let t = flat(5, 4);
         t.validate().unwrap();
-        // Heights grow 0.1 m per node along x: 0.2 m per metre.
-        assert!((t.height_at(-1.0, -2.0) - 0.0).abs() < 1e-9);
-        assert!((t.height_at(-0.75, 0.0) - 0.05).abs() < 1e-6);
-        assert!((t.height_at(10.0, 0.0) - 0.4).abs() < 1e-6, "clamped to the edge");
+        // Heights grow 0.1 m per node along x: 0.2 m per metre, a plane both triangles share.
+        assert!((t.surface_height_at(-1.0, -2.0) - 0.0).abs() < 1e-9);
+        assert!((t.surface_height_at(-0.75, -1.2) - 0.05).abs() < 1e-6);
+        assert!((t.surface_height_at(10.0, -1.0) - 0.4).abs() < 1e-6, "clamped to the edge");
     }
 
     #[test]
@@ -280,7 +267,6 @@ mod tests {
         assert!((t.surface_height_at(x0, y0) - 1.0).abs() < 1e-12);
         assert!((t.surface_height_at(x0 + 0.25, y0 + 0.1) - 0.3).abs() < 1e-12);
         assert!(t.surface_height_at(x0 + 0.4, y0 + 0.4).abs() < 1e-12);
-        assert!(t.height_at(x0 + 0.4, y0 + 0.4) > 0.03);
     }
 
     #[test]

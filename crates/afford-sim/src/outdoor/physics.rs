@@ -79,23 +79,17 @@ impl PhysicsState {
                 let (x, y, r) = (o.x_m, o.y_m, o.radius_m);
                 let (translation, rotation, half_length) = match o.kind {
                     ObstacleKind::Tree => {
-                        // The trunk's base sunk a little into the ground, its top at length_m.
-                        let ground_z = terrain.height_at(x, y) - OBSTACLE_SINK_M;
+                        // Where the camera sees it (Terrain::obstacle_center_m), the base sunk a
+                        // little into the ground, the top unchanged.
+                        let top_z = terrain.obstacle_center_m(o)[2] + 0.5 * o.length_m;
                         let half = 0.5 * (o.length_m + OBSTACLE_SINK_M);
                         let rotation = Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2);
-                        (Vector::new(x as f32, y as f32, (ground_z + half) as f32), rotation, half)
+                        (Vector::new(x as f32, y as f32, (top_z - half) as f32), rotation, half)
                     }
                     ObstacleKind::Log => {
-                        // Resting on the mean ground height along its axis, sunk a little.
-                        let (c, s) = (o.yaw_rad.cos(), o.yaw_rad.sin());
-                        let mean_ground = (0..=10)
-                            .map(|i| {
-                                let t = (f64::from(i) / 10.0 - 0.5) * o.length_m;
-                                terrain.height_at(x + t * c, y + t * s)
-                            })
-                            .sum::<f64>()
-                            / 11.0;
-                        let z = mean_ground + r - OBSTACLE_SINK_M;
+                        // Where the camera sees it (Terrain::obstacle_center_m), sunk a little so
+                        // that gentle relief under its ends leaves no gap to drive under.
+                        let z = terrain.obstacle_center_m(o)[2] - OBSTACLE_SINK_M;
                         let rotation = Rotation::from_rotation_z((o.yaw_rad - std::f64::consts::FRAC_PI_2) as f32);
                         (Vector::new(x as f32, y as f32, z as f32), rotation, 0.5 * o.length_m)
                     }
@@ -112,7 +106,7 @@ impl PhysicsState {
 
         let [lx, ly, lz] = ROBOT_SIZE_M.map(|v| v as f32);
         let (x, y, yaw) = start;
-        let z = terrain.height_at(x, y) + 0.5 * ROBOT_SIZE_M[2] + START_DROP_M;
+        let z = terrain.surface_height_at(x, y) + 0.5 * ROBOT_SIZE_M[2] + START_DROP_M;
         let robot = bodies.insert(
             RigidBodyBuilder::dynamic()
                 .translation(Vector::new(x as f32, y as f32, z as f32))
