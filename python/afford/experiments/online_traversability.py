@@ -291,6 +291,9 @@ def run_online_traversability(
     root = Path(out)
     root.mkdir(parents=True, exist_ok=True)
     seed_list = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
+    train_seeds, test_seeds = _split_seeds(seed_list, test_fraction)
+    if not test_seeds:
+        raise InvalidParameterError(f"invalid seeds = {seeds!r}: the ROC needs at least two seeds (train on some, test on held-out ones)")
     make_world = world_factory or _default_world
     make_camera = camera_factory or _default_camera
 
@@ -347,9 +350,6 @@ def run_online_traversability(
     t_nav = time.perf_counter() - t_nav
 
     t_roc = time.perf_counter()
-    train_seeds, test_seeds = _split_seeds(seed_list, test_fraction)
-    if not test_seeds:
-        raise InvalidParameterError(f"invalid seeds = {seeds!r}: the ROC needs at least two seeds (train on some, test on held-out ones)")
     roc = roc_report(experience, train_seeds, test_seeds, scenarios, fractions=fractions)
     roc["split"] = f"train on seeds {train_seeds}, test on held-out seeds {test_seeds}"
     all_x, all_y, all_truth = _stack([r for rs in experience.values() for r in rs])
