@@ -46,8 +46,26 @@ def test_learning_bumps_a_log_once_then_goes_round() -> None:
 
 
 def test_pixel_patch_rows() -> None:
-    rows = pixel_patch_rows((24, 30), np.array([3, 0]))  # 2 x 2 patches; column 24.. has none
-    assert rows[0, 0] == 1 and rows[12, 12] == 0 and rows[0, 12] == -1 and rows[0, 25] == -1
+    # 2 x 2 patches of 12 on 24 x 30, centred as the features cut them: columns 3..27.
+    rows = pixel_patch_rows((24, 30), np.array([3, 0]))
+    assert rows[0, 3] == 1 and rows[12, 15] == 0 and rows[0, 15] == -1
+    assert (rows[:, :3] == -1).all() and (rows[:, 27:] == -1).all()
+
+
+def test_pixel_patch_rows_agree_with_the_feature_kernel() -> None:
+    # A frame whose every patch is kept: each pixel's patch has the centre the kernel reports.
+    from afford import features
+
+    h, w = 36, 40
+    yy, xx = np.mgrid[0:h, 0:w].astype(np.float32)
+    points = np.stack([xx, yy, np.zeros_like(xx)], axis=-1)
+    out = features.patches(points, np.ones((h, w), bool), np.zeros((h, w), np.float32))
+    index = out.rows.astype(np.int64) * out.grid_shape[1] + out.cols
+    rows = pixel_patch_rows((h, w), index)
+    assert features.patch_grid(h, w) == (*out.grid_shape, *out.grid_offset)
+    for k in range(len(index)):
+        mine = rows == k
+        assert np.allclose([xx[mine].mean(), yy[mine].mean()], out.centers_xy[k])
 
 
 def test_mode_errors() -> None:

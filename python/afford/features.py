@@ -52,6 +52,7 @@ __all__ = [
     "feature_index",
     "laws_masks",
     "laws_responses",
+    "patch_grid",
     "patches",
     "traversability",
     "traversability_layout",
@@ -190,6 +191,19 @@ def _image(name: str, value: ArrayLike, dtype: type, shape: tuple[int, ...] | No
     if shape is not None and array.shape != shape:
         raise afford_exceptions.ShapeError(f"{name} has shape {array.shape}, expected {shape}")
     return np.ascontiguousarray(array, dtype=dtype)
+
+
+def patch_grid(height: int, width: int, patch_size: int = 12) -> tuple[int, int, int, int]:
+    """``(rows, cols, row_offset, col_offset)`` of the centred patch grid of an ``height`` x
+    ``width`` image, as :func:`patches` cuts it (``afford_core::features::patches::PatchGrid``):
+    ``rows = H // p``, ``cols = W // p``, offsets ``(H - rows p) // 2`` and ``(W - cols p) // 2``.
+    Patch ``(i, j)`` covers rows ``row_offset + i p ..+ p`` and columns ``col_offset + j p ..+ p``.
+
+    >>> patch_grid(192, 256)
+    (16, 21, 0, 2)
+    """
+    rows, cols = height // patch_size, width // patch_size
+    return rows, cols, (height - rows * patch_size) // 2, (width - cols * patch_size) // 2
 
 
 def patches(

@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from afford.features import patch_grid
 from afford.scanner import RangeImage
 
 __all__ = [
@@ -274,13 +275,15 @@ def save_patch_predictions_png(
             g = (grey - grey.min()) / max(float(np.ptp(grey)), 1e-9)
             rgb = np.repeat(g[..., None], 3, axis=-1)
             labels = np.asarray(cell["patch_labels"])
+            # The patches sit on the centred grid the features were cut on.
+            _, _, r0, c0 = patch_grid(g.shape[0], g.shape[1], patch_px)
             full = np.kron(labels, np.ones((patch_px, patch_px), dtype=labels.dtype))
             tint = np.zeros_like(rgb)
             mask = np.zeros(g.shape, dtype=bool)
-            h, w = min(full.shape[0], g.shape[0]), min(full.shape[1], g.shape[1])
+            h, w = min(full.shape[0], g.shape[0] - r0), min(full.shape[1], g.shape[1] - c0)
             for code, color in PATCH_COLORS.items():
                 m = np.zeros(g.shape, dtype=bool)
-                m[:h, :w] = full[:h, :w] == code
+                m[r0 : r0 + h, c0 : c0 + w] = full[:h, :w] == code
                 tint[m] = color
                 mask |= m
             rgb[mask] = 0.55 * rgb[mask] + 0.45 * tint[mask]

@@ -39,6 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from afford.exceptions import InvalidParameterError
+from afford.features import patch_grid
 from afford.learn.online import UNKNOWN
 from afford.online._geometry import as_pose3, as_pose6, as_xy
 from afford.online.follower import PurePursuit, StuckRecovery
@@ -124,16 +125,19 @@ class NavigationResult:
 
 def pixel_patch_rows(shape: tuple[int, int], patch_index: NDArray[Any], patch_px: int = PATCH_PX) -> NDArray[np.int64]:
     """Per pixel of an (H, W) frame, the row of its patch in the features (-1: none). Patches
-    are numbered row-major over the ``(H // patch_px, W // patch_px)`` grid."""
+    are numbered row-major over the centred grid of :func:`afford.features.patch_grid` (at
+    192 x 256 the two columns at either side belong to no patch)."""
     h, w = shape
-    rows, cols = h // patch_px, w // patch_px
+    rows, cols, row_offset, col_offset = patch_grid(h, w, patch_px)
     row_of_patch = np.full(rows * cols, -1, dtype=np.int64)
     row_of_patch[np.asarray(patch_index, dtype=np.int64)] = np.arange(len(patch_index))
-    r = np.arange(h) // patch_px
-    c = np.arange(w) // patch_px
-    pid = r[:, None] * cols + c[None, :]
-    inside = (r[:, None] < rows) & (c[None, :] < cols)
-    return np.where(inside, row_of_patch[np.minimum(pid, rows * cols - 1)], -1)
+    r = np.arange(h) - row_offset
+    c = np.arange(w) - col_offset
+    r = np.where((r >= 0) & (r < rows * patch_px), r // patch_px, -1)
+    c = np.where((c >= 0) & (c < cols * patch_px), c // patch_px, -1)
+    inside = (r[:, None] >= 0) & (c[None, :] >= 0)
+    pid = np.where(inside, r[:, None] * cols + c[None, :], 0)
+    return np.where(inside, row_of_patch[pid], -1)
 
 
 def _patch_truth(truth_class: NDArray[Any], pixel_rows: NDArray[np.int64], n: int) -> NDArray[np.int64]:
