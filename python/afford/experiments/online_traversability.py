@@ -32,7 +32,7 @@ from afford.exceptions import InvalidParameterError
 from afford.experiments._common import versions, write_json
 from afford.learn import OnlineTraversability
 from afford.online._geometry import as_pose3, as_xy
-from afford.online.maps import CostConfig
+from afford.online.maps import CostConfig, WorldGrid
 from afford.online.navigation import MODES, NavigationResult, PatchFeatures, run_navigation
 
 __all__ = [
@@ -62,19 +62,26 @@ TRAVERSABLE_TRUTH = (0, 1)
 """Camera truth classes that are traversable (ground, tall grass); 2 dense grass, 3 log and
 4 tree are not; 5 (sky) and -1 (none) are left out. Evaluation only."""
 
+
+def truth_traversable(truth: NDArray[np.int64]) -> tuple[NDArray[np.bool_], NDArray[np.bool_]]:
+    """``(known, traversable)`` of patch truth tags: ``known`` for ground, grass, log and tree
+    (not sky, not untagged), ``traversable`` for ground and tall grass. Evaluation only."""
+    t = np.asarray(truth)
+    return np.isin(t, (0, 1, 2, 3, 4)), np.isin(t, TRAVERSABLE_TRUTH)
+
 WorldFactory = Callable[[str, int], Any]
 CameraFactory = Callable[[int], Any]
 TerrainFactory = Callable[[dict[str, Any]], Any]
 
 
 def _default_world(scenario: str, seed: int) -> Any:
-    from afford.sim import OutdoorWorld  # type: ignore[attr-defined, unused-ignore]  # the simulator branch
+    from afford.sim import OutdoorWorld
 
     return OutdoorWorld(scenario=scenario, seed=seed)
 
 
 def _default_camera(seed: int) -> Any:
-    from afford.camera import StereoCamera  # type: ignore[import-not-found, attr-defined, unused-ignore]  # the camera branch
+    from afford.camera import StereoCamera
 
     return StereoCamera(seed=seed)
 
@@ -116,8 +123,8 @@ def roc_evaluation(
     order = np.random.default_rng(seed).permutation(train[0].shape[0])
     x_train, y_train = train
     x_test, y_test, truth_test = test
-    keep = np.isin(truth_test, (0, 1, 2, 3, 4))
-    truth_y = np.isin(truth_test[keep], TRAVERSABLE_TRUTH)
+    keep, traversable = truth_traversable(truth_test)
+    truth_y = traversable[keep]
     curves: list[dict[str, Any]] = []
     curves_truth: list[dict[str, Any]] = []
     clusters: list[dict[str, Any]] = []
@@ -165,9 +172,6 @@ def _stack(results: Sequence[NavigationResult]) -> tuple[NDArray[np.float32], ND
     )
 
 
-SURFACE_NAMES = ("ground", "tall_grass", "dense_grass")
-
-
 def what_stopped_the_robot(event: dict[str, Any], terrain: dict[str, Any], *, reach_m: float = 0.6) -> str:
     """Evaluation only: what the robot met at an interaction -- the surface class just ahead of
     its front if that is grass, else the kind of the nearest log or tree within ``reach_m`` of
@@ -175,11 +179,12 @@ def what_stopped_the_robot(event: dict[str, Any], terrain: dict[str, Any], *, re
     ahead = 0.55  # half the 0.9 m body plus a cell
     x = event["x_m"] + ahead * np.cos(event.get("yaw_rad", 0.0))
     y = event["y_m"] + ahead * np.sin(event.get("yaw_rad", 0.0))
-    origin, cell = terrain["origin_m"], float(terrain["cell_m"])
-    surface = np.asarray(terrain["surface"])
-    ix, iy = int(np.floor((x - origin[0]) / cell)), int(np.floor((y - origin[1]) / cell))
-    if 0 <= iy < surface.shape[0] and 0 <= ix < surface.shape[1] and surface[iy, ix] != 0:
-        return SURFACE_NAMES[int(surface[iy, ix])]
+    from afford.sim import SURFACE_CLASSES
+
+    ix, iy, inside = WorldGrid.of_terrain(terrain).cell_of((x, y))
+    code = int(np.asarray(terrain["surface"])[iy, ix]) if inside else 0
+    if code != 0:
+        return str(SURFACE_CLASSES[code])
     best, kind = reach_m, "unknown"
     for o in terrain["obstacles"]:
         if o["kind"] == "log":  # distance to the axis segment
@@ -195,8 +200,8 @@ def what_stopped_the_robot(event: dict[str, Any], terrain: dict[str, Any], *, re
 
 
 def _label_agreement(y: NDArray[np.bool_], truth: NDArray[np.int64]) -> dict[str, Any]:
-    keep = np.isin(truth, (0, 1, 2, 3, 4))
-    t = np.isin(truth[keep], TRAVERSABLE_TRUTH)
+    keep, traversable = truth_traversable(truth)
+    t = traversable[keep]
     e = y[keep]
     return {
         "n": int(keep.sum()),
@@ -212,8 +217,8 @@ def filter_label_noise(
     """The patches whose experience label agrees with what they show: the paper's "manually
     filtered" example set (section IV-B), with the camera's truth class standing in for the
     person who looked at each patch. Labels stay the robot's own; filtering only drops rows."""
-    keep = np.isin(truth, (0, 1, 2, 3, 4))
-    keep &= y == np.isin(truth, TRAVERSABLE_TRUTH)
+    known, traversable = truth_traversable(truth)
+    keep = known & (y == traversable)
     return x[keep], y[keep], truth[keep]
 
 

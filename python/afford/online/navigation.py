@@ -164,11 +164,12 @@ def _reregister(points_m: NDArray[Any], true_pose6: NDArray[np.float64], localiz
     return out
 
 
-def _fields(frame: Any) -> dict[str, Any]:
-    """A frame's arrays by name, for an :class:`afford.camera.CameraFrame` or a mapping."""
-    if dataclasses.is_dataclass(frame) and not isinstance(frame, type):
-        return {f.name: getattr(frame, f.name) for f in dataclasses.fields(frame)}
-    return dict(frame)
+def _fields(record: Any) -> dict[str, Any]:
+    """A record's fields by name, for a dataclass (:class:`afford.camera.CameraFrame`,
+    :class:`afford.sim.OutdoorStepReport`) or a mapping (the test fakes)."""
+    if dataclasses.is_dataclass(record) and not isinstance(record, type):
+        return {f.name: getattr(record, f.name) for f in dataclasses.fields(record)}
+    return dict(record)
 
 
 def _with_points(frame: Any, points_m: NDArray[np.float32]) -> Any:
@@ -186,14 +187,14 @@ def _is_fitted(classifier: Any) -> bool:
 
 
 def _default_patch_features() -> PatchFeatures:
-    from afford.camera import patch_features_of  # type: ignore[import-not-found, attr-defined, unused-ignore]  # the camera branch
+    from afford.camera import patch_features_of
 
     fn: PatchFeatures = patch_features_of
     return fn
 
 
 def _default_terrain(arrays: dict[str, Any]) -> Any:
-    from afford.camera import Terrain  # type: ignore[import-not-found, attr-defined, unused-ignore]  # the camera branch
+    from afford.camera import Terrain
 
     keys = ("origin_m", "cell_m", "heights_m", "surface", "obstacles", "texture_seed")
     return Terrain(**{k: arrays[k] for k in keys})
@@ -333,9 +334,7 @@ def run_navigation(
             else:
                 command = follower.command(plan.waypoints_xy_m, localized)
         v, omega = command
-        report = world.step(float(v), float(omega), float(frame_period_s))
-        if dataclasses.is_dataclass(report) and not isinstance(report, type):
-            report = dataclasses.asdict(report)  # afford.sim.OutdoorStepReport
+        report = _fields(world.step(float(v), float(omega), float(frame_period_s)))  # an OutdoorStepReport
         frames += 1
         sim_time = float(report.get("sim_time_s", sim_time + frame_period_s))
         localized = as_pose3(report["localized_pose"], "report['localized_pose']")
