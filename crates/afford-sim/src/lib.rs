@@ -10,6 +10,7 @@
 
 pub mod error;
 pub mod outdoor;
+mod rapier;
 pub mod traversability;
 
 pub use error::SimError;

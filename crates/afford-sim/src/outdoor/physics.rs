@@ -4,6 +4,8 @@
 use afford_core::terrain::{ObstacleKind, SurfaceClass, Terrain};
 use rapier3d::prelude::*;
 
+use crate::rapier::RapierSets;
+
 use super::calibration::{
     BUMPER_FACE_TOLERANCE_M, CONTACT_DISTANCE_M, DENSE_GRASS_DRAG_N_S_M, DENSE_GRASS_RESISTANCE_N, DT_S,
     FOOTPRINT_SAMPLES, FRICTION, GRAVITY_M_S2, MAX_DRIVE_FORCE_N, MAX_YAW_TORQUE_NM, OBSTACLE_SINK_M, ROBOT_MASS_KG,
@@ -22,15 +24,7 @@ pub(crate) struct StepOutcome {
 
 /// Everything Rapier needs between steps, plus the workspaces of the pipeline.
 pub(crate) struct PhysicsState {
-    params: IntegrationParameters,
-    islands: IslandManager,
-    broad_phase: BroadPhaseBvh,
-    narrow_phase: NarrowPhase,
-    bodies: RigidBodySet,
-    colliders: ColliderSet,
-    impulse_joints: ImpulseJointSet,
-    multibody_joints: MultibodyJointSet,
-    soft_bodies: SoftBodySet,
+    sets: RapierSets,
     pipeline: PhysicsPipeline,
     ccd: CCDSolver,
     robot: RigidBodyHandle,
@@ -49,11 +43,6 @@ impl PhysicsState {
     /// The terrain's ground and obstacles and the robot at `start = (x, y, yaw)`, resting on
     /// the ground.
     pub(crate) fn new(terrain: &Terrain, start: (f64, f64, f64)) -> Self {
-        let params = IntegrationParameters {
-            dt: DT_S,
-            num_solver_iterations: SOLVER_ITERATIONS,
-            ..IntegrationParameters::default()
-        };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
 
@@ -124,15 +113,7 @@ impl PhysicsState {
         );
 
         PhysicsState {
-            params,
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies,
-            colliders,
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
+            sets: RapierSets::new(DT_S, SOLVER_ITERATIONS, bodies, colliders),
             pipeline: PhysicsPipeline::new(),
             ccd: CCDSolver::new(),
             robot,
@@ -144,7 +125,7 @@ impl PhysicsState {
     /// The robot's pose `[x, y, z, yaw, pitch, roll]` (m, rad; Z-Y-X Euler angles, pitch
     /// positive nose down, roll positive left side up).
     pub(crate) fn pose6(&self) -> [f64; 6] {
-        let body = &self.bodies[self.robot];
+        let body = &self.sets.bodies[self.robot];
         let t = body.translation();
         let r = body.rotation();
         let (fwd, left, up) = (r * Vector::X, r * Vector::Y, r * Vector::Z);
@@ -183,7 +164,7 @@ impl PhysicsState {
         let mass = ROBOT_MASS_KG;
         let [lx, ly, _] = ROBOT_SIZE_M.map(|v| v as f32);
         let yaw_inertia = mass * (lx * lx + ly * ly) / 12.0;
-        let body = &mut self.bodies[self.robot];
+        let body = &mut self.sets.bodies[self.robot];
         let rotation = *body.rotation();
         let (fwd, up) = (rotation * Vector::X, rotation * Vector::Z);
         // The velocity in the body's ground plane (perpendicular to its up axis).
@@ -206,21 +187,7 @@ impl PhysicsState {
         let torque = (yaw_inertia * (yaw_rate_rad_s - yaw_rate) / YAW_TIME_CONSTANT_S)
             .clamp(-MAX_YAW_TORQUE_NM, MAX_YAW_TORQUE_NM);
         body.apply_torque_impulse(up * (torque * DT_S), true);
-        self.pipeline.step(
-            Vector::new(0.0, 0.0, -GRAVITY_M_S2),
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            &mut self.ccd,
-            &(),
-            &(),
-        );
+        self.sets.step(GRAVITY_M_S2, &mut self.pipeline, &mut self.ccd);
         StepOutcome { saturated, bumper: self.front_contact() }
     }
 
@@ -229,7 +196,7 @@ impl PhysicsState {
     fn front_contact(&self) -> bool {
         let front = 0.5 * ROBOT_SIZE_M[0] - BUMPER_FACE_TOLERANCE_M;
         let robot = self.robot_collider;
-        self.narrow_phase.contact_pairs_with(robot).any(|pair| {
+        self.sets.narrow_phase.contact_pairs_with(robot).any(|pair| {
             let robot_is_first = pair.collider1 == robot;
             let other = if robot_is_first { pair.collider2 } else { pair.collider1 };
             self.obstacle_colliders.contains(&other)

@@ -4,6 +4,8 @@
 use afford_core::scene::{SceneObject, Shape};
 use rapier3d::prelude::*;
 
+use crate::rapier::RapierSets;
+
 use super::calibration::{
     DRIVE_TIME_CONSTANT_S, DT_S, FRICTION, GRAVITY_M_S2, MAX_DRIVE_FORCE_N, MAX_YAW_TORQUE_NM, OBJECT_DENSITY_KG_M3,
     ROBOT_MASS_KG, ROBOT_SIZE_M, SOLVER_ITERATIONS,
@@ -13,15 +15,7 @@ use super::calibration::{
 /// clone gets fresh ones and continues bit for bit like the original.
 #[derive(Clone)]
 pub(crate) struct PhysicsState {
-    pub(crate) params: IntegrationParameters,
-    pub(crate) islands: IslandManager,
-    pub(crate) broad_phase: BroadPhaseBvh,
-    pub(crate) narrow_phase: NarrowPhase,
-    pub(crate) bodies: RigidBodySet,
-    pub(crate) colliders: ColliderSet,
-    pub(crate) impulse_joints: ImpulseJointSet,
-    pub(crate) multibody_joints: MultibodyJointSet,
-    pub(crate) soft_bodies: SoftBodySet,
+    pub(crate) sets: RapierSets,
     pub(crate) robot: RigidBodyHandle,
     pub(crate) objects: Vec<RigidBodyHandle>,
 }
@@ -52,11 +46,6 @@ fn object_collider(shape: &Shape) -> ColliderBuilder {
 impl PhysicsState {
     /// Ground, the robot at `robot_pose = (x, y, yaw)` and the objects at rest.
     pub(crate) fn new(objects: &[SceneObject], robot_pose: (f64, f64, f64)) -> Self {
-        let params = IntegrationParameters {
-            dt: DT_S,
-            num_solver_iterations: SOLVER_ITERATIONS,
-            ..IntegrationParameters::default()
-        };
         let mut bodies = RigidBodySet::new();
         let mut colliders = ColliderSet::new();
 
@@ -105,24 +94,12 @@ impl PhysicsState {
             })
             .collect();
 
-        PhysicsState {
-            params,
-            islands: IslandManager::new(),
-            broad_phase: BroadPhaseBvh::new(),
-            narrow_phase: NarrowPhase::new(),
-            bodies,
-            colliders,
-            impulse_joints: ImpulseJointSet::new(),
-            multibody_joints: MultibodyJointSet::new(),
-            soft_bodies: SoftBodySet::new(),
-            robot,
-            objects,
-        }
+        PhysicsState { sets: RapierSets::new(DT_S, SOLVER_ITERATIONS, bodies, colliders), robot, objects }
     }
 
     /// The robot's planar pose `(x, y, yaw)`.
     pub(crate) fn robot_pose(&self) -> (f64, f64, f64) {
-        let body = &self.bodies[self.robot];
+        let body = &self.sets.bodies[self.robot];
         let t = body.translation();
         let heading = body.rotation() * Vector::X;
         (f64::from(t.x), f64::from(t.y), f64::from(heading.y.atan2(heading.x)))
@@ -140,7 +117,7 @@ impl PhysicsState {
         let mass = ROBOT_MASS_KG;
         let [lx, ly, _] = ROBOT_SIZE_M.map(|v| v as f32);
         let yaw_inertia = mass * (lx * lx + ly * ly) / 12.0;
-        let body = &mut self.bodies[self.robot];
+        let body = &mut self.sets.bodies[self.robot];
         let heading = body.rotation() * Vector::X;
         let planar_heading = Vector::new(heading.x, heading.y, 0.0).normalize_or_zero();
         let v = body.linvel();
@@ -150,20 +127,6 @@ impl PhysicsState {
             .clamp(-MAX_YAW_TORQUE_NM, MAX_YAW_TORQUE_NM);
         body.apply_impulse(force * DT_S, true);
         body.apply_torque_impulse(Vector::new(0.0, 0.0, torque * DT_S), true);
-        pipeline.step(
-            Vector::new(0.0, 0.0, -GRAVITY_M_S2),
-            &self.params,
-            &mut self.islands,
-            &mut self.broad_phase,
-            &mut self.narrow_phase,
-            &mut self.bodies,
-            &mut self.colliders,
-            &mut self.impulse_joints,
-            &mut self.multibody_joints,
-            &mut self.soft_bodies,
-            ccd,
-            &(),
-            &(),
-        );
+        self.sets.step(GRAVITY_M_S2, pipeline, ccd);
     }
 }

@@ -74,7 +74,7 @@ impl TraversabilityWorld {
             .iter()
             .zip(&self.state.objects)
             .map(|(object, &handle)| {
-                let body = &self.state.bodies[handle];
+                let body = &self.state.sets.bodies[handle];
                 let t = body.translation();
                 let axis = match object.shape {
                     Shape::Cylinder { lying: true, .. } => body.rotation() * Vector::Y,
@@ -139,18 +139,18 @@ impl TraversabilityWorld {
     fn simulate(&mut self, index: usize) -> (f64, Vec<usize>, RobotPose) {
         let action = ACTIONS[index];
         let start = self.state.robot_pose();
-        let robot_collider = self.state.bodies[self.state.robot].colliders()[0];
+        let robot_collider = self.state.sets.bodies[self.state.robot].colliders()[0];
         let mut touched = BTreeSet::new();
         // A fresh pipeline and CCD solver per action: they are workspaces, not state.
         let (mut pipeline, mut ccd) = (PhysicsPipeline::new(), CCDSolver::new());
         for _ in 0..action_steps() {
             self.state.drive_step(&mut pipeline, &mut ccd, ACTION_SPEED_M_S as f32, action.yaw_rate_rad_s() as f32);
-            for pair in self.state.narrow_phase.contact_pairs_with(robot_collider) {
+            for pair in self.state.sets.narrow_phase.contact_pairs_with(robot_collider) {
                 if !pair.has_any_active_contact() {
                     continue;
                 }
                 let other = if pair.collider1 == robot_collider { pair.collider2 } else { pair.collider1 };
-                let parent = self.state.colliders.get(other).and_then(|c| c.parent());
+                let parent = self.state.sets.colliders.get(other).and_then(|c| c.parent());
                 if let Some(i) = parent.and_then(|p| self.state.objects.iter().position(|&h| h == p)) {
                     touched.insert(i);
                 }
