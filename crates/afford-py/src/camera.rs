@@ -149,28 +149,13 @@ impl PyTerrain {
     /// Surface codes, (ny - 1, nx - 1) uint8 (a copy).
     #[getter]
     fn surface<'py>(&self, py: Python<'py>) -> BindResult<Bound<'py, PyArray2<u8>>> {
-        let t = &self.inner;
-        let codes = t.surface.iter().map(|c| SurfaceClass::ALL.iter().position(|a| a == c).unwrap_or(0) as u8);
-        Ok(PyArray1::from_iter(py, codes).reshape([t.ny - 1, t.nx - 1])?)
+        surface_codes(py, &self.inner)
     }
 
     /// The obstacles as dicts (kind, x_m, y_m, yaw_rad, radius_m, length_m).
     #[getter]
     fn obstacles<'py>(&self, py: Python<'py>) -> BindResult<Vec<Bound<'py, PyDict>>> {
-        self.inner
-            .obstacles
-            .iter()
-            .map(|o| {
-                let d = PyDict::new(py);
-                d.set_item("kind", o.kind.name())?;
-                d.set_item("x_m", o.x_m)?;
-                d.set_item("y_m", o.y_m)?;
-                d.set_item("yaw_rad", o.yaw_rad)?;
-                d.set_item("radius_m", o.radius_m)?;
-                d.set_item("length_m", o.length_m)?;
-                Ok(d)
-            })
-            .collect()
+        obstacle_dicts(py, &self.inner)
     }
 
     /// Ground height at `(x, y)` on the triangulated surface the camera sees (m).
@@ -287,6 +272,31 @@ impl PyStereoCamera {
         d.set_item("rotation", PyArray1::from_iter(py, f.rotation.iter().flatten().copied()).reshape([3, 3])?)?;
         Ok(d)
     }
+}
+
+/// A terrain's surface classes as a `(ny - 1, nx - 1)` array of codes in `SurfaceClass::ALL`
+/// order (the Python side's `SURFACE_CLASSES`).
+pub(crate) fn surface_codes<'py>(py: Python<'py>, t: &Terrain) -> BindResult<Bound<'py, PyArray2<u8>>> {
+    let codes = t.surface.iter().map(|c| SurfaceClass::ALL.iter().position(|a| a == c).map_or(u8::MAX, |i| i as u8));
+    Ok(PyArray1::from_iter(py, codes).reshape([t.ny - 1, t.nx - 1])?)
+}
+
+/// A terrain's obstacles as dicts with `kind`, `x_m`, `y_m`, `yaw_rad`, `radius_m`, `length_m`:
+/// the form `Terrain(obstacles=...)` takes back.
+pub(crate) fn obstacle_dicts<'py>(py: Python<'py>, t: &Terrain) -> BindResult<Vec<Bound<'py, PyDict>>> {
+    t.obstacles
+        .iter()
+        .map(|o| {
+            let d = PyDict::new(py);
+            d.set_item("kind", o.kind.name())?;
+            d.set_item("x_m", o.x_m)?;
+            d.set_item("y_m", o.y_m)?;
+            d.set_item("yaw_rad", o.yaw_rad)?;
+            d.set_item("radius_m", o.radius_m)?;
+            d.set_item("length_m", o.length_m)?;
+            Ok(d)
+        })
+        .collect()
 }
 
 /// Registers the classes and the class-name tables.

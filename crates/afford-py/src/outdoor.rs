@@ -4,8 +4,9 @@ use afford_core::terrain::SurfaceClass;
 use afford_sim::outdoor::{OutdoorWorld, Pose6, ScenarioKind, StepReport};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
-use pyo3::types::{PyDict, PyList};
+use pyo3::types::PyDict;
 
+use crate::camera::{obstacle_dicts, surface_codes};
 use crate::errors::BindResult;
 use crate::threads::detached;
 
@@ -109,24 +110,8 @@ impl PyOutdoorWorld {
         d.set_item("origin_m", (t.origin_m[0], t.origin_m[1]))?;
         d.set_item("cell_m", t.cell_m)?;
         d.set_item("heights_m", PyArray1::from_slice(py, &t.heights_m).reshape([t.ny, t.nx])?)?;
-        let codes: Vec<u8> = t
-            .surface
-            .iter()
-            .map(|s| SurfaceClass::ALL.iter().position(|c| c == s).map_or(u8::MAX, |i| i as u8))
-            .collect();
-        d.set_item("surface", PyArray1::from_vec(py, codes).reshape([t.ny - 1, t.nx - 1])?)?;
-        let obstacles = PyList::empty(py);
-        for o in &t.obstacles {
-            let od = PyDict::new(py);
-            od.set_item("kind", o.kind.name())?;
-            od.set_item("x_m", o.x_m)?;
-            od.set_item("y_m", o.y_m)?;
-            od.set_item("yaw_rad", o.yaw_rad)?;
-            od.set_item("radius_m", o.radius_m)?;
-            od.set_item("length_m", o.length_m)?;
-            obstacles.append(od)?;
-        }
-        d.set_item("obstacles", obstacles)?;
+        d.set_item("surface", surface_codes(py, t)?)?;
+        d.set_item("obstacles", obstacle_dicts(py, t)?)?;
         d.set_item("texture_seed", t.texture_seed)?;
         Ok(d)
     }
