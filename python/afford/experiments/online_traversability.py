@@ -539,7 +539,11 @@ def render_markdown(report: dict[str, Any]) -> str:
             continue
         frac = sum(r["reached"] for r in runs) / len(runs)
         if (op == ">=" and frac < bound) or (op == "<=" and frac > bound):
-            notes.append(f"- {scenario} {mode}: reached in {frac:.0%} of runs, target {op} {bound:.0%}.")
+            missed = "; ".join(
+                f"seed {r['seed']}: {r['reason']} at {r['sim_time_s']:.0f} s, {r['final_goal_distance_m']:.1f} m from the goal"
+                for r in runs if not r["reached"]
+            )
+            notes.append(f"- {scenario} {mode}: reached in {frac:.0%} of runs, target {op} {bound:.0%}" + (f" ({missed})." if missed else "."))
     learning_obstacles = nav.get("obstacles", {}).get("learning", [])
     repeated = [r.get("repeat_interactions", 0) for r in learning_obstacles]
     if any(repeated):
