@@ -44,7 +44,7 @@ test-python: setup
 stubtest: setup
 	$(VPY) -m mypy.stubtest afford._core --allowlist .mypy-stubtest-allowlist
 
-# mypy over python/afford (config in pyproject.toml); not part of `make test` yet.
+# mypy over python/afford (config in pyproject.toml).
 typecheck: setup
 	$(VPY) -m mypy
 

@@ -82,3 +82,21 @@ def test_bad_input_names_the_culprit() -> None:
         TraversabilityWorld.random(0, kinds=["cone"])
     with pytest.raises(afford.InvalidParameterError, match="x"):
         TraversabilityWorld(objects=[afford.Sphere(radius=0.2, x=float("nan"), y=0.0)])
+
+
+def test_place_robot_moves_only_the_robot_and_refuses_overlaps() -> None:
+    world = TraversabilityWorld(objects=[afford.Box(size=(0.4, 0.4, 0.4), x=0.0, y=2.0)])
+    world.place_robot(0.0, 1.35, math.pi / 2)  # facing the box, 0.225 m from it
+    assert world.robot_pose == pytest.approx((0.0, 1.35, math.pi / 2), abs=1e-6)
+    blocked = world.try_action("forward")
+    assert not blocked.success and blocked.contacts == (0,)
+    world.place_robot(0.0, 1.35, -math.pi / 2)
+    assert world.try_action("forward").success
+    assert world.current_objects()[0].y == pytest.approx(2.0, abs=1e-3)
+    with pytest.raises(afford.SceneError, match="objects\\[0\\]"):
+        world.place_robot(0.0, 1.9, 0.0)
+    with pytest.raises(afford.InvalidParameterError, match="yaw"):
+        world.place_robot(0.0, 0.0, float("inf"))
+    with pytest.raises(TypeError, match="x"):
+        world.place_robot("0", 0.0, 0.0)  # type: ignore[arg-type]
+    assert world.robot_pose == pytest.approx((0.0, 1.35, -math.pi / 2), abs=1e-6)

@@ -29,6 +29,7 @@ __all__ = [
     "TRAVERSABILITY_ACTIONS",
     "TRAVERSABILITY_EPISODE_DEFAULTS",
     "TRAVERSABILITY_OBJECT_KINDS",
+    "TRAVERSABILITY_SUCCESS_FRACTION",
     "Terrain",
     "TraversabilityWorld",
     "collect_traversability",
@@ -178,6 +179,7 @@ def feature_names() -> list[str]: ...
 
 TRAVERSABILITY_ACTIONS: Final[list[str]]
 TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
+TRAVERSABILITY_SUCCESS_FRACTION: Final[float]
 TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
 
 @final
@@ -188,6 +190,7 @@ class TraversabilityWorld:
     def current_scene(self) -> Scene: ...
     def try_action(self, name: str) -> dict[str, Any]: ...
     def try_all_actions(self) -> list[dict[str, Any]]: ...
+    def place_robot(self, x: float, y: float, yaw: float) -> None: ...
     def step_action(self, name: str) -> dict[str, Any]: ...
 
 OUTDOOR_SCENARIOS: Final[list[str]]

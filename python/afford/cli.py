@@ -9,7 +9,7 @@ Commands
     and ``DIR/report.json``.
 ``afford reproduce traversability --out DIR [--episodes 3000] [--seed 0]``
     Seed 000, section 5.1: dataset, ReliefF + linear SVM per action, report, Figures 1 and 4.
-``afford reproduce wander --model DIR --out DIR2 [--objects 40] [--steps 300] [--seed S]``
+``afford reproduce wander --model DIR --out DIR2 [--objects 40] [--steps 300] [--seed S] [--dead-end relocate|stay]``
     Seed 000, section 5.2: the motivation controller in a cluttered room.
 ``afford reproduce generalization --out DIR``
     Seed 000, section 5.3: Table 1 (novel objects).
@@ -305,6 +305,13 @@ def build_parser() -> argparse.ArgumentParser:
     wander.add_argument("--objects", type=int, default=40, help="objects in the room (default 40)")
     wander.add_argument("--steps", type=_positive_int, default=300, help="controller steps (default 300)")
     wander.add_argument("--seed", type=int, default=0, help="seed of the room and the random actions (default 0)")
+    wander.add_argument(
+        "--dead-end",
+        choices=("relocate", "stay"),
+        default="relocate",
+        help="after a failed action from a state no action can leave: put the robot down at a random free spot "
+        "(relocate, counted in the report) or leave it there (stay) (default relocate)",
+    )
     wander.set_defaults(run=_reproduce_wander)
     gen = experiments.add_parser("generalization", help="seed 000 section 5.3, Table 1: novel objects")
     gen.add_argument("--out", required=True, help="output directory")
@@ -378,12 +385,12 @@ def _reproduce_traversability(args: argparse.Namespace) -> int:
 def _reproduce_wander(args: argparse.Namespace) -> int:
     from afford.experiments.wander import run_wander
 
-    r = run_wander(args.model, args.out, objects=args.objects, steps=args.steps, seed=args.seed)
+    r = run_wander(args.model, args.out, objects=args.objects, steps=args.steps, seed=args.seed, dead_end=args.dead_end)
     print(
         f"{r['steps']} steps: {r['actual_success_rate']:.1%} of executed actions succeeded, {r['stalls']} stalls, "
-        f"{r['random_actions']} random actions, contacts {r['contacts']}"
+        f"{r['random_actions']} random actions, {r['relocations']} relocations after dead ends, contacts {r['contacts']}"
     )
-    print(f"wrote {Path(args.out) / 'wander.json'} and trajectory.png")
+    print(f"wrote {Path(args.out) / 'wander.json'}, report.md and trajectory.png")
     return 0
 
 

@@ -40,17 +40,19 @@ from numpy.typing import NDArray
 
 from afford import _core, _validate
 from afford.scanner import RangeImage, Scanner
-from afford.scene import Scene, SceneObject, _from_native
+from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere, _from_native
 
 __all__ = [
     "ACTIONS",
     "OBJECT_KINDS",
     "OUTDOOR_SCENARIOS",
+    "SUCCESS_FRACTION",
     "SURFACE_CLASSES",
     "ActionOutcome",
     "OutdoorStepReport",
     "OutdoorWorld",
     "TraversabilityWorld",
+    "object_kind",
 ]
 
 ACTIONS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_ACTIONS)
@@ -62,6 +64,22 @@ OBJECT_KINDS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_OBJECT_KINDS)
 results down, never to decide an outcome)."""
 
 
+SUCCESS_FRACTION: float = float(_core.TRAVERSABILITY_SUCCESS_FRACTION)
+"""An action succeeds when the robot achieves at least this fraction of the displacement the
+same action achieves in free space."""
+
+
+def object_kind(obj: SceneObject) -> str:
+    """The :data:`OBJECT_KINDS` name of a scene object (for breaking results down only)."""
+    if isinstance(obj, Box):
+        return "box"
+    if isinstance(obj, Sphere):
+        return "sphere"
+    if isinstance(obj, Cylinder):
+        return "lying_cylinder" if obj.lying else "upright_cylinder"
+    raise TypeError(f"object_kind takes a Box, Sphere or Cylinder, not {type(obj).__name__}")
+
+
 @dataclass(frozen=True, kw_only=True)
 class ActionOutcome:
     """What one action did.
@@ -71,7 +89,7 @@ class ActionOutcome:
     action : str
         The action's name.
     success : bool
-        ``displacement_m >= 0.8 * expected_displacement_m``.
+        ``displacement_m >= SUCCESS_FRACTION * expected_displacement_m`` (0.8).
     displacement_m : float
         Planar distance between the robot's start and end positions (m).
     expected_displacement_m : float
@@ -195,6 +213,19 @@ class TraversabilityWorld:
         """All seven actions from the current state, by name, in :data:`ACTIONS` order."""
         outcomes = [ActionOutcome._from_native(o) for o in self._native.try_all_actions()]
         return {o.action: o for o in outcomes}
+
+    def place_robot(self, x: float, y: float, yaw: float) -> None:
+        """Puts the robot down at rest at ``(x, y, yaw)`` (m, m, rad), every object staying where
+        it is now: an experimenter lifting the robot, e.g. out of a dead end.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            A coordinate is not finite.
+        afford.SceneError
+            The robot's body would overlap an object there.
+        """
+        self._native.place_robot(_real("x", x), _real("y", y), _real("yaw", yaw))
 
     def step_action(self, name: str) -> ActionOutcome:
         """Executes action ``name`` and moves the world on (for controllers)."""

@@ -109,7 +109,7 @@ def save_trajectory_png(
     objects_start: Sequence[Any],
     objects_end: Sequence[Any],
     kinds: Sequence[str],
-    path_xy: ArrayLike,
+    paths_xy: Sequence[ArrayLike],
     events: Sequence[Mapping[str, Any]],
     path: str | os.PathLike[str],
     *,
@@ -119,19 +119,21 @@ def save_trajectory_png(
     """Figure 5 of seed 000: the room from above, objects by kind (start: filled, end: outline),
     the robot's path, and markers where an executed action touched an object (drove over or
     pushed: circle) or failed (stalled: cross) and where no action was predicted afforded
-    (random action: square)."""
+    (random action: square). ``paths_xy`` holds one path per stretch the robot drove; a
+    stretch after the first begins where the robot was put down after a dead end (triangle)."""
     plt = _pyplot()
     from matplotlib.lines import Line2D
     from matplotlib.patches import Rectangle
 
-    fig, ax = plt.subplots(figsize=(8, 8), dpi=100)
+    fig, ax = plt.subplots(figsize=(10.5, 8), dpi=100)
     for obj, kind in zip(objects_start, kinds):
         _draw_object(ax, obj, kind, alpha=0.55, lw=0)
     for obj, kind in zip(objects_end, kinds):
         _draw_object(ax, obj, kind, fill=False, lw=0.8)
-    xy = np.asarray(path_xy, dtype=np.float64).reshape(-1, 2)
-    ax.plot(xy[:, 0], xy[:, 1], "-", color="tab:blue", lw=1.2, label="path")
-    ax.plot(xy[:1, 0], xy[:1, 1], "o", color="tab:blue", ms=8, label="start")
+    for i, stretch in enumerate(paths_xy):
+        xy = np.asarray(stretch, dtype=np.float64).reshape(-1, 2)
+        ax.plot(xy[:, 0], xy[:, 1], "-", color="tab:blue", lw=1.2)
+        ax.plot(xy[:1, 0], xy[:1, 1], "o" if i == 0 else "^", color="tab:blue", ms=8 if i == 0 else 6)
     for e in events:
         x, y = e["pose"][0], e["pose"][1]
         if e.get("random"):
@@ -143,11 +145,13 @@ def save_trajectory_png(
     handles = [Line2D([], [], marker="s", ls="", color=c, label=k.replace("_", " ")) for k, c in KIND_COLORS.items()]
     handles += [
         Line2D([], [], color="tab:blue", label="path"),
+        Line2D([], [], marker="o", ls="", color="tab:blue", label="start"),
+        Line2D([], [], marker="^", ls="", color="tab:blue", label="put down after a dead end"),
         Line2D([], [], marker="o", ls="", mfc="none", mec="tab:cyan", label="succeeded with contact (over / pushed)"),
         Line2D([], [], marker="x", ls="", color="black", label="failed (stalled)"),
         Line2D([], [], marker="s", ls="", mfc="none", mec="black", label="random action (none predicted)"),
     ]
-    ax.legend(handles=handles, loc="upper right", fontsize=7)
+    ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
     if room_half_m is not None:
         ax.add_patch(Rectangle((-room_half_m, -room_half_m), 2 * room_half_m, 2 * room_half_m, fill=False, lw=1.5, color="black"))
         ax.set_xlim(-room_half_m - 0.5, room_half_m + 0.5)

@@ -5,7 +5,10 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
+
+import afford
 
 from afford.cli import main
 from afford.sim import ACTIONS
@@ -42,6 +45,38 @@ def test_traversability_report(traversability: Path) -> None:
     assert "93.0-95.1 %" in md and "## Targets" in md
 
 
+def test_traversability_error_analysis(traversability: Path) -> None:
+    report = json.loads((traversability / "report.json").read_text())
+    errors = report["error_analysis"]
+    for name, a in report["actions"].items():
+        e = errors["by_contact"]["actions"][name]
+        groups = e["by_contact"]
+        assert sum(g["episodes"] for g in groups.values()) == report["episodes"]["test"]
+        assert sum(g["errors"] for g in groups.values()) == e["errors"] == round((1 - a["accuracy"]) * report["episodes"]["test"])
+        assert e["near_threshold"]["errors"] <= min(e["errors"], e["near_threshold"]["episodes"])
+        assert all(g["successes"] <= g["episodes"] for g in groups.values())
+        k = errors["kernel_svm_accuracy"][name]
+        assert k is None or 0.0 <= k <= 1.0
+    sens = errors["label_sensitivity"]
+    assert sens["episodes"] + sens["skipped_overlapping"] == report["episodes"]["test"]
+    assert set(sens["flip_rate"]) == set(ACTIONS)
+    assert "## Where the errors are" in (traversability / "report.md").read_text()
+
+
+def test_label_sensitivity_is_zero_without_a_nudge_and_sees_a_large_one() -> None:
+    from afford.experiments.traversability_errors import label_sensitivity
+    from afford.sim import TraversabilityWorld
+
+    worlds = [TraversabilityWorld.random(4, episode_id=i) for i in range(12)]
+    scenes = [afford.Scene(objects=w.objects) for w in worlds]
+    labels = np.array([[o.success for o in w.try_all_actions().values()] for w in worlds])
+    still = label_sensitivity(scenes, labels, range(12), seed=4, position_sd_m=0.0, yaw_sd_rad=0.0)
+    assert still["episodes"] == 12 and all(r == 0.0 for r in still["flip_rate"].values())
+    shaken = label_sensitivity(scenes, labels, range(12), seed=4, position_sd_m=0.1, yaw_sd_rad=0.5)
+    assert shaken["episodes"] + shaken["skipped_overlapping"] == 12
+    assert max(shaken["flip_rate"].values()) > 0.0
+
+
 def test_traversability_reuses_its_dataset(traversability: Path) -> None:
     manifest = (traversability / "dataset" / "manifest.jsonl").read_text()
     assert main(["reproduce", "traversability", "--out", str(traversability), "--episodes", "120", "--seed", "3"]) == 0
@@ -59,6 +94,28 @@ def test_wander(traversability: Path, tmp_path: Path) -> None:
     assert set(w["contacts"]) >= {"box", "sphere", "upright_cylinder", "lying_cylinder"}
     assert 0 <= w["stalls"] <= 8 and 0 <= w["random_actions"] <= 8
     assert (out / "trajectory.png").read_bytes()[:8] == PNG
+    assert "## Target" in (out / "report.md").read_text()
+    # The evaluation's copy-of-the-world outcome is the executed one (the world is deterministic).
+    assert all(e["success"] == e["afforded"][e["action"]] for e in w["events"])
+    assert w["dead_end_policy"] == "relocate" and w["relocations"] == len(w["relocation_steps"]) <= w["dead_end_steps"]
+    assert set(w["classifier_accuracy"]) == set(ACTIONS)
+
+
+def test_wander_dead_end_policies(traversability: Path, tmp_path: Path) -> None:
+    """A tight room traps the robot: staying there fails every later step, relocating does not."""
+    from afford.experiments.wander import run_wander
+
+    common = dict(objects=6, steps=25, seed=2, room_half_m=1.6, progress=False)
+    stay = run_wander(traversability, tmp_path / "stay", dead_end="stay", **common)
+    moved = run_wander(traversability, tmp_path / "moved", dead_end="relocate", **common)
+    assert stay["dead_end_steps"] > 0 and stay["relocations"] == 0
+    first = stay["first_dead_end_step"]
+    assert not any(e["success"] for e in stay["events"][first:])
+    assert moved["relocations"] > 0
+    after = [e for e in moved["events"] if e["step"] - 1 in moved["relocation_steps"]]
+    assert after and all(any(e["afforded"].values()) for e in after)
+    with pytest.raises(afford.InvalidParameterError, match="dead_end"):
+        run_wander(traversability, tmp_path / "bad", dead_end="teleport", **common)
 
 
 def test_apertures(traversability: Path, tmp_path: Path) -> None:

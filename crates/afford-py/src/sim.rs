@@ -1,6 +1,6 @@
 //! `afford._core.TraversabilityWorld` and batch episode collection (afford-sim).
 
-use afford_core::scanner::{Scanner, ScannerConfig};
+use afford_core::scanner::{RobotPose, Scanner, ScannerConfig};
 use afford_core::scene::Scene;
 use afford_sim::traversability::{
     collect_episodes, episode_rng, random_objects, ActionOutcome, EpisodeConfig, ObjectKind, TraversabilityWorld,
@@ -69,6 +69,11 @@ impl PyTraversabilityWorld {
     }
 
     /// Executes one action and moves the world on.
+    /// Puts the robot down at rest at `(x, y, yaw)`; the objects stay where they are.
+    fn place_robot(&mut self, x: f64, y: f64, yaw: f64) -> BindResult<()> {
+        Ok(self.inner.place_robot(RobotPose::new(x, y, yaw))?)
+    }
+
     fn step_action<'py>(&mut self, py: Python<'py>, name: &str) -> BindResult<Bound<'py, PyDict>> {
         let world = &mut self.inner;
         let outcome = py.detach(|| world.step_action(name))?;
@@ -174,6 +179,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(collect_traversability, m)?)?;
     m.add("TRAVERSABILITY_ACTIONS", ACTIONS.iter().map(|a| a.name).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_OBJECT_KINDS", ObjectKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
+    m.add("TRAVERSABILITY_SUCCESS_FRACTION", afford_sim::traversability::calibration::SUCCESS_FRACTION)?;
     let defaults = EpisodeConfig::default();
     let d = PyDict::new(m.py());
     d.set_item("n_objects", defaults.n_objects)?;

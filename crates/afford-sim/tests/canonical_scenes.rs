@@ -108,3 +108,23 @@ fn outcomes_have_plausible_displacements() {
     // The box's near face is 0.225 m ahead of the robot's front: it drives there and stalls.
     assert!((blocked.displacement_m - 0.225).abs() < 0.03, "blocked robot moved {blocked:?}");
 }
+
+#[test]
+fn a_robot_placed_in_front_of_a_box_is_stopped_by_it_and_one_placed_clear_is_not() {
+    use afford_core::scanner::RobotPose;
+    // A box 2 m to the robot's left; the robot is put down facing it, then facing away.
+    let mut world = TraversabilityWorld::new(vec![boxed([0.4, 0.4, 0.4], 0.0, 2.0, 0.0)]).expect("valid scene");
+    let facing = RobotPose::new(0.0, 1.35, std::f64::consts::FRAC_PI_2);
+    world.place_robot(facing).expect("free pose");
+    let pose = world.robot_pose();
+    assert!((pose.x - facing.x).abs() < 1e-6 && (pose.y - facing.y).abs() < 1e-6 && (pose.yaw - facing.yaw).abs() < 1e-6);
+    let blocked = world.try_action("forward").expect("known action");
+    assert!(!blocked.success && blocked.contacts == vec![0], "{blocked:?}");
+    world.place_robot(RobotPose::new(0.0, 1.35, -std::f64::consts::FRAC_PI_2)).expect("free pose");
+    let clear = world.try_action("forward").expect("known action");
+    assert!(clear.success && clear.contacts.is_empty(), "{clear:?}");
+    // On the box, or nowhere: refused, and the robot stays where it was.
+    assert!(world.place_robot(RobotPose::new(0.0, 1.9, 0.0)).is_err());
+    assert!(world.place_robot(RobotPose::new(f64::NAN, 0.0, 0.0)).unwrap_err().to_string().contains('x'));
+    assert!((world.robot_pose().yaw + std::f64::consts::FRAC_PI_2).abs() < 1e-6);
+}

@@ -19,6 +19,7 @@ from numpy.typing import NDArray
 
 import afford
 from afford.experiments._common import versions, write_json
+from afford.experiments.traversability_errors import CONTACT_GROUPS, errors_by_contact, kernel_svm_accuracy, label_sensitivity
 from afford.learn.protocol import ActionModel, ProtocolConfig, TraversabilityModel, fit_traversability, split_episodes
 
 __all__ = ["PAPER", "group_fractions", "relevance_grid", "relevant_intervals", "run_traversability"]
@@ -162,6 +163,7 @@ def run_traversability(
     workers: int | None = None,
     config: ProtocolConfig = ProtocolConfig(),
     economy_scenes: int = 10,
+    sensitivity_episodes: int = 300,
     progress: bool = True,
 ) -> dict[str, Any]:
     """Runs the experiment and writes its files into ``out``; returns the report."""
@@ -215,6 +217,21 @@ def run_traversability(
     economy = perceptual_economy(model, scenes)
     t_econ = time.perf_counter() - t_econ
 
+    t_errors = time.perf_counter()
+    test_rows = keep[splits.test]
+    n_sensitivity = min(sensitivity_episodes, test_rows.size)
+    errors = {
+        "by_contact": errors_by_contact(dataset, test_rows, model, features[splits.test], labels[splits.test]),
+        "kernel_svm_accuracy": kernel_svm_accuracy(model, features, labels, splits, ACTIONS),
+        "label_sensitivity": label_sensitivity(
+            [afford.Scene.from_json(t) for t in dataset.metadata.take(test_rows[:n_sensitivity]).column("scene_json").to_pylist()],
+            labels[splits.test][:n_sensitivity],
+            episode_ids[splits.test][:n_sensitivity].tolist(),
+            seed=seed,
+        ),
+    }
+    t_errors = time.perf_counter() - t_errors
+
     first_test = int(episode_ids[splits.test][0])
     world = TraversabilityWorld.random(seed, episode_id=first_test)
     save_range_image_png(world.scan(), root / "range_image.png", title=f"range image, episode {first_test} (seed {seed})")
@@ -229,11 +246,13 @@ def run_traversability(
         "episode_ranges": splits.episode_ranges(episode_ids),
         "actions": actions,
         "perceptual_economy": economy,
+        "error_analysis": errors,
         "timings_s": {
             "collect": t_collect,
             "relief": timings["relief"],
             "svm": timings["svm"],
             "economy": t_econ,
+            "error_analysis": t_errors,
             "total": t_total,
         },
         "config": {"protocol": config.to_dict(), "dataset": collect_config.to_toml(), "svm": "StandardScaler + sklearn.svm.SVC(kernel='linear', C=1)"},
@@ -308,7 +327,7 @@ def render_markdown(report: dict[str, Any]) -> str:
         "## Timings",
         "",
         f"collect {t['collect']:.1f} s (0 if the dataset was reused), ReliefF {t['relief']:.1f} s, SVMs {t['svm']:.1f} s, "
-        f"economy {t['economy']:.1f} s, total {t['total']:.1f} s.",
+        f"economy {t['economy']:.1f} s, error analysis {t.get('error_analysis', 0.0):.1f} s, total {t['total']:.1f} s.",
         "",
         "## Targets",
         "",
@@ -327,7 +346,79 @@ def render_markdown(report: dict[str, Any]) -> str:
         notes.append(f"- only {e['test']} test episodes (the paper: 1,000); a small run's numbers are noisy.")
     lines += notes or ["All targets met (accuracy >= 95 %, <= 1.1 % of the features, balanced accuracy >= 0.93, <= 180 s)."]
     lines += [""]
+    if "error_analysis" in report:
+        lines += _render_error_analysis(report)
     return "\n".join(lines)
+
+
+_GROUP_TITLES = {"none": "nothing", "box": "box", "sphere": "sphere", "upright_cylinder": "upright cyl.",
+                 "lying_cylinder": "lying cyl.", "several_kinds": "several kinds"}
+
+
+def _render_error_analysis(report: dict[str, Any]) -> list[str]:
+    errors = report["error_analysis"]
+    by_contact = errors["by_contact"]
+    sens = errors["label_sensitivity"]
+    kernel = errors["kernel_svm_accuracy"]
+    actions = report["actions"]
+    lines = [
+        "## Where the errors are",
+        "",
+        "All on the test episodes. Columns per kind: test error rate among the episodes in which the action touched "
+        "an object of that kind (episodes in brackets); kinds only group the results.",
+        "",
+        "| action | errors | near threshold | " + " | ".join(_GROUP_TITLES[g] for g in CONTACT_GROUPS) + " |",
+        "|---|---|---|" + "---|" * len(CONTACT_GROUPS),
+    ]
+    for name, e in by_contact["actions"].items():
+        cells = []
+        for g in CONTACT_GROUPS:
+            c = e["by_contact"][g]
+            cells.append(f"{_pct(c['errors'] / c['episodes'])} ({c['episodes']})" if c["episodes"] else "-")
+        near = e["near_threshold"]
+        lines.append(f"| {name} | {e['errors']} | {near['errors']} of {near['episodes']} | " + " | ".join(cells) + " |")
+    band = by_contact["near_threshold_band"]
+    lines += [
+        "",
+        f"Near threshold: the displacement fraction is within {band:.1f} of the success fraction "
+        f"({by_contact['success_fraction']:.1f}); such outcomes turn on how hard a pushed object resists.",
+        "",
+        "| action | linear SVM (the protocol) | RBF SVM, same features | outcomes changed by a nudge |",
+        "|---|---|---|---|",
+    ]
+    for name, a in actions.items():
+        k = kernel.get(name)
+        lines.append(f"| {name} | {_pct(a['accuracy'])} | {_pct(k) if k is not None else '-'} | {_pct(sens['flip_rate'][name])} |")
+    flips = list(sens["flip_rate"].values())
+    linear = [a["accuracy"] for a in actions.values()]
+    rbf = [k for k in kernel.values() if k is not None]
+    lines += [
+        "",
+        f"Nudge: {sens['episodes']} test scenes again with every object moved by N(0, {100 * sens['position_sd_m']:.0f} cm) "
+        f"in x and y and turned by N(0, {sens['yaw_sd_deg']:.0f} deg) ({sens['skipped_overlapping']} skipped: every nudge "
+        "drawn made objects overlap). The share of outcomes that change, {_pct(min(flips))}-{_pct(max(flips))}, measures how "
+        "sharply the physics turns on the poses: a perfect learner that knew every pose that well would err on about half "
+        "to all of that share (half where outcomes near a boundary are a coin toss), so the physics alone leaves room for "
+        f"at least {_pct(1 - max(flips))}-{_pct(1 - min(flips))} accuracy.",
+        "",
+    ]
+    if rbf:
+        # Of the gap between the linear SVM and the nudge's limit, how much a kernel closes.
+        gap = (1 - float(np.mean(flips))) - float(np.mean(linear))
+        closed = float(np.mean(rbf)) - float(np.mean(linear))
+        verdict = (
+            "mostly what the selected per-cell distance and normal-histogram features keep of a scene, and only partly the linear model"
+            if closed < 0.5 * gap
+            else "mostly the linear model: a kernel on the same features closes most of it"
+        )
+        lines += [
+            f"The linear SVM reaches {_pct(min(linear))}-{_pct(max(linear))}; an RBF SVM on the same selected features and "
+            f"training rows reaches {_pct(min(rbf))}-{_pct(max(rbf))} (the paper found no gain from other kernels). "
+            f"Of the {100 * gap:.1f} points between the linear SVM's mean and the nudge's limit, the kernel closes "
+            f"{100 * closed:.1f}: the shortfall is {verdict}.",
+            "",
+        ]
+    return lines
 
 
 def main_summary(report: dict[str, Any]) -> str:

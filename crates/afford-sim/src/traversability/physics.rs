@@ -105,6 +105,15 @@ impl PhysicsState {
         (f64::from(t.x), f64::from(t.y), f64::from(heading.y.atan2(heading.x)))
     }
 
+    /// Teleports the robot to `(x, y, yaw)` at rest (its height unchanged).
+    pub(crate) fn place_robot(&mut self, x: f64, y: f64, yaw: f64) {
+        let body = &mut self.sets.bodies[self.robot];
+        let z = body.translation().z;
+        body.set_position(Pose::from_parts(Vector::new(x as f32, y as f32, z), Rotation::from_rotation_z(yaw as f32)), true);
+        body.set_linvel(Vector::ZERO, true);
+        body.set_angvel(Vector::ZERO, true);
+    }
+
     /// One physics step, driving the robot toward `speed_m_s` along its heading and
     /// `yaw_rate_rad_s` about z. `pipeline` and `ccd` are workspaces reused across steps.
     pub(crate) fn drive_step(

@@ -112,6 +112,24 @@ impl TraversabilityWorld {
         (0..ACTIONS.len()).map(|i| self.clone().run(i)).collect()
     }
 
+    /// Puts the robot down at rest at `pose`, leaving every object where it is now: what an
+    /// experimenter does by lifting the robot (the controller is not told).
+    ///
+    /// # Errors
+    /// A non-finite pose, or one where the robot's body would overlap an object as it is now.
+    pub fn place_robot(&mut self, pose: RobotPose) -> Result<(), SimError> {
+        for (name, value) in [("x", pose.x), ("y", pose.y), ("yaw", pose.yaw)] {
+            if !value.is_finite() {
+                return Err(afford_core::CoreError::invalid(name, value, "must be finite").into());
+            }
+        }
+        if let Some(index) = self.current_scene()?.objects().iter().position(|o| overlaps_robot_at(o, pose)) {
+            return Err(SimError::OverlapsRobot { index });
+        }
+        self.state.place_robot(pose.x, pose.y, pose.yaw);
+        Ok(())
+    }
+
     /// Executes action `name` and moves the world on.
     pub fn step_action(&mut self, name: &str) -> Result<ActionOutcome, SimError> {
         let (index, _) = Action::by_name(name)?;
@@ -176,6 +194,14 @@ pub(crate) fn overlaps_robot_at_origin(object: &SceneObject) -> bool {
         query::contact(&robot_pose, &robot_shape, &object.parry_pose(), &*shape, 0.0),
         Ok(Some(contact)) if contact.dist < 0.0
     )
+}
+
+/// Whether `object` interpenetrates the robot's body standing at `pose`.
+pub(crate) fn overlaps_robot_at(object: &SceneObject, pose: RobotPose) -> bool {
+    let (sin, cos) = pose.yaw.sin_cos();
+    let (dx, dy) = (object.x - pose.x, object.y - pose.y);
+    let in_robot_frame = SceneObject::new(object.shape, cos * dx + sin * dy, -sin * dx + cos * dy, object.yaw - pose.yaw);
+    overlaps_robot_at_origin(&in_robot_frame)
 }
 
 /// The displacement action `index` achieves in an empty world, computed once per process.
