@@ -117,7 +117,9 @@ fn a_robot_placed_in_front_of_a_box_is_stopped_by_it_and_one_placed_clear_is_not
     let facing = RobotPose::new(0.0, 1.35, std::f64::consts::FRAC_PI_2);
     world.place_robot(facing).expect("free pose");
     let pose = world.robot_pose();
-    assert!((pose.x - facing.x).abs() < 1e-6 && (pose.y - facing.y).abs() < 1e-6 && (pose.yaw - facing.yaw).abs() < 1e-6);
+    assert!(
+        (pose.x - facing.x).abs() < 1e-6 && (pose.y - facing.y).abs() < 1e-6 && (pose.yaw - facing.yaw).abs() < 1e-6
+    );
     let blocked = world.try_action("forward").expect("known action");
     assert!(!blocked.success && blocked.contacts == vec![0], "{blocked:?}");
     world.place_robot(RobotPose::new(0.0, 1.35, -std::f64::consts::FRAC_PI_2)).expect("free pose");

@@ -109,7 +109,10 @@ impl PhysicsState {
     pub(crate) fn place_robot(&mut self, x: f64, y: f64, yaw: f64) {
         let body = &mut self.sets.bodies[self.robot];
         let z = body.translation().z;
-        body.set_position(Pose::from_parts(Vector::new(x as f32, y as f32, z), Rotation::from_rotation_z(yaw as f32)), true);
+        body.set_position(
+            Pose::from_parts(Vector::new(x as f32, y as f32, z), Rotation::from_rotation_z(yaw as f32)),
+            true,
+        );
         body.set_linvel(Vector::ZERO, true);
         body.set_angvel(Vector::ZERO, true);
     }
