@@ -60,7 +60,8 @@ def test_traversability_error_analysis(traversability: Path) -> None:
     sens = errors["label_sensitivity"]
     assert sens["episodes"] + sens["skipped_overlapping"] == report["episodes"]["test"]
     assert set(sens["flip_rate"]) == set(ACTIONS)
-    assert "## Where the errors are" in (traversability / "report.md").read_text()
+    md = (traversability / "report.md").read_text()
+    assert "## Where the errors are" in md and "{" not in md
 
 
 def test_label_sensitivity_is_zero_without_a_nudge_and_sees_a_large_one() -> None:
@@ -94,7 +95,8 @@ def test_wander(traversability: Path, tmp_path: Path) -> None:
     assert set(w["contacts"]) >= {"box", "sphere", "upright_cylinder", "lying_cylinder"}
     assert 0 <= w["stalls"] <= 8 and 0 <= w["random_actions"] <= 8
     assert (out / "trajectory.png").read_bytes()[:8] == PNG
-    assert "## Target" in (out / "report.md").read_text()
+    wander_md = (out / "report.md").read_text()
+    assert "## Target" in wander_md and "{" not in wander_md
     # The evaluation's copy-of-the-world outcome is the executed one (the world is deterministic).
     assert all(e["success"] == e["afforded"][e["action"]] for e in w["events"])
     assert w["dead_end_policy"] == "relocate" and w["relocations"] == len(w["relocation_steps"]) <= w["dead_end_steps"]

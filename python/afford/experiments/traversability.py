@@ -396,7 +396,7 @@ def _render_error_analysis(report: dict[str, Any]) -> list[str]:
         "",
         f"Nudge: {sens['episodes']} test scenes again with every object moved by N(0, {100 * sens['position_sd_m']:.0f} cm) "
         f"in x and y and turned by N(0, {sens['yaw_sd_deg']:.0f} deg) ({sens['skipped_overlapping']} skipped: every nudge "
-        "drawn made objects overlap). The share of outcomes that change, {_pct(min(flips))}-{_pct(max(flips))}, measures how "
+        f"drawn made objects overlap). The share of outcomes that change, {_pct(min(flips))}-{_pct(max(flips))}, measures how "
         "sharply the physics turns on the poses: a perfect learner that knew every pose that well would err on about half "
         "to all of that share (half where outcomes near a boundary are a coin toss), so the physics alone leaves room for "
         f"at least {_pct(1 - max(flips))}-{_pct(1 - min(flips))} accuracy.",
