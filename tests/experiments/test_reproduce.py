@@ -139,4 +139,23 @@ def test_generalization(tmp_path: Path) -> None:
     kinds = {"box", "sphere", "upright_cylinder", "lying_cylinder"}
     assert all(set(c["accuracy"]) == kinds for c in r["cases"])
     assert r["cases"][0]["accuracy"]["box"] == 1.0 and r["cases"][0]["accuracy"]["sphere"] == 0.0
-    assert "Table 1" in (out / "report.md").read_text()
+    md = (out / "report.md").read_text()
+    assert "Table 1" in md and "{" not in md
+    assert r["cases"][0]["constant_prediction"] is False
+    for c in r["cases"]:
+        for kind, thirds in c["errors_by_height"].items():
+            # The thirds partition the test episodes, and their errors add up to the accuracy.
+            assert sum(t["episodes"] for t in thirds) == r["test_per_kind"]
+            wrong = sum(t["error"] * t["episodes"] for t in thirds)
+            assert abs(wrong - (1 - c["accuracy"][kind]) * r["test_per_kind"]) < 1e-6
+
+
+def test_errors_by_height_splits_in_thirds() -> None:
+    from afford.experiments.generalization import errors_by_height
+
+    heights = np.array([0.1, 0.2, 0.3, 0.4, 0.5, 0.6])
+    wrong = np.array([True, True, False, False, False, True])
+    thirds = errors_by_height(wrong, heights)
+    assert [t["episodes"] for t in thirds] == [2, 2, 2]
+    assert [t["error"] for t in thirds] == [1.0, 0.0, 0.5]
+    assert thirds[0]["height_m"] == [0.1, 0.2]

@@ -80,8 +80,20 @@ def _extent_x(obj: afford.SceneObject) -> float:
     return obj.radius  # type: ignore[union-attr]
 
 
-def front_episodes(kind: str, n: int, seed: int, *, progress: bool = False) -> tuple[NDArray[np.float32], NDArray[np.bool_]]:
-    """Features and forward outcomes of ``n`` single-object episodes of ``kind`` in the path."""
+def object_height_m(obj: afford.SceneObject) -> float:
+    """How tall the object stands on the ground (m)."""
+    if isinstance(obj, afford.Sphere):
+        return 2 * obj.radius
+    if isinstance(obj, afford.Box):
+        return float(obj.size[2])
+    return 2 * obj.radius if obj.lying else obj.length  # type: ignore[union-attr]
+
+
+def front_episodes(
+    kind: str, n: int, seed: int, *, progress: bool = False
+) -> tuple[NDArray[np.float32], NDArray[np.bool_], NDArray[np.float64]]:
+    """Features, forward outcomes and object heights (m) of ``n`` single-object episodes of
+    ``kind`` in the path."""
     from tqdm import tqdm
 
     from afford.sim import TraversabilityWorld
@@ -89,6 +101,7 @@ def front_episodes(kind: str, n: int, seed: int, *, progress: bool = False) -> t
     rng = np.random.default_rng([seed, 5_3, KINDS.index(kind)])
     features = np.empty((n, afford.features.N_FEATURES), dtype=np.float32)
     labels = np.empty(n, dtype=bool)
+    heights = np.empty(n, dtype=np.float64)
     for i in tqdm(range(n), desc=f"episodes {kind}", unit="episode", disable=not progress):
         template = TraversabilityWorld.random(seed, n_objects=1, kinds=[kind], episode_id=i).objects[0]
         gap = float(rng.uniform(0.05, 0.45))
@@ -97,7 +110,21 @@ def front_episodes(kind: str, n: int, seed: int, *, progress: bool = False) -> t
         world = TraversabilityWorld([dataclasses.replace(template, x=x, y=y)], seed=seed)  # type: ignore[type-var]
         features[i] = afford.features.traversability(world.scan())
         labels[i] = world.try_action("forward").success
-    return features, labels
+        heights[i] = object_height_m(template)
+    return features, labels, heights
+
+
+def errors_by_height(wrong: NDArray[np.bool_], heights: NDArray[np.float64]) -> list[dict[str, Any]]:
+    """Error rate in each third of the objects by height (the thirds of this test set)."""
+    edges = np.quantile(heights, [1 / 3, 2 / 3])
+    third = np.digitize(heights, edges)
+    out = []
+    for t in range(3):
+        rows = third == t
+        if rows.any():
+            out.append({"height_m": [float(heights[rows].min()), float(heights[rows].max())], "episodes": int(rows.sum()),
+                        "error": float(np.mean(wrong[rows]))})
+    return out
 
 
 def run_generalization(
@@ -139,11 +166,16 @@ def run_generalization(
             case["n_selected"] = int(model.selected.size)
             case["model"] = f"constant {model.constant}" if model.constant is not None else "ReliefF + linear SVM"
         accuracy = {}
+        by_height = {}
         for kind in KINDS:
             x_test, y_test = data[kind][0][half:], data[kind][1][half:]
             predicted = np.zeros(y_test.size, dtype=bool) if model is None else model.predict(x_test)
             accuracy[kind] = float(np.mean(predicted == y_test))
+            by_height[kind] = errors_by_height(predicted != y_test, data[kind][2][half:])
         case["accuracy"] = accuracy
+        # The one label a model without a decision predicts (None for a learned SVM).
+        case["constant_prediction"] = False if model is None else model.constant
+        case["errors_by_height"] = by_height
         cases.append(case)
     report: dict[str, Any] = {
         "experiment": "generalization",
@@ -151,6 +183,7 @@ def run_generalization(
         "train_per_kind": half,
         "test_per_kind": per_kind - half,
         "test_positive_rate": {k: float(np.mean(data[k][1][half:])) for k in KINDS},
+        "height_range_m": {k: [float(data[k][2].min()), float(data[k][2].max())] for k in KINDS},
         "cases": cases,
         "paper": PAPER_TABLE1,
         "timings_s": {"collect": t_collect, "relief": timings["relief"], "svm": timings["svm"], "total": time.perf_counter() - t0},
@@ -165,6 +198,31 @@ def run_generalization(
 
 def _short(kind: str) -> str:
     return {"box": "box", "sphere": "sphere", "upright_cylinder": "upright cyl.", "lying_cylinder": "lying cyl."}[kind]
+
+
+def _why(case: dict[str, Any], paper: dict[str, Any], kind: str, report: dict[str, Any]) -> str:
+    """The measured reason a case's accuracy on ``kind`` differs from the paper's."""
+    constant = case.get("constant_prediction")
+    if constant is not None:
+        share = report["test_positive_rate"][kind] if constant else 1 - report["test_positive_rate"][kind]
+        outcome = "traversable" if constant else "non-traversable"
+        return (
+            f"A model that predicts {outcome} everywhere scores the share of {outcome} test episodes, {100 * share:.1f} % "
+            f"here; by the same token the paper's {_short(kind)} were {outcome} in {100 * paper['accuracy'][kind]:.1f} % "
+            "of its test episodes, a property of its physics, not of the learner."
+        )
+    thirds = case.get("errors_by_height", {}).get(kind, [])
+    seen = "was in" if kind in case["training_kinds"] else "was not in"
+    by_height = ", ".join(f"{100 * t['error']:.0f} % at {t['height_m'][0]:.2f}-{t['height_m'][1]:.2f} m" for t in thirds)
+    text = f"The {_short(kind)} {seen} the training set. Errors by the object's height: {by_height}"
+    errors = [t["error"] for t in thirds]
+    if errors and max(errors) - min(errors) > 0.2:
+        ranges = "; ".join(
+            f"{_short(k)} {report['height_range_m'][k][0]:.2f}-{report['height_range_m'][k][1]:.2f} m" for k in case["training_kinds"]
+        )
+        trend = "grow" if errors[-1] > errors[0] else "fall"
+        return text + f": they {trend} with height, so the model took height for a cue (training heights: {ranges})."
+    return text + "."
 
 
 def render_markdown(report: dict[str, Any]) -> str:
@@ -193,7 +251,8 @@ def render_markdown(report: dict[str, Any]) -> str:
         if abs(gap) > 0.15:
             notes.append(
                 f"- case {case['case']} ({', '.join(case['training_kinds']) or 'none'}): {_short(worst)} "
-                f"{100 * case['accuracy'][worst]:.1f} % vs the paper's {100 * paper['accuracy'][worst]:.1f} %."
+                f"{100 * case['accuracy'][worst]:.1f} % vs the paper's {100 * paper['accuracy'][worst]:.1f} %. "
+                + _why(case, paper, worst, report)
             )
     lines += ["Cases more than 15 points from the paper on some kind:", ""] + (notes or ["- none."])
     lines += [
