@@ -118,6 +118,10 @@ def test_wander_dead_end_policies(traversability: Path, tmp_path: Path) -> None:
     assert after and all(any(e["afforded"].values()) for e in after)
     with pytest.raises(afford.InvalidParameterError, match="dead_end"):
         run_wander(traversability, tmp_path / "bad", dead_end="teleport", **common)
+    with pytest.raises(afford.InvalidParameterError, match="objects = -1"):
+        run_wander(traversability, tmp_path / "bad", **{**common, "objects": -1})
+    with pytest.raises(afford.InvalidParameterError, match="room_half_m"):
+        run_wander(traversability, tmp_path / "bad", **{**common, "room_half_m": float("nan")})
 
 
 def test_apertures(traversability: Path, tmp_path: Path) -> None:

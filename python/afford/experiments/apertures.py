@@ -40,7 +40,9 @@ def run_apertures(
     out: str | Path,
     *,
     widths: np.ndarray | None = None,
-    distances_m: tuple[float, ...] = (0.7, 1.0, 1.3),
+    # Box centres ahead of the robot's centre. Beyond about 1.05 m the boxes' near faces are out
+    # of reach of one forward action, so every width would pass.
+    distances_m: tuple[float, ...] = (0.6, 0.8, 1.0),
     seed: int = 0,
     progress: bool = True,
 ) -> dict[str, Any]:

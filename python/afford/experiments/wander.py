@@ -48,6 +48,10 @@ def _radius(obj: afford.SceneObject) -> float:
 
 def room_objects(n_objects: int, seed: int, *, room_half_m: float = 5.0) -> tuple[list[afford.SceneObject], list[str]]:
     """``n_objects`` random objects scattered in the room, then the four walls; with their kinds."""
+    if isinstance(n_objects, bool) or not isinstance(n_objects, int) or n_objects < 0:
+        raise afford.InvalidParameterError(f"invalid objects = {n_objects!r}: must be a non-negative integer")
+    if not (isinstance(room_half_m, (int, float)) and math.isfinite(room_half_m) and room_half_m >= 1.5):
+        raise afford.InvalidParameterError(f"invalid room_half_m = {room_half_m!r}: must be a finite number >= 1.5 (m)")
     from afford.sim import TraversabilityWorld
 
     rng = np.random.default_rng([seed, 5_2])
