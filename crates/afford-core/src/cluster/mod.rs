@@ -431,6 +431,31 @@ impl OnlineClusterer {
     /// Index and distance of the nearest centre over both labels (ties: the lowest index).
     fn nearest(&self, f: &[f32; N_DIMS]) -> Option<(usize, f32)> {
         let mut best: Option<(usize, f32)> = None;
+        self.visit_distances(f, |index, d| {
+            if best.is_none_or(|(_, b)| d < b) {
+                best = Some((index, d));
+            }
+        });
+        best
+    }
+
+    /// `(d_T, d_NT)`: the distances to the nearest centre of each label.
+    fn label_distances(&self, f: &[f32; N_DIMS]) -> (f32, f32) {
+        let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
+        self.visit_distances(f, |index, d| {
+            if self.traversable[index] {
+                dt = dt.min(d);
+            } else {
+                dnt = dnt.min(d);
+            }
+        });
+        (dt, dnt)
+    }
+
+    /// Calls `visit(index, distance)` for every centre in index order, computing the distances a
+    /// block of centres at a time (the hot loop of both queries above).
+    #[inline(always)]
+    fn visit_distances(&self, f: &[f32; N_DIMS], mut visit: impl FnMut(usize, f32)) {
         let mut buffer = [0.0f32; BLOCK];
         let k = self.n_clusters();
         let mut start = 0;
@@ -439,35 +464,10 @@ impl OnlineClusterer {
             let out = &mut buffer[..n];
             self.block_distances(f, start, out);
             for (t, &d) in out.iter().enumerate() {
-                if best.is_none_or(|(_, b)| d < b) {
-                    best = Some((start + t, d));
-                }
+                visit(start + t, d);
             }
             start += n;
         }
-        best
-    }
-
-    /// `(d_T, d_NT)`: the distances to the nearest centre of each label.
-    fn label_distances(&self, f: &[f32; N_DIMS]) -> (f32, f32) {
-        let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
-        let mut buffer = [0.0f32; BLOCK];
-        let k = self.n_clusters();
-        let mut start = 0;
-        while start < k {
-            let n = BLOCK.min(k - start);
-            let out = &mut buffer[..n];
-            self.block_distances(f, start, out);
-            for (&d, &t) in out.iter().zip(&self.traversable[start..start + n]) {
-                if t {
-                    dt = dt.min(d);
-                } else {
-                    dnt = dnt.min(d);
-                }
-            }
-            start += n;
-        }
-        (dt, dnt)
     }
 
     fn push(&mut self, f: &[f32; N_DIMS], traversable: bool) -> Action {
