@@ -8,7 +8,7 @@
 //! iteration then feeds 100,000 further features (or predicts them).
 
 use afford_core::cluster::{ClusterConfig, OnlineClusterer, N_DIMS};
-use criterion::{criterion_group, criterion_main, Criterion, Throughput};
+use criterion::{criterion_main, Criterion, Throughput};
 
 /// xorshift64: a tiny deterministic generator for the bench data.
 struct Rng(u64);
@@ -89,5 +89,8 @@ fn bench_cluster(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_cluster);
-criterion_main!(benches);
+mod group {
+    // Inside a private module the generated `benches` function needs no documentation.
+    criterion::criterion_group!(benches, super::bench_cluster);
+}
+criterion_main!(group::benches);

@@ -6,11 +6,8 @@
 //! [0, 1) (every 7th shifted by 0.5 x label), {2, 3} discrete with 2-8 levels `level / 144`
 //! (every 7th equal to label / 144 70 % of the time), 4 constant 0 (an empty histogram bin).
 
-// criterion_group! defines an undocumented function.
-#![allow(missing_docs)]
-
 use afford_core::relief::{relieff, ReliefFConfig};
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
@@ -53,5 +50,8 @@ fn bench_relieff(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_relieff);
-criterion_main!(benches);
+mod group {
+    // Inside a private module the generated `benches` function needs no documentation.
+    criterion::criterion_group!(benches, super::bench_relieff);
+}
+criterion_main!(group::benches);

@@ -2,7 +2,7 @@
 //! all cores. `cargo bench -p afford-core --bench scan`
 
 use afford_core::prelude::*;
-use criterion::{criterion_group, criterion_main, Criterion};
+use criterion::{criterion_main, Criterion};
 
 fn standard_scene() -> Scene {
     let text = include_str!("../../../python/afford/data/standard_scene.json");
@@ -36,5 +36,8 @@ fn bench_scan(c: &mut Criterion) {
     }
 }
 
-criterion_group!(benches, bench_scan);
-criterion_main!(benches);
+mod group {
+    // Inside a private module the generated `benches` function needs no documentation.
+    criterion::criterion_group!(benches, super::bench_scan);
+}
+criterion_main!(group::benches);

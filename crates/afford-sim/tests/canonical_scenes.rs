@@ -127,6 +127,6 @@ fn a_robot_placed_in_front_of_a_box_is_stopped_by_it_and_one_placed_clear_is_not
     assert!(clear.success && clear.contacts.is_empty(), "{clear:?}");
     // On the box, or nowhere: refused, and the robot stays where it was.
     assert!(world.place_robot(RobotPose::new(0.0, 1.9, 0.0)).is_err());
-    assert!(world.place_robot(RobotPose::new(f64::NAN, 0.0, 0.0)).unwrap_err().to_string().contains('x'));
+    assert!(world.place_robot(RobotPose::new(f64::NAN, 0.0, 0.0)).expect_err("a NaN x").to_string().contains('x'));
     assert!((world.robot_pose().yaw + std::f64::consts::FRAC_PI_2).abs() < 1e-6);
 }

@@ -250,7 +250,7 @@ mod tests {
     #[test]
     fn height_follows_a_planar_ramp_and_clamps() {
         let t = flat(5, 4);
-        t.validate().unwrap();
+        t.validate().expect("a valid terrain");
         // Heights grow 0.1 m per node along x: 0.2 m per metre, a plane both triangles share.
         assert!((t.surface_height_at(-1.0, -2.0) - 0.0).abs() < 1e-9);
         assert!((t.surface_height_at(-0.75, -1.2) - 0.05).abs() < 1e-6);
@@ -286,6 +286,6 @@ mod tests {
         assert!(matches!(t.validate(), Err(CoreError::Shape { .. })));
         let mut t = flat(5, 4);
         t.heights_m[3] = f32::NAN;
-        assert!(t.validate().unwrap_err().to_string().contains("heights_m[3]"));
+        assert!(t.validate().expect_err("an invalid height").to_string().contains("heights_m[3]"));
     }
 }
