@@ -1,4 +1,4 @@
-"""What the experiments share: versions and JSON writing."""
+"""What the experiments share: versions, JSON writing and how reports print a percentage."""
 
 from __future__ import annotations
 
@@ -36,3 +36,8 @@ def _default(value: Any) -> Any:
 
 def write_json(path: str | Path, document: Any) -> None:
     Path(path).write_text(json.dumps(document, indent=2, default=_default) + "\n", encoding="utf-8")
+
+
+def pct(fraction: float) -> str:
+    """A fraction as a report prints it: ``0.8612`` -> ``"86.1 %"``."""
+    return f"{100 * fraction:.1f} %"

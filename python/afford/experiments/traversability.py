@@ -18,7 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import afford
-from afford.experiments._common import versions, write_json
+from afford.experiments._common import pct, versions, write_json
 from afford.experiments.traversability_errors import CONTACT_GROUPS, errors_by_contact, kernel_svm_accuracy, label_sensitivity
 from afford.learn.protocol import ActionModel, ProtocolConfig, TraversabilityModel, fit_traversability, split_episodes
 
@@ -267,10 +267,6 @@ def run_traversability(
     return report
 
 
-def _pct(x: float) -> str:
-    return f"{100 * x:.1f} %"
-
-
 def render_markdown(report: dict[str, Any]) -> str:
     """The report as Markdown: the table beside the paper's numbers, and notes on missed targets."""
     actions = report["actions"]
@@ -287,7 +283,7 @@ def render_markdown(report: dict[str, Any]) -> str:
     ]
     for name, a in actions.items():
         lines.append(
-            f"| {name} | {_pct(a['accuracy'])} | {a['balanced_accuracy']:.3f} | {_pct(a['majority_baseline'])} | {_pct(a['positive_rate'])} "
+            f"| {name} | {pct(a['accuracy'])} | {a['balanced_accuracy']:.3f} | {pct(a['majority_baseline'])} | {pct(a['positive_rate'])} "
             f"| {a['n_selected']} | {100 * a['selected_fraction']:.2f} % | {a['n_cells']} | 93.0-95.1 % | 100-400 (<= 1.1 %) |"
         )
     lines += ["", "## Relevant features", "", "| action | distance | phi | theta | phi intervals (deg) | theta intervals (deg) |", "|---|---|---|---|---|---|"]
@@ -295,7 +291,7 @@ def render_markdown(report: dict[str, Any]) -> str:
         g = a["group_fractions"]
         iv = a["relevant_intervals"]
         fmt = lambda ivs: ", ".join(f"[{lo:.0f}, {hi:.0f}]" for lo, hi in ivs) or "-"  # noqa: E731
-        lines.append(f"| {name} | {_pct(g['distance'])} | {_pct(g['phi'])} | {_pct(g['theta'])} | {fmt(iv['phi_deg'])} | {fmt(iv['theta_deg'])} |")
+        lines.append(f"| {name} | {pct(g['distance'])} | {pct(g['phi'])} | {pct(g['theta'])} | {fmt(iv['phi_deg'])} | {fmt(iv['theta_deg'])} |")
     lines += [
         "",
         "Paper, forward: 12 % distance, 66 % phi, 22 % theta; phi in [80, 180] deg and theta in [-20, 20] deg. Its angle "
@@ -318,8 +314,8 @@ def render_markdown(report: dict[str, Any]) -> str:
     ]
     for name, a in econ["actions"].items():
         lines.append(
-            f"| {name} | {a['cells']} | {a['scan_s'] * 1e3:.1f} | {_pct(a['scanning_saved'])} | {a['features_s'] * 1e3:.1f} "
-            f"| {_pct(a['feature_processing_saved'])} | {_pct(a['same_prediction_as_full_scan'])} |"
+            f"| {name} | {a['cells']} | {a['scan_s'] * 1e3:.1f} | {pct(a['scanning_saved'])} | {a['features_s'] * 1e3:.1f} "
+            f"| {pct(a['feature_processing_saved'])} | {pct(a['same_prediction_as_full_scan'])} |"
         )
     lines += ["", "Paper: 76.6 % less scanning, 81 % less feature processing.", ""]
     t = report["timings_s"]
@@ -335,7 +331,7 @@ def render_markdown(report: dict[str, Any]) -> str:
     notes = []
     for name, a in actions.items():
         if a["accuracy"] < TARGETS["accuracy"]:
-            notes.append(f"- {name}: accuracy {_pct(a['accuracy'])} is below the 95 % target.")
+            notes.append(f"- {name}: accuracy {pct(a['accuracy'])} is below the 95 % target.")
         if a["selected_fraction"] > TARGETS["max_selected_fraction"]:
             notes.append(f"- {name}: {100 * a['selected_fraction']:.2f} % of the features selected, above the 1.1 % target.")
         if a["balanced_accuracy"] < TARGETS["balanced_accuracy"]:
@@ -374,7 +370,7 @@ def _render_error_analysis(report: dict[str, Any]) -> list[str]:
         cells = []
         for g in CONTACT_GROUPS:
             c = e["by_contact"][g]
-            cells.append(f"{_pct(c['errors'] / c['episodes'])} ({c['episodes']})" if c["episodes"] else "-")
+            cells.append(f"{pct(c['errors'] / c['episodes'])} ({c['episodes']})" if c["episodes"] else "-")
         near = e["near_threshold"]
         lines.append(f"| {name} | {e['errors']} | {near['errors']} of {near['episodes']} | " + " | ".join(cells) + " |")
     band = by_contact["near_threshold_band"]
@@ -388,7 +384,7 @@ def _render_error_analysis(report: dict[str, Any]) -> list[str]:
     ]
     for name, a in actions.items():
         k = kernel.get(name)
-        lines.append(f"| {name} | {_pct(a['accuracy'])} | {_pct(k) if k is not None else '-'} | {_pct(sens['flip_rate'][name])} |")
+        lines.append(f"| {name} | {pct(a['accuracy'])} | {pct(k) if k is not None else '-'} | {pct(sens['flip_rate'][name])} |")
     flips = list(sens["flip_rate"].values())
     linear = [a["accuracy"] for a in actions.values()]
     rbf = [k for k in kernel.values() if k is not None]
@@ -396,10 +392,10 @@ def _render_error_analysis(report: dict[str, Any]) -> list[str]:
         "",
         f"Nudge: {sens['episodes']} test scenes again with every object moved by N(0, {100 * sens['position_sd_m']:.0f} cm) "
         f"in x and y and turned by N(0, {sens['yaw_sd_deg']:.0f} deg) ({sens['skipped_overlapping']} skipped: every nudge "
-        f"drawn made objects overlap). The share of outcomes that change, {_pct(min(flips))}-{_pct(max(flips))}, measures how "
+        f"drawn made objects overlap). The share of outcomes that change, {pct(min(flips))}-{pct(max(flips))}, measures how "
         "sharply the physics turns on the poses: a perfect learner that knew every pose that well would err on about half "
         "to all of that share (half where outcomes near a boundary are a coin toss), so the physics alone leaves room for "
-        f"at least {_pct(1 - max(flips))}-{_pct(1 - min(flips))} accuracy.",
+        f"at least {pct(1 - max(flips))}-{pct(1 - min(flips))} accuracy.",
         "",
     ]
     if rbf:
@@ -412,8 +408,8 @@ def _render_error_analysis(report: dict[str, Any]) -> list[str]:
             else "mostly the linear model: a kernel on the same features closes most of it"
         )
         lines += [
-            f"The linear SVM reaches {_pct(min(linear))}-{_pct(max(linear))}; an RBF SVM on the same selected features and "
-            f"training rows reaches {_pct(min(rbf))}-{_pct(max(rbf))} (the paper found no gain from other kernels). "
+            f"The linear SVM reaches {pct(min(linear))}-{pct(max(linear))}; an RBF SVM on the same selected features and "
+            f"training rows reaches {pct(min(rbf))}-{pct(max(rbf))} (the paper found no gain from other kernels). "
             f"Of the {100 * gap:.1f} points between the linear SVM's mean and the nudge's limit, the kernel closes "
             f"{100 * closed:.1f}: the shortfall is {verdict}.",
             "",

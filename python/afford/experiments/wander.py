@@ -32,7 +32,7 @@ from typing import Any
 import numpy as np
 
 import afford
-from afford.experiments._common import versions, write_json
+from afford.experiments._common import pct, versions, write_json
 
 __all__ = ["room_objects", "run_wander"]
 
@@ -269,10 +269,6 @@ def run_wander(
     return report
 
 
-def _pct(x: float) -> str:
-    return f"{100 * x:.1f} %"
-
-
 def render_markdown(report: dict[str, Any]) -> str:
     """The wandering run as Markdown: the figures against the target, and what kept them there."""
     n = report["steps"]
@@ -286,12 +282,12 @@ def render_markdown(report: dict[str, Any]) -> str:
         "",
         "| figure | value |",
         "|---|---|",
-        f"| executed actions that succeeded | {_pct(report['actual_success_rate'])} (target >= {_pct(target)}) |",
-        f"| steps with some action predicted afforded | {_pct(report['predicted_afforded_rate'])} |",
+        f"| executed actions that succeeded | {pct(report['actual_success_rate'])} (target >= {pct(target)}) |",
+        f"| steps with some action predicted afforded | {pct(report['predicted_afforded_rate'])} |",
         f"| random actions (none predicted) | {report['random_actions']} |",
         f"| stalls (failed actions) | {report['stalls']} |",
         f"| dead-end steps (no action could succeed) | {report['dead_end_steps']} (first at step {report['first_dead_end_step']}) |",
-        f"| success outside dead ends | {_pct(report['actual_success_rate_outside_dead_ends'])} of {n - report['dead_end_steps']} steps |",
+        f"| success outside dead ends | {pct(report['actual_success_rate_outside_dead_ends'])} of {n - report['dead_end_steps']} steps |",
         f"| distance travelled | {report['distance_travelled_m']:.1f} m |",
         f"| contacts per kind | {', '.join(f'{k} {v}' for k, v in report['contacts'].items())} |",
         "",
@@ -301,12 +297,12 @@ def render_markdown(report: dict[str, Any]) -> str:
         "|---|---|---|",
     ]
     for a, acc in report["classifier_accuracy"].items():
-        lines.append(f"| {a} | {_pct(acc)} | {_pct(report['afforded_rate'][a])} |")
+        lines.append(f"| {a} | {pct(acc)} | {pct(report['afforded_rate'][a])} |")
     lines += ["", "## Target", ""]
     if report["actual_success_rate"] >= target:
-        lines.append(f"Met: {_pct(report['actual_success_rate'])} of the executed actions succeeded.")
+        lines.append(f"Met: {pct(report['actual_success_rate'])} of the executed actions succeeded.")
     else:
-        lines.append(f"Missed: {_pct(report['actual_success_rate'])} of the executed actions succeeded, against {_pct(target)}.")
+        lines.append(f"Missed: {pct(report['actual_success_rate'])} of the executed actions succeeded, against {pct(target)}.")
         if report["dead_end_steps"]:
             lines += [
                 "",
@@ -325,7 +321,7 @@ def render_markdown(report: dict[str, Any]) -> str:
             ]
         lines += [
             "",
-            f"Outside dead ends, {_pct(report['actual_success_rate_outside_dead_ends'])} of the executed actions succeeded. "
+            f"Outside dead ends, {pct(report['actual_success_rate_outside_dead_ends'])} of the executed actions succeeded. "
             f"Of the failures there, {report['failures_outside_dead_ends']['predicted']} were actions predicted afforded "
             f"(false positives; the classifiers' accuracy on the room's states is in the table above) and "
             f"{report['failures_outside_dead_ends']['random']} random actions taken when none was predicted.",
