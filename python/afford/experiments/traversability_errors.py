@@ -108,9 +108,10 @@ def kernel_svm_accuracy(
         if m.constant is not None:
             out[name] = None
             continue
-        train = features[splits.train][:, m.selected]
+        # np.ix_ copies only the selected columns, not 2,000 full 35,100-feature rows.
+        train = features[np.ix_(splits.train, m.selected)]
         svm = make_pipeline(StandardScaler(), SVC(kernel="rbf", C=1.0)).fit(train, labels[splits.train, a])
-        predicted = svm.predict(features[splits.test][:, m.selected])
+        predicted = svm.predict(features[np.ix_(splits.test, m.selected)])
         out[name] = float(np.mean(predicted == labels[splits.test, a]))
     return out
 

@@ -335,13 +335,13 @@ def fit_action(
 
     start = time.perf_counter()
     order = np.argsort(-weights, kind="stable")
-    x_relief, y_relief = features[splits.relief], y[splits.relief]
-    x_tune, y_tune = features[splits.tuning], y[splits.tuning]
+    y_relief, y_tune = y[splits.relief], y[splits.tuning]
 
     def candidate(k: int) -> dict[str, float]:
         cols = np.sort(order[:k])
-        svm = _make_svm(config).fit(x_relief[:, cols], y_relief)
-        accuracy = float(np.mean(svm.predict(x_tune[:, cols]) == y_tune))
+        # np.ix_ copies only the k columns of the rows, never whole 35,100-feature rows.
+        svm = _make_svm(config).fit(features[np.ix_(splits.relief, cols)], y_relief)
+        accuracy = float(np.mean(svm.predict(features[np.ix_(splits.tuning, cols)]) == y_tune))
         return {"k": k, "threshold": _threshold_for_top(weights, k), "tuning_accuracy": accuracy}
 
     # LibSVM releases the GIL: the candidates train side by side (results in grid order).
@@ -355,7 +355,7 @@ def fit_action(
     best = min((c for c in curve if c["tuning_accuracy"] >= best_accuracy - slack), key=lambda c: c["k"])
     # The top k by weight (stable order): the same as weight > threshold unless weights tie there.
     selected = np.sort(order[: int(best["k"])]).astype(np.intp)
-    final = _make_svm(config).fit(features[train][:, selected], y[train])
+    final = _make_svm(config).fit(features[np.ix_(train, selected)], y[train])
     timings["svm"] = timings.get("svm", 0.0) + time.perf_counter() - start
     return ActionModel(action=action, selected=selected, threshold=float(best["threshold"]), estimator=final, tuning=curve), weights
 
