@@ -102,3 +102,20 @@ def test_camera_refuses_bad_values_by_name() -> None:
 def test_docstring_examples() -> None:
     result = doctest.testmod(cam, optionflags=doctest.NORMALIZE_WHITESPACE)
     assert result.attempted > 0 and result.failed == 0
+
+
+def test_python_defaults_are_the_cores() -> None:
+    """The camera, clusterer and patch defaults have one home (afford-core's Default impls);
+    the bindings take every keyword, and the Python wrappers read the defaults from the core."""
+    import inspect
+
+    from afford import _core
+    from afford.learn import OnlineTraversability
+
+    assert cam.StereoCamera().config == dict(_core.CAMERA_DEFAULTS)
+    params = OnlineTraversability().get_params()
+    assert {k: params[k] for k in _core.CLUSTER_DEFAULTS} == dict(_core.CLUSTER_DEFAULTS)
+    patch = inspect.signature(afford.features.patches).parameters
+    assert {k: patch[k].default for k in _core.PATCH_DEFAULTS} == {**_core.PATCH_DEFAULTS, "height_edges_m": tuple(_core.PATCH_DEFAULTS["height_edges_m"])}
+    with pytest.raises(TypeError):
+        _core.StereoCamera()  # type: ignore[call-arg]

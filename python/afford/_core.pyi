@@ -9,6 +9,8 @@ from numpy.typing import NDArray
 
 __all__ = [
     "__version__",
+    "CAMERA_DEFAULTS",
+    "CLUSTER_DEFAULTS",
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
     "GRID_COLS",
@@ -19,6 +21,7 @@ __all__ = [
     "OUTDOOR_SURFACE_CLASSES",
     "OnlineClusterer",
     "OutdoorWorld",
+    "PATCH_DEFAULTS",
     "PIXEL_CLASSES",
     "RangeImage",
     "SURFACE_CLASSES",
@@ -52,6 +55,7 @@ GRID_COLS: Final[int]
 FEATURE_GROUPS: Final[list[str]]
 SURFACE_CLASSES: Final[list[str]]
 PIXEL_CLASSES: Final[list[str]]
+CAMERA_DEFAULTS: Final[dict[str, Any]]
 
 @final
 class SceneObject:
@@ -245,18 +249,20 @@ def relieff(
 
 # Seed 003: the on-line clusterer and patch features (crates/afford-py/src/cluster.rs).
 LAWS_MASK_NAMES: Final[list[str]]
+CLUSTER_DEFAULTS: Final[dict[str, Any]]
+PATCH_DEFAULTS: Final[dict[str, Any]]
 
 @final
 class OnlineClusterer:
     def __new__(
         cls,
         *,
-        radius: float = 0.05,
-        max_clusters: int = 1000,
-        weight: float = 0.7,
-        ratio_threshold: float = 1.0,
-        vote_threshold: float = 0.5,
-        unknown_radius: float | None = None,
+        radius: float,
+        max_clusters: int,
+        weight: float,
+        ratio_threshold: float,
+        vote_threshold: float,
+        unknown_radius: float | None,
     ) -> OnlineClusterer: ...
     @staticmethod
     def from_state(
@@ -266,12 +272,12 @@ class OnlineClusterer:
         *,
         current_radius: float,
         n_seen: int,
-        radius: float = 0.05,
-        max_clusters: int = 1000,
-        weight: float = 0.7,
-        ratio_threshold: float = 1.0,
-        vote_threshold: float = 0.5,
-        unknown_radius: float | None = None,
+        radius: float,
+        max_clusters: int,
+        weight: float,
+        ratio_threshold: float,
+        vote_threshold: float,
+        unknown_radius: float | None,
     ) -> OnlineClusterer: ...
     def partial_fit(self, x: NDArray[np.float32], traversable: NDArray[np.bool_]) -> int: ...
     def predict(
@@ -299,9 +305,9 @@ def patch_features(
     grey: NDArray[np.float32],
     heights: NDArray[np.float32] | None = None,
     *,
-    patch_size: int = 12,
-    min_valid_fraction: float = 0.5,
-    height_edges_m: tuple[float, float, float, float] = ...,
+    patch_size: int,
+    min_valid_fraction: float,
+    height_edges_m: tuple[float, float, float, float],
     threads: int | None = None,
 ) -> dict[str, Any]: ...
 def laws_responses(grey: NDArray[np.float32]) -> NDArray[np.float32]: ...
@@ -343,21 +349,21 @@ class StereoCamera:
     def __new__(
         cls,
         *,
-        width: int = 256,
-        height: int = 192,
-        h_fov_rad: float = ...,
-        mount_forward_m: float = 0.3,
-        mount_height_m: float = 1.0,
-        mount_pitch_down_rad: float = ...,
-        max_range_m: float = 12.0,
-        render_range_m: float = 40.0,
-        baseline_m: float = 0.12,
-        disparity_noise_px: float = 0.1,
-        dropout_base: float = 0.02,
-        dropout_far: float = 0.3,
-        dropout_untextured: float = 0.5,
-        texture_contrast_ref: float = 0.01,
-        seed: int = 0,
+        width: int,
+        height: int,
+        h_fov_rad: float,
+        mount_forward_m: float,
+        mount_height_m: float,
+        mount_pitch_down_rad: float,
+        max_range_m: float,
+        render_range_m: float,
+        baseline_m: float,
+        disparity_noise_px: float,
+        dropout_base: float,
+        dropout_far: float,
+        dropout_untextured: float,
+        texture_contrast_ref: float,
+        seed: int,
     ) -> StereoCamera: ...
     @property
     def config(self) -> dict[str, Any]: ...

@@ -25,7 +25,6 @@ and figures only; never feed it to a learner.
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass
 from typing import Any, Mapping, Sequence
 
@@ -180,6 +179,10 @@ class CameraFrame:
         return (h, w)
 
 
+_DEFAULTS: dict[str, Any] = dict(_core.CAMERA_DEFAULTS)
+"""The camera's defaults, from their one home: afford-core's ``CameraConfig::default()``."""
+
+
 class StereoCamera:
     """The stereo-like range + grey camera of seed 003 (see the module docs for the model).
 
@@ -229,21 +232,21 @@ class StereoCamera:
     def __init__(
         self,
         *,
-        width: int = 256,
-        height: int = 192,
-        h_fov_rad: float = math.radians(70.0),
-        mount_forward_m: float = 0.3,
-        mount_height_m: float = 1.0,
-        mount_pitch_down_rad: float = math.radians(20.0),
-        max_range_m: float = 12.0,
-        render_range_m: float = 40.0,
-        baseline_m: float = 0.12,
-        disparity_noise_px: float = 0.1,
-        dropout_base: float = 0.02,
-        dropout_far: float = 0.3,
-        dropout_untextured: float = 0.5,
-        texture_contrast_ref: float = 0.01,
-        seed: int = 0,
+        width: int = _DEFAULTS["width"],
+        height: int = _DEFAULTS["height"],
+        h_fov_rad: float = _DEFAULTS["h_fov_rad"],
+        mount_forward_m: float = _DEFAULTS["mount_forward_m"],
+        mount_height_m: float = _DEFAULTS["mount_height_m"],
+        mount_pitch_down_rad: float = _DEFAULTS["mount_pitch_down_rad"],
+        max_range_m: float = _DEFAULTS["max_range_m"],
+        render_range_m: float = _DEFAULTS["render_range_m"],
+        baseline_m: float = _DEFAULTS["baseline_m"],
+        disparity_noise_px: float = _DEFAULTS["disparity_noise_px"],
+        dropout_base: float = _DEFAULTS["dropout_base"],
+        dropout_far: float = _DEFAULTS["dropout_far"],
+        dropout_untextured: float = _DEFAULTS["dropout_untextured"],
+        texture_contrast_ref: float = _DEFAULTS["texture_contrast_ref"],
+        seed: int = _DEFAULTS["seed"],
     ) -> None:
         self._native = _core.StereoCamera(
             width=_validate.integer("width", width),

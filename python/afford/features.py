@@ -157,6 +157,9 @@ def traversability_layout() -> NDArray[Any]:
 
 # --- Seed 003: patch features (Kim et al., section III-F) -------------------------------------
 
+_PATCH_DEFAULTS: dict[str, Any] = dict(_core.PATCH_DEFAULTS)
+"""The patch features' defaults, from their one home: afford-core's ``PatchConfig::default()``."""
+
 LAWS_MASK_NAMES: tuple[str, ...] = tuple(_core.LAWS_MASK_NAMES)
 """The eight Laws masks in texture-bin order: ``L5E5, E5L5, L5S5, S5L5, L5W5, W5L5, L5R5, R5L5``."""
 
@@ -212,9 +215,9 @@ def patches(
     grey: ArrayLike,
     *,
     heights: ArrayLike | None = None,
-    patch_size: int = 12,
-    min_valid_fraction: float = 0.5,
-    height_edges_m: tuple[float, float, float, float] = (0.05, 0.15, 0.30, 0.60),
+    patch_size: int = _PATCH_DEFAULTS["patch_size"],
+    min_valid_fraction: float = _PATCH_DEFAULTS["min_valid_fraction"],
+    height_edges_m: tuple[float, float, float, float] = tuple(_PATCH_DEFAULTS["height_edges_m"]),  # type: ignore[assignment]
 ) -> PatchFeatures:
     """The 13-D patch features of seed 003 (Kim et al., section III-F) of one camera frame.
 

@@ -174,10 +174,11 @@ pub struct PyStereoCamera {
 impl PyStereoCamera {
     /// Validates the configuration (angles in rad, lengths in m).
     #[new]
-    #[pyo3(signature = (*, width = 256, height = 192, h_fov_rad = 70.0_f64.to_radians(), mount_forward_m = 0.3,
-        mount_height_m = 1.0, mount_pitch_down_rad = 20.0_f64.to_radians(), max_range_m = 12.0,
-        render_range_m = 40.0, baseline_m = 0.12, disparity_noise_px = 0.1, dropout_base = 0.02,
-        dropout_far = 0.3, dropout_untextured = 0.5, texture_contrast_ref = 0.01, seed = 0))]
+    // Every keyword is required: the defaults live in `CameraConfig::default()`, exposed as
+    // `CAMERA_DEFAULTS`, which `afford.camera.StereoCamera` reads.
+    #[pyo3(signature = (*, width, height, h_fov_rad, mount_forward_m, mount_height_m, mount_pitch_down_rad, max_range_m,
+        render_range_m, baseline_m, disparity_noise_px, dropout_base, dropout_far, dropout_untextured,
+        texture_contrast_ref, seed))]
     #[allow(clippy::too_many_arguments)] // one keyword per documented camera parameter
     fn new(
         width: usize,
@@ -219,24 +220,7 @@ impl PyStereoCamera {
     /// The configuration as a dict.
     #[getter]
     fn config<'py>(&self, py: Python<'py>) -> BindResult<Bound<'py, PyDict>> {
-        let c = self.inner.config();
-        let d = PyDict::new(py);
-        d.set_item("width", c.width)?;
-        d.set_item("height", c.height)?;
-        d.set_item("h_fov_rad", c.h_fov_rad)?;
-        d.set_item("mount_forward_m", c.mount_forward_m)?;
-        d.set_item("mount_height_m", c.mount_height_m)?;
-        d.set_item("mount_pitch_down_rad", c.mount_pitch_down_rad)?;
-        d.set_item("max_range_m", c.max_range_m)?;
-        d.set_item("render_range_m", c.render_range_m)?;
-        d.set_item("baseline_m", c.baseline_m)?;
-        d.set_item("disparity_noise_px", c.disparity_noise_px)?;
-        d.set_item("dropout_base", c.dropout_base)?;
-        d.set_item("dropout_far", c.dropout_far)?;
-        d.set_item("dropout_untextured", c.dropout_untextured)?;
-        d.set_item("texture_contrast_ref", c.texture_contrast_ref)?;
-        d.set_item("seed", c.seed)?;
-        Ok(d)
+        config_dict(py, self.inner.config())
     }
 
     /// Focal length (pixels).
@@ -274,6 +258,27 @@ impl PyStereoCamera {
     }
 }
 
+/// A camera configuration as the dict `StereoCamera(**config)` takes.
+fn config_dict<'py>(py: Python<'py>, c: &CameraConfig) -> BindResult<Bound<'py, PyDict>> {
+    let d = PyDict::new(py);
+    d.set_item("width", c.width)?;
+    d.set_item("height", c.height)?;
+    d.set_item("h_fov_rad", c.h_fov_rad)?;
+    d.set_item("mount_forward_m", c.mount_forward_m)?;
+    d.set_item("mount_height_m", c.mount_height_m)?;
+    d.set_item("mount_pitch_down_rad", c.mount_pitch_down_rad)?;
+    d.set_item("max_range_m", c.max_range_m)?;
+    d.set_item("render_range_m", c.render_range_m)?;
+    d.set_item("baseline_m", c.baseline_m)?;
+    d.set_item("disparity_noise_px", c.disparity_noise_px)?;
+    d.set_item("dropout_base", c.dropout_base)?;
+    d.set_item("dropout_far", c.dropout_far)?;
+    d.set_item("dropout_untextured", c.dropout_untextured)?;
+    d.set_item("texture_contrast_ref", c.texture_contrast_ref)?;
+    d.set_item("seed", c.seed)?;
+    Ok(d)
+}
+
 /// A terrain's surface classes as a `(ny - 1, nx - 1)` array of codes in `SurfaceClass::ALL`
 /// order (the Python side's `SURFACE_CLASSES`).
 pub(crate) fn surface_codes<'py>(py: Python<'py>, t: &Terrain) -> BindResult<Bound<'py, PyArray2<u8>>> {
@@ -305,5 +310,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyStereoCamera>()?;
     m.add("SURFACE_CLASSES", SurfaceClass::ALL.map(SurfaceClass::name).to_vec())?;
     m.add("PIXEL_CLASSES", PixelClass::ALL.map(PixelClass::name).to_vec())?;
+    m.add("CAMERA_DEFAULTS", config_dict(m.py(), &CameraConfig::default())?)?;
     Ok(())
 }

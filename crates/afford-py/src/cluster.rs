@@ -61,8 +61,9 @@ fn config(
 impl PyOnlineClusterer {
     /// An empty clusterer.
     #[new]
-    #[pyo3(signature = (*, radius = 0.05, max_clusters = 1000, weight = 0.7, ratio_threshold = 1.0, vote_threshold = 0.5,
-        unknown_radius = None))]
+    // Every keyword is required: the defaults live in `ClusterConfig::default()`, exposed as
+    // `CLUSTER_DEFAULTS`, which `afford.learn.OnlineTraversability` reads.
+    #[pyo3(signature = (*, radius, max_clusters, weight, ratio_threshold, vote_threshold, unknown_radius))]
     fn new(
         radius: f32,
         max_clusters: usize,
@@ -85,8 +86,8 @@ impl PyOnlineClusterer {
 
     /// A clusterer in a saved state (the getters of another one).
     #[staticmethod]
-    #[pyo3(signature = (centers, traversable, counts, *, current_radius, n_seen, radius = 0.05, max_clusters = 1000, weight = 0.7,
-        ratio_threshold = 1.0, vote_threshold = 0.5, unknown_radius = None))]
+    #[pyo3(signature = (centers, traversable, counts, *, current_radius, n_seen, radius, max_clusters, weight,
+        ratio_threshold, vote_threshold, unknown_radius))]
     #[allow(clippy::too_many_arguments)] // the documented keywords
     fn from_state(
         centers: PyReadonlyArray2<'_, f32>,
@@ -231,8 +232,10 @@ impl PyOnlineClusterer {
 /// float32, `rows`, `cols` (K,) int32, `valid_fraction` (K,) float32 and `grid`
 /// `(rows, cols, row_offset, col_offset)`.
 #[pyfunction]
-#[pyo3(name = "patch_features", signature = (points, valid, grey, heights = None, *, patch_size = 12, min_valid_fraction = 0.5,
-    height_edges_m = (0.05, 0.15, 0.30, 0.60), threads = None))]
+// The configuration keywords are required: their defaults live in `PatchConfig::default()`,
+// exposed as `PATCH_DEFAULTS`, which `afford.features.patches` reads.
+#[pyo3(name = "patch_features", signature = (points, valid, grey, heights = None, *, patch_size, min_valid_fraction,
+    height_edges_m, threads = None))]
 #[allow(clippy::too_many_arguments)] // the documented keywords
 pub fn patch_features_py<'py>(
     py: Python<'py>,
@@ -292,11 +295,33 @@ pub fn laws_masks_py(py: Python<'_>) -> BindResult<Bound<'_, PyArray3<f32>>> {
 }
 
 /// Registers the class, functions and constants.
+/// An `f32` default as the `f64` a user writes for it (`0.05_f32` -> `0.05`, not
+/// `0.05000000074505806`): its shortest decimal form, which converts back to the same `f32`.
+fn as_written(v: f32) -> f64 {
+    v.to_string().parse().unwrap_or(f64::from(v))
+}
+
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyOnlineClusterer>()?;
     m.add_function(wrap_pyfunction!(patch_features_py, m)?)?;
     m.add_function(wrap_pyfunction!(laws_responses_py, m)?)?;
     m.add_function(wrap_pyfunction!(laws_masks_py, m)?)?;
     m.add("LAWS_MASK_NAMES", LAWS_MASK_NAMES.to_vec())?;
+    let py = m.py();
+    let c = ClusterConfig::default();
+    let cluster = PyDict::new(py);
+    cluster.set_item("radius", as_written(c.radius))?;
+    cluster.set_item("max_clusters", c.max_clusters)?;
+    cluster.set_item("weight", as_written(c.weight))?;
+    cluster.set_item("ratio_threshold", as_written(c.ratio_threshold))?;
+    cluster.set_item("vote_threshold", as_written(c.vote_threshold))?;
+    cluster.set_item("unknown_radius", c.unknown_radius.map(as_written))?;
+    m.add("CLUSTER_DEFAULTS", cluster)?;
+    let p = PatchConfig::default();
+    let patch = PyDict::new(py);
+    patch.set_item("patch_size", p.patch_size)?;
+    patch.set_item("min_valid_fraction", as_written(p.min_valid_fraction))?;
+    patch.set_item("height_edges_m", p.height_edges_m.map(as_written).to_vec())?;
+    m.add("PATCH_DEFAULTS", patch)?;
     Ok(())
 }

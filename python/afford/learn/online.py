@@ -49,6 +49,9 @@ NON_TRAVERSABLE = 0
 UNKNOWN = -1
 """Prediction code: far from every cluster (or a cell without a known feature)."""
 
+_DEFAULTS: dict[str, Any] = dict(_core.CLUSTER_DEFAULTS)
+"""Algorithm 1's defaults, from their one home: afford-core's ``ClusterConfig::default()``."""
+
 
 def _labels(y: ArrayLike, n: int) -> NDArray[np.bool_]:
     array = np.asarray(y)
@@ -117,12 +120,12 @@ class OnlineTraversability(BaseEstimator):  # type: ignore[misc]
 
     def __init__(
         self,
-        radius: float = 0.05,
-        max_clusters: int = 1000,
-        weight: float = 0.7,
-        ratio_threshold: float = 1.0,
-        vote_threshold: float = 0.5,
-        unknown_radius: float | None = None,
+        radius: float = _DEFAULTS["radius"],
+        max_clusters: int = _DEFAULTS["max_clusters"],
+        weight: float = _DEFAULTS["weight"],
+        ratio_threshold: float = _DEFAULTS["ratio_threshold"],
+        vote_threshold: float = _DEFAULTS["vote_threshold"],
+        unknown_radius: float | None = _DEFAULTS["unknown_radius"],
         threads: int | None = None,
     ) -> None:
         self.radius = radius
