@@ -18,7 +18,6 @@ __all__ = [
     "LAWS_MASK_NAMES",
     "N_FEATURES",
     "OUTDOOR_SCENARIOS",
-    "OUTDOOR_SURFACE_CLASSES",
     "OnlineClusterer",
     "OutdoorWorld",
     "PATCH_DEFAULTS",
@@ -198,7 +197,6 @@ class TraversabilityWorld:
     def step_action(self, name: str) -> dict[str, Any]: ...
 
 OUTDOOR_SCENARIOS: Final[list[str]]
-OUTDOOR_SURFACE_CLASSES: Final[list[str]]
 
 @final
 class OutdoorWorld:

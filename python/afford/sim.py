@@ -119,9 +119,9 @@ class ActionOutcome:
         )
 
 
-def _kinds(kinds: Iterable[str] | None) -> list[str]:
+def _kinds(kinds: Iterable[str] | None) -> list[str] | None:
     if kinds is None:
-        return list(OBJECT_KINDS)
+        return None
     if isinstance(kinds, str):
         raise TypeError(f"kinds must be a sequence of kind names, not the string {kinds!r}")
     return [str(k) for k in kinds]
@@ -158,7 +158,7 @@ class TraversabilityWorld:
     def random(
         cls,
         seed: int,
-        n_objects: int = 10,
+        n_objects: int | None = None,
         kinds: Iterable[str] | None = None,
         *,
         episode_id: int = 0,
@@ -166,13 +166,16 @@ class TraversabilityWorld:
     ) -> TraversabilityWorld:
         """The random episode generator of seed 000, section 5.1.
 
-        ``n_objects`` objects of kinds drawn uniformly from ``kinds`` (default: all four of
-        :data:`OBJECT_KINDS`), of random size and heading, scattered in the robot's frontal
+        ``n_objects`` objects (default 10, afford-sim's ``EpisodeConfig``) of kinds drawn
+        uniformly from ``kinds`` (default: all four of :data:`OBJECT_KINDS`), of random size and heading, scattered in the robot's frontal
         [-90, +90] deg area. Episode ``episode_id`` under root seed ``seed`` is exactly episode
         ``episode_id`` of a dataset collected with ``--seed seed``.
         """
         natives = _core.random_traversability_objects(
-            root_seed=int(seed), episode_id=int(episode_id), n_objects=int(n_objects), kinds=_kinds(kinds)
+            root_seed=int(seed),
+            episode_id=int(episode_id),
+            n_objects=None if n_objects is None else int(n_objects),
+            kinds=_kinds(kinds),
         )
         return cls([_from_native(o) for o in natives], seed=seed, scanner=scanner)
 
@@ -240,7 +243,7 @@ OUTDOOR_SCENARIOS: tuple[str, ...] = tuple(_core.OUTDOOR_SCENARIOS)
 dense-grass patch on the way) and ``obstacles`` (logs and small trees around the goal and across
 the straight line)."""
 
-SURFACE_CLASSES: tuple[str, ...] = tuple(_core.OUTDOOR_SURFACE_CLASSES)
+SURFACE_CLASSES: tuple[str, ...] = tuple(_core.SURFACE_CLASSES)
 """The surface classes in code order: the values of ``terrain_arrays()["surface"]`` index this."""
 
 Pose6 = tuple[float, float, float, float, float, float]

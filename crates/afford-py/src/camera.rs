@@ -8,6 +8,7 @@ use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
 use crate::errors::BindResult;
+use crate::scanner::image_array;
 use crate::threads::detached;
 
 fn shape_error(name: &str, got: &[usize], expected: String) -> CoreError {
@@ -39,17 +40,13 @@ fn obstacle(i: usize, d: &Bound<'_, PyDict>) -> BindResult<Obstacle> {
         Some(v) => v.extract()?,
         None => return Err(CoreError::invalid(format!("obstacles[{i}].kind"), "missing", "is required").into()),
     };
-    let kind = match kind.as_str() {
-        "log" => ObstacleKind::Log,
-        "tree" => ObstacleKind::Tree,
-        other => {
-            return Err(CoreError::invalid(
-                format!("obstacles[{i}].kind"),
-                format!("{other:?}"),
-                "must be \"log\" or \"tree\"",
-            )
-            .into())
-        }
+    let Some(kind) = ObstacleKind::ALL.into_iter().find(|k| k.name() == kind) else {
+        return Err(CoreError::invalid(
+            format!("obstacles[{i}].kind"),
+            format!("{kind:?}"),
+            "must be \"log\" or \"tree\"",
+        )
+        .into());
     };
     Ok(Obstacle {
         kind,
@@ -246,12 +243,13 @@ impl PyStereoCamera {
         let f = detached(py, threads, || camera.render(terrain, [x, y, z, yaw, pitch, roll], frame_index))?;
         let (h, w) = (f.height, f.width);
         let d = PyDict::new(py);
-        d.set_item("points_m", PyArray1::from_iter(py, f.points_m.iter().flatten().copied()).reshape([h, w, 3])?)?;
-        d.set_item("valid", PyArray1::from_slice(py, &f.valid).reshape([h, w])?)?;
-        d.set_item("range_m", PyArray1::from_slice(py, &f.range_m).reshape([h, w])?)?;
-        d.set_item("grey", PyArray1::from_slice(py, &f.grey).reshape([h, w])?)?;
-        d.set_item("height_above_ground_m", PyArray1::from_slice(py, &f.height_above_ground_m).reshape([h, w])?)?;
-        d.set_item("truth_class", PyArray1::from_slice(py, &f.truth_class).reshape([h, w])?)?;
+        // The frame is ours: its buffers become the arrays without a copy.
+        d.set_item("points_m", PyArray1::from_vec(py, f.points_m.into_flattened()).reshape([h, w, 3])?)?;
+        d.set_item("valid", image_array(py, f.valid, h, w)?)?;
+        d.set_item("range_m", image_array(py, f.range_m, h, w)?)?;
+        d.set_item("grey", image_array(py, f.grey, h, w)?)?;
+        d.set_item("height_above_ground_m", image_array(py, f.height_above_ground_m, h, w)?)?;
+        d.set_item("truth_class", image_array(py, f.truth_class, h, w)?)?;
         d.set_item("origin_m", PyArray1::from_slice(py, &f.origin_m))?;
         d.set_item("rotation", PyArray1::from_iter(py, f.rotation.iter().flatten().copied()).reshape([3, 3])?)?;
         Ok(d)
@@ -282,7 +280,7 @@ fn config_dict<'py>(py: Python<'py>, c: &CameraConfig) -> BindResult<Bound<'py, 
 /// A terrain's surface classes as a `(ny - 1, nx - 1)` array of codes in `SurfaceClass::ALL`
 /// order (the Python side's `SURFACE_CLASSES`).
 pub(crate) fn surface_codes<'py>(py: Python<'py>, t: &Terrain) -> BindResult<Bound<'py, PyArray2<u8>>> {
-    let codes = t.surface.iter().map(|c| SurfaceClass::ALL.iter().position(|a| a == c).map_or(u8::MAX, |i| i as u8));
+    let codes = t.surface.iter().map(|c| c.code());
     Ok(PyArray1::from_iter(py, codes).reshape([t.ny - 1, t.nx - 1])?)
 }
 

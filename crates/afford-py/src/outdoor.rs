@@ -1,6 +1,5 @@
 //! `afford._core.OutdoorWorld`: the outdoor world of seed 003 (afford-sim).
 
-use afford_core::terrain::SurfaceClass;
 use afford_sim::outdoor::{OutdoorWorld, Pose6, ScenarioKind, StepReport};
 use numpy::{PyArray1, PyArrayMethods};
 use pyo3::prelude::*;
@@ -102,7 +101,7 @@ impl PyOutdoorWorld {
     }
 
     /// The terrain as arrays: `origin_m`, `cell_m`, `heights_m` (float32, (ny, nx)),
-    /// `surface` (uint8, (ny - 1, nx - 1), codes in `OUTDOOR_SURFACE_CLASSES` order),
+    /// `surface` (uint8, (ny - 1, nx - 1), codes in `SURFACE_CLASSES` order),
     /// `obstacles` (list of dicts) and `texture_seed`.
     fn terrain_arrays<'py>(&self, py: Python<'py>) -> BindResult<Bound<'py, PyDict>> {
         let t = &self.inner.scenario().terrain;
@@ -121,6 +120,5 @@ impl PyOutdoorWorld {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyOutdoorWorld>()?;
     m.add("OUTDOOR_SCENARIOS", ScenarioKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
-    m.add("OUTDOOR_SURFACE_CLASSES", SurfaceClass::ALL.iter().map(|c| c.name()).collect::<Vec<_>>())?;
     Ok(())
 }

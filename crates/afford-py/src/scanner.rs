@@ -191,7 +191,8 @@ pub struct PyRangeImage {
     pub(crate) inner: RangeImage,
 }
 
-fn image_array<'py, T: numpy::Element>(
+/// An `(h, w)` array that takes over `data` (row-major) without copying it.
+pub(crate) fn image_array<'py, T: numpy::Element>(
     py: Python<'py>,
     data: Vec<T>,
     h: usize,

@@ -68,12 +68,12 @@ impl PyTraversabilityWorld {
         Ok(outcomes.iter().map(|o| outcome_dict(py, o)).collect::<PyResult<_>>()?)
     }
 
-    /// Executes one action and moves the world on.
     /// Puts the robot down at rest at `(x, y, yaw)`; the objects stay where they are.
     fn place_robot(&mut self, x: f64, y: f64, yaw: f64) -> BindResult<()> {
         Ok(self.inner.place_robot(RobotPose::new(x, y, yaw))?)
     }
 
+    /// Executes one action and moves the world on.
     fn step_action<'py>(&mut self, py: Python<'py>, name: &str) -> BindResult<Bound<'py, PyDict>> {
         let world = &mut self.inner;
         let outcome = py.detach(|| world.step_action(name))?;

@@ -75,17 +75,7 @@ pub(crate) struct FieldTracer<'a> {
     top: f64,
     /// Blade probability per surface class (code order), as a threshold on a 64-bit hash.
     blade_p: [u64; 3],
-    /// Vegetation height per surface class (m).
-    veg_h: [f64; 3],
     seed: u64,
-}
-
-fn class_index(c: SurfaceClass) -> usize {
-    match c {
-        SurfaceClass::Ground => 0,
-        SurfaceClass::TallGrass => 1,
-        SurfaceClass::DenseGrass => 2,
-    }
 }
 
 #[inline(always)]
@@ -264,7 +254,6 @@ impl<'a> FieldTracer<'a> {
     /// Prepares `terrain` (validated by the caller).
     pub(crate) fn new(terrain: &'a Terrain) -> Self {
         let (ncx, ncy) = (terrain.nx - 1, terrain.ny - 1);
-        let veg_h = SurfaceClass::ALL.map(SurfaceClass::vegetation_height_m);
         let rate = |c: SurfaceClass| match c {
             SurfaceClass::Ground => 0.0,
             SurfaceClass::TallGrass => TALL_GRASS_RATE_PER_M,
@@ -278,7 +267,7 @@ impl<'a> FieldTracer<'a> {
             for ix in 0..ncx {
                 let corners = terrain.cell_corner_heights_m(ix, iy);
                 let top = corners.iter().copied().fold(f64::NEG_INFINITY, f64::max)
-                    + veg_h[class_index(terrain.surface[iy * ncx + ix])];
+                    + terrain.surface[iy * ncx + ix].vegetation_height_m();
                 cell_top[iy * ncx + ix] = top;
                 let k = (iy / TILE) * ntx + ix / TILE;
                 tile_top[k] = tile_top[k].max(top);
@@ -296,7 +285,6 @@ impl<'a> FieldTracer<'a> {
             cell_top,
             top,
             blade_p,
-            veg_h,
             seed: terrain.texture_seed ^ BLADE_SALT,
         }
     }
@@ -366,7 +354,7 @@ impl<'a> FieldTracer<'a> {
         }
         let [h00, h10, h01, h11] = self.terrain.cell_corner_heights_m(ix, iy);
         let class = self.terrain.surface[iy * self.ncx + ix];
-        let veg = self.veg_h[class_index(class)];
+        let veg = class.vegetation_height_m();
         let cell = self.terrain.cell_m;
         let xc = self.terrain.origin_m[0] + ix as f64 * cell;
         let yc = self.terrain.origin_m[1] + iy as f64 * cell;
@@ -425,15 +413,15 @@ impl<'a> FieldTracer<'a> {
         if veg > 0.0 && end > c0 {
             // Blades stand on the straight line between the ground under the entry and under the
             // end (the surface's kink at the diagonal is ignored for blade heights only).
-            if let Some(hit) = self.grass(o, d, inv_d, blades, class, veg, [c0, end, end], g_entry, g_end) {
+            if let Some(hit) = self.grass(o, d, inv_d, blades, class, veg, [c0, end], g_entry, g_end) {
                 return Some(hit);
             }
         }
         ground.map(|(t, normal)| FieldHit::Ground { t, normal })
     }
 
-    /// The first blade hit for `t` in `[sa, end]` (`end <= sb`) of a sub-segment `[sa, sb]` on
-    /// which the height above the ground is affine, `ga` at `sa` and `gb` at `sb`.
+    /// The first blade hit for `t` in `[sa, sb]`, a sub-segment on which the height above the
+    /// ground is affine, `ga` at `sa` and `gb` at `sb`.
     #[allow(clippy::too_many_arguments)]
     #[inline]
     fn grass(
@@ -444,14 +432,14 @@ impl<'a> FieldTracer<'a> {
         blades: &mut BladeWalker,
         class: SurfaceClass,
         veg: f64,
-        [sa, sb, end]: [f64; 3],
+        [sa, sb]: [f64; 2],
         ga: f64,
         gb: f64,
     ) -> Option<FieldHit> {
         let slope = (gb - ga) / (sb - sa);
         let g_at = |t: f64| ga + slope * (t - sa);
-        // The part of [sa, end] inside the vegetation: 0 <= g < veg.
-        let (mut va, mut vb) = (sa, end);
+        // The part of [sa, sb] inside the vegetation: 0 <= g < veg.
+        let (mut va, mut vb) = (sa, sb);
         if slope == 0.0 {
             if !(0.0..veg).contains(&ga) {
                 return None;
@@ -469,8 +457,8 @@ impl<'a> FieldTracer<'a> {
         if va >= vb || va.is_nan() || vb.is_nan() {
             return None;
         }
-        let p = self.blade_p[class_index(class)];
-        let salt = self.seed ^ class_index(class) as u64;
+        let p = self.blade_p[usize::from(class.code())];
+        let salt = self.seed ^ u64::from(class.code());
         blades.walk(o, d, inv_d, va, vb, |bx, by, b0, b1| {
             let h = hash2(salt, bx, by);
             if h >= p {

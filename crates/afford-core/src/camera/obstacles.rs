@@ -3,7 +3,7 @@
 //! camera, the whole image otherwise), so a pixel tests only the few obstacles that can cover it.
 
 use crate::scanner::geometry::ray_cylinder_z;
-use crate::scanner::{rotate_inverse, Rotation3};
+use crate::scanner::{rotate, rotate_inverse, Rotation3};
 use crate::terrain::{ObstacleKind, Terrain};
 
 /// One obstacle ready for ray casts.
@@ -12,8 +12,8 @@ pub(crate) struct PreparedObstacle {
     pub(crate) index: usize,
     pub(crate) kind: ObstacleKind,
     pub(crate) center: [f64; 3],
-    /// Local frame: `axes[2]` is the cylinder axis; log: `axes[0]` horizontal across, `axes[1]` up.
-    pub(crate) axes: [[f64; 3]; 3],
+    /// Local frame (rows, so `local = rotate(axes, world)`): `axes[2]` is the cylinder axis; log: `axes[0]` horizontal across, `axes[1]` up.
+    pub(crate) axes: Rotation3,
     pub(crate) radius: f64,
     pub(crate) half_length: f64,
 }
@@ -54,18 +54,13 @@ impl PreparedObstacle {
     /// `v` (world) in the local frame.
     #[inline]
     pub(crate) fn local_of(&self, v: [f64; 3]) -> [f64; 3] {
-        [dot(self.axes[0], v), dot(self.axes[1], v), dot(self.axes[2], v)]
+        rotate(&self.axes, v)
     }
 
     /// `v` (local) in the world frame.
     #[inline]
     pub(crate) fn world_of(&self, v: [f64; 3]) -> [f64; 3] {
-        let a = &self.axes;
-        [
-            a[0][0] * v[0] + a[1][0] * v[1] + a[2][0] * v[2],
-            a[0][1] * v[0] + a[1][1] * v[1] + a[2][1] * v[2],
-            a[0][2] * v[0] + a[1][2] * v[1] + a[2][2] * v[2],
-        ]
+        rotate_inverse(&self.axes, v)
     }
 
     /// Smallest `t >= 0` where the ray `o + t d` (world) enters the solid, or infinity.

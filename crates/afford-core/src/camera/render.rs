@@ -72,10 +72,6 @@ pub struct CameraFrame {
     pub origin_m: [f64; 3],
     /// Camera-to-world rotation (columns: optical axis, image left, image up).
     pub rotation: Rotation3,
-    /// The robot base pose the frame was taken from: `(x, y, z, yaw, pitch, roll)`.
-    pub robot_pose: [f64; 6],
-    /// The frame index that keyed the noise.
-    pub frame_index: u64,
     /// Measured (noisy) world-frame point per pixel (m); NaN where invalid.
     pub points_m: Vec<[f32; 3]>,
     /// `true` where the stereo-like sensor returned a point.
@@ -236,8 +232,6 @@ impl Camera {
             height: h,
             origin_m: origin,
             rotation,
-            robot_pose,
-            frame_index,
             points_m,
             valid,
             range_m,

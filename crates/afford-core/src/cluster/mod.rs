@@ -431,9 +431,11 @@ impl OnlineClusterer {
     /// Index and distance of the nearest centre over both labels (ties: the lowest index).
     fn nearest(&self, f: &[f32; N_DIMS]) -> Option<(usize, f32)> {
         let mut best: Option<(usize, f32)> = None;
-        self.visit_distances(f, |index, d| {
-            if best.is_none_or(|(_, b)| d < b) {
-                best = Some((index, d));
+        self.visit_blocks(f, |start, distances| {
+            for (t, &d) in distances.iter().enumerate() {
+                if best.is_none_or(|(_, b)| d < b) {
+                    best = Some((start + t, d));
+                }
             }
         });
         best
@@ -442,20 +444,23 @@ impl OnlineClusterer {
     /// `(d_T, d_NT)`: the distances to the nearest centre of each label.
     fn label_distances(&self, f: &[f32; N_DIMS]) -> (f32, f32) {
         let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
-        self.visit_distances(f, |index, d| {
-            if self.traversable[index] {
-                dt = dt.min(d);
-            } else {
-                dnt = dnt.min(d);
+        self.visit_blocks(f, |start, distances| {
+            for (&d, &t) in distances.iter().zip(&self.traversable[start..start + distances.len()]) {
+                if t {
+                    dt = dt.min(d);
+                } else {
+                    dnt = dnt.min(d);
+                }
             }
         });
         (dt, dnt)
     }
 
-    /// Calls `visit(index, distance)` for every centre in index order, computing the distances a
-    /// block of centres at a time (the hot loop of both queries above).
+    /// Calls `visit(start, distances)` for consecutive blocks of centres in index order, with the
+    /// distances from `f` to centres `start..start + distances.len()` (the hot loop of both
+    /// queries above).
     #[inline(always)]
-    fn visit_distances(&self, f: &[f32; N_DIMS], mut visit: impl FnMut(usize, f32)) {
+    fn visit_blocks(&self, f: &[f32; N_DIMS], mut visit: impl FnMut(usize, &[f32])) {
         let mut buffer = [0.0f32; BLOCK];
         let k = self.n_clusters();
         let mut start = 0;
@@ -463,9 +468,7 @@ impl OnlineClusterer {
             let n = BLOCK.min(k - start);
             let out = &mut buffer[..n];
             self.block_distances(f, start, out);
-            for (t, &d) in out.iter().enumerate() {
-                visit(start + t, d);
-            }
+            visit(start, out);
             start += n;
         }
     }

@@ -103,8 +103,6 @@ pub fn plan_grid_path(
         return Ok(None);
     }
     let unit = SCALE / f64::from(min);
-    let step_cost =
-        |a: f32, b: f32, length: f64| -> u64 { ((f64::from(a) + f64::from(b)) * 0.5 * length * unit).ceil() as u64 };
     let successors = |&(x, y): &(usize, usize)| {
         let here = at((x, y));
         NEIGHBOURS.iter().filter_map(move |&(dx, dy)| {
@@ -117,8 +115,7 @@ pub fn plan_grid_path(
             if !there.is_finite() {
                 return None;
             }
-            let length = if dx != 0 && dy != 0 { std::f64::consts::SQRT_2 } else { 1.0 };
-            Some(((nx_, ny_), step_cost(here, there, length)))
+            Some(((nx_, ny_), (true_step_cost(here, there, dx != 0 && dy != 0) * unit).ceil() as u64))
         })
     };
     // Octile distance in cells times the minimum cost (= SCALE units per cell), rounded down.
@@ -137,8 +134,14 @@ pub fn path_cost(cost: &[f32], nx: usize, path: &[(usize, usize)]) -> f64 {
     path.windows(2)
         .map(|w| {
             let (a, b) = (w[0], w[1]);
-            let length = if a.0 != b.0 && a.1 != b.1 { std::f64::consts::SQRT_2 } else { 1.0 };
-            (f64::from(cost[a.1 * nx + a.0]) + f64::from(cost[b.1 * nx + b.0])) * 0.5 * length
+            true_step_cost(cost[a.1 * nx + a.0], cost[b.1 * nx + b.0], a.0 != b.0 && a.1 != b.1)
         })
         .sum()
+}
+
+/// The true cost of one step between neighbouring cells of costs `a` and `b`: their mean
+/// times the step's length (1, or sqrt 2 on a diagonal).
+fn true_step_cost(a: f32, b: f32, diagonal: bool) -> f64 {
+    let length = if diagonal { std::f64::consts::SQRT_2 } else { 1.0 };
+    (f64::from(a) + f64::from(b)) * 0.5 * length
 }

@@ -34,6 +34,11 @@ impl SurfaceClass {
     /// All surface classes in code order.
     pub const ALL: [SurfaceClass; 3] = [SurfaceClass::Ground, SurfaceClass::TallGrass, SurfaceClass::DenseGrass];
 
+    /// The code of this class: its index in [`SurfaceClass::ALL`] (the declaration order).
+    pub fn code(self) -> u8 {
+        self as u8
+    }
+
     /// The name used in JSON, Python and reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -64,6 +69,9 @@ pub enum ObstacleKind {
 }
 
 impl ObstacleKind {
+    /// Every obstacle kind.
+    pub const ALL: [ObstacleKind; 2] = [ObstacleKind::Log, ObstacleKind::Tree];
+
     /// The name used in JSON, Python and reports.
     pub fn name(self) -> &'static str {
         match self {
@@ -233,6 +241,13 @@ impl Terrain {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn surface_codes_are_indices_into_all() {
+        for (i, class) in SurfaceClass::ALL.into_iter().enumerate() {
+            assert_eq!(usize::from(class.code()), i, "{class:?}");
+        }
+    }
 
     fn flat(nx: usize, ny: usize) -> Terrain {
         Terrain {

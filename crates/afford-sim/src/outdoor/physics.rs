@@ -157,9 +157,16 @@ impl PhysicsState {
     }
 
     /// One physics step driving toward `speed_m_s` along the heading and `yaw_rate_rad_s`
-    /// about the body's up axis, with the grass of `terrain` resisting.
-    pub(crate) fn drive_step(&mut self, terrain: &Terrain, speed_m_s: f32, yaw_rate_rad_s: f32) -> StepOutcome {
-        let [x, y, _, yaw, _, _] = self.pose6();
+    /// about the body's up axis, with the grass of `terrain` resisting. `pose` is the current
+    /// [`Self::pose6`], which the caller already holds.
+    pub(crate) fn drive_step(
+        &mut self,
+        terrain: &Terrain,
+        pose: [f64; 6],
+        speed_m_s: f32,
+        yaw_rate_rad_s: f32,
+    ) -> StepOutcome {
+        let [x, y, _, yaw, _, _] = pose;
         let (tall, dense) = Self::grass_cover(terrain, x, y, yaw);
         let mass = ROBOT_MASS_KG;
         let [lx, ly, _] = ROBOT_SIZE_M.map(|v| v as f32);

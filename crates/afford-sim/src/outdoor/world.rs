@@ -33,13 +33,6 @@ pub struct Pose6 {
     pub roll_rad: f64,
 }
 
-impl Pose6 {
-    /// The planar part `(x, y, yaw)`.
-    pub fn planar(&self) -> RobotPose {
-        RobotPose::new(self.x_m, self.y_m, self.yaw_rad)
-    }
-}
-
 /// What the robot senses over one [`OutdoorWorld::step`] call. Nothing here reveals a class.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct StepReport {
@@ -149,13 +142,15 @@ impl OutdoorWorld {
         }
         let steps = (duration_s / f64::from(DT_S)).round() as usize;
         let (mut saturated, mut bumper, mut progress) = (0usize, false, 0.0);
+        // One pose per step: the pose after a step is the pose before the next.
+        let mut before = self.state.pose6();
         for _ in 0..steps {
-            let before = self.state.pose6();
-            let outcome = self.state.drive_step(&self.scenario.terrain, v_m_s as f32, omega_rad_s as f32);
+            let outcome = self.state.drive_step(&self.scenario.terrain, before, v_m_s as f32, omega_rad_s as f32);
             let after = self.state.pose6();
             progress += (after[0] - before[0]) * before[3].cos() + (after[1] - before[1]) * before[3].sin();
             saturated += usize::from(outcome.saturated);
             bumper |= outcome.bumper;
+            before = after;
         }
         self.steps += steps as u64;
         let pose = self.pose();

@@ -118,11 +118,7 @@ impl TraversabilityWorld {
     /// # Errors
     /// A non-finite pose, or one where the robot's body would overlap an object as it is now.
     pub fn place_robot(&mut self, pose: RobotPose) -> Result<(), SimError> {
-        for (name, value) in [("x", pose.x), ("y", pose.y), ("yaw", pose.yaw)] {
-            if !value.is_finite() {
-                return Err(afford_core::CoreError::invalid(name, value, "must be finite").into());
-            }
-        }
+        pose.validate()?;
         if let Some(index) = self.current_scene()?.objects().iter().position(|o| overlaps_robot_at(o, pose)) {
             return Err(SimError::OverlapsRobot { index });
         }
