@@ -34,6 +34,7 @@ from numpy.typing import ArrayLike, NDArray
 from afford import _core, _validate
 from afford import exceptions as afford_exceptions
 from afford import features as afford_features
+from afford.scanner import _readonly
 
 __all__ = [
     "PIXEL_CLASSES",
@@ -49,11 +50,6 @@ SURFACE_CLASSES: tuple[str, ...] = tuple(_core.SURFACE_CLASSES)
 
 PIXEL_CLASSES: tuple[str, ...] = tuple(_core.PIXEL_CLASSES)
 """Codes of :attr:`CameraFrame.truth_class`: ``ground, tall_grass, dense_grass, log, tree, sky``."""
-
-
-def _readonly(array: NDArray[Any]) -> NDArray[Any]:
-    array.setflags(write=False)
-    return array
 
 
 class Terrain:

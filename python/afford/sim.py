@@ -39,7 +39,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from afford import _core, _validate
-from afford.scanner import RangeImage, Scanner
+from afford.scanner import RangeImage, Scanner, _readonly
 from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere, _from_native
 
 __all__ = [
@@ -306,11 +306,6 @@ def _real(name: str, value: Any) -> float:
     if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
         raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
     return float(value)
-
-
-def _readonly(array: NDArray[Any]) -> NDArray[Any]:
-    array.setflags(write=False)
-    return array
 
 
 class OutdoorWorld:

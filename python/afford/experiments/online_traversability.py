@@ -360,10 +360,7 @@ def run_online_traversability(
     all_x, all_y, all_truth = _stack([r for rs in experience.values() for r in rs])
     t_roc = time.perf_counter() - t_roc
 
-    save_roc_png(
-        [c for c in roc["curves"] if c.get("fpr") is not None], root / "roc.png",
-        title="held-out seeds, experience labels (label noise filtered)",
-    )
+    save_roc_png(roc["curves"], root / "roc.png", title="held-out seeds, experience labels (label noise filtered)")
     save_online_trajectories_png(panels, root / "trajectories.png")
     save_patch_predictions_png(patch_rows, root / "patches.png")
 

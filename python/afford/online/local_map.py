@@ -163,7 +163,10 @@ class LocalMapQueue:
                 if not len(local):
                     continue
                 hit_cells = local.cells_of(points)
-                hit = np.isin(local.cells, hit_cells[hit_cells >= 0]) & ~local.used
+                # A table over the map's cells: a lookup per feature instead of np.isin's sort.
+                in_block = np.zeros(local.n_cells, dtype=np.bool_)
+                in_block[hit_cells[hit_cells >= 0]] = True
+                hit = in_block[local.cells] & ~local.used
                 if hit.any():
                     local.used |= hit
                     out_x.append(local.features[hit])

@@ -36,7 +36,7 @@ from numpy.typing import ArrayLike, NDArray
 from scipy import ndimage
 
 from afford.exceptions import InvalidParameterError, ShapeError
-from afford.learn.online import NON_TRAVERSABLE, TRAVERSABLE, UNKNOWN
+from afford.learn.online import NON_TRAVERSABLE, UNKNOWN
 from afford.online._geometry import ROBOT_WIDTH_M
 
 __all__ = [
@@ -253,6 +253,6 @@ def learning_cost(
     blocked = (label == NON_TRAVERSABLE) | experience.blocked
     range_obstacle = elevation.obstacles(config.max_height_m)
     unknown = (label == UNKNOWN) | ((label == NOT_PREDICTED) & range_obstacle)
-    base = np.where(unknown, np.float32(config.unknown_cost), np.float32(1.0)).astype(np.float32)
-    base[label == TRAVERSABLE] = 1.0
+    # Cells predicted traversable are never unknown, so they cost 1.
+    base = np.where(unknown, np.float32(config.unknown_cost), np.float32(1.0))
     return _blocked_cost(blocked, base, elevation.grid.cell_m, config)

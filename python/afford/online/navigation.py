@@ -317,10 +317,11 @@ def run_navigation(
             while pending_snapshots and sim_time >= pending_snapshots[0]:
                 pending_snapshots.pop(0)
             h, w = np.asarray(frame["valid"]).shape
-            labels = np.full((h // PATCH_PX) * (w // PATCH_PX), NO_FEATURE, dtype=np.int8)
+            grid_rows, grid_cols, _, _ = patch_grid(h, w, PATCH_PX)
+            labels = np.full(grid_rows * grid_cols, NO_FEATURE, dtype=np.int8)
             labels[np.asarray(patch_index, dtype=np.int64)] = classifier.predict(x) if fitted and x.shape[0] else UNKNOWN
             grey = np.asarray(frame.get("grey", np.zeros((h, w))), dtype=np.float32)
-            snapshots.append(Snapshot(sim_time, localized.copy(), grey, labels.reshape(h // PATCH_PX, w // PATCH_PX)))
+            snapshots.append(Snapshot(sim_time, localized.copy(), grey, labels.reshape(grid_rows, grid_cols)))
 
         # 3-4. Plan and act.
         command = recovery.command(localized, frame_period_s) if recovery.active else None

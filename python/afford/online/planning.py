@@ -70,14 +70,18 @@ def plan_to_goal(
     window = work[ys, xs]
     window[disc & ~np.isfinite(window)] = high
     work[ys, xs] = window
-    path = plan_grid_path(work, start, goal)
+    # A* takes every diagonal step, so it reaches exactly the start's 8-connected component of
+    # passable cells: label it once, and search only when the goal is in it (a failed search
+    # would explore the whole component first).
+    components, _ = ndimage.label(np.isfinite(work), structure=np.ones((3, 3), dtype=bool))
+    own = components[start[1], start[0]]
+    path = plan_grid_path(work, start, goal) if own and components[goal[1], goal[0]] == own else None
     reaches = path is not None
     if path is None:
-        # The reachable cell nearest to the goal (8-connected component of the start), among
-        # the cells that are free in their own right: a target inside the disc cleared round
-        # the robot would let it creep through an obstacle one disc at a time.
-        components, _ = ndimage.label(np.isfinite(work), structure=np.ones((3, 3), dtype=bool))
-        mine = (components == components[start[1], start[0]]) & finite
+        # The reachable cell nearest to the goal, among the cells that are free in their own
+        # right: a target inside the disc cleared round the robot would let it creep through
+        # an obstacle one disc at a time.
+        mine = (components == own) & finite
         if not mine.any():
             mine[start[1], start[0]] = True
         iy, ix = np.nonzero(mine)

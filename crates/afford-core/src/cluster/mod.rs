@@ -430,21 +430,19 @@ impl OnlineClusterer {
 
     /// Index and distance of the nearest centre over both labels (ties: the lowest index).
     fn nearest(&self, f: &[f32; N_DIMS]) -> Option<(usize, f32)> {
-        let mut best: Option<(usize, f32)> = None;
-        self.visit_blocks(f, |start, distances| {
+        self.fold_blocks(f, None, |mut best: Option<(usize, f32)>, start, distances| {
             for (t, &d) in distances.iter().enumerate() {
                 if best.is_none_or(|(_, b)| d < b) {
                     best = Some((start + t, d));
                 }
             }
-        });
-        best
+            best
+        })
     }
 
     /// `(d_T, d_NT)`: the distances to the nearest centre of each label.
     fn label_distances(&self, f: &[f32; N_DIMS]) -> (f32, f32) {
-        let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
-        self.visit_blocks(f, |start, distances| {
+        self.fold_blocks(f, (f32::INFINITY, f32::INFINITY), |(mut dt, mut dnt), start, distances| {
             for (&d, &t) in distances.iter().zip(&self.traversable[start..start + distances.len()]) {
                 if t {
                     dt = dt.min(d);
@@ -452,25 +450,26 @@ impl OnlineClusterer {
                     dnt = dnt.min(d);
                 }
             }
-        });
-        (dt, dnt)
+            (dt, dnt)
+        })
     }
 
-    /// Calls `visit(start, distances)` for consecutive blocks of centres in index order, with the
-    /// distances from `f` to centres `start..start + distances.len()` (the hot loop of both
-    /// queries above).
+    /// Folds `step(acc, start, distances)` over consecutive blocks of centres in index order,
+    /// with the distances from `f` to centres `start..start + distances.len()` (the hot loop of
+    /// both queries above; the accumulator is passed by value so it stays in registers).
     #[inline(always)]
-    fn visit_blocks(&self, f: &[f32; N_DIMS], mut visit: impl FnMut(usize, &[f32])) {
+    fn fold_blocks<A>(&self, f: &[f32; N_DIMS], init: A, mut step: impl FnMut(A, usize, &[f32]) -> A) -> A {
         let mut buffer = [0.0f32; BLOCK];
         let k = self.n_clusters();
-        let mut start = 0;
+        let (mut acc, mut start) = (init, 0);
         while start < k {
             let n = BLOCK.min(k - start);
             let out = &mut buffer[..n];
             self.block_distances(f, start, out);
-            visit(start, out);
+            acc = step(acc, start, out);
             start += n;
         }
+        acc
     }
 
     fn push(&mut self, f: &[f32; N_DIMS], traversable: bool) -> Action {
