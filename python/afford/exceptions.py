@@ -13,12 +13,16 @@ from __future__ import annotations
 
 __all__ = [
     "AffordError",
+    "CorruptShardError",
     "DTypeError",
     "DatasetError",
+    "DatasetLockedError",
     "InvalidParameterError",
+    "InvalidTypeError",
     "ParseError",
     "SceneError",
     "ShapeError",
+    "StorageError",
 ]
 
 
@@ -42,9 +46,27 @@ class ParseError(AffordError, ValueError):
     """A scene file could not be parsed."""
 
 
-class DTypeError(AffordError, TypeError):
+class InvalidTypeError(AffordError, TypeError):
+    """A parameter has the wrong type (e.g. a string where a number is needed)."""
+
+
+class DTypeError(InvalidTypeError):
     """An array has the wrong dtype (e.g. complex or strings where reals are needed)."""
 
 
 class DatasetError(AffordError, ValueError):
     """A dataset directory is not a dataset, holds another config, or a shard is missing or corrupt."""
+
+
+class CorruptShardError(DatasetError):
+    """A committed shard is missing, truncated, or its bytes differ from its manifest sha256."""
+
+
+class DatasetLockedError(DatasetError):
+    """Another process is writing the dataset directory (its advisory lock is held)."""
+
+
+class StorageError(AffordError, OSError):
+    """The filesystem refused an operation: a path that cannot be created, a read-only
+    directory, a full disk, a file where a directory should be. The message names the path
+    and the cause; ``errno`` is the underlying one."""
