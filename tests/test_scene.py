@@ -56,7 +56,7 @@ def test_touching_objects_are_allowed() -> None:
 def test_standard_scene_matches_the_shipped_file(standard_scene: afford.Scene) -> None:
     assert len(standard_scene.objects) == len(STANDARD_JSON["objects"]) == 10
     for obj, record in zip(standard_scene.objects, STANDARD_JSON["objects"]):
-        assert type(obj).__name__.lower() == record["kind"]
+        assert afford.sim.object_kind(obj) == record["kind"]
         assert (obj.x, obj.y) == (record["x"], record["y"])
         for key in ("radius", "length", "yaw", "lying"):
             if key in record:

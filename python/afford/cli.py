@@ -21,6 +21,8 @@ Commands
 ``afford collect traversability --episodes N --seed S --out DIR [--workers K] [--objects 10] [--kinds ...]``
     Collect (or complete, after an interruption) a seed-000 dataset: Parquet shards, manifest,
     config (see :mod:`afford.data`).
+``afford data verify DIR``
+    Check every shard of a dataset against its manifest: one line per bad shard, exit 1 if any.
 ``afford bench episode [--episodes N] [--repeats R] [--json PATH]``
     Episodes per second (scan + features + seven actions) on one thread and on all cores.
 ``afford bench navigation [--seeds N] [--json PATH]``
@@ -342,6 +344,21 @@ def build_parser() -> argparse.ArgumentParser:
     trav.add_argument("--kinds", nargs="+", default=None, help="object kinds (default: all four)")
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard (default 100)")
     trav.set_defaults(run=_collect_traversability)
+
+    # `afford data verify DIR` (issue 17): the logic lives in afford.data.verify_command.
+    data = commands.add_parser("data", help="inspect dataset directories")
+    data_commands = data.add_subparsers(dest="data_command", required=True, metavar="COMMAND")
+    data_verify = data_commands.add_parser(
+        "verify", help="check every shard against its manifest sha256; one line per bad shard, exit 1 if any"
+    )
+    data_verify.add_argument("directory", help="dataset directory")
+
+    def _data_verify(args: argparse.Namespace) -> int:
+        from afford.data import verify_command
+
+        return verify_command(args.directory)
+
+    data_verify.set_defaults(run=_data_verify)
 
     bench = commands.add_parser("bench", help="measure kernels")
     kernels = bench.add_subparsers(dest="kernel", required=True, metavar="KERNEL")

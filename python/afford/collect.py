@@ -1,7 +1,8 @@
 """Dataset collection: ``afford collect traversability``.
 
 Episodes are simulated in Rust (rayon over episodes, GIL released) a shard at a time and
-written with :mod:`afford.data`. Every episode is a pure function of (root seed, episode id),
+written through the generic store, :class:`afford.data.store.DatasetWriter` (locking,
+verify-before-resume, repair, atomic commits). Every episode is a pure function of (root seed, episode id),
 and shard boundaries are fixed by ``shard_size`` alone, so the shards are byte-identical
 whatever ``workers`` is, and a run killed at any point resumes where it stopped.
 """
@@ -9,7 +10,7 @@ whatever ``workers`` is, and a run killed at any point resumes where it stopped.
 from __future__ import annotations
 
 import os
-from collections.abc import Mapping, Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -19,7 +20,7 @@ import pyarrow as pa
 
 import afford
 from afford import _core
-from afford import data as store
+from afford.data import store, traversability
 from afford.exceptions import InvalidParameterError
 from afford.scanner import Scanner
 from afford.sim import ACTIONS, OBJECT_KINDS
@@ -78,25 +79,9 @@ class TraversabilityCollectConfig:
 
 
 def episode_table(batch: dict[str, Any], root_seed: int) -> pa.Table:
-    """The Arrow table of one batch returned by ``_core.collect_traversability``."""
-    n = len(batch["episode_id"])
-    features = np.ascontiguousarray(batch["features"], dtype=np.float32)
-    width = features.shape[1]
-    columns: dict[str, pa.Array] = {
-        "episode_id": pa.array(batch["episode_id"], type=pa.uint64()),
-        "root_seed": pa.array(np.full(n, root_seed, dtype=np.uint64), type=pa.uint64()),
-        "scene_json": pa.array(batch["scene_json"], type=pa.string()),
-        "features": pa.FixedSizeListArray.from_arrays(pa.array(features.reshape(-1), type=pa.float32()), width),
-    }
-    poses = np.asarray(batch["final_pose"], dtype=np.float64)
-    for a, action in enumerate(ACTIONS):
-        columns[f"success_{action}"] = pa.array(np.asarray(batch["success"])[:, a], type=pa.bool_())
-        columns[f"displacement_m_{action}"] = pa.array(np.asarray(batch["displacement_m"])[:, a], type=pa.float64())
-        columns[f"final_pose_{action}"] = pa.FixedSizeListArray.from_arrays(
-            pa.array(poses[:, a, :].reshape(-1), type=pa.float64()), 3
-        )
-        columns[f"contacts_{action}"] = pa.array([c[a] for c in batch["contacts"]], type=pa.list_(pa.int32()))
-    return pa.table(columns)
+    """The Arrow table of one batch returned by ``_core.collect_traversability`` (schema:
+    :data:`afford.data.traversability.COLUMNS`)."""
+    return traversability.episode_table(batch, root_seed, ACTIONS)
 
 
 def _collect_batch(config: TraversabilityCollectConfig, episode_ids: list[int], threads: int | None) -> dict[str, Any]:
@@ -112,25 +97,13 @@ def _collect_batch(config: TraversabilityCollectConfig, episode_ids: list[int], 
     )
 
 
-def _missing_shards(config: TraversabilityCollectConfig, committed: Mapping[int, store.ShardRecord]) -> list[tuple[int, int, int]]:
-    """(shard id, first episode, end) of every shard not yet committed whole. A short last
-    shard of a smaller earlier run is regenerated whole; its new manifest line supersedes the old."""
-    size = config.shard_size
-    shards = []
-    for shard_id in range((config.episodes + size - 1) // size):
-        start, stop = shard_id * size, min((shard_id + 1) * size, config.episodes)
-        record = committed.get(shard_id)
-        if record is None or record.rows != stop - start:
-            shards.append((shard_id, start, stop))
-    return shards
-
-
 def collect_traversability(
     out: str | os.PathLike[str],
     config: TraversabilityCollectConfig = TraversabilityCollectConfig(),
     *,
     workers: int | None = None,
     progress: bool = True,
+    note: Callable[[str], object] | None = None,
 ) -> Path:
     """Collects (or completes) the traversability dataset in ``out``.
 
@@ -138,12 +111,15 @@ def collect_traversability(
     ----------
     out : path
         The dataset directory; created if needed. If it already holds shards of the same
-        config, only the missing ones are collected.
+        config, they are verified and only the missing or bad ones are (re)collected.
     config : TraversabilityCollectConfig
     workers : int, optional
         Threads to simulate on (default: all cores). The result does not depend on it.
     progress : bool, default True
         Show a tqdm progress bar (in episodes).
+    note : callable, optional
+        Receives one line per repair (a corrupt, truncated or missing shard regenerated, a
+        torn manifest line dropped, temporary files removed); default: print to stdout.
 
     Returns
     -------
@@ -154,33 +130,33 @@ def collect_traversability(
     ------
     afford.DatasetError
         ``out`` holds a dataset of another config.
+    afford.DatasetLockedError
+        Another process is writing ``out``.
+    afford.StorageError
+        ``out`` cannot be created or written (a file in the way, read-only, disk full).
     afford.InvalidParameterError
         Invalid counts, seed or kinds.
+    KeyboardInterrupt
+        Ctrl-C (checked between small batches of episodes); the shards committed so far stay,
+        and the same command resumes.
     """
     from tqdm import tqdm
 
     config.validate()
     if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
         raise InvalidParameterError(f"invalid workers = {workers!r}: must be a positive integer")
-    root = Path(out)
-    toml = config.to_toml()
-    committed = store.prepare_directory(root, toml)
-    digest = store.config_hash(toml)
-    todo = _missing_shards(config, committed)
-    done_episodes = config.episodes - sum(stop - start for _, start, stop in todo)
-    with tqdm(total=config.episodes, initial=done_episodes, unit="episode", disable=not progress, desc="collect") as bar:
-        for shard_id, start, stop in todo:
-            batch = _collect_batch(config, list(range(start, stop)), workers)
-            store.write_shard(
-                root,
-                shard_id,
-                start,
-                episode_table(batch, int(config.seed)),
-                afford_version=afford.__version__,
-                config_digest=digest,
-            )
-            bar.update(stop - start)
-    return root
+    say = note if note is not None else print
+    with store.DatasetWriter(out, config.to_toml(), metadata=traversability.shard_metadata()) as writer:
+        for line in writer.report.notes():
+            say(line)
+        todo = writer.missing(store.plan_shards(config.episodes, config.shard_size))
+        done_episodes = config.episodes - sum(shard.rows for shard in todo)
+        with tqdm(total=config.episodes, initial=done_episodes, unit="episode", disable=not progress, desc="collect") as bar:
+            for shard in todo:
+                batch = _collect_batch(config, list(range(shard.start, shard.stop)), workers)
+                writer.write(shard, episode_table(batch, int(config.seed)))
+                bar.update(shard.rows)
+    return Path(out)
 
 
 def bench_episodes(*, episodes: int = 300, repeats: int = 3, seed: int = 0) -> dict[str, Any]:

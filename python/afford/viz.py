@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from afford import _fs
 from afford.features import patch_grid
 from afford.scanner import RangeImage
 
@@ -62,7 +63,7 @@ def save_range_image_png(image: RangeImage, path: str | os.PathLike[str], *, tit
         ax.set_title(title)
     fig.colorbar(im, ax=ax, label="range (m); farther and misses white")
     fig.tight_layout()
-    fig.savefig(path)
+    _fs.save_figure(fig, path)
     plt.close(fig)
 
 
@@ -84,7 +85,7 @@ def save_relevance_grids_png(grids: Mapping[str, ArrayLike], path: str | os.Path
         ax.axis("off")
     fig.suptitle(title or "relevant grid cells per action (darker: more relevant features)")
     fig.tight_layout()
-    fig.savefig(path)
+    _fs.save_figure(fig, path)
     plt.close(fig)
 
 
@@ -161,7 +162,7 @@ def save_trajectory_png(
     ax.set_ylabel("y (m)")
     ax.set_title(title or "wandering")
     fig.tight_layout()
-    fig.savefig(path)
+    _fs.save_figure(fig, path)
     plt.close(fig)
 
 
@@ -195,7 +196,7 @@ def save_roc_png(curves: Sequence[Mapping[str, Any]], path: str | os.PathLike[st
     else:  # e.g. test patches of one label only: no ROC is defined
         ax.text(0.5, 0.5, "no ROC: the test labels have one class", ha="center", va="center")
     fig.tight_layout()
-    fig.savefig(path)
+    _fs.save_figure(fig, path)
     plt.close(fig)
 
 
@@ -256,7 +257,7 @@ def save_online_trajectories_png(
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path)
+    _fs.save_figure(fig, path)
     plt.close(fig)
 
 
@@ -296,5 +297,5 @@ def save_patch_predictions_png(
     if title:
         fig.suptitle(title)
     fig.tight_layout()
-    fig.savefig(path)
+    _fs.save_figure(fig, path)
     plt.close(fig)

@@ -43,7 +43,7 @@ impl PySceneObject {
         Self::validated(SceneObject::new(Shape::Cylinder { radius, length, lying }, x, y, yaw))
     }
 
-    /// `"box"`, `"sphere"` or `"cylinder"`.
+    /// `"box"`, `"sphere"`, `"upright_cylinder"` or `"lying_cylinder"` (the names of `afford.sim.OBJECT_KINDS`).
     #[getter]
     fn kind(&self) -> &'static str {
         self.inner.shape.kind()

@@ -120,6 +120,9 @@ fn random_traversability_objects(
     Ok(objects.into_iter().map(|inner| PySceneObject { inner }).collect())
 }
 
+/// Episodes per pool thread simulated between two checks for Ctrl-C.
+const COLLECT_CHUNK_PER_THREAD: usize = 4;
+
 /// Collects episodes `episode_ids` in parallel with the GIL released; returns a dict of
 /// arrays (see `afford.collect.episode_table` for the columns).
 #[pyfunction]
@@ -138,13 +141,22 @@ fn collect_traversability<'py>(
 ) -> BindResult<Bound<'py, PyDict>> {
     let config = episode_config(n_objects, kinds, min_distance_m, max_distance_m)?;
     let scanner = Scanner::new(ScannerConfig::default()).map_err(SimError::from)?;
-    let records = detached(py, threads, || collect_episodes(&config, root_seed, &episode_ids, &scanner))?;
+    // Simulated a chunk at a time so that Ctrl-C (checked between chunks) stops a long call
+    // within a second or two; every episode is a pure function of (root seed, episode id),
+    // so chunking does not change a byte.
+    let chunk = COLLECT_CHUNK_PER_THREAD * threads.unwrap_or_else(rayon::current_num_threads).max(1);
+    let mut records = Vec::with_capacity(episode_ids.len());
+    for ids in episode_ids.chunks(chunk) {
+        records.extend(detached(py, threads, || collect_episodes(&config, root_seed, ids, &scanner))?);
+        py.check_signals()?;
+    }
     let n = records.len();
     let n_actions = ACTIONS.len();
     let width = records.first().map_or(0, |r| r.features.len());
     let mut features = Vec::with_capacity(n * width);
     let mut success = Vec::with_capacity(n * n_actions);
     let mut displacement = Vec::with_capacity(n * n_actions);
+    let mut expected = Vec::with_capacity(n * n_actions);
     let mut poses = Vec::with_capacity(n * n_actions * 3);
     let contacts = PyList::empty(py);
     let scenes = PyList::empty(py);
@@ -154,6 +166,7 @@ fn collect_traversability<'py>(
         for outcome in &record.outcomes {
             success.push(outcome.success);
             displacement.push(outcome.displacement_m);
+            expected.push(outcome.expected_displacement_m);
             poses.extend([outcome.final_pose.x, outcome.final_pose.y, outcome.final_pose.yaw]);
             episode_contacts.push(outcome.contacts.clone());
         }
@@ -166,6 +179,7 @@ fn collect_traversability<'py>(
     out.set_item("features", PyArray1::from_vec(py, features).reshape([n, width])?)?;
     out.set_item("success", PyArray1::from_vec(py, success).reshape([n, n_actions])?)?;
     out.set_item("displacement_m", PyArray1::from_vec(py, displacement).reshape([n, n_actions])?)?;
+    out.set_item("expected_displacement_m", PyArray1::from_vec(py, expected).reshape([n, n_actions])?)?;
     out.set_item("final_pose", PyArray1::from_vec(py, poses).reshape([n, n_actions, 3])?)?;
     out.set_item("contacts", contacts)?;
     out.set_item("scene_json", scenes)?;

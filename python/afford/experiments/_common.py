@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 import afford
+from afford._fs import atomic_write_text
 
 
 def versions() -> dict[str, str]:
@@ -35,7 +36,8 @@ def _default(value: Any) -> Any:
 
 
 def write_json(path: str | Path, document: Any) -> None:
-    Path(path).write_text(json.dumps(document, indent=2, default=_default) + "\n", encoding="utf-8")
+    """Writes ``document`` as indented JSON, atomically (temp file + fsync + rename)."""
+    atomic_write_text(path, json.dumps(document, indent=2, default=_default) + "\n")
 
 
 def pct(fraction: float) -> str:

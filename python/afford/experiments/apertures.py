@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 import afford
+from afford import _fs
 from afford.experiments._common import versions, write_json
 
 __all__ = ["ROBOT_WIDTH_M", "flip_width", "run_apertures"]
@@ -55,7 +56,7 @@ def run_apertures(
 
     t0 = time.perf_counter()
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
+    _fs.ensure_directory(root)
     model = load(model_dir)["forward"]
     widths = np.round(np.linspace(0.10, 1.00, 31), 4) if widths is None else np.asarray(widths, dtype=np.float64)
     sweeps = []
@@ -96,7 +97,7 @@ def run_apertures(
         ax.legend(loc="center right", fontsize=7)
     axes[-1, 0].set_xlabel("gap between the boxes (m)")
     fig.tight_layout()
-    fig.savefig(root / "apertures.png")
+    _fs.save_figure(fig, root / "apertures.png")
     plt.close(fig)
     report: dict[str, Any] = {
         "experiment": "apertures",
@@ -131,5 +132,5 @@ def run_apertures(
         "Plot: `apertures.png`.",
         "",
     ]
-    (root / "report.md").write_text("\n".join(lines), encoding="utf-8")
+    _fs.atomic_write_text(root / "report.md", "\n".join(lines))
     return report

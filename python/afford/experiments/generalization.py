@@ -32,6 +32,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import afford
+from afford import _fs
 from afford.experiments._common import versions, write_json
 from afford.learn.protocol import ProtocolConfig, Splits, fit_action
 
@@ -140,7 +141,7 @@ def run_generalization(
 
     t0 = time.perf_counter()
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
+    _fs.ensure_directory(root)
     data = {kind: front_episodes(kind, per_kind, seed, progress=progress) for kind in KINDS}
     t_collect = time.perf_counter() - t0
     half = per_kind // 2
@@ -192,7 +193,7 @@ def run_generalization(
         "versions": versions(),
     }
     write_json(root / "report.json", report)
-    (root / "report.md").write_text(render_markdown(report), encoding="utf-8")
+    _fs.atomic_write_text(root / "report.md", render_markdown(report))
     return report
 
 

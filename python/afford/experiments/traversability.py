@@ -18,6 +18,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 import afford
+from afford import _fs
 from afford.experiments._common import pct, versions, write_json
 from afford.experiments.traversability_errors import CONTACT_GROUPS, errors_by_contact, kernel_svm_accuracy, label_sensitivity
 from afford.learn.protocol import ActionModel, ProtocolConfig, TraversabilityModel, fit_traversability, split_episodes
@@ -173,7 +174,7 @@ def run_traversability(
 
     t0 = time.perf_counter()
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
+    _fs.ensure_directory(root)
     collect_config = TraversabilityCollectConfig(episodes=episodes, seed=seed)
     collect_traversability(root / "dataset", collect_config, workers=workers, progress=progress)
     dataset = afford.data.open(root / "dataset")
@@ -236,7 +237,7 @@ def run_traversability(
     world = TraversabilityWorld.random(seed, episode_id=first_test)
     save_range_image_png(world.scan(), root / "range_image.png", title=f"range image, episode {first_test} (seed {seed})")
     save_relevance_grids_png(grids, root / "relevant_grids.png")
-    np.save(root / "relevant_grids.npy", np.stack([grids[a] for a in ACTIONS]), allow_pickle=False)
+    _fs.atomic_write_with(root / "relevant_grids.npy", lambda f: np.save(f, np.stack([grids[a] for a in ACTIONS]), allow_pickle=False))
 
     t_total = time.perf_counter() - t0
     report: dict[str, Any] = {
@@ -263,7 +264,7 @@ def run_traversability(
         "files": ["report.json", "report.md", "relevant_grids.png", "range_image.png", "relevant_grids.npy", "model/", "dataset/"],
     }
     write_json(root / "report.json", report)
-    (root / "report.md").write_text(render_markdown(report), encoding="utf-8")
+    _fs.atomic_write_text(root / "report.md", render_markdown(report))
     return report
 
 

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 import afford
+from afford import _fs
 from afford.experiments._common import pct, versions, write_json
 
 __all__ = ["room_objects", "run_wander"]
@@ -132,7 +133,7 @@ def run_wander(
 
     t0 = time.perf_counter()
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
+    _fs.ensure_directory(root)
     model = load(model_dir)
     scene_objects, kinds = room_objects(objects, seed, room_half_m=room_half_m)
     world = TraversabilityWorld(scene_objects, seed=seed)
@@ -265,7 +266,7 @@ def run_wander(
     )
     report["timings_s"]["total"] = time.perf_counter() - t0
     write_json(root / "wander.json", report)
-    (root / "report.md").write_text(render_markdown(report), encoding="utf-8")
+    _fs.atomic_write_text(root / "report.md", render_markdown(report))
     return report
 
 

@@ -50,6 +50,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from afford import _fs
 from afford.exceptions import InvalidParameterError
 from afford.features import FEATURES_PER_CELL, GRID_COLS, N_FEATURES
 from afford.learn.relief import ReliefF
@@ -226,16 +227,24 @@ class TraversabilityModel:
         return {name: model.predict(features) for name, model in self.actions.items()}
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops``."""
+        """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops``.
+
+        Each file is written to a temporary file and renamed, ``model.json`` (what
+        :func:`load` opens first) last, so an interrupted save never leaves a torn file.
+
+        Raises
+        ------
+        afford.StorageError
+            ``path`` cannot be created or written (names the path and the cause).
+        """
         import skops.io as sio
 
-        root = Path(path)
-        root.mkdir(parents=True, exist_ok=True)
+        root = _fs.ensure_directory(path, parameter="path")
         entries = {}
         for name, model in self.actions.items():
             file = f"{name}.skops"
             if model.constant is None:
-                sio.dump(model.estimator, root / file)
+                _fs.atomic_write_with(root / file, lambda f, e=model.estimator: sio.dump(e, f))
             entries[name] = {
                 "selected": [int(i) for i in model.selected],
                 "threshold": float(model.threshold),
@@ -244,7 +253,7 @@ class TraversabilityModel:
                 "estimator": file if model.constant is None else None,
                 "tuning": model.tuning,
             }
-        np.save(root / "weights.npy", self.weights, allow_pickle=False)
+        _fs.atomic_write_with(root / "weights.npy", lambda f: np.save(f, self.weights, allow_pickle=False))
         document = {
             "format": MODEL_FORMAT,
             "format_version": MODEL_FORMAT_VERSION,
@@ -252,7 +261,7 @@ class TraversabilityModel:
             "actions": entries,
             "meta": self.meta,
         }
-        (root / "model.json").write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
+        _fs.atomic_write_text(root / "model.json", json.dumps(document, indent=1) + "\n")
         return root
 
 

@@ -1,6 +1,7 @@
 //! The scene JSON format of `standard_scene.json`: `{"objects": [{"kind": "box", "size": [..],
 //! "x": .., "y": .., "yaw": ..}, {"kind": "sphere", "radius": .., "x": .., "y": ..},
-//! {"kind": "cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": .., "lying": ..}]}`.
+//! {"kind": "upright_cylinder" or "lying_cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": ..}]}`
+//! (older files may say `"kind": "cylinder"` with `"lying": bool`; see [`super::Shape`]).
 //! Other top-level keys (`description`, `scanner`) are kept by the Python layer, ignored here.
 
 use serde::{Deserialize, Serialize};

@@ -1,8 +1,13 @@
 use serde::{Deserialize, Serialize};
 
 /// The shape of a scene object; sizes are full extents in metres.
+///
+/// In JSON the `kind` is one of the object-kind names used everywhere else in afford (config
+/// files, `--kinds`, results): `box`, `sphere`, `upright_cylinder`, `lying_cylinder`. Scene
+/// files written before that spelling (`"kind": "cylinder"` with an optional `"lying": bool`)
+/// still load.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(tag = "kind", rename_all = "lowercase")]
+#[serde(from = "ShapeRecord", into = "ShapeRecord")]
 pub enum Shape {
     /// A rectangular box with full extents `size = [lx, ly, lz]` along its local axes.
     Box {
@@ -21,18 +26,70 @@ pub enum Shape {
         /// Length along the axis (m).
         length: f64,
         /// Lying on its side instead of standing upright.
+        lying: bool,
+    },
+}
+
+/// The JSON spelling of a [`Shape`]: one `kind` per object kind, plus the older
+/// `cylinder` + `lying` form, read only.
+#[derive(Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+enum ShapeRecord {
+    Box {
+        size: [f64; 3],
+    },
+    Sphere {
+        radius: f64,
+    },
+    UprightCylinder {
+        radius: f64,
+        length: f64,
+    },
+    LyingCylinder {
+        radius: f64,
+        length: f64,
+    },
+    #[serde(skip_serializing)]
+    Cylinder {
+        radius: f64,
+        length: f64,
         #[serde(default)]
         lying: bool,
     },
 }
 
+impl From<ShapeRecord> for Shape {
+    fn from(record: ShapeRecord) -> Self {
+        match record {
+            ShapeRecord::Box { size } => Shape::Box { size },
+            ShapeRecord::Sphere { radius } => Shape::Sphere { radius },
+            ShapeRecord::UprightCylinder { radius, length } => Shape::Cylinder { radius, length, lying: false },
+            ShapeRecord::LyingCylinder { radius, length } => Shape::Cylinder { radius, length, lying: true },
+            ShapeRecord::Cylinder { radius, length, lying } => Shape::Cylinder { radius, length, lying },
+        }
+    }
+}
+
+impl From<Shape> for ShapeRecord {
+    fn from(shape: Shape) -> Self {
+        match shape {
+            Shape::Box { size } => ShapeRecord::Box { size },
+            Shape::Sphere { radius } => ShapeRecord::Sphere { radius },
+            Shape::Cylinder { radius, length, lying: false } => ShapeRecord::UprightCylinder { radius, length },
+            Shape::Cylinder { radius, length, lying: true } => ShapeRecord::LyingCylinder { radius, length },
+        }
+    }
+}
+
 impl Shape {
-    /// The lowercase kind name used in JSON and in Python (`"box"`, `"sphere"`, `"cylinder"`).
+    /// The object-kind name used in JSON, config files and Python (`"box"`, `"sphere"`,
+    /// `"upright_cylinder"`, `"lying_cylinder"`).
     pub fn kind(&self) -> &'static str {
         match self {
             Shape::Box { .. } => "box",
             Shape::Sphere { .. } => "sphere",
-            Shape::Cylinder { .. } => "cylinder",
+            Shape::Cylinder { lying: false, .. } => "upright_cylinder",
+            Shape::Cylinder { lying: true, .. } => "lying_cylinder",
         }
     }
 
