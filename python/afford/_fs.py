@@ -58,9 +58,8 @@ def storage_error(error: OSError, path: str | os.PathLike[str], doing: str) -> S
     code = error.errno
     cause = _CAUSES.get(code, error.strerror or str(error)) if code is not None else str(error)
     out = StorageError(f"cannot {doing} {str(path)!r}: {cause}")
+    # errno only: with strerror or filename set, OSError.__str__ would replace the message.
     out.errno = code
-    out.strerror = error.strerror
-    out.filename = str(path)
     return out
 
 
