@@ -18,7 +18,6 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-import afford
 from afford import _core
 from afford.data import store, traversability
 from afford.exceptions import InvalidParameterError
