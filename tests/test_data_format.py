@@ -198,3 +198,14 @@ def test_writing_outside_the_with_block_is_refused(tmp_path: Path) -> None:
     writer = store.DatasetWriter(tmp_path / "toy", _toy_config(3))
     with pytest.raises(afford.exceptions.DatasetError, match="outside its `with` block"):
         writer.write(store.ShardPlan(0, 0, 3), _toy_table(store.ShardPlan(0, 0, 3)))
+
+
+def test_a_dataset_of_an_older_format_is_refused_by_name(tmp_path: Path) -> None:
+    root = tmp_path / "toy"
+    with store.DatasetWriter(root, _toy_config(3)) as writer:
+        writer.write(store.ShardPlan(0, 0, 3), _toy_table(store.ShardPlan(0, 0, 3)))
+    old = _toy_config(3)
+    old["dataset"]["format_version"] = 1
+    (root / "config.toml").write_text(store.dump_toml(old))
+    with pytest.raises(afford.exceptions.DatasetError, match=r"holds a dataset of format 1; this afford writes format 2"):
+        store.DatasetWriter(root, _toy_config(3)).__enter__()

@@ -272,7 +272,7 @@ def test_ctrl_c_inside_the_rust_batch_call_is_keyboard_interrupt_at_once() -> No
     start = time.monotonic()
     output, _ = process.communicate(timeout=60)
     assert process.returncode == 130 and "KeyboardInterrupt" in output
-    assert time.monotonic() - start < 2.0  # one chunk of 4 episodes, not the whole batch
+    assert time.monotonic() - start < 2.0  # the episode in flight, not the whole batch
 
 
 def test_ctrl_c_mid_collect_leaves_resumable_state(tmp_path: Path, clean: Path) -> None:

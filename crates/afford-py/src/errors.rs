@@ -12,6 +12,7 @@
 //! | `SimError::Core(e)`               | as `e` above                                   |
 //! | `SimError::UnknownAction`         | `afford.InvalidParameterError` (ValueError)    |
 //! | `SimError::OverlapsRobot`         | `afford.SceneError` (ValueError)               |
+//! | `SimError::Cancelled`             | `afford.AffordError` (Ctrl-C raises KeyboardInterrupt first) |
 //! | a thread pool that cannot start   | `afford.AffordError`                           |
 
 use afford_core::CoreError;
@@ -90,6 +91,7 @@ impl From<BindError> for PyErr {
                 let class = match &sim {
                     SimError::OverlapsRobot { .. } => "SceneError",
                     SimError::UnknownAction { .. } | SimError::Core(_) => "InvalidParameterError",
+                    SimError::Cancelled => "AffordError",
                 };
                 afford_exception(py, class, sim.to_string())
             }

@@ -3,8 +3,8 @@
 use afford_core::scanner::{RobotPose, Scanner, ScannerConfig};
 use afford_core::scene::Scene;
 use afford_sim::traversability::{
-    collect_episodes, episode_rng, random_objects, ActionOutcome, EpisodeConfig, ObjectKind, TraversabilityWorld,
-    ACTIONS,
+    collect_episodes_cancellable, episode_rng, random_objects, ActionOutcome, EpisodeConfig, ObjectKind,
+    TraversabilityWorld, ACTIONS,
 };
 use afford_sim::SimError;
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
@@ -13,7 +13,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::errors::BindResult;
 use crate::scene::{PyScene, PySceneObject};
-use crate::threads::detached;
+use crate::threads::detached_interruptible;
 
 fn outcome_dict<'py>(py: Python<'py>, outcome: &ActionOutcome) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -120,9 +120,6 @@ fn random_traversability_objects(
     Ok(objects.into_iter().map(|inner| PySceneObject { inner }).collect())
 }
 
-/// Episodes per pool thread simulated between two checks for Ctrl-C.
-const COLLECT_CHUNK_PER_THREAD: usize = 4;
-
 /// Collects episodes `episode_ids` in parallel with the GIL released; returns a dict of
 /// arrays (see `afford.collect.episode_table` for the columns).
 #[pyfunction]
@@ -141,15 +138,10 @@ fn collect_traversability<'py>(
 ) -> BindResult<Bound<'py, PyDict>> {
     let config = episode_config(n_objects, kinds, min_distance_m, max_distance_m)?;
     let scanner = Scanner::new(ScannerConfig::default()).map_err(SimError::from)?;
-    // Simulated a chunk at a time so that Ctrl-C (checked between chunks) stops a long call
-    // within a second or two; every episode is a pure function of (root seed, episode id),
-    // so chunking does not change a byte.
-    let chunk = COLLECT_CHUNK_PER_THREAD * threads.unwrap_or_else(rayon::current_num_threads).max(1);
-    let mut records = Vec::with_capacity(episode_ids.len());
-    for ids in episode_ids.chunks(chunk) {
-        records.extend(detached(py, threads, || collect_episodes(&config, root_seed, ids, &scanner))?);
-        py.check_signals()?;
-    }
+    // Ctrl-C stops the batch after the episodes in flight and raises KeyboardInterrupt.
+    let records = detached_interruptible(py, threads, |cancel| {
+        collect_episodes_cancellable(&config, root_seed, &episode_ids, &scanner, cancel)
+    })?;
     let n = records.len();
     let n_actions = ACTIONS.len();
     let width = records.first().map_or(0, |r| r.features.len());

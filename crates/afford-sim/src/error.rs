@@ -23,4 +23,7 @@ pub enum SimError {
         /// Index of the object.
         index: usize,
     },
+    /// A long call stopped early because its caller set the cancel flag (e.g. on Ctrl-C).
+    #[error("cancelled before it finished")]
+    Cancelled,
 }

@@ -592,6 +592,13 @@ class DatasetWriter:
                 existing = tomllib.loads(_read_text(config_path, "read config"))
             except tomllib.TOMLDecodeError as e:
                 raise DatasetError(f"{config_path} is not valid TOML ({e}); it is not an afford dataset") from None
+            old_format = existing.get("dataset", {}).get("format_version")
+            new_format = self.config.get("dataset", {}).get("format_version")
+            if old_format != new_format:
+                raise DatasetError(
+                    f"{self.parameter} = {str(root)!r} holds a dataset of format {old_format}; this afford writes "
+                    f"format {new_format}: collect into a new directory (afford.data.open still reads it if it can)"
+                )
             if config_hash(existing) != self.digest:
                 raise DatasetError(
                     f"{self.parameter} = {str(root)!r} holds a dataset collected with another config "

@@ -244,7 +244,8 @@ class TraversabilityModel:
         for name, model in self.actions.items():
             file = f"{name}.skops"
             if model.constant is None:
-                _fs.atomic_write_with(root / file, lambda f, e=model.estimator: sio.dump(e, f))
+                estimator = model.estimator
+                _fs.atomic_write_with(root / file, lambda f: sio.dump(estimator, f))
             entries[name] = {
                 "selected": [int(i) for i in model.selected],
                 "threshold": float(model.threshold),

@@ -117,3 +117,27 @@ impl Shape {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::Shape;
+
+    #[test]
+    fn cylinders_are_spelled_by_kind_and_the_old_form_still_reads() {
+        let lying = Shape::Cylinder { radius: 0.1, length: 0.5, lying: true };
+        let upright = Shape::Cylinder { radius: 0.1, length: 0.5, lying: false };
+        let json = serde_json::to_value(lying).expect("serialises");
+        assert_eq!(json, serde_json::json!({"kind": "lying_cylinder", "radius": 0.1, "length": 0.5}));
+        assert_eq!(serde_json::to_value(upright).expect("serialises")["kind"], "upright_cylinder");
+        for (text, expected) in [
+            (r#"{"kind": "lying_cylinder", "radius": 0.1, "length": 0.5}"#, lying),
+            (r#"{"kind": "upright_cylinder", "radius": 0.1, "length": 0.5}"#, upright),
+            (r#"{"kind": "cylinder", "radius": 0.1, "length": 0.5, "lying": true}"#, lying),
+            (r#"{"kind": "cylinder", "radius": 0.1, "length": 0.5}"#, upright),
+        ] {
+            assert_eq!(serde_json::from_str::<Shape>(text).expect(text), expected, "{text}");
+        }
+        assert_eq!(lying.kind(), "lying_cylinder");
+        assert_eq!(upright.kind(), "upright_cylinder");
+    }
+}

@@ -5,6 +5,7 @@ use afford_core::prelude::{RangeImage, ScanOptions, Scanner, Scene, SceneObject,
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
+use std::sync::atomic::{AtomicBool, Ordering};
 
 use super::world::{overlaps_robot_at_origin, ActionOutcome, TraversabilityWorld};
 use crate::SimError;
@@ -188,6 +189,18 @@ pub fn collect_episodes(
     episode_ids: &[u64],
     scanner: &Scanner,
 ) -> Result<Vec<EpisodeRecord>, SimError> {
+    collect_episodes_cancellable(config, root_seed, episode_ids, scanner, &AtomicBool::new(false))
+}
+
+/// [`collect_episodes`] that stops early with [`SimError::Cancelled`] once `cancel` is set
+/// (checked before each episode, so a caller waits at most for the episodes in flight).
+pub fn collect_episodes_cancellable(
+    config: &EpisodeConfig,
+    root_seed: u64,
+    episode_ids: &[u64],
+    scanner: &Scanner,
+    cancel: &AtomicBool,
+) -> Result<Vec<EpisodeRecord>, SimError> {
     config.validate()?;
     episode_ids
         .par_iter()
@@ -196,6 +209,9 @@ pub fn collect_episodes(
         .map_init(
             || None,
             |image: &mut Option<RangeImage>, &episode_id| {
+                if cancel.load(Ordering::Relaxed) {
+                    return Err(SimError::Cancelled);
+                }
                 let mut rng = episode_rng(root_seed, episode_id);
                 let objects = random_objects(&mut rng, config)?;
                 let world = TraversabilityWorld::new(objects.clone())?;

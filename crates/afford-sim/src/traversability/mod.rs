@@ -6,7 +6,10 @@ mod episode;
 mod physics;
 mod world;
 
-pub use self::episode::{collect_episodes, episode_rng, random_objects, EpisodeConfig, EpisodeRecord, ObjectKind};
+pub use self::episode::{
+    collect_episodes, collect_episodes_cancellable, episode_rng, random_objects, EpisodeConfig, EpisodeRecord,
+    ObjectKind,
+};
 
 pub use self::actions::{Action, ACTIONS};
 
