@@ -105,13 +105,16 @@ def test_flipped_byte_is_named_on_open_and_by_verify_and_repaired(copy: Path, cl
     assert "hash mismatch" in message and "afford collect traversability --out" in message and "--seed 11" in message
     # afford data verify: one line for the bad shard, exit status 1.
     assert cli_main(["data", "verify", str(copy)]) == 1
-    lines = capsys.readouterr().out.splitlines()
-    assert [l for l in lines if "000001.parquet" in l] == [lines[0]] and "hash mismatch" in lines[0]
-    assert len(lines) == 2 and lines[1].startswith("1 bad of 4")
+    captured = capsys.readouterr()
+    lines = captured.out.splitlines()
+    assert len(lines) == 1 and lines[0].startswith(f"{shard}: hash mismatch; expected sha256 {expected}, found {found}")
+    assert captured.err.startswith("1 bad of 4 committed shard(s); repair with: afford collect traversability")
     notes = resume(copy)
     assert notes == [f"repaired: shard 000001 was hash mismatch at {shard}; regenerated"]
     assert digests(copy) == digests(clean)
     assert cli_main(["data", "verify", str(copy)]) == 0
+    captured = capsys.readouterr()
+    assert captured.out == "" and "4 shard(s), 40 rows, all match the manifest" in captured.err
 
 
 def test_truncated_shard_is_named_and_repaired(copy: Path, clean: Path) -> None:

@@ -50,22 +50,24 @@ __all__ = [
 ]
 
 
-def verify_command(directory: str | _os.PathLike[str], *, out: _TextIO | None = None) -> int:
-    """``afford data verify DIR``: prints one line per bad shard to ``out`` (stdout by
-    default) and returns the exit status: 0 if the dataset is whole, 1 if any shard is bad.
+def verify_command(directory: str | _os.PathLike[str], *, out: _TextIO | None = None, err: _TextIO | None = None) -> int:
+    """``afford data verify DIR``: one line per bad shard on ``out`` (stdout), a summary on
+    ``err`` (stderr), and the exit status: 0 if the dataset is whole, 1 if any shard is bad.
 
     Raises
     ------
     afford.DatasetError
         ``directory`` does not exist or is not a dataset.
     """
-    stream = out if out is not None else _sys.stdout
+    out = out if out is not None else _sys.stdout
+    err = err if err is not None else _sys.stderr
     problems = verify(directory)
     for problem in problems:
-        print(problem.line(), file=stream)
+        print(problem.line(), file=out)
     records = committed_shards(directory)
     if problems:
-        print(f"{len(problems)} bad of {len(records)} committed shard(s); repair with: {repair_hint(directory)}", file=stream)
+        print(f"{len(problems)} bad of {len(records)} committed shard(s); repair with: {repair_hint(directory)}", file=err)
         return 1
-    print(f"{directory}: {len(records)} shard(s), {sum(r.rows for r in records.values())} rows, all match the manifest", file=stream)
+    rows = sum(r.rows for r in records.values())
+    print(f"{directory}: {len(records)} shard(s), {rows} rows, all match the manifest", file=err)
     return 0
