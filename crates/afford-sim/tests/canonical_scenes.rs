@@ -80,16 +80,78 @@ fn a_gap_between_boxes_passes_only_the_robot_wide_enough() {
 }
 
 #[test]
-fn try_action_leaves_the_world_unchanged_and_clones_step_bit_for_bit() {
+fn try_action_leaves_the_world_unchanged() {
     let objects = vec![sphere(0.15, 0.7, 0.05), boxed([0.3, 0.3, 0.3], 1.0, -0.5, 0.3)];
     let world = TraversabilityWorld::new(objects).expect("valid");
+    let before = bits(&world);
     let first = world.try_all_actions();
-    let again = world.try_all_actions();
-    assert_eq!(first, again, "trying actions must not change the world");
-    let mut original = world.clone();
-    let stepped = original.step_action("forward").expect("known");
-    assert_eq!(stepped, first[0], "clone-then-step equals stepping the original");
-    assert_eq!(stepped.displacement_m.to_bits(), first[0].displacement_m.to_bits());
+    assert_eq!(bits(&world), before, "trying actions must not move a body");
+    assert_eq!(first, world.try_all_actions(), "trying actions must not change the world");
+}
+
+/// Every body's pose and velocities, as raw bits.
+fn bits(world: &TraversabilityWorld) -> Vec<[u32; 13]> {
+    world.body_states().iter().map(|b| b.to_bits()).collect()
+}
+
+/// A world mid-episode: the robot has pushed a sphere (still rolling) and is pressed against a
+/// box it keeps driving into, so the narrow phase holds live contacts with warm-start impulses,
+/// islands are awake and the broad phase has pairs. A clone that dropped any of that state (a
+/// fresh narrow phase, island manager or broad phase) would step differently.
+fn mid_episode() -> TraversabilityWorld {
+    let objects = vec![
+        sphere(0.1, 0.5, 0.2),
+        boxed([0.4, 0.4, 0.4], 0.9, 0.0, 0.0),
+        cylinder(0.12, 0.6, true, 0.9, 0.75, std::f64::consts::FRAC_PI_2),
+        // Far from everything until the robot is put down facing it.
+        boxed([0.4, 0.4, 0.4], 0.0, -1.5, 0.0),
+    ];
+    let mut world = TraversabilityWorld::new(objects).expect("valid scene");
+    let pushed = world.step_action("forward").expect("known action");
+    assert!(!pushed.success && pushed.contacts.contains(&1), "the box must stop the robot: {pushed:?}");
+    let moving = world.body_states().iter().any(|b| b.linvel_m_s.iter().any(|v| v.abs() > 1e-3));
+    assert!(moving, "something must still be moving when the world is cloned");
+    world
+}
+
+#[test]
+fn a_clone_of_a_stepped_world_steps_bit_for_bit_like_the_original() {
+    let mut original = mid_episode();
+    let mut clone = original.clone();
+    assert_eq!(bits(&clone), bits(&original), "cloning copies every body");
+    // On into the box, then put down facing the far box (a pair the broad phase has never
+    // reported) and into it, then a turn against it.
+    let far = afford_core::scanner::RobotPose::new(0.0, -0.9, -std::f64::consts::FRAC_PI_2);
+    for (step, name) in ["forward", "place", "forward", "left_90"].into_iter().enumerate() {
+        if name == "place" {
+            original.place_robot(far).expect("free pose");
+            clone.place_robot(far).expect("free pose");
+        } else {
+            let a = original.step_action(name).expect("known action");
+            let b = clone.step_action(name).expect("known action");
+            assert_eq!(a, b, "step {step}: {name}");
+            assert_eq!(a.displacement_m.to_bits(), b.displacement_m.to_bits(), "step {step}: {name}");
+            if step == 2 {
+                assert!(!a.success && a.contacts == vec![3], "the far box must stop the robot: {a:?}");
+            }
+        }
+        assert_eq!(bits(&clone), bits(&original), "every body after step {step}: {name}");
+    }
+}
+
+#[test]
+fn trying_an_action_mid_episode_is_executing_it_on_the_original() {
+    let world = mid_episode();
+    let tried = world.try_all_actions();
+    for (i, action) in ACTIONS.iter().enumerate() {
+        // A world built and stepped anew, not a clone: the original that `try` stands for.
+        let mut original = mid_episode();
+        let executed = original.step_action(action.name).expect("known action");
+        assert_eq!(tried[i], executed, "{}", action.name);
+        assert_eq!(tried[i].displacement_m.to_bits(), executed.displacement_m.to_bits(), "{}", action.name);
+        let poses = |p: afford_core::scanner::RobotPose| [p.x.to_bits(), p.y.to_bits(), p.yaw.to_bits()];
+        assert_eq!(poses(tried[i].final_pose), poses(executed.final_pose), "{}", action.name);
+    }
 }
 
 #[test]

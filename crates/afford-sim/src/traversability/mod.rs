@@ -10,4 +10,4 @@ pub use self::episode::{collect_episodes, episode_rng, random_objects, EpisodeCo
 
 pub use self::actions::{Action, ACTIONS};
 
-pub use self::world::{ActionOutcome, TraversabilityWorld};
+pub use self::world::{ActionOutcome, BodyState, TraversabilityWorld};

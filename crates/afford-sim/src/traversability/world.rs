@@ -29,6 +29,33 @@ pub struct ActionOutcome {
     pub final_pose: RobotPose,
 }
 
+/// One rigid body's dynamic state as Rapier holds it (f32): what a clone must carry over for
+/// the clone to continue bit for bit like the original.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct BodyState {
+    /// The body's origin in the world frame (m).
+    pub translation_m: [f32; 3],
+    /// The body's orientation as a unit quaternion `(x, y, z, w)`.
+    pub rotation_xyzw: [f32; 4],
+    /// Linear velocity (m/s).
+    pub linvel_m_s: [f32; 3],
+    /// Angular velocity (rad/s).
+    pub angvel_rad_s: [f32; 3],
+}
+
+impl BodyState {
+    /// The raw bits of every field, for bit-for-bit comparisons (`-0.0 != 0.0`, NaN == NaN).
+    pub fn to_bits(&self) -> [u32; 13] {
+        let mut bits = [0; 13];
+        let values =
+            self.translation_m.iter().chain(&self.rotation_xyzw).chain(&self.linvel_m_s).chain(&self.angvel_rad_s);
+        for (bit, value) in bits.iter_mut().zip(values) {
+            *bit = value.to_bits();
+        }
+        bits
+    }
+}
+
 /// A flat world with a Kurt3D-like robot and objects resting on the ground.
 ///
 /// Every action is tried from a clone of the whole Rapier state, so
@@ -63,6 +90,23 @@ impl TraversabilityWorld {
     pub fn robot_pose(&self) -> RobotPose {
         let (x, y, yaw) = self.state.robot_pose();
         RobotPose::new(x, y, yaw)
+    }
+
+    /// The robot's body state, then every object's in creation order.
+    pub fn body_states(&self) -> Vec<BodyState> {
+        std::iter::once(self.state.robot)
+            .chain(self.state.objects.iter().copied())
+            .map(|handle| {
+                let body = &self.state.sets.bodies[handle];
+                let (t, q, v, w) = (body.translation(), body.rotation(), body.linvel(), body.angvel());
+                BodyState {
+                    translation_m: [t.x, t.y, t.z],
+                    rotation_xyzw: [q.x, q.y, q.z, q.w],
+                    linvel_m_s: [v.x, v.y, v.z],
+                    angvel_rad_s: [w.x, w.y, w.z],
+                }
+            })
+            .collect()
     }
 
     /// The objects where they are now, as a scanner scene (each at its rest height, with the
