@@ -1,5 +1,6 @@
-//! ReliefF: skrebate's results on fixtures, hand-computed cases, properties, a naive
-//! reference for the tiled kernels, determinism across thread counts, and bad input.
+//! ReliefF: skrebate's results on fixtures and a checked-in 150 x 600 oracle, hand-computed
+//! cases, properties, a naive reference for the tiled kernels, determinism across thread counts,
+//! and bad input.
 
 use afford_core::relief::{relieff, relieff_detailed, DataType, ReliefFConfig};
 use afford_core::CoreError;
@@ -398,43 +399,64 @@ fn bad_input_names_the_parameter() {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Large oracle (by hand): AFFORD_RELIEF_ORACLE=DIR cargo test --release --test relief -- --ignored
-// DIR holds X.f32 (row-major little-endian f32), y.i64, meta.json {n_samples, n_features,
-// n_neighbors, discrete_threshold} and optionally weights.f64 (skrebate's feature_importances_).
+// Oracle directories (make_relieff_fixtures.py): X.f32 (row-major little-endian f32), y.i64,
+// meta.json {n_samples, n_features, n_neighbors, discrete_threshold, widths} and, per width,
+// weights_<width>.f64: skrebate's feature_importances_ on the first `width` columns. One is
+// checked in (fixtures/relieff_oracle, 150 x 600); AFFORD_RELIEF_ORACLE=DIR names a larger one
+// written by hand. Every file is required: a missing one fails the test, it never skips.
 
-#[test]
-#[ignore = "needs AFFORD_RELIEF_ORACLE, a directory written by hand with skrebate"]
-fn large_oracle_from_disk() {
-    let Ok(dir) = std::env::var("AFFORD_RELIEF_ORACLE") else {
-        eprintln!("AFFORD_RELIEF_ORACLE not set; skipped");
-        return;
+fn check_oracle(dir: &std::path::Path) {
+    let hint = "write it with crates/afford-core/tests/fixtures/make_relieff_fixtures.py";
+    let read = |name: &str| {
+        let path = dir.join(name);
+        std::fs::read(&path).unwrap_or_else(|e| panic!("oracle file {}: {e}; {hint}", path.display()))
     };
-    let dir = std::path::PathBuf::from(dir);
-    let read = |name: &str| std::fs::read(dir.join(name)).expect("oracle file");
-    let meta: Value = serde_json::from_slice(&read("meta.json")).expect("meta");
+    let meta: Value = serde_json::from_slice(&read("meta.json")).expect("meta.json parses");
     let (n, p) = (usize_of(&meta["n_samples"]), usize_of(&meta["n_features"]));
     let cfg = config(usize_of(&meta["n_neighbors"]), usize_of(&meta["discrete_threshold"]));
     let x: Vec<f32> = read("X.f32").chunks_exact(4).map(|b| f32::from_le_bytes([b[0], b[1], b[2], b[3]])).collect();
     let y: Vec<i64> =
         read("y.i64").chunks_exact(8).map(|b| i64::from_le_bytes(b.try_into().expect("8 bytes"))).collect();
-    let full_p = x.len() / n;
-    let widths: Vec<usize> = meta["widths"].as_array().map_or(vec![p], |a| a.iter().map(usize_of).collect());
+    assert_eq!((x.len(), y.len()), (n * p, n), "{}: X and y sizes against meta.json", dir.display());
+    let widths: Vec<usize> = meta["widths"].as_array().expect("meta.json lists widths").iter().map(usize_of).collect();
+    assert!(!widths.is_empty() && widths.iter().all(|&w| (1..=p).contains(&w)), "widths {widths:?}");
     for width in widths {
-        let xs: Vec<f32> = (0..n).flat_map(|i| x[i * full_p..i * full_p + width].iter().copied()).collect();
+        let theirs: Vec<f64> = read(&format!("weights_{width}.f64"))
+            .chunks_exact(8)
+            .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
+            .collect();
+        assert_eq!(theirs.len(), width, "weights_{width}.f64");
+        let xs: Vec<f32> = (0..n).flat_map(|i| x[i * p..i * p + width].iter().copied()).collect();
         let start = std::time::Instant::now();
         let w = relieff(&xs, n, width, &y, &cfg).expect("relieff");
         let secs = start.elapsed().as_secs_f64();
-        eprintln!("relieff {n} x {width}: {secs:.3} s on {} threads", rayon::current_num_threads());
-        let reference = dir.join(format!("weights_{width}.f64"));
-        if reference.exists() {
-            let theirs: Vec<f64> = std::fs::read(&reference)
-                .expect("weights")
-                .chunks_exact(8)
-                .map(|b| f64::from_le_bytes(b.try_into().expect("8 bytes")))
-                .collect();
-            let worst = w.iter().zip(&theirs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
-            eprintln!("  max |w - skrebate| = {worst:e}");
-            assert!(worst <= 1e-6);
-        }
+        let worst = w.iter().zip(&theirs).map(|(a, b)| (a - b).abs()).fold(0.0, f64::max);
+        eprintln!(
+            "relieff {n} x {width}: {secs:.3} s on {} threads, max |w - skrebate| = {worst:e}",
+            rayon::current_num_threads()
+        );
+        // As on the small fixtures: equal to rounding (skrebate sums in another order).
+        assert!(worst <= 1e-12, "{} width {width}: max |w - skrebate| = {worst:e}", dir.display());
+        // And the ranking, which is what selection uses, is skrebate's.
+        let rank = |v: &[f64]| {
+            let mut order: Vec<usize> = (0..v.len()).collect();
+            order.sort_by(|&a, &b| v[b].total_cmp(&v[a]).then(a.cmp(&b)));
+            order
+        };
+        assert_eq!(rank(&w)[..10], rank(&theirs)[..10], "width {width}: top-10 features");
     }
+}
+
+#[test]
+fn equals_skrebate_on_the_checked_in_oracle() {
+    check_oracle(&std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fixtures/relieff_oracle"));
+}
+
+#[test]
+#[ignore = "a larger oracle written by hand: AFFORD_RELIEF_ORACLE=DIR cargo test --release --test relief -- --ignored"]
+fn equals_skrebate_on_the_oracle_named_by_afford_relief_oracle() {
+    // Run on purpose (it is ignored otherwise): an unset variable is a mistake, not a skip.
+    let dir = std::env::var_os("AFFORD_RELIEF_ORACLE")
+        .expect("AFFORD_RELIEF_ORACLE must name an oracle directory (make_relieff_fixtures.py --oracle DIR)");
+    check_oracle(std::path::Path::new(&dir));
 }
