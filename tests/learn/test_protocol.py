@@ -81,3 +81,95 @@ def test_one_class_gives_a_constant_model() -> None:
 def test_load_refuses_what_is_not_a_model(tmp_path: Path) -> None:
     with pytest.raises(afford.InvalidParameterError):
         load(tmp_path)
+
+
+# ---------------------------------------------------------------------------------------------
+# The skops allow-list: a model file naming a type outside the SVM pipeline's is refused, unloaded.
+
+_CALLS: list[object] = []
+
+
+def _record(x: object) -> object:
+    """A function a tampered file may reference: loading must never reach it."""
+    _CALLS.append(x)
+    return x
+
+
+def _saved_model(root: Path) -> Path:
+    x, labels = _data()
+    model = fit_traversability(x, labels, split_episodes(np.arange(len(x))), ["a", "b"], CONFIG, progress=False)
+    assert model["a"].constant is None, "the test needs a fitted SVM to replace"
+    return model.save(root)
+
+
+def _foreign_estimators() -> dict[str, tuple[object, str]]:
+    from sklearn.linear_model import LogisticRegression
+    from sklearn.pipeline import Pipeline
+    from sklearn.preprocessing import FunctionTransformer, StandardScaler
+
+    x, labels = _data()
+    logistic = LogisticRegression().fit(x[:, :3], labels[:, 0])
+    return {
+        # sklearn estimators skops trusts by default, yet not on the model's list.
+        "estimator": (logistic, "sklearn.linear_model._logistic.LogisticRegression"),
+        "nested": (Pipeline([("scale", StandardScaler()), ("svm", logistic)]), "LogisticRegression"),
+        # A function reference, the classic payload.
+        "function": (Pipeline([("f", FunctionTransformer(func=_record))]), "_record"),
+    }
+
+
+@pytest.mark.parametrize("case", ["estimator", "nested", "function"])
+def test_load_refuses_a_skops_file_holding_a_foreign_type(tmp_path: Path, case: str, monkeypatch: pytest.MonkeyPatch) -> None:
+    import skops.io as sio
+
+    root = _saved_model(tmp_path / "m")
+    foreign, type_name = _foreign_estimators()[case]
+    sio.dump(foreign, root / "a.skops")  # the file model.json names for action "a"
+    loaded: list[object] = []
+    real_load = sio.load
+    monkeypatch.setattr(sio, "load", lambda file, **kw: loaded.append(file) or real_load(file, **kw))
+    with pytest.raises(afford.InvalidParameterError, match="allow-list") as error:
+        load(root)
+    assert type_name in str(error.value) and "a.skops" in str(error.value)
+    assert not any(Path(str(f)).name == "a.skops" for f in loaded), "the foreign file must not reach skops.io.load"
+    assert _CALLS == []
+
+
+def test_load_refuses_a_model_json_pointing_at_another_file(tmp_path: Path) -> None:
+    import skops.io as sio
+
+    root = _saved_model(tmp_path / "m")
+    elsewhere = tmp_path / "elsewhere.skops"
+    sio.dump(_foreign_estimators()["estimator"][0], elsewhere)
+    document = json.loads((root / "model.json").read_text())
+    for target in ("../elsewhere.skops", str(elsewhere)):
+        document["actions"]["a"]["estimator"] = target
+        (root / "model.json").write_text(json.dumps(document))
+        with pytest.raises(afford.InvalidParameterError, match="inside the model directory"):
+            load(root)
+    # A file name inside the directory that holds a foreign type is caught by the type check.
+    (root / "other.skops").write_bytes(elsewhere.read_bytes())
+    document["actions"]["a"]["estimator"] = "other.skops"
+    (root / "model.json").write_text(json.dumps(document))
+    with pytest.raises(afford.InvalidParameterError, match="LogisticRegression"):
+        load(root)
+
+
+def test_load_refuses_an_estimator_file_that_is_not_skops(tmp_path: Path) -> None:
+    root = _saved_model(tmp_path / "m")
+    (root / "a.skops").write_bytes(b"\x80\x04 not a zip archive")
+    with pytest.raises(afford.InvalidParameterError, match="not a skops file"):
+        load(root)
+
+
+def test_the_allow_list_admits_every_type_the_protocol_saves(tmp_path: Path) -> None:
+    """Scaled and unscaled SVM pipelines and the constant model all load (the list is not too tight)."""
+    x, labels = _data()
+    labels[:, 1] = True  # action "b" has one class: a constant model, no skops file
+    s = split_episodes(np.arange(len(x)))
+    for standardize in (True, False):
+        config = ProtocolConfig(n_neighbors=5, k_grid=(1, 5, 20), standardize=standardize)
+        model = fit_traversability(x, labels, s, ["a", "b"], config, progress=False)
+        loaded = load(model.save(tmp_path / f"m{standardize}"))
+        np.testing.assert_array_equal(loaded["a"].predict(x), model["a"].predict(x))
+        assert loaded["b"].constant is True and loaded["b"].predict(x).all()

@@ -72,7 +72,7 @@ K_GRID: tuple[int, ...] = (5, 10, 20, 35, 60, 100, 150, 250, 400, 650, 1000, 160
 MODEL_FORMAT = "afford.traversability_model"
 MODEL_FORMAT_VERSION = 1
 
-# The only types a model's skops files may hold (checked before loading).
+# The only types a model's skops files may hold (checked before loading), besides _DATA_TYPES.
 _TRUSTED = [
     "sklearn.pipeline.Pipeline",
     "sklearn.preprocessing._data.StandardScaler",
@@ -82,6 +82,47 @@ _TRUSTED = [
     "numpy.dtype",
     "builtins.slice",
 ]
+
+# The plain data a skops schema is built of: containers, JSON scalars, numpy scalars.
+_DATA_TYPES = frozenset(
+    f"{module}.{name}"
+    for module, names in (
+        ("builtins", ("dict", "list", "tuple", "str", "int", "float", "bool", "NoneType")),
+        ("numpy", ("float64", "float32", "int64", "int32", "bool", "bool_")),
+    )
+    for name in names
+)
+
+
+def _skops_types(file: Path) -> set[str]:
+    """Every type named anywhere in the schema of skops file ``file``.
+
+    skops' own ``get_untrusted_types`` lists only what skops does not trust by default, and it
+    trusts every scikit-learn estimator; the allow-list must see all of them.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``file`` is missing or not a skops archive.
+    """
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(file) as archive:
+            schema = json.loads(archive.read("schema.json"))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as error:
+        raise InvalidParameterError(f"estimator file {str(file)!r} is not a skops file: {error}") from None
+    found: set[str] = set()
+    stack: list[Any] = [schema]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, dict):
+            if "__module__" in node and "__class__" in node:
+                found.add(f"{node['__module__']}.{node['__class__']}")
+            stack.extend(node.values())
+        elif isinstance(node, list):
+            stack.extend(node)
+    return found
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -266,7 +307,8 @@ def load(path: str | os.PathLike[str]) -> TraversabilityModel:
     Raises
     ------
     afford.InvalidParameterError
-        Not a model directory, or a skops file holds a type outside the SVM pipeline's.
+        Not a model directory, an estimator entry that is not a file name inside it, or a skops
+        file that holds a type outside the SVM pipeline's (nothing of it is loaded).
     """
     import skops.io as sio
 
@@ -283,8 +325,17 @@ def load(path: str | os.PathLike[str]) -> TraversabilityModel:
     for name, entry in document["actions"].items():
         estimator = None
         if entry["estimator"] is not None:
-            file = root / entry["estimator"]
-            untrusted = [t for t in sio.get_untrusted_types(file=file) if t not in _TRUSTED]
+            file_name = str(entry["estimator"])
+            # A bare file name inside the model directory: model.json cannot point elsewhere.
+            if Path(file_name).name != file_name or file_name in ("", ".", ".."):
+                raise InvalidParameterError(
+                    f"estimator = {file_name!r} of action {name!r} in {root / 'model.json'}: "
+                    "expected a file name inside the model directory"
+                )
+            file = root / file_name
+            allowed = _DATA_TYPES.union(_TRUSTED)
+            types = _skops_types(file).union(sio.get_untrusted_types(file=file))
+            untrusted = sorted(t for t in types if t not in allowed)
             if untrusted:
                 raise InvalidParameterError(f"{file} holds types outside the model's allow-list: {untrusted}")
             estimator = sio.load(file, trusted=_TRUSTED)
