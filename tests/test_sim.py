@@ -36,7 +36,9 @@ def test_outcome_fields() -> None:
     assert outcome.contacts == (0,)
     assert 0.7 < outcome.expected_displacement_m < 0.85
     assert outcome.displacement_m < 0.8 * outcome.expected_displacement_m
-    assert len(outcome.final_pose) == 3
+    # It drove straight at the box from the origin: the final pose is the displacement along x.
+    x, y, yaw = outcome.final_pose
+    assert x == pytest.approx(outcome.displacement_m, abs=0.01) and abs(y) < 0.01 and abs(yaw) < 0.05
 
 
 def test_trying_leaves_the_world_unchanged_and_stepping_moves_it() -> None:
@@ -100,3 +102,29 @@ def test_place_robot_moves_only_the_robot_and_refuses_overlaps() -> None:
     with pytest.raises(TypeError, match="x"):
         world.place_robot("0", 0.0, 0.0)  # type: ignore[arg-type]
     assert world.robot_pose == pytest.approx((0.0, 1.35, -math.pi / 2), abs=1e-6)
+
+
+def test_every_action_succeeds_in_30_to_70_percent_of_random_episodes() -> None:
+    """The episode mix of seed 000: each action must be neither almost always afforded nor
+    almost never, or the per-action classifiers would learn a majority vote.
+
+    Margin: over n = 300 episodes a rate's binomial standard error is at most
+    sqrt(0.25 / 300) = 2.9 points, and the exact (Clopper-Pearson) 99.9 % interval about
+    +-9.5 points; asserting that whole interval inside [0.3, 0.7] for each of the seven
+    actions (99.3 % jointly, Bonferroni) says the true rate is in the band, not only the
+    sample's. A 1,000-episode run measured 0.53-0.55 for every action (seed 0), so the
+    interval clears the band by about 5 points. Episodes 0..299 of root seed 0 are the first
+    episodes of ``afford reproduce traversability``'s default dataset.
+    """
+    from scipy.stats import binomtest
+
+    n = 300
+    successes = np.zeros(len(ACTIONS), dtype=int)
+    for episode in range(n):
+        outcomes = TraversabilityWorld.random(0, episode_id=episode).try_all_actions()
+        successes += [outcomes[a].success for a in ACTIONS]
+    for action, k in zip(ACTIONS, successes):
+        interval = binomtest(int(k), n).proportion_ci(confidence_level=0.999)
+        assert 0.3 <= interval.low and interval.high <= 0.7, (
+            f"{action}: {k}/{n} = {k / n:.3f} succeeded, 99.9 % interval [{interval.low:.3f}, {interval.high:.3f}]"
+        )

@@ -1,7 +1,10 @@
 //! Episodes are reproducible from (root seed, episode id) whatever the thread count.
 
-use afford_core::prelude::{Scanner, ScannerConfig};
-use afford_sim::traversability::{collect_episodes, episode_rng, random_objects, EpisodeConfig, ObjectKind};
+use afford_core::features::traversability::traversability_features;
+use afford_core::prelude::{ScanOptions, Scanner, ScannerConfig};
+use afford_sim::traversability::{
+    collect_episodes, episode_rng, random_objects, EpisodeConfig, ObjectKind, TraversabilityWorld,
+};
 
 fn collect_with_threads(threads: usize, ids: &[u64]) -> Vec<afford_sim::traversability::EpisodeRecord> {
     let scanner = Scanner::new(ScannerConfig::default()).expect("default scanner");
@@ -22,6 +25,28 @@ fn same_seed_same_episodes_for_one_and_two_threads() {
     let alone = collect_with_threads(2, &[4]);
     assert_eq!(alone[0], one[4]);
     assert_eq!(one[0].features.len(), 35_100);
+}
+
+#[test]
+fn each_record_is_its_episode_rebuilt_from_scratch() {
+    // Enough episodes that every worker reuses its image buffer (scan_into) at least once.
+    let ids: Vec<u64> = vec![3, 0, 9, 1, 4, 2];
+    let records = collect_with_threads(2, &ids);
+    let scanner = Scanner::new(ScannerConfig::default()).expect("default scanner");
+    for (record, &id) in records.iter().zip(&ids) {
+        assert_eq!((record.episode_id, record.root_seed), (id, 7));
+        let objects = random_objects(&mut episode_rng(7, id), &EpisodeConfig::default()).expect("placeable");
+        assert_eq!(record.objects, objects, "episode {id}: objects");
+        let world = TraversabilityWorld::new(objects).expect("valid scene");
+        // A fresh image per episode: a reused buffer must not leak the previous scene.
+        let image = world.scan(&scanner, &ScanOptions::default()).expect("scan");
+        let features = traversability_features(&image, None).expect("features");
+        let same = features.iter().zip(&record.features).all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same && features.len() == record.features.len(), "episode {id}: features");
+        assert_eq!(record.outcomes, world.try_all_actions(), "episode {id}: outcomes");
+    }
+    // Different episodes are different scenes with different scans.
+    assert!(records.windows(2).all(|w| w[0].objects != w[1].objects && w[0].features != w[1].features));
 }
 
 #[test]
