@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import inspect
 import sys
 from pathlib import Path
 
@@ -53,13 +52,13 @@ def test_equals_the_numpy_reference(seed: int, continuous_only: bool) -> None:
 
 @pytest.mark.parametrize("continuous_only", [True, False])
 def test_equals_skrebate(continuous_only: bool) -> None:
-    skrebate = pytest.importorskip("skrebate")
+    # skrebate is pinned in the test extra: its absence is a broken set-up, never a skip.
+    import skrebate
+
     x, y = _mixed_data(3)
     if continuous_only:
         x = x[:, [0, 1, 2, 4, 5, 6]]
-    params = inspect.signature(skrebate.ReliefF).parameters
-    threshold = "categorical_threshold" if "categorical_threshold" in params else "discrete_threshold"
-    theirs = skrebate.ReliefF(n_neighbors=7, n_features_to_select=2, **{threshold: 10}).fit(x.astype(np.float64), y)
+    theirs = skrebate.ReliefF(n_neighbors=7, n_features_to_select=2, categorical_threshold=10).fit(x.astype(np.float64), y)
     ours = ReliefF(n_neighbors=7, discrete_threshold=10).fit(x, y)
     np.testing.assert_allclose(ours.feature_importances_, theirs.feature_importances_, atol=1e-6)
 
