@@ -57,6 +57,7 @@ class FakeWorld:
         cy, sy = math.cos(pose[2]), math.sin(pose[2])
         return np.stack([pose[0] + cy * a - sy * c, pose[1] + sy * a + cy * c], axis=-1)
 
+    @property
     def pose(self) -> tuple[float, ...]:
         x, y, yaw = self._pose
         return (x, y, 0.0, yaw, 0.0, 0.0)

@@ -15,9 +15,67 @@ INF, NAN = math.inf, math.nan
 
 
 def test_exception_tree() -> None:
-    for cls in (afford.InvalidParameterError, afford.SceneError, afford.ShapeError, afford.ParseError):
+    for cls in (afford.InvalidParameterError, afford.SceneError, afford.ShapeError, afford.ParseError, afford.DatasetError):
         assert issubclass(cls, afford.AffordError) and issubclass(cls, ValueError)
-    assert issubclass(afford.DTypeError, afford.AffordError) and issubclass(afford.DTypeError, TypeError)
+    assert issubclass(afford.InvalidTypeError, afford.AffordError) and issubclass(afford.InvalidTypeError, TypeError)
+    assert issubclass(afford.DTypeError, afford.InvalidTypeError)
+    assert issubclass(afford.CorruptShardError, afford.DatasetError) and issubclass(afford.DatasetLockedError, afford.DatasetError)
+    assert issubclass(afford.StorageError, afford.AffordError) and issubclass(afford.StorageError, OSError)
+    # Every class of afford.exceptions is exported from afford itself.
+    assert set(afford.exceptions.__all__) <= set(afford.__all__)
+
+
+# --- issue 18 item 3: every bad type is an InvalidTypeError naming parameter, value and type ---
+
+
+@pytest.mark.parametrize(
+    ("make", "message"),
+    [
+        (lambda: afford.Box(size=(0.4, 0.4, 0.3), x="1.0", y=0), "x must be a real number, got '1.0' (str)"),
+        (lambda: afford.Sphere(radius=0.2, x=None, y=0), "x must be a real number, got None (NoneType)"),
+        (lambda: afford.Scene(objects=["s"]), "objects[0] must be an afford.Box, afford.Sphere or afford.Cylinder, got 's' (str)"),
+        (lambda: afford.Box(size=None, x=0, y=0), "size must be three numbers (lx, ly, lz), got None (NoneType)"),
+        (lambda: afford.Cylinder(radius=0.1, length=0.5, x=0, y=0, lying=1), "lying must be a bool, got 1 (int)"),
+        (lambda: afford.Sphere(radius=True, x=0, y=0), "radius must be a real number, got True (bool)"),
+        (lambda: afford.Scene.from_json(b"{}"), "text must be a str, got b'{}' (bytes)"),
+    ],
+)
+def test_the_issues_bad_types_are_invalid_type_errors(make: Callable[[], Any], message: str) -> None:
+    with pytest.raises(afford.InvalidTypeError) as info:
+        make()
+    assert str(info.value) == message
+    assert isinstance(info.value, TypeError) and isinstance(info.value, afford.AffordError)
+
+
+def test_bad_types_through_the_bindings_name_parameter_and_value() -> None:
+    # Arguments the wrappers hand to afford._core as they are: PyO3's TypeError is re-raised.
+    with pytest.raises(afford.InvalidTypeError) as info:
+        afford.Scanner(h_fov="wide")
+    assert str(info.value).startswith("invalid type for h_fov = 'wide': ")
+    scanner, scene = afford.Scanner(width=60, height=60), afford.Scene.standard()
+    with pytest.raises(afford.InvalidTypeError) as info:
+        scanner.scan(scene, (0.0, 0.0, 0.0), noise_std_m="0.1")
+    assert str(info.value).startswith("invalid type for noise_std_m = '0.1': ")
+    with pytest.raises(afford.InvalidTypeError, match=r"^invalid type for path = 3: "):
+        scanner.scan(scene, (0.0, 0.0, 0.0), path=3)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(
+    ("make", "words"),
+    [
+        (lambda: afford.camera.StereoCamera(baseline_m="0.12"), ["baseline_m", "'0.12'", "real number"]),
+        (lambda: afford.camera.StereoCamera(seed=1.5), ["seed", "1.5", "an int"]),
+        (lambda: afford.camera.StereoCamera().render("terrain", (0, 0, 0, 0, 0, 0)), ["terrain", "'terrain'", "OutdoorWorld"]),
+        (lambda: afford.camera.patch_features_of(None), ["frame", "None", "CameraFrame"]),  # type: ignore[arg-type]
+        (lambda: afford.sim.OutdoorWorld(scenario=3), ["scenario", "3", "a str"]),  # type: ignore[arg-type]
+        (lambda: afford.sim.OutdoorWorld().step("0.5", 0.0, 1.0), ["v_m_s", "'0.5'", "real number"]),
+        (lambda: afford.sim.TraversabilityWorld.random(seed=0, kinds="box"), ["kinds", "'box'"]),
+        (lambda: afford.features.traversability("image"), ["image", "'image'", "RangeImage"]),
+        (lambda: afford.features.patches(np.zeros((24, 24, 3)), np.ones((24, 24), dtype=int), np.zeros((24, 24))), ["valid", "bool"]),
+    ],
+)
+def test_bad_types_in_camera_sim_and_features(make: Callable[[], Any], words: list[str]) -> None:
+    _raises(afford.InvalidTypeError, make, *words)
 
 
 def _raises(exc: type[BaseException], fn: Callable[[], Any], *words: str) -> None:
@@ -63,7 +121,7 @@ def test_bad_object_values(make: Callable[[], Any], words: list[str]) -> None:
     ],
 )
 def test_bad_object_types(make: Callable[[], Any], words: list[str]) -> None:
-    _raises(TypeError, make, *words)
+    _raises(afford.InvalidTypeError, make, *words)
 
 
 def test_box_size_of_wrong_length() -> None:
@@ -121,7 +179,7 @@ def test_full_circle_fov_is_allowed() -> None:
     ("kwargs", "word"), [({"width": 72.0}, "width"), ({"height": True}, "height"), ({"h_fov": "wide"}, "h_fov")]
 )
 def test_bad_scanner_types(kwargs: dict[str, Any], word: str) -> None:
-    _raises(TypeError, lambda: afford.Scanner(**kwargs), word)
+    _raises(afford.InvalidTypeError, lambda: afford.Scanner(**kwargs), word)
 
 
 def test_scanner_positional_arguments_are_refused() -> None:

@@ -25,7 +25,7 @@ def test_construction(name: str) -> None:
     assert world.start == (0.0, 0.0, 0.0)
     gx, gy = world.goal
     assert 14.0 <= gx <= 16.0 and abs(gy) <= 1.0
-    x, y, z, yaw, pitch, roll = world.pose()
+    x, y, z, yaw, pitch, roll = world.pose
     assert (x, y, yaw) == (0.0, 0.0, 0.0) and 0.1 < z < 0.5
     t = world.terrain_arrays()
     ny, nx = t["heights_m"].shape
@@ -57,7 +57,7 @@ def test_a_short_drive() -> None:
     turned = world.step(0.0, 0.5, 2.0)
     assert turned.pose[3] == pytest.approx(1.0, abs=0.1)
     world.reset()
-    assert world.sim_time_s == 0.0 and world.pose()[:2] == (0.0, 0.0)
+    assert world.sim_time_s == 0.0 and world.pose[:2] == (0.0, 0.0)
 
 
 @pytest.mark.parametrize(

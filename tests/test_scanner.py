@@ -147,7 +147,7 @@ def test_robot_pose_moves_and_turns_the_view(scanner: afford.Scanner) -> None:
 
 
 def test_scanner_properties_and_defaults(scanner: afford.Scanner) -> None:
-    assert scanner.config() == {
+    assert scanner.config == {
         "width": 720,
         "height": 720,
         "h_fov": math.pi,

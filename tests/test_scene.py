@@ -90,3 +90,89 @@ def test_from_json_to_json_round_trip_random_scene() -> None:
 def test_yaw_is_an_angle_not_a_range() -> None:
     # any finite yaw is fine; it is not wrapped
     assert afford.Box(size=(1, 1, 1), x=0, y=0, yaw=10 * math.pi).yaw == 10 * math.pi
+
+
+# --- issue 18 item 2: the scene-file format ---------------------------------------------------
+
+
+def _parse_error(text: str) -> str:
+    with pytest.raises(afford.ParseError) as info:
+        afford.Scene.from_json(text)
+    message = str(info.value)
+    assert message.startswith("could not parse scene JSON: ")
+    return message.removeprefix("could not parse scene JSON: ")
+
+
+def test_saved_files_carry_the_schema_and_the_description(tmp_path: Path) -> None:
+    scene = afford.Scene(objects=[afford.Sphere(radius=0.2, x=1.0, y=0.0)], description="one ball")
+    scene.save(tmp_path / "s.json")
+    record = json.loads((tmp_path / "s.json").read_text())
+    assert record == {"schema": 1, "description": "one ball", "objects": [{"kind": "sphere", "radius": 0.2, "x": 1.0, "y": 0.0}]}
+    assert afford.Scene.load(tmp_path / "s.json") == scene
+    assert afford.Scene.load(tmp_path / "s.json").description == "one ball"
+
+
+def test_old_files_without_schema_still_load() -> None:
+    # The shipped standard scene predates the schema field and has a "scanner" object.
+    assert "schema" not in STANDARD_JSON and "scanner" in STANDARD_JSON
+    assert len(afford.Scene.standard().objects) == 10
+    old = '{"objects": [{"kind": "box", "size": [0.3, 0.3, 0.3], "x": 1.0, "y": 0.0, "yaw": 0.25}]}'
+    (box,) = afford.Scene.from_json(old).objects
+    assert isinstance(box, afford.Box) and box.yaw == 0.25
+
+
+def test_a_misspelt_key_is_refused_naming_it_and_the_object() -> None:
+    text = json.dumps({"objects": [
+        {"kind": "sphere", "radius": 0.1, "x": 3.0, "y": 0.0},
+        {"kind": "box", "size": [0.2, 0.2, 0.2], "x": 1.0, "y": 0.0, "yaww": 1.0},
+    ]})
+    assert _parse_error(text) == 'objects[1] (a box): unknown key "yaww" (expected one of: kind, size, x, y, yaw)'
+    assert _parse_error('{"objects": [], "object": []}') == (
+        'the scene: unknown key "object" (expected one of: schema, description, scanner, objects)'
+    )
+    assert _parse_error('{"objects": [{"kind": "cylinder", "radius": 0.1, "length": 0.5, "x": 1, "y": 0, "lyng": true}]}').startswith(
+        'objects[0] (a cylinder): unknown key "lyng"'
+    )
+
+
+def test_a_top_level_list_says_a_scene_is_an_object_with_objects() -> None:
+    assert _parse_error('[{"kind": "sphere", "radius": 0.1, "x": 1, "y": 0}]') == (
+        'a scene is a JSON object {"schema": 1, "objects": [...]}, got a list'
+    )
+    assert _parse_error("{}") == 'the scene has no "objects" list'
+
+
+def test_nan_and_infinity_are_named_not_a_column_number_alone() -> None:
+    message = _parse_error('{"objects": [{"kind": "sphere", "radius": 0.1, "x": NaN, "y": 0}]}')
+    assert message == "NaN at line 1 column 53 is not a JSON number: scene values must be finite numbers"
+    assert _parse_error('{"objects": [{"kind": "sphere", "radius": Infinity, "x": 0, "y": 0}]}').startswith("Infinity at line 1")
+    assert _parse_error('{"objects": [{"kind": "sphere", "radius": -Infinity, "x": 0, "y": 0}]}').startswith("-Infinity at line 1")
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ('{"objects": [{"kind": "sphere", "radius": 0.1, "x": "1.0", "y": 0}]}', 'objects[0].x must be a number, got the string "1.0"'),
+        ('{"objects": [{"kind": "sphere", "radius": 0.1, "y": 0}]}', "objects[0].x is missing (expected a number)"),
+        ('{"objects": [{"kind": "box", "size": [1, 2], "x": 0, "y": 0}]}', "objects[0].size must be a list of 3 numbers [lx, ly, lz], got a list of 2"),
+        ('{"objects": [{"kind": "box", "size": [1, null, 2], "x": 0, "y": 0}]}', "objects[0].size.ly must be a number, got null"),
+        ('{"objects": [{"radius": 0.1, "x": 0, "y": 0}]}', 'objects[0].kind is missing (expected "box", "sphere" or "cylinder")'),
+        ('{"objects": [{"kind": "upright_cylinder", "x": 0, "y": 0}]}', 'objects[0].kind = "upright_cylinder" is not a kind (expected "box", "sphere" or "cylinder")'),
+        ('{"objects": [3]}', 'objects[0] must be an object like {"kind": "sphere", ...}, got the number 3'),
+        ('{"objects": {"kind": "sphere"}}', "objects must be a list of objects, got an object"),
+        ('{"schema": "1", "objects": []}', 'schema must be 1, got the string "1"'),
+        ('{"schema": 2, "objects": []}', "schema = 2 is newer than this afford reads (schema 1); upgrade afford"),
+        ('{"description": 5, "objects": []}', "description must be a string, got the number 5"),
+        ('{"objects": [', "not valid JSON: EOF while parsing a list at line 1 column 13"),
+    ],
+)
+def test_parse_errors_say_what_was_expected_where(text: str, expected: str) -> None:
+    assert _parse_error(text) == expected
+
+
+def test_scene_repr_is_one_line() -> None:
+    assert repr(afford.Scene.standard()).count("\n") == 0
+    scene = afford.Scene(objects=[afford.Sphere(radius=0.1, x=1, y=0), afford.Sphere(radius=0.1, x=2, y=0),
+                                  afford.Box(size=(0.2, 0.2, 0.2), x=3, y=0)])
+    assert repr(scene) == "Scene(3 objects: 2 sphere, 1 box)"
+    assert repr(afford.Scene()) == "Scene(no objects)"

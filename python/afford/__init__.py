@@ -1,8 +1,13 @@
 """afford: a fast, reproducible laboratory for robots that learn affordances.
 
 The public API: scene primitives (:class:`Box`, :class:`Sphere`, :class:`Cylinder`,
-:class:`Scene`), the laser :class:`Scanner` and its :class:`RangeImage`, the
-:mod:`afford.features` of seed 000, and the exception tree rooted at :class:`AffordError`.
+:class:`Scene`, read from and written to scene files), the laser :class:`Scanner` and its
+:class:`RangeImage`, the exception tree rooted at :class:`AffordError` (every bad value is also a
+ValueError, every bad type an :class:`InvalidTypeError`, also a TypeError), and the submodules:
+:mod:`afford.features` (seed 000's range-image features, seed 003's patch features),
+:mod:`afford.sim` (the traversability and outdoor worlds), :mod:`afford.camera` (seed 003's
+stereo-like camera), :mod:`afford.data` (datasets), and, imported on use, :mod:`afford.learn`,
+:mod:`afford.online`, :mod:`afford.experiments`, :mod:`afford.bench` and :mod:`afford.viz`.
 The native code lives in ``afford._core`` (Rust, PyO3); use this package rather than that module.
 """
 
@@ -11,12 +16,16 @@ from __future__ import annotations
 from afford import _core
 from afford.exceptions import (
     AffordError,
+    CorruptShardError,
     DatasetError,
+    DatasetLockedError,
     DTypeError,
     InvalidParameterError,
+    InvalidTypeError,
     ParseError,
     SceneError,
     ShapeError,
+    StorageError,
 )
 from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere
 from afford.scanner import RangeImage, Scanner
@@ -28,10 +37,13 @@ __version__: str = _core.__version__
 __all__ = [
     "AffordError",
     "Box",
-    "DatasetError",
+    "CorruptShardError",
     "Cylinder",
     "DTypeError",
+    "DatasetError",
+    "DatasetLockedError",
     "InvalidParameterError",
+    "InvalidTypeError",
     "ParseError",
     "RangeImage",
     "Scanner",
@@ -40,9 +52,15 @@ __all__ = [
     "SceneObject",
     "ShapeError",
     "Sphere",
+    "StorageError",
     "__version__",
     "camera",
     "data",
     "features",
     "sim",
 ]
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -30,6 +30,7 @@ __all__ = [
     "StereoCamera",
     "TRAVERSABILITY_ACTIONS",
     "TRAVERSABILITY_EPISODE_DEFAULTS",
+    "TRAVERSABILITY_MAX_OBJECTS",
     "TRAVERSABILITY_OBJECT_KINDS",
     "TRAVERSABILITY_SUCCESS_FRACTION",
     "Terrain",
@@ -93,6 +94,9 @@ class Scene:
     @staticmethod
     def from_json(text: str) -> Scene: ...
     def to_json(self) -> str: ...
+    @staticmethod
+    def read_document(text: str) -> tuple[Scene, str]: ...
+    def to_document(self, description: str = "") -> str: ...
     @property
     def objects(self) -> list[SceneObject]: ...
     def __len__(self) -> int: ...
@@ -184,6 +188,7 @@ TRAVERSABILITY_ACTIONS: Final[list[str]]
 TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
 TRAVERSABILITY_SUCCESS_FRACTION: Final[float]
 TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
+TRAVERSABILITY_MAX_OBJECTS: Final[int]
 
 @final
 class TraversabilityWorld:

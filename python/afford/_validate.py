@@ -7,26 +7,89 @@ naming the argument where that is impossible.
 
 from __future__ import annotations
 
+import functools
+import inspect
 import operator
-from typing import Any
+import re
+from collections.abc import Callable
+from typing import Any, TypeVar
 
 import numpy as np
 from numpy.typing import NDArray
 
-from afford.exceptions import DTypeError, InvalidParameterError, ShapeError
+from afford.exceptions import DTypeError, InvalidParameterError, InvalidTypeError, ShapeError
 
 _REAL_KINDS = "iuf"
 _INT_KINDS = "iu"
 
 
+def type_error(name: str, value: Any, expected: str) -> InvalidTypeError:
+    """The one wording of a wrong type: the parameter, the value (shortened) and what it must be."""
+    shown = repr(value)
+    if len(shown) > 60:
+        shown = shown[:57] + "..."
+    return InvalidTypeError(f"{name} must be {expected}, got {shown} ({type(value).__name__})")
+
+
+_F = TypeVar("_F", bound=Callable[..., Any])
+# PyO3's message when it cannot convert an argument: "argument 'x': must be real number, not str".
+_PYO3_ARGUMENT = re.compile(r"argument '(\w+)': (.*)", re.S)
+
+
+def native_types(fn: _F) -> _F:
+    """Decorates a wrapper whose arguments go to ``afford._core`` as they are: PyO3's TypeError
+    for an argument it cannot convert becomes :class:`afford.InvalidTypeError` naming the
+    parameter, the value and PyO3's expected type."""
+    signature = inspect.signature(fn)
+
+    @functools.wraps(fn)
+    def wrapper(*args: Any, **kwargs: Any) -> Any:
+        try:
+            return fn(*args, **kwargs)
+        except InvalidTypeError:
+            raise
+        except TypeError as e:
+            match = _PYO3_ARGUMENT.match(str(e))
+            if match is None:
+                raise
+            name, reason = match.groups()
+            bound = signature.bind_partial(*args, **kwargs).arguments
+            value = f" = {bound[name]!r}" if name in bound else ""
+            raise InvalidTypeError(f"invalid type for {name}{value}: {reason}") from None
+
+    return wrapper  # type: ignore[return-value]
+
+
+def real(name: str, value: Any) -> float:
+    """A Python float from an int or float (numpy scalars included); bools, strings, None and
+    everything else raise :class:`afford.InvalidTypeError`. Values are checked by the core."""
+    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
+        raise type_error(name, value, "a real number")
+    return float(value)
+
+
+def boolean(name: str, value: Any) -> bool:
+    """A bool (numpy's included); 0/1 and strings are refused."""
+    if not isinstance(value, (bool, np.bool_)):
+        raise type_error(name, value, "a bool")
+    return bool(value)
+
+
+def text(name: str, value: Any) -> str:
+    """A str."""
+    if not isinstance(value, str):
+        raise type_error(name, value, "a str")
+    return value
+
+
 def integer(name: str, value: Any, *, minimum: int = 0, maximum: int = 2**63 - 1) -> int:
     """An int in ``[minimum, maximum]`` (bools and floats are refused)."""
-    if isinstance(value, bool) or isinstance(value, (float, np.floating)):
-        raise TypeError(f"{name} must be an int, not {type(value).__name__}")
+    if isinstance(value, (bool, np.bool_)) or isinstance(value, (float, np.floating)):
+        raise type_error(name, value, "an int")
     try:
         number = operator.index(value)
     except TypeError:
-        raise TypeError(f"{name} must be an int, not {type(value).__name__}") from None
+        raise type_error(name, value, "an int") from None
     if not minimum <= number <= maximum:
         raise InvalidParameterError(f"invalid {name} = {number}: must be in [{minimum}, {maximum}]")
     return number
@@ -45,6 +108,8 @@ def real_array(name: str, value: Any) -> NDArray[np.float64]:
 
 def size3(name: str, value: Any) -> tuple[float, float, float]:
     """Three extents ``(lx, ly, lz)`` as floats (their values are checked by the core)."""
+    if value is None or isinstance(value, (str, bytes, int, float)):
+        raise type_error(name, value, "three numbers (lx, ly, lz)")
     array = real_array(name, value)
     if array.shape != (3,):
         raise ShapeError(f"{name} has shape {array.shape}, expected (3,) = (lx, ly, lz)")

@@ -25,8 +25,9 @@ and figures only; never feed it to a learner.
 
 from __future__ import annotations
 
+import weakref
 from dataclasses import dataclass
-from typing import Any, Mapping, Sequence
+from typing import TYPE_CHECKING, Any, Mapping, NamedTuple, Sequence
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -36,10 +37,17 @@ from afford import exceptions as afford_exceptions
 from afford import features as afford_features
 from afford.scanner import _readonly
 
+if TYPE_CHECKING:
+    from afford.sim import OutdoorWorld
+
+# A world's terrain never changes (reset moves only the robot): build it once per world.
+_WORLD_TERRAINS: weakref.WeakKeyDictionary[Any, Terrain] = weakref.WeakKeyDictionary()
+
 __all__ = [
     "PIXEL_CLASSES",
     "SURFACE_CLASSES",
     "CameraFrame",
+    "FramePatches",
     "StereoCamera",
     "Terrain",
     "patch_features_of",
@@ -104,7 +112,7 @@ class Terrain:
             )
         self._native = _core.Terrain(
             (float(origin[0]), float(origin[1])),
-            float(cell_m),
+            _validate.real("cell_m", cell_m),
             np.ascontiguousarray(heights, dtype=np.float32),
             np.ascontiguousarray(codes, dtype=np.uint8),
             [dict(o) for o in obstacles],
@@ -133,14 +141,26 @@ class Terrain:
 
     def surface_height_at(self, x_m: float, y_m: float) -> float:
         """Ground height (m) at world ``(x, y)`` on the triangulated surface, clamped at the edge."""
-        return self._native.surface_height_at(float(x_m), float(y_m))
+        return self._native.surface_height_at(_validate.real("x_m", x_m), _validate.real("y_m", y_m))
 
     def __repr__(self) -> str:
         ny, nx = self._native.heights_m.shape
         return f"<afford.camera.Terrain {nx}x{ny} nodes, cell {self.cell_m:g} m, {len(self.obstacles)} obstacles>"
 
+    @classmethod
+    def of(cls, world: OutdoorWorld) -> Terrain:
+        """The terrain of an :class:`afford.sim.OutdoorWorld` (built once per world, then reused)."""
+        from afford.sim import OutdoorWorld
 
-@dataclass(frozen=True)
+        if not isinstance(world, OutdoorWorld):
+            raise _validate.type_error("world", world, "an afford.sim.OutdoorWorld")
+        cached = _WORLD_TERRAINS.get(world)
+        if cached is None:
+            cached = _WORLD_TERRAINS[world] = cls(**world.terrain_arrays())
+        return cached
+
+
+@dataclass(frozen=True, repr=False)
 class CameraFrame:
     """One rendered frame: read-only ``(H, W)`` arrays, row 0 at the top."""
 
@@ -173,6 +193,25 @@ class CameraFrame:
         """``(H, W)``."""
         h, w = self.grey.shape
         return (h, w)
+
+    def __repr__(self) -> str:
+        h, w = self.shape
+        pose = ", ".join(f"{v:.3g}" for v in self.robot_pose)
+        return f"<afford.camera.CameraFrame {h}x{w} frame_index={self.frame_index} valid={self.valid.mean():.1%} robot_pose=({pose})>"
+
+
+class FramePatches(NamedTuple):
+    """The patch features of one frame (:func:`patch_features_of`); unpacks as a 3-tuple."""
+
+    features: NDArray[np.float32]
+    """``(K, 13)`` float32: the 5-bin height histogram, then the 8-bin Laws-texture histogram, per kept patch."""
+    centres_xy: NDArray[np.float32]
+    """``(K, 2)`` float32: mean world ``(x, y)`` of each kept patch's valid points (m)."""
+    patch_index: NDArray[np.int64]
+    """``(K,)`` int64: row-major index ``row * grid_cols + col`` of each kept patch in the patch grid."""
+
+    def __repr__(self) -> str:
+        return f"FramePatches({len(self.features)} patches x {self.features.shape[1]} features)"
 
 
 _DEFAULTS: dict[str, Any] = dict(_core.CAMERA_DEFAULTS)
@@ -247,18 +286,18 @@ class StereoCamera:
         self._native = _core.StereoCamera(
             width=_validate.integer("width", width),
             height=_validate.integer("height", height),
-            h_fov_rad=float(h_fov_rad),
-            mount_forward_m=float(mount_forward_m),
-            mount_height_m=float(mount_height_m),
-            mount_pitch_down_rad=float(mount_pitch_down_rad),
-            max_range_m=float(max_range_m),
-            render_range_m=float(render_range_m),
-            baseline_m=float(baseline_m),
-            disparity_noise_px=float(disparity_noise_px),
-            dropout_base=float(dropout_base),
-            dropout_far=float(dropout_far),
-            dropout_untextured=float(dropout_untextured),
-            texture_contrast_ref=float(texture_contrast_ref),
+            h_fov_rad=_validate.real("h_fov_rad", h_fov_rad),
+            mount_forward_m=_validate.real("mount_forward_m", mount_forward_m),
+            mount_height_m=_validate.real("mount_height_m", mount_height_m),
+            mount_pitch_down_rad=_validate.real("mount_pitch_down_rad", mount_pitch_down_rad),
+            max_range_m=_validate.real("max_range_m", max_range_m),
+            render_range_m=_validate.real("render_range_m", render_range_m),
+            baseline_m=_validate.real("baseline_m", baseline_m),
+            disparity_noise_px=_validate.real("disparity_noise_px", disparity_noise_px),
+            dropout_base=_validate.real("dropout_base", dropout_base),
+            dropout_far=_validate.real("dropout_far", dropout_far),
+            dropout_untextured=_validate.real("dropout_untextured", dropout_untextured),
+            texture_contrast_ref=_validate.real("texture_contrast_ref", texture_contrast_ref),
             seed=_validate.integer("seed", seed),
         )
 
@@ -274,19 +313,36 @@ class StereoCamera:
 
     def render(
         self,
-        terrain: Terrain,
-        robot_pose: Sequence[float],
+        terrain: Terrain | OutdoorWorld,
+        robot_pose: Sequence[float] | None = None,
         frame_index: int = 0,
         *,
         threads: int | None = None,
     ) -> CameraFrame:
         """Renders ``terrain`` from ``robot_pose = (x, y, z, yaw, pitch, roll)`` (m, rad).
 
-        The GIL is released; ``threads=n`` runs on a dedicated pool of ``n`` threads (the
-        result does not depend on it).
+        ``terrain`` may be an :class:`afford.sim.OutdoorWorld`: its terrain (built once and
+        kept with the world) is rendered, by default from the world's true :attr:`pose`. The GIL
+        is released; ``threads=n`` runs on a dedicated pool of ``n`` threads (the result does
+        not depend on it).
+
+        Examples
+        --------
+        >>> from afford.sim import OutdoorWorld
+        >>> world = OutdoorWorld("tall_grass", seed=0)
+        >>> StereoCamera(seed=0).render(world).shape
+        (192, 256)
         """
+        from afford.sim import OutdoorWorld
+
+        if isinstance(terrain, OutdoorWorld):
+            if robot_pose is None:
+                robot_pose = terrain.pose
+            terrain = Terrain.of(terrain)
         if not isinstance(terrain, Terrain):
-            raise TypeError(f"terrain must be an afford.camera.Terrain, not {type(terrain).__name__}")
+            raise _validate.type_error("terrain", terrain, "an afford.camera.Terrain or an afford.sim.OutdoorWorld")
+        if robot_pose is None:
+            raise afford_exceptions.InvalidParameterError("invalid robot_pose = None: a Terrain needs the robot's (x, y, z, yaw, pitch, roll)")
         pose = _validate.real_array("robot_pose", robot_pose)
         if pose.shape != (6,):
             raise afford_exceptions.ShapeError(
@@ -305,9 +361,7 @@ class StereoCamera:
         return f"<afford.camera.StereoCamera {c['width']}x{c['height']} seed={c['seed']}>"
 
 
-def patch_features_of(
-    frame: CameraFrame, **options: Any
-) -> tuple[NDArray[np.float32], NDArray[np.float32], NDArray[np.int64]]:
+def patch_features_of(frame: CameraFrame, **options: Any) -> FramePatches:
     """The 13-D patch features (Kim et al., section III-F) of a frame's kept patches.
 
     Uses the frame's points, validity and grey image, and its ``height_above_ground_m`` as the
@@ -316,17 +370,25 @@ def patch_features_of(
 
     Returns
     -------
-    features : ndarray of float32, shape (K, 13)
-        5-bin height histogram, then the 8-bin Laws-texture histogram, per kept patch.
-    centres_xy : ndarray of float32, shape (K, 2)
-        Mean world ``(x, y)`` of each kept patch's valid points (m).
-    patch_index : ndarray of int64, shape (K,)
-        Row-major index ``row * grid_cols + col`` of each kept patch in the patch grid.
+    FramePatches
+        A named tuple ``(features, centres_xy, patch_index)``:
+
+        features : ndarray of float32, shape (K, 13)
+            5-bin height histogram, then the 8-bin Laws-texture histogram, per kept patch.
+        centres_xy : ndarray of float32, shape (K, 2)
+            Mean world ``(x, y)`` of each kept patch's valid points (m).
+        patch_index : ndarray of int64, shape (K,)
+            Row-major index ``row * grid_cols + col`` of each kept patch in the patch grid.
     """
     if not isinstance(frame, CameraFrame):
-        raise TypeError(f"frame must be an afford.camera.CameraFrame, not {type(frame).__name__}")
+        raise _validate.type_error("frame", frame, "an afford.camera.CameraFrame")
     out = afford_features.patches(
         frame.points_m, frame.valid, frame.grey, heights=frame.height_above_ground_m, **options
     )
     index = out.rows.astype(np.int64) * out.grid_shape[1] + out.cols.astype(np.int64)
-    return out.features, out.centers_xy, index
+    return FramePatches(out.features, out.centers_xy, index)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

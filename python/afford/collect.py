@@ -24,7 +24,7 @@ from afford.exceptions import InvalidParameterError
 from afford.scanner import Scanner
 from afford.sim import ACTIONS, OBJECT_KINDS
 
-__all__ = ["TraversabilityCollectConfig", "bench_episodes", "collect_traversability", "episode_table"]
+__all__ = ["TraversabilityCollectConfig", "collect_traversability", "episode_table"]
 
 SHARD_SIZE = 100
 """Episodes per shard: small enough that a kill loses little, large enough for good Parquet."""
@@ -73,7 +73,7 @@ class TraversabilityCollectConfig:
                 "max_distance_m": float(self.max_distance_m),
             },
             # The collection scans with the default scanner; record its geometry.
-            "scanner": Scanner().config(),
+            "scanner": Scanner().config,
         }
 
 
@@ -183,30 +183,6 @@ def collect_traversability(
     return root
 
 
-def bench_episodes(*, episodes: int = 300, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
-    """Times episode collection in memory (scan + features + seven actions, no writing) on one
-    thread and on all cores; medians and spread of episodes per second over ``repeats`` runs."""
-    import statistics
-    import time
-
-    cores = os.cpu_count() or 1
-    config = TraversabilityCollectConfig(episodes=episodes, seed=seed)
-    cases = []
-    for threads in sorted({1, cores}):
-        rates = []
-        for _ in range(repeats):
-            start = time.perf_counter()
-            _collect_batch(config, list(range(episodes)), threads)
-            rates.append(episodes / (time.perf_counter() - start))
-        median = statistics.median(rates)
-        cases.append(
-            {
-                "threads": threads,
-                "episodes_per_s_median": median,
-                "episodes_per_s_min": min(rates),
-                "episodes_per_s_max": max(rates),
-                "projected_3000_s": 3000 / median,
-                "rates": rates,
-            }
-        )
-    return {"episodes": episodes, "repeats": repeats, "cores": cores, "cases": cases}
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -70,3 +70,8 @@ class StorageError(AffordError, OSError):
     """The filesystem refused an operation: a path that cannot be created, a read-only
     directory, a full disk, a file where a directory should be. The message names the path
     and the cause; ``errno`` is the underlying one."""
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -110,7 +110,7 @@ def traversability(image: RangeImage, cells: ArrayLike | None = None, *, threads
     (39,)
     """
     if not isinstance(image, RangeImage):
-        raise TypeError(f"image must be an afford.RangeImage, not {type(image).__name__}")
+        raise _validate.type_error("image", image, "an afford.RangeImage")
     return _core.traversability_features(image._native, _validate.cells(cells), threads=_validate.threads(threads))
 
 
@@ -183,12 +183,16 @@ class PatchFeatures:
     grid_offset: tuple[int, int]
     """Pixel ``(row, col)`` of the top-left corner of patch ``(0, 0)``: ``(0, 2)`` at 192 x 256."""
 
+    def __repr__(self) -> str:
+        rows, cols = self.grid_shape
+        return f"PatchFeatures({self.features.shape[0]} of {rows * cols} patches kept, {self.features.shape[1]} features each, grid {rows}x{cols})"
+
 
 def _image(name: str, value: ArrayLike, dtype: type, shape: tuple[int, ...] | None) -> NDArray[Any]:
     array = np.asarray(value)
     if dtype is np.bool_:
         if array.dtype != np.bool_:
-            raise TypeError(f"{name} must be a boolean array, got dtype {array.dtype}")
+            raise afford_exceptions.DTypeError(f"{name} must be a boolean array, got dtype {array.dtype}")
     else:
         array = _validate.real_array(name, array)
     if shape is not None and array.shape != shape:
@@ -276,7 +280,7 @@ def patches(
     out = _core.patch_features(
         pts, mask, grey_array, height_array,
         patch_size=_validate.integer("patch_size", patch_size, minimum=1),
-        min_valid_fraction=float(min_valid_fraction),
+        min_valid_fraction=_validate.real("min_valid_fraction", min_valid_fraction),
         height_edges_m=(e0, e1, e2, e3),
     )
     rows, cols, row_offset, col_offset = out["grid"]
@@ -299,3 +303,8 @@ def laws_responses(grey: ArrayLike) -> NDArray[np.float32]:
     if array.ndim != 2:
         raise afford_exceptions.ShapeError(f"grey has shape {array.shape}, expected (H, W)")
     return _core.laws_responses(np.ascontiguousarray(array, dtype=np.float32))
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

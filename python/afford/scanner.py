@@ -76,7 +76,7 @@ class RangeImage:
 
     def __init__(self, native: _core.RangeImage) -> None:
         if not isinstance(native, _core.RangeImage):
-            raise TypeError("RangeImage is returned by Scanner.scan; it is not built directly")
+            raise _validate.type_error("native", native, "an afford._core.RangeImage (RangeImage is returned by Scanner.scan; it is not built directly)")
         self._native = native
 
     @property
@@ -134,6 +134,16 @@ class RangeImage:
         return f"<afford.RangeImage {self.height}x{self.width} robot_pose=({x:g}, {y:g}, {yaw:g})>"
 
 
+class _ConfigDict(dict):  # type: ignore[type-arg]
+    """A config dict that can still be called like the old ``Scanner.config()`` method."""
+
+    def __call__(self) -> dict[str, float | int]:
+        import warnings
+
+        warnings.warn("Scanner.config is a property now: write scanner.config, not scanner.config()", DeprecationWarning, stacklevel=2)
+        return dict(self)
+
+
 class Scanner:
     """A 2D-sweeping laser range scanner mounted on the robot.
 
@@ -173,6 +183,7 @@ class Scanner:
 
     __slots__ = ("_native",)
 
+    @_validate.native_types
     def __init__(
         self,
         *,
@@ -205,15 +216,19 @@ class Scanner:
     mount_forward_m = property(lambda self: self._native.mount_forward_m, doc="Mount ahead of centre (m).")
     mount_height_m = property(lambda self: self._native.mount_height_m, doc="Mount above ground (m).")
 
+    @property
     def config(self) -> dict[str, float | int]:
-        """The configuration as a plain dict (angles in rad)."""
-        return {
+        """The configuration as a plain dict (angles in rad), a property like
+        :attr:`afford.camera.StereoCamera.config` (calling it, the old method form, still works
+        with a DeprecationWarning)."""
+        return _ConfigDict({
             name: getattr(self, name)
             for name in (
                 "width", "height", "h_fov", "v_fov", "pitch_top", "max_range_m", "mount_forward_m", "mount_height_m"
             )
-        }
+        })
 
+    @_validate.native_types
     def scan(
         self,
         scene: Scene,
@@ -271,6 +286,7 @@ class Scanner:
         )
         return RangeImage(native)
 
+    @_validate.native_types
     def scan_batch(
         self,
         scene: Scene,
@@ -318,11 +334,16 @@ class Scanner:
         return [RangeImage(n) for n in natives]
 
     def __repr__(self) -> str:
-        args = ", ".join(f"{k}={v!r}" for k, v in self.config().items())
+        args = ", ".join(f"{k}={v!r}" for k, v in self.config.items())
         return f"afford.Scanner({args})"
 
 
 def _scene(scene: Any) -> _core.Scene:
     if not isinstance(scene, Scene):
-        raise TypeError(f"scene must be an afford.Scene, not {type(scene).__name__}")
+        raise _validate.type_error("scene", scene, "an afford.Scene")
     return scene._native
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -18,7 +18,6 @@ interpenetrate (touching is allowed).
 
 from __future__ import annotations
 
-import json
 import os
 from dataclasses import dataclass, field
 from importlib import resources
@@ -73,7 +72,12 @@ class Box:
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        native = _core.SceneObject.box(size=_validate.size3("size", self.size), x=self.x, y=self.y, yaw=self.yaw)
+        native = _core.SceneObject.box(
+            size=_validate.size3("size", self.size),
+            x=_validate.real("x", self.x),
+            y=_validate.real("y", self.y),
+            yaw=_validate.real("yaw", self.yaw),
+        )
         _settle(self, native, size=native.size, x=native.x, y=native.y, yaw=native.yaw)
 
 
@@ -102,7 +106,9 @@ class Sphere:
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        native = _core.SceneObject.sphere(radius=self.radius, x=self.x, y=self.y)
+        native = _core.SceneObject.sphere(
+            radius=_validate.real("radius", self.radius), x=_validate.real("x", self.x), y=_validate.real("y", self.y)
+        )
         _settle(self, native, radius=native.radius, x=native.x, y=native.y)
 
 
@@ -140,14 +146,25 @@ class Cylinder:
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
     def __post_init__(self) -> None:
-        if not isinstance(self.lying, bool):
-            raise TypeError(f"lying must be a bool, not {type(self.lying).__name__}")
         native = _core.SceneObject.cylinder(
-            radius=self.radius, length=self.length, x=self.x, y=self.y, yaw=self.yaw, lying=self.lying
+            radius=_validate.real("radius", self.radius),
+            length=_validate.real("length", self.length),
+            x=_validate.real("x", self.x),
+            y=_validate.real("y", self.y),
+            yaw=_validate.real("yaw", self.yaw),
+            lying=_validate.boolean("lying", self.lying),
         )
         _settle(
             self, native, radius=native.radius, length=native.length, x=native.x, y=native.y, yaw=native.yaw
         )
+
+
+def _kind_counts(objects: Sequence[Any]) -> dict[str, int]:
+    counts: dict[str, int] = {}
+    for obj in objects:
+        kind = type(obj).__name__.lower()  # the JSON "kind"
+        counts[kind] = counts.get(kind, 0) + 1
+    return counts
 
 
 SceneObject = Union[Box, Sphere, Cylinder]
@@ -203,50 +220,51 @@ class Scene:
 
     def __post_init__(self) -> None:
         if isinstance(self.objects, (str, bytes)) or not hasattr(self.objects, "__iter__"):
-            raise TypeError(f"objects must be a sequence of scene objects, not {type(self.objects).__name__}")
+            raise _validate.type_error("objects", self.objects, "a sequence of afford.Box, afford.Sphere or afford.Cylinder")
         objects = tuple(self.objects)
         for i, obj in enumerate(objects):
             if not isinstance(obj, _KINDS):
-                raise TypeError(
-                    f"objects[{i}] must be an afford.Box, afford.Sphere or afford.Cylinder, "
-                    f"not {type(obj).__name__}"
-                )
-        if not isinstance(self.description, str):
-            raise TypeError(f"description must be a str, not {type(self.description).__name__}")
+                raise _validate.type_error(f"objects[{i}]", obj, "an afford.Box, afford.Sphere or afford.Cylinder")
+        _validate.text("description", self.description)
         native = _core.Scene([obj._native for obj in objects])
         object.__setattr__(self, "objects", objects)
         object.__setattr__(self, "_native", native)
 
     @classmethod
-    def _wrap(cls, native: _core.Scene) -> Scene:
+    def _wrap(cls, native: _core.Scene, description: str = "") -> Scene:
         """A Scene around a native scene that is valid already (e.g. read back from physics,
         whose resting contacts interpenetrate by millimetres); no second overlap check."""
         scene = object.__new__(cls)
         object.__setattr__(scene, "objects", tuple(_from_native(o) for o in native.objects))
-        object.__setattr__(scene, "description", "")
+        object.__setattr__(scene, "description", description)
         object.__setattr__(scene, "_native", native)
         return scene
 
+    def __repr__(self) -> str:
+        kinds = ", ".join(f"{n} {k}" for k, n in _kind_counts(self.objects).items())
+        return f"Scene({len(self.objects)} objects: {kinds})" if self.objects else "Scene(no objects)"
+
     @classmethod
     def from_json(cls, text: str) -> Scene:
-        """Parses a scene from JSON text in the format of ``standard_scene.json``.
+        """Parses a scene from JSON text in the scene-file format (README, "Scene files").
+
+        Files without a ``"schema"`` field (written before it existed) read as schema 1.
 
         Raises
         ------
         afford.ParseError
-            The text is not JSON of that format.
+            The text is not a scene file: not JSON, a NaN literal, not an object with
+            ``"objects"``, an unknown key or a wrong type; the message names the object index
+            and the field, e.g. ``objects[1] (a box): unknown key "yaww"``.
+        afford.InvalidParameterError, afford.SceneError
+            A value is out of range, or two objects overlap.
         """
-        native = _core.Scene.from_json(text)
-        description = json.loads(text).get("description", "")
-        return cls(objects=[_from_native(o) for o in native.objects], description=str(description))
+        native, description = _core.Scene.read_document(_validate.text("text", text))
+        return cls._wrap(native, description)
 
     def to_json(self) -> str:
-        """The scene as JSON text (``{"description": ..., "objects": [...]}``)."""
-        record: dict[str, Any] = {}
-        if self.description:
-            record["description"] = self.description
-        record["objects"] = json.loads(self._native.to_json())["objects"]
-        return json.dumps(record, indent=1) + "\n"
+        """The scene as a schema-1 scene file (``{"schema": 1, "description": ..., "objects": [...]}``)."""
+        return self._native.to_document(self.description) + "\n"
 
     @classmethod
     def load(cls, path: str | os.PathLike[str]) -> Scene:
@@ -267,3 +285,8 @@ class Scene:
         """
         text = (resources.files("afford") / "data" / "standard_scene.json").read_text(encoding="utf-8")
         return cls.from_json(text)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

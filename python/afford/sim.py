@@ -45,6 +45,7 @@ from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere, _from_native
 __all__ = [
     "ACTIONS",
     "OBJECT_KINDS",
+    "TRAVERSABILITY_MAX_OBJECTS",
     "OUTDOOR_SCENARIOS",
     "SUCCESS_FRACTION",
     "SURFACE_CLASSES",
@@ -63,6 +64,9 @@ OBJECT_KINDS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_OBJECT_KINDS)
 """The object kinds random episodes are drawn from (used to generate scenes and to break
 results down, never to decide an outcome)."""
 
+TRAVERSABILITY_MAX_OBJECTS: int = _core.TRAVERSABILITY_MAX_OBJECTS
+"""Most objects a random traversability episode may hold (afford-sim's ``MAX_OBJECTS``)."""
+
 
 SUCCESS_FRACTION: float = float(_core.TRAVERSABILITY_SUCCESS_FRACTION)
 """An action succeeds when the robot achieves at least this fraction of the displacement the
@@ -77,7 +81,7 @@ def object_kind(obj: SceneObject) -> str:
         return "sphere"
     if isinstance(obj, Cylinder):
         return "lying_cylinder" if obj.lying else "upright_cylinder"
-    raise TypeError(f"object_kind takes a Box, Sphere or Cylinder, not {type(obj).__name__}")
+    raise _validate.type_error("obj", obj, "an afford.Box, afford.Sphere or afford.Cylinder")
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -107,6 +111,13 @@ class ActionOutcome:
     contacts: tuple[int, ...]
     final_pose: tuple[float, float, float]
 
+    def __repr__(self) -> str:
+        x, y, yaw = self.final_pose
+        return (
+            f"ActionOutcome({self.action!r}, success={self.success}, displacement_m={self.displacement_m:.3f} "
+            f"of {self.expected_displacement_m:.3f}, contacts={self.contacts}, final_pose=({x:.3f}, {y:.3f}, {yaw:.3f}))"
+        )
+
     @classmethod
     def _from_native(cls, native: dict[str, Any]) -> ActionOutcome:
         return cls(
@@ -123,7 +134,7 @@ def _kinds(kinds: Iterable[str] | None) -> list[str] | None:
     if kinds is None:
         return None
     if isinstance(kinds, str):
-        raise TypeError(f"kinds must be a sequence of kind names, not the string {kinds!r}")
+        raise _validate.type_error("kinds", kinds, "a sequence of kind names, not one string")
     return [str(k) for k in kinds]
 
 
@@ -287,6 +298,14 @@ class OutdoorStepReport:
     bumper: bool
     drive_saturation: float
 
+    def __repr__(self) -> str:
+        x, y, _z, yaw = self.pose[:4]
+        return (
+            f"OutdoorStepReport(sim_time_s={self.sim_time_s:.3f}, pose_xy_yaw=({x:.3f}, {y:.3f}, {yaw:.3f}), "
+            f"wheel_odometry_m={self.wheel_odometry_m:.3f}, true_progress_m={self.true_progress_m:.3f}, "
+            f"bumper={self.bumper}, drive_saturation={self.drive_saturation:.2f})"
+        )
+
     @classmethod
     def _from_native(cls, native: dict[str, Any]) -> OutdoorStepReport:
         return cls(
@@ -301,11 +320,17 @@ class OutdoorStepReport:
         )
 
 
-def _real(name: str, value: Any) -> float:
-    """A real scalar as a float (its value is checked by the core)."""
-    if isinstance(value, (bool, np.bool_)) or not isinstance(value, (int, float, np.integer, np.floating)):
-        raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
-    return float(value)
+class _Pose6(tuple):  # type: ignore[type-arg]
+    """The pose tuple of :attr:`OutdoorWorld.pose`; calling it (the old method form) still
+    works for now, with a DeprecationWarning."""
+
+    __slots__ = ()
+
+    def __call__(self) -> Pose6:
+        import warnings
+
+        warnings.warn("OutdoorWorld.pose is a property now: write world.pose, not world.pose()", DeprecationWarning, stacklevel=2)
+        return tuple(self)  # type: ignore[return-value]
 
 
 class OutdoorWorld:
@@ -333,8 +358,7 @@ class OutdoorWorld:
     """
 
     def __init__(self, scenario: str = "tall_grass", seed: int = 0) -> None:
-        if not isinstance(scenario, str):
-            raise TypeError(f"scenario must be a str, not {type(scenario).__name__}")
+        _validate.text("scenario", scenario)
         self._native = _core.OutdoorWorld(scenario, _validate.integer("seed", seed, maximum=2**64 - 1))
 
     def step(self, v_m_s: float, omega_rad_s: float, duration_s: float) -> OutdoorStepReport:
@@ -349,14 +373,15 @@ class OutdoorWorld:
         TypeError
             An argument that is not a real number.
         """
-        v = _real("v_m_s", v_m_s)
-        omega = _real("omega_rad_s", omega_rad_s)
-        duration = _real("duration_s", duration_s)
+        v = _validate.real("v_m_s", v_m_s)
+        omega = _validate.real("omega_rad_s", omega_rad_s)
+        duration = _validate.real("duration_s", duration_s)
         return OutdoorStepReport._from_native(self._native.step(v, omega, duration))
 
+    @property
     def pose(self) -> Pose6:
-        """The true ``(x, y, z, yaw, pitch, roll)`` (m, rad)."""
-        return self._native.pose()
+        """The true ``(x, y, z, yaw, pitch, roll)`` (m, rad), like :attr:`start` and :attr:`goal`."""
+        return _Pose6(self._native.pose())  # type: ignore[return-value]
 
     def reset(self) -> None:
         """Back to the start pose at time zero; what follows repeats a fresh world exactly."""
@@ -403,3 +428,8 @@ class OutdoorWorld:
 
     def __repr__(self) -> str:
         return f"OutdoorWorld({self.scenario_name!r}, seed={self.seed}, sim_time_s={self.sim_time_s:.3f})"
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

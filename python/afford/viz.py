@@ -298,3 +298,8 @@ def save_patch_predictions_png(
     fig.tight_layout()
     fig.savefig(path)
     plt.close(fig)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

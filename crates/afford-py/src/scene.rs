@@ -1,6 +1,6 @@
 //! `afford._core.SceneObject` and `afford._core.Scene`: handles on validated core objects.
 
-use afford_core::scene::{scene_from_json, scene_to_json, Scene, SceneObject, Shape};
+use afford_core::scene::{scene_from_json, scene_to_json, Scene, SceneDocument, SceneObject, Shape};
 use pyo3::prelude::*;
 
 use crate::errors::BindResult;
@@ -139,9 +139,22 @@ impl PyScene {
         Ok(PyScene { inner: scene_from_json(text)? })
     }
 
-    /// The scene as pretty JSON (`{"objects": [...]}`).
+    /// The objects as pretty JSON (`{"objects": [...]}`, no schema field: the datasets' column form).
     fn to_json(&self) -> String {
         scene_to_json(&self.inner)
+    }
+
+    /// Parses a scene file (schema 1, or none): the validated scene and its description.
+    #[staticmethod]
+    fn read_document(text: &str) -> BindResult<(Self, String)> {
+        let doc = SceneDocument::from_json(text)?;
+        Ok((PyScene { inner: doc.scene }, doc.description))
+    }
+
+    /// The scene file's text (`"schema": 1`, the description when not empty, the objects).
+    #[pyo3(signature = (description = ""))]
+    fn to_document(&self, description: &str) -> String {
+        SceneDocument { scene: self.inner.clone(), description: description.to_owned() }.to_json()
     }
 
     /// The objects, in order.

@@ -186,5 +186,6 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     d.set_item("min_distance_m", defaults.min_distance_m)?;
     d.set_item("max_distance_m", defaults.max_distance_m)?;
     m.add("TRAVERSABILITY_EPISODE_DEFAULTS", d)?;
+    m.add("TRAVERSABILITY_MAX_OBJECTS", afford_sim::traversability::MAX_OBJECTS)?;
     Ok(())
 }

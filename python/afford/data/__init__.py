@@ -341,3 +341,8 @@ def open(directory: str | os.PathLike[str], *, verify: bool = False) -> Traversa
             raise DatasetError(f"{path} does not match its manifest sha256")
         tables.append(pq.read_table(path))
     return TraversabilityDataset(root, pa.concat_tables(tables), config, ACTIONS)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -1,27 +1,13 @@
-"""What the experiments share: versions, JSON writing and how reports print a percentage."""
+"""What the experiments share: JSON writing and how reports print a percentage (versions: :func:`afford.bench.versions`)."""
 
 from __future__ import annotations
 
 import json
-import platform
 from pathlib import Path
 from typing import Any
 
 import numpy as np
 
-import afford
-
-
-def versions() -> dict[str, str]:
-    """Versions of afford, Python and the libraries a report's numbers depend on."""
-    out = {"afford": afford.__version__, "python": platform.python_version(), "numpy": np.__version__}
-    for module in ("sklearn", "skops", "matplotlib", "pyarrow"):
-        try:
-            out[module] = __import__(module).__version__
-        except ImportError:  # pragma: no cover - runtime dependencies
-            pass
-    out["platform"] = platform.platform()
-    return out
 
 
 def _default(value: Any) -> Any:

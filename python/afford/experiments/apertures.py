@@ -18,7 +18,8 @@ from typing import Any
 import numpy as np
 
 import afford
-from afford.experiments._common import versions, write_json
+from afford.bench import versions
+from afford.experiments._common import write_json
 
 __all__ = ["ROBOT_WIDTH_M", "flip_width", "run_apertures"]
 
@@ -133,3 +134,8 @@ def run_apertures(
     ]
     (root / "report.md").write_text("\n".join(lines), encoding="utf-8")
     return report
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -32,7 +32,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 import afford
-from afford.experiments._common import versions, write_json
+from afford.bench import versions
+from afford.experiments._common import write_json
 from afford.learn.protocol import ProtocolConfig, Splits, fit_action
 
 __all__ = ["PAPER_TABLE1", "front_episodes", "run_generalization"]
@@ -265,3 +266,8 @@ def render_markdown(report: dict[str, Any]) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

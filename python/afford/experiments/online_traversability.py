@@ -29,7 +29,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 from afford.exceptions import InvalidParameterError
-from afford.experiments._common import versions, write_json
+from afford.bench import versions
+from afford.experiments._common import write_json
 from afford.learn import OnlineTraversability
 from afford.online._geometry import as_pose3, as_xy
 from afford.online.maps import CostConfig, WorldGrid
@@ -39,7 +40,6 @@ __all__ = [
     "PAPER",
     "SCENARIOS",
     "TARGETS",
-    "bench_navigation",
     "filter_label_noise",
     "render_markdown",
     "roc_evaluation",
@@ -401,32 +401,6 @@ def run_online_traversability(
     return report
 
 
-def bench_navigation(
-    *, seeds: Sequence[int] = (0, 1), scenarios: Sequence[str] = SCENARIOS, max_sim_time_s: float = 240.0, progress: bool = True
-) -> dict[str, Any]:
-    """Wall time of whole navigation runs (world physics, camera, features, maps, planning,
-    labelling and learning) against the simulated time they cover, per run and as the median,
-    min and max of the ratio (the target: at least 20 times faster than simulated time)."""
-    import os
-
-    rows = []
-    jobs = [(seed, scenario, mode) for seed in seeds for scenario in scenarios for mode in MODES]
-    bar = _progress(len(jobs), "afford bench navigation", progress)
-    for seed, scenario, mode in jobs:
-        world, camera = _default_world(scenario, seed), _default_camera(seed)
-        model = OnlineTraversability() if mode == "learning" else None
-        start = time.perf_counter()
-        result = run_navigation(world, camera, mode, model, max_sim_time_s=max_sim_time_s)
-        wall = time.perf_counter() - start
-        rows.append({"seed": seed, "scenario": scenario, "mode": mode, "sim_time_s": result.sim_time_s, "wall_s": wall,
-                     "frames": result.frames, "ms_per_frame": 1e3 * wall / max(1, result.frames),
-                     "speedup": result.sim_time_s / wall})
-        bar(f"{scenario} {mode}: {result.sim_time_s / wall:.1f}x")
-    ratios = np.array([r["speedup"] for r in rows])
-    return {"runs": rows, "speedup_median": float(np.median(ratios)), "speedup_min": float(ratios.min()),
-            "speedup_max": float(ratios.max()), "cores": os.cpu_count(), "target_speedup": 20.0, "versions": versions()}
-
-
 def _progress(total: int, desc: str, enabled: bool) -> Callable[[str], None]:
     if not enabled:
         return lambda _note: None
@@ -555,3 +529,8 @@ def render_markdown(report: dict[str, Any]) -> str:
     lines += notes or ["All targets met."]
     lines.append("")
     return "\n".join(lines)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

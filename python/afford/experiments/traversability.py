@@ -18,7 +18,8 @@ import numpy as np
 from numpy.typing import NDArray
 
 import afford
-from afford.experiments._common import pct, versions, write_json
+from afford.bench import time_calls, versions
+from afford.experiments._common import pct, write_json
 from afford.experiments.traversability_errors import CONTACT_GROUPS, errors_by_contact, kernel_svm_accuracy, label_sensitivity
 from afford.learn.protocol import ActionModel, ProtocolConfig, TraversabilityModel, fit_traversability, split_episodes
 
@@ -103,12 +104,7 @@ def _evaluate(model: ActionModel, x: NDArray[np.float32], y: NDArray[np.bool_], 
 
 
 def _median_time(fn: Any, repeats: int) -> float:
-    samples = []
-    for _ in range(repeats):
-        start = time.perf_counter()
-        fn()
-        samples.append(time.perf_counter() - start)
-    return float(np.median(samples))
+    return float(np.median(time_calls(fn, repeats)))
 
 
 def perceptual_economy(model: TraversabilityModel, scenes: Sequence[afford.Scene], *, repeats: int = 3) -> dict[str, Any]:
@@ -426,3 +422,8 @@ def main_summary(report: dict[str, Any]) -> str:
 
 if __name__ == "__main__":  # pragma: no cover
     print(json.dumps(run_traversability("results/traversability")["timings_s"]))
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

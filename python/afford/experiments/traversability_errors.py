@@ -164,3 +164,8 @@ def label_sensitivity(
         "yaw_sd_deg": float(np.degrees(yaw_sd_rad)),
         "flip_rate": {a: float(flips[i] / max(1, used)) for i, a in enumerate(ACTIONS)},
     }
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -32,7 +32,8 @@ from typing import Any
 import numpy as np
 
 import afford
-from afford.experiments._common import pct, versions, write_json
+from afford.bench import versions
+from afford.experiments._common import pct, write_json
 
 __all__ = ["room_objects", "run_wander"]
 
@@ -328,3 +329,8 @@ def render_markdown(report: dict[str, Any]) -> str:
         ]
     lines.append("")
     return "\n".join(lines)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -33,3 +33,8 @@ __all__ = [
     "load",
     "split_episodes",
 ]
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

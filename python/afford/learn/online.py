@@ -36,7 +36,7 @@ from sklearn.base import BaseEstimator
 from sklearn.utils.validation import check_is_fitted, validate_data
 
 from afford import _core, _validate
-from afford.exceptions import InvalidParameterError, ShapeError
+from afford.exceptions import DTypeError, InvalidParameterError, ShapeError
 
 __all__ = ["N_FEATURES", "NON_TRAVERSABLE", "TRAVERSABLE", "UNKNOWN", "OnlineTraversability"]
 
@@ -60,7 +60,7 @@ def _labels(y: ArrayLike, n: int) -> NDArray[np.bool_]:
     if array.dtype == np.bool_:
         return np.ascontiguousarray(array)
     if array.dtype.kind not in "iuf":
-        raise TypeError(f"y must hold 0/1 or bool labels, got dtype {array.dtype}")
+        raise DTypeError(f"y must hold 0/1 or bool labels, got dtype {array.dtype}")
     bad = ~np.isin(array, (0, 1))
     if bad.any():
         i = int(np.flatnonzero(bad)[0])
@@ -139,9 +139,7 @@ class OnlineTraversability(BaseEstimator):  # type: ignore[misc]
     def _config(self) -> dict[str, Any]:
         def real(name: str) -> float:
             value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float, np.integer, np.floating)):
-                raise TypeError(f"{name} must be a real number, not {type(value).__name__}")
-            return float(value)
+            return _validate.real(name, value)
 
         return {
             "radius": real("radius"),
@@ -222,7 +220,7 @@ class OnlineTraversability(BaseEstimator):  # type: ignore[misc]
         if ids.ndim != 1 or ids.shape[0] != x.shape[0]:
             raise ShapeError(f"cells has shape {ids.shape}, expected ({x.shape[0]},) to match X")
         if ids.size and ids.dtype.kind not in "iu":
-            raise TypeError(f"cells must hold integer cell ids, got dtype {ids.dtype}")
+            raise DTypeError(f"cells must hold integer cell ids, got dtype {ids.dtype}")
         ids = np.ascontiguousarray(ids, dtype=np.int64)
         if n_cells is None:
             n_cells = int(ids.max()) + 1 if ids.size and ids.max() >= 0 else 0
@@ -293,3 +291,8 @@ class OnlineTraversability(BaseEstimator):  # type: ignore[misc]
                 saved["centers"], saved["traversable"], saved["counts"],
                 current_radius=saved["current_radius"], n_seen=saved["n_seen"], **self._config(),
             )
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

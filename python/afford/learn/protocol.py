@@ -187,13 +187,24 @@ class ActionModel:
 
     def predict(self, features: ArrayLike) -> NDArray[np.bool_]:
         """Predicted success from full 35,100-feature vectors, shape (n, 35100) or (35100,)."""
-        x = np.asarray(features, dtype=np.float32)
-        single = x.ndim == 1
-        x = np.atleast_2d(x)
-        if x.shape[1] != N_FEATURES:
-            raise InvalidParameterError(f"invalid features of shape {x.shape}: expected (n, {N_FEATURES})")
+        x, single = _full_features(features)
         out = self._predict_selected(x[:, self.selected])
         return out[0] if single else out  # type: ignore[return-value]
+
+    def decision_function(self, features: ArrayLike) -> NDArray[np.float64]:
+        """The SVM's signed margin per row (positive: success predicted), from full
+        35,100-feature vectors, shape (n, 35100) or (35100,). A constant model (its training
+        labels held one class) gives +inf or -inf: it is certain by construction."""
+        x, single = _full_features(features)
+        if self.constant is not None:
+            out = np.full(x.shape[0], np.inf if self.constant else -np.inf)
+        else:
+            out = np.asarray(self.estimator.decision_function(x[:, self.selected]), dtype=np.float64)
+        return out[0] if single else out  # type: ignore[return-value]
+
+    def __repr__(self) -> str:
+        what = f"constant {self.constant}" if self.constant is not None else type(self.estimator).__name__
+        return f"ActionModel({self.action!r}, {self.selected.size} features in {len(self.cells)} cells, threshold {self.threshold:.4g}, {what})"
 
     def predict_cells(self, cell_features: ArrayLike) -> bool:
         """Predicted success from the features of :attr:`cells` only (one scan)."""
@@ -207,6 +218,15 @@ class ActionModel:
         if self.constant is not None:
             return np.full(x.shape[0], self.constant, dtype=bool)
         return np.asarray(self.estimator.predict(x), dtype=bool)
+
+
+def _full_features(features: ArrayLike) -> tuple[NDArray[np.float32], bool]:
+    x = np.asarray(features, dtype=np.float32)
+    single = x.ndim == 1
+    x = np.atleast_2d(x)
+    if x.shape[1] != N_FEATURES:
+        raise InvalidParameterError(f"invalid features of shape {x.shape}: expected (n, {N_FEATURES})")
+    return x, single
 
 
 class TraversabilityModel:
@@ -224,6 +244,16 @@ class TraversabilityModel:
     def predict(self, features: ArrayLike) -> dict[str, NDArray[np.bool_]]:
         """Predicted success of every action from full feature vectors."""
         return {name: model.predict(features) for name, model in self.actions.items()}
+
+    def decision_function(self, features: ArrayLike) -> dict[str, NDArray[np.float64]]:
+        """Every action's signed margin (positive: success) from full feature vectors (see
+        :meth:`ActionModel.decision_function`)."""
+        return {name: model.decision_function(features) for name, model in self.actions.items()}
+
+    def __repr__(self) -> str:
+        sizes = [m.selected.size for m in self.actions.values()]
+        span = f"{min(sizes)}-{max(sizes)}" if sizes and min(sizes) != max(sizes) else str(sizes[0] if sizes else 0)
+        return f"TraversabilityModel({len(self.actions)} actions, {span} features each)"
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops``."""
@@ -381,3 +411,8 @@ def fit_traversability(
             on_action(action)
         models[action], weights[a] = fit_action(action, features, labels[:, a], splits, config, timings=timings)
     return TraversabilityModel(models, weights, {"config": config.to_dict()})
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

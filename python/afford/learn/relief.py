@@ -135,3 +135,8 @@ class ReliefF(SelectorMixin, BaseEstimator):  # type: ignore[misc]
         """
         mask = self._get_support_mask() if threshold is None else self._mask(threshold, self.n_features_to_select)
         return mask if not indices else np.flatnonzero(mask)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -41,3 +41,8 @@ __all__ = [
     "plan_to_goal",
     "run_navigation",
 ]
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

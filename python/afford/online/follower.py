@@ -104,3 +104,8 @@ class StuckRecovery:
             return None
         self._elapsed_s += dt_s
         return -self.speed_m_s, 0.0
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -169,3 +169,8 @@ class ExperienceLabeller:
             points = footprint_points(pose, length_m=self.length_m, width_m=self.width_m, cell_m=self.cell_m)
             return Experience("progress", traversable_xy_m=points, progress_m=progress, odometry_m=odometry)
         return Experience("none", progress_m=progress, odometry_m=odometry)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -190,3 +190,8 @@ class LocalMapQueue:
 
     def __iter__(self) -> Iterator[LocalMap]:
         return iter(self._maps)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

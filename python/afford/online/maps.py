@@ -256,3 +256,8 @@ def learning_cost(
     # Cells predicted traversable are never unknown, so they cost 1.
     base = np.where(unknown, np.float32(config.unknown_cost), np.float32(1.0))
     return _blocked_cost(blocked, base, elevation.grid.cell_m, config)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -73,6 +73,10 @@ class Snapshot:
     grey: NDArray[np.float32]
     patch_labels: NDArray[np.int8]
 
+    def __repr__(self) -> str:
+        rows, cols = self.patch_labels.shape
+        return f"Snapshot(sim_time_s={self.sim_time_s:.1f}, {rows}x{cols} patch labels)"
+
 
 @dataclass
 class NavigationResult:
@@ -95,6 +99,12 @@ class NavigationResult:
     labelled_traversable: NDArray[np.bool_]
     labelled_truth: NDArray[np.int64]
     snapshots: list[Snapshot] = field(default_factory=list)
+
+    def __repr__(self) -> str:
+        return (
+            f"NavigationResult({self.mode!r}, {self.reason} after {self.sim_time_s:.1f} s, {self.path_length_m:.1f} m, "
+            f"{self.stalls} stalls, {self.bumps} bumps, {self.frames} frames, {self.n_labelled} labelled features)"
+        )
 
     @property
     def interactions(self) -> int:
@@ -271,7 +281,7 @@ def run_navigation(
     queue = LocalMapQueue(queue_size, cell_m=grid.cell_m)
     elevation, prediction, experience = ElevationMap(grid), PredictionMap(grid), ExperienceMap(grid)
 
-    true_pose = as_pose6(world.pose(), "world.pose()")
+    true_pose = as_pose6(world.pose, "world.pose")
     trajectory = [true_pose[:2].copy()]
     localized_track = [localized[:2].copy()]
     events: list[dict[str, Any]] = []
@@ -387,3 +397,8 @@ def run_navigation(
         labelled_truth=np.concatenate(labelled_t) if labelled_t else np.zeros(0, dtype=np.int64),
         snapshots=snapshots,
     )
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -90,3 +90,8 @@ def plan_to_goal(
     if path is None:  # pragma: no cover - the start is passable and in its own component
         return Plan(np.zeros((0, 2)), False)
     return Plan(grid.centre_of(path[:, 0], path[:, 1]), reaches)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

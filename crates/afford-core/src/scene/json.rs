@@ -1,20 +1,53 @@
-//! The scene JSON format of `standard_scene.json`: `{"objects": [{"kind": "box", "size": [..],
-//! "x": .., "y": .., "yaw": ..}, {"kind": "sphere", "radius": .., "x": .., "y": ..},
-//! {"kind": "cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": .., "lying": ..}]}`.
-//! Other top-level keys (`description`, `scanner`) are kept by the Python layer, ignored here.
+//! The scene JSON format (schema 1), documented in the README's "Scene files" section:
+//!
+//! ```json
+//! {"schema": 1, "description": "...", "objects": [
+//!   {"kind": "box", "size": [lx, ly, lz], "x": .., "y": .., "yaw": ..},
+//!   {"kind": "sphere", "radius": .., "x": .., "y": ..},
+//!   {"kind": "cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": .., "lying": false}]}
+//! ```
+//!
+//! `schema` is optional (files written before it existed, and the `scene_json` column of the
+//! datasets, whose own format version pins it, have none and read as schema 1); `description`
+//! is free text; `scanner` is an optional object recording the scanner geometry a scene was made
+//! for (the shipped `standard_scene.json` has one); afford does not interpret it. `yaw` defaults
+//! to 0 and `lying` to false. Every other key, at the top level or in an object, is refused.
+//!
+//! Reading goes through `serde_json::Value` and a walk that names the object index and the
+//! field of every mistake; serde's own messages ("invalid type: map, expected a sequence at line
+//! 1 column 1") do not say which object or what a scene is.
 
-use serde::{Deserialize, Serialize};
+use serde::Serialize;
+use serde_json::{Map, Value};
 
 use super::{Scene, SceneObject, Shape};
 use crate::error::CoreError;
 
-#[derive(Serialize, Deserialize)]
+/// The scene-file schema this version writes and the newest it reads.
+pub const SCENE_SCHEMA: u64 = 1;
+
+const TOP_KEYS: [&str; 4] = ["schema", "description", "scanner", "objects"];
+const BOX_KEYS: [&str; 5] = ["kind", "size", "x", "y", "yaw"];
+// A sphere's yaw is allowed: scenes read back from physics record a rolled sphere's heading.
+const SPHERE_KEYS: [&str; 5] = ["kind", "radius", "x", "y", "yaw"];
+const CYLINDER_KEYS: [&str; 7] = ["kind", "radius", "length", "x", "y", "yaw", "lying"];
+
+/// A parsed scene file: the validated scene and its free-text description.
+#[derive(Debug, Clone, PartialEq)]
+pub struct SceneDocument {
+    /// The validated scene.
+    pub scene: Scene,
+    /// The `description` field ("" when absent).
+    pub description: String,
+}
+
+#[derive(Serialize)]
 struct ObjectRecord {
     #[serde(flatten)]
     shape: Shape,
     x: f64,
     y: f64,
-    #[serde(default, skip_serializing_if = "is_zero")]
+    #[serde(skip_serializing_if = "is_zero")]
     yaw: f64,
 }
 
@@ -22,28 +55,213 @@ fn is_zero(v: &f64) -> bool {
     *v == 0.0
 }
 
-#[derive(Deserialize)]
-struct SceneRecord {
-    objects: Vec<ObjectRecord>,
-}
-
 #[derive(Serialize)]
 struct SceneRecordOut {
     objects: Vec<ObjectRecord>,
 }
 
-/// Parses and validates a scene from JSON text.
-pub fn scene_from_json(text: &str) -> Result<Scene, CoreError> {
-    let record: SceneRecord = serde_json::from_str(text)
-        .map_err(|e| CoreError::Parse { what: "scene JSON".into(), message: e.to_string() })?;
-    Scene::new(record.objects.into_iter().map(|o| SceneObject::new(o.shape, o.x, o.y, o.yaw)).collect())
+#[derive(Serialize)]
+struct DocumentOut<'a> {
+    schema: u64,
+    #[serde(skip_serializing_if = "str::is_empty")]
+    description: &'a str,
+    objects: Vec<ObjectRecord>,
 }
 
-/// Writes a scene as pretty JSON in the same format.
-pub fn scene_to_json(scene: &Scene) -> String {
-    let record = SceneRecordOut {
-        objects: scene.objects().iter().map(|o| ObjectRecord { shape: o.shape, x: o.x, y: o.y, yaw: o.yaw }).collect(),
+fn parse_error(message: impl Into<String>) -> CoreError {
+    CoreError::Parse { what: "scene JSON".into(), message: message.into() }
+}
+
+/// What kind of JSON value `v` is, in words.
+fn describe(v: &Value) -> String {
+    match v {
+        Value::Null => "null".into(),
+        Value::Bool(b) => format!("the boolean {b}"),
+        Value::Number(n) => format!("the number {n}"),
+        Value::String(s) => format!("the string {s:?}"),
+        Value::Array(_) => "a list".into(),
+        Value::Object(_) => "an object".into(),
+    }
+}
+
+/// serde_json's syntax errors, in afford's words where a common mistake is behind them.
+fn syntax_error(text: &str, e: &serde_json::Error) -> CoreError {
+    let (line, column) = (e.line(), e.column());
+    // serde_json reports the column of the offending character (1-based) on its line; after a
+    // minus sign that is the character following it.
+    let (before, rest) = text
+        .lines()
+        .nth(line.saturating_sub(1))
+        .and_then(|l| l.char_indices().nth(column.saturating_sub(1)).map(|(i, _)| (&l[..i], &l[i..])))
+        .unwrap_or(("", ""));
+    for literal in ["NaN", "Infinity", "nan", "inf"] {
+        if rest.starts_with(literal) {
+            let sign = if before.ends_with('-') { "-" } else { "" };
+            return parse_error(format!(
+                "{sign}{literal} at line {line} column {column} is not a JSON number: scene values must be finite numbers"
+            ));
+        }
+    }
+    parse_error(format!("not valid JSON: {e}"))
+}
+
+fn check_keys(record: &Map<String, Value>, allowed: &[&str], what: &str) -> Result<(), CoreError> {
+    match record.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(key) => Err(parse_error(format!("{what}: unknown key {key:?} (expected one of: {})", allowed.join(", ")))),
+        None => Ok(()),
+    }
+}
+
+fn number(record: &Map<String, Value>, at: &str, field: &str, default: Option<f64>) -> Result<f64, CoreError> {
+    match (record.get(field), default) {
+        (None, Some(d)) => Ok(d),
+        (None, None) => Err(parse_error(format!("{at}.{field} is missing (expected a number)"))),
+        (Some(Value::Number(n)), _) => {
+            n.as_f64().ok_or_else(|| parse_error(format!("{at}.{field} = {n} is not representable as a 64-bit float")))
+        }
+        (Some(v), _) => Err(parse_error(format!("{at}.{field} must be a number, got {}", describe(v)))),
+    }
+}
+
+fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> {
+    let at = format!("objects[{i}]");
+    let Value::Object(record) = value else {
+        return Err(parse_error(format!(
+            "{at} must be an object like {{\"kind\": \"sphere\", ...}}, got {}",
+            describe(value)
+        )));
     };
+    let kind = match record.get("kind") {
+        Some(Value::String(k)) => k.as_str(),
+        Some(v) => return Err(parse_error(format!("{at}.kind must be a string, got {}", describe(v)))),
+        None => {
+            return Err(parse_error(format!("{at}.kind is missing (expected \"box\", \"sphere\" or \"cylinder\")")))
+        }
+    };
+    let shape = match kind {
+        "box" => {
+            check_keys(record, &BOX_KEYS, &format!("{at} (a box)"))?;
+            let size = match record.get("size") {
+                Some(Value::Array(items)) if items.len() == 3 => {
+                    let mut size = [0.0; 3];
+                    for (axis, (slot, item)) in ["lx", "ly", "lz"].iter().zip(size.iter_mut().zip(items)) {
+                        *slot = match item {
+                            Value::Number(n) => n
+                                .as_f64()
+                                .ok_or_else(|| parse_error(format!("{at}.size.{axis} = {n} is out of range")))?,
+                            v => {
+                                return Err(parse_error(format!(
+                                    "{at}.size.{axis} must be a number, got {}",
+                                    describe(v)
+                                )))
+                            }
+                        };
+                    }
+                    size
+                }
+                Some(v) => {
+                    return Err(parse_error(format!(
+                        "{at}.size must be a list of 3 numbers [lx, ly, lz], got {}",
+                        match v {
+                            Value::Array(items) => format!("a list of {}", items.len()),
+                            other => describe(other),
+                        }
+                    )))
+                }
+                None => return Err(parse_error(format!("{at}.size is missing (expected [lx, ly, lz] in metres)"))),
+            };
+            Shape::Box { size }
+        }
+        "sphere" => {
+            check_keys(record, &SPHERE_KEYS, &format!("{at} (a sphere)"))?;
+            Shape::Sphere { radius: number(record, &at, "radius", None)? }
+        }
+        "cylinder" => {
+            check_keys(record, &CYLINDER_KEYS, &format!("{at} (a cylinder)"))?;
+            let lying = match record.get("lying") {
+                None => false,
+                Some(Value::Bool(b)) => *b,
+                Some(v) => return Err(parse_error(format!("{at}.lying must be true or false, got {}", describe(v)))),
+            };
+            Shape::Cylinder {
+                radius: number(record, &at, "radius", None)?,
+                length: number(record, &at, "length", None)?,
+                lying,
+            }
+        }
+        other => {
+            return Err(parse_error(format!(
+                "{at}.kind = {other:?} is not a kind (expected \"box\", \"sphere\" or \"cylinder\")"
+            )))
+        }
+    };
+    let yaw = number(record, &at, "yaw", Some(0.0))?;
+    Ok(SceneObject::new(shape, number(record, &at, "x", None)?, number(record, &at, "y", None)?, yaw))
+}
+
+impl SceneDocument {
+    /// Parses and validates a scene file's text (schema 1, or none).
+    pub fn from_json(text: &str) -> Result<Self, CoreError> {
+        let value: Value = serde_json::from_str(text).map_err(|e| syntax_error(text, &e))?;
+        let Value::Object(top) = value else {
+            return Err(parse_error(format!(
+                "a scene is a JSON object {{\"schema\": {SCENE_SCHEMA}, \"objects\": [...]}}, got {}",
+                describe(&value)
+            )));
+        };
+        check_keys(&top, &TOP_KEYS, "the scene")?;
+        match top.get("schema") {
+            None => {}
+            Some(Value::Number(n)) if n.as_u64() == Some(SCENE_SCHEMA) => {}
+            Some(Value::Number(n)) if n.as_u64().is_some_and(|s| s > SCENE_SCHEMA) => {
+                return Err(parse_error(format!(
+                    "schema = {n} is newer than this afford reads (schema {SCENE_SCHEMA}); upgrade afford"
+                )))
+            }
+            Some(v) => return Err(parse_error(format!("schema must be {SCENE_SCHEMA}, got {}", describe(v)))),
+        }
+        let description = match top.get("description") {
+            None => String::new(),
+            Some(Value::String(s)) => s.clone(),
+            Some(v) => return Err(parse_error(format!("description must be a string, got {}", describe(v)))),
+        };
+        if let Some(v) = top.get("scanner") {
+            if !v.is_object() {
+                return Err(parse_error(format!("scanner must be an object, got {}", describe(v))));
+            }
+        }
+        let objects = match top.get("objects") {
+            Some(Value::Array(items)) => items,
+            Some(v) => return Err(parse_error(format!("objects must be a list of objects, got {}", describe(v)))),
+            None => return Err(parse_error("the scene has no \"objects\" list")),
+        };
+        let objects =
+            objects.iter().enumerate().map(|(i, v)| object_from_value(i, v)).collect::<Result<Vec<_>, _>>()?;
+        Ok(SceneDocument { scene: Scene::new(objects)?, description })
+    }
+
+    /// The scene file's text: pretty JSON with `"schema": 1`, the description when not empty,
+    /// and the objects; [`SceneDocument::from_json`] reads it back equal.
+    pub fn to_json(&self) -> String {
+        let doc = DocumentOut { schema: SCENE_SCHEMA, description: &self.description, objects: records(&self.scene) };
+        // Serialising plain numbers and strings cannot fail.
+        serde_json::to_string_pretty(&doc).unwrap_or_default()
+    }
+}
+
+fn records(scene: &Scene) -> Vec<ObjectRecord> {
+    scene.objects().iter().map(|o| ObjectRecord { shape: o.shape, x: o.x, y: o.y, yaw: o.yaw }).collect()
+}
+
+/// Parses and validates a scene from JSON text (see [`SceneDocument::from_json`]).
+pub fn scene_from_json(text: &str) -> Result<Scene, CoreError> {
+    SceneDocument::from_json(text).map(|d| d.scene)
+}
+
+/// The objects as pretty JSON `{"objects": [...]}` without the schema field: the form of the
+/// datasets' `scene_json` column (unchanged, so shards stay byte-identical); reads as schema 1.
+pub fn scene_to_json(scene: &Scene) -> String {
+    let record = SceneRecordOut { objects: records(scene) };
     // Serialising plain numbers and strings cannot fail.
     serde_json::to_string_pretty(&record).unwrap_or_default()
 }

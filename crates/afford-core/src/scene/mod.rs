@@ -10,7 +10,7 @@ mod object;
 mod scene;
 mod shape;
 
-pub use self::json::{scene_from_json, scene_to_json};
+pub use self::json::{scene_from_json, scene_to_json, SceneDocument, SCENE_SCHEMA};
 pub use self::object::{SceneObject, MAX_COORDINATE_M, MAX_SIZE_M};
 pub use self::scene::Scene;
 pub use self::shape::Shape;

@@ -86,11 +86,19 @@ impl Default for EpisodeConfig {
     }
 }
 
+/// Most objects an episode may hold.
+pub const MAX_OBJECTS: usize = 64;
+
 impl EpisodeConfig {
     /// Checks the counts and distances.
     pub fn validate(&self) -> Result<(), SimError> {
-        if self.n_objects > 64 {
-            return Err(afford_core::CoreError::invalid("n_objects", self.n_objects, "must be at most 64").into());
+        if self.n_objects > MAX_OBJECTS {
+            return Err(afford_core::CoreError::invalid(
+                "n_objects",
+                self.n_objects,
+                format!("must be in [0, {MAX_OBJECTS}]"),
+            )
+            .into());
         }
         if self.kinds.is_empty() {
             return Err(afford_core::CoreError::invalid("kinds", "[]", "must name at least one kind").into());

@@ -6,7 +6,9 @@ mod episode;
 mod physics;
 mod world;
 
-pub use self::episode::{collect_episodes, episode_rng, random_objects, EpisodeConfig, EpisodeRecord, ObjectKind};
+pub use self::episode::{
+    collect_episodes, episode_rng, random_objects, EpisodeConfig, EpisodeRecord, ObjectKind, MAX_OBJECTS,
+};
 
 pub use self::actions::{Action, ACTIONS};
 

@@ -1,0 +1,77 @@
+//! The scene JSON format (schema 1): strict keys, afford-worded errors, old files still load.
+
+use afford_core::scene::{scene_from_json, scene_to_json, SceneDocument, Shape, SCENE_SCHEMA};
+use afford_core::CoreError;
+
+fn message(text: &str) -> String {
+    match SceneDocument::from_json(text) {
+        Err(CoreError::Parse { message, .. }) => message,
+        other => panic!("expected a parse error for {text}, got {other:?}"),
+    }
+}
+
+#[test]
+fn a_misspelt_key_is_refused_naming_the_key_and_the_object() {
+    let m = message(
+        r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 1, "y": 0},
+        {"kind": "box", "size": [0.2, 0.2, 0.2], "x": 3, "y": 0, "yaww": 1.0}]}"#,
+    );
+    assert!(m.starts_with("objects[1] (a box): unknown key \"yaww\""), "{m}");
+    assert!(m.contains("kind, size, x, y, yaw"), "{m}");
+    let m = message(r#"{"objects": [], "objets": []}"#);
+    assert!(m.starts_with("the scene: unknown key \"objets\""), "{m}");
+}
+
+#[test]
+fn a_top_level_list_says_what_a_scene_is() {
+    let m = message(r#"[{"kind": "sphere", "radius": 0.1, "x": 1, "y": 0}]"#);
+    assert_eq!(m, "a scene is a JSON object {\"schema\": 1, \"objects\": [...]}, got a list");
+}
+
+#[test]
+fn nan_and_infinity_literals_are_named() {
+    let m = message("{\"objects\": [{\"kind\": \"sphere\", \"radius\": 0.1, \"x\": NaN, \"y\": 0}]}");
+    assert!(m.starts_with("NaN at line 1 column "), "{m}");
+    assert!(m.ends_with("is not a JSON number: scene values must be finite numbers"), "{m}");
+    let m = message("{\"objects\": [{\"kind\": \"sphere\", \"radius\": -Infinity, \"x\": 0, \"y\": 0}]}");
+    assert!(m.starts_with("-Infinity at line 1"), "{m}");
+}
+
+#[test]
+fn wrong_types_and_missing_fields_name_index_and_field() {
+    let m = message(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": "1.0", "y": 0}]}"#);
+    assert_eq!(m, "objects[0].x must be a number, got the string \"1.0\"");
+    let m = message(r#"{"objects": [{"kind": "box", "size": [0.2, 0.2], "x": 0, "y": 0}]}"#);
+    assert_eq!(m, "objects[0].size must be a list of 3 numbers [lx, ly, lz], got a list of 2");
+    let m = message(r#"{"objects": [{"kind": "cone", "x": 0, "y": 0}]}"#);
+    assert!(m.starts_with("objects[0].kind = \"cone\" is not a kind"), "{m}");
+    let m = message(r#"{"objects": [{"kind": "cylinder", "radius": 0.1, "x": 0, "y": 0}]}"#);
+    assert_eq!(m, "objects[0].length is missing (expected a number)");
+    let m = message(r#"{"objects": [{"kind": "cylinder", "radius": 0.1, "length": 1, "x": 0, "y": 0, "lying": 1}]}"#);
+    assert_eq!(m, "objects[0].lying must be true or false, got the number 1");
+    let m = message(r#"{"schema": 2, "objects": []}"#);
+    assert!(m.contains("newer than this afford reads"), "{m}");
+}
+
+#[test]
+fn value_errors_stay_value_errors() {
+    let err =
+        SceneDocument::from_json(r#"{"objects": [{"kind": "sphere", "radius": -1, "x": 0, "y": 0}]}"#).unwrap_err();
+    assert_eq!(err.to_string(), "invalid objects[0].radius = -1: must be in (0, 100]");
+}
+
+#[test]
+fn old_files_without_schema_load_and_new_files_round_trip() {
+    let old = r#"{"description": "old", "scanner": {"width": 720},
+        "objects": [{"kind": "cylinder", "radius": 0.1, "length": 0.6, "x": 1, "y": 0.5, "yaw": 1.5, "lying": true}]}"#;
+    let doc = SceneDocument::from_json(old).expect("an old file loads");
+    assert_eq!(doc.description, "old");
+    assert_eq!(doc.scene.objects()[0].shape, Shape::Cylinder { radius: 0.1, length: 0.6, lying: true });
+    assert_eq!(doc.scene.objects()[0].yaw, 1.5);
+    let text = doc.to_json();
+    assert!(text.contains(&format!("\"schema\": {SCENE_SCHEMA}")), "{text}");
+    assert_eq!(SceneDocument::from_json(&text).expect("round trip"), doc);
+    // The dataset column form has no schema and reads back equal.
+    assert!(!scene_to_json(&doc.scene).contains("schema"));
+    assert_eq!(scene_from_json(&scene_to_json(&doc.scene)).expect("column form"), doc.scene);
+}

@@ -1,0 +1,494 @@
+"""The benchmarks behind ``afford bench scan | episode | relief | navigation``.
+
+Every bench returns a JSON-ready dict with the same frame: ``machine`` (cores, the load
+average before and after the run: figures measured on a loaded machine are pessimistic),
+``versions``, the bench's own figures and ``targets`` (each target of :data:`TARGETS` that the
+bench measures, with the measured value and ``met``). :func:`render` turns one into the text
+the command prints. Timings come from the one helper :func:`time_calls`; library versions
+from the one :func:`versions` (the experiments' reports use it too).
+
+Peers (Open3D's ray caster, skrebate's ReliefF) are optional: ``pip install 'afford[bench]'``
+(:data:`PEERS_HINT`) installs them; Open3D also needs the system's ``libusb-1.0-0``.
+"""
+
+from __future__ import annotations
+
+import os
+import platform
+import statistics
+import sys
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import dataclass
+from typing import Any, Literal
+
+import numpy as np
+
+import afford
+
+__all__ = [
+    "PEERS_HINT",
+    "TARGETS",
+    "Target",
+    "bench_episodes",
+    "bench_navigation",
+    "bench_relief",
+    "bench_scan",
+    "machine",
+    "relief_bench_data",
+    "render",
+    "stats_ms",
+    "time_calls",
+    "versions",
+]
+
+PEERS_HINT = "pip install 'afford[bench]'"
+"""The one install hint for the peers (pyproject's ``bench`` extra: open3d and skrebate)."""
+
+
+@dataclass(frozen=True)
+class Target:
+    """A speed target of one bench: ``metric`` (a key of that bench's result) ``op`` ``value``.
+
+    BENCHMARKS.md's "Targets" table lists :data:`TARGETS` row by row (``describe()``); a docs
+    test keeps the two equal.
+    """
+
+    bench: str
+    metric: str
+    op: Literal["<=", ">="]
+    value: float
+    unit: str
+    what: str
+
+    def describe(self) -> str:
+        """The target in words, e.g. ``fast scan, fresh image, 1 thread <= 3 ms``."""
+        return f"{self.what} {self.op} {self.value:g} {self.unit}".rstrip()
+
+    def check(self, measured: float | None) -> dict[str, Any]:
+        """The target with its measured value and whether it is met (None: not measured)."""
+        met = None if measured is None else bool(measured <= self.value if self.op == "<=" else measured >= self.value)
+        return {"target": self.describe(), "metric": self.metric, "measured": measured, "met": met}
+
+
+TARGETS: tuple[Target, ...] = (
+    Target("scan", "fast_scan_threads_1", "<=", 3.0, "ms", "fast scan, fresh image, 1 thread"),
+    Target("scan", "features_720x720_threads_1", "<=", 2.0, "ms", "traversability features 720 x 720, 1 thread"),
+    Target("episode", "projected_3000_s_all_cores", "<=", 45.0, "s", "3,000 episodes on all cores"),
+    Target("relief", "speedup_1_thread", ">=", 100.0, "x", "afford over skrebate ReliefF, 1 thread (--peers)"),
+    Target("navigation", "speedup_median", ">=", 30.0, "x", "navigation, median run, faster than simulated time by"),
+    Target("navigation", "speedup_min_tall_grass", ">=", 22.0, "x", "navigation, every tall-grass run, faster than simulated time by"),
+)
+"""Every speed target, defined once (issues 2-5 and 10); read by the benches and BENCHMARKS.md."""
+
+
+def versions() -> dict[str, str]:
+    """Versions of afford, Python and the libraries a report's or a bench's numbers depend on."""
+    out = {"afford": afford.__version__, "python": platform.python_version(), "numpy": np.__version__}
+    for module in ("sklearn", "skops", "matplotlib", "pyarrow"):
+        try:
+            out[module] = __import__(module).__version__
+        except ImportError:  # pragma: no cover - runtime dependencies
+            pass
+    out["platform"] = platform.platform()
+    return out
+
+
+def machine(load_before: Sequence[float] | None = None) -> dict[str, Any]:
+    """The cores and the load average (1, 5, 15 min) now, and before the run if given."""
+    load_now = [round(v, 2) for v in os.getloadavg()]
+    try:
+        usable = len(os.sched_getaffinity(0))
+    except AttributeError:  # pragma: no cover - not Linux
+        usable = os.cpu_count() or 1
+    cores = os.cpu_count() or 1
+    info: dict[str, Any] = {"cores": cores, "usable_cores": usable, "load_after": load_now}
+    if load_before is not None:
+        info["load_before"] = [round(v, 2) for v in load_before]
+    # More runnable work than half the cores before or after: the figures are disturbed.
+    info["loaded"] = max(load_now[0], (load_before or load_now)[0]) > 0.5 * cores
+    return info
+
+
+def time_calls(fn: Callable[[], object], repeats: int, *, warmup: int = 0) -> list[float]:
+    """Wall times (s) of ``repeats`` calls of ``fn`` after ``warmup`` untimed ones."""
+    for _ in range(warmup):
+        fn()
+    samples = []
+    for _ in range(repeats):
+        start = time.perf_counter()
+        fn()
+        samples.append(time.perf_counter() - start)
+    return samples
+
+
+def stats_ms(samples_s: Sequence[float]) -> dict[str, float]:
+    """Median, min, max and IQR (ms) of wall times given in seconds."""
+    ms = np.asarray(samples_s) * 1e3
+    q1, median, q3 = np.percentile(ms, [25, 50, 75])
+    return {"median_ms": float(median), "min_ms": float(ms.min()), "max_ms": float(ms.max()), "iqr_ms": float(q3 - q1), "repeats": int(ms.size)}
+
+
+def _stats_s(name: str, samples_s: Sequence[float]) -> dict[str, Any]:
+    return {"case": name, "median_s": float(np.median(samples_s)), "min_s": float(min(samples_s)), "max_s": float(max(samples_s))}
+
+
+def _frame(bench: str, load_before: Sequence[float], measured: dict[str, float | None], **figures: Any) -> dict[str, Any]:
+    return {
+        "bench": bench,
+        "machine": machine(load_before),
+        "versions": versions(),
+        **figures,
+        "targets": [t.check(measured.get(t.metric)) for t in TARGETS if t.bench == bench],
+    }
+
+
+def _thread_counts() -> list[int]:
+    return sorted({1, os.cpu_count() or 1})
+
+
+# ---------------------------------------------------------------------------------------------
+# scan
+
+
+def _open3d_scene(scene: afford.Scene) -> Any:
+    """Open3D RaycastingScene of the same objects (finely tessellated) plus a ground plane."""
+    import open3d as o3d
+
+    def posed(mesh: Any, rotation: np.ndarray, center: Sequence[float]) -> Any:
+        mesh.rotate(rotation, center=(0.0, 0.0, 0.0))
+        mesh.translate(center)
+        return mesh
+
+    def rot_z(yaw: float) -> np.ndarray:
+        c, s = np.cos(yaw), np.sin(yaw)
+        return np.array([[c, -s, 0.0], [s, c, 0.0], [0.0, 0.0, 1.0]])
+
+    rot_y_90 = np.array([[0.0, 0.0, 1.0], [0.0, 1.0, 0.0], [-1.0, 0.0, 0.0]])  # z axis -> x axis
+    raycasting = o3d.t.geometry.RaycastingScene()
+    for obj in scene.objects:
+        center = obj._native.center
+        if isinstance(obj, afford.Box):
+            lx, ly, lz = obj.size
+            mesh = o3d.geometry.TriangleMesh.create_box(width=lx, height=ly, depth=lz)
+            mesh.translate((-lx / 2, -ly / 2, -lz / 2))
+            mesh = posed(mesh, rot_z(obj.yaw), center)
+        elif isinstance(obj, afford.Sphere):
+            mesh = posed(o3d.geometry.TriangleMesh.create_sphere(radius=obj.radius, resolution=60), np.eye(3), center)
+        else:
+            mesh = o3d.geometry.TriangleMesh.create_cylinder(radius=obj.radius, height=obj.length, resolution=120, split=1)
+            rotation = rot_z(obj.yaw) @ rot_y_90 if obj.lying else rot_z(obj.yaw)
+            mesh = posed(mesh, rotation, center)
+        raycasting.add_triangles(o3d.t.geometry.TriangleMesh.from_legacy(mesh))
+    ground = o3d.geometry.TriangleMesh.create_box(width=60.0, height=60.0, depth=0.01)
+    ground.translate((-30.0, -30.0, -0.01))
+    raycasting.add_triangles(o3d.t.geometry.TriangleMesh.from_legacy(ground))
+    return raycasting
+
+
+def _scan_peers(scene: afford.Scene, image: afford.RangeImage, repeats: int) -> dict[str, Any]:
+    try:
+        import open3d as o3d
+    except ImportError as e:  # not installed, or a system library it links to is missing
+        return {"open3d": None, "note": f"open3d is not importable ({e}); {PEERS_HINT} adds it (and apt-get install libusb-1.0-0)"}
+    raycasting = _open3d_scene(scene)
+    origins = np.broadcast_to(image.origin, (image.height, image.width, 3))
+    rays = o3d.core.Tensor.from_numpy(
+        np.ascontiguousarray(np.concatenate([origins, image.directions()], axis=-1).reshape(-1, 6), dtype=np.float32)
+    )
+    result: dict[str, Any] = {"open3d": o3d.__version__, "rays": int(rays.shape[0])}
+    for n in _thread_counts():
+
+        def cast(n: int = n) -> object:
+            return raycasting.cast_rays(rays, nthreads=n)
+
+        result[f"raycast_threads_{n}"] = stats_ms(time_calls(cast, repeats, warmup=2))
+    t_hit = raycasting.cast_rays(rays)["t_hit"].numpy().reshape(image.height, image.width)
+    t_hit = np.where(np.isfinite(t_hit) & (t_hit <= image.max_range_m), t_hit, image.max_range_m)
+    result["pixels_within_1cm_of_afford"] = float(np.mean(np.abs(t_hit - image.ranges) < 0.01))
+    return result
+
+
+def bench_scan(*, repeats: int = 20, peers: bool = False, progress: bool = True) -> dict[str, Any]:
+    """The fast scan, the reference scan and the features on the standard scene, each on one
+    thread and on all cores (a dedicated rayon pool of exactly that many threads); with
+    ``peers`` also Open3D's ray caster on the same rays."""
+    from tqdm import tqdm
+
+    load_before = os.getloadavg()
+    scene = afford.Scene.standard()
+    scanner = afford.Scanner()
+    pose = (0.0, 0.0, 0.0)
+    image = scanner.scan(scene, pose)
+    jobs: list[tuple[str, int, Callable[[], object]]] = []
+    for n in _thread_counts():
+        jobs.append(("fast_scan", n, lambda n=n: scanner.scan(scene, pose, threads=n)))
+        jobs.append(("reference_scan", n, lambda n=n: scanner.scan(scene, pose, path="reference", threads=n)))
+        jobs.append(("features_720x720", n, lambda n=n: afford.features.traversability(image, threads=n)))
+    cases: dict[str, Any] = {}
+    for name, n, fn in tqdm(jobs, desc="afford bench scan", unit="case", file=sys.stderr, disable=not progress):
+        cases[f"{name}_threads_{n}"] = stats_ms(time_calls(fn, repeats, warmup=2))
+    figures: dict[str, Any] = {
+        "scene": "standard_scene.json",
+        "rays": image.width * image.height,
+        "repeats": repeats,
+        "cores": os.cpu_count() or 1,
+        "threads_note": "each measurement runs in a dedicated rayon pool of exactly `threads` threads",
+        "timing_note": "wall time of one Python call (GIL released inside), after 2 warm-up calls",
+        "afford": cases,
+    }
+    if peers:
+        result = _scan_peers(scene, image, repeats)
+        if result.get("open3d") is not None:
+            for n in _thread_counts():
+                result[f"ratio_open3d_over_afford_fast_threads_{n}"] = (
+                    result[f"raycast_threads_{n}"]["median_ms"] / cases[f"fast_scan_threads_{n}"]["median_ms"]
+                )
+        figures["peers"] = result
+    measured = {key: value["median_ms"] for key, value in cases.items()}
+    return _frame("scan", load_before, dict(measured), **figures)
+
+
+def _render_scan(r: dict[str, Any]) -> list[str]:
+    lines = [f"afford {r['versions']['afford']} bench scan: standard scene, {r['rays']} rays, {r['repeats']} repeats", ""]
+    lines += ["| case | threads | median ms | min ms | max ms | IQR ms |", "|---|---|---|---|---|---|"]
+    rows = [(key.rsplit("_threads_", 1), s) for key, s in r["afford"].items()]
+    peers = r.get("peers", {})
+    rows += [((f"open3d {k.rsplit('_threads_', 1)[0]}", k.rsplit("_threads_", 1)[1]), s) for k, s in peers.items() if k.startswith("raycast_threads_")]
+    for (name, n), s in rows:
+        lines.append(f"| {name} | {n} | {s['median_ms']:.3f} | {s['min_ms']:.3f} | {s['max_ms']:.3f} | {s['iqr_ms']:.3f} |")
+    lines += ["", f"times: {r['timing_note']}"]
+    if "peers" in r:
+        lines.append("")
+        if peers.get("open3d") is None:
+            lines.append(peers["note"])
+        else:
+            for key, ratio in peers.items():
+                if key.startswith("ratio_open3d_over_afford_fast_threads_"):
+                    lines.append(f"open3d {peers['open3d']} / afford fast scan, {key.rsplit('_', 1)[1]} thread(s): {ratio:.1f}x")
+            lines.append(f"open3d ranges within 1 cm of afford's on {peers['pixels_within_1cm_of_afford']:.1%} of pixels")
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+# episode
+
+
+def bench_episodes(*, episodes: int = 300, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
+    """Times episode collection in memory (scan + features + seven actions, no writing) on one
+    thread and on all cores; medians and spread of episodes per second over ``repeats`` runs."""
+    from afford.collect import TraversabilityCollectConfig, _collect_batch
+
+    load_before = os.getloadavg()
+    config = TraversabilityCollectConfig(episodes=episodes, seed=seed)
+    config.validate()
+    ids = list(range(episodes))
+    cases = []
+    for threads in _thread_counts():
+        rates = [episodes / t for t in time_calls(lambda: _collect_batch(config, ids, threads), repeats)]
+        median = statistics.median(rates)
+        cases.append({
+            "threads": threads,
+            "episodes_per_s_median": median,
+            "episodes_per_s_min": min(rates),
+            "episodes_per_s_max": max(rates),
+            "projected_3000_s": 3000 / median,
+            "rates": rates,
+        })
+    measured = {"projected_3000_s_all_cores": cases[-1]["projected_3000_s"]}
+    return _frame("episode", load_before, dict(measured), episodes=episodes, repeats=repeats, cores=os.cpu_count() or 1, cases=cases)
+
+
+def _render_episode(r: dict[str, Any]) -> list[str]:
+    lines = [f"afford {r['versions']['afford']} bench episode: {r['episodes']} episodes x {r['repeats']} repeats (in memory)", ""]
+    for row in r["cases"]:
+        lines.append(
+            f"{row['threads']} thread(s): {row['episodes_per_s_median']:.1f} episodes/s median "
+            f"(min {row['episodes_per_s_min']:.1f}, max {row['episodes_per_s_max']:.1f}); "
+            f"3,000 episodes in {row['projected_3000_s']:.1f} s"
+        )
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+# relief
+
+
+def relief_bench_data(samples: int, features: int, seed: int = 0) -> tuple[np.ndarray, np.ndarray]:
+    """Random mixed data like the criterion bench's: 40 % continuous columns, 40 % discrete with
+    2-8 levels, 20 % constant; balanced binary labels."""
+    rng = np.random.default_rng(seed)
+    kind = rng.choice(3, size=features, p=[0.4, 0.4, 0.2])
+    x = rng.normal(size=(samples, features)).astype(np.float32)
+    levels = rng.integers(2, 9, size=features)
+    discrete = rng.integers(0, 1 << 30, size=(samples, features)) % levels
+    x = np.where(kind == 1, discrete.astype(np.float32), x)
+    x = np.where(kind == 2, np.float32(1.0), x)
+    y = rng.permutation(np.arange(samples) % 2)
+    return x, y
+
+
+def bench_relief(*, samples: int = 1000, features: int = 35100, repeats: int = 3, peers: bool = False, peer_features: int = 351) -> dict[str, Any]:
+    """ReliefF weights on random mixed data on one thread and on all cores; with ``peers`` also
+    skrebate's ReliefF on the first ``peer_features`` columns, side by side with afford."""
+    from afford.learn import ReliefF
+
+    load_before = os.getloadavg()
+    cores = os.cpu_count() or 1
+    x, y = relief_bench_data(samples, features)
+    rows = []
+    for threads in _thread_counts():
+        times = time_calls(lambda: ReliefF(n_neighbors=10, threads=threads).fit(x, y), repeats)
+        rows.append({**_stats_s(f"afford, {samples} x {features}, {threads} thread(s)", times), "threads": threads})
+    figures: dict[str, Any] = {"samples": samples, "features": features, "cores": cores, "repeats": repeats, "cases": rows}
+    measured: dict[str, float | None] = {}
+    if peers:
+        try:
+            import skrebate  # type: ignore[import-untyped]
+        except ImportError as e:
+            figures["peers"] = {"skrebate": None, "note": f"skrebate is not importable ({e}); {PEERS_HINT} adds it"}
+        else:
+            import inspect
+
+            k = min(peer_features, features)
+            xs = np.ascontiguousarray(x[:, :k])
+            threshold = "categorical_threshold" if "categorical_threshold" in inspect.signature(skrebate.ReliefF).parameters else "discrete_threshold"
+            theirs: Any = None
+            ours: Any = None
+
+            def fit_theirs() -> None:
+                nonlocal theirs
+                theirs = skrebate.ReliefF(n_neighbors=10, n_jobs=1, **{threshold: 10}).fit(xs.astype(np.float64), y)
+
+            def fit_ours() -> None:
+                nonlocal ours
+                ours = ReliefF(n_neighbors=10, threads=1).fit(xs, y)
+
+            theirs_t = time_calls(fit_theirs, repeats)
+            ours_t = time_calls(fit_ours, repeats)
+            ours_all_t = time_calls(lambda: ReliefF(n_neighbors=10, threads=cores).fit(xs, y), repeats)
+            version = getattr(skrebate, "__version__", "")
+            figures["peers"] = {
+                "skrebate": version,
+                "slice_features": k,
+                "cases": [_stats_s(f"skrebate {version}, {samples} x {k}, n_jobs=1", theirs_t),
+                          _stats_s(f"afford, {samples} x {k}, 1 thread", ours_t),
+                          _stats_s(f"afford, {samples} x {k}, {cores} threads", ours_all_t)],
+                "speedup_1_thread": float(np.median(theirs_t) / np.median(ours_t)),
+                f"speedup_{cores}_threads": float(np.median(theirs_t) / np.median(ours_all_t)),
+                "max_abs_weight_difference": float(np.max(np.abs(ours.feature_importances_ - theirs.feature_importances_))),
+                "skrebate_full_width_estimate_s": float(np.median(theirs_t) * features / k),
+                "note": "skrebate is timed on the first slice_features columns (its cost is linear in the width); "
+                "the full-width estimate scales its median by features / slice_features",
+            }
+            measured["speedup_1_thread"] = figures["peers"]["speedup_1_thread"]
+    return _frame("relief", load_before, measured, **figures)
+
+
+def _render_relief(r: dict[str, Any]) -> list[str]:
+    cores = r["cores"]
+    lines = [f"afford {r['versions']['afford']} bench relief: {r['samples']} x {r['features']}, n_neighbors 10, {r['repeats']} repeats", ""]
+    lines += ["| case | median s | min s | max s |", "|---|---|---|---|"]
+    peers = r.get("peers")
+    for row in r["cases"] + ((peers or {}).get("cases") or []):
+        lines.append(f"| {row['case']} | {row['median_s']:.3f} | {row['min_s']:.3f} | {row['max_s']:.3f} |")
+    if peers and "speedup_1_thread" in peers:
+        full_1 = peers["skrebate_full_width_estimate_s"] / r["cases"][0]["median_s"]
+        lines.append(
+            f"on {peers['slice_features']} columns: afford {peers['speedup_1_thread']:.0f}x faster on 1 thread, "
+            f"{peers[f'speedup_{cores}_threads']:.0f}x on {cores}; weights equal within {peers['max_abs_weight_difference']:.1e}; "
+            f"at full width skrebate would need about {peers['skrebate_full_width_estimate_s']:.0f} s, {full_1:.0f}x afford's 1-thread time"
+        )
+    elif peers:
+        lines.append(peers["note"])
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+# navigation
+
+
+def bench_navigation(
+    *, seeds: Iterable[int] = (0, 1), scenarios: Sequence[str] | None = None, max_sim_time_s: float = 240.0, progress: bool = True
+) -> dict[str, Any]:
+    """Wall time of whole navigation runs (world physics, camera, features, maps, planning,
+    labelling and learning) against the simulated time they cover, per run and as the median,
+    min and max of the ratio, and the minimum over the tall-grass runs."""
+    from tqdm import tqdm
+
+    from afford.experiments.online_traversability import SCENARIOS, _default_camera, _default_world
+    from afford.learn import OnlineTraversability
+    from afford.online.navigation import MODES, run_navigation
+
+    load_before = os.getloadavg()
+    rows = []
+    jobs = [(seed, scenario, mode) for seed in seeds for scenario in (scenarios or SCENARIOS) for mode in MODES]
+    bar = tqdm(jobs, desc="afford bench navigation", unit="run", file=sys.stderr, disable=not progress)
+    for seed, scenario, mode in bar:
+        world, camera = _default_world(scenario, seed), _default_camera(seed)
+        model = OnlineTraversability() if mode == "learning" else None
+        start = time.perf_counter()
+        result = run_navigation(world, camera, mode, model, max_sim_time_s=max_sim_time_s)
+        wall = time.perf_counter() - start
+        rows.append({"seed": seed, "scenario": scenario, "mode": mode, "sim_time_s": result.sim_time_s, "wall_s": wall,
+                     "frames": result.frames, "ms_per_frame": 1e3 * wall / max(1, result.frames),
+                     "speedup": result.sim_time_s / wall})
+        bar.set_postfix_str(f"{scenario} {mode}: {result.sim_time_s / wall:.1f}x", refresh=False)
+    ratios = np.array([r["speedup"] for r in rows])
+    grass = [r["speedup"] for r in rows if r["scenario"] == "tall_grass"]
+    figures = {"runs": rows, "speedup_median": float(np.median(ratios)), "speedup_min": float(ratios.min()),
+               "speedup_max": float(ratios.max()), "speedup_min_tall_grass": min(grass) if grass else None,
+               "cores": os.cpu_count() or 1}
+    measured = {"speedup_median": figures["speedup_median"], "speedup_min_tall_grass": figures["speedup_min_tall_grass"]}
+    return _frame("navigation", load_before, measured, **figures)
+
+
+def _render_navigation(r: dict[str, Any]) -> list[str]:
+    lines = []
+    for row in r["runs"]:
+        lines.append(
+            f"seed {row['seed']} {row['scenario']:10s} {row['mode']:12s}: {row['sim_time_s']:6.1f} s simulated in "
+            f"{row['wall_s']:5.2f} s ({row['speedup']:.1f}x, {row['ms_per_frame']:.1f} ms per frame)"
+        )
+    lines.append(f"median {r['speedup_median']:.1f}x faster than simulated time (min {r['speedup_min']:.1f}, max {r['speedup_max']:.1f})")
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+
+_RENDERERS: dict[str, Callable[[dict[str, Any]], list[str]]] = {
+    "scan": _render_scan,
+    "episode": _render_episode,
+    "relief": _render_relief,
+    "navigation": _render_navigation,
+}
+
+
+def _render_machine(m: dict[str, Any]) -> str:
+    before = m.get("load_before", m["load_after"])
+    text = (
+        f"machine: {m['cores']} cores ({m['usable_cores']} usable), load average {before[0]:.2f} before, "
+        f"{m['load_after'][0]:.2f} after (1 min)"
+    )
+    return text + ("; machine loaded: the figures are pessimistic, re-run on an idle machine" if m["loaded"] else "")
+
+
+def render(result: dict[str, Any]) -> str:
+    """The text ``afford bench`` prints for a result of one of the benches: its figures, the
+    machine it ran on, each target met or missed, and where the peers come from."""
+    lines = _RENDERERS[result["bench"]](result)
+    lines += ["", _render_machine(result["machine"])]
+    for t in result["targets"]:
+        if t["met"] is None:
+            verdict = "not measured"
+        else:
+            verdict = f"{'met' if t['met'] else 'MISSED'} (measured {t['measured']:.3g})"
+        lines.append(f"target: {t['target']}: {verdict}")
+    if result["bench"] in ("scan", "relief") and "peers" not in result:
+        lines.append(f"peers: --peers compares with Open3D / skrebate ({PEERS_HINT})")
+    return "\n".join(lines)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)
