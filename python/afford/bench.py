@@ -220,11 +220,18 @@ def bench_scan(*, repeats: int = 20, peers: bool = False, progress: bool = True)
     scanner = afford.Scanner()
     pose = (0.0, 0.0, 0.0)
     image = scanner.scan(scene, pose)
+    def fast(n: int) -> Callable[[], object]:
+        return lambda: scanner.scan(scene, pose, threads=n)
+
+    def reference(n: int) -> Callable[[], object]:
+        return lambda: scanner.scan(scene, pose, path="reference", threads=n)
+
+    def features(n: int) -> Callable[[], object]:
+        return lambda: afford.features.traversability(image, threads=n)
+
     jobs: list[tuple[str, int, Callable[[], object]]] = []
     for n in _thread_counts():
-        jobs.append(("fast_scan", n, lambda n=n: scanner.scan(scene, pose, threads=n)))
-        jobs.append(("reference_scan", n, lambda n=n: scanner.scan(scene, pose, path="reference", threads=n)))
-        jobs.append(("features_720x720", n, lambda n=n: afford.features.traversability(image, threads=n)))
+        jobs += [("fast_scan", n, fast(n)), ("reference_scan", n, reference(n)), ("features_720x720", n, features(n))]
     cases: dict[str, Any] = {}
     for name, n, fn in tqdm(jobs, desc="afford bench scan", unit="case", file=sys.stderr, disable=not progress):
         cases[f"{name}_threads_{n}"] = stats_ms(time_calls(fn, repeats, warmup=2))
@@ -245,8 +252,8 @@ def bench_scan(*, repeats: int = 20, peers: bool = False, progress: bool = True)
                     result[f"raycast_threads_{n}"]["median_ms"] / cases[f"fast_scan_threads_{n}"]["median_ms"]
                 )
         figures["peers"] = result
-    measured = {key: value["median_ms"] for key, value in cases.items()}
-    return _frame("scan", load_before, dict(measured), **figures)
+    measured: dict[str, float | None] = {key: value["median_ms"] for key, value in cases.items()}
+    return _frame("scan", load_before, measured, **figures)
 
 
 def _render_scan(r: dict[str, Any]) -> list[str]:
@@ -295,8 +302,8 @@ def bench_episodes(*, episodes: int = 300, repeats: int = 3, seed: int = 0) -> d
             "projected_3000_s": 3000 / median,
             "rates": rates,
         })
-    measured = {"projected_3000_s_all_cores": cases[-1]["projected_3000_s"]}
-    return _frame("episode", load_before, dict(measured), episodes=episodes, repeats=repeats, cores=os.cpu_count() or 1, cases=cases)
+    measured: dict[str, float | None] = {"projected_3000_s_all_cores": float(cases[-1]["projected_3000_s"])}  # type: ignore[arg-type]
+    return _frame("episode", load_before, measured, episodes=episodes, repeats=repeats, cores=os.cpu_count() or 1, cases=cases)
 
 
 def _render_episode(r: dict[str, Any]) -> list[str]:
@@ -439,7 +446,7 @@ def bench_navigation(
     figures = {"runs": rows, "speedup_median": float(np.median(ratios)), "speedup_min": float(ratios.min()),
                "speedup_max": float(ratios.max()), "speedup_min_tall_grass": min(grass) if grass else None,
                "cores": os.cpu_count() or 1}
-    measured = {"speedup_median": figures["speedup_median"], "speedup_min_tall_grass": figures["speedup_min_tall_grass"]}
+    measured: dict[str, float | None] = {"speedup_median": float(np.median(ratios)), "speedup_min_tall_grass": min(grass) if grass else None}
     return _frame("navigation", load_before, measured, **figures)
 
 

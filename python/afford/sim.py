@@ -239,7 +239,7 @@ class TraversabilityWorld:
         afford.SceneError
             The robot's body would overlap an object there.
         """
-        self._native.place_robot(_real("x", x), _real("y", y), _real("yaw", yaw))
+        self._native.place_robot(_validate.real("x", x), _validate.real("y", y), _validate.real("yaw", yaw))
 
     def step_action(self, name: str) -> ActionOutcome:
         """Executes action ``name`` and moves the world on (for controllers)."""

@@ -55,9 +55,12 @@ fn wrong_types_and_missing_fields_name_index_and_field() {
 
 #[test]
 fn value_errors_stay_value_errors() {
-    let err =
-        SceneDocument::from_json(r#"{"objects": [{"kind": "sphere", "radius": -1, "x": 0, "y": 0}]}"#).unwrap_err();
-    assert_eq!(err.to_string(), "invalid objects[0].radius = -1: must be in (0, 100]");
+    match SceneDocument::from_json(r#"{"objects": [{"kind": "sphere", "radius": -1, "x": 0, "y": 0}]}"#) {
+        Err(err @ CoreError::InvalidParameter { .. }) => {
+            assert_eq!(err.to_string(), "invalid objects[0].radius = -1: must be in (0, 100]")
+        }
+        other => panic!("expected an invalid-parameter error, got {other:?}"),
+    }
 }
 
 #[test]
