@@ -11,6 +11,8 @@ import pytest
 import afford
 
 from afford.cli import main
+from afford.experiments._common import pct
+from afford.learn import ProtocolConfig
 from afford.sim import ACTIONS
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -29,20 +31,37 @@ def test_traversability_report(traversability: Path) -> None:
     assert report["episodes"] == {"relief": 40, "tuning": 40, "test": 40}
     assert report["episode_ranges"] == {"relief": [0, 40], "tuning": [40, 80], "test": [80, 120]}
     assert list(report["actions"]) == list(ACTIONS)
-    for a in report["actions"].values():
-        for key in ("accuracy", "balanced_accuracy", "majority_baseline", "positive_rate", "n_selected", "selected_fraction"):
-            assert key in a
+    # The reported rates are the test episodes' own: recompute them from the dataset.
+    dataset = afford.data.open(traversability / "dataset")
+    test = dataset.labels[80:120]
+    for i, (name, a) in enumerate(report["actions"].items()):
+        positive = float(test[:, i].mean())
+        assert a["positive_rate"] == pytest.approx(positive)
+        # The baseline predicts the training majority for every test episode.
+        assert a["majority_baseline"] == pytest.approx(positive if a["train_positive_rate"] >= 0.5 else 1 - positive)
+        assert 0.0 <= a["accuracy"] <= 1.0 and 0.0 <= a["balanced_accuracy"] <= 1.0
+        # Accuracy is a whole number of the 40 test episodes right.
+        assert a["accuracy"] * 40 == pytest.approx(round(a["accuracy"] * 40))
+        assert isinstance(a["n_selected"], int) and 1 <= a["n_selected"] <= 35100
+        assert a["selected_fraction"] == a["n_selected"] / 35100
+        assert sum(a["group_fractions"].values()) == pytest.approx(1.0)
         assert set(a["group_fractions"]) == {"distance", "phi", "theta"}
         assert {"phi_deg", "theta_deg"} <= set(a["relevant_intervals"])
-        assert 0.0 <= a["accuracy"] <= 1.0 and a["selected_fraction"] == a["n_selected"] / 35100
-    assert set(report["timings_s"]) >= {"collect", "relief", "svm", "total"}
-    assert report["seed"] == 3 and "afford" in report["versions"] and "protocol" in report["config"]
+    timings = report["timings_s"]
+    assert all(timings[k] > 0 for k in ("collect", "relief", "svm", "total"))
+    assert timings["total"] >= timings["collect"] + timings["relief"] + timings["svm"]
+    assert report["seed"] == 3 and report["versions"]["afford"] == afford.__version__
+    assert report["config"]["protocol"] == ProtocolConfig().to_dict()
+    assert report["config"]["dataset"]["dataset"]["episodes"] == 120 and report["config"]["dataset"]["dataset"]["seed"] == 3
     econ = report["perceptual_economy"]["actions"]
     assert set(econ) == set(ACTIONS) and all(e["same_prediction_as_full_scan"] == 1.0 for e in econ.values())
     for png in ("relevant_grids.png", "range_image.png"):
         assert (traversability / png).read_bytes()[:8] == PNG
     md = (traversability / "report.md").read_text()
-    assert "93.0-95.1 %" in md and "## Targets" in md
+    # The table carries this run's figures, not only the paper's constants.
+    for name, a in report["actions"].items():
+        assert f"| {name} | {pct(a['accuracy'])} | {a['balanced_accuracy']:.3f} | {pct(a['majority_baseline'])} |" in md
+    assert "## Targets" in md
 
 
 def test_traversability_error_analysis(traversability: Path) -> None:
