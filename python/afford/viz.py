@@ -299,3 +299,8 @@ def save_patch_predictions_png(
     fig.tight_layout()
     _fs.save_figure(fig, path)
     plt.close(fig)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -103,8 +103,8 @@ def test_flipped_byte_is_named_on_open_and_by_verify_and_repaired(copy: Path, cl
     message = str(info.value)
     assert "000001.parquet" in message and expected in message and found in message
     assert "hash mismatch" in message and "afford collect traversability --out" in message and "--seed 11" in message
-    # afford data verify: one line for the bad shard, exit status 1.
-    assert cli_main(["data", "verify", str(copy)]) == 1
+    # afford data verify: one line for the bad shard, a non-zero exit status.
+    assert cli_main(["data", "verify", str(copy)]) == 5  # the CLI's dataset-error code
     captured = capsys.readouterr()
     lines = captured.out.splitlines()
     assert len(lines) == 1 and lines[0].startswith(f"{shard}: hash mismatch; expected sha256 {expected}, found {found}")

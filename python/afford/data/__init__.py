@@ -43,16 +43,17 @@ __all__ = [
     "dump_toml",
     "open",
     "repair_hint",
+    "report_verification",
     "store",
     "traversability",
     "verify",
-    "verify_command",
 ]
 
 
-def verify_command(directory: str | _os.PathLike[str], *, out: _TextIO | None = None, err: _TextIO | None = None) -> int:
-    """``afford data verify DIR``: one line per bad shard on ``out`` (stdout), a summary on
-    ``err`` (stderr), and the exit status: 0 if the dataset is whole, 1 if any shard is bad.
+def report_verification(directory: str | _os.PathLike[str], *, out: _TextIO | None = None, err: _TextIO | None = None) -> int:
+    """``afford data verify DIR``: prints one line per bad shard on ``out`` (stdout) and a
+    summary on ``err`` (stderr); returns the number of bad shards (the CLI exits with 5, its
+    dataset-error code, when it is not 0).
 
     Raises
     ------
@@ -67,7 +68,12 @@ def verify_command(directory: str | _os.PathLike[str], *, out: _TextIO | None = 
     records = committed_shards(directory)
     if problems:
         print(f"{len(problems)} bad of {len(records)} committed shard(s); repair with: {repair_hint(directory)}", file=err)
-        return 1
+        return len(problems)
     rows = sum(r.rows for r in records.values())
     print(f"{directory}: {len(records)} shard(s), {rows} rows, all match the manifest", file=err)
     return 0
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

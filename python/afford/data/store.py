@@ -707,3 +707,8 @@ class DatasetWriter:
 
     def _rewrite_manifest(self) -> None:
         _fs.atomic_write_text(self.root / MANIFEST, _manifest_text(self.records))
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -219,3 +219,8 @@ def open(directory: str | os.PathLike[str], *, verify: bool = True) -> Traversab
 
     config, table, _ = store.read(directory, verify=verify)
     return TraversabilityDataset(Path(directory), table, config, ACTIONS)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

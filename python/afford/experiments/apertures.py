@@ -19,7 +19,8 @@ import numpy as np
 
 import afford
 from afford import _fs
-from afford.experiments._common import versions, write_json
+from afford.bench import versions
+from afford.experiments._common import write_json
 
 __all__ = ["ROBOT_WIDTH_M", "flip_width", "run_apertures"]
 
@@ -134,3 +135,8 @@ def run_apertures(
     ]
     _fs.atomic_write_text(root / "report.md", "\n".join(lines))
     return report
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -73,7 +73,7 @@ K_GRID: tuple[int, ...] = (5, 10, 20, 35, 60, 100, 150, 250, 400, 650, 1000, 160
 MODEL_FORMAT = "afford.traversability_model"
 MODEL_FORMAT_VERSION = 1
 
-# The only types a model's skops files may hold (checked before loading).
+# The only types a model's skops files may hold (checked before loading), besides _DATA_TYPES.
 _TRUSTED = [
     "sklearn.pipeline.Pipeline",
     "sklearn.preprocessing._data.StandardScaler",
@@ -83,6 +83,47 @@ _TRUSTED = [
     "numpy.dtype",
     "builtins.slice",
 ]
+
+# The plain data a skops schema is built of: containers, JSON scalars, numpy scalars.
+_DATA_TYPES = frozenset(
+    f"{module}.{name}"
+    for module, names in (
+        ("builtins", ("dict", "list", "tuple", "str", "int", "float", "bool", "NoneType")),
+        ("numpy", ("float64", "float32", "int64", "int32", "bool", "bool_")),
+    )
+    for name in names
+)
+
+
+def _skops_types(file: Path) -> set[str]:
+    """Every type named anywhere in the schema of skops file ``file``.
+
+    skops' own ``get_untrusted_types`` lists only what skops does not trust by default, and it
+    trusts every scikit-learn estimator; the allow-list must see all of them.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``file`` is missing or not a skops archive.
+    """
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(file) as archive:
+            schema = json.loads(archive.read("schema.json"))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as error:
+        raise InvalidParameterError(f"estimator file {str(file)!r} is not a skops file: {error}") from None
+    found: set[str] = set()
+    stack: list[Any] = [schema]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, dict):
+            if "__module__" in node and "__class__" in node:
+                found.add(f"{node['__module__']}.{node['__class__']}")
+            stack.extend(node.values())
+        elif isinstance(node, list):
+            stack.extend(node)
+    return found
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -188,13 +229,24 @@ class ActionModel:
 
     def predict(self, features: ArrayLike) -> NDArray[np.bool_]:
         """Predicted success from full 35,100-feature vectors, shape (n, 35100) or (35100,)."""
-        x = np.asarray(features, dtype=np.float32)
-        single = x.ndim == 1
-        x = np.atleast_2d(x)
-        if x.shape[1] != N_FEATURES:
-            raise InvalidParameterError(f"invalid features of shape {x.shape}: expected (n, {N_FEATURES})")
+        x, single = _full_features(features)
         out = self._predict_selected(x[:, self.selected])
         return out[0] if single else out  # type: ignore[return-value]
+
+    def decision_function(self, features: ArrayLike) -> NDArray[np.float64]:
+        """The SVM's signed margin per row (positive: success predicted), from full
+        35,100-feature vectors, shape (n, 35100) or (35100,). A constant model (its training
+        labels held one class) gives +inf or -inf: it is certain by construction."""
+        x, single = _full_features(features)
+        if self.constant is not None:
+            out = np.full(x.shape[0], np.inf if self.constant else -np.inf)
+        else:
+            out = np.asarray(self.estimator.decision_function(x[:, self.selected]), dtype=np.float64)
+        return out[0] if single else out  # type: ignore[return-value]
+
+    def __repr__(self) -> str:
+        what = f"constant {self.constant}" if self.constant is not None else type(self.estimator).__name__
+        return f"ActionModel({self.action!r}, {self.selected.size} features in {len(self.cells)} cells, threshold {self.threshold:.4g}, {what})"
 
     def predict_cells(self, cell_features: ArrayLike) -> bool:
         """Predicted success from the features of :attr:`cells` only (one scan)."""
@@ -208,6 +260,15 @@ class ActionModel:
         if self.constant is not None:
             return np.full(x.shape[0], self.constant, dtype=bool)
         return np.asarray(self.estimator.predict(x), dtype=bool)
+
+
+def _full_features(features: ArrayLike) -> tuple[NDArray[np.float32], bool]:
+    x = np.asarray(features, dtype=np.float32)
+    single = x.ndim == 1
+    x = np.atleast_2d(x)
+    if x.shape[1] != N_FEATURES:
+        raise InvalidParameterError(f"invalid features of shape {x.shape}: expected (n, {N_FEATURES})")
+    return x, single
 
 
 class TraversabilityModel:
@@ -225,6 +286,16 @@ class TraversabilityModel:
     def predict(self, features: ArrayLike) -> dict[str, NDArray[np.bool_]]:
         """Predicted success of every action from full feature vectors."""
         return {name: model.predict(features) for name, model in self.actions.items()}
+
+    def decision_function(self, features: ArrayLike) -> dict[str, NDArray[np.float64]]:
+        """Every action's signed margin (positive: success) from full feature vectors (see
+        :meth:`ActionModel.decision_function`)."""
+        return {name: model.decision_function(features) for name, model in self.actions.items()}
+
+    def __repr__(self) -> str:
+        sizes = [m.selected.size for m in self.actions.values()]
+        span = f"{min(sizes)}-{max(sizes)}" if sizes and min(sizes) != max(sizes) else str(sizes[0] if sizes else 0)
+        return f"TraversabilityModel({len(self.actions)} actions, {span} features each)"
 
     def save(self, path: str | os.PathLike[str]) -> Path:
         """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops``.
@@ -276,7 +347,8 @@ def load(path: str | os.PathLike[str]) -> TraversabilityModel:
     Raises
     ------
     afford.InvalidParameterError
-        Not a model directory, or a skops file holds a type outside the SVM pipeline's.
+        Not a model directory, an estimator entry that is not a file name inside it, or a skops
+        file that holds a type outside the SVM pipeline's (nothing of it is loaded).
     """
     import skops.io as sio
 
@@ -293,8 +365,17 @@ def load(path: str | os.PathLike[str]) -> TraversabilityModel:
     for name, entry in document["actions"].items():
         estimator = None
         if entry["estimator"] is not None:
-            file = root / entry["estimator"]
-            untrusted = [t for t in sio.get_untrusted_types(file=file) if t not in _TRUSTED]
+            file_name = str(entry["estimator"])
+            # A bare file name inside the model directory: model.json cannot point elsewhere.
+            if Path(file_name).name != file_name or file_name in ("", ".", ".."):
+                raise InvalidParameterError(
+                    f"estimator = {file_name!r} of action {name!r} in {root / 'model.json'}: "
+                    "expected a file name inside the model directory"
+                )
+            file = root / file_name
+            allowed = _DATA_TYPES.union(_TRUSTED)
+            types = _skops_types(file).union(sio.get_untrusted_types(file=file))
+            untrusted = sorted(t for t in types if t not in allowed)
             if untrusted:
                 raise InvalidParameterError(f"{file} holds types outside the model's allow-list: {untrusted}")
             estimator = sio.load(file, trusted=_TRUSTED)
@@ -391,3 +472,8 @@ def fit_traversability(
             on_action(action)
         models[action], weights[a] = fit_action(action, features, labels[:, a], splits, config, timings=timings)
     return TraversabilityModel(models, weights, {"config": config.to_dict()})
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

@@ -8,9 +8,9 @@ mod world;
 
 pub use self::episode::{
     collect_episodes, collect_episodes_cancellable, episode_rng, random_objects, EpisodeConfig, EpisodeRecord,
-    ObjectKind,
+    ObjectKind, MAX_OBJECTS,
 };
 
 pub use self::actions::{Action, ACTIONS};
 
-pub use self::world::{ActionOutcome, TraversabilityWorld};
+pub use self::world::{ActionOutcome, BodyState, TraversabilityWorld};
