@@ -162,7 +162,7 @@ class Cylinder:
 def _kind_counts(objects: Sequence[Any]) -> dict[str, int]:
     counts: dict[str, int] = {}
     for obj in objects:
-        kind = type(obj).__name__.lower()  # the JSON "kind"
+        kind = obj._native.kind  # the JSON "kind": box, sphere, upright_cylinder, lying_cylinder
         counts[kind] = counts.get(kind, 0) + 1
     return counts
 

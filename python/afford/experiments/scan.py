@@ -60,7 +60,7 @@ def run_scan(out: str | os.PathLike[str], scene: str | os.PathLike[str] | None =
 
     index = image.object_index
     per_object = [
-        {"index": i, "kind": type(obj).__name__.lower(), "pixels": int(np.count_nonzero(index == i))}
+        {"index": i, "kind": obj._native.kind, "pixels": int(np.count_nonzero(index == i))}
         for i, obj in enumerate(loaded.objects)
     ]
     report: dict[str, Any] = {
