@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import afford
+import afford.learn
 
 INF, NAN = math.inf, math.nan
 
@@ -71,6 +72,11 @@ def test_bad_types_through_the_bindings_name_parameter_and_value() -> None:
         (lambda: afford.sim.OutdoorWorld().step("0.5", 0.0, 1.0), ["v_m_s", "'0.5'", "real number"]),
         (lambda: afford.sim.TraversabilityWorld.random(seed=0, kinds="box"), ["kinds", "'box'"]),
         (lambda: afford.features.traversability("image"), ["image", "'image'", "RangeImage"]),
+        (lambda: afford.features.patch_grid("192", 256), ["height", "'192'", "an int"]),
+        (lambda: afford.sim.TraversabilityWorld.random(seed="1"), ["seed", "'1'", "an int"]),
+        (lambda: afford.sim.TraversabilityWorld.random(seed=1, n_objects=2.0), ["n_objects", "2.0", "an int"]),
+        (lambda: afford.sim.TraversabilityWorld(objects=[]).try_action(3), ["name", "3", "a str"]),
+        (lambda: afford.learn.ReliefF(n_neighbors="3").fit(np.zeros((10, 3)), np.arange(10) % 2), ["n_neighbors", "'3'", "an int"]),
         (lambda: afford.features.patches(np.zeros((24, 24, 3)), np.ones((24, 24), dtype=int), np.zeros((24, 24))), ["valid", "bool"]),
     ],
 )
@@ -122,6 +128,10 @@ def test_bad_object_values(make: Callable[[], Any], words: list[str]) -> None:
 )
 def test_bad_object_types(make: Callable[[], Any], words: list[str]) -> None:
     _raises(afford.InvalidTypeError, make, *words)
+
+
+def test_patch_grid_of_zero_patch_size_is_a_value_error() -> None:
+    _raises(afford.InvalidParameterError, lambda: afford.features.patch_grid(192, 256, 0), "patch_size", "0")
 
 
 def test_box_size_of_wrong_length() -> None:

@@ -209,6 +209,9 @@ def patch_grid(height: int, width: int, patch_size: int = 12) -> tuple[int, int,
     >>> patch_grid(192, 256)
     (16, 21, 0, 2)
     """
+    height = _validate.integer("height", height)
+    width = _validate.integer("width", width)
+    patch_size = _validate.integer("patch_size", patch_size, minimum=1)
     rows, cols = height // patch_size, width // patch_size
     return rows, cols, (height - rows * patch_size) // 2, (width - cols * patch_size) // 2
 

@@ -183,9 +183,9 @@ class TraversabilityWorld:
         ``episode_id`` of a dataset collected with ``--seed seed``.
         """
         natives = _core.random_traversability_objects(
-            root_seed=int(seed),
-            episode_id=int(episode_id),
-            n_objects=None if n_objects is None else int(n_objects),
+            root_seed=_validate.integer("seed", seed, maximum=2**64 - 1),
+            episode_id=_validate.integer("episode_id", episode_id, maximum=2**64 - 1),
+            n_objects=None if n_objects is None else _validate.integer("n_objects", n_objects),
             kinds=_kinds(kinds),
         )
         return cls([_from_native(o) for o in natives], seed=seed, scanner=scanner)
@@ -221,7 +221,7 @@ class TraversabilityWorld:
         afford.InvalidParameterError
             ``name`` is not one of :data:`ACTIONS`.
         """
-        return ActionOutcome._from_native(self._native.try_action(str(name)))
+        return ActionOutcome._from_native(self._native.try_action(_validate.text("name", name)))
 
     def try_all_actions(self) -> dict[str, ActionOutcome]:
         """All seven actions from the current state, by name, in :data:`ACTIONS` order."""
@@ -243,7 +243,7 @@ class TraversabilityWorld:
 
     def step_action(self, name: str) -> ActionOutcome:
         """Executes action ``name`` and moves the world on (for controllers)."""
-        return ActionOutcome._from_native(self._native.step_action(str(name)))
+        return ActionOutcome._from_native(self._native.step_action(_validate.text("name", name)))
 
     def __repr__(self) -> str:
         return f"TraversabilityWorld(<{len(self._scene.objects)} objects>, robot_pose={self.robot_pose})"

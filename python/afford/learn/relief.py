@@ -17,7 +17,8 @@ from sklearn.feature_selection import SelectorMixin
 from sklearn.utils.multiclass import check_classification_targets
 from sklearn.utils.validation import check_is_fitted, validate_data
 
-from afford import _core
+from afford import _core, _validate
+from afford.exceptions import InvalidParameterError
 
 __all__ = ["ReliefF"]
 
@@ -86,18 +87,18 @@ class ReliefF(SelectorMixin, BaseEstimator):  # type: ignore[misc]
         ------
         ValueError
             NaN or infinite values, a single class, fewer than two samples, or
-            ``n_neighbors >= n_samples``; bad parameter values.
+            ``n_neighbors >= n_samples``; bad parameter values (afford.InvalidParameterError).
+        afford.InvalidTypeError
+            A parameter that is not an int.
         """
         X, y = validate_data(self, X, y, dtype=np.float32, ensure_min_samples=2, y_numeric=False)
         X = np.asarray(X)
         check_classification_targets(y)
         for name in ("n_neighbors", "discrete_threshold", "n_features_to_select"):
-            value = getattr(self, name)
-            if not isinstance(value, (int, np.integer)) or isinstance(value, bool) or value < (1 if name != "discrete_threshold" else 0):
-                raise ValueError(f"invalid {name} = {value!r}: must be a positive integer")
+            _validate.integer(name, getattr(self, name), minimum=1 if name != "discrete_threshold" else 0)
         n_samples, n_features = X.shape
         if self.n_neighbors >= n_samples:
-            raise ValueError(f"invalid n_neighbors = {self.n_neighbors}: must be smaller than n_samples = {n_samples}")
+            raise InvalidParameterError(f"invalid n_neighbors = {self.n_neighbors}: must be smaller than n_samples = {n_samples}")
         self.classes_, codes = np.unique(y, return_inverse=True)
         if self.classes_.size < 2:
             raise ValueError(f"y holds one class only ({self.classes_[0]!r}); ReliefF needs at least 2 classes")
