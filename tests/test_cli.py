@@ -188,8 +188,23 @@ def test_usage_errors_are_one_line_with_code_2(capsys: pytest.CaptureFixture[str
 
 def test_online_traversability_needs_two_seeds_before_it_starts(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     line = _one_line_error(capsys, ["reproduce", "online-traversability", "--out", str(tmp_path / "o"), "--seeds", "1"], INPUT)
-    assert "invalid --seeds = 1" in line
+    assert line == "afford: error: invalid seeds = 1: the ROC needs at least two seeds (train on some, test on held-out ones)"
     assert not (tmp_path / "o").exists()
+
+
+def test_traversability_too_small_to_split_fails_before_collecting(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    line = _one_line_error(capsys, ["reproduce", "traversability", "--out", str(tmp_path / "t"), "--episodes", "5"], INPUT)
+    assert line == "afford: error: invalid dataset size = 5: need at least 6 episodes to split in thirds"
+    assert not (tmp_path / "t").exists()
+
+
+def test_apertures_and_wander_with_a_directory_that_is_no_model_create_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    (tmp_path / "empty").mkdir()
+    for command in ("apertures", "wander"):
+        out = tmp_path / command
+        line = _one_line_error(capsys, ["reproduce", command, "--model", str(tmp_path / "empty"), "--out", str(out)], INPUT)
+        assert "holds no model.json" in line
+        assert not out.exists()
 
 
 def test_wander_without_a_model_is_a_filesystem_error(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:

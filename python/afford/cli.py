@@ -176,8 +176,6 @@ def _reproduce_apertures(args: argparse.Namespace) -> int:
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.online_traversability import run_online_traversability
 
-    if args.seeds < 2:
-        raise afford.InvalidParameterError(f"invalid --seeds = {args.seeds}: the ROC needs at least 2 seeds (train on some, test on held-out ones)")
     out = _output_dir(args.out)
     r = run_online_traversability(out, seeds=args.seeds, max_sim_time_s=args.max_sim_time)
     for scenario, modes in r["summary"].items():

@@ -56,8 +56,8 @@ def run_apertures(
 
     t0 = time.perf_counter()
     root = Path(out)
+    model = load(model_dir)["forward"]  # before creating anything: a bad model dir leaves no output dir
     root.mkdir(parents=True, exist_ok=True)
-    model = load(model_dir)["forward"]
     widths = np.round(np.linspace(0.10, 1.00, 31), 4) if widths is None else np.asarray(widths, dtype=np.float64)
     sweeps = []
     jobs = [(d, w) for d in distances_m for w in widths]

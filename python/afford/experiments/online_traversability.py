@@ -294,11 +294,11 @@ def run_online_traversability(
 
     t0 = time.perf_counter()
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
     seed_list = list(range(seeds)) if isinstance(seeds, int) else [int(s) for s in seeds]
     train_seeds, test_seeds = _split_seeds(seed_list, test_fraction)
     if not test_seeds:
         raise InvalidParameterError(f"invalid seeds = {seeds!r}: the ROC needs at least two seeds (train on some, test on held-out ones)")
+    root.mkdir(parents=True, exist_ok=True)  # only once the arguments are known to be good
     make_world = world_factory or _default_world
     make_camera = camera_factory or _default_camera
 

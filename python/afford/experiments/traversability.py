@@ -169,8 +169,11 @@ def run_traversability(
 
     t0 = time.perf_counter()
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
     collect_config = TraversabilityCollectConfig(episodes=episodes, seed=seed)
+    # Refuse what cannot run before collecting anything: the config and the split's minimum size.
+    collect_config.validate()
+    split_episodes(np.arange(episodes))
+    root.mkdir(parents=True, exist_ok=True)
     collect_traversability(root / "dataset", collect_config, workers=workers, progress=progress)
     dataset = afford.data.open(root / "dataset")
     keep = np.flatnonzero(dataset.episode_ids < episodes)

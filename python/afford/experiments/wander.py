@@ -133,10 +133,11 @@ def run_wander(
 
     t0 = time.perf_counter()
     root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
+    # Model and room first: bad arguments leave no output directory behind.
     model = load(model_dir)
     scene_objects, kinds = room_objects(objects, seed, room_half_m=room_half_m)
     world = TraversabilityWorld(scene_objects, seed=seed)
+    root.mkdir(parents=True, exist_ok=True)
     rng = np.random.default_rng([seed, 4_3])
     relocation_rng = np.random.default_rng([seed, 5_2, 1])
     relocations: list[int] = []
