@@ -12,4 +12,4 @@ pub use self::episode::{
 
 pub use self::actions::{Action, ACTIONS};
 
-pub use self::world::{ActionOutcome, TraversabilityWorld};
+pub use self::world::{ActionOutcome, BodyState, TraversabilityWorld};
