@@ -148,3 +148,16 @@ def test_public_namespaces_are_their_all(module: ModuleType) -> None:
     for name in module.__all__:
         assert hasattr(module, name), f"{module.__name__}.__all__ names {name}, which does not exist"
     assert "annotations" not in dir(module)
+
+
+def test_readme_cli_examples_exit_and_print_as_documented(tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]) -> None:
+    section = " ".join(_section(README.read_text(), "The command line").split())
+    examples = re.findall(r"`afford ([^`]+)` exits with (\d+)(?: and prints|:) `([^`]+)`", section)
+    assert len(examples) == 2
+    monkeypatch.chdir(tmp_path)
+    for command, code, printed in examples:
+        assert afford.cli.main(command.split()) == int(code)
+        err = capsys.readouterr().err.strip()
+        expected = printed.replace("(see ...)", "").strip()
+        assert err.startswith(expected), (err, expected)
+    assert not (tmp_path / "d").exists() and not (tmp_path / "r").exists()
