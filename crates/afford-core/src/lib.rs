@@ -1,12 +1,26 @@
-//! afford-core: the pure kernels of afford.
+//! afford-core: the pure kernels of afford, with no physics and no Python.
 //!
-//! No physics and no Python live here: a [`scene::Scene`] of primitives resting on flat
-//! ground, the [`scanner::Scanner`] that ray-casts it into a [`scanner::RangeImage`] (a fast
-//! analytic path and a parry reference path that agree on every pixel), and the range-image
-//! [`features`] of Ugur & Sahin (seed 000, section 4.1).
+//! Two seed systems use it. Seed 000 (Ugur & Sahin, traversability from range images): a
+//! laser scanner over primitives on flat ground, the 35,100 range-image features and ReliefF.
+//! Seed 003 (Kim et al., on-line traversability outdoors): a terrain, a stereo-like camera
+//! over it, 13-D patch features, the on-line clusterer and the grid planner. afford-sim builds
+//! its worlds' scenes from these types; afford-py binds them for Python.
+//!
+//! | module | what | seed |
+//! |---|---|---|
+//! | [`scene`] | [`scene::Scene`]: boxes, spheres, cylinders resting on flat ground; JSON | 000 |
+//! | [`scanner`] | [`scanner::Scanner`] -> [`scanner::RangeImage`]: a fast analytic path and a parry reference path equal on every pixel; cell selection; seeded range noise; the ray and rotation helpers the camera shares | 000 |
+//! | [`features`] | [`features::traversability`] (35,100 `f32` per scan, with its index layout) and [`features::patches`] (13-D height + Laws-texture patch vectors) | 000, 003 |
+//! | [`relief`] | ReliefF weights, equal to skrebate 0.8.4; tiled, rayon | 000 |
+//! | [`terrain`] | [`terrain::Terrain`]: height field, surface class per cell, logs and trees | 003 |
+//! | [`camera`] | [`camera::Camera`] -> [`camera::CameraFrame`]: points, range, grey, height above ground, truth class (evaluation only) | 003 |
+//! | [`cluster`] | [`cluster::OnlineClusterer`] (Algorithm 1), the weighted chi-square distance, the cell vote | 003 |
+//! | [`planning`] | [`planning::plan_grid_path`]: A* on an 8-connected cost grid | 003 |
+//! | [`error`] | [`CoreError`]: every variant names the offending input | all |
 //!
 //! Frames are right-handed with z up; the robot frame has x forward and y left. Units are SI
-//! and radians throughout.
+//! and radians throughout, named where ambiguous (`max_range_m`). Results are bit-identical
+//! whatever the rayon thread count.
 //!
 //! # Example
 //! ```

@@ -1,12 +1,17 @@
-//! afford-sim: Rapier worlds in which a robot learns what its surroundings afford.
+//! afford-sim: the Rapier worlds in which a robot learns what its surroundings afford.
 //!
-//! [`traversability::TraversabilityWorld`] is the world of seed 000 (Ugur & Sahin): a
-//! Kurt3D-like differential-drive robot that tries seven moves among boxes, spheres and
-//! cylinders and learns only from what physics does to it.
+//! Each world owns its bodies, forces and what the robot senses of its own motion; scenes and
+//! sensors come from afford-core, so the scanner and the camera see what the physics steps.
 //!
-//! [`outdoor::OutdoorWorld`] is the world of seed 003 (Kim et al.): a height-field terrain with
-//! tall and dense grass, logs and trees, and a robot that senses its own progress, bumper and
-//! drive saturation.
+//! | module | what | seed |
+//! |---|---|---|
+//! | [`traversability`] | [`traversability::TraversabilityWorld`]: a Kurt3D-like robot on flat ground among boxes, spheres and cylinders; seven moves tried from a clone of the whole Rapier state; `calibration` (every constant, with why), random episodes and their rayon collection seeded by (root seed, episode id) | 000 (Ugur & Sahin) |
+//! | [`outdoor`] | [`outdoor::OutdoorWorld`]: a height-field terrain with tall and dense grass, logs and trees; [`outdoor::Scenario`] (`tall_grass`, `obstacles`) from (scenario, seed); `step(v, omega, duration)` reports localized pose, wheel odometry, bumper and drive saturation; `calibration` | 003 (Kim et al.) |
+//! | [`error`] | [`SimError`]: the core's errors plus the worlds' own | all |
+//!
+//! The Rapier sets both worlds step live in one private module (`rapier`): a world clones
+//! them as a whole and continues bit for bit (tested against stepping the original). Outcomes
+//! come from physics alone, never from an object's kind or a terrain class.
 
 pub mod error;
 pub mod outdoor;

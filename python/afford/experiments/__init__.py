@@ -1,6 +1,23 @@
-"""The experiments of the seed systems, each one ``afford reproduce NAME`` command.
+"""The experiments of the seed systems, one ``afford reproduce NAME`` command each.
 
-Seed 000 (Ugur & Sahin): :mod:`~afford.experiments.traversability` (section 5.1),
-:mod:`~afford.experiments.wander` (5.2), :mod:`~afford.experiments.generalization` (5.3, Table 1)
-and :mod:`~afford.experiments.apertures` (5.4, Figure 8).
+Each writes ``report.json`` (the numbers, with the run's config, seed and versions),
+``report.md`` (the numbers against the paper's targets, misses said as misses) and PNG figures
+into ``--out DIR``; the same config and seed give the same report whatever the thread count.
+
+Seed 000, Ugur & Sahin (a range-scanning robot learns which of seven moves the world affords):
+
+* :mod:`~afford.experiments.traversability` -- ``reproduce traversability`` (section 5.1):
+  dataset, ReliefF + linear SVM per action, accuracy, relevant cells (Figure 4), the model;
+  :mod:`~afford.experiments.traversability_errors` explains where its classifiers err.
+* :mod:`~afford.experiments.wander` -- ``reproduce wander`` (5.2): the learned models drive.
+* :mod:`~afford.experiments.generalization` -- ``reproduce generalization`` (5.3, Table 1).
+* :mod:`~afford.experiments.apertures` -- ``reproduce apertures`` (5.4, Figure 8).
+
+Seed 003, Kim et al. (a robot learns outdoors, on line, that tall grass is passable):
+
+* :mod:`~afford.experiments.online_traversability` -- ``reproduce online-traversability``
+  (IV-B to IV-D): conventional and learning planners in the ``tall_grass`` and ``obstacles``
+  worlds over several seeds, the ROC of Fig. 4 on held-out seeds, Figs. 4-8.
+
+:mod:`afford.experiments._common` holds what they share (versions, JSON, percentages).
 """

@@ -27,7 +27,20 @@ BOX_M = 0.4
 
 
 def flip_width(widths: np.ndarray, afforded: np.ndarray) -> float | None:
-    """The narrowest width from which every wider one is afforded (None if the widest is not)."""
+    """The narrowest width from which every wider one is afforded.
+
+    Parameters
+    ----------
+    widths : numpy.ndarray of float, shape (n,)
+        Gap widths (m), ascending.
+    afforded : numpy.ndarray of bool, shape (n,)
+        Whether forward is afforded (predicted or actual) at each width.
+
+    Returns
+    -------
+    float or None
+        That width (m), or None if the widest gap is not afforded.
+    """
     afforded = np.asarray(afforded, dtype=bool)
     if not afforded[-1]:
         return None
@@ -46,7 +59,34 @@ def run_apertures(
     seed: int = 0,
     progress: bool = True,
 ) -> dict[str, Any]:
-    """Sweeps the gap; writes ``out/report.json``, ``out/report.md`` and ``out/apertures.png``."""
+    """Sweeps the gap; writes ``out/report.json``, ``out/report.md`` and ``out/apertures.png``.
+
+    Parameters
+    ----------
+    model_dir : str or pathlib.Path
+        A ``reproduce traversability`` output (or model) directory: its forward model predicts.
+    out : str or pathlib.Path
+        Output directory, created if missing.
+    widths : numpy.ndarray of float, optional
+        Gap widths to sweep (m), ascending (default 0.10 to 1.00 m).
+    distances_m : tuple of float, default (0.6, 0.8, 1.0)
+        Box centres ahead of the robot's centre (m), one sweep each.
+    seed : int, default 0
+        Seed of the scans' range noise.
+    progress : bool, default True
+        Show a progress bar.
+
+    Returns
+    -------
+    dict
+        The report written to ``report.json``: per distance the widths, predicted and actual
+        outcomes and both flip widths, beside the robot's width.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``model_dir`` holds no model, or a model file is refused (see :func:`afford.learn.load`).
+    """
     from tqdm import tqdm
 
     from afford.learn import load

@@ -81,7 +81,19 @@ def _extent_x(obj: afford.SceneObject) -> float:
 
 
 def object_height_m(obj: afford.SceneObject) -> float:
-    """How tall the object stands on the ground (m)."""
+    """How tall the object stands on the ground.
+
+    Parameters
+    ----------
+    obj : afford.Box, afford.Sphere or afford.Cylinder
+        The object, resting on the ground.
+
+    Returns
+    -------
+    float
+        Its top's height (m): a sphere's or a lying cylinder's diameter, a box's z size, an
+        upright cylinder's length.
+    """
     if isinstance(obj, afford.Sphere):
         return 2 * obj.radius
     if isinstance(obj, afford.Box):
@@ -92,8 +104,25 @@ def object_height_m(obj: afford.SceneObject) -> float:
 def front_episodes(
     kind: str, n: int, seed: int, *, progress: bool = False
 ) -> tuple[NDArray[np.float32], NDArray[np.bool_], NDArray[np.float64]]:
-    """Features, forward outcomes and object heights (m) of ``n`` single-object episodes of
-    ``kind`` in the path."""
+    """Features, forward outcomes and object heights of ``n`` single-object episodes of
+    ``kind`` in the robot's path.
+
+    Parameters
+    ----------
+    kind : str
+        One of :data:`afford.sim.OBJECT_KINDS`.
+    n : int
+        Episodes to simulate.
+    seed : int
+        Root seed; episode ``i`` is drawn from ``(seed, kind, i)``.
+    progress : bool, default False
+        Show a progress bar.
+
+    Returns
+    -------
+    (numpy.ndarray of float32, numpy.ndarray of bool, numpy.ndarray of float64)
+        Features, shape (n, 35100); forward's outcome, shape (n,); object heights (m), shape (n,).
+    """
     from tqdm import tqdm
 
     from afford.sim import TraversabilityWorld
@@ -115,7 +144,20 @@ def front_episodes(
 
 
 def errors_by_height(wrong: NDArray[np.bool_], heights: NDArray[np.float64]) -> list[dict[str, Any]]:
-    """Error rate in each third of the objects by height (the thirds of this test set)."""
+    """Error rate in each third of the objects by height (the thirds of this test set).
+
+    Parameters
+    ----------
+    wrong : numpy.ndarray of bool, shape (n,)
+        Whether each test episode was misclassified.
+    heights : numpy.ndarray of float64, shape (n,)
+        Each test episode's object height (m).
+
+    Returns
+    -------
+    list of dict
+        Per non-empty third, lowest first: ``{"height_m": [min, max], "episodes", "error"}``.
+    """
     edges = np.quantile(heights, [1 / 3, 2 / 3])
     third = np.digitize(heights, edges)
     out = []
@@ -135,7 +177,27 @@ def run_generalization(
     config: ProtocolConfig = ProtocolConfig(),
     progress: bool = True,
 ) -> dict[str, Any]:
-    """Runs the 16 cases; writes ``out/report.json`` and ``out/report.md``."""
+    """Runs the 16 cases; writes ``out/report.json`` and ``out/report.md``.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        Output directory, created if missing.
+    per_kind : int, default 400
+        Episodes per object kind, half for training and half for testing.
+    seed : int, default 0
+        Root seed of the episodes.
+    config : ProtocolConfig, optional
+        The learning protocol (:mod:`afford.learn.protocol`).
+    progress : bool, default True
+        Show progress bars.
+
+    Returns
+    -------
+    dict
+        The report written to ``report.json``: per case its training kinds, accuracy per kind
+        and errors by height, beside the paper's Table 1.
+    """
     from tqdm import tqdm
 
     t0 = time.perf_counter()
@@ -226,7 +288,18 @@ def _why(case: dict[str, Any], paper: dict[str, Any], kind: str, report: dict[st
 
 
 def render_markdown(report: dict[str, Any]) -> str:
-    """Table 1 beside the paper's, with notes on where the pattern differs."""
+    """Table 1 beside the paper's, with notes on where the pattern differs.
+
+    Parameters
+    ----------
+    report : dict
+        What :func:`run_generalization` returns.
+
+    Returns
+    -------
+    str
+        The Markdown of ``report.md``.
+    """
     lines = [
         "# Seed 000, section 5.3: generalization to novel objects (Table 1)",
         "",

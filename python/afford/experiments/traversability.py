@@ -42,7 +42,18 @@ def _layout() -> NDArray[Any]:
 
 
 def group_fractions(selected: NDArray[np.intp]) -> dict[str, float]:
-    """Fractions of the selected features that are distances, phi bins and theta bins."""
+    """Fractions of the selected features that are distances, phi bins and theta bins.
+
+    Parameters
+    ----------
+    selected : numpy.ndarray of intp
+        Indices into the 35,100 traversability features.
+
+    Returns
+    -------
+    dict of str to float
+        ``{"distance", "phi", "theta"}`` fractions (0 each for an empty selection).
+    """
     groups = _layout()["group"][selected]
     n = max(1, selected.size)
     distance = int(np.count_nonzero(np.char.startswith(groups.astype(str), "dist")))
@@ -67,7 +78,19 @@ def _merge(bins: Sequence[int], width: float, origin: float) -> list[list[float]
 def relevant_intervals(selected: NDArray[np.intp]) -> dict[str, Any]:
     """The angle intervals (deg) covered by the selected histogram bins, merged where adjacent,
     with the number of selected features per bin. afford's convention: phi in [-90, 90]
-    (0 = a vertical surface, 90 = flat ground), theta in [-180, 180] (+-180 = facing the robot)."""
+    (0 = a vertical surface, 90 = flat ground), theta in [-180, 180] (+-180 = facing the robot).
+
+    Parameters
+    ----------
+    selected : numpy.ndarray of intp
+        Indices into the 35,100 traversability features.
+
+    Returns
+    -------
+    dict
+        ``phi_deg`` and ``theta_deg``: lists of ``[lo, hi]`` intervals; ``phi_bin_counts`` and
+        ``theta_bin_counts``: 18 counts each.
+    """
     layout = _layout()[selected]
     phi_bins = layout["bin"][layout["group"] == "phi"]
     theta_bins = layout["bin"][layout["group"] == "theta"]
@@ -80,7 +103,18 @@ def relevant_intervals(selected: NDArray[np.intp]) -> dict[str, Any]:
 
 
 def relevance_grid(selected: NDArray[np.intp]) -> NDArray[np.int64]:
-    """30 x 30 counts of selected features per grid cell (row 0 at the top)."""
+    """Counts of selected features per grid cell.
+
+    Parameters
+    ----------
+    selected : numpy.ndarray of intp
+        Indices into the 35,100 traversability features.
+
+    Returns
+    -------
+    numpy.ndarray of int64, shape (30, 30)
+        Selected features per cell, row 0 at the top.
+    """
     layout = _layout()[selected]
     grid = np.zeros((afford.features.GRID_ROWS, afford.features.GRID_COLS), dtype=np.int64)
     np.add.at(grid, (layout["row"].astype(int), layout["col"].astype(int)), 1)
@@ -114,7 +148,23 @@ def _median_time(fn: Any, repeats: int) -> float:
 def perceptual_economy(model: TraversabilityModel, scenes: Sequence[afford.Scene], *, repeats: int = 3) -> dict[str, Any]:
     """Section 6: wall time of scanning and computing features for every cell vs only the
     cells an action's relevant features lie in, median over ``repeats`` calls per scene, summed
-    over ``scenes``; and a check that the cell-restricted features give the same predictions."""
+    over ``scenes``; and a check that the cell-restricted features give the same predictions.
+
+    Parameters
+    ----------
+    model : TraversabilityModel
+        The learned models; each action's :attr:`~afford.learn.ActionModel.cells` are scanned.
+    scenes : sequence of afford.Scene
+        Scenes scanned from the origin.
+    repeats : int, default 3
+        Timed calls per scene (the median counts).
+
+    Returns
+    -------
+    dict
+        Full-scan times and, per action, the restricted times, the fraction of cells scanned
+        and ``same_prediction_as_full_scan`` (the fraction of scenes where both agree).
+    """
     scanner = afford.Scanner()
     pose = (0.0, 0.0, 0.0)
     full_scan = full_features = 0.0
@@ -166,7 +216,40 @@ def run_traversability(
     sensitivity_episodes: int = 300,
     progress: bool = True,
 ) -> dict[str, Any]:
-    """Runs the experiment and writes its files into ``out``; returns the report."""
+    """Runs the experiment and writes its files into ``out``.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        Output directory; its ``dataset/`` is collected, or reused and completed.
+    episodes : int, default 3000
+        Episodes, split in thirds by id (relief, tuning, test).
+    seed : int, default 0
+        Root seed of the episodes.
+    workers : int, optional
+        Collection worker processes (default: one per core).
+    config : ProtocolConfig, optional
+        The learning protocol (:mod:`afford.learn.protocol`).
+    economy_scenes : int, default 10
+        Test scenes timed for the perceptual economy.
+    sensitivity_episodes : int, default 300
+        Test episodes re-run with nudged objects for the label sensitivity.
+    progress : bool, default True
+        Show progress bars.
+
+    Returns
+    -------
+    dict
+        The report written to ``report.json``: per action accuracy, baselines, selected
+        features and where they are, the error analysis, the perceptual economy, timings.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``episodes`` below 6, a bad seed or worker count.
+    afford.DatasetError
+        ``out/dataset`` holds a dataset of another config.
+    """
     from afford.collect import TraversabilityCollectConfig, collect_traversability
     from afford.sim import ACTIONS, TraversabilityWorld
     from afford.viz import save_range_image_png, save_relevance_grids_png
@@ -268,7 +351,18 @@ def run_traversability(
 
 
 def render_markdown(report: dict[str, Any]) -> str:
-    """The report as Markdown: the table beside the paper's numbers, and notes on missed targets."""
+    """The report as Markdown: the table beside the paper's numbers, and notes on missed targets.
+
+    Parameters
+    ----------
+    report : dict
+        What :func:`run_traversability` returns.
+
+    Returns
+    -------
+    str
+        The Markdown of ``report.md``.
+    """
     actions = report["actions"]
     e = report["episodes"]
     lines = [
@@ -418,7 +512,18 @@ def _render_error_analysis(report: dict[str, Any]) -> list[str]:
 
 
 def main_summary(report: dict[str, Any]) -> str:
-    """One line per action for the terminal."""
+    """One line per action for the terminal.
+
+    Parameters
+    ----------
+    report : dict
+        What :func:`run_traversability` returns.
+
+    Returns
+    -------
+    str
+        Accuracy, balanced accuracy and feature count per action, then the total time.
+    """
     rows = [f"{name}: accuracy {a['accuracy']:.3f}, balanced {a['balanced_accuracy']:.3f}, {a['n_selected']} features"
             for name, a in report["actions"].items()]
     return "\n".join(rows + [f"total {report['timings_s']['total']:.1f} s"])

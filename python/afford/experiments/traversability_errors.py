@@ -55,8 +55,25 @@ def errors_by_contact(
     """Test errors of each action grouped by the kinds of object the action touched, and split
     by whether the displacement fraction was near :data:`afford.sim.SUCCESS_FRACTION`.
 
-    ``rows`` index the dataset (its metadata and scenes); ``features`` and ``labels`` are those
-    rows' (so ``labels[i]`` belongs to ``rows[i]``)."""
+    Parameters
+    ----------
+    dataset : afford.data.TraversabilityDataset
+        The dataset the rows come from (its contacts, displacements and scenes).
+    rows : numpy.ndarray of intp, shape (n,)
+        The test rows, indices into ``dataset``.
+    model : TraversabilityModel
+        The learned models.
+    features : numpy.ndarray of float32, shape (n, 35100)
+        Those rows' features (``features[i]`` belongs to ``rows[i]``).
+    labels : numpy.ndarray of bool, shape (n, 7)
+        Those rows' outcomes, columns in :data:`afford.sim.ACTIONS` order.
+
+    Returns
+    -------
+    dict
+        Per action: errors, and episodes / successes / errors per contact group and near the
+        success threshold.
+    """
     from afford.scene import Scene
     from afford.sim import ACTIONS, SUCCESS_FRACTION
 
@@ -97,7 +114,26 @@ def kernel_svm_accuracy(
     actions: Sequence[str],
 ) -> dict[str, float | None]:
     """Test accuracy of an RBF SVM (standardised, C = 1, gamma "scale") on each action's selected
-    features, trained on the same rows as the linear SVM (None where the model is constant)."""
+    features, trained on the same rows as the linear SVM.
+
+    Parameters
+    ----------
+    model : TraversabilityModel
+        The learned models (their selected features).
+    features : numpy.ndarray of float32, shape (n_rows, 35100)
+        Every row's features.
+    labels : numpy.ndarray of bool, shape (n_rows, len(actions))
+        Every row's outcomes.
+    splits : Splits
+        The rows the linear SVM trained on and was tested on.
+    actions : sequence of str
+        The action names, in ``labels``' column order.
+
+    Returns
+    -------
+    dict of str to float or None
+        Test accuracy per action; None where the model is constant.
+    """
     from sklearn.pipeline import make_pipeline
     from sklearn.preprocessing import StandardScaler
     from sklearn.svm import SVC
@@ -137,7 +173,28 @@ def label_sensitivity(
     and y and turned by N(0, ``yaw_sd_rad``); returns the fraction of outcomes that differ from
     ``labels`` (the unperturbed outcomes), per action. A nudge that makes objects overlap is
     drawn again, up to :data:`NUDGE_ATTEMPTS` times; a scene where all of them do is skipped
-    and counted."""
+    and counted.
+
+    Parameters
+    ----------
+    scenes : sequence of afford.Scene
+        The episodes' scenes.
+    labels : numpy.ndarray of bool, shape (len(scenes), 7)
+        Their unperturbed outcomes, columns in :data:`afford.sim.ACTIONS` order.
+    episode_ids : sequence of int
+        Their episode ids (each nudge is drawn from ``(seed, episode id)``).
+    seed : int
+        Root seed of the nudges.
+    position_sd_m : float, default 0.02
+        Standard deviation of the x and y shifts (m).
+    yaw_sd_rad : float, default 3 deg
+        Standard deviation of the turns (rad).
+
+    Returns
+    -------
+    dict
+        ``episodes`` used, ``skipped_overlapping``, the nudge sizes and ``flip_rate`` per action.
+    """
     from afford.sim import ACTIONS, TraversabilityWorld
 
     flips = np.zeros(len(ACTIONS), dtype=np.int64)

@@ -47,7 +47,28 @@ def _radius(obj: afford.SceneObject) -> float:
 
 
 def room_objects(n_objects: int, seed: int, *, room_half_m: float = 5.0) -> tuple[list[afford.SceneObject], list[str]]:
-    """``n_objects`` random objects scattered in the room, then the four walls; with their kinds."""
+    """``n_objects`` random objects scattered in the room, then the four walls; with their kinds.
+
+    Parameters
+    ----------
+    n_objects : int
+        Objects to scatter (kinds uniform, sizes and headings from the section-5.1 generator).
+    seed : int
+        Seed of the placement.
+    room_half_m : float, default 5.0
+        Half the side of the square room (m), at least 1.5.
+
+    Returns
+    -------
+    (list of afford.SceneObject, list of str)
+        The objects then the walls, and each one's kind (``"wall"`` for the walls).
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        A negative or non-integer ``n_objects``, a bad ``room_half_m``, or a room too small
+        for the objects.
+    """
     if isinstance(n_objects, bool) or not isinstance(n_objects, int) or n_objects < 0:
         raise afford.InvalidParameterError(f"invalid objects = {n_objects!r}: must be a non-negative integer")
     if not (isinstance(room_half_m, (int, float)) and math.isfinite(room_half_m) and room_half_m >= 1.5):
@@ -121,7 +142,39 @@ def run_wander(
     ``dead_end`` (one of :data:`DEAD_END_POLICIES`): once an executed action has failed from a
     state from which no action succeeds, ``relocate`` puts the robot down at a random free spot
     (counted in ``relocations``; the controller is not told), ``stay`` leaves it there, where
-    every later action fails too."""
+    every later action fails too.
+
+    Parameters
+    ----------
+    model_dir : str or pathlib.Path
+        A ``reproduce traversability`` output (or model) directory.
+    out : str or pathlib.Path
+        Output directory, created if missing.
+    objects : int, default 40
+        Objects in the room.
+    steps : int, default 300
+        Steps (one action each).
+    seed : int, default 0
+        Seed of the room and of the random actions.
+    room_half_m : float, default 5.0
+        Half the side of the square room (m).
+    dead_end : str, default "relocate"
+        ``"relocate"`` or ``"stay"``.
+    progress : bool, default True
+        Show a progress bar.
+
+    Returns
+    -------
+    dict
+        The report written to ``wander.json``: predicted-afforded and actual success rates,
+        contacts by kind, stalls, dead ends, relocations, per-step events.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        An unknown ``dead_end``, bad counts or room size, or a model directory that holds no
+        model.
+    """
     if dead_end not in DEAD_END_POLICIES:
         raise afford.InvalidParameterError(f"invalid dead_end = {dead_end!r}: expected one of {', '.join(DEAD_END_POLICIES)}")
     from tqdm import tqdm
@@ -270,7 +323,18 @@ def run_wander(
 
 
 def render_markdown(report: dict[str, Any]) -> str:
-    """The wandering run as Markdown: the figures against the target, and what kept them there."""
+    """The wandering run as Markdown: the figures against the target, and what kept them there.
+
+    Parameters
+    ----------
+    report : dict
+        What :func:`run_wander` returns.
+
+    Returns
+    -------
+    str
+        The Markdown of ``report.md``.
+    """
     n = report["steps"]
     target = report["target"]["actual_success_rate"]
     lines = [

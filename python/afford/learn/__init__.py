@@ -1,7 +1,13 @@
-"""Learning affordances: ReliefF feature selection and the per-action SVM protocol of seed 000.
+"""Learning affordances: the estimators of the seed systems, scikit-learn style.
 
-:class:`ReliefF` is a scikit-learn selector on the Rust ReliefF kernel; :mod:`afford.learn.protocol`
-holds the protocol of sections 4.2 / 5.1 and the pickle-free model files (:func:`load`).
+* :class:`ReliefF` (:mod:`afford.learn.relief`) -- a feature selector on the Rust ReliefF
+  kernel, equal to skrebate's (seed 000).
+* :mod:`afford.learn.protocol` -- seed 000's protocol per action (sections 4.2 / 5.1): episode
+  splits (:func:`split_episodes`), ReliefF weights, a threshold tuned by linear-SVM accuracy,
+  the final SVM (:func:`fit_action`, :func:`fit_traversability`), and pickle-free model files
+  (:meth:`TraversabilityModel.save`, :func:`load`: JSON, ``.npy`` and allow-listed skops).
+* :class:`OnlineTraversability` (:mod:`afford.learn.online`) -- seed 003's on-line clusterer
+  (Algorithm 1, ``partial_fit``) and cell vote on the Rust kernel ``afford_core::cluster``.
 """
 
 from __future__ import annotations

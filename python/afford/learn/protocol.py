@@ -138,6 +138,13 @@ class ProtocolConfig:
     threads: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
+        """The config as JSON-ready values.
+
+        Returns
+        -------
+        dict
+            Every field by name, ``k_grid`` as a list of ints (what report.json records).
+        """
         d = asdict(self)
         d["k_grid"] = [int(k) for k in self.k_grid]
         return d
@@ -157,6 +164,18 @@ class Splits:
         return np.concatenate([self.relief, self.tuning])
 
     def episode_ranges(self, episode_ids: ArrayLike) -> dict[str, list[int]]:
+        """The episode ids each part spans.
+
+        Parameters
+        ----------
+        episode_ids : array_like of int, shape (n_rows,)
+            The episode id of every row these splits index.
+
+        Returns
+        -------
+        dict of str to [int, int]
+            ``{"relief" | "tuning" | "test": [first id, last id + 1]}`` (``[0, 0]`` if empty).
+        """
         ids = np.asarray(episode_ids)
         return {name: [int(ids[rows].min()), int(ids[rows].max()) + 1] if rows.size else [0, 0]
                 for name, rows in (("relief", self.relief), ("tuning", self.tuning), ("test", self.test))}
@@ -164,7 +183,23 @@ class Splits:
 
 def split_episodes(episode_ids: ArrayLike) -> Splits:
     """Splits rows by episode id into thirds: the lowest ``N // 3`` ids for ReliefF, the next
-    ``N // 3`` for tuning, the rest for the test (3,000 episodes: 1,000 / 1,000 / 1,000)."""
+    ``N // 3`` for tuning, the rest for the test (3,000 episodes: 1,000 / 1,000 / 1,000).
+
+    Parameters
+    ----------
+    episode_ids : array_like of int, shape (N,)
+        The episode id of every row, in any order.
+
+    Returns
+    -------
+    Splits
+        Row indices (into ``episode_ids``) of the relief, tuning and test parts.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        Fewer than 6 episodes.
+    """
     ids = np.asarray(episode_ids)
     order = np.argsort(ids, kind="stable")
     third = ids.size // 3
@@ -221,13 +256,35 @@ class ActionModel:
         return [(int(k // GRID_COLS), int(k % GRID_COLS)) for k in flat]
 
     def cell_positions(self) -> NDArray[np.intp]:
-        """Where each selected feature sits in ``afford.features.traversability(image, cells=self.cells)``."""
+        """Where each selected feature sits in ``afford.features.traversability(image, cells=self.cells)``.
+
+        Returns
+        -------
+        numpy.ndarray of intp, shape (n_selected,)
+            Positions in the compact vector of :attr:`cells`' features, in :attr:`selected` order.
+        """
         flat = np.unique(self.selected // FEATURES_PER_CELL)
         position = np.searchsorted(flat, self.selected // FEATURES_PER_CELL)
         return np.asarray(position * FEATURES_PER_CELL + self.selected % FEATURES_PER_CELL, dtype=np.intp)
 
     def predict(self, features: ArrayLike) -> NDArray[np.bool_]:
-        """Predicted success from full 35,100-feature vectors, shape (n, 35100) or (35100,)."""
+        """Predicted success from full 35,100-feature vectors.
+
+        Parameters
+        ----------
+        features : array_like of float32, shape (n, 35100) or (35100,)
+            :func:`afford.features.traversability` vectors.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (n,), or numpy.bool_ for one vector
+            True where the action is predicted to succeed.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            The vectors are not 35,100 long.
+        """
         x = np.asarray(features, dtype=np.float32)
         single = x.ndim == 1
         x = np.atleast_2d(x)
@@ -237,7 +294,23 @@ class ActionModel:
         return out[0] if single else out  # type: ignore[return-value]
 
     def predict_cells(self, cell_features: ArrayLike) -> bool:
-        """Predicted success from the features of :attr:`cells` only (one scan)."""
+        """Predicted success from the features of :attr:`cells` only (one scan).
+
+        Parameters
+        ----------
+        cell_features : array_like of float32, shape (len(cells) * 39,)
+            ``afford.features.traversability(image, cells=self.cells)``.
+
+        Returns
+        -------
+        bool
+            Whether the action is predicted to succeed.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            The vector's size is not 39 per cell of :attr:`cells`.
+        """
         x = np.asarray(cell_features, dtype=np.float32).reshape(-1)
         expected = len(self.cells) * FEATURES_PER_CELL
         if x.size != expected:
@@ -251,7 +324,17 @@ class ActionModel:
 
 
 class TraversabilityModel:
-    """One :class:`ActionModel` per action, with the ReliefF weights they were selected from."""
+    """One :class:`ActionModel` per action, with the ReliefF weights they were selected from.
+
+    Parameters
+    ----------
+    actions : mapping of str to ActionModel
+        The per-action models, in :data:`afford.sim.ACTIONS` order for a full model.
+    weights : numpy.ndarray of float64, shape (n_actions, 35100)
+        Each action's ReliefF weights, rows in ``actions`` order.
+    meta : mapping, optional
+        JSON-ready facts saved with the model (the protocol config).
+    """
 
     def __init__(self, actions: Mapping[str, ActionModel], weights: NDArray[np.float64], meta: Mapping[str, Any] | None = None) -> None:
         self.actions: dict[str, ActionModel] = dict(actions)
@@ -263,11 +346,33 @@ class TraversabilityModel:
         return self.actions[action]
 
     def predict(self, features: ArrayLike) -> dict[str, NDArray[np.bool_]]:
-        """Predicted success of every action from full feature vectors."""
+        """Predicted success of every action from full feature vectors.
+
+        Parameters
+        ----------
+        features : array_like of float32, shape (n, 35100) or (35100,)
+            :func:`afford.features.traversability` vectors.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray of bool
+            :meth:`ActionModel.predict` per action name.
+        """
         return {name: model.predict(features) for name, model in self.actions.items()}
 
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops``."""
+        """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops`` (no pickle).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The model directory, created if missing; files in it are overwritten.
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``, for :func:`load`.
+        """
         import skops.io as sio
 
         root = Path(path)
@@ -301,8 +406,16 @@ def load(path: str | os.PathLike[str]) -> TraversabilityModel:
     """Loads a model written by :meth:`TraversabilityModel.save` (no pickle: JSON, ``.npy``
     without objects and skops files restricted to the SVM pipeline's types).
 
-    ``path`` is the model directory, or a ``reproduce traversability`` output directory holding
-    it in ``model/``.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The model directory, or a ``reproduce traversability`` output directory holding it in
+        ``model/``.
+
+    Returns
+    -------
+    TraversabilityModel
+        The saved models and weights; predictions equal the saved model's.
 
     Raises
     ------
@@ -364,7 +477,29 @@ def fit_action(
 
     Only ``splits.relief`` rows reach ReliefF, only ``splits.relief`` / ``splits.tuning`` rows
     reach the threshold choice and the SVMs; ``splits.test`` rows are never read here.
-    Returns the model and the ReliefF weights (``weights`` may pass precomputed ones).
+
+    Parameters
+    ----------
+    action : str
+        The action's name (stored in the model).
+    features : numpy.ndarray of float32, shape (n_rows, n_features)
+        One row per episode (35,100 features for seed 000).
+    labels : numpy.ndarray of bool, shape (n_rows,)
+        This action's outcome per row.
+    splits : Splits
+        Which rows are relief, tuning and test (:func:`split_episodes`).
+    config : ProtocolConfig, optional
+        Neighbours, threshold grid, SVM C, scaling, the one-standard-error rule, threads.
+    weights : numpy.ndarray of float64, shape (n_features,), optional
+        Precomputed ReliefF weights of the relief rows (skips ReliefF).
+    timings : dict, optional
+        Adds the seconds spent under ``"relief"`` and ``"svm"``.
+
+    Returns
+    -------
+    (ActionModel, numpy.ndarray of float64)
+        The model (a constant one if the training labels hold one class) and the ReliefF
+        weights, shape (n_features,).
     """
     timings = timings if timings is not None else {}
     y = np.asarray(labels, dtype=bool)
@@ -422,7 +557,32 @@ def fit_traversability(
     timings: dict[str, float] | None = None,
     on_action: Callable[[str], None] | None = None,
 ) -> TraversabilityModel:
-    """:func:`fit_action` for every action (columns of ``labels`` in ``actions`` order)."""
+    """:func:`fit_action` for every action (columns of ``labels`` in ``actions`` order).
+
+    Parameters
+    ----------
+    features : numpy.ndarray of float32, shape (n_rows, n_features)
+        One row per episode.
+    labels : numpy.ndarray of bool, shape (n_rows, len(actions))
+        Each action's outcome per row.
+    splits : Splits
+        Which rows are relief, tuning and test (:func:`split_episodes`).
+    actions : sequence of str
+        The action names, in ``labels``' column order.
+    config : ProtocolConfig, optional
+        As for :func:`fit_action`; saved in the model's ``meta``.
+    progress : bool, default True
+        Show a progress bar over the actions.
+    timings : dict, optional
+        Adds the seconds spent under ``"relief"`` and ``"svm"``.
+    on_action : callable, optional
+        Called with each action's name before it is fitted.
+
+    Returns
+    -------
+    TraversabilityModel
+        The per-action models and their ReliefF weights, shape (len(actions), n_features).
+    """
     from tqdm import tqdm
 
     models = {}

@@ -82,6 +82,18 @@ class ReliefF(SelectorMixin, BaseEstimator):  # type: ignore[misc]
     def fit(self, X: ArrayLike, y: ArrayLike) -> ReliefF:
         """Computes :attr:`feature_importances_`.
 
+        Parameters
+        ----------
+        X : array_like of float, shape (n_samples, n_features)
+            Finite values (computed in float32).
+        y : array_like, shape (n_samples,)
+            Class labels, at least two classes.
+
+        Returns
+        -------
+        ReliefF
+            ``self``, fitted.
+
         Raises
         ------
         ValueError
@@ -130,8 +142,26 @@ class ReliefF(SelectorMixin, BaseEstimator):  # type: ignore[misc]
     def get_support(self, indices: bool = False, threshold: float | None = None) -> NDArray[Any]:
         """The selected features: a boolean mask, or their indices if ``indices``.
 
-        ``threshold`` overrides the estimator's selection rule for this call: the features whose
-        weight is strictly above it.
+        Parameters
+        ----------
+        indices : bool, default False
+            Return the selected features' indices instead of a mask.
+        threshold : float, optional
+            Overrides the estimator's selection rule for this call: the features whose weight is
+            strictly above it.
+
+        Returns
+        -------
+        numpy.ndarray
+            A boolean mask, shape (n_features,), or the ascending indices of the selected
+            features.
+
+        Raises
+        ------
+        sklearn.exceptions.NotFittedError
+            Before :meth:`fit`.
+        ValueError
+            A non-finite ``threshold``.
         """
         mask = self._get_support_mask() if threshold is None else self._mask(threshold, self.n_features_to_select)
         return mask if not indices else np.flatnonzero(mask)
