@@ -11,6 +11,7 @@ import pytest
 import afford
 
 from afford.cli import main
+from afford.experiments._common import pct
 from afford.sim import ACTIONS
 
 PNG = b"\x89PNG\r\n\x1a\n"
@@ -61,7 +62,13 @@ def test_traversability_error_analysis(traversability: Path) -> None:
     assert sens["episodes"] + sens["skipped_overlapping"] == report["episodes"]["test"]
     assert set(sens["flip_rate"]) == set(ACTIONS)
     md = (traversability / "report.md").read_text()
-    assert "## Where the errors are" in md and "{" not in md
+    # The rendered tables carry the measured values, not a template.
+    for name, a in report["actions"].items():
+        e = errors["by_contact"]["actions"][name]
+        near = e["near_threshold"]
+        assert f"| {name} | {e['errors']} | {near['errors']} of {near['episodes']} |" in md
+        assert f"| {name} | {pct(a['accuracy'])} |" in md
+    assert "{" not in md
 
 
 def test_label_sensitivity_is_zero_without_a_nudge_and_sees_a_large_one() -> None:
@@ -89,14 +96,27 @@ def test_wander(traversability: Path, tmp_path: Path) -> None:
     out = tmp_path / "wander"
     assert main(["reproduce", "wander", "--model", str(traversability), "--objects", "12", "--steps", "8", "--seed", "1", "--out", str(out)]) == 0
     w = json.loads((out / "wander.json").read_text())
-    assert w["steps"] == 8
-    for key in ("predicted_afforded_rate", "actual_success_rate"):
-        assert 0.0 <= w[key] <= 1.0
+    assert w["steps"] == 8 and [e["step"] for e in w["events"]] == list(range(8))
+    events = w["events"]
+    assert w["actual_success_rate"] == sum(e["success"] for e in events) / 8
+    assert w["predicted_afforded_rate"] == sum(not e["random"] for e in events) / 8
     assert set(w["contacts"]) >= {"box", "sphere", "upright_cylinder", "lying_cylinder"}
-    assert 0 <= w["stalls"] <= 8 and 0 <= w["random_actions"] <= 8
+    assert w["stalls"] == sum(not e["success"] for e in events)
+    assert w["random_actions"] == sum(e["random"] for e in events)
+    # The controller of Figure 3: the first action in priority order predicted afforded, else a
+    # random one when none is.
+    for e in events:
+        queried = [a for a in ACTIONS if a in e["predictions"]]
+        if e["random"]:
+            assert queried == list(ACTIONS) and not any(e["predictions"].values()), e
+        else:
+            assert queried == list(ACTIONS[: len(queried)]) and queried[-1] == e["action"], e
+            assert e["predictions"][e["action"]] and not any(e["predictions"][a] for a in queried[:-1]), e
     assert (out / "trajectory.png").read_bytes()[:8] == PNG
     wander_md = (out / "report.md").read_text()
-    assert "## Target" in wander_md and "{" not in wander_md
+    assert f"| executed actions that succeeded | {pct(w['actual_success_rate'])} " in wander_md
+    verdict = "Met:" if w["actual_success_rate"] >= w["target"]["actual_success_rate"] else "Missed:"
+    assert f"{verdict} {pct(w['actual_success_rate'])}" in wander_md and "{" not in wander_md
     # The evaluation's copy-of-the-world outcome is the executed one (the world is deterministic).
     assert all(e["success"] == e["afforded"][e["action"]] for e in w["events"])
     assert w["dead_end_policy"] == "relocate" and w["relocations"] == len(w["relocation_steps"]) <= w["dead_end_steps"]
@@ -128,10 +148,15 @@ def test_apertures(traversability: Path, tmp_path: Path) -> None:
     out = tmp_path / "ap"
     assert main(["reproduce", "apertures", "--model", str(traversability), "--out", str(out)]) == 0
     r = json.loads((out / "report.json").read_text())
-    assert r["robot_width_m"] == 0.33 and len(r["sweeps"]) == 3
-    s = r["sweeps"][0]
-    assert len(s["widths_m"]) == len(s["predicted"]) == len(s["actual"])
-    assert s["actual"][0] is False and s["actual"][-1] is True  # 0.1 m blocks, 1.0 m passes
+    assert len(r["sweeps"]) == 3
+    for s in r["sweeps"]:
+        widths = np.asarray(s["widths_m"])
+        assert len(widths) == len(s["predicted"]) == len(s["actual"])
+        assert s["actual"][0] is False and s["actual"][-1] is True  # 0.1 m blocks, 1.0 m passes
+        # Physics: no gap narrower than the robot lets it through, so the actual flip is wider.
+        assert not any(np.asarray(s["actual"])[widths < r["robot_width_m"]])
+        assert s["actual_flip_width_m"] >= r["robot_width_m"]
+        assert s["agreement"] == np.mean(np.asarray(s["predicted"]) == np.asarray(s["actual"]))
     assert (out / "apertures.png").read_bytes()[:8] == PNG
 
 
@@ -144,7 +169,11 @@ def test_generalization(tmp_path: Path) -> None:
     assert all(set(c["accuracy"]) == kinds for c in r["cases"])
     assert r["cases"][0]["accuracy"]["box"] == 1.0 and r["cases"][0]["accuracy"]["sphere"] == 0.0
     md = (out / "report.md").read_text()
-    assert "Table 1" in md and "{" not in md
+    # Each case's row carries its measured accuracies.
+    rows = {line.split("|")[1].strip(): line for line in md.splitlines() if line.startswith("| ") and line[2].isdigit()}
+    for c in r["cases"]:
+        assert all(f"{100 * c['accuracy'][k]:.1f} (" in rows[str(c["case"])] for k in kinds), c["case"]
+    assert "{" not in md
     assert r["cases"][0]["constant_prediction"] is False
     for c in r["cases"]:
         for kind, thirds in c["errors_by_height"].items():
