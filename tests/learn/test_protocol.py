@@ -57,18 +57,28 @@ def test_save_and_load_round_trip(tmp_path: Path) -> None:
     assert document["actions"]["a"]["selected"] == model["a"].selected.tolist()
     loaded = load(tmp_path / "m")
     for name in ("a", "b"):
+        predicted = model[name].predict(x)
+        assert 0 < predicted.mean() < 1, "a constant prediction would round-trip trivially"
         np.testing.assert_array_equal(loaded[name].selected, model[name].selected)
-        np.testing.assert_array_equal(loaded[name].predict(x), model[name].predict(x))
+        np.testing.assert_array_equal(loaded[name].predict(x), predicted)
+        np.testing.assert_array_equal(loaded[name].estimator.decision_function(x[:, model[name].selected]),
+                                      model[name].estimator.decision_function(x[:, model[name].selected]))
     np.testing.assert_array_equal(loaded.weights, model.weights)
 
 
 def test_cell_features_give_the_full_prediction(tmp_path: Path) -> None:
     x, labels = _data()
     s = split_episodes(np.arange(len(x)))
-    model = fit_traversability(x, labels, s, ["a"], CONFIG, progress=False)["a"]
+    # 20 features: the relevant one and noise scattered over many cells.
+    config = ProtocolConfig(n_neighbors=5, k_grid=(20,))
+    model = fit_traversability(x, labels, s, ["a"], config, progress=False)["a"]
     flat = np.unique(model.selected // afford.features.FEATURES_PER_CELL)
-    compact = np.concatenate([x[0, k * 39 : (k + 1) * 39] for k in flat])
-    assert model.predict_cells(compact) == bool(model.predict(x[0]))
+    assert len(model.cells) == flat.size > 1
+    full = model.predict(x)
+    assert 0 < full.mean() < 1, "both answers must occur, or agreement proves nothing"
+    for row, expected in zip(x, full):
+        compact = np.concatenate([row[k * 39 : (k + 1) * 39] for k in flat])
+        assert model.predict_cells(compact) == bool(expected)
 
 
 def test_one_class_gives_a_constant_model() -> None:
@@ -79,7 +89,10 @@ def test_one_class_gives_a_constant_model() -> None:
 
 
 def test_load_refuses_what_is_not_a_model(tmp_path: Path) -> None:
-    with pytest.raises(afford.InvalidParameterError):
+    with pytest.raises(afford.InvalidParameterError, match="model.json"):
+        load(tmp_path)
+    (tmp_path / "model.json").write_text('{"format": "something.else", "format_version": 1}')
+    with pytest.raises(afford.InvalidParameterError, match="afford.traversability_model"):
         load(tmp_path)
 
 
