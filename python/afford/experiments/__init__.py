@@ -19,5 +19,14 @@ Seed 003, Kim et al. (a robot learns outdoors, on line, that tall grass is passa
   (IV-B to IV-D): conventional and learning planners in the ``tall_grass`` and ``obstacles``
   worlds over several seeds, the ROC of Fig. 4 on held-out seeds, Figs. 4-8.
 
-:mod:`afford.experiments._common` holds what they share (versions, JSON, percentages).
+:mod:`~afford.experiments.scan` -- ``reproduce scan``: one scan of a scene file (range image,
+pixels per object, fast against reference path, timings). :mod:`afford.experiments._common` holds what they share (JSON, percentages).
 """
+
+__all__: list[str] = []
+"""Submodules only: import ``afford.experiments.<name>``."""
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)
