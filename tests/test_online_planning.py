@@ -182,10 +182,10 @@ def test_elevation_keeps_the_highest_observation() -> None:
 
 
 def test_points_are_registered_with_the_localized_pose() -> None:
-    from afford.online.navigation import _reregister
+    from afford import _core
 
-    true6 = np.array([1.0, 2.0, 0.0, 0.0, 0.0, 0.0])
-    points = np.array([[[3.0, 2.0, 0.4]]])  # 2 m ahead of the true pose
+    true6 = (1.0, 2.0, 0.0, 0.0, 0.0, 0.0)
+    points = np.array([[[3.0, 2.0, 0.4]]], dtype=np.float32)  # 2 m ahead of the true pose
     # The robot believes it is at (1, 2.5) facing +y: the point is 2 m ahead of that belief.
-    out = _reregister(points, true6, np.array([1.0, 2.5, np.pi / 2]))
+    out = _core.reregister(points, true6, (1.0, 2.5, np.pi / 2))
     assert out[0, 0].tolist() == pytest.approx([1.0, 4.5, 0.4], abs=1e-6)

@@ -22,6 +22,7 @@ pub mod camera;
 pub mod cluster;
 pub mod error;
 pub mod features;
+pub mod perception;
 pub mod planning;
 pub mod relief;
 pub mod scanner;

@@ -42,7 +42,7 @@ fn image<'a, T: numpy::Element>(name: &str, a: &'a PyReadonlyArray2<'_, T>, h: u
 /// The clusterer of Algorithm 1 with its classifier; see `afford.learn.OnlineTraversability`.
 #[pyclass(module = "afford._core", name = "OnlineClusterer")]
 pub struct PyOnlineClusterer {
-    inner: OnlineClusterer,
+    pub(crate) inner: OnlineClusterer,
 }
 
 #[allow(clippy::too_many_arguments)] // the documented keywords

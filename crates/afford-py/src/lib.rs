@@ -9,6 +9,7 @@ mod errors;
 mod features;
 mod learn;
 mod outdoor;
+mod perception;
 mod planning;
 mod scanner;
 mod scene;
@@ -31,6 +32,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     outdoor::register(m)?;
     learn::register(m)?;
+    perception::register(m)?;
     planning::register(m)?;
     Ok(())
 }

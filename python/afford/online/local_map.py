@@ -21,10 +21,17 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from afford import _core
 from afford.exceptions import InvalidParameterError, ShapeError
 from afford.online._geometry import as_pose3, to_robot
 
-__all__ = ["LocalMap", "LocalMapQueue"]
+__all__ = ["LOCAL_MAP_SIDE_M", "QUEUE_SIZE", "LocalMap", "LocalMapQueue"]
+
+LOCAL_MAP_SIDE_M: float = float(_core.PERCEPTION_DEFAULTS["local_side_m"])
+"""Side of the square local map ahead of the robot (Kim et al.: 6 m x 6 m), from its one home:
+afford-core's ``PerceptionConfig::default()``."""
+QUEUE_SIZE: int = int(_core.PERCEPTION_DEFAULTS["queue_size"])
+"""N, the local maps kept for labelling (Kim et al.: 50)."""
 
 
 @dataclass
@@ -43,7 +50,7 @@ class LocalMap:
     tags: NDArray[np.int64]
     used: NDArray[np.bool_]
     frame_index: int
-    side_m: float = 6.0
+    side_m: float = LOCAL_MAP_SIDE_M
     cell_m: float = 0.1
     n_side: int = field(init=False)
 
@@ -58,7 +65,7 @@ class LocalMap:
         pose: ArrayLike,
         *,
         frame_index: int = 0,
-        side_m: float = 6.0,
+        side_m: float = LOCAL_MAP_SIDE_M,
         cell_m: float = 0.1,
         tags: ArrayLike | None = None,
     ) -> LocalMap:
@@ -119,7 +126,7 @@ class LocalMapQueue:
         The square local map and its cells.
     """
 
-    def __init__(self, size: int = 50, *, side_m: float = 6.0, cell_m: float = 0.1) -> None:
+    def __init__(self, size: int = QUEUE_SIZE, *, side_m: float = LOCAL_MAP_SIDE_M, cell_m: float = 0.1) -> None:
         if isinstance(size, bool) or not isinstance(size, (int, np.integer)) or size < 1:
             raise InvalidParameterError(f"invalid size = {size!r}: must be an int >= 1")
         for name, value in (("side_m", side_m), ("cell_m", cell_m)):

@@ -13,7 +13,9 @@ One iteration per camera frame (``frame_period_s`` of simulated time):
    pose (the camera physically sits at the true pose, but the robot only knows the localized
    one, so its map inherits the GPS/IMU error, as on the real robot);
 2. patch features -> a new local map in the queue; range points -> the elevation map;
-   (learning) classifier votes -> the prediction map;
+   (learning) classifier votes -> the prediction map. Steps 1-2 (after the render) are one
+   afford-core call, ``afford_core::perception`` behind ``afford._core.Perception``, which owns
+   the queue and the three grids; Python plans, acts and labels only;
 3. cost map -> A* from the localized pose to the goal (or to the reachable cell nearest to it);
 4. pure pursuit along the path (or the backing-up recovery after a stall) for one period;
 5. the step report -> :class:`~afford.online.labelling.ExperienceLabeller` -> labels for the
@@ -29,7 +31,6 @@ tag for label-noise statistics) and to place the camera.
 from __future__ import annotations
 
 import dataclasses
-import math
 import sys
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
@@ -38,21 +39,28 @@ from typing import Any, Literal
 import numpy as np
 from numpy.typing import NDArray
 
+from afford import _core, _validate
 from afford.exceptions import InvalidParameterError
 from afford.features import patch_grid
-from afford.learn.online import UNKNOWN
+from afford.learn.online import N_FEATURES, UNKNOWN
 from afford.online._geometry import as_pose3, as_pose6, as_xy
 from afford.online.follower import PurePursuit, StuckRecovery
 from afford.online.labelling import ExperienceLabeller
-from afford.online.local_map import LocalMapQueue
+from afford.online.local_map import LOCAL_MAP_SIDE_M, QUEUE_SIZE
 from afford.online.maps import CostConfig, ElevationMap, ExperienceMap, PredictionMap, WorldGrid, conventional_cost, learning_cost
 from afford.online.planning import plan_to_goal
 
 __all__ = ["MODES", "PATCH_PX", "NavigationResult", "Snapshot", "pixel_patch_rows", "run_navigation"]
 
 MODES = ("conventional", "learning")
-PATCH_PX = 12
-"""Side of an image patch in pixels (the camera's 336 patches of 192 x 256 pixels)."""
+_PATCH: dict[str, Any] = dict(_core.PATCH_DEFAULTS)
+PATCH_PX: int = int(_PATCH["patch_size"])
+"""Side of an image patch in pixels (the camera's 336 patches of 192 x 256 pixels), from its one
+home, afford-core's ``PatchConfig::default()``."""
+VOTE_STRIDE: int = int(_core.PERCEPTION_DEFAULTS["vote_stride"])
+"""The vote reads every other pixel each way: a 2 x 2 block of pixels spans a few centimetres on
+the ground, well inside one 10 cm cell, so the cells a patch votes for are the same and the
+vote costs a quarter."""
 NO_FEATURE = -2
 """Patch-label code of a patch without a feature (too few valid range pixels)."""
 
@@ -140,30 +148,6 @@ def pixel_patch_rows(shape: tuple[int, int], patch_index: NDArray[Any], patch_px
     return np.where(inside, row_of_patch[pid], -1)
 
 
-def _patch_truth(truth_class: NDArray[Any], pixel_rows: NDArray[np.int64], n: int) -> NDArray[np.int64]:
-    """Majority truth class per feature row (evaluation only)."""
-    ok = pixel_rows >= 0
-    if n == 0 or not ok.any():
-        return np.full(n, -1, dtype=np.int64)
-    classes = np.asarray(truth_class, dtype=np.int64)[ok]
-    k = int(classes.max()) + 1
-    counts = np.bincount(pixel_rows[ok] * k + classes, minlength=n * k).reshape(n, k)
-    return np.where(counts.sum(1) > 0, counts.argmax(1), -1)
-
-
-def _reregister(points_m: NDArray[Any], true_pose6: NDArray[np.float64], localized: NDArray[np.float64]) -> NDArray[np.float32]:
-    """World points rendered from the true pose, re-expressed through the localized pose."""
-    out = np.array(points_m, dtype=np.float32, copy=True)
-    dyaw = localized[2] - true_pose6[3]
-    c, s = np.float32(math.cos(dyaw)), np.float32(math.sin(dyaw))
-    # float32 is enough: 24 m of world in float32 is resolved to a few micrometres.
-    dx = out[..., 0] - np.float32(true_pose6[0])
-    dy = out[..., 1] - np.float32(true_pose6[1])
-    out[..., 0] = np.float32(localized[0]) + c * dx - s * dy
-    out[..., 1] = np.float32(localized[1]) + s * dx + c * dy
-    return out
-
-
 def _fields(record: Any) -> dict[str, Any]:
     """A record's fields by name, for a dataclass (:class:`afford.camera.CameraFrame`,
     :class:`afford.sim.OutdoorStepReport`) or a mapping (the test fakes)."""
@@ -181,16 +165,10 @@ def _with_points(frame: Any, points_m: NDArray[np.float32]) -> Any:
     return out
 
 
-def _is_fitted(classifier: Any) -> bool:
-    check = getattr(classifier, "__sklearn_is_fitted__", None)
-    return bool(check()) if check is not None else hasattr(classifier, "n_seen_")
-
-
-def _default_patch_features() -> PatchFeatures:
-    from afford.camera import patch_features_of
-
-    fn: PatchFeatures = patch_features_of
-    return fn
+def _native_model(classifier: Any) -> Any:
+    """The afford-core clusterer inside a fitted :class:`afford.learn.OnlineTraversability`,
+    which the perception kernel predicts with directly (no per-frame Python round trip)."""
+    return classifier._model
 
 
 def _default_terrain(arrays: dict[str, Any]) -> Any:
@@ -209,7 +187,7 @@ def run_navigation(
     max_sim_time_s: float = 240.0,
     frame_period_s: float = 0.5,
     goal_tolerance_m: float = 0.5,
-    queue_size: int = 50,
+    queue_size: int = QUEUE_SIZE,
     give_up_after_s: float = 60.0,
     cost: CostConfig = CostConfig(),
     follower: PurePursuit | None = None,
@@ -241,9 +219,12 @@ def run_navigation(
         Stop (``reason="no_path"``) after this long without any path to the goal.
     snapshot_times_s : sequence of float
         Keep a :class:`Snapshot` of the first frame at or after each of these times.
-    terrain, patch_features
-        The camera's terrain (default ``afford.camera.Terrain(**world.terrain_arrays())``)
-        and the feature extractor (default ``afford.camera.patch_features_of``).
+    terrain : afford.camera.Terrain or alike, optional
+        The camera's terrain (default ``afford.camera.Terrain(**world.terrain_arrays())``).
+    patch_features : callable, optional
+        A feature extractor to use instead of the kernel's own patch features (test fakes):
+        ``frame with re-registered points -> (features (K, 13), centres_xy_m (K, 2),
+        patch_index (K,))``, indices into the ``patch_grid`` of the frame.
     reset : bool
         Call ``world.reset()`` first.
     """
@@ -258,7 +239,6 @@ def run_navigation(
     follower = follower or PurePursuit()
     recovery = recovery or StuckRecovery()
     labeller = labeller or ExperienceLabeller()
-    features_of = patch_features or _default_patch_features()
 
     if reset:
         world.reset()
@@ -268,7 +248,13 @@ def run_navigation(
     goal = as_xy(world.goal, "world.goal")
     localized = as_pose3(world.start, "world.start")
     labeller.reset(localized)
-    queue = LocalMapQueue(queue_size, cell_m=grid.cell_m)
+    # The perception half of every frame (re-registration, patch features, local maps,
+    # elevation / prediction / experience grids, the vote) is one afford-core kernel.
+    perception = _core.Perception(
+        grid.origin_m, grid.cell_m, grid.shape, queue_size=_validate.integer("queue_size", queue_size, minimum=1),
+        local_side_m=LOCAL_MAP_SIDE_M, vote_stride=VOTE_STRIDE, patch_size=PATCH_PX,
+        min_valid_fraction=float(_PATCH["min_valid_fraction"]), height_edges_m=tuple(float(e) for e in _PATCH["height_edges_m"]),
+    )
     elevation, prediction, experience = ElevationMap(grid), PredictionMap(grid), ExperienceMap(grid)
 
     true_pose = as_pose6(world.pose(), "world.pose()")
@@ -295,37 +281,35 @@ def run_navigation(
             reason = "no_path"
             break
 
-        # 1-2. Perceive: the frame, its features, the maps.
+        # 1-2. Perceive: the frame, its features, the maps (one Rust call).
         rendered = camera.render(scene, true_pose, frames)
         frame = _fields(rendered)
-        points = _reregister(frame["points_m"], true_pose, localized)
-        x, centres, patch_index = features_of(_with_points(rendered, points))
-        x = np.asarray(x, dtype=np.float32)
-        pixel_rows = pixel_patch_rows(np.asarray(frame["valid"]).shape, np.asarray(patch_index))
-        truth = _patch_truth(frame["truth_class"], pixel_rows, x.shape[0]) if "truth_class" in frame else None
-        queue.push(x, centres, localized, tags=truth)
-        cells = grid.flat_of(points[..., :2])
-        elevation.update(points, frame["valid"], frame["height_above_ground_m"], flat=cells)
-        fitted = learning and _is_fitted(classifier)
-        if fitted and x.shape[0]:
-            # Every other pixel each way: a 2 x 2 block of pixels spans a few centimetres on the
-            # ground, well inside one 10 cm cell, so the cells a patch votes for are the same
-            # and the vote costs a quarter.
-            sub = (slice(None, None, 2), slice(None, None, 2))
-            prediction.update(classifier, x, pixel_rows[sub], points[sub], np.asarray(frame["valid"])[sub], flat=cells[sub])
+        points = np.ascontiguousarray(frame["points_m"], dtype=np.float32)
+        given = None
+        if patch_features is not None:
+            x, centres, patch_index = patch_features(_with_points(rendered, _core.reregister(points, tuple(true_pose), tuple(localized))))
+            given = (np.ascontiguousarray(x, dtype=np.float32).reshape(-1, N_FEATURES),
+                     np.ascontiguousarray(centres, dtype=np.float64).reshape(-1, 2), np.ascontiguousarray(patch_index, dtype=np.int64))
+        truth = frame.get("truth_class")
+        out = perception.frame(
+            points, np.ascontiguousarray(frame["valid"], dtype=np.bool_), np.ascontiguousarray(frame["grey"], dtype=np.float32),
+            np.ascontiguousarray(frame["height_above_ground_m"], dtype=np.float32),
+            None if truth is None else np.ascontiguousarray(truth, dtype=np.uint8), tuple(true_pose), tuple(localized),
+            classifier=_native_model(classifier) if learning and classifier.__sklearn_is_fitted__() else None, given=given,
+        )
         if pending_snapshots and sim_time >= pending_snapshots[0]:
             while pending_snapshots and sim_time >= pending_snapshots[0]:
                 pending_snapshots.pop(0)
-            h, w = np.asarray(frame["valid"]).shape
-            grid_rows, grid_cols, _, _ = patch_grid(h, w, PATCH_PX)
+            grid_rows, grid_cols, _, _ = out["grid"]
             labels = np.full(grid_rows * grid_cols, NO_FEATURE, dtype=np.int8)
-            labels[np.asarray(patch_index, dtype=np.int64)] = classifier.predict(x) if fitted and x.shape[0] else UNKNOWN
-            grey = np.asarray(frame.get("grey", np.zeros((h, w))), dtype=np.float32)
+            labels[out["patch_index"]] = out["predictions"] if out["predictions"] is not None else UNKNOWN
+            grey = np.array(frame["grey"], dtype=np.float32)
             snapshots.append(Snapshot(sim_time, localized.copy(), grey, labels.reshape(grid_rows, grid_cols)))
 
         # 3-4. Plan and act.
         command = recovery.command(localized, frame_period_s) if recovery.active else None
         if command is None:
+            elevation.height_m, prediction.label, experience.blocked = perception.elevation_m, perception.prediction, perception.blocked
             costs = learning_cost(elevation, prediction, experience, cost) if learning else conventional_cost(elevation, experience, cost)
             plan = plan_to_goal(costs, grid, localized[:2], goal)
             if plan.reaches_goal:
@@ -337,7 +321,7 @@ def run_navigation(
         v, omega = command
         report = _fields(world.step(float(v), float(omega), float(frame_period_s)))  # an OutdoorStepReport
         frames += 1
-        sim_time = float(report.get("sim_time_s", sim_time + frame_period_s))
+        sim_time = float(report["sim_time_s"])
         localized = as_pose3(report["localized_pose"], "report['localized_pose']")
         true_pose = as_pose6(report["pose"], "report['pose']")
         trajectory.append(true_pose[:2].copy())
@@ -347,7 +331,7 @@ def run_navigation(
         exp = labeller.update(report, float(v))
         for points_xy, value in ((exp.traversable_xy_m, True), (exp.non_traversable_xy_m, False)):
             if points_xy.shape[0]:
-                fx, tags = queue.label_with_tags(points_xy, value)
+                fx, tags = perception.label(np.ascontiguousarray(points_xy, dtype=np.float64).reshape(-1, 2))
                 if fx.shape[0]:
                     labelled_x.append(fx)
                     labelled_y.append(np.full(fx.shape[0], value))
@@ -355,7 +339,7 @@ def run_navigation(
                     if learning:
                         classifier.partial_fit(fx, np.full(fx.shape[0], int(value)))
         if exp.event in ("stall", "bumper") and not recovery.active:
-            experience.mark_blocked(exp.non_traversable_xy_m)
+            perception.mark_blocked(np.ascontiguousarray(exp.non_traversable_xy_m, dtype=np.float64).reshape(-1, 2))
             stalls += exp.event == "stall"
             bumps += exp.event == "bumper"
             events.append({"sim_time_s": sim_time, "kind": exp.event, "x_m": float(localized[0]), "y_m": float(localized[1]),
@@ -368,7 +352,7 @@ def run_navigation(
         print(file=sys.stderr)
 
     track = np.asarray(trajectory)
-    dims = x.shape[1] if frames else 13
+    dims = N_FEATURES
     return NavigationResult(
         mode=mode,
         reached=reason == "reached",
