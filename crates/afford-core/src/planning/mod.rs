@@ -30,6 +30,24 @@ pub const MAX_CELLS: usize = 50_000_000;
 
 const NEIGHBOURS: [(isize, isize); 8] = [(1, 0), (-1, 0), (0, 1), (0, -1), (1, 1), (1, -1), (-1, 1), (-1, -1)];
 
+/// Which neighbours a step may reach.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Connectivity {
+    /// The four edge neighbours (a path never cuts a corner): afford-sim's free-path test.
+    Four,
+    /// Edge and diagonal neighbours: the robot's planner.
+    Eight,
+}
+
+impl Connectivity {
+    fn neighbours(self) -> &'static [(isize, isize)] {
+        match self {
+            Connectivity::Four => &NEIGHBOURS[..4],
+            Connectivity::Eight => &NEIGHBOURS,
+        }
+    }
+}
+
 fn check_grid(cost: &[f32], nx: usize, ny: usize) -> Result<f32, CoreError> {
     if nx == 0 || ny == 0 || nx.checked_mul(ny).is_none_or(|n| n > MAX_CELLS) {
         return Err(CoreError::invalid("grid", format!("{ny} x {nx}"), format!("must have 1 to {MAX_CELLS} cells")));
@@ -95,6 +113,22 @@ pub fn plan_grid_path(
     start: (usize, usize),
     goal: (usize, usize),
 ) -> Result<Option<Vec<(usize, usize)>>, CoreError> {
+    plan_grid_path_with(cost, nx, ny, start, goal, Connectivity::Eight)
+}
+
+/// [`plan_grid_path`] with the given [`Connectivity`] (4-connected: the heuristic is the
+/// Manhattan distance, which stays admissible and consistent).
+///
+/// # Errors
+/// As [`plan_grid_path`].
+pub fn plan_grid_path_with(
+    cost: &[f32],
+    nx: usize,
+    ny: usize,
+    start: (usize, usize),
+    goal: (usize, usize),
+    connectivity: Connectivity,
+) -> Result<Option<Vec<(usize, usize)>>, CoreError> {
     let min = check_grid(cost, nx, ny)?;
     check_cell("start", start, nx, ny)?;
     check_cell("goal", goal, nx, ny)?;
@@ -105,7 +139,7 @@ pub fn plan_grid_path(
     let unit = SCALE / f64::from(min);
     let successors = |&(x, y): &(usize, usize)| {
         let here = at((x, y));
-        NEIGHBOURS.iter().filter_map(move |&(dx, dy)| {
+        connectivity.neighbours().iter().filter_map(move |&(dx, dy)| {
             let nx_ = x.checked_add_signed(dx)?;
             let ny_ = y.checked_add_signed(dy)?;
             if nx_ >= nx || ny_ >= ny {
@@ -122,8 +156,11 @@ pub fn plan_grid_path(
     let heuristic = |&(x, y): &(usize, usize)| -> u64 {
         let dx = x.abs_diff(goal.0) as f64;
         let dy = y.abs_diff(goal.1) as f64;
-        let octile = dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy);
-        (octile * SCALE).floor() as u64
+        let cells = match connectivity {
+            Connectivity::Four => dx + dy,
+            Connectivity::Eight => dx.max(dy) + (std::f64::consts::SQRT_2 - 1.0) * dx.min(dy),
+        };
+        (cells * SCALE).floor() as u64
     };
     Ok(astar(&start, successors, heuristic, |&c| c == goal).map(|(path, _)| path))
 }

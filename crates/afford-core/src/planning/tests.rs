@@ -177,3 +177,19 @@ fn planning_rejects_bad_input() {
     assert!(plan_grid_path(&bad, 3, 2, (0, 0), (1, 1)).is_err());
     assert!(plan_grid_path(&[], 0, 0, (0, 0), (0, 0)).is_err());
 }
+
+#[test]
+fn four_connected_paths_never_cut_a_corner() {
+    // 3 x 3 with the two off-diagonal cells blocked: only a diagonal step joins the corners.
+    let inf = f32::INFINITY;
+    let cost = [1.0, inf, 1.0, inf, 1.0, inf, 1.0, inf, 1.0];
+    let eight = plan_grid_path_with(&cost, 3, 3, (0, 0), (2, 2), Connectivity::Eight).expect("valid");
+    assert_eq!(eight, Some(vec![(0, 0), (1, 1), (2, 2)]));
+    assert_eq!(plan_grid_path(&cost, 3, 3, (0, 0), (2, 2)).expect("valid"), eight);
+    assert_eq!(plan_grid_path_with(&cost, 3, 3, (0, 0), (2, 2), Connectivity::Four).expect("valid"), None);
+    // Open grid: a 4-connected path is a shortest one in edge steps.
+    let open = [1.0f32; 25];
+    let path = plan_grid_path_with(&open, 5, 5, (0, 0), (4, 3), Connectivity::Four).expect("valid").expect("a path");
+    assert_eq!(path.len(), 4 + 3 + 1);
+    assert!(path.windows(2).all(|w| w[0].0.abs_diff(w[1].0) + w[0].1.abs_diff(w[1].1) == 1));
+}

@@ -13,9 +13,9 @@
 //! stream ([`crate::traversability::episode_rng`]`(seed, stream)`), so a `(scenario, seed)`
 //! pair always gives the same terrain.
 
-use std::collections::VecDeque;
 use std::f64::consts::{PI, TAU};
 
+use afford_core::planning::{plan_grid_path_with, Connectivity};
 use afford_core::prelude::RobotPose;
 use afford_core::terrain::{Obstacle, ObstacleKind, SurfaceClass, Terrain};
 use afford_core::CoreError;
@@ -406,8 +406,8 @@ pub fn free_path_exists(
 }
 
 /// A shortest 4-connected path of cell centres from `from_xy_m` to `to_xy_m` (both ends'
-/// cells included) over cells whose class is `passable`, or `None`: a breadth-first flood fill
-/// where a cell is blocked when its centre lies within `half_width_m` of an impassable cell's
+/// cells included) over cells whose class is `passable`, or `None`: the core grid search
+/// (`afford_core::planning`, A* over unit costs, 4-connected) where a cell is blocked when its centre lies within `half_width_m` of an impassable cell's
 /// centre, of an obstacle footprint, or of the terrain's edge. Used by the generator and by
 /// tests (it reads the classes, so it is the world's truth, not a learner's); never by the
 /// physics.
@@ -456,40 +456,11 @@ pub fn free_path(
     if blocked[a] || blocked[b] {
         return None;
     }
-    // parent[i] = the cell i was reached from; a is its own parent.
-    let mut parent = vec![usize::MAX; n * m];
-    let mut queue = VecDeque::from([a]);
-    parent[a] = a;
-    while let Some(i) = queue.pop_front() {
-        if i == b {
-            let mut path = vec![];
-            let mut j = b;
-            loop {
-                let (x, y) = cell_centre(terrain, j % n, j / n);
-                path.push([x, y]);
-                if j == a {
-                    break;
-                }
-                j = parent[j];
-            }
-            path.reverse();
-            return Some(path);
-        }
-        let (ix, iy) = (i % n, i / n);
-        let neighbours = [
-            (ix > 0).then(|| i - 1),
-            (ix + 1 < n).then(|| i + 1),
-            (iy > 0).then(|| i - n),
-            (iy + 1 < m).then(|| i + n),
-        ];
-        for j in neighbours.into_iter().flatten() {
-            if parent[j] == usize::MAX && !blocked[j] {
-                parent[j] = i;
-                queue.push_back(j);
-            }
-        }
-    }
-    None
+    // The core grid search, 4-connected over unit costs: a shortest path in cell steps (the
+    // search's only errors are a grid it refuses, which no terrain here reaches: no path).
+    let cost: Vec<f32> = blocked.iter().map(|&b| if b { f32::INFINITY } else { 1.0 }).collect();
+    let path = plan_grid_path_with(&cost, n, m, (a % n, a / n), (b % n, b / n), Connectivity::Four).ok()??;
+    Some(path.into_iter().map(|(ix, iy)| cell_centre(terrain, ix, iy)).map(|(x, y)| [x, y]).collect())
 }
 
 #[cfg(test)]
