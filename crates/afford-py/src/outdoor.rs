@@ -120,5 +120,7 @@ impl PyOutdoorWorld {
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyOutdoorWorld>()?;
     m.add("OUTDOOR_SCENARIOS", ScenarioKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
+    // The seed-003 robot's body (length, width, height), read by the planner and the labeller.
+    m.add("OUTDOOR_ROBOT_SIZE_M", afford_sim::outdoor::calibration::ROBOT_SIZE_M.to_vec())?;
     Ok(())
 }

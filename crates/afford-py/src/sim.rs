@@ -180,6 +180,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TRAVERSABILITY_ACTIONS", ACTIONS.iter().map(|a| a.name).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_OBJECT_KINDS", ObjectKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_SUCCESS_FRACTION", afford_sim::traversability::calibration::SUCCESS_FRACTION)?;
+    // The seed-000 robot's body (length, width, height), read by the apertures experiment.
+    m.add("TRAVERSABILITY_ROBOT_SIZE_M", afford_sim::traversability::calibration::ROBOT_SIZE_M.to_vec())?;
     let defaults = EpisodeConfig::default();
     let d = PyDict::new(m.py());
     d.set_item("n_objects", defaults.n_objects)?;

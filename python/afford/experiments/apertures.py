@@ -18,11 +18,12 @@ from typing import Any
 import numpy as np
 
 import afford
+from afford import _core
 from afford.experiments._common import versions, write_json
 
 __all__ = ["ROBOT_WIDTH_M", "flip_width", "run_apertures"]
 
-ROBOT_WIDTH_M = 0.33
+ROBOT_WIDTH_M: float = float(_core.TRAVERSABILITY_ROBOT_SIZE_M[1])
 BOX_M = 0.4
 
 
@@ -90,7 +91,7 @@ def run_apertures(
     for ax, s in zip(axes[:, 0], sweeps):
         ax.step(s["widths_m"], np.asarray(s["actual"], dtype=float) + 0.02, where="mid", label="actual (physics)", color="black")
         ax.step(s["widths_m"], np.asarray(s["predicted"], dtype=float) - 0.02, where="mid", label="predicted (SVM)", color="tab:blue")
-        ax.axvline(ROBOT_WIDTH_M, color="tab:red", ls="--", label="robot width 0.33 m")
+        ax.axvline(ROBOT_WIDTH_M, color="tab:red", ls="--", label=f"robot width {ROBOT_WIDTH_M:.2f} m")
         ax.set_yticks([0, 1], ["blocked", "passes"])
         ax.set_title(f"boxes {s['distance_m']:.1f} m ahead")
         ax.legend(loc="center right", fontsize=7)

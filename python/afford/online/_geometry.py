@@ -12,14 +12,16 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
+from afford import _core
 from afford.exceptions import InvalidParameterError, ShapeError
 
 __all__ = ["ROBOT_LENGTH_M", "ROBOT_WIDTH_M", "as_pose3", "as_pose6", "as_xy", "to_robot", "to_world"]
 
-ROBOT_LENGTH_M = 0.9
-"""Length of the seed-003 robot (front to back)."""
-ROBOT_WIDTH_M = 0.7
-"""Width of the seed-003 robot."""
+ROBOT_LENGTH_M: float = float(_core.OUTDOOR_ROBOT_SIZE_M[0])
+"""Length of the seed-003 robot (front to back), from its one home: afford-sim's
+``outdoor::calibration::ROBOT_SIZE_M``, the body the simulator drives."""
+ROBOT_WIDTH_M: float = float(_core.OUTDOOR_ROBOT_SIZE_M[1])
+"""Width of the seed-003 robot (afford-sim's ``outdoor::calibration::ROBOT_SIZE_M``)."""
 
 _POSE6_KEYS = ("x", "y", "z", "yaw", "pitch", "roll")
 
