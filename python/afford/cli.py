@@ -15,7 +15,7 @@ Commands
     Seed 000, section 5.3: Table 1 (novel objects).
 ``afford reproduce apertures --out DIR [--model DIR]``
     Seed 000, section 5.4: Figure 8 (gaps between two boxes).
-``afford reproduce online-traversability --out DIR [--seeds 10]``
+``afford reproduce online-traversability --out DIR [--seeds 10] [--seed 0]``
     Seed 003, sections IV-B to IV-D: both scenarios in both planner modes per seed, the ROC of
     Fig. 4 on held-out seeds' experience, report, Figs. 4-8.
 ``afford collect traversability --episodes N --seed S --out DIR [--workers K] [--objects 10] [--kinds ...]``
@@ -274,6 +274,13 @@ def _bench_scan(args: argparse.Namespace) -> int:
 # ---------------------------------------------------------------------------------------------
 
 
+def _nonnegative_int(text: str) -> int:
+    value = int(text)
+    if value < 0:
+        raise argparse.ArgumentTypeError(f"must be >= 0, got {value}")
+    return value
+
+
 def _positive_int(text: str) -> int:
     value = int(text)
     if value < 1:
@@ -327,7 +334,9 @@ def build_parser() -> argparse.ArgumentParser:
 
     online = experiments.add_parser("online-traversability", help="seed 003: on-line traversability learning and navigation")
     online.add_argument("--out", required=True, help="output directory")
-    online.add_argument("--seeds", type=_positive_int, default=10, help="seeds 0..N-1 (default 10)")
+    online.add_argument("--seeds", type=_positive_int, default=10, help="how many seeds: S..S+N-1 (default 10)")
+    online.add_argument("--seed", type=_nonnegative_int, default=0,
+                        help="first seed S (default 0); the last 30 %% of the seeds are the held-out ROC seeds")
     online.add_argument("--max-sim-time", type=float, default=240.0, help="simulated seconds per run (default 240)")
     online.set_defaults(run=_reproduce_online_traversability)
 
@@ -368,6 +377,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench_relief.set_defaults(run=_bench_relief)
     bench_nav = kernels.add_parser("navigation", help="seed-003 navigation runs: wall time against simulated time")
     bench_nav.add_argument("--seeds", type=_positive_int, default=2, help="seeds 0 .. N-1, each both scenarios x both modes (default 2)")
+    bench_nav.add_argument("--max-sim-time", type=float, default=240.0, help="simulated seconds per run at most (default 240)")
     bench_nav.add_argument("--json", default=None, help="also write the results to this JSON file")
     bench_nav.set_defaults(run=_bench_navigation)
     return parser
@@ -422,7 +432,7 @@ def _reproduce_apertures(args: argparse.Namespace) -> int:
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.online_traversability import run_online_traversability
 
-    r = run_online_traversability(args.out, seeds=args.seeds, max_sim_time_s=args.max_sim_time)
+    r = run_online_traversability(args.out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time)
     for scenario, modes in r["summary"].items():
         print(", ".join(f"{scenario} {mode}: reached {m['reached']}/{m['runs']}" for mode, m in modes.items()))
     print(f"TPR at 10 % FPR {r['roc']['tpr_at_fpr_0.10']}, AUC {r['roc']['auc']}")
@@ -548,7 +558,7 @@ def _bench_relief(args: argparse.Namespace) -> int:
 def _bench_navigation(args: argparse.Namespace) -> int:
     from afford.experiments.online_traversability import bench_navigation
 
-    result = bench_navigation(seeds=range(args.seeds))
+    result = bench_navigation(seeds=range(args.seeds), max_sim_time_s=args.max_sim_time)
     for row in result["runs"]:
         print(
             f"seed {row['seed']} {row['scenario']:10s} {row['mode']:12s}: {row['sim_time_s']:6.1f} s simulated in "

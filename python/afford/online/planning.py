@@ -56,8 +56,35 @@ def plan_to_goal(
     cost: NDArray[np.float32], grid: WorldGrid, start_xy_m: ArrayLike, goal_xy_m: ArrayLike, *, clear_radius_m: float = 0.45
 ) -> Plan:
     """Plans from the robot's position to the goal over ``cost`` (not modified); see the
-    module documentation for the two fallbacks. ``clear_radius_m``: cells this close to the
-    start are made passable (at the highest finite cost of the map)."""
+    module documentation for the two fallbacks.
+
+    Parameters
+    ----------
+    cost : ndarray of float32, shape (ny, nx)
+        The cost map over ``grid`` (``inf`` blocked, other costs > 0), e.g. from
+        :func:`afford.online.learning_cost`.
+    grid : afford.online.WorldGrid
+        The cells of ``cost``.
+    start_xy_m, goal_xy_m : array_like of float, shape (2,)
+        World positions of the robot and of the goal (m); outside the grid they are clipped to
+        its nearest edge cell.
+    clear_radius_m : float, default 0.45
+        Cells this close to the start are made passable (at the highest finite cost of the map),
+        so the robot can always drive out of an inflated margin it is in.
+
+    Returns
+    -------
+    Plan
+        World waypoints (cell centres, start and end included) and whether they end at the
+        goal; ``reaches_goal=False`` when they end at the reachable cell nearest to it.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        NaN, zero or negative costs (naming ``cost[row, column]``).
+    afford.ShapeError
+        ``cost`` not 2-D.
+    """
     work = np.array(cost, dtype=np.float32, copy=True)
     sx, sy, _ = grid.cell_of(np.asarray(start_xy_m, dtype=np.float64))
     gx, gy, _ = grid.cell_of(np.asarray(goal_xy_m, dtype=np.float64))
