@@ -51,7 +51,53 @@ def test_report_fields(report_dir: Path) -> None:
     for png in ("roc.png", "trajectories.png", "patches.png"):
         assert (report_dir / png).read_bytes()[:8] == PNG
     md = (report_dir / "report.md").read_text()
-    assert "0.92" in md and "## Targets" in md and "only 2 seed(s)" in md
+    # The measured headline and the reach counts, as the report gives them (not the paper's constant).
+    assert f"Ours: {roc['tpr_at_fpr_0.10']:.3f} filtered" in md
+    for scenario, modes in nav.items():
+        for mode, runs in modes.items():
+            assert f"| {scenario} | {mode} | {sum(r['reached'] for r in runs)}/{len(runs)} |" in md
+    # Conventional never reaches the grass-ring goal: the renderer names that missed target with the runs.
+    assert "tall_grass learning: reached" not in md
+    assert "- only 2 seed(s)" in md
+    # The summary counts what the runs say.
+    for scenario, modes in report["summary"].items():
+        for mode, entry in modes.items():
+            assert entry["reached"] == sum(r["reached"] for r in nav[scenario][mode]) and entry["runs"] == 2
+    assert report["config"]["queue_size"] == 50
+
+
+def test_seed_offsets_the_seeds(tmp_path: Path) -> None:
+    report = run_online_traversability(
+        tmp_path, seeds=2, seed=7, scenarios=("obstacles",), max_sim_time_s=8.0, give_up_after_s=5.0, snapshot_times_s=(),
+        world_factory=fake_world, camera_factory=lambda seed: FakeCamera(seed=seed),
+        terrain_factory=lambda arrays: arrays["fake_world"], patch_features=fake_patch_features, progress=False,
+    )
+    assert report["seeds"] == [7, 8]
+    assert report["roc"]["split"] == "train on seeds [7], test on held-out seeds [8]"
+    assert [r["seed"] for r in report["navigation"]["obstacles"]["learning"]] == [7, 8]
+    with pytest.raises(afford.InvalidParameterError, match="seed"):
+        run_online_traversability(tmp_path, seeds=[1, 2], seed=3, progress=False)
+    with pytest.raises(afford.InvalidParameterError, match="seed"):
+        run_online_traversability(tmp_path, seeds=2, seed=-1, progress=False)
+
+
+def test_the_renderer_reads_its_reach_targets_from_targets() -> None:
+    from afford.experiments import online_traversability_report as rep
+
+    runs = [{"seed": 0, "reached": True, "reason": "reached", "sim_time_s": 10.0, "final_goal_distance_m": 0.1, "path_length_m": 5.0,
+             "stalls": 0, "interactions": 0}]
+    report = {"roc": {"split": "s", "n_train": 1, "n_test": 1, "tpr_at_fpr_0.10": 0.99, "auc": 0.99, "curves": [],
+                      "unfiltered": {"n_train": 1, "n_test": 1, "curves": [], "tpr_at_fpr_0.10": 0.9}, "by_scenario": {}},
+              "seeds": list(range(10)), "label_agreement": {"n": 0}, "clusters": {},
+              "navigation": {"tall_grass": {"conventional": runs}}, "timings_s": {"navigation": 1.0, "roc": 1.0, "total": 2.0}}
+    # One conventional run through the grass: more than the 10 % the target allows.
+    assert "- tall_grass conventional: reached in 100% of runs, target <= 10%." in rep.render_markdown(report)
+    old = rep.TARGETS["tall_grass"]["conventional_max_reached_fraction"]
+    try:
+        rep.TARGETS["tall_grass"]["conventional_max_reached_fraction"] = 1.0
+        assert "All targets met." in rep.render_markdown(report)
+    finally:
+        rep.TARGETS["tall_grass"]["conventional_max_reached_fraction"] = old
 
 
 def test_roc_evaluation_separable_data() -> None:
@@ -73,7 +119,8 @@ def test_roc_evaluation_separable_data() -> None:
 
 def test_cli_has_the_subcommand() -> None:
     args = build_parser().parse_args(["reproduce", "online-traversability", "--out", "x", "--seeds", "3"])
-    assert args.seeds == 3 and args.run.__name__ == "_reproduce_online_traversability"
+    assert args.seeds == 3 and args.seed == 0 and args.run.__name__ == "_reproduce_online_traversability"
+    assert build_parser().parse_args(["reproduce", "online-traversability", "--out", "x", "--seed", "20"]).seed == 20
 
 
 def test_one_seed_is_refused_before_any_run(tmp_path: Path) -> None:

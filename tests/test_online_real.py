@@ -7,6 +7,7 @@ from pathlib import Path
 from typing import Any
 
 import numpy as np
+import pytest
 
 from afford.camera import StereoCamera
 from afford.experiments.online_traversability import run_online_traversability
@@ -46,7 +47,33 @@ def test_a_short_experiment_writes_the_report(tmp_path: Path) -> None:
     for mode in ("conventional", "learning"):
         runs = report["navigation"]["obstacles"][mode]
         assert [r["seed"] for r in runs] == [0, 1]
-        assert {"reached", "path_length_m", "sim_time_s", "stalls", "interactions"} <= set(runs[0])
-    assert {"tpr_at_fpr_0.10", "auc", "curves", "unfiltered", "by_scenario"} <= set(report["roc"])
+        for r in runs:
+            # 20 s of driving at most, at 0.5 m/s at most; one frame per 0.5 s.
+            assert 0.0 < r["sim_time_s"] <= 20.0 + 1e-6 and r["frames"] == round(r["sim_time_s"] / 0.5)
+            assert 0.0 < r["path_length_m"] <= 0.5 * r["sim_time_s"] + 0.2
+            assert r["interactions"] == r["stalls"] + r["bumps"] == len(r["events"])
+            assert r["reached"] == (r["reason"] == "reached")
+            assert r["labelled_traversable"] <= r["labelled_features"]
+        assert sum(r["labelled_features"] for r in runs) > 0
+    roc = report["roc"]
+    assert roc["split"] == "train on seeds [0], test on held-out seeds [1]"
+    assert roc["n_train"] > 0 and roc["n_test"] > 0 and 0.5 < roc["auc"] <= 1.0
+    assert roc["tpr_at_fpr_0.10"] == roc["curves"][-1]["tpr_at_fpr_0.10"]
+    assert roc["unfiltered"]["n_train"] >= roc["n_train"]
+    assert set(roc["by_scenario"]) == {"obstacles"}
     for name in ("report.md", "roc.png", "trajectories.png", "patches.png"):
         assert (tmp_path / name).stat().st_size > 0
+
+
+@pytest.mark.slow
+def test_seed_003_headline_conventional_stuck_in_tall_grass_learning_through() -> None:
+    # The paper's Fig. 5 outcome on the real world and camera (seed 0, as in the report).
+    results = {}
+    for mode in ("conventional", "learning"):
+        world = OutdoorWorld(scenario="tall_grass", seed=0)
+        model = OnlineTraversability() if mode == "learning" else None
+        results[mode] = run_navigation(world, StereoCamera(seed=0), mode, model)
+    conventional, learning = results["conventional"], results["learning"]
+    assert not conventional.reached and conventional.final_goal_distance_m > 1.0
+    assert learning.reached and learning.final_goal_distance_m < 1.0
+    assert learning.n_labelled > conventional.n_labelled > 0

@@ -68,6 +68,14 @@ def blocked_block_points(
     return to_world(np.column_stack([f.ravel(), l.ravel()]), as_pose3(pose))
 
 
+def _field(report: Mapping[str, Any], name: str) -> Any:
+    # Every field is required: a default here would hide a world that does not sense it.
+    try:
+        return report[name]
+    except KeyError:
+        raise InvalidParameterError(f"invalid report: no {name!r} field (a step report has localized_pose, wheel_odometry_m, bumper, drive_saturation)") from None
+
+
 @dataclass
 class Experience:
     """What one step taught: world points found traversable and non-traversable, and why."""
@@ -135,12 +143,32 @@ class ExperienceLabeller:
         self._window.clear()
 
     def update(self, report: Mapping[str, Any], commanded_v_m_s: float) -> Experience:
-        """The experience of one step. Reads ``localized_pose``, ``wheel_odometry_m``,
-        ``bumper`` and ``drive_saturation`` of ``report`` and nothing else."""
-        pose = as_pose3(report["localized_pose"], "report['localized_pose']")
+        """The experience of one step.
+
+        Parameters
+        ----------
+        report : mapping
+            The step report; ``localized_pose``, ``wheel_odometry_m``, ``bumper`` and
+            ``drive_saturation`` are read (all required) and nothing else.
+        commanded_v_m_s : float
+            The forward speed that was commanded (<= 0: backing up or turning, nothing learnt).
+
+        Returns
+        -------
+        Experience
+            The event and the world points it labels.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            A report without one of the four fields (naming it), a non-finite pose.
+        afford.ShapeError
+            A ``localized_pose`` that is not 3 numbers.
+        """
+        pose = as_pose3(_field(report, "localized_pose"), "report['localized_pose']")
         previous = pose if self._pose is None else self._pose
         self._pose = pose
-        odometry = float(report["wheel_odometry_m"])
+        odometry = float(_field(report, "wheel_odometry_m"))
         if self.cumulative_odometry:
             total = odometry
             odometry = 0.0 if self._odometry_total is None else total - self._odometry_total
@@ -148,8 +176,8 @@ class ExperienceLabeller:
         odometry = abs(odometry)
         heading = np.array([np.cos(previous[2]), np.sin(previous[2])])
         progress = float(np.dot(pose[:2] - previous[:2], heading))
-        bumper = bool(report.get("bumper", False))
-        saturation = float(report.get("drive_saturation", 0.0))
+        bumper = bool(_field(report, "bumper"))
+        saturation = float(_field(report, "drive_saturation"))
         if commanded_v_m_s <= 0.0:
             self._window.clear()  # backing up or turning: the window restarts
             return Experience("none", progress_m=progress, odometry_m=odometry)
