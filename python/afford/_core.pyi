@@ -17,10 +17,13 @@ __all__ = [
     "GRID_ROWS",
     "LAWS_MASK_NAMES",
     "N_FEATURES",
+    "OUTDOOR_ROBOT_SIZE_M",
     "OUTDOOR_SCENARIOS",
     "OnlineClusterer",
     "OutdoorWorld",
     "PATCH_DEFAULTS",
+    "PERCEPTION_DEFAULTS",
+    "Perception",
     "PIXEL_CLASSES",
     "RangeImage",
     "SURFACE_CLASSES",
@@ -31,6 +34,7 @@ __all__ = [
     "TRAVERSABILITY_ACTIONS",
     "TRAVERSABILITY_EPISODE_DEFAULTS",
     "TRAVERSABILITY_OBJECT_KINDS",
+    "TRAVERSABILITY_ROBOT_SIZE_M",
     "TRAVERSABILITY_SUCCESS_FRACTION",
     "Terrain",
     "TraversabilityWorld",
@@ -42,6 +46,7 @@ __all__ = [
     "patch_features",
     "plan_grid_path",
     "random_traversability_objects",
+    "reregister",
     "relieff",
     "traversability_features",
 ]
@@ -183,6 +188,7 @@ def feature_names() -> list[str]: ...
 TRAVERSABILITY_ACTIONS: Final[list[str]]
 TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
 TRAVERSABILITY_SUCCESS_FRACTION: Final[float]
+TRAVERSABILITY_ROBOT_SIZE_M: Final[list[float]]
 TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
 
 @final
@@ -197,6 +203,7 @@ class TraversabilityWorld:
     def step_action(self, name: str) -> dict[str, Any]: ...
 
 OUTDOOR_SCENARIOS: Final[list[str]]
+OUTDOOR_ROBOT_SIZE_M: Final[list[float]]
 
 @final
 class OutdoorWorld:
@@ -375,3 +382,52 @@ class StereoCamera:
         *,
         threads: int | None = None,
     ) -> dict[str, NDArray[Any]]: ...
+
+PERCEPTION_DEFAULTS: Final[dict[str, Any]]
+
+@final
+class Perception:
+    def __new__(
+        cls,
+        origin_m: tuple[float, float],
+        cell_m: float,
+        shape: tuple[int, int],
+        *,
+        queue_size: int,
+        local_side_m: float,
+        vote_stride: int,
+        patch_size: int,
+        min_valid_fraction: float,
+        height_edges_m: tuple[float, float, float, float],
+    ) -> Perception: ...
+    def frame(
+        self,
+        points_m: NDArray[np.float32],
+        valid: NDArray[np.bool_],
+        grey: NDArray[np.float32],
+        height_above_ground_m: NDArray[np.float32],
+        truth_class: NDArray[np.uint8] | None,
+        true_pose: tuple[float, ...],
+        localized_pose: tuple[float, ...],
+        classifier: OnlineClusterer | None = None,
+        given: tuple[NDArray[np.float32], NDArray[np.float64], NDArray[np.int64]] | None = None,
+        threads: int | None = None,
+    ) -> dict[str, Any]: ...
+    def label(self, points_xy_m: NDArray[np.float64]) -> tuple[NDArray[np.float32], NDArray[np.int64]]: ...
+    def mark_blocked(self, points_xy_m: NDArray[np.float64]) -> int: ...
+    @property
+    def elevation_m(self) -> NDArray[np.float32]: ...
+    @property
+    def prediction(self) -> NDArray[np.int8]: ...
+    @property
+    def blocked(self) -> NDArray[np.bool_]: ...
+    @property
+    def frames_pushed(self) -> int: ...
+    @property
+    def queue_len(self) -> int: ...
+    @property
+    def n_unlabelled(self) -> int: ...
+
+def reregister(
+    points_m: NDArray[np.float32], true_pose: tuple[float, ...], localized_pose: tuple[float, ...]
+) -> NDArray[np.float32]: ...

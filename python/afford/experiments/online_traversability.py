@@ -302,7 +302,7 @@ def bench_navigation(
     time, every tall-grass run at least 22 times)."""
     import os
 
-    rows = []
+    rows: list[dict[str, Any]] = []
     jobs = [(seed, scenario, mode) for seed in seeds for scenario in scenarios for mode in MODES]
     bar = _progress(len(jobs), "afford bench navigation", progress)
     for seed, scenario, mode in jobs:
@@ -316,9 +316,9 @@ def bench_navigation(
                      "speedup": result.sim_time_s / wall})
         bar(f"{scenario} {mode}: {result.sim_time_s / wall:.1f}x")
     ratios = np.array([r["speedup"] for r in rows])
-    grass = [r["speedup"] for r in rows if r["scenario"] == "tall_grass"]
+    grass = [float(r["speedup"]) for r in rows if r["scenario"] == "tall_grass"]
     return {"runs": rows, "speedup_median": float(np.median(ratios)), "speedup_min": float(ratios.min()),
-            "speedup_max": float(ratios.max()), "tall_grass_speedup_min": float(min(grass)) if grass else None,
+            "speedup_max": float(ratios.max()), "tall_grass_speedup_min": min(grass) if grass else None,
             "cores": os.cpu_count(), "target_speedup": 30.0, "target_tall_grass_speedup": 22.0, "versions": versions()}
 
 

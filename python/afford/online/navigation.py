@@ -55,6 +55,8 @@ __all__ = ["MODES", "PATCH_PX", "NavigationResult", "Snapshot", "pixel_patch_row
 MODES = ("conventional", "learning")
 _PATCH: dict[str, Any] = dict(_core.PATCH_DEFAULTS)
 PATCH_PX: int = int(_PATCH["patch_size"])
+_e0, _e1, _e2, _e3 = (float(e) for e in _PATCH["height_edges_m"])
+_HEIGHT_EDGES_M = (_e0, _e1, _e2, _e3)
 """Side of an image patch in pixels (the camera's 336 patches of 192 x 256 pixels), from its one
 home, afford-core's ``PatchConfig::default()``."""
 VOTE_STRIDE: int = int(_core.PERCEPTION_DEFAULTS["vote_stride"])
@@ -253,7 +255,7 @@ def run_navigation(
     perception = _core.Perception(
         grid.origin_m, grid.cell_m, grid.shape, queue_size=_validate.integer("queue_size", queue_size, minimum=1),
         local_side_m=LOCAL_MAP_SIDE_M, vote_stride=VOTE_STRIDE, patch_size=PATCH_PX,
-        min_valid_fraction=float(_PATCH["min_valid_fraction"]), height_edges_m=tuple(float(e) for e in _PATCH["height_edges_m"]),
+        min_valid_fraction=float(_PATCH["min_valid_fraction"]), height_edges_m=_HEIGHT_EDGES_M,
     )
     elevation, prediction, experience = ElevationMap(grid), PredictionMap(grid), ExperienceMap(grid)
 
