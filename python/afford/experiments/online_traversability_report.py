@@ -134,3 +134,8 @@ def render_markdown(report: dict[str, Any]) -> str:
     lines += notes or ["All targets met."]
     lines.append("")
     return "\n".join(lines)
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)

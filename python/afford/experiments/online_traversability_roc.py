@@ -234,3 +234,8 @@ def roc_report(
         },
     }
     return report
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)
