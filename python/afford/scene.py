@@ -275,9 +275,11 @@ class Scene:
             return cls.from_json(f.read())
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Writes the scene to a JSON file that :meth:`load` reads back equal."""
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(self.to_json())
+        """Writes the scene to a JSON file that :meth:`load` reads back equal (temp file +
+        rename: never half a file; :class:`afford.StorageError` if it cannot be written)."""
+        from afford import _fs
+
+        _fs.atomic_write_text(path, self.to_json())
 
     @classmethod
     def standard(cls) -> Scene:
