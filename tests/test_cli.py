@@ -308,3 +308,21 @@ def test_bench_relief_runs_side_by_side_with_skrebate(tmp_path: Path) -> None:
 def test_bench_json_into_a_directory_fails_before_measuring(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     line = _one_line_error(capsys, ["bench", "episode", "--episodes", "1", "--repeats", "1", "--json", str(tmp_path)], FILESYSTEM)
     assert line == f"afford: error: --json {tmp_path} is a directory, not a file"
+
+
+@pytest.mark.slow
+def test_bench_navigation_through_the_cli(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    path = tmp_path / "nav.json"
+    assert main(["bench", "navigation", "--seeds", "1", "--json", str(path)]) == 0
+    out = capsys.readouterr().out
+    result = json.loads(path.read_text())
+    _check_frame(result, "navigation")
+    runs = result["runs"]
+    assert [(r["scenario"], r["mode"]) for r in runs] == [(s, m) for s in ("tall_grass", "obstacles") for m in ("conventional", "learning")]
+    for r in runs:
+        assert r["speedup"] == pytest.approx(r["sim_time_s"] / r["wall_s"])
+    assert result["speedup_min_tall_grass"] == min(r["speedup"] for r in runs if r["scenario"] == "tall_grass")
+    median, grass = result["targets"]
+    assert median["measured"] == result["speedup_median"] and median["met"] == (result["speedup_median"] >= 30.0)
+    assert grass["measured"] == result["speedup_min_tall_grass"] and grass["met"] == (grass["measured"] >= 22.0)
+    assert f"median {result['speedup_median']:.1f}x faster than simulated time" in out
