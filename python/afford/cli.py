@@ -177,7 +177,7 @@ def _reproduce_online_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.online_traversability import run_online_traversability
 
     out = _output_dir(args.out)
-    r = run_online_traversability(out, seeds=args.seeds, max_sim_time_s=args.max_sim_time)
+    r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time)
     for scenario, modes in r["summary"].items():
         print(", ".join(f"{scenario} {mode}: reached {m['reached']}/{m['runs']}" for mode, m in modes.items()))
     print(f"TPR at 10 % FPR {r['roc']['tpr_at_fpr_0.10']}, AUC {r['roc']['auc']}")
@@ -261,7 +261,7 @@ def _bench_relief(args: argparse.Namespace) -> dict[str, Any]:
 def _bench_navigation(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_navigation
 
-    return bench_navigation(seeds=range(args.seeds))
+    return bench_navigation(seeds=range(args.seeds), max_sim_time_s=args.max_sim_time)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -320,7 +320,9 @@ def build_parser() -> argparse.ArgumentParser:
     ap.set_defaults(run=_reproduce_apertures)
     online = sub(experiments, "online-traversability", "seed 003: on-line traversability learning and navigation")
     online.add_argument("--out", required=True, help="output directory")
-    online.add_argument("--seeds", type=_positive_int, default=10, help="seeds 0..N-1, N >= 2 (default 10)")
+    online.add_argument("--seeds", type=_positive_int, default=10, help="how many seeds, S..S+N-1, N >= 2 (default 10)")
+    online.add_argument("--seed", type=_int_in(0), default=0,
+                        help="first seed S (default 0); the last 30 %% of the seeds are the held-out ROC seeds")
     online.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run, > 0 (default 240)")
     online.set_defaults(run=_reproduce_online_traversability)
 
@@ -367,6 +369,7 @@ def build_parser() -> argparse.ArgumentParser:
     bench_relief.set_defaults(run=_bench(_bench_relief))
     bench_nav = sub(kernels, "navigation", "seed-003 navigation runs: wall time against simulated time")
     bench_nav.add_argument("--seeds", type=_positive_int, default=2, help="seeds 0 .. N-1, each both scenarios x both modes (default 2)")
+    bench_nav.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run at most, > 0 (default 240)")
     bench_nav.add_argument("--json", default=None, help="also write the results to this JSON file")
     bench_nav.set_defaults(run=_bench(_bench_navigation))
     return parser

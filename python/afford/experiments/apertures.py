@@ -18,17 +18,31 @@ from typing import Any
 import numpy as np
 
 import afford
+from afford import _core
 from afford.bench import versions
 from afford.experiments._common import write_json
 
 __all__ = ["ROBOT_WIDTH_M", "flip_width", "run_apertures"]
 
-ROBOT_WIDTH_M = 0.33
+ROBOT_WIDTH_M: float = float(_core.TRAVERSABILITY_ROBOT_SIZE_M[1])
 BOX_M = 0.4
 
 
 def flip_width(widths: np.ndarray, afforded: np.ndarray) -> float | None:
-    """The narrowest width from which every wider one is afforded (None if the widest is not)."""
+    """The narrowest width from which every wider one is afforded.
+
+    Parameters
+    ----------
+    widths : numpy.ndarray of float, shape (n,)
+        Gap widths (m), ascending.
+    afforded : numpy.ndarray of bool, shape (n,)
+        Whether forward is afforded (predicted or actual) at each width.
+
+    Returns
+    -------
+    float or None
+        That width (m), or None if the widest gap is not afforded.
+    """
     afforded = np.asarray(afforded, dtype=bool)
     if not afforded[-1]:
         return None
@@ -47,7 +61,34 @@ def run_apertures(
     seed: int = 0,
     progress: bool = True,
 ) -> dict[str, Any]:
-    """Sweeps the gap; writes ``out/report.json``, ``out/report.md`` and ``out/apertures.png``."""
+    """Sweeps the gap; writes ``out/report.json``, ``out/report.md`` and ``out/apertures.png``.
+
+    Parameters
+    ----------
+    model_dir : str or pathlib.Path
+        A ``reproduce traversability`` output (or model) directory: its forward model predicts.
+    out : str or pathlib.Path
+        Output directory, created if missing.
+    widths : numpy.ndarray of float, optional
+        Gap widths to sweep (m), ascending (default 0.10 to 1.00 m).
+    distances_m : tuple of float, default (0.6, 0.8, 1.0)
+        Box centres ahead of the robot's centre (m), one sweep each.
+    seed : int, default 0
+        Seed of the scans' range noise.
+    progress : bool, default True
+        Show a progress bar.
+
+    Returns
+    -------
+    dict
+        The report written to ``report.json``: per distance the widths, predicted and actual
+        outcomes and both flip widths, beside the robot's width.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``model_dir`` holds no model, or a model file is refused (see :func:`afford.learn.load`).
+    """
     from tqdm import tqdm
 
     from afford.learn import load
@@ -91,7 +132,7 @@ def run_apertures(
     for ax, s in zip(axes[:, 0], sweeps):
         ax.step(s["widths_m"], np.asarray(s["actual"], dtype=float) + 0.02, where="mid", label="actual (physics)", color="black")
         ax.step(s["widths_m"], np.asarray(s["predicted"], dtype=float) - 0.02, where="mid", label="predicted (SVM)", color="tab:blue")
-        ax.axvline(ROBOT_WIDTH_M, color="tab:red", ls="--", label="robot width 0.33 m")
+        ax.axvline(ROBOT_WIDTH_M, color="tab:red", ls="--", label=f"robot width {ROBOT_WIDTH_M:.2f} m")
         ax.set_yticks([0, 1], ["blocked", "passes"])
         ax.set_title(f"boxes {s['distance_m']:.1f} m ahead")
         ax.legend(loc="center right", fontsize=7)
