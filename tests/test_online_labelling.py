@@ -88,3 +88,14 @@ def test_invalid_parameters() -> None:
         ExperienceLabeller(stall_fraction=0.8)
     with pytest.raises(InvalidParameterError, match="window_steps"):
         ExperienceLabeller(window_steps=0)
+
+
+def test_every_report_field_is_required() -> None:
+    # No default stands in for a world that does not sense a field (the fakes provide them all).
+    lab = ExperienceLabeller()
+    lab.reset((0.0, 0.0, 0.0))
+    for missing in ("localized_pose", "wheel_odometry_m", "bumper", "drive_saturation"):
+        r = report(0.1, 0.25)
+        del r[missing]
+        with pytest.raises(InvalidParameterError, match=missing):
+            lab.update(r, 0.5)

@@ -49,6 +49,9 @@ fn features_array<'py>(py: Python<'py>, rows: &[[f32; N_DIMS]]) -> BindResult<Bo
     Ok(flat.reshape([rows.len(), N_DIMS])?)
 }
 
+/// Labelled features and their truth tags.
+type Labelled<'py> = (Bound<'py, PyArray2<f32>>, Bound<'py, PyArray1<i64>>);
+
 /// The per-frame perception of one navigation run: the queue of local maps and the
 /// elevation, prediction and experience grids. GIL released in every call.
 #[pyclass(module = "afford._core", name = "Perception")]
@@ -149,7 +152,7 @@ impl PyPerception {
         &mut self,
         py: Python<'py>,
         points_xy_m: PyReadonlyArray2<'_, f64>,
-    ) -> BindResult<(Bound<'py, PyArray2<f32>>, Bound<'py, PyArray1<i64>>)> {
+    ) -> BindResult<Labelled<'py>> {
         let points = xy_rows("points_xy_m", &points_xy_m)?;
         let inner = &mut self.inner;
         let (x, tags) = detached(py, None, || inner.label(points))?;

@@ -202,6 +202,9 @@ pub struct FrameOutput {
     pub n_voted: usize,
 }
 
+/// A frame's patch grid, kept features, their world centres and patch indices.
+type FramePatches = (PatchGrid, Vec<[f32; N_DIMS]>, Vec<[f64; 2]>, Vec<i64>);
+
 /// One frame's features in the square ahead of its localized pose.
 #[derive(Debug, Clone, PartialEq)]
 struct LocalMap {
@@ -413,7 +416,7 @@ impl Perception {
 
         // 1-2. Re-registration, patch features, pixel-to-patch map.
         let points = reregister(input.points_m, true_pose6, localized);
-        let (grid, features, centres, patch_index): (PatchGrid, Vec<[f32; N_DIMS]>, Vec<[f64; 2]>, Vec<i64>) =
+        let (grid, features, centres, patch_index): FramePatches =
             match given {
                 None => {
                     let image = PatchImage {

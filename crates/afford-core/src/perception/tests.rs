@@ -6,7 +6,9 @@ fn grid() -> WorldGrid {
 }
 
 /// A flat 24 x 36 frame of ground points ahead of the robot at (1, 0) heading +x.
-fn frame(h: usize, w: usize) -> (Vec<[f32; 3]>, Vec<bool>, Vec<f32>, Vec<f32>, Vec<u8>) {
+type Frame = (Vec<[f32; 3]>, Vec<bool>, Vec<f32>, Vec<f32>, Vec<u8>);
+
+fn frame(h: usize, w: usize) -> Frame {
     let mut points = Vec::new();
     for r in 0..h {
         for c in 0..w {
@@ -81,7 +83,7 @@ fn a_frame_fills_the_maps_and_labels_each_feature_once() {
 
     // A fitted classifier votes: every voted cell gets a code, the rest stay NOT_PREDICTED.
     let mut model = OnlineClusterer::new(ClusterConfig::default()).expect("valid");
-    model.partial_fit(out.features.as_flattened(), &vec![true; 6]).expect("valid");
+    model.partial_fit(out.features.as_flattened(), &[true; 6]).expect("valid");
     let voted = p.frame(&input, &pose6, &[1.0, 0.0, 0.0], Some(&model), None).expect("frame");
     assert_eq!(voted.predictions.as_deref(), Some(&[1i8; 6][..]));
     assert!(voted.n_voted > 0);
