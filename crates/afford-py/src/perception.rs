@@ -148,11 +148,7 @@ impl PyPerception {
 
     /// `(features (m, 13), tags (m,))` of the unused queued features in the local-map cells of
     /// the world points `(k, 2)`; marks them used.
-    fn label<'py>(
-        &mut self,
-        py: Python<'py>,
-        points_xy_m: PyReadonlyArray2<'_, f64>,
-    ) -> BindResult<Labelled<'py>> {
+    fn label<'py>(&mut self, py: Python<'py>, points_xy_m: PyReadonlyArray2<'_, f64>) -> BindResult<Labelled<'py>> {
         let points = xy_rows("points_xy_m", &points_xy_m)?;
         let inner = &mut self.inner;
         let (x, tags) = detached(py, None, || inner.label(points))?;

@@ -416,53 +416,52 @@ impl Perception {
 
         // 1-2. Re-registration, patch features, pixel-to-patch map.
         let points = reregister(input.points_m, true_pose6, localized);
-        let (grid, features, centres, patch_index): FramePatches =
-            match given {
-                None => {
-                    let image = PatchImage {
-                        height: h,
-                        width: w,
-                        points: &points,
-                        valid: input.valid,
-                        grey: input.grey,
-                        heights: Some(input.height_above_ground_m),
-                    };
-                    let out = patch_features(&image, &self.config.patch)?;
-                    let cols = out.grid.cols as i64;
-                    let index = out
-                        .patch_rows
-                        .iter()
-                        .zip(&out.patch_cols)
-                        .map(|(&r, &c)| i64::from(r) * cols + i64::from(c))
-                        .collect();
-                    let centres = out.centers_xy.iter().map(|c| [f64::from(c[0]), f64::from(c[1])]).collect();
-                    (out.grid, out.features, centres, index)
+        let (grid, features, centres, patch_index): FramePatches = match given {
+            None => {
+                let image = PatchImage {
+                    height: h,
+                    width: w,
+                    points: &points,
+                    valid: input.valid,
+                    grey: input.grey,
+                    heights: Some(input.height_above_ground_m),
+                };
+                let out = patch_features(&image, &self.config.patch)?;
+                let cols = out.grid.cols as i64;
+                let index = out
+                    .patch_rows
+                    .iter()
+                    .zip(&out.patch_cols)
+                    .map(|(&r, &c)| i64::from(r) * cols + i64::from(c))
+                    .collect();
+                let centres = out.centers_xy.iter().map(|c| [f64::from(c[0]), f64::from(c[1])]).collect();
+                (out.grid, out.features, centres, index)
+            }
+            Some(g) => {
+                let n = g.features.len();
+                if g.centres_xy_m.len() != n || g.patch_index.len() != n {
+                    return Err(CoreError::Shape {
+                        name: "given features".into(),
+                        got: format!(
+                            "{} features, {} centres, {} indices",
+                            n,
+                            g.centres_xy_m.len(),
+                            g.patch_index.len()
+                        ),
+                        expected: "as many centres and indices as features".into(),
+                    });
                 }
-                Some(g) => {
-                    let n = g.features.len();
-                    if g.centres_xy_m.len() != n || g.patch_index.len() != n {
-                        return Err(CoreError::Shape {
-                            name: "given features".into(),
-                            got: format!(
-                                "{} features, {} centres, {} indices",
-                                n,
-                                g.centres_xy_m.len(),
-                                g.patch_index.len()
-                            ),
-                            expected: "as many centres and indices as features".into(),
-                        });
-                    }
-                    let p = self.config.patch.patch_size;
-                    if h < p || w < p {
-                        return Err(CoreError::invalid(
-                            "image",
-                            format!("{h} x {w}"),
-                            format!("must be at least patch_size = {p} pixels on each side"),
-                        ));
-                    }
-                    (PatchGrid::new(h, w, p), g.features.to_vec(), g.centres_xy_m.to_vec(), g.patch_index.to_vec())
+                let p = self.config.patch.patch_size;
+                if h < p || w < p {
+                    return Err(CoreError::invalid(
+                        "image",
+                        format!("{h} x {w}"),
+                        format!("must be at least patch_size = {p} pixels on each side"),
+                    ));
                 }
-            };
+                (PatchGrid::new(h, w, p), g.features.to_vec(), g.centres_xy_m.to_vec(), g.patch_index.to_vec())
+            }
+        };
         let pixel_rows = pixel_patch_rows(&grid, h, w, &patch_index)?;
         let n = features.len();
         let tags = match input.truth_class {
