@@ -48,8 +48,10 @@ def test_a_short_experiment_writes_the_report(tmp_path: Path) -> None:
         runs = report["navigation"]["obstacles"][mode]
         assert [r["seed"] for r in runs] == [0, 1]
         for r in runs:
-            # 20 s of driving at most, at 0.5 m/s at most; one frame per 0.5 s.
-            assert 0.0 < r["sim_time_s"] <= 20.0 + 1e-6 and r["frames"] == round(r["sim_time_s"] / 0.5)
+            # A run stops at the first frame at or past 20 s (earlier only when it ends otherwise),
+            # one frame per 0.5 s, driving at 0.5 m/s at most.
+            assert 0.0 < r["sim_time_s"] < 20.5 and (r["reason"] != "timeout" or r["sim_time_s"] >= 20.0)
+            assert r["frames"] == round(r["sim_time_s"] / 0.5)
             assert 0.0 < r["path_length_m"] <= 0.5 * r["sim_time_s"] + 0.2
             assert r["interactions"] == r["stalls"] + r["bumps"] == len(r["events"])
             assert r["reached"] == (r["reason"] == "reached")
