@@ -240,7 +240,20 @@ def _blocked_cost(blocked: NDArray[np.bool_], base: NDArray[np.float32], cell_m:
 
 
 def conventional_cost(elevation: ElevationMap, experience: ExperienceMap, config: CostConfig = CostConfig()) -> NDArray[np.float32]:
-    """The conventional planner's ``(ny, nx)`` cost: range obstacles and stuck cells, inflated."""
+    """The conventional planner's ``(ny, nx)`` cost: range obstacles and stuck cells, inflated.
+
+    Parameters
+    ----------
+    elevation, experience : ElevationMap, ExperienceMap
+        The observed heights and the cells the robot got stuck in, over one grid.
+    config : CostConfig
+        Obstacle height, inflation and margin.
+
+    Returns
+    -------
+    ndarray of float32, shape (ny, nx)
+        1 on free cells, up to ``1 + margin_cost`` near obstacles, ``inf`` blocked.
+    """
     blocked = elevation.obstacles(config.max_height_m) | experience.blocked
     return _blocked_cost(blocked, np.ones(elevation.grid.shape, dtype=np.float32), elevation.grid.cell_m, config)
 
@@ -248,7 +261,21 @@ def conventional_cost(elevation: ElevationMap, experience: ExperienceMap, config
 def learning_cost(
     elevation: ElevationMap, prediction: PredictionMap, experience: ExperienceMap, config: CostConfig = CostConfig()
 ) -> NDArray[np.float32]:
-    """The learning-based planner's ``(ny, nx)`` cost: predictions override range obstacles."""
+    """The learning-based planner's ``(ny, nx)`` cost: predictions override range obstacles.
+
+    Parameters
+    ----------
+    elevation, prediction, experience : ElevationMap, PredictionMap, ExperienceMap
+        Observed heights, the classifier's latest cell votes and the stuck cells, over one grid.
+    config : CostConfig
+        Obstacle height, inflation, margin and the cost of unknown cells.
+
+    Returns
+    -------
+    ndarray of float32, shape (ny, nx)
+        1 on known-free cells, ``unknown_cost`` on unknown ones, plus the margin cost near
+        blocked cells, ``inf`` blocked.
+    """
     label = prediction.label
     blocked = (label == NON_TRAVERSABLE) | experience.blocked
     range_obstacle = elevation.obstacles(config.max_height_m)

@@ -146,7 +146,22 @@ class NavigationResult:
 def pixel_patch_rows(shape: tuple[int, int], patch_index: NDArray[Any], patch_px: int = PATCH_PX) -> NDArray[np.int64]:
     """Per pixel of an (H, W) frame, the row of its patch in the features (-1: none). Patches
     are numbered row-major over the centred grid of :func:`afford.features.patch_grid` (at
-    192 x 256 the two columns at either side belong to no patch)."""
+    192 x 256 the two columns at either side belong to no patch). The navigation loop's own
+    map is made by the perception kernel; this is the same map for figures and tests.
+
+    Parameters
+    ----------
+    shape : (int, int)
+        ``(H, W)`` of the frame.
+    patch_index : ndarray of int, shape (K,)
+        Row-major grid index of each feature row's patch.
+    patch_px : int
+        Side of a patch in pixels.
+
+    Returns
+    -------
+    ndarray of int64, shape (H, W)
+    """
     h, w = shape
     rows, cols, row_offset, col_offset = patch_grid(h, w, patch_px)
     row_of_patch = np.full(rows * cols, -1, dtype=np.int64)
@@ -239,6 +254,22 @@ def run_navigation(
         patch_index (K,))``, indices into the ``patch_grid`` of the frame.
     reset : bool
         Call ``world.reset()`` first.
+    progress : bool
+        Print the simulated time and the events on stderr every 20 frames.
+
+    Returns
+    -------
+    NavigationResult
+        Whether and why the run ended, its true and localized trajectories, events, and the
+        experience-labelled features with their truth tags (evaluation only).
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        An unknown ``mode``, no classifier in learning mode, non-positive or non-finite times,
+        a ``queue_size`` below 1, a malformed pose or step report (naming the field).
+    afford.ShapeError
+        Frames or features of mismatched shapes (from the perception kernel).
     """
     if mode not in MODES:
         raise InvalidParameterError(f"invalid mode = {mode!r}: must be one of {MODES}")
