@@ -3,8 +3,8 @@
 //! Two seed systems use it. Seed 000 (Ugur & Sahin, traversability from range images): a
 //! laser scanner over primitives on flat ground, the 35,100 range-image features and ReliefF.
 //! Seed 003 (Kim et al., on-line traversability outdoors): a terrain, a stereo-like camera
-//! over it, 13-D patch features, the on-line clusterer and the grid planner. afford-sim builds
-//! its worlds' scenes from these types; afford-py binds them for Python.
+//! over it, 13-D patch features, the on-line clusterer, the per-frame perception and the grid
+//! planner. afford-sim builds its worlds' scenes from these types; afford-py binds them.
 //!
 //! | module | what | seed |
 //! |---|---|---|
@@ -15,6 +15,7 @@
 //! | [`terrain`] | [`terrain::Terrain`]: height field, surface class per cell, logs and trees | 003 |
 //! | [`camera`] | [`camera::Camera`] -> [`camera::CameraFrame`]: points, range, grey, height above ground, truth class (evaluation only) | 003 |
 //! | [`cluster`] | [`cluster::OnlineClusterer`] (Algorithm 1), the weighted chi-square distance, the cell vote | 003 |
+//! | [`perception`] | [`perception::Perception`]: one camera frame's perception in one call (re-registration, patch features, local-map queue, elevation and prediction grids, the vote) | 003 |
 //! | [`planning`] | [`planning::plan_grid_path`]: A* on an 8-connected cost grid | 003 |
 //! | [`error`] | [`CoreError`]: every variant names the offending input | all |
 //!

@@ -17,7 +17,9 @@ Seed 003, Kim et al. (a robot learns outdoors, on line, that tall grass is passa
 
 * :mod:`~afford.experiments.online_traversability` -- ``reproduce online-traversability``
   (IV-B to IV-D): conventional and learning planners in the ``tall_grass`` and ``obstacles``
-  worlds over several seeds, the ROC of Fig. 4 on held-out seeds, Figs. 4-8.
+  worlds over several seeds (the driver), the ROC of Fig. 4 on held-out seeds
+  (:mod:`~afford.experiments.online_traversability_roc`), the report
+  (:mod:`~afford.experiments.online_traversability_report`), Figs. 4-8.
 
 :mod:`~afford.experiments.scan` -- ``reproduce scan``: one scan of a scene file (range image,
 pixels per object, fast against reference path, timings). :mod:`afford.experiments._common` holds what they share (JSON, percentages).

@@ -31,6 +31,12 @@ def run_scan(out: str | os.PathLike[str], scene: str | os.PathLike[str] | None =
     scene : path, optional
         A scene file (README, "Scene files"); default :meth:`afford.Scene.standard`.
 
+    Returns
+    -------
+    dict
+        The report written to ``report.json``: the scene, hit fraction, pixels per object, the
+        fast path against the reference path, timings and versions.
+
     Raises
     ------
     afford.ParseError, afford.InvalidParameterError, afford.SceneError
@@ -87,7 +93,20 @@ def run_scan(out: str | os.PathLike[str], scene: str | os.PathLike[str] | None =
 
 
 def summary(report: dict[str, Any], out: str | os.PathLike[str]) -> str:
-    """The lines ``afford reproduce scan`` prints."""
+    """The lines ``afford reproduce scan`` prints.
+
+    Parameters
+    ----------
+    report : dict
+        What :func:`run_scan` returns.
+    out : path
+        The directory it wrote to.
+
+    Returns
+    -------
+    str
+        The files written, the hit fraction and the fast, reference and feature timings.
+    """
     t = report["timing_s"]
     return (
         f"wrote {Path(out) / 'range_image.png'} and {Path(out) / 'report.json'}\n"

@@ -396,8 +396,18 @@ class TraversabilityModel:
         return {name: model.predict(features) for name, model in self.actions.items()}
 
     def decision_function(self, features: ArrayLike) -> dict[str, NDArray[np.float64]]:
-        """Every action's signed margin (positive: success) from full feature vectors (see
-        :meth:`ActionModel.decision_function`)."""
+        """Every action's signed margin (positive: success) from full feature vectors.
+
+        Parameters
+        ----------
+        features : array_like of float32, shape (n, 35100) or (35100,)
+            :func:`afford.features.traversability` vectors.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray of float64
+            :meth:`ActionModel.decision_function` per action name.
+        """
         return {name: model.decision_function(features) for name, model in self.actions.items()}
 
     def __repr__(self) -> str:
