@@ -8,6 +8,9 @@ time, and a named error for every filesystem fault. The kinds:
 * :mod:`afford.data.traversability` (seed 000, ``afford collect traversability``): one row
   per episode; its columns are in :data:`afford.data.traversability.COLUMNS` and the README's
   "Dataset format".
+* :mod:`afford.data.online_runs` (seed 003, ``afford reproduce online-traversability``, in
+  ``OUT/runs``): one row per navigation run; columns in
+  :data:`afford.data.online_runs.COLUMNS` and the README's "Dataset format".
 
 The files need nothing of afford to read: ``pyarrow.parquet.read_table(DIR + "/shards")``,
 ``pandas.read_parquet``, ``polars.read_parquet(DIR + "/shards/*.parquet")`` or duckdb's
@@ -20,7 +23,7 @@ import os as _os
 import sys as _sys
 from typing import TextIO as _TextIO
 
-from afford.data import store, traversability
+from afford.data import online_runs, store, traversability
 from afford.data.store import (
     FORMAT_VERSION,
     ShardProblem,
@@ -41,6 +44,7 @@ __all__ = [
     "committed_shards",
     "config_hash",
     "dump_toml",
+    "online_runs",
     "open",
     "repair_hint",
     "report_verification",

@@ -79,6 +79,7 @@ __all__ = [
     "ShardRecord",
     "WriteReport",
     "committed_shards",
+    "config_differences",
     "config_hash",
     "dump_toml",
     "plan_shards",
@@ -135,6 +136,32 @@ def config_hash(config: Mapping[str, Mapping[str, Any]]) -> str:
     return hashlib.sha256(dump_toml(canonical).encode()).hexdigest()
 
 
+def config_differences(old: Mapping[str, Mapping[str, Any]], new: Mapping[str, Mapping[str, Any]]) -> list[str]:
+    """The ``"table.key"`` entries whose values differ between two configs (``dataset.episodes``
+    aside, as in :func:`config_hash`), in ``new``'s order, then those only in ``old``."""
+    keys = [f"{t}.{k}" for t, entries in new.items() for k in entries]
+    keys += [f"{t}.{k}" for t, entries in old.items() for k in entries if f"{t}.{k}" not in keys]
+    missing = object()
+
+    def value(config: Mapping[str, Mapping[str, Any]], key: str) -> Any:
+        table, name = key.split(".", 1)
+        return config.get(table, {}).get(name, missing)
+
+    return [k for k in keys if k != "dataset.episodes" and value(old, k) != value(new, k)]
+
+
+def _describe_differences(old: Mapping[str, Mapping[str, Any]], new: Mapping[str, Mapping[str, Any]]) -> str:
+    kind = _KINDS.get(str(new.get("dataset", {}).get("kind", "")))
+    options = kind.options if kind is not None else {}
+    parts = []
+    for key in config_differences(old, new):
+        table, name = key.split(".", 1)
+        was, now = old.get(table, {}).get(name, "(unset)"), new.get(table, {}).get(name, "(unset)")
+        where = f"{options[key]} ([{table}] {name})" if key in options else f"[{table}] {name}"
+        parts.append(f"{where} is {was!r} there, {now!r} here")
+    return "; ".join(parts)
+
+
 def _episodes(config: Mapping[str, Mapping[str, Any]]) -> int:
     return int(config.get("dataset", {}).get("episodes", 0))
 
@@ -156,6 +183,9 @@ class DatasetKind:
 
     name: str
     repair_command: Callable[[Path, Mapping[str, Any]], str]
+    options: Mapping[str, str] = field(default_factory=dict)
+    """``"table.key"`` of ``config.toml`` -> the option that sets it (e.g. ``"--max-sim-time"``),
+    so a refused config names the option that differs."""
 
 
 _KINDS: dict[str, DatasetKind] = {}
@@ -602,7 +632,7 @@ class DatasetWriter:
             if config_hash(existing) != self.digest:
                 raise DatasetError(
                     f"{self.parameter} = {str(root)!r} holds a dataset collected with another config "
-                    f"({config_path}); use a new directory or the same options"
+                    f"({config_path}: {_describe_differences(existing, self.config)}); use a new directory or the same options"
                 )
             # The resolved config records the largest item count asked for.
             if _episodes(self.config) > _episodes(existing):

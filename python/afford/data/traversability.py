@@ -144,7 +144,13 @@ def repair_command(directory: Path, config: Mapping[str, Any]) -> str:
     return shlex.join(words)
 
 
-store.register_kind(store.DatasetKind(name=KIND, repair_command=repair_command))
+store.register_kind(
+    store.DatasetKind(
+        name=KIND,
+        repair_command=repair_command,
+        options={"dataset.seed": "--seed", "dataset.shard_size": "--shard-size", "episode.n_objects": "--objects", "episode.kinds": "--kinds"},
+    )
+)
 
 
 class TraversabilityDataset:

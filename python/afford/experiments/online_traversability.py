@@ -32,7 +32,8 @@ from typing import Any
 import numpy as np
 
 from afford import _fs
-from afford.exceptions import InvalidParameterError
+from afford.data import online_runs, store
+from afford.exceptions import DatasetError, InvalidParameterError
 from afford.bench import versions
 from afford.experiments._common import write_json
 from afford.experiments.online_traversability_report import PAPER, TARGETS, render_markdown
@@ -63,6 +64,8 @@ __all__ = [
 ]
 
 SCENARIOS = ("tall_grass", "obstacles")
+RUNS = "runs"
+"""The runs dataset inside the output directory (kind ``online_runs``, :mod:`afford.data.online_runs`)."""
 DEFAULT_SEEDS = 10
 """Seeds per run: 0..9 unless a first seed is given (the last 30 % are the held-out ROC seeds)."""
 WorldFactory = Callable[[str, int], Any]
@@ -195,25 +198,57 @@ def run_online_traversability(
     make_world = world_factory or _default_world
     make_camera = camera_factory or _default_camera
 
+    jobs = [(seed, scenario, mode) for seed in seed_list for scenario in scenarios for mode in MODES]
+    # Phase 1: each run is a committed shard of OUT/runs (afford.data.store): a killed run
+    # resumes with the runs still missing, a changed config is refused.
+    runs_config = _runs_config(seed_list, scenarios, max_sim_time_s, frame_period_s, give_up_after_s, cost, snapshot_times_s,
+                               len(jobs), (world_factory, camera_factory, terrain_factory, patch_features))
+    t_nav = time.perf_counter()
+    with store.DatasetWriter(root / RUNS, runs_config, metadata=online_runs.shard_metadata(), parameter="out/runs") as writer:
+        for line in writer.report.notes():
+            print(line, file=sys.stderr)
+        todo = writer.missing(store.plan_shards(len(jobs), 1))
+        bar = _progress(len(todo), "online-traversability runs", progress)
+        for shard in todo:
+            seed, scenario, mode = jobs[shard.start]
+            world = make_world(scenario, seed)
+            camera = make_camera(seed)
+            terrain = terrain_factory(world.terrain_arrays()) if terrain_factory is not None else None
+            model = OnlineTraversability() if mode == "learning" else None
+            result = run_navigation(
+                world, camera, mode, model, max_sim_time_s=max_sim_time_s, frame_period_s=frame_period_s,
+                give_up_after_s=give_up_after_s, cost=cost, terrain=terrain, patch_features=patch_features,
+                snapshot_times_s=snapshot_times_s if (mode == "learning" and seed == seed_list[0]) else (),
+            )
+            clusters = None
+            if model is not None:
+                fitted = model.__sklearn_is_fitted__()
+                clusters = {
+                    "n_clusters": model.n_clusters_ if fitted else 0,
+                    "n_traversable": int(model.cluster_traversable_.sum()) if fitted else 0,
+                    "n_seen": model.n_seen_ if fitted else 0,
+                    "radius": model.radius_ if fitted else model.radius,
+                }
+            run = online_runs.OnlineRun(run_id=shard.start, seed=seed, scenario=scenario, result=result, clusters=clusters)
+            writer.write(shard, online_runs.run_table(run))
+            bar(f"seed {seed} {scenario} {mode}: {'reached' if result.reached else result.reason}")
+    t_nav = time.perf_counter() - t_nav
+
+    # Phase 2: the report, always from the stored runs (verified), so a resumed run and an
+    # uninterrupted one report the same.
+    _, stored = online_runs.open(root / RUNS)
+    if [(r.seed, r.scenario, r.result.mode) for r in stored] != jobs:
+        raise DatasetError(f"{root / RUNS} holds runs {[(r.seed, r.scenario, r.result.mode) for r in stored]}, expected {jobs}")
     navigation: dict[str, dict[str, list[dict[str, Any]]]] = {s: {m: [] for m in MODES} for s in scenarios}
-    clusters: dict[str, list[dict[str, Any]]] = {s: [] for s in scenarios}
+    clusters_by: dict[str, list[dict[str, Any]]] = {s: [] for s in scenarios}
     experience: dict[tuple[int, str], list[NavigationResult]] = {}
     panels: list[dict[str, Any]] = []
     patch_rows: list[list[dict[str, Any]]] = []
-    jobs = [(seed, scenario, mode) for seed in seed_list for scenario in scenarios for mode in MODES]
-    bar = _progress(len(jobs), "online-traversability runs", progress)
-    t_nav = time.perf_counter()
-    for seed, scenario, mode in jobs:
+    for stored_run in stored:
+        seed, scenario, result = stored_run.seed, stored_run.scenario, stored_run.result
+        mode = result.mode
         world = make_world(scenario, seed)
-        camera = make_camera(seed)
         arrays = world.terrain_arrays()
-        terrain = terrain_factory(arrays) if terrain_factory is not None else None
-        model = OnlineTraversability() if mode == "learning" else None
-        result = run_navigation(
-            world, camera, mode, model, max_sim_time_s=max_sim_time_s, frame_period_s=frame_period_s,
-            give_up_after_s=give_up_after_s, cost=cost, terrain=terrain, patch_features=patch_features,
-            snapshot_times_s=snapshot_times_s if (mode == "learning" and seed == seed_list[0]) else (),
-        )
         entry = {"seed": seed, **result.summary()}
         # Evaluation only: what each interaction was with, and how many repeated a kind the
         # robot had already met ("its stalls stop after its first encounters").
@@ -226,15 +261,8 @@ def run_online_traversability(
         entry["repeat_interactions"] = repeats
         navigation[scenario][mode].append(entry)
         experience.setdefault((seed, scenario), []).append(result)
-        if model is not None:
-            fitted = model.__sklearn_is_fitted__()
-            clusters[scenario].append({
-                "seed": seed,
-                "n_clusters": model.n_clusters_ if fitted else 0,
-                "n_traversable": int(model.cluster_traversable_.sum()) if fitted else 0,
-                "n_seen": model.n_seen_ if fitted else 0,
-                "radius": model.radius_ if fitted else model.radius,
-            })
+        if stored_run.clusters is not None:
+            clusters_by[scenario].append({"seed": seed, **stored_run.clusters})
         if seed == seed_list[0]:
             if mode == MODES[0]:
                 panels.append({"title": f"{scenario} (seed {seed})", "terrain": arrays, "start": as_pose3(world.start).tolist(), "goal": as_xy(world.goal).tolist(),
@@ -244,8 +272,7 @@ def run_online_traversability(
             if mode == "learning":
                 patch_rows.append([{"grey": s.grey, "patch_labels": s.patch_labels, "title": f"{scenario}, t = {s.sim_time_s:.1f} s"}
                                    for s in result.snapshots])
-        bar(f"seed {seed} {scenario} {mode}: {'reached' if result.reached else result.reason}")
-    t_nav = time.perf_counter() - t_nav
+    clusters = clusters_by
 
     t_roc = time.perf_counter()
     roc = roc_report(experience, train_seeds, test_seeds, scenarios, fractions=fractions)
@@ -287,15 +314,45 @@ def run_online_traversability(
         "paper": PAPER,
         "targets": TARGETS,
         "versions": versions(),
-        "files": ["report.json", "report.md", "roc.png", "trajectories.png", "patches.png"],
+        "files": ["report.json", "report.md", "roc.png", "trajectories.png", "patches.png", f"{RUNS}/"],
     }
     write_json(root / "report.json", report)
     _fs.atomic_write_text(root / "report.md", render_markdown(report))
     return report
 
 
+def _factory_name(factory: Any) -> str:
+    return f"{getattr(factory, '__module__', '?')}.{getattr(factory, '__qualname__', type(factory).__name__)}"
+
+
+def _runs_config(
+    seeds: Sequence[int], scenarios: Sequence[str], max_sim_time_s: float, frame_period_s: float, give_up_after_s: float,
+    cost: CostConfig, snapshot_times_s: Sequence[float], n_runs: int, factories: Sequence[Any],
+) -> dict[str, dict[str, Any]]:
+    """``OUT/runs/config.toml``: everything a run depends on (not the ROC's options, which
+    only change the report)."""
+    classifier = {k: v for k, v in OnlineTraversability().get_params().items() if v is not None and k != "threads"}
+    return {
+        "dataset": {"kind": online_runs.KIND, "format_version": store.FORMAT_VERSION, "episodes": n_runs, "seed": int(seeds[0]), "shard_size": 1},
+        "runs": {
+            "seeds": [int(s) for s in seeds],
+            "scenarios": [str(s) for s in scenarios],
+            "modes": list(MODES),
+            "max_sim_time_s": float(max_sim_time_s),
+            "frame_period_s": float(frame_period_s),
+            "give_up_after_s": float(give_up_after_s),
+            "snapshot_times_s": [float(t) for t in snapshot_times_s],
+            "queue_size": QUEUE_SIZE,
+            # Test fakes and other worlds make other runs: their names are part of the config.
+            "world": "default" if all(f is None for f in factories) else ", ".join("default" if f is None else _factory_name(f) for f in factories),
+        },
+        "cost": {k: float(v) for k, v in cost.__dict__.items()},
+        "classifier": classifier,
+    }
+
+
 def _progress(total: int, desc: str, enabled: bool) -> Callable[[str], None]:
-    if not enabled:
+    if not enabled or total == 0:
         return lambda _note: None
     from tqdm import tqdm
 
