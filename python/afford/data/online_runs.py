@@ -34,6 +34,7 @@ KIND = "online_runs"
 """``[dataset] kind`` of the on-line experiment's runs."""
 
 OPTIONS = {
+    "dataset.seed": "--seed",
     "runs.seeds": "--seeds / --seed",
     "runs.max_sim_time_s": "--max-sim-time",
     "runs.scenarios": "scenarios",

@@ -272,8 +272,6 @@ def run_online_traversability(
             if mode == "learning":
                 patch_rows.append([{"grey": s.grey, "patch_labels": s.patch_labels, "title": f"{scenario}, t = {s.sim_time_s:.1f} s"}
                                    for s in result.snapshots])
-    clusters = clusters_by
-
     t_roc = time.perf_counter()
     roc = roc_report(experience, train_seeds, test_seeds, scenarios, fractions=fractions)
     roc["split"] = f"train on seeds {train_seeds}, test on held-out seeds {test_seeds}"
@@ -294,7 +292,7 @@ def run_online_traversability(
         "roc": roc,
         "navigation": navigation,
         "summary": summary,
-        "clusters": clusters,
+        "clusters": clusters_by,
         "label_agreement": label_agreement(all_y, all_truth),
         "timings_s": {"navigation": t_nav, "roc": t_roc, "total": time.perf_counter() - t0},
         "config": {
