@@ -4,8 +4,11 @@
 //! The stream mimics patch features: six terrain "classes" (a height-histogram and a
 //! texture-histogram prototype each), jittered per patch and sampled with 144 pixels per
 //! histogram like a real 12 x 12 patch, labelled by class.
-//! Before timing, the model has seen 50,000 features, so it works at its steady-state size; each
-//! iteration then feeds 100,000 further features (or predicts them).
+//! A second stream is uniform: random 5- and 8-bin histograms (uniform on each simplex), labelled
+//! by a rule on the texture bins; it fills the cap. Before timing, the model has seen 50,000 features, so it works
+//! at its steady-state size; each iteration then feeds 100,000 further features (or predicts
+//! them). Caps 100, 300 and 1,000 (the default); each group's name gives the cap and the
+//! clusters the model holds.
 
 use afford_core::cluster::{ClusterConfig, OnlineClusterer, N_DIMS};
 use criterion::{criterion_main, Criterion, Throughput};
@@ -61,31 +64,58 @@ fn stream(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
     (x, y)
 }
 
+/// A histogram uniform on the simplex of `n` bins (normalised exponential draws).
+fn uniform_histogram(rng: &mut Rng, n: usize) -> Vec<f32> {
+    let e: Vec<f32> = (0..n).map(|_| -(1.0 - rng.next()).ln()).collect();
+    let total: f32 = e.iter().sum();
+    e.iter().map(|v| v / total).collect()
+}
+
+fn uniform_stream(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
+    let mut rng = Rng(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1);
+    let mut x = Vec::with_capacity(n * N_DIMS);
+    let mut y = Vec::with_capacity(n);
+    for _ in 0..n {
+        x.extend(uniform_histogram(&mut rng, 5));
+        x.extend(uniform_histogram(&mut rng, 8));
+        // Label by a rule of the texture part, so that clusters are mostly label-pure and
+        // the model stays at its cap instead of eroding under coin-toss labels.
+        y.push(x[x.len() - 8..x.len() - 4].iter().sum::<f32>() > 0.5);
+    }
+    (x, y)
+}
+
 fn bench_cluster(c: &mut Criterion) {
-    let (warm_x, warm_y) = stream(50_000, 1);
-    let (x, y) = stream(100_000, 2);
     let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("pool");
-    for max_clusters in [50, 100, 200, 400] {
-        let config = ClusterConfig { max_clusters, ..ClusterConfig::default() };
-        let mut warm = OnlineClusterer::new(config).expect("config");
-        warm.partial_fit(&warm_x, &warm_y).expect("valid");
-        let mut group = c.benchmark_group(format!("cluster/max_clusters_{max_clusters}"));
-        group.throughput(Throughput::Elements(y.len() as u64));
-        group.sample_size(10);
-        group.bench_function("partial_fit_100k", |b| {
-            b.iter_batched(
-                || warm.clone(),
-                |mut m| m.partial_fit(&x, &y).expect("valid"),
-                criterion::BatchSize::LargeInput,
-            )
-        });
-        group.bench_function("predict_100k_1_thread", |b| b.iter(|| one.install(|| warm.predict(&x).expect("valid"))));
-        group.finish();
-        eprintln!(
-            "max_clusters {max_clusters}: {} clusters after warm-up, radius {}",
-            warm.n_clusters(),
-            warm.radius()
-        );
+    for (name, (warm_x, warm_y), (x, y)) in [
+        ("patch", stream(50_000, 1), stream(100_000, 2)),
+        ("uniform", uniform_stream(50_000, 1), uniform_stream(100_000, 2)),
+    ] {
+        for max_clusters in [100, 300, 1000] {
+            let config = ClusterConfig { max_clusters, ..ClusterConfig::default() };
+            let mut warm = OnlineClusterer::new(config).expect("config");
+            warm.partial_fit(&warm_x, &warm_y).expect("valid");
+            let mut group =
+                c.benchmark_group(format!("cluster_{name}/max_clusters_{max_clusters}/{}_clusters", warm.n_clusters()));
+            group.throughput(Throughput::Elements(y.len() as u64));
+            group.sample_size(10);
+            group.bench_function("partial_fit_100k", |b| {
+                b.iter_batched(
+                    || warm.clone(),
+                    |mut m| m.partial_fit(&x, &y).expect("valid"),
+                    criterion::BatchSize::LargeInput,
+                )
+            });
+            group.bench_function("predict_100k_1_thread", |b| {
+                b.iter(|| one.install(|| warm.predict(&x).expect("valid")))
+            });
+            group.finish();
+            eprintln!(
+                "max_clusters {max_clusters}: {} clusters after warm-up, radius {}",
+                warm.n_clusters(),
+                warm.radius()
+            );
+        }
     }
 }
 

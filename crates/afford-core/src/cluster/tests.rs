@@ -1,6 +1,7 @@
 //! Algorithm 1 step by step on hand-made features, the classifier, determinism and errors.
 
 use super::*;
+use crate::error::CoreError;
 
 /// A feature from a height histogram and a texture histogram.
 fn feat(h: [f32; 5], t: [f32; 8]) -> [f32; N_DIMS] {
@@ -350,4 +351,176 @@ fn from_state_round_trips() {
     let mut too_many = m.clusters();
     too_many.extend(m.clusters());
     assert!(OnlineClusterer::from_state(*m.config(), m.radius(), &too_many, 0).is_err());
+}
+
+/// Algorithm 1 and the classifier written the straightforward way: centres as an array of
+/// structs, every distance computed with [`chi_square`], a plain linear search. The optimised
+/// clusterer (structure of arrays, pruned search) must give the same bits.
+struct Reference {
+    config: ClusterConfig,
+    radius: f32,
+    clusters: Vec<Cluster>,
+}
+
+impl Reference {
+    fn new(config: ClusterConfig) -> Self {
+        Reference { config, radius: config.radius, clusters: Vec::new() }
+    }
+
+    fn nearest(&self, f: &[f32; N_DIMS]) -> Option<(usize, f32)> {
+        let mut best: Option<(usize, f32)> = None;
+        for (i, c) in self.clusters.iter().enumerate() {
+            let d = chi_square(f, &c.center, self.config.weight);
+            if best.is_none_or(|(_, b)| d < b) {
+                best = Some((i, d));
+            }
+        }
+        best
+    }
+
+    fn update(&mut self, f: &[f32; N_DIMS], traversable: bool) {
+        let Some((i, d)) = self.nearest(f) else {
+            self.clusters.push(Cluster { center: *f, traversable, count: 1 });
+            return;
+        };
+        if d > self.radius {
+            if self.clusters.len() < self.config.max_clusters {
+                self.clusters.push(Cluster { center: *f, traversable, count: 1 });
+                return;
+            }
+            while d > self.radius {
+                self.radius *= 2.0;
+            }
+        }
+        let c = &mut self.clusters[i];
+        if c.traversable == traversable {
+            c.count += 1;
+            let inv = 1.0 / c.count as f32;
+            for (cj, &v) in c.center.iter_mut().zip(f) {
+                *cj += (v - *cj) * inv;
+            }
+        } else {
+            c.count -= 1;
+            if c.count == 0 {
+                self.clusters.remove(i);
+            }
+        }
+    }
+
+    fn distances(&self, f: &[f32; N_DIMS]) -> (f32, f32) {
+        let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
+        for c in &self.clusters {
+            let d = chi_square(f, &c.center, self.config.weight);
+            if c.traversable {
+                dt = dt.min(d);
+            } else {
+                dnt = dnt.min(d);
+            }
+        }
+        (dt, dnt)
+    }
+}
+
+/// Random 5- and 8-bin histograms, some bins exactly 0, some rows repeated (ties), some tiny.
+fn random_histograms(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
+    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
+    let mut next = move || {
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        (s >> 40) as f32 / (1u64 << 24) as f32
+    };
+    let mut x: Vec<f32> = Vec::with_capacity(n * N_DIMS);
+    let mut y = Vec::with_capacity(n);
+    for i in 0..n {
+        let mut f = [0.0f32; N_DIMS];
+        for v in f.iter_mut() {
+            *v = if next() < 0.3 { 0.0 } else { -(1.0 - next()).ln() };
+        }
+        let hs: f32 = f[..5].iter().sum::<f32>().max(1e-6);
+        let ts: f32 = f[5..].iter().sum::<f32>().max(1e-6);
+        f[..5].iter_mut().for_each(|v| *v /= hs);
+        f[5..].iter_mut().for_each(|v| *v /= ts);
+        if i % 53 == 7 {
+            f.iter_mut().for_each(|v| *v *= 1e-20);
+        }
+        if i % 37 == 5 && i > 0 {
+            let prev = x.len() - N_DIMS;
+            f.copy_from_slice(&x[prev..]);
+        }
+        x.extend_from_slice(&f);
+        // Mostly label-pure (a rule on two texture bins), one label in ten flipped (step 4).
+        y.push((f[5] + f[6] > 0.25) != (next() < 0.1));
+    }
+    (x, y)
+}
+
+#[test]
+fn partial_fit_and_predict_equal_the_straightforward_reference_bit_for_bit() {
+    for (max_clusters, radius, n, seed) in
+        [(7, 0.05, 3_000, 1), (100, 0.05, 6_000, 2), (300, 0.02, 8_000, 3), (1000, 0.01, 8_000, 4)]
+    {
+        let config = ClusterConfig { max_clusters, radius, ..ClusterConfig::default() };
+        let (x, y) = random_histograms(n, seed);
+        let mut fast = OnlineClusterer::new(config).expect("valid");
+        let mut reference = Reference::new(config);
+        for (row, &label) in x.chunks_exact(N_DIMS).zip(&y) {
+            let f: [f32; N_DIMS] = row.try_into().expect("13 values");
+            fast.update(&f, label).expect("valid");
+            reference.update(&f, label);
+        }
+        assert_eq!(fast.clusters(), reference.clusters, "cap {max_clusters}: centres, labels and counts");
+        assert_eq!(fast.radius().to_bits(), reference.radius.to_bits());
+        // The searches ran over full models (and, at the small cap, through radius doublings).
+        if max_clusters > 7 {
+            assert!(fast.n_clusters() > max_clusters / 2, "cap {max_clusters}: {} clusters", fast.n_clusters());
+        } else {
+            assert!(fast.radius() > radius, "the cap was reached and r doubled");
+        }
+        let (q, _) = random_histograms(2_000, seed + 100);
+        let predictions = fast.predict(&q).expect("valid");
+        for (row, p) in q.chunks_exact(N_DIMS).zip(&predictions) {
+            let f: [f32; N_DIMS] = row.try_into().expect("13 values");
+            let (dt, dnt) = reference.distances(&f);
+            assert_eq!((p.d_traversable.to_bits(), p.d_non_traversable.to_bits()), (dt.to_bits(), dnt.to_bits()));
+        }
+    }
+}
+
+#[test]
+fn the_bound_never_exceeds_the_distance() {
+    use super::distance::{BoundPass, BoundQuery, LANES};
+    let (x, _) = random_histograms(4_000, 9);
+    let rows: Vec<[f32; N_DIMS]> = x.chunks_exact(N_DIMS).map(|r| r.try_into().expect("13")).collect();
+    // Adversarial centres too: identical to a query, all zero, huge values, one-hot.
+    let mut centres: Vec<[f32; N_DIMS]> = rows[..400].to_vec();
+    centres.push([0.0; N_DIMS]);
+    centres.push([MAX_VALUE; N_DIMS]);
+    let mut one_hot = [0.0; N_DIMS];
+    one_hot[3] = 1.0;
+    one_hot[9] = 1.0;
+    centres.push(one_hot);
+    let mut store = super::centres::Centres::default();
+    centres.iter().for_each(|c| store.push(c));
+    for weight in [0.0f32, 0.3, 0.7, 1.0] {
+        let w = ClusterConfig { weight, ..ClusterConfig::default() }.dim_weights();
+        for f in rows[..300].iter().chain(&centres) {
+            let query = BoundQuery::new(f, &w);
+            let k = centres.len();
+            let mut bounds = vec![0.0; k.div_ceil(LANES) * LANES];
+            let mut chunk_min = vec![0.0; k.div_ceil(LANES)];
+            pulp::Arch::new().dispatch(BoundPass {
+                query: &query,
+                blocks: store.blocks(),
+                len: k,
+                bounds: &mut bounds,
+                chunk_min: &mut chunk_min,
+            });
+            for (c, &b) in centres.iter().zip(&bounds) {
+                let d = chi_square(f, c, weight);
+                assert!(b <= d, "bound {b} > distance {d}");
+            }
+            assert!(bounds[k..].iter().all(|b| b.is_infinite()));
+        }
+    }
 }

@@ -1,0 +1,257 @@
+//! The weighted chi-square distance of section III-D, its per-block lower bound, and the
+//! validation of feature rows.
+//!
+//! # Exact distance
+//!
+//! `D(f, c) = Σ_j w_j (f_j − c_j)^2 / (f_j + c_j)` with `w_j = (1 − w) / 2` on the five height
+//! bins and `w / 2` on the eight texture bins, each term computed as
+//! `w_j d d / max(f_j + c_j, f32::MIN_POSITIVE)` (0 where both values are 0: no branch) and
+//! summed in index order `j = 0..13`, in `f32`. Every caller ([`chi_square`], the clusterer's
+//! nearest-centre search and its predictions) computes it this one way, so they agree bit for
+//! bit.
+//!
+//! # Lower bound (why the search can skip most divisions)
+//!
+//! Thirteen divisions per centre dominate a search over a full model (a vector division costs
+//! several cycles even on 8 lanes). Cauchy-Schwarz gives, for each histogram group `G` (height,
+//! texture) with `s_j = max(f_j + c_j, MIN_POSITIVE)`,
+//!
+//! ```text
+//! Σ_{j∈G} d_j^2 / s_j  ≥  (Σ_{j∈G} |d_j|)^2 / Σ_{j∈G} s_j
+//! ```
+//!
+//! so `L = W_H A_H^2 / S_H + W_T A_T^2 / S_T ≤ D` with `A` the L1 distance of the group and
+//! `S = Σ f_j + Σ c_j` (+ `16 MIN_POSITIVE` for the `max`), where `Σ c_j` is stored per centre,
+//! and `A = S − 2 Σ min(f_j, c_j)`: per centre 13 mins and additions and 2 divisions. In `f32`,
+//! `D` and `L` each carry a relative rounding error of at most about 30 ulp (3e-6) and an
+//! absolute one below 1e-17 (terms whose values are below 1e-19 underflow), and `A` an absolute
+//! one below 34 ulp of `S`; the bound takes `1e-5 S` off `A` and returns
+//! `L (1 − 1e-4) − 1e-16`, which is therefore never above the `f32` value of `D`
+//! (`tests::the_bound_never_exceeds_the_distance` checks it on random and adversarial data). A
+//! centre whose bound exceeds the best distance found so far cannot be nearer, and skipping it
+//! changes no result.
+
+use super::centres::{STRIDE, SUM_H, SUM_T};
+use super::N_DIMS;
+use crate::error::CoreError;
+use crate::features::patches::N_HEIGHT_BINS;
+
+/// Relative safety margin of the bound (far above its worst rounding error, 3e-6).
+const BOUND_RELATIVE_MARGIN: f32 = 1.0e-4;
+/// Absolute safety margin of the bound (above the underflow error of 13 terms, 1e-17).
+const BOUND_ABSOLUTE_MARGIN: f32 = 1.0e-16;
+
+/// Largest accepted feature value (histogram bins are at most 1; the bound keeps distances finite).
+pub const MAX_VALUE: f32 = 1.0e4;
+
+/// `w (a − b)^2 / (a + b)`, 0 where `a + b = 0` (inputs are non-negative).
+#[inline(always)]
+pub(crate) fn term(a: f32, b: f32, w: f32) -> f32 {
+    let d = a - b;
+    w * d * d / (a + b).max(f32::MIN_POSITIVE)
+}
+
+/// The weighted chi-square distance `D(f, c)` of section III-D between two 13-D features
+/// (`weight` = `w` on the texture bins `5..13`, `1 - w` on the height bins `0..5`), summed in
+/// index order exactly as the clusterer sums it.
+pub fn chi_square(f: &[f32; N_DIMS], c: &[f32; N_DIMS], weight: f32) -> f32 {
+    let w = super::ClusterConfig { weight, ..super::ClusterConfig::default() }.dim_weights();
+    distance_with(f, |j| c[j], &w)
+}
+
+/// `D(f, c)` with per-dimension weights, `c_j = center(j)`: the one order of operations.
+#[inline(always)]
+pub(crate) fn distance_with(f: &[f32; N_DIMS], center: impl Fn(usize) -> f32, w: &[f32; N_DIMS]) -> f32 {
+    let mut acc = 0.0f32;
+    for (j, (&a, &wj)) in f.iter().zip(w).enumerate() {
+        acc += term(a, center(j), wj);
+    }
+    acc
+}
+
+/// Sums of a feature's (or centre's) height and texture bins.
+#[inline(always)]
+pub(crate) fn group_sums(v: &[f32; N_DIMS]) -> (f32, f32) {
+    let h: f32 = v[..N_HEIGHT_BINS].iter().sum();
+    let t: f32 = v[N_HEIGHT_BINS..].iter().sum();
+    (h, t)
+}
+
+/// The feature side of the bound: the feature, its group sums and the two group weights.
+pub(crate) struct BoundQuery<'a> {
+    pub f: &'a [f32; N_DIMS],
+    pub sum_h: f32,
+    pub sum_t: f32,
+    pub w_h: f32,
+    pub w_t: f32,
+}
+
+impl<'a> BoundQuery<'a> {
+    pub fn new(f: &'a [f32; N_DIMS], w: &[f32; N_DIMS]) -> Self {
+        let (sum_h, sum_t) = group_sums(f);
+        BoundQuery { f, sum_h, sum_t, w_h: w[0], w_t: w[N_DIMS - 1] }
+    }
+
+    /// The bound from the group sums of `min(f_j, c_j)` and of the centre's bins. The L1
+    /// distance of a group is `Σ f + Σ c − 2 Σ min(f, c)` (one min and one add per bin instead
+    /// of a subtraction, an absolute value and an add); its cancellation error, at most about
+    /// 34 ulp of the group sum, is taken off first so the result stays a lower bound.
+    #[inline(always)]
+    fn bound(&self, min_h: f32, min_t: f32, center_h: f32, center_t: f32) -> f32 {
+        let pad = 16.0 * f32::MIN_POSITIVE;
+        let (s_h, s_t) = (self.sum_h + center_h, self.sum_t + center_t);
+        let a_h = (s_h - 2.0 * min_h - L1_MARGIN * s_h).max(0.0);
+        let a_t = (s_t - 2.0 * min_t - L1_MARGIN * s_t).max(0.0);
+        let l = self.w_h * a_h * a_h / (s_h + pad) + self.w_t * a_t * a_t / (s_t + pad);
+        l * (1.0 - BOUND_RELATIVE_MARGIN) - BOUND_ABSOLUTE_MARGIN
+    }
+}
+
+/// Relative error allowance of an L1 distance computed from sums (above 34 ulp = 2e-6).
+const L1_MARGIN: f32 = 1.0e-5;
+
+/// Centres per chunk of the bound kernel: one 256-bit vector of `f32` (AVX2), two of SSE2.
+pub(crate) const LANES: usize = 8;
+
+/// Pass 1 of the nearest-centre searches: the lower bound of `D(f, c_i)` of every centre into
+/// `bounds` and the smallest bound of each chunk of [`LANES`] centres into `chunk_min`.
+///
+/// Run through [`pulp::Arch::dispatch`], so the same branch-free code is compiled for AVX2 (8
+/// lanes) where the CPU has it and for the x86-64 baseline (SSE2, 4 lanes) otherwise; both give
+/// the same bits (no fused or reordered operations).
+pub(crate) struct BoundPass<'a> {
+    pub query: &'a BoundQuery<'a>,
+    /// The centres' blocks (see `centres.rs`), `len.div_ceil(LANES)` of them.
+    pub blocks: &'a [f32],
+    /// Number of centres.
+    pub len: usize,
+    /// One bound per lane of every block (`+inf` past the last centre).
+    pub bounds: &'a mut [f32],
+    pub chunk_min: &'a mut [f32],
+}
+
+impl pulp::WithSimd for BoundPass<'_> {
+    type Output = ();
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let BoundPass { query: q, blocks, len, bounds, chunk_min } = self;
+        for ((block, out), slot) in
+            blocks.chunks_exact(STRIDE).zip(bounds.chunks_exact_mut(LANES)).zip(chunk_min.iter_mut())
+        {
+            let (Some(block), Some(out)) = (block.first_chunk::<STRIDE>(), out.first_chunk_mut::<LANES>()) else {
+                continue;
+            };
+            *out = chunk_bounds(q, block);
+            *slot = out.iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
+        }
+        // Lanes past the last centre never qualify.
+        let n_chunks = chunk_min.len();
+        if len < n_chunks * LANES {
+            let last = n_chunks - 1;
+            for b in &mut bounds[len..] {
+                *b = f32::INFINITY;
+            }
+            chunk_min[last] = bounds[last * LANES..].iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
+        }
+    }
+}
+
+/// The bounds of the eight centres of one block: fixed offsets and fixed accumulators, so the
+/// loops unroll into one vector operation per dimension (two on SSE2).
+#[inline(always)]
+fn chunk_bounds(q: &BoundQuery<'_>, block: &[f32; STRIDE]) -> [f32; LANES] {
+    let mut min_h = [0.0f32; LANES];
+    let mut min_t = [0.0f32; LANES];
+    for j in 0..N_DIMS {
+        let fj = q.f[j];
+        let Some(row) = block[j * LANES..].first_chunk::<LANES>() else { continue };
+        let acc = if j < N_HEIGHT_BINS { &mut min_h } else { &mut min_t };
+        *acc = add_lanes(acc, &min_lanes(fj, row));
+    }
+    let (Some(sum_h), Some(sum_t)) = (block[SUM_H..].first_chunk::<LANES>(), block[SUM_T..].first_chunk::<LANES>())
+    else {
+        return [f32::INFINITY; LANES];
+    };
+    std::array::from_fn(|t| q.bound(min_h[t], min_t[t], sum_h[t], sum_t[t]))
+}
+
+#[inline(always)]
+fn min_lanes(a: f32, row: &[f32; LANES]) -> [f32; LANES] {
+    std::array::from_fn(|t| lesser(a, row[t]))
+}
+
+#[inline(always)]
+fn add_lanes(a: &[f32; LANES], b: &[f32; LANES]) -> [f32; LANES] {
+    std::array::from_fn(|t| a[t] + b[t])
+}
+
+/// `min(a, b)` for values that are never NaN (validated input): one `minps`, where `f32::min`
+/// adds a NaN check.
+#[inline(always)]
+fn lesser(a: f32, b: f32) -> f32 {
+    if a < b {
+        a
+    } else {
+        b
+    }
+}
+
+/// The smallest value of `v`, with eight independent lanes so that it vectorises.
+#[inline(always)]
+pub(crate) fn min_value(v: &[f32]) -> f32 {
+    let mut lanes = [f32::INFINITY; 8];
+    let mut chunks = v.chunks_exact(8);
+    for chunk in &mut chunks {
+        for (l, &x) in lanes.iter_mut().zip(chunk) {
+            *l = lesser(*l, x);
+        }
+    }
+    let tail = chunks.remainder().iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
+    lanes.iter().fold(tail, |m, &x| lesser(m, x))
+}
+
+/// The smallest of the values whose label is `want` (`+inf` if none), branch-free in eight lanes.
+#[inline(always)]
+pub(crate) fn min_masked(v: &[f32], labels: &[bool], want: bool) -> f32 {
+    let mut lanes = [f32::INFINITY; 8];
+    for (values, labels) in v.chunks_exact(8).zip(labels.chunks_exact(8)) {
+        for ((l, &x), &t) in lanes.iter_mut().zip(values).zip(labels) {
+            *l = lesser(*l, if t == want { x } else { f32::INFINITY });
+        }
+    }
+    let done = v.len() / 8 * 8;
+    let tail =
+        v[done..].iter().zip(&labels[done..]).fold(f32::INFINITY, |m, (&x, &t)| if t == want { m.min(x) } else { m });
+    lanes.iter().fold(tail, |m, &x| m.min(x))
+}
+
+/// Checks a row of a feature matrix: finite and in `[0, MAX_VALUE]`.
+pub(crate) fn check_row(name: &str, row_index: usize, row: &[f32]) -> Result<(), CoreError> {
+    for (j, &v) in row.iter().enumerate() {
+        if !(0.0..=MAX_VALUE).contains(&v) {
+            return Err(CoreError::invalid(
+                format!("{name}[{row_index}, {j}]"),
+                v,
+                format!("must be finite and in [0, {MAX_VALUE}]"),
+            ));
+        }
+    }
+    Ok(())
+}
+
+/// Checks that `x` holds whole rows of 13 and returns the number of rows.
+pub(crate) fn check_matrix(name: &str, x: &[f32]) -> Result<usize, CoreError> {
+    if !x.len().is_multiple_of(N_DIMS) {
+        return Err(CoreError::Shape {
+            name: name.into(),
+            got: format!("({},)", x.len()),
+            expected: format!("(n * {N_DIMS},)"),
+        });
+    }
+    let n = x.len() / N_DIMS;
+    for (i, row) in x.chunks_exact(N_DIMS).enumerate() {
+        check_row(name, i, row)?;
+    }
+    Ok(n)
+}
