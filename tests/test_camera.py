@@ -104,18 +104,35 @@ def test_docstring_examples() -> None:
     assert result.attempted > 0 and result.failed == 0
 
 
-def test_python_defaults_are_the_cores() -> None:
-    """The camera, clusterer and patch defaults have one home (afford-core's Default impls);
-    the bindings take every keyword, and the Python wrappers read the defaults from the core."""
-    import inspect
+def test_the_default_camera_is_the_documented_pinhole() -> None:
+    """Behaviour, not bookkeeping: the default 256 x 192 camera with a 70 deg field of view,
+    0.3 m ahead of and 1.0 m above the base and pitched 20 deg down, sees each valid point of a
+    flat terrain along its pixel's pinhole ray."""
+    camera = cam.StereoCamera()
+    frame = camera.render(flat_terrain(), POSE)
+    h, w = frame.shape
+    assert (h, w) == (192, 256)
+    f = (w / 2) / np.tan(np.radians(70.0) / 2)
+    assert camera.focal_px == pytest.approx(f, rel=1e-12)
+    np.testing.assert_allclose(frame.origin_m, [0.3, 0.0, 0.2 + 1.0], atol=1e-12)
+    rows, cols = np.mgrid[0:h, 0:w].astype(np.float64)
+    a, b, c = f, w / 2 - (cols + 0.5), h / 2 - (rows + 0.5)  # x forward, y left, z up
+    t = np.radians(20.0)
+    expected = np.stack([a * np.cos(t) + c * np.sin(t), b, -a * np.sin(t) + c * np.cos(t)], axis=-1)
+    expected /= np.linalg.norm(expected, axis=-1, keepdims=True)
+    seen = frame.points_m.astype(np.float64) - frame.origin_m
+    seen /= np.linalg.norm(seen, axis=-1, keepdims=True)
+    valid = frame.valid
+    assert valid.mean() > 0.5
+    angle = np.arccos(np.clip((seen * expected).sum(-1)[valid], -1.0, 1.0))
+    assert np.percentile(angle, 99) < 1e-3, np.percentile(angle, [50, 99, 100])
+    # The horizon: rays above it miss the ground, so the top rows are (nearly) empty.
+    assert valid[: h // 10].mean() < valid[h // 2 :].mean()
 
+
+def test_python_defaults_are_read_from_the_core() -> None:
+    """The wrappers take their defaults from the core and the bindings require every keyword."""
     from afford import _core
-    from afford.learn import OnlineTraversability
 
-    assert cam.StereoCamera().config == dict(_core.CAMERA_DEFAULTS)
-    params = OnlineTraversability().get_params()
-    assert {k: params[k] for k in _core.CLUSTER_DEFAULTS} == dict(_core.CLUSTER_DEFAULTS)
-    patch = inspect.signature(afford.features.patches).parameters
-    assert {k: patch[k].default for k in _core.PATCH_DEFAULTS} == {**_core.PATCH_DEFAULTS, "height_edges_m": tuple(_core.PATCH_DEFAULTS["height_edges_m"])}
     with pytest.raises(TypeError):
         _core.StereoCamera()  # type: ignore[call-arg]

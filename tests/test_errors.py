@@ -97,15 +97,15 @@ def test_unparsable_scene_file() -> None:
         ({"width": 100_000}, ["width", "100000"]),
         ({"height": 10**30}, ["height"]),
         ({"width": -5}, ["width", "-5"]),
-        ({"h_fov": 0.0}, ["h_fov", "0"]),
-        ({"h_fov": -1.0}, ["h_fov", "-1"]),
-        ({"h_fov": 2 * math.pi + 0.01}, ["h_fov", "6.29"]),
-        ({"h_fov": NAN}, ["h_fov", "NaN"]),
-        ({"v_fov": 0.0}, ["v_fov", "0"]),
-        ({"v_fov": INF}, ["v_fov", "inf"]),
+        ({"h_fov_rad": 0.0}, ["h_fov_rad", "0"]),
+        ({"h_fov_rad": -1.0}, ["h_fov_rad", "-1"]),
+        ({"h_fov_rad": 2 * math.pi + 0.01}, ["h_fov_rad", "6.29"]),
+        ({"h_fov_rad": NAN}, ["h_fov_rad", "NaN"]),
+        ({"v_fov_rad": 0.0}, ["v_fov_rad", "0"]),
+        ({"v_fov_rad": INF}, ["v_fov_rad", "inf"]),
         ({"max_range_m": 0.0}, ["max_range_m", "0"]),
         ({"max_range_m": NAN}, ["max_range_m", "NaN"]),
-        ({"pitch_top": 2.0}, ["pitch_top", "2"]),
+        ({"pitch_top_rad": 2.0}, ["pitch_top_rad", "2"]),
         ({"mount_height_m": -0.4}, ["mount_height_m", "-0.4"]),
     ],
 )
@@ -114,11 +114,11 @@ def test_bad_scanner_values(kwargs: dict[str, Any], words: list[str]) -> None:
 
 
 def test_full_circle_fov_is_allowed() -> None:
-    afford.Scanner(width=60, height=60, h_fov=2 * math.pi)
+    afford.Scanner(width=60, height=60, h_fov_rad=2 * math.pi)
 
 
 @pytest.mark.parametrize(
-    ("kwargs", "word"), [({"width": 72.0}, "width"), ({"height": True}, "height"), ({"h_fov": "wide"}, "h_fov")]
+    ("kwargs", "word"), [({"width": 72.0}, "width"), ({"height": True}, "height"), ({"h_fov_rad": "wide"}, "h_fov_rad")]
 )
 def test_bad_scanner_types(kwargs: dict[str, Any], word: str) -> None:
     _raises(TypeError, lambda: afford.Scanner(**kwargs), word)

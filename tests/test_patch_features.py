@@ -75,11 +75,46 @@ def test_only_patches_with_more_than_half_valid_range_are_kept() -> None:
     assert features.patches(points, valid, grey, min_valid_fraction=0.49).features.shape[0] == 336
 
 
-def test_features_feed_the_clusterer() -> None:
-    points, valid, grey = frame()
-    out = features.patches(points, valid, grey)
-    model = afford.learn.OnlineTraversability().partial_fit(out.features, np.ones(len(out.features), int))
-    assert (model.predict(out.features) == 1).all()
+def striped_frame(seed: int, vertical: bool) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """:func:`frame`'s points with stripes running down the rows (``vertical``) or along them."""
+    points, valid, _ = frame(seed)
+    rng = np.random.default_rng(seed + 1000)
+    rows, cols = np.mgrid[0:H, 0:W].astype(np.float32)
+    phase = cols if vertical else rows
+    grey = 0.5 + 0.3 * np.sin(1.3 * phase + rng.random()) + 0.05 * rng.standard_normal((H, W))
+    return points, valid, grey.astype(np.float32)
+
+
+def test_features_of_two_textures_train_a_clusterer_that_separates_them() -> None:
+    # Two labels from distinct textures (vertical vs horizontal stripes, the same heights):
+    # trained on some frames of each, the clusterer must tell unseen frames of the two apart.
+    def data(seeds: range, vertical: bool) -> np.ndarray:
+        return np.vstack([features.patches(*striped_frame(s, vertical)).features for s in seeds])
+
+    train_v, train_h = data(range(0, 3), True), data(range(0, 3), False)
+    X = np.vstack([train_v, train_h])
+    y = np.r_[np.ones(len(train_v), int), np.zeros(len(train_h), int)]
+    order = np.random.default_rng(0).permutation(len(y))
+    model = afford.learn.OnlineTraversability().partial_fit(X[order], y[order])
+    test_v, test_h = data(range(10, 12), True), data(range(10, 12), False)
+    pred_v, pred_h = model.predict(test_v), model.predict(test_h)
+    assert (pred_v == 1).mean() > 0.9, np.unique(pred_v, return_counts=True)
+    assert (pred_h == 0).mean() > 0.9, np.unique(pred_h, return_counts=True)
+    assert model.decision_function(test_v).mean() > model.decision_function(test_h).mean()
+
+
+def test_patch_grid_refuses_a_zero_patch_size_by_name() -> None:
+    assert features.patch_grid(192, 256) == (16, 21, 0, 2)
+    assert features.patch_grid(192, 256, features.PATCH_PX) == (16, 21, 0, 2)
+    assert features.patch_grid(100, 50, 7) == (14, 7, 1, 0)
+    with pytest.raises(afford.InvalidParameterError, match="patch_size = 0"):
+        features.patch_grid(192, 256, 0)
+    with pytest.raises(afford.InvalidParameterError, match="patch_size"):
+        features.patches(*frame(), patch_size=0)
+    with pytest.raises(TypeError, match="patch_size"):
+        features.patch_grid(192, 256, 2.5)  # type: ignore[arg-type]
+    with pytest.raises(afford.InvalidParameterError, match="height"):
+        features.patch_grid(-1, 256)
 
 
 def test_bad_input_names_the_argument() -> None:

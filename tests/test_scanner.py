@@ -147,12 +147,13 @@ def test_robot_pose_moves_and_turns_the_view(scanner: afford.Scanner) -> None:
 
 
 def test_scanner_properties_and_defaults(scanner: afford.Scanner) -> None:
+    assert scanner.config() == afford.scanner.SCANNER_DEFAULTS
     assert scanner.config() == {
         "width": 720,
         "height": 720,
-        "h_fov": math.pi,
-        "v_fov": math.radians(82.8),
-        "pitch_top": math.radians(10.0),
+        "h_fov_rad": math.pi,
+        "v_fov_rad": math.radians(82.8),
+        "pitch_top_rad": math.radians(10.0),
         "max_range_m": 10.0,
         "mount_forward_m": 0.18,
         "mount_height_m": 0.40,
@@ -187,3 +188,60 @@ def test_fast_equals_reference_many_scenes(small_scanner: afford.Scanner, seed: 
     reference = small_scanner.scan(scene, pose, path="reference")
     np.testing.assert_array_equal(fast.hit, reference.hit)
     assert np.max(np.abs(fast.ranges - reference.ranges)) <= 1e-4
+
+
+def test_a_scan_into_recycled_buffers_equals_a_scan_into_fresh_ones(standard_scene: afford.Scene) -> None:
+    import gc
+
+    pooled = afford.Scanner(width=120, height=120)
+    poses = [(0.3, 0.2, 0.5), (0.0, 0.0, 0.0), (-0.4, 0.1, -1.0)]
+    image = pooled.scan(standard_scene, poses[0], noise_std_m=0.01, noise_seed=3)
+    image.ranges  # a copy: it survives the native buffers' reuse
+    for pose, kwargs in [(poses[1], {}), (poses[2], {"cells": [(3, 7)]}), (poses[0], {"noise_std_m": 0.01})]:
+        kept = image.ranges
+        del image
+        gc.collect()
+        assert pooled._native.spare_images == 1, "the dropped image's buffers went back to the scanner"
+        image = pooled.scan(standard_scene, pose, **kwargs)
+        assert pooled._native.spare_images == 0
+        fresh = afford.Scanner(width=120, height=120).scan(standard_scene, pose, **kwargs)
+        for name in ("ranges", "hit", "object_index", "scanned"):
+            np.testing.assert_array_equal(getattr(image, name), getattr(fresh, name), err_msg=name)
+        assert image.ranges.tobytes() == fresh.ranges.tobytes()
+        assert not np.shares_memory(kept, image.ranges)
+    images = [pooled.scan(standard_scene, poses[1]) for _ in range(5)]
+    del images
+    gc.collect()
+    assert pooled._native.spare_images == afford.scanner.MAX_SPARE_IMAGES
+
+
+def test_scan_into_out(small_scanner: afford.Scanner, standard_scene: afford.Scene) -> None:
+    shape = (small_scanner.height, small_scanner.width)
+    out = np.full(shape, -1.0, np.float32)
+    image = small_scanner.scan(standard_scene, (0.1, 0.0, 0.2), out=out)
+    assert image.ranges is out
+    expected = small_scanner.scan(standard_scene, (0.1, 0.0, 0.2)).ranges
+    assert out.tobytes() == expected.tobytes()
+    again = small_scanner.scan(standard_scene, (0.0, 0.0, 0.0), out=out)
+    assert again.ranges is out and not np.array_equal(out, expected)
+    with pytest.raises(afford.ShapeError, match="out"):
+        small_scanner.scan(standard_scene, out=np.zeros((shape[0], shape[1] + 1), np.float32))
+    with pytest.raises(afford.DTypeError, match="out"):
+        small_scanner.scan(standard_scene, out=np.zeros(shape, np.float64))
+    readonly = np.zeros(shape, np.float32)
+    readonly.setflags(write=False)
+    with pytest.raises(afford.InvalidParameterError, match="out.*read-only"):
+        small_scanner.scan(standard_scene, out=readonly)
+    with pytest.raises(afford.InvalidParameterError, match="out.*contiguous"):
+        small_scanner.scan(standard_scene, out=np.zeros((shape[1], shape[0]), np.float32).T)
+    with pytest.raises(TypeError, match="out"):
+        small_scanner.scan(standard_scene, out=[[0.0]])  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize(("old", "new"), [("h_fov", "h_fov_rad"), ("v_fov", "v_fov_rad"), ("pitch_top", "pitch_top_rad")])
+def test_old_keywords_are_refused_naming_the_new_one(old: str, new: str) -> None:
+    with pytest.raises(afford.exceptions.InvalidTypeError, match=f"'{old}'.*'{new}'"):
+        afford.Scanner(**{old: 1.0})
+    assert getattr(afford.Scanner(**{new: 1.0}), new) == 1.0
+    with pytest.raises(afford.exceptions.InvalidTypeError, match="unexpected keyword argument 'fov'"):
+        afford.Scanner(fov=1.0)

@@ -16,13 +16,19 @@ __all__ = [
     "GRID_COLS",
     "GRID_ROWS",
     "LAWS_MASK_NAMES",
+    "MAX_SPARE_IMAGES",
     "N_FEATURES",
+    "N_HEIGHT_BINS",
+    "N_PATCH_DIMS",
+    "N_TEXTURE_BINS",
     "OUTDOOR_SCENARIOS",
     "OnlineClusterer",
     "OutdoorWorld",
     "PATCH_DEFAULTS",
+    "PATCH_PX",
     "PIXEL_CLASSES",
     "RangeImage",
+    "SCANNER_DEFAULTS",
     "SURFACE_CLASSES",
     "Scanner",
     "Scene",
@@ -40,6 +46,7 @@ __all__ = [
     "laws_masks",
     "laws_responses",
     "patch_features",
+    "patch_grid",
     "plan_grid_path",
     "random_traversability_objects",
     "relieff",
@@ -120,29 +127,34 @@ class RangeImage:
     def directions(self) -> NDArray[np.float64]: ...
 
 @final
+SCANNER_DEFAULTS: Final[dict[str, Any]]
+MAX_SPARE_IMAGES: Final[int]
+
 class Scanner:
     def __new__(
         cls,
         *,
-        width: int = 720,
-        height: int = 720,
-        h_fov: float = ...,
-        v_fov: float = ...,
-        pitch_top: float = ...,
-        max_range_m: float = 10.0,
-        mount_forward_m: float = 0.18,
-        mount_height_m: float = 0.4,
+        width: int | None = None,
+        height: int | None = None,
+        h_fov_rad: float | None = None,
+        v_fov_rad: float | None = None,
+        pitch_top_rad: float | None = None,
+        max_range_m: float | None = None,
+        mount_forward_m: float | None = None,
+        mount_height_m: float | None = None,
     ) -> Scanner: ...
     @property
     def width(self) -> int: ...
     @property
     def height(self) -> int: ...
     @property
-    def h_fov(self) -> float: ...
+    def h_fov_rad(self) -> float: ...
     @property
-    def v_fov(self) -> float: ...
+    def v_fov_rad(self) -> float: ...
     @property
-    def pitch_top(self) -> float: ...
+    def pitch_top_rad(self) -> float: ...
+    @property
+    def spare_images(self) -> int: ...
     @property
     def max_range_m(self) -> float: ...
     @property
@@ -159,6 +171,7 @@ class Scanner:
         noise_std_m: float = 0.0,
         noise_seed: int = 0,
         threads: int | None = None,
+        out: NDArray[np.float32] | None = None,
     ) -> RangeImage: ...
     def scan_batch(
         self,
@@ -245,10 +258,17 @@ def relieff(
     threads: int | None = None,
 ) -> NDArray[np.float64]: ...
 
-# Seed 003: the on-line clusterer and patch features (crates/afford-py/src/cluster.rs).
+# Seed 003: the on-line clusterer (crates/afford-py/src/cluster.rs) and the patch features
+# (crates/afford-py/src/features.rs).
 LAWS_MASK_NAMES: Final[list[str]]
 CLUSTER_DEFAULTS: Final[dict[str, Any]]
 PATCH_DEFAULTS: Final[dict[str, Any]]
+PATCH_PX: Final[int]
+N_PATCH_DIMS: Final[int]
+N_HEIGHT_BINS: Final[int]
+N_TEXTURE_BINS: Final[int]
+
+def patch_grid(height: int, width: int, patch_size: int) -> tuple[int, int, int, int]: ...
 
 @final
 class OnlineClusterer:

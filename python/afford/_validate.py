@@ -13,7 +13,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from afford.exceptions import DTypeError, InvalidParameterError, ShapeError
+from afford.exceptions import DTypeError, InvalidParameterError, InvalidTypeError, ShapeError
 
 _REAL_KINDS = "iuf"
 _INT_KINDS = "iu"
@@ -91,3 +91,28 @@ def threads(value: Any) -> int | None:
     if value is None:
         return None
     return integer("threads", value, minimum=1, maximum=1024)
+
+
+def renamed_keywords(owner: str, unknown: dict[str, Any], renamed: dict[str, str]) -> None:
+    """Refuses keywords ``owner`` does not take, naming the new keyword of a renamed one."""
+    for name in unknown:
+        if name in renamed:
+            raise InvalidTypeError(
+                f"{owner} got the old keyword {name!r}: it is now {renamed[name]!r} (units in names)"
+            )
+        raise InvalidTypeError(f"{owner} got an unexpected keyword argument {name!r}")
+
+
+def out_array(name: str, value: Any, shape: tuple[int, ...], dtype: type) -> NDArray[Any]:
+    """A writeable C-contiguous array of exactly ``shape`` and ``dtype`` to write results into."""
+    if not isinstance(value, np.ndarray):
+        raise InvalidTypeError(f"{name} must be a numpy array, not {type(value).__name__}")
+    if value.dtype != np.dtype(dtype):
+        raise DTypeError(f"{name} must have dtype {np.dtype(dtype)}, got {value.dtype}")
+    if value.shape != shape:
+        raise ShapeError(f"{name} has shape {value.shape}, expected {shape}")
+    if not value.flags.writeable:
+        raise InvalidParameterError(f"invalid {name}: the array is read-only")
+    if not value.flags.c_contiguous:
+        raise InvalidParameterError(f"invalid {name}: the array must be C-contiguous")
+    return value

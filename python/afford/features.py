@@ -160,6 +160,15 @@ def traversability_layout() -> NDArray[Any]:
 _PATCH_DEFAULTS: dict[str, Any] = dict(_core.PATCH_DEFAULTS)
 """The patch features' defaults, from their one home: afford-core's ``PatchConfig::default()``."""
 
+PATCH_PX: int = _core.PATCH_PX
+"""Side of a square patch in pixels (12, the paper's): afford-core's ``PATCH_PX``."""
+N_PATCH_DIMS: int = _core.N_PATCH_DIMS
+"""Dimensions of a patch feature (13): ``N_HEIGHT_BINS`` height bins, then ``N_TEXTURE_BINS``."""
+N_HEIGHT_BINS: int = _core.N_HEIGHT_BINS
+"""Bins of the height histogram (5), feature indices ``0..5``."""
+N_TEXTURE_BINS: int = _core.N_TEXTURE_BINS
+"""Bins of the Laws-texture histogram (8, one per mask), feature indices ``5..13``."""
+
 LAWS_MASK_NAMES: tuple[str, ...] = tuple(_core.LAWS_MASK_NAMES)
 """The eight Laws masks in texture-bin order: ``L5E5, E5L5, L5S5, S5L5, L5W5, W5L5, L5R5, R5L5``."""
 
@@ -196,17 +205,32 @@ def _image(name: str, value: ArrayLike, dtype: type, shape: tuple[int, ...] | No
     return np.ascontiguousarray(array, dtype=dtype)
 
 
-def patch_grid(height: int, width: int, patch_size: int = 12) -> tuple[int, int, int, int]:
+def patch_grid(height: int, width: int, patch_size: int = PATCH_PX) -> tuple[int, int, int, int]:
     """``(rows, cols, row_offset, col_offset)`` of the centred patch grid of an ``height`` x
     ``width`` image, as :func:`patches` cuts it (``afford_core::features::patches::PatchGrid``):
     ``rows = H // p``, ``cols = W // p``, offsets ``(H - rows p) // 2`` and ``(W - cols p) // 2``.
     Patch ``(i, j)`` covers rows ``row_offset + i p ..+ p`` and columns ``col_offset + j p ..+ p``.
 
+    Parameters
+    ----------
+    height, width : int
+        Image size (pixels), ``>= 0``.
+    patch_size : int, default PATCH_PX
+        Patch side (pixels), in ``[1, 4096]``.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``patch_size`` outside ``[1, 4096]`` or a negative size, naming it.
+    TypeError
+        A non-integer argument.
+
     >>> patch_grid(192, 256)
     (16, 21, 0, 2)
     """
-    rows, cols = height // patch_size, width // patch_size
-    return rows, cols, (height - rows * patch_size) // 2, (width - cols * patch_size) // 2
+    return _core.patch_grid(
+        _validate.integer("height", height), _validate.integer("width", width), _validate.integer("patch_size", patch_size)
+    )
 
 
 def patches(

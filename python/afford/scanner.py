@@ -2,8 +2,8 @@
 
 Geometry (all angles in radians, lengths in metres; DESIGN.md conventions):
 
-* pixel ``(row, col)`` looks along pitch ``pitch_top - (row + 0.5) * v_fov / height`` and yaw
-  ``h_fov / 2 - (col + 0.5) * h_fov / width`` in the robot frame (x forward, y left, z up), so
+* pixel ``(row, col)`` looks along pitch ``pitch_top_rad - (row + 0.5) * v_fov_rad / height`` and
+  yaw ``h_fov_rad / 2 - (col + 0.5) * h_fov_rad / width`` in the robot frame (x forward, y left, z up), so
   row 0 is the top of the image and column 0 its far left;
 * the scanner sits on a Kurt3D-like robot (0.45 x 0.33 x 0.47 m) at its front top:
   ``mount_forward_m = 0.18`` ahead of the body centre and ``mount_height_m = 0.40`` above the
@@ -17,11 +17,19 @@ ground plane) and ``path="reference"`` (one parry ray per pixel through a BVH).
 Threads: scans run in Rust with the GIL released, on rayon's global pool (sized once per process
 by ``RAYON_NUM_THREADS`` or the core count) unless ``threads=n`` asks for a dedicated pool of
 ``n`` threads (built on first use, then reused).
+
+Memory: a 720 x 720 image is 5.2 MB. A scanner keeps the buffers of up to ``MAX_SPARE_IMAGES``
+dropped images and scans into them again (a fresh block's first-touch page faults cost about as
+much as the scan); ``scan(..., out=array)`` also writes the ranges into an array the caller
+reuses across a loop.
+
+Defaults: every keyword of :class:`Scanner` defaults to afford-core's ``ScannerConfig::default()``
+(``SCANNER_DEFAULTS``); the old keywords ``h_fov``, ``v_fov`` and ``pitch_top`` are refused with
+a message naming ``h_fov_rad``, ``v_fov_rad`` and ``pitch_top_rad``.
 """
 
 from __future__ import annotations
 
-import math
 from functools import cached_property
 from typing import Any, Literal
 
@@ -31,7 +39,13 @@ from numpy.typing import ArrayLike, NDArray
 from afford import _core, _validate
 from afford.scene import Scene
 
-__all__ = ["RangeImage", "Scanner"]
+__all__ = ["MAX_SPARE_IMAGES", "SCANNER_DEFAULTS", "RangeImage", "Scanner"]
+
+#: afford-core's ``ScannerConfig::default()``: the one home of the scanner's defaults.
+SCANNER_DEFAULTS: dict[str, Any] = dict(_core.SCANNER_DEFAULTS)
+#: Dropped images whose buffers a scanner keeps for its next scans.
+MAX_SPARE_IMAGES: int = _core.MAX_SPARE_IMAGES
+_RENAMED = {"h_fov": "h_fov_rad", "v_fov": "v_fov_rad", "pitch_top": "pitch_top_rad"}
 
 ScanPath = Literal["fast", "reference"]
 
@@ -141,13 +155,13 @@ class Scanner:
     ----------
     width, height : int, default 720
         Columns and rows (pixels), each in ``[1, 8192]``.
-    h_fov : float, default pi
+    h_fov_rad : float, default pi
         Horizontal field of view (rad), in ``(0, 2 pi]``.
-    v_fov : float, default radians(82.8)
+    v_fov_rad : float, default radians(82.8)
         Vertical field of view (rad), in ``(0, pi]``.
-    pitch_top : float, default radians(10)
-        Pitch of the image's top edge (rad); the sweep ``[pitch_top - v_fov, pitch_top]`` must lie
-        within ``[-pi/2, pi/2]``.
+    pitch_top_rad : float, default radians(10)
+        Pitch of the image's top edge (rad); the sweep ``[pitch_top_rad - v_fov_rad,
+        pitch_top_rad]`` must lie within ``[-pi/2, pi/2]``.
     max_range_m : float, default 10.0
         Range read by rays that hit nothing (m).
     mount_forward_m : float, default 0.18
@@ -158,9 +172,10 @@ class Scanner:
     Raises
     ------
     afford.InvalidParameterError
-        A ValueError naming the parameter and value, e.g. ``invalid h_fov = 7: must be in (0, 6.283185307179586]``.
-    TypeError
-        A parameter of the wrong type.
+        A ValueError naming the parameter and value, e.g. ``invalid h_fov_rad = 7: must be in (0, 6.283185307179586]``.
+    afford.InvalidTypeError
+        A TypeError: a parameter of the wrong type, an unknown keyword, or an old keyword
+        (``h_fov``, ``v_fov``, ``pitch_top``; the message names the new one).
 
     Examples
     --------
@@ -176,21 +191,23 @@ class Scanner:
     def __init__(
         self,
         *,
-        width: int = 720,
-        height: int = 720,
-        h_fov: float = math.pi,
-        v_fov: float = math.radians(82.8),
-        pitch_top: float = math.radians(10.0),
-        max_range_m: float = 10.0,
-        mount_forward_m: float = 0.18,
-        mount_height_m: float = 0.40,
+        width: int = SCANNER_DEFAULTS["width"],
+        height: int = SCANNER_DEFAULTS["height"],
+        h_fov_rad: float = SCANNER_DEFAULTS["h_fov_rad"],
+        v_fov_rad: float = SCANNER_DEFAULTS["v_fov_rad"],
+        pitch_top_rad: float = SCANNER_DEFAULTS["pitch_top_rad"],
+        max_range_m: float = SCANNER_DEFAULTS["max_range_m"],
+        mount_forward_m: float = SCANNER_DEFAULTS["mount_forward_m"],
+        mount_height_m: float = SCANNER_DEFAULTS["mount_height_m"],
+        **unknown: Any,
     ) -> None:
+        _validate.renamed_keywords("Scanner", unknown, _RENAMED)
         self._native = _core.Scanner(
             width=_validate.integer("width", width),
             height=_validate.integer("height", height),
-            h_fov=h_fov,
-            v_fov=v_fov,
-            pitch_top=pitch_top,
+            h_fov_rad=h_fov_rad,
+            v_fov_rad=v_fov_rad,
+            pitch_top_rad=pitch_top_rad,
             max_range_m=max_range_m,
             mount_forward_m=mount_forward_m,
             mount_height_m=mount_height_m,
@@ -198,9 +215,9 @@ class Scanner:
 
     width = property(lambda self: self._native.width, doc="Columns (pixels).")
     height = property(lambda self: self._native.height, doc="Rows (pixels).")
-    h_fov = property(lambda self: self._native.h_fov, doc="Horizontal field of view (rad).")
-    v_fov = property(lambda self: self._native.v_fov, doc="Vertical field of view (rad).")
-    pitch_top = property(lambda self: self._native.pitch_top, doc="Pitch of the top edge (rad).")
+    h_fov_rad = property(lambda self: self._native.h_fov_rad, doc="Horizontal field of view (rad).")
+    v_fov_rad = property(lambda self: self._native.v_fov_rad, doc="Vertical field of view (rad).")
+    pitch_top_rad = property(lambda self: self._native.pitch_top_rad, doc="Pitch of the top edge (rad).")
     max_range_m = property(lambda self: self._native.max_range_m, doc="Range read by misses (m).")
     mount_forward_m = property(lambda self: self._native.mount_forward_m, doc="Mount ahead of centre (m).")
     mount_height_m = property(lambda self: self._native.mount_height_m, doc="Mount above ground (m).")
@@ -210,7 +227,14 @@ class Scanner:
         return {
             name: getattr(self, name)
             for name in (
-                "width", "height", "h_fov", "v_fov", "pitch_top", "max_range_m", "mount_forward_m", "mount_height_m"
+                "width",
+                "height",
+                "h_fov_rad",
+                "v_fov_rad",
+                "pitch_top_rad",
+                "max_range_m",
+                "mount_forward_m",
+                "mount_height_m",
             )
         }
 
@@ -224,6 +248,7 @@ class Scanner:
         noise_std_m: float = 0.0,
         noise_seed: int = 0,
         threads: int | None = None,
+        out: NDArray[np.float32] | None = None,
     ) -> RangeImage:
         """Scans ``scene`` from a robot at ``robot_pose``.
 
@@ -246,6 +271,9 @@ class Scanner:
             Seed of the noise, in ``[0, 2**64)``.
         threads : int, optional
             Run on a pool of exactly this many threads instead of the global pool.
+        out : ndarray of float32, shape (height, width), optional
+            A writeable C-contiguous array that receives the ranges; the returned image's
+            ``ranges`` is then this array itself (for loops that reuse one buffer).
 
         Returns
         -------
@@ -254,12 +282,18 @@ class Scanner:
         Raises
         ------
         afford.InvalidParameterError
-            Non-finite pose, negative noise, unknown path, cells outside the grid.
+            Non-finite pose, negative noise, unknown path, cells outside the grid, ``out``
+            read-only or not C-contiguous.
         afford.ShapeError
-            ``robot_pose`` is not 3 numbers or ``cells`` not ``(K, 2)``.
+            ``robot_pose`` is not 3 numbers, ``cells`` not ``(K, 2)``, ``out`` not
+            ``(height, width)``.
+        afford.DTypeError
+            ``out`` is not float32.
         TypeError
-            Wrong types or dtypes (e.g. ``scene`` is not an afford.Scene).
+            Wrong types (e.g. ``scene`` is not an afford.Scene, ``out`` not an ndarray).
         """
+        if out is not None:
+            out = _validate.out_array("out", out, (self.height, self.width), np.float32)
         native = self._native.scan(
             _scene(scene),
             _validate.robot_pose(robot_pose),
@@ -268,8 +302,12 @@ class Scanner:
             noise_std_m=noise_std_m,
             noise_seed=_validate.integer("noise_seed", noise_seed, maximum=2**64 - 1),
             threads=_validate.threads(threads),
+            out=out,
         )
-        return RangeImage(native)
+        image = RangeImage(native)
+        if out is not None:
+            image.__dict__["ranges"] = out
+        return image
 
     def scan_batch(
         self,

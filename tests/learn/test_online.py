@@ -139,17 +139,51 @@ def test_learns_a_separable_stream_with_bounded_memory_and_deterministically() -
     np.testing.assert_array_equal(one.decision_function(test_X), again.decision_function(test_X))
 
 
-def test_pickle_and_copy_keep_the_clusters() -> None:
+def test_save_and_load_are_pickle_free_and_exact(tmp_path) -> None:
+    X, y = stream(3000, 1)
+    model = OnlineTraversability(max_clusters=20, weight=0.6).fit(X[:2000], y[:2000])
+    assert model.radius_ > 0.05, "the cap was reached and r doubled: the saved radius matters"
+    path = model.save(tmp_path / "online")
+    assert sorted(p.name for p in path.iterdir()) == ["centers.npy", "counts.npy", "model.json", "traversable.npy"]
+    for name in ("centers.npy", "counts.npy", "traversable.npy"):
+        np.load(path / name, allow_pickle=False)  # plain arrays, no objects
+    loaded = afford.learn.load(path)
+    assert isinstance(loaded, OnlineTraversability) and loaded.get_params() == model.get_params()
+    np.testing.assert_array_equal(loaded.cluster_centers_.view(np.uint32), model.cluster_centers_.view(np.uint32))
+    assert loaded.radius_ == model.radius_ and loaded.n_seen_ == model.n_seen_
+    # Bit-identical predictions, and training continues exactly as if never saved.
+    np.testing.assert_array_equal(loaded.decision_function(X).view(np.uint64), model.decision_function(X).view(np.uint64))
+    np.testing.assert_array_equal(loaded.predict(X), model.predict(X))
+    loaded.partial_fit(X[2000:], y[2000:])
+    model.partial_fit(X[2000:], y[2000:])
+    np.testing.assert_array_equal(loaded.cluster_centers_.view(np.uint32), model.cluster_centers_.view(np.uint32))
+    np.testing.assert_array_equal(loaded.cluster_counts_, model.cluster_counts_)
+    assert loaded.radius_ == model.radius_
+    # A different model gives different bytes: the comparison above can fail.
+    other = OnlineTraversability(max_clusters=20, weight=0.6).fit(X[1:2000], y[1:2000])
+    assert not np.array_equal(other.decision_function(X), afford.learn.load(path).decision_function(X))
+
+
+def test_pickle_is_refused_and_copies_stay_exact() -> None:
     X, y = stream(500, 1)
     model = OnlineTraversability(max_clusters=20).fit(X, y)
-    for restored in (pickle.loads(pickle.dumps(model)), copy.deepcopy(model)):
-        np.testing.assert_array_equal(restored.cluster_centers_, model.cluster_centers_)
-        assert restored.radius_ == model.radius_ and restored.n_seen_ == model.n_seen_
-        np.testing.assert_array_equal(restored.predict(X), model.predict(X))
-        restored.partial_fit(X[:10], y[:10])  # still trainable
+    with pytest.raises(TypeError, match="save"):
+        pickle.dumps(model)
+    restored = copy.deepcopy(model)
+    np.testing.assert_array_equal(restored.cluster_centers_, model.cluster_centers_)
+    assert restored.radius_ == model.radius_ and restored.n_seen_ == model.n_seen_
+    np.testing.assert_array_equal(restored.predict(X), model.predict(X))
+    restored.partial_fit(X[:10], y[:10])  # still trainable, and independent
+    assert restored.n_seen_ == model.n_seen_ + 10
     OnlineTraversability().fit(X, y)  # fit after fit restarts
     twice = OnlineTraversability(max_clusters=20).fit(X, y).fit(X, y)
     np.testing.assert_array_equal(twice.cluster_centers_, model.cluster_centers_)
+
+
+def test_load_refuses_a_foreign_model_json(tmp_path) -> None:
+    (tmp_path / "model.json").write_text('{"format": "afford.online_traversability", "format_version": 99}')
+    with pytest.raises(afford.InvalidParameterError, match="v1"):
+        afford.learn.load(tmp_path)
 
 
 def test_bad_input_names_the_parameter() -> None:

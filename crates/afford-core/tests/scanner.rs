@@ -87,7 +87,7 @@ fn bad_configs_and_poses_are_refused_by_name() {
         ScannerConfig { v_fov_rad: f64::NAN, ..ScannerConfig::default() },
         ScannerConfig { max_range_m: -1.0, ..ScannerConfig::default() },
     ];
-    for (config, name) in bad.iter().zip(["width", "height", "h_fov", "v_fov", "max_range_m"]) {
+    for (config, name) in bad.iter().zip(["width", "height", "h_fov_rad", "v_fov_rad", "max_range_m"]) {
         let err = Scanner::new(*config).expect_err("invalid");
         assert!(err.to_string().contains(name), "{err}");
     }
@@ -120,4 +120,30 @@ fn scanning_into_a_reused_image_equals_a_fresh_scan() {
     let before = reused.clone();
     assert!(scanner.scan_into(&scene, RobotPose::new(f64::NAN, 0.0, 0.0), &cells, &mut reused).is_err());
     assert_eq!(reused.object_index, before.object_index);
+}
+
+#[test]
+fn a_scan_into_a_recycled_image_equals_a_scan_into_a_fresh_one() {
+    let (scene, scanner) = standard();
+    let fresh_scanner = Scanner::new(*scanner.config()).expect("config");
+    let cells = ScanOptions { cells: Some(CellSelection::new(vec![(3, 7)]).expect("cells")), ..ScanOptions::default() };
+    let noisy = ScanOptions { noise_std_m: 0.01, noise_seed: 5, ..ScanOptions::default() };
+    let poses = [RobotPose::new(0.3, 0.2, 0.5), RobotPose::default(), RobotPose::new(-0.4, 0.1, -1.0)];
+    let mut previous = scanner.scan(&scene, poses[0], &noisy).expect("scan");
+    for (pose, options) in [(poses[1], ScanOptions::default()), (poses[2], cells), (poses[0], noisy)] {
+        scanner.pool().recycle(previous);
+        assert_eq!(scanner.pool().len(), 1);
+        let pooled = scanner.scan(&scene, pose, &options).expect("scan");
+        assert!(scanner.pool().is_empty(), "the scan took the spare image");
+        // Nothing is ever recycled into this one: every scan starts from fresh buffers.
+        let fresh = fresh_scanner.scan(&scene, pose, &options).expect("scan");
+        assert_eq!((pooled.robot_pose, &pooled.hit, &pooled.scanned), (fresh.robot_pose, &fresh.hit, &fresh.scanned));
+        assert_eq!(pooled.object_index, fresh.object_index);
+        assert!(pooled.ranges.iter().zip(&fresh.ranges).all(|(a, b)| a.to_bits() == b.to_bits()));
+        previous = pooled;
+    }
+    for _ in 0..5 {
+        scanner.pool().recycle(previous.clone());
+    }
+    assert_eq!(scanner.pool().len(), afford_core::scanner::MAX_SPARE_IMAGES, "the pool is bounded");
 }

@@ -1,12 +1,18 @@
-//! Traversability features (seed 000, section 4.1) and their index layout.
+//! Traversability features (seed 000, section 4.1) and their index layout; the patch features
+//! of seed 003 (Kim et al., section III-F) and their Laws masks.
 
+use afford_core::features::patches::{
+    laws_masks, laws_responses, patch_features, PatchConfig, PatchGrid, PatchImage, LAWS_MASK_NAMES, N_DIMS,
+    N_HEIGHT_BINS, N_TEXTURE_BINS, PATCH_PX,
+};
 use afford_core::features::traversability::{
     feature_info, feature_name, traversability_features as core_features, FeatureGroup, FEATURES_PER_CELL, GRID_COLS,
     GRID_ROWS, N_FEATURES,
 };
 use afford_core::CoreError;
-use numpy::PyArray1;
+use numpy::{PyArray1, PyArray3, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::errors::BindResult;
 use crate::scanner::{cell_selection, PyRangeImage};
@@ -90,6 +96,102 @@ pub fn feature_names() -> BindResult<Vec<String>> {
 }
 
 /// Registers the functions and layout constants.
+pub(crate) fn shape_error(name: &str, got: &[usize], expected: &str) -> CoreError {
+    CoreError::Shape { name: name.into(), got: format!("{got:?}"), expected: expected.into() }
+}
+
+pub(crate) fn image<'a, T: numpy::Element>(
+    name: &str,
+    a: &'a PyReadonlyArray2<'_, T>,
+    h: usize,
+    w: usize,
+) -> BindResult<&'a [T]> {
+    if a.shape() != [h, w] {
+        return Err(shape_error(name, a.shape(), &format!("({h}, {w})")).into());
+    }
+    Ok(a.as_slice().map_err(|_| shape_error(name, a.shape(), "a C-contiguous array"))?)
+}
+
+/// Patch features of one image: a dict of `features` (K, 13) float32, `centers_xy` (K, 2)
+/// float32, `rows`, `cols` (K,) int32, `valid_fraction` (K,) float32 and `grid`
+/// `(rows, cols, row_offset, col_offset)`.
+#[pyfunction]
+// The configuration keywords are required: their defaults live in `PatchConfig::default()`,
+// exposed as `PATCH_DEFAULTS`, which `afford.features.patches` reads.
+#[pyo3(name = "patch_features", signature = (points, valid, grey, heights = None, *, patch_size, min_valid_fraction,
+    height_edges_m, threads = None))]
+#[allow(clippy::too_many_arguments)] // the documented keywords
+pub fn patch_features_py<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray3<'_, f32>,
+    valid: PyReadonlyArray2<'_, bool>,
+    grey: PyReadonlyArray2<'_, f32>,
+    heights: Option<PyReadonlyArray2<'_, f32>>,
+    patch_size: usize,
+    min_valid_fraction: f32,
+    height_edges_m: (f32, f32, f32, f32),
+    threads: Option<usize>,
+) -> BindResult<Bound<'py, PyDict>> {
+    let shape = points.shape();
+    if shape[2] != 3 {
+        return Err(shape_error("points", shape, "(H, W, 3)").into());
+    }
+    let (h, w) = (shape[0], shape[1]);
+    let flat = points.as_slice().map_err(|_| shape_error("points", shape, "a C-contiguous (H, W, 3) array"))?;
+    let xyz: Vec<[f32; 3]> = flat.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect();
+    let valid = image("valid", &valid, h, w)?;
+    let grey = image("grey", &grey, h, w)?;
+    let heights = heights.as_ref().map(|a| image("heights", a, h, w)).transpose()?;
+    let (e0, e1, e2, e3) = height_edges_m;
+    let config = PatchConfig { patch_size, min_valid_fraction, height_edges_m: [e0, e1, e2, e3] };
+    let input = PatchImage { height: h, width: w, points: &xyz, valid, grey, heights };
+    let out = detached(py, threads, || patch_features(&input, &config))?;
+    let k = out.features.len();
+    let d = PyDict::new(py);
+    d.set_item("features", PyArray1::from_iter(py, out.features.iter().flatten().copied()).reshape([k, N_DIMS])?)?;
+    d.set_item("centers_xy", PyArray1::from_iter(py, out.centers_xy.iter().flatten().copied()).reshape([k, 2])?)?;
+    d.set_item("rows", PyArray1::from_iter(py, out.patch_rows.iter().map(|&r| r as i32)))?;
+    d.set_item("cols", PyArray1::from_iter(py, out.patch_cols.iter().map(|&c| c as i32)))?;
+    d.set_item("valid_fraction", PyArray1::from_vec(py, out.valid_fraction))?;
+    let g = out.grid;
+    d.set_item("grid", (g.rows, g.cols, g.row_offset, g.col_offset))?;
+    Ok(d)
+}
+
+/// The signed responses of the eight Laws masks over a grey image: (8, H, W) float32.
+#[pyfunction]
+#[pyo3(name = "laws_responses")]
+pub fn laws_responses_py<'py>(
+    py: Python<'py>,
+    grey: PyReadonlyArray2<'_, f32>,
+) -> BindResult<Bound<'py, PyArray3<f32>>> {
+    let (h, w) = (grey.shape()[0], grey.shape()[1]);
+    let g = image("grey", &grey, h, w)?;
+    let planes = detached(py, None, || laws_responses(g, h, w))?;
+    Ok(PyArray1::from_iter(py, planes.into_iter().flatten()).reshape([N_TEXTURE_BINS, h, w])?)
+}
+
+/// The eight unit-norm 5 x 5 Laws masks in bin order: (8, 5, 5) float32.
+#[pyfunction]
+#[pyo3(name = "laws_masks")]
+pub fn laws_masks_py(py: Python<'_>) -> BindResult<Bound<'_, PyArray3<f32>>> {
+    Ok(PyArray1::from_iter(py, laws_masks().into_iter().flatten().flatten()).reshape([N_TEXTURE_BINS, 5, 5])?)
+}
+
+/// `(rows, cols, row_offset, col_offset)` of the centred patch grid (`PatchGrid::try_new`).
+#[pyfunction]
+pub fn patch_grid(height: usize, width: usize, patch_size: usize) -> BindResult<(usize, usize, usize, usize)> {
+    let g = PatchGrid::try_new(height, width, patch_size)?;
+    Ok((g.rows, g.cols, g.row_offset, g.col_offset))
+}
+
+/// An `f32` default as the `f64` a user writes for it (`0.05_f32` -> `0.05`, not
+/// `0.05000000074505806`): its shortest decimal form, which converts back to the same `f32`.
+pub(crate) fn as_written(v: f32) -> f64 {
+    v.to_string().parse().unwrap_or(f64::from(v))
+}
+
+/// Registers the functions and constants.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(traversability_features, m)?)?;
     m.add_function(wrap_pyfunction!(feature_layout, m)?)?;
@@ -99,5 +201,21 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("GRID_ROWS", GRID_ROWS)?;
     m.add("GRID_COLS", GRID_COLS)?;
     m.add("FEATURE_GROUPS", GROUPS.map(FeatureGroup::as_str).to_vec())?;
+    m.add_function(wrap_pyfunction!(patch_features_py, m)?)?;
+    m.add_function(wrap_pyfunction!(patch_grid, m)?)?;
+    m.add_function(wrap_pyfunction!(laws_responses_py, m)?)?;
+    m.add_function(wrap_pyfunction!(laws_masks_py, m)?)?;
+    m.add("LAWS_MASK_NAMES", LAWS_MASK_NAMES.to_vec())?;
+    m.add("PATCH_PX", PATCH_PX)?;
+    m.add("N_PATCH_DIMS", N_DIMS)?;
+    m.add("N_HEIGHT_BINS", N_HEIGHT_BINS)?;
+    m.add("N_TEXTURE_BINS", N_TEXTURE_BINS)?;
+    let py = m.py();
+    let p = PatchConfig::default();
+    let patch = PyDict::new(py);
+    patch.set_item("patch_size", p.patch_size)?;
+    patch.set_item("min_valid_fraction", as_written(p.min_valid_fraction))?;
+    patch.set_item("height_edges_m", p.height_edges_m.map(as_written).to_vec())?;
+    m.add("PATCH_DEFAULTS", patch)?;
     Ok(())
 }

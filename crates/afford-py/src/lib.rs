@@ -25,6 +25,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<scene::PyScene>()?;
     m.add_class::<scanner::PyScanner>()?;
     m.add_class::<scanner::PyRangeImage>()?;
+    m.add("SCANNER_DEFAULTS", scanner::scanner_defaults(m.py())?)?;
+    m.add("MAX_SPARE_IMAGES", afford_core::scanner::MAX_SPARE_IMAGES)?;
     camera::register(m)?;
     features::register(m)?;
     cluster::register(m)?;

@@ -2,8 +2,12 @@
 
 use afford_core::scanner::{CellSelection, RangeImage, RobotPose, ScanOptions, ScanPath, Scanner, ScannerConfig};
 use afford_core::CoreError;
-use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2};
+use std::sync::Arc;
+
+use afford_core::scanner::ImagePool;
+use numpy::{PyArray1, PyArray2, PyArray3, PyArrayMethods, PyReadonlyArray2, PyReadwriteArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
+use pyo3::types::PyDict;
 
 use crate::errors::BindResult;
 use crate::scene::PyScene;
@@ -39,30 +43,31 @@ pub struct PyScanner {
 #[pymethods]
 impl PyScanner {
     /// Validates the configuration (angles in rad, lengths in m) and precomputes ray tables.
+    /// Every keyword defaults to `ScannerConfig::default()` (exposed as `SCANNER_DEFAULTS`).
     #[new]
-    #[pyo3(signature = (*, width = 720, height = 720, h_fov = std::f64::consts::PI,
-        v_fov = 82.8_f64.to_radians(), pitch_top = 10.0_f64.to_radians(), max_range_m = 10.0,
-        mount_forward_m = 0.18, mount_height_m = 0.40))]
+    #[pyo3(signature = (*, width = None, height = None, h_fov_rad = None, v_fov_rad = None,
+        pitch_top_rad = None, max_range_m = None, mount_forward_m = None, mount_height_m = None))]
     #[allow(clippy::too_many_arguments)] // one keyword per documented scanner parameter
     fn new(
-        width: usize,
-        height: usize,
-        h_fov: f64,
-        v_fov: f64,
-        pitch_top: f64,
-        max_range_m: f64,
-        mount_forward_m: f64,
-        mount_height_m: f64,
+        width: Option<usize>,
+        height: Option<usize>,
+        h_fov_rad: Option<f64>,
+        v_fov_rad: Option<f64>,
+        pitch_top_rad: Option<f64>,
+        max_range_m: Option<f64>,
+        mount_forward_m: Option<f64>,
+        mount_height_m: Option<f64>,
     ) -> BindResult<Self> {
+        let d = ScannerConfig::default();
         let config = ScannerConfig {
-            width,
-            height,
-            h_fov_rad: h_fov,
-            v_fov_rad: v_fov,
-            pitch_top_rad: pitch_top,
-            max_range_m,
-            mount_forward_m,
-            mount_height_m,
+            width: width.unwrap_or(d.width),
+            height: height.unwrap_or(d.height),
+            h_fov_rad: h_fov_rad.unwrap_or(d.h_fov_rad),
+            v_fov_rad: v_fov_rad.unwrap_or(d.v_fov_rad),
+            pitch_top_rad: pitch_top_rad.unwrap_or(d.pitch_top_rad),
+            max_range_m: max_range_m.unwrap_or(d.max_range_m),
+            mount_forward_m: mount_forward_m.unwrap_or(d.mount_forward_m),
+            mount_height_m: mount_height_m.unwrap_or(d.mount_height_m),
         };
         Ok(PyScanner { inner: Scanner::new(config)? })
     }
@@ -79,18 +84,23 @@ impl PyScanner {
     }
     /// Horizontal field of view (rad).
     #[getter]
-    fn h_fov(&self) -> f64 {
+    fn h_fov_rad(&self) -> f64 {
         self.inner.config().h_fov_rad
     }
     /// Vertical field of view (rad).
     #[getter]
-    fn v_fov(&self) -> f64 {
+    fn v_fov_rad(&self) -> f64 {
         self.inner.config().v_fov_rad
     }
     /// Pitch of the image's top edge (rad).
     #[getter]
-    fn pitch_top(&self) -> f64 {
+    fn pitch_top_rad(&self) -> f64 {
         self.inner.config().pitch_top_rad
+    }
+    /// Spare images held for the next scans (at most `MAX_SPARE_IMAGES`).
+    #[getter]
+    fn spare_images(&self) -> usize {
+        self.inner.pool().len()
     }
     /// Range read by rays that hit nothing (m).
     #[getter]
@@ -108,9 +118,12 @@ impl PyScanner {
         self.inner.config().mount_height_m
     }
 
-    /// Scans `scene` from `robot_pose = (x, y, yaw)`; the GIL is released meanwhile.
+    /// Scans `scene` from `robot_pose = (x, y, yaw)`; the GIL is released meanwhile. The image
+    /// comes from the scanner's pool of spare images and goes back to it when dropped. With
+    /// `out` (a writeable C-contiguous `(height, width)` float32 array) the ranges are also
+    /// copied into it.
     #[pyo3(signature = (scene, robot_pose, *, path = "fast", cells = None, noise_std_m = 0.0,
-        noise_seed = 0, threads = None))]
+        noise_seed = 0, threads = None, out = None))]
     #[allow(clippy::too_many_arguments)] // the documented keywords of Scanner.scan
     fn scan(
         &self,
@@ -122,12 +135,34 @@ impl PyScanner {
         noise_std_m: f64,
         noise_seed: u64,
         threads: Option<usize>,
+        out: Option<PyReadwriteArray2<'_, f32>>,
     ) -> BindResult<PyRangeImage> {
         let options = ScanOptions { path: scan_path(path)?, cells: cell_selection(cells)?, noise_std_m, noise_seed };
         let pose = RobotPose::new(robot_pose.0, robot_pose.1, robot_pose.2);
+        let (h, w) = (self.inner.config().height, self.inner.config().width);
+        let mut out = out;
+        if let Some(array) = &out {
+            if array.shape() != [h, w] || !array.is_c_contiguous() {
+                return Err(CoreError::Shape {
+                    name: "out".into(),
+                    got: format!(
+                        "{:?}{}",
+                        array.shape(),
+                        if array.is_c_contiguous() { "" } else { " (not C-contiguous)" }
+                    ),
+                    expected: format!("({h}, {w}) C-contiguous"),
+                }
+                .into());
+            }
+        }
         let (scanner, scene) = (&self.inner, &scene.inner);
         let inner = detached(py, threads, || scanner.scan(scene, pose, &options))?;
-        Ok(PyRangeImage { inner })
+        if let Some(array) = out.as_mut() {
+            if let Ok(dst) = array.as_slice_mut() {
+                dst.copy_from_slice(&inner.ranges);
+            }
+        }
+        Ok(PyRangeImage { inner, pool: Some(Arc::clone(self.inner.pool())) })
     }
 
     /// Scans `scene` from each row `(x, y, yaw)` of the `(N, 3)` float64 array `robot_poses`,
@@ -172,23 +207,56 @@ impl PyScanner {
         }
         let (scanner, scene) = (&self.inner, &scene.inner);
         let images = detached(py, threads, || scanner.scan_batch(scene, &poses, &options))?;
-        Ok(images.into_iter().map(|inner| PyRangeImage { inner }).collect())
+        Ok(images.into_iter().map(|inner| PyRangeImage { inner, pool: Some(Arc::clone(scanner.pool())) }).collect())
     }
 
     fn __repr__(&self) -> String {
         let c = self.inner.config();
         format!(
-            "Scanner(width={}, height={}, h_fov={}, v_fov={}, pitch_top={}, max_range_m={}, mount_forward_m={}, mount_height_m={})",
+            "Scanner(width={}, height={}, h_fov_rad={}, v_fov_rad={}, pitch_top_rad={}, max_range_m={}, mount_forward_m={}, mount_height_m={})",
             c.width, c.height, c.h_fov_rad, c.v_fov_rad, c.pitch_top_rad, c.max_range_m, c.mount_forward_m, c.mount_height_m
         )
     }
 }
 
 /// One scan; see `afford.RangeImage` for the documented wrapper. Every array getter returns
-/// a new copy.
+/// a new copy, so the buffers can go back to the scanner's pool when the image is dropped.
 #[pyclass(frozen, module = "afford._core", name = "RangeImage")]
 pub struct PyRangeImage {
     pub(crate) inner: RangeImage,
+    /// Where the buffers go when the image is dropped (`None`: freed).
+    pub(crate) pool: Option<Arc<ImagePool>>,
+}
+
+impl Drop for PyRangeImage {
+    fn drop(&mut self) {
+        if let Some(pool) = self.pool.take() {
+            let empty = RangeImage {
+                config: self.inner.config,
+                robot_pose: self.inner.robot_pose,
+                ranges: Vec::new(),
+                hit: Vec::new(),
+                object_index: Vec::new(),
+                scanned: Vec::new(),
+            };
+            pool.recycle(std::mem::replace(&mut self.inner, empty));
+        }
+    }
+}
+
+/// `ScannerConfig::default()` as a dict of the constructor's keywords (`SCANNER_DEFAULTS`).
+pub(crate) fn scanner_defaults(py: Python<'_>) -> PyResult<Bound<'_, PyDict>> {
+    let c = ScannerConfig::default();
+    let d = PyDict::new(py);
+    d.set_item("width", c.width)?;
+    d.set_item("height", c.height)?;
+    d.set_item("h_fov_rad", c.h_fov_rad)?;
+    d.set_item("v_fov_rad", c.v_fov_rad)?;
+    d.set_item("pitch_top_rad", c.pitch_top_rad)?;
+    d.set_item("max_range_m", c.max_range_m)?;
+    d.set_item("mount_forward_m", c.mount_forward_m)?;
+    d.set_item("mount_height_m", c.mount_height_m)?;
+    Ok(d)
 }
 
 /// An `(h, w)` array that takes over `data` (row-major) without copying it.

@@ -24,10 +24,22 @@ documentation gives it line by line):
 * **Cells** (equation 1): ``H(g) = 1`` iff the fraction of a cell's known features predicted
   traversable is ``>= vote_threshold``; unknown features abstain, and a cell with no known
   feature is unknown (-1).
+
+Persistence is pickle-free, in the format family of seed 000's models:
+:meth:`OnlineTraversability.save` writes ``model.json`` (format, parameters, the current radius,
+the number of features seen) and ``centers.npy`` / ``traversable.npy`` / ``counts.npy``
+(``allow_pickle=False``); :func:`afford.learn.load` reads it back. The clusterer's state is
+exported from and restored into the Rust kernel exactly (float32 centres, the float32 radius), so
+a loaded model predicts bit-identically and continues ``partial_fit`` identically. Pickling is
+refused.
 """
 
 from __future__ import annotations
 
+import copy
+import json
+import os
+from pathlib import Path
 from typing import Any
 
 import numpy as np
@@ -38,9 +50,13 @@ from sklearn.utils.validation import check_is_fitted, validate_data
 from afford import _core, _validate
 from afford.exceptions import InvalidParameterError, ShapeError
 
-__all__ = ["N_FEATURES", "NON_TRAVERSABLE", "TRAVERSABLE", "UNKNOWN", "OnlineTraversability"]
+__all__ = ["MODEL_FORMAT", "N_FEATURES", "NON_TRAVERSABLE", "TRAVERSABLE", "UNKNOWN", "OnlineTraversability"]
 
-N_FEATURES = 13
+MODEL_FORMAT = "afford.online_traversability"
+"""``format`` of an :meth:`OnlineTraversability.save` directory's ``model.json``."""
+MODEL_FORMAT_VERSION = 1
+
+N_FEATURES: int = _core.N_PATCH_DIMS
 """Columns of a feature matrix: 5 height bins, then 8 texture bins."""
 TRAVERSABLE = 1
 """Prediction code: traversable (``h(f) = 1``)."""
@@ -271,25 +287,79 @@ class OnlineTraversability(BaseEstimator):  # type: ignore[misc]
     def __sklearn_is_fitted__(self) -> bool:
         return hasattr(self, "_model")
 
-    def __getstate__(self) -> dict[str, Any]:
-        state = dict(self.__dict__)
-        model = state.pop("_model", None)
-        if model is not None:
-            state["_model_state"] = {
-                "centers": model.centers,
-                "traversable": model.traversable,
-                "counts": model.counts,
-                "current_radius": float(model.current_radius),
-                "n_seen": int(model.n_seen),
-            }
-        return state
+    def save(self, path: str | os.PathLike[str]) -> Path:
+        """Writes the model, pickle-free, into the directory ``path`` (created if needed).
 
-    def __setstate__(self, state: dict[str, Any]) -> None:
-        state = dict(state)
-        saved = state.pop("_model_state", None)
-        self.__dict__.update(state)
-        if saved is not None:
-            self._model = _core.OnlineClusterer.from_state(
-                saved["centers"], saved["traversable"], saved["counts"],
-                current_radius=saved["current_radius"], n_seen=saved["n_seen"], **self._config(),
-            )
+        Parameters
+        ----------
+        path : str or path-like
+            Directory to write ``model.json``, ``centers.npy``, ``traversable.npy`` and
+            ``counts.npy`` into; read it back with :func:`afford.learn.load`.
+
+        Returns
+        -------
+        pathlib.Path
+            The directory.
+        """
+        check_is_fitted(self, "_model")
+        root = Path(path)
+        root.mkdir(parents=True, exist_ok=True)
+        np.save(root / "centers.npy", np.asarray(self._model.centers, dtype=np.float32), allow_pickle=False)
+        np.save(root / "traversable.npy", np.asarray(self._model.traversable, dtype=np.bool_), allow_pickle=False)
+        np.save(root / "counts.npy", np.asarray(self._model.counts, dtype=np.uint32), allow_pickle=False)
+        document = {
+            "format": MODEL_FORMAT,
+            "format_version": MODEL_FORMAT_VERSION,
+            "params": self.get_params(),
+            # The float32 radius as a float64 holds it exactly; JSON round-trips float64 exactly.
+            "current_radius": float(self._model.current_radius),
+            "n_seen": int(self._model.n_seen),
+            "n_features_in": int(self.n_features_in_),
+        }
+        (root / "model.json").write_text(json.dumps(document, indent=1) + "\n", encoding="utf-8")
+        return root
+
+    def __reduce__(self) -> Any:
+        raise TypeError(
+            "OnlineTraversability is not pickled (a user may load it): use save(path) and afford.learn.load(path)"
+        )
+
+    def __deepcopy__(self, memo: dict[int, Any]) -> OnlineTraversability:
+        # In-process copies stay possible: the clusterer's exact state goes through Rust.
+        other = OnlineTraversability(**copy.deepcopy(self.get_params(), memo))
+        other.__dict__.update(copy.deepcopy({k: v for k, v in self.__dict__.items() if k != "_model"}, memo))
+        if hasattr(self, "_model"):
+            other._model = _restore(self._model.centers, self._model.traversable, self._model.counts,
+                                    float(self._model.current_radius), int(self._model.n_seen), other._config())
+        return other
+
+
+def _restore(centers: Any, traversable: Any, counts: Any, current_radius: float, n_seen: int,
+             config: dict[str, Any]) -> Any:
+    return _core.OnlineClusterer.from_state(
+        np.ascontiguousarray(np.asarray(centers, dtype=np.float32).reshape(-1, N_FEATURES)),
+        np.ascontiguousarray(traversable, dtype=np.bool_),
+        np.ascontiguousarray(counts, dtype=np.uint32),
+        current_radius=current_radius,
+        n_seen=n_seen,
+        **config,
+    )
+
+
+def _load(root: Path, document: dict[str, Any]) -> OnlineTraversability:
+    """Rebuilds a saved model (called by :func:`afford.learn.load` for ``MODEL_FORMAT``)."""
+    if document.get("format_version") != MODEL_FORMAT_VERSION:
+        raise InvalidParameterError(f"{root / 'model.json'} is not a {MODEL_FORMAT} v{MODEL_FORMAT_VERSION} file")
+    params = dict(document["params"])
+    model = OnlineTraversability(**params)
+    centers = np.load(root / "centers.npy", allow_pickle=False)
+    traversable = np.load(root / "traversable.npy", allow_pickle=False)
+    counts = np.load(root / "counts.npy", allow_pickle=False)
+    if centers.dtype != np.float32 or traversable.dtype != np.bool_ or counts.dtype != np.uint32:
+        raise InvalidParameterError(f"{root}: centers / traversable / counts have dtypes {centers.dtype}, "
+                                    f"{traversable.dtype}, {counts.dtype}; expected float32, bool, uint32")
+    model._model = _restore(centers, traversable, counts, float(document["current_radius"]),
+                            int(document["n_seen"]), model._config())
+    model.classes_ = np.array([NON_TRAVERSABLE, TRAVERSABLE])
+    model.n_features_in_ = int(document["n_features_in"])
+    return model

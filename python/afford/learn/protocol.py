@@ -256,9 +256,11 @@ class TraversabilityModel:
         return root
 
 
-def load(path: str | os.PathLike[str]) -> TraversabilityModel:
+def load(path: str | os.PathLike[str]) -> Any:
     """Loads a model written by :meth:`TraversabilityModel.save` (no pickle: JSON, ``.npy``
-    without objects and skops files restricted to the SVM pipeline's types).
+    without objects and skops files restricted to the SVM pipeline's types) or by
+    :meth:`afford.learn.OnlineTraversability.save` (JSON and ``.npy``), as ``model.json``'s
+    ``format`` says.
 
     ``path`` is the model directory, or a ``reproduce traversability`` output directory holding
     it in ``model/``.
@@ -276,6 +278,10 @@ def load(path: str | os.PathLike[str]) -> TraversabilityModel:
     if not (root / "model.json").exists():
         raise InvalidParameterError(f"path = {str(path)!r} holds no model.json")
     document = json.loads((root / "model.json").read_text())
+    from afford.learn import online
+
+    if document.get("format") == online.MODEL_FORMAT:
+        return online._load(root, document)
     if document.get("format") != MODEL_FORMAT or document.get("format_version") != MODEL_FORMAT_VERSION:
         raise InvalidParameterError(f"{root / 'model.json'} is not a {MODEL_FORMAT} v{MODEL_FORMAT_VERSION} file")
     weights = np.load(root / "weights.npy", allow_pickle=False)

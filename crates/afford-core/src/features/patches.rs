@@ -44,6 +44,9 @@ use super::laws::{argmax, check_grey, responses};
 pub use super::laws::{laws_argmax, laws_masks, laws_responses, LAWS_MASK_NAMES};
 use crate::error::CoreError;
 
+/// Side of a square patch in pixels, the paper's 12 (the default [`PatchConfig::patch_size`]).
+pub const PATCH_PX: usize = 12;
+
 /// Bins of the height histogram `f_H`: feature indices `0..5`.
 pub const N_HEIGHT_BINS: usize = 5;
 /// Bins of the Laws-texture histogram `f_T` (one per Laws mask): feature indices `5..13`.
@@ -64,7 +67,7 @@ pub struct PatchConfig {
 
 impl Default for PatchConfig {
     fn default() -> Self {
-        PatchConfig { patch_size: 12, min_valid_fraction: 0.5, height_edges_m: [0.05, 0.15, 0.30, 0.60] }
+        PatchConfig { patch_size: PATCH_PX, min_valid_fraction: 0.5, height_edges_m: [0.05, 0.15, 0.30, 0.60] }
     }
 }
 
@@ -122,10 +125,22 @@ pub struct PatchGrid {
 }
 
 impl PatchGrid {
-    /// The centred grid of `p x p` patches on an `h x w` image.
+    /// The centred grid of `p x p` patches on an `h x w` image; `p` must be at least 1 (see
+    /// [`PatchGrid::try_new`]).
     pub fn new(h: usize, w: usize, p: usize) -> Self {
+        let p = p.max(1);
         let (rows, cols) = (h / p, w / p);
         PatchGrid { rows, cols, row_offset: (h - rows * p) / 2, col_offset: (w - cols * p) / 2, patch_size: p }
+    }
+}
+
+impl PatchGrid {
+    /// [`PatchGrid::new`] for a caller's sizes: `patch_size` must be in `[1, 4096]`.
+    pub fn try_new(height: usize, width: usize, patch_size: usize) -> Result<Self, CoreError> {
+        if patch_size == 0 || patch_size > 4096 {
+            return Err(CoreError::invalid("patch_size", patch_size, "must be in [1, 4096]"));
+        }
+        Ok(PatchGrid::new(height, width, patch_size))
     }
 }
 
@@ -254,6 +269,13 @@ pub fn patch_features(image: &PatchImage<'_>, config: &PatchConfig) -> Result<Pa
 mod tests {
     use super::*;
     use crate::features::laws::tests::image;
+
+    #[test]
+    fn a_zero_patch_size_is_refused_by_name() {
+        let err = PatchGrid::try_new(192, 256, 0).expect_err("zero");
+        assert!(err.to_string().starts_with("invalid patch_size = 0"), "{err}");
+        assert_eq!(PatchGrid::try_new(192, 256, PATCH_PX).expect("valid"), PatchGrid::new(192, 256, 12));
+    }
 
     struct Owned {
         points: Vec<[f32; 3]>,

@@ -57,14 +57,14 @@ impl ScannerConfig {
                 return Err(CoreError::invalid(name, v, format!("must be in [1, {MAX_IMAGE_SIDE}]")));
             }
         }
-        positive_at_most("h_fov", self.h_fov_rad, 2.0 * PI)?;
-        positive_at_most("v_fov", self.v_fov_rad, PI)?;
+        positive_at_most("h_fov_rad", self.h_fov_rad, 2.0 * PI)?;
+        positive_at_most("v_fov_rad", self.v_fov_rad, PI)?;
         let top = self.pitch_top_rad;
         if !top.is_finite() || top > FRAC_PI_2 || top - self.v_fov_rad < -FRAC_PI_2 - 1e-12 {
             return Err(CoreError::invalid(
-                "pitch_top",
+                "pitch_top_rad",
                 top,
-                "the sweep [pitch_top - v_fov, pitch_top] must lie within [-pi/2, pi/2]",
+                "the sweep [pitch_top_rad - v_fov_rad, pitch_top_rad] must lie within [-pi/2, pi/2]",
             ));
         }
         positive_at_most("max_range_m", self.max_range_m, 1.0e4)?;

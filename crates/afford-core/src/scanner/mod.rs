@@ -25,4 +25,4 @@ pub use self::directions::{
 };
 pub use self::pose::RobotPose;
 pub use self::range_image::{RangeImage, OBJECT_INDEX_GROUND, OBJECT_INDEX_NOTHING, OBJECT_INDEX_UNSCANNED};
-pub use self::scanner::{ScanOptions, ScanPath, Scanner};
+pub use self::scanner::{ImagePool, ScanOptions, ScanPath, Scanner, MAX_SPARE_IMAGES};

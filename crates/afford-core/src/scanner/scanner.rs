@@ -7,6 +7,7 @@ use super::{CellSelection, PixelRect, RangeImage, RobotPose, ScannerConfig};
 use crate::error::{finite, CoreError};
 use crate::scene::Scene;
 use rayon::prelude::*;
+use std::sync::{Arc, Mutex};
 
 /// Which ray caster computes the image; both give the same ranges within 1e-4 m.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -31,18 +32,62 @@ pub struct ScanOptions {
     pub noise_seed: u64,
 }
 
+/// Spare images a scanner keeps for its next scans (see [`ImagePool`]).
+pub const MAX_SPARE_IMAGES: usize = 2;
+
+/// The images a [`Scanner`] hands out again: a fresh 720 x 720 image is 5.2 MB that the OS maps
+/// and zeroes page by page on first touch (about as long as the scan itself), and glibc returns
+/// such blocks to the OS when they are freed. An image given back with [`ImagePool::recycle`]
+/// keeps its pages for the next [`Scanner::scan`]. At most [`MAX_SPARE_IMAGES`] are kept.
+#[derive(Debug, Default)]
+pub struct ImagePool {
+    spare: Mutex<Vec<RangeImage>>,
+}
+
+impl ImagePool {
+    fn spare(&self) -> std::sync::MutexGuard<'_, Vec<RangeImage>> {
+        // A poisoned lock only means a panic elsewhere while holding it; the list is intact.
+        self.spare.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
+    }
+
+    /// Gives an image's buffers back for a later scan (dropped if the pool is full). A scan
+    /// overwrites every value it returns, so a recycled image never shows through.
+    pub fn recycle(&self, image: RangeImage) {
+        let mut spare = self.spare();
+        if spare.len() < MAX_SPARE_IMAGES {
+            spare.push(image);
+        }
+    }
+
+    fn take(&self) -> Option<RangeImage> {
+        self.spare().pop()
+    }
+
+    /// Number of spare images held.
+    pub fn len(&self) -> usize {
+        self.spare().len()
+    }
+
+    /// Whether no spare image is held.
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+}
+
 /// A configured scanner with its per-pixel tables precomputed; cheap to share across threads.
+/// Clones share one [`ImagePool`].
 #[derive(Debug, Clone)]
 pub struct Scanner {
     config: ScannerConfig,
     tables: FastTables,
+    pool: Arc<ImagePool>,
 }
 
 impl Scanner {
     /// Validates `config` and precomputes the ray tables.
     pub fn new(config: ScannerConfig) -> Result<Self, CoreError> {
         config.validate()?;
-        Ok(Scanner { tables: FastTables::new(&config), config })
+        Ok(Scanner { tables: FastTables::new(&config), config, pool: Arc::default() })
     }
 
     /// The configuration.
@@ -50,21 +95,32 @@ impl Scanner {
         &self.config
     }
 
-    /// Scans `scene` from a robot at `pose`.
+    /// The pool of spare images this scanner (and its clones) scan into.
+    pub fn pool(&self) -> &Arc<ImagePool> {
+        &self.pool
+    }
+
+    /// Scans `scene` from a robot at `pose`, into a spare image of [`Scanner::pool`] if one was
+    /// recycled (the same values as into a fresh one).
     ///
     /// # Errors
     /// A bad pose, noise level or cell selection.
     pub fn scan(&self, scene: &Scene, pose: RobotPose, options: &ScanOptions) -> Result<RangeImage, CoreError> {
-        let mut image = RangeImage {
+        let mut image = self.pool.take().unwrap_or_else(|| RangeImage {
             config: self.config,
             robot_pose: pose,
             ranges: Vec::new(),
             hit: Vec::new(),
             object_index: Vec::new(),
             scanned: Vec::new(),
-        };
-        self.scan_into(scene, pose, options, &mut image)?;
-        Ok(image)
+        });
+        match self.scan_into(scene, pose, options, &mut image) {
+            Ok(()) => Ok(image),
+            Err(e) => {
+                self.pool.recycle(image);
+                Err(e)
+            }
+        }
     }
 
     /// [`Scanner::scan`] into an existing image, reusing its buffers: for loops that scan
