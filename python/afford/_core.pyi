@@ -126,10 +126,10 @@ class RangeImage:
     def origin(self) -> NDArray[np.float64]: ...
     def directions(self) -> NDArray[np.float64]: ...
 
-@final
 SCANNER_DEFAULTS: Final[dict[str, Any]]
 MAX_SPARE_IMAGES: Final[int]
 
+@final
 class Scanner:
     def __new__(
         cls,

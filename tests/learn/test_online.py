@@ -4,11 +4,13 @@ from __future__ import annotations
 
 import copy
 import pickle
+from typing import Any
 
 import numpy as np
 import pytest
 from sklearn.base import clone
 from sklearn.metrics import roc_auc_score
+from sklearn.utils.estimator_checks import parametrize_with_checks
 
 import afford
 from afford.learn import OnlineTraversability
@@ -209,3 +211,43 @@ def test_bad_input_names_the_parameter() -> None:
 
     with pytest.raises(NotFittedError):
         OnlineTraversability().predict([GROUND])
+
+
+# sklearn's conformance checks. The model's features are fixed: 13 columns (5 height bins, then
+# 8 texture bins), non-negative; sklearn's generated data has 1-10 columns, so every check that
+# fits on it meets the ShapeError the model raises for any other width. Those are expected to
+# fail, with that reason; the checks that pass (constructor, get/set_params, clone, tags,
+# not-fitted errors, repr, ...) run for real. Pickling is refused on purpose (save / load).
+_WIDTH = "fits sklearn's generated X of 1-10 columns; the model takes exactly 13 (patch features)"
+_EXPECTED_FAILED_CHECKS = {
+    name: _WIDTH
+    for name in (
+        "check_fit_score_takes_y",
+        "check_estimators_overwrite_params",
+        "check_dont_overwrite_parameters",
+        "check_estimators_fit_returns_self",
+        "check_readonly_memmap_input",
+        "check_n_features_in_after_fitting",
+        "check_positive_only_tag_during_fit",
+        "check_estimators_dtypes",
+        "check_dtype_object",
+        "check_pipeline_consistency",
+        "check_estimators_nan_inf",
+        "check_f_contiguous_array_estimator",
+        "check_methods_sample_order_invariance",
+        "check_methods_subset_invariance",
+        "check_fit2d_1sample",
+        "check_fit2d_1feature",
+        "check_dict_unchanged",
+        "check_fit_idempotent",
+        "check_fit_check_is_fitted",
+        "check_n_features_in",
+        "check_fit2d_predict1d",
+    )
+}
+_EXPECTED_FAILED_CHECKS["check_estimators_pickle"] = "pickle is refused on purpose: save(path) / afford.learn.load(path)"
+
+
+@parametrize_with_checks([OnlineTraversability()], expected_failed_checks=lambda _: _EXPECTED_FAILED_CHECKS)
+def test_sklearn_conventions(estimator: OnlineTraversability, check: Any) -> None:
+    check(estimator)
