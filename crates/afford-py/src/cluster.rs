@@ -25,7 +25,7 @@ fn slice1<'a, T: numpy::Element>(name: &str, a: &'a PyReadonlyArray1<'_, T>) -> 
 /// The clusterer of Algorithm 1 with its classifier; see `afford.learn.OnlineTraversability`.
 #[pyclass(module = "afford._core", name = "OnlineClusterer")]
 pub struct PyOnlineClusterer {
-    inner: OnlineClusterer,
+    pub(crate) inner: OnlineClusterer,
 }
 
 #[allow(clippy::too_many_arguments)] // the documented keywords

@@ -180,11 +180,14 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TRAVERSABILITY_ACTIONS", ACTIONS.iter().map(|a| a.name).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_OBJECT_KINDS", ObjectKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_SUCCESS_FRACTION", afford_sim::traversability::calibration::SUCCESS_FRACTION)?;
+    // The seed-000 robot's body (length, width, height), read by the apertures experiment.
+    m.add("TRAVERSABILITY_ROBOT_SIZE_M", afford_sim::traversability::calibration::ROBOT_SIZE_M.to_vec())?;
     let defaults = EpisodeConfig::default();
     let d = PyDict::new(m.py());
     d.set_item("n_objects", defaults.n_objects)?;
     d.set_item("min_distance_m", defaults.min_distance_m)?;
     d.set_item("max_distance_m", defaults.max_distance_m)?;
     m.add("TRAVERSABILITY_EPISODE_DEFAULTS", d)?;
+    m.add("TRAVERSABILITY_MAX_OBJECTS", afford_sim::traversability::MAX_OBJECTS)?;
     Ok(())
 }

@@ -72,7 +72,7 @@ K_GRID: tuple[int, ...] = (5, 10, 20, 35, 60, 100, 150, 250, 400, 650, 1000, 160
 MODEL_FORMAT = "afford.traversability_model"
 MODEL_FORMAT_VERSION = 1
 
-# The only types a model's skops files may hold (checked before loading).
+# The only types a model's skops files may hold (checked before loading), besides _DATA_TYPES.
 _TRUSTED = [
     "sklearn.pipeline.Pipeline",
     "sklearn.preprocessing._data.StandardScaler",
@@ -82,6 +82,47 @@ _TRUSTED = [
     "numpy.dtype",
     "builtins.slice",
 ]
+
+# The plain data a skops schema is built of: containers, JSON scalars, numpy scalars.
+_DATA_TYPES = frozenset(
+    f"{module}.{name}"
+    for module, names in (
+        ("builtins", ("dict", "list", "tuple", "str", "int", "float", "bool", "NoneType")),
+        ("numpy", ("float64", "float32", "int64", "int32", "bool", "bool_")),
+    )
+    for name in names
+)
+
+
+def _skops_types(file: Path) -> set[str]:
+    """Every type named anywhere in the schema of skops file ``file``.
+
+    skops' own ``get_untrusted_types`` lists only what skops does not trust by default, and it
+    trusts every scikit-learn estimator; the allow-list must see all of them.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``file`` is missing or not a skops archive.
+    """
+    import zipfile
+
+    try:
+        with zipfile.ZipFile(file) as archive:
+            schema = json.loads(archive.read("schema.json"))
+    except (OSError, KeyError, ValueError, zipfile.BadZipFile) as error:
+        raise InvalidParameterError(f"estimator file {str(file)!r} is not a skops file: {error}") from None
+    found: set[str] = set()
+    stack: list[Any] = [schema]
+    while stack:
+        node = stack.pop()
+        if isinstance(node, dict):
+            if "__module__" in node and "__class__" in node:
+                found.add(f"{node['__module__']}.{node['__class__']}")
+            stack.extend(node.values())
+        elif isinstance(node, list):
+            stack.extend(node)
+    return found
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -97,6 +138,13 @@ class ProtocolConfig:
     threads: int | None = None
 
     def to_dict(self) -> dict[str, Any]:
+        """The config as JSON-ready values.
+
+        Returns
+        -------
+        dict
+            Every field by name, ``k_grid`` as a list of ints (what report.json records).
+        """
         d = asdict(self)
         d["k_grid"] = [int(k) for k in self.k_grid]
         return d
@@ -116,6 +164,18 @@ class Splits:
         return np.concatenate([self.relief, self.tuning])
 
     def episode_ranges(self, episode_ids: ArrayLike) -> dict[str, list[int]]:
+        """The episode ids each part spans.
+
+        Parameters
+        ----------
+        episode_ids : array_like of int, shape (n_rows,)
+            The episode id of every row these splits index.
+
+        Returns
+        -------
+        dict of str to [int, int]
+            ``{"relief" | "tuning" | "test": [first id, last id + 1]}`` (``[0, 0]`` if empty).
+        """
         ids = np.asarray(episode_ids)
         return {name: [int(ids[rows].min()), int(ids[rows].max()) + 1] if rows.size else [0, 0]
                 for name, rows in (("relief", self.relief), ("tuning", self.tuning), ("test", self.test))}
@@ -123,7 +183,23 @@ class Splits:
 
 def split_episodes(episode_ids: ArrayLike) -> Splits:
     """Splits rows by episode id into thirds: the lowest ``N // 3`` ids for ReliefF, the next
-    ``N // 3`` for tuning, the rest for the test (3,000 episodes: 1,000 / 1,000 / 1,000)."""
+    ``N // 3`` for tuning, the rest for the test (3,000 episodes: 1,000 / 1,000 / 1,000).
+
+    Parameters
+    ----------
+    episode_ids : array_like of int, shape (N,)
+        The episode id of every row, in any order.
+
+    Returns
+    -------
+    Splits
+        Row indices (into ``episode_ids``) of the relief, tuning and test parts.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        Fewer than 6 episodes.
+    """
     ids = np.asarray(episode_ids)
     order = np.argsort(ids, kind="stable")
     third = ids.size // 3
@@ -180,23 +256,87 @@ class ActionModel:
         return [(int(k // GRID_COLS), int(k % GRID_COLS)) for k in flat]
 
     def cell_positions(self) -> NDArray[np.intp]:
-        """Where each selected feature sits in ``afford.features.traversability(image, cells=self.cells)``."""
+        """Where each selected feature sits in ``afford.features.traversability(image, cells=self.cells)``.
+
+        Returns
+        -------
+        numpy.ndarray of intp, shape (n_selected,)
+            Positions in the compact vector of :attr:`cells`' features, in :attr:`selected` order.
+        """
         flat = np.unique(self.selected // FEATURES_PER_CELL)
         position = np.searchsorted(flat, self.selected // FEATURES_PER_CELL)
         return np.asarray(position * FEATURES_PER_CELL + self.selected % FEATURES_PER_CELL, dtype=np.intp)
 
     def predict(self, features: ArrayLike) -> NDArray[np.bool_]:
-        """Predicted success from full 35,100-feature vectors, shape (n, 35100) or (35100,)."""
-        x = np.asarray(features, dtype=np.float32)
-        single = x.ndim == 1
-        x = np.atleast_2d(x)
-        if x.shape[1] != N_FEATURES:
-            raise InvalidParameterError(f"invalid features of shape {x.shape}: expected (n, {N_FEATURES})")
+        """Predicted success from full 35,100-feature vectors.
+
+        Parameters
+        ----------
+        features : array_like of float32, shape (n, 35100) or (35100,)
+            :func:`afford.features.traversability` vectors.
+
+        Returns
+        -------
+        numpy.ndarray of bool, shape (n,), or numpy.bool_ for one vector
+            True where the action is predicted to succeed.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            The vectors are not 35,100 long.
+        """
+        x, single = _full_features(features)
         out = self._predict_selected(x[:, self.selected])
         return out[0] if single else out  # type: ignore[return-value]
 
+    def decision_function(self, features: ArrayLike) -> NDArray[np.float64]:
+        """The SVM's signed margin per row (positive: success predicted).
+
+        Parameters
+        ----------
+        features : array_like of float32, shape (n, 35100) or (35100,)
+            :func:`afford.features.traversability` vectors.
+
+        Returns
+        -------
+        numpy.ndarray of float64, shape (n,), or numpy.float64 for one vector
+            The margin; a constant model (its training labels held one class) gives +inf or
+            -inf: it is certain by construction.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            The vectors are not 35,100 long.
+        """
+        x, single = _full_features(features)
+        if self.constant is not None:
+            out = np.full(x.shape[0], np.inf if self.constant else -np.inf)
+        else:
+            out = np.asarray(self.estimator.decision_function(x[:, self.selected]), dtype=np.float64)
+        return out[0] if single else out  # type: ignore[return-value]
+
+    def __repr__(self) -> str:
+        what = f"constant {self.constant}" if self.constant is not None else type(self.estimator).__name__
+        return f"ActionModel({self.action!r}, {self.selected.size} features in {len(self.cells)} cells, threshold {self.threshold:.4g}, {what})"
+
     def predict_cells(self, cell_features: ArrayLike) -> bool:
-        """Predicted success from the features of :attr:`cells` only (one scan)."""
+        """Predicted success from the features of :attr:`cells` only (one scan).
+
+        Parameters
+        ----------
+        cell_features : array_like of float32, shape (len(cells) * 39,)
+            ``afford.features.traversability(image, cells=self.cells)``.
+
+        Returns
+        -------
+        bool
+            Whether the action is predicted to succeed.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            The vector's size is not 39 per cell of :attr:`cells`.
+        """
         x = np.asarray(cell_features, dtype=np.float32).reshape(-1)
         expected = len(self.cells) * FEATURES_PER_CELL
         if x.size != expected:
@@ -209,8 +349,27 @@ class ActionModel:
         return np.asarray(self.estimator.predict(x), dtype=bool)
 
 
+def _full_features(features: ArrayLike) -> tuple[NDArray[np.float32], bool]:
+    x = np.asarray(features, dtype=np.float32)
+    single = x.ndim == 1
+    x = np.atleast_2d(x)
+    if x.shape[1] != N_FEATURES:
+        raise InvalidParameterError(f"invalid features of shape {x.shape}: expected (n, {N_FEATURES})")
+    return x, single
+
+
 class TraversabilityModel:
-    """One :class:`ActionModel` per action, with the ReliefF weights they were selected from."""
+    """One :class:`ActionModel` per action, with the ReliefF weights they were selected from.
+
+    Parameters
+    ----------
+    actions : mapping of str to ActionModel
+        The per-action models, in :data:`afford.sim.ACTIONS` order for a full model.
+    weights : numpy.ndarray of float64, shape (n_actions, 35100)
+        Each action's ReliefF weights, rows in ``actions`` order.
+    meta : mapping, optional
+        JSON-ready facts saved with the model (the protocol config).
+    """
 
     def __init__(self, actions: Mapping[str, ActionModel], weights: NDArray[np.float64], meta: Mapping[str, Any] | None = None) -> None:
         self.actions: dict[str, ActionModel] = dict(actions)
@@ -222,11 +381,43 @@ class TraversabilityModel:
         return self.actions[action]
 
     def predict(self, features: ArrayLike) -> dict[str, NDArray[np.bool_]]:
-        """Predicted success of every action from full feature vectors."""
+        """Predicted success of every action from full feature vectors.
+
+        Parameters
+        ----------
+        features : array_like of float32, shape (n, 35100) or (35100,)
+            :func:`afford.features.traversability` vectors.
+
+        Returns
+        -------
+        dict of str to numpy.ndarray of bool
+            :meth:`ActionModel.predict` per action name.
+        """
         return {name: model.predict(features) for name, model in self.actions.items()}
 
+    def decision_function(self, features: ArrayLike) -> dict[str, NDArray[np.float64]]:
+        """Every action's signed margin (positive: success) from full feature vectors (see
+        :meth:`ActionModel.decision_function`)."""
+        return {name: model.decision_function(features) for name, model in self.actions.items()}
+
+    def __repr__(self) -> str:
+        sizes = [m.selected.size for m in self.actions.values()]
+        span = f"{min(sizes)}-{max(sizes)}" if sizes and min(sizes) != max(sizes) else str(sizes[0] if sizes else 0)
+        return f"TraversabilityModel({len(self.actions)} actions, {span} features each)"
+
     def save(self, path: str | os.PathLike[str]) -> Path:
-        """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops``."""
+        """Writes ``path/model.json``, ``path/weights.npy`` and ``path/<action>.skops`` (no pickle).
+
+        Parameters
+        ----------
+        path : str or os.PathLike
+            The model directory, created if missing; files in it are overwritten.
+
+        Returns
+        -------
+        pathlib.Path
+            ``path``, for :func:`load`.
+        """
         import skops.io as sio
 
         root = Path(path)
@@ -262,13 +453,22 @@ def load(path: str | os.PathLike[str]) -> Any:
     :meth:`afford.learn.OnlineTraversability.save` (JSON and ``.npy``), as ``model.json``'s
     ``format`` says.
 
-    ``path`` is the model directory, or a ``reproduce traversability`` output directory holding
-    it in ``model/``.
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The model directory, or a ``reproduce traversability`` output directory holding it in
+        ``model/``.
+
+    Returns
+    -------
+    TraversabilityModel
+        The saved models and weights; predictions equal the saved model's.
 
     Raises
     ------
     afford.InvalidParameterError
-        Not a model directory, or a skops file holds a type outside the SVM pipeline's.
+        Not a model directory, an estimator entry that is not a file name inside it, or a skops
+        file that holds a type outside the SVM pipeline's (nothing of it is loaded).
     """
     import skops.io as sio
 
@@ -289,8 +489,17 @@ def load(path: str | os.PathLike[str]) -> Any:
     for name, entry in document["actions"].items():
         estimator = None
         if entry["estimator"] is not None:
-            file = root / entry["estimator"]
-            untrusted = [t for t in sio.get_untrusted_types(file=file) if t not in _TRUSTED]
+            file_name = str(entry["estimator"])
+            # A bare file name inside the model directory: model.json cannot point elsewhere.
+            if Path(file_name).name != file_name or file_name in ("", ".", ".."):
+                raise InvalidParameterError(
+                    f"estimator = {file_name!r} of action {name!r} in {root / 'model.json'}: "
+                    "expected a file name inside the model directory"
+                )
+            file = root / file_name
+            allowed = _DATA_TYPES.union(_TRUSTED)
+            types = _skops_types(file).union(sio.get_untrusted_types(file=file))
+            untrusted = sorted(t for t in types if t not in allowed)
             if untrusted:
                 raise InvalidParameterError(f"{file} holds types outside the model's allow-list: {untrusted}")
             estimator = sio.load(file, trusted=_TRUSTED)
@@ -319,7 +528,29 @@ def fit_action(
 
     Only ``splits.relief`` rows reach ReliefF, only ``splits.relief`` / ``splits.tuning`` rows
     reach the threshold choice and the SVMs; ``splits.test`` rows are never read here.
-    Returns the model and the ReliefF weights (``weights`` may pass precomputed ones).
+
+    Parameters
+    ----------
+    action : str
+        The action's name (stored in the model).
+    features : numpy.ndarray of float32, shape (n_rows, n_features)
+        One row per episode (35,100 features for seed 000).
+    labels : numpy.ndarray of bool, shape (n_rows,)
+        This action's outcome per row.
+    splits : Splits
+        Which rows are relief, tuning and test (:func:`split_episodes`).
+    config : ProtocolConfig, optional
+        Neighbours, threshold grid, SVM C, scaling, the one-standard-error rule, threads.
+    weights : numpy.ndarray of float64, shape (n_features,), optional
+        Precomputed ReliefF weights of the relief rows (skips ReliefF).
+    timings : dict, optional
+        Adds the seconds spent under ``"relief"`` and ``"svm"``.
+
+    Returns
+    -------
+    (ActionModel, numpy.ndarray of float64)
+        The model (a constant one if the training labels hold one class) and the ReliefF
+        weights, shape (n_features,).
     """
     timings = timings if timings is not None else {}
     y = np.asarray(labels, dtype=bool)
@@ -377,7 +608,32 @@ def fit_traversability(
     timings: dict[str, float] | None = None,
     on_action: Callable[[str], None] | None = None,
 ) -> TraversabilityModel:
-    """:func:`fit_action` for every action (columns of ``labels`` in ``actions`` order)."""
+    """:func:`fit_action` for every action (columns of ``labels`` in ``actions`` order).
+
+    Parameters
+    ----------
+    features : numpy.ndarray of float32, shape (n_rows, n_features)
+        One row per episode.
+    labels : numpy.ndarray of bool, shape (n_rows, len(actions))
+        Each action's outcome per row.
+    splits : Splits
+        Which rows are relief, tuning and test (:func:`split_episodes`).
+    actions : sequence of str
+        The action names, in ``labels``' column order.
+    config : ProtocolConfig, optional
+        As for :func:`fit_action`; saved in the model's ``meta``.
+    progress : bool, default True
+        Show a progress bar over the actions.
+    timings : dict, optional
+        Adds the seconds spent under ``"relief"`` and ``"svm"``.
+    on_action : callable, optional
+        Called with each action's name before it is fitted.
+
+    Returns
+    -------
+    TraversabilityModel
+        The per-action models and their ReliefF weights, shape (len(actions), n_features).
+    """
     from tqdm import tqdm
 
     models = {}
@@ -387,3 +643,8 @@ def fit_traversability(
             on_action(action)
         models[action], weights[a] = fit_action(action, features, labels[:, a], splits, config, timings=timings)
     return TraversabilityModel(models, weights, {"config": config.to_dict()})
+
+
+def __dir__() -> list[str]:
+    # dir() lists the public API (__all__), not the imports and `annotations` the module uses.
+    return sorted(__all__)
