@@ -5,11 +5,19 @@ use std::cell::RefCell;
 
 use rayon::prelude::*;
 
-use super::centres::Centres;
-use super::distance::{check_matrix, check_row, distance_with, min_masked, min_value, BoundPass, BoundQuery, LANES};
+use super::centres::{Centres, STRIDE};
+use super::distance::{
+    check_matrix, check_row, chunk_distances, distance_with, min_value, BoundPass, BoundQuery, LabelPass, NearestPass,
+    LANES,
+};
 use super::vote::vote_cells;
 use super::{CellVote, ClusterConfig, Prediction, N_DIMS};
 use crate::error::CoreError;
+
+/// From this many centres the nearest-centre search is pruned by the bound; below it the
+/// exhaustive vector search is faster (measured on this machine: equal at 1,000 centres, the
+/// exhaustive one 1.6x faster at 230). Both give the same bits.
+const PRUNE_FROM: usize = 512;
 
 std::thread_local! {
     /// Per-thread scratch of one query: the bound of each centre and the smallest of each chunk.
@@ -199,31 +207,38 @@ impl OnlineClusterer {
         })
     }
 
-    /// Index and distance of the nearest centre over both labels (ties: the lowest index), the
-    /// same answer as an exhaustive search: pass 1 bounds every centre; the exact distance of
-    /// the centre with the smallest bound is the first best; pass 2, in index order, takes the
-    /// exact distance only where the bound does not exceed the best so far.
+    /// Index and distance of the nearest centre over both labels (ties: the lowest index). Below
+    /// [`PRUNE_FROM`] centres an exhaustive vector search ([`NearestPass`]); from there on the
+    /// same answer by pruning: pass 1 bounds every centre; the exact distance of the centre with
+    /// the smallest bound is the first best; pass 2, in index order, takes the exact distances of
+    /// the chunks whose smallest bound does not exceed the best so far.
     fn nearest(&self, f: &[f32; N_DIMS]) -> Option<(usize, f32)> {
-        if self.n_clusters() == 0 {
+        let k = self.n_clusters();
+        if k == 0 {
             return None;
+        }
+        if k < PRUNE_FROM {
+            let pass = NearestPass { f, w: &self.weights, blocks: self.centres.blocks(), len: k };
+            return Some(pulp::Arch::new().dispatch(pass));
         }
         self.with_bounds(f, |bounds, chunk_min| {
             let m = min_value(chunk_min);
             let chunk = chunk_min.iter().position(|&b| b == m).unwrap_or(0);
             let seed = (chunk * LANES..bounds.len()).find(|&i| bounds[i] == m).unwrap_or(0);
             let mut best = (seed, self.exact(f, seed));
+            let k = bounds.len();
             for (c, &cm) in chunk_min.iter().enumerate() {
-                // One branch per chunk: most chunks hold no candidate.
+                // One branch per chunk: most chunks hold no candidate; a chunk that does gets its
+                // eight exact distances at once.
                 if cm > best.1 {
                     continue;
                 }
                 let base = c * LANES;
-                for (i, &b) in bounds.iter().enumerate().skip(base).take(LANES) {
-                    if b <= best.1 && i != best.0 {
-                        let d = self.exact(f, i);
-                        if d < best.1 || (d == best.1 && i < best.0) {
-                            best = (i, d);
-                        }
+                let exact = chunk_distances(f, &self.weights, &self.centres.blocks()[base / LANES * STRIDE..]);
+                for (t, &d) in exact.iter().enumerate().take(k - base) {
+                    let i = base + t;
+                    if d < best.1 || (d == best.1 && i < best.0) {
+                        best = (i, d);
                     }
                 }
             }
@@ -232,35 +247,13 @@ impl OnlineClusterer {
     }
 
     /// `(d_T, d_NT)`: the distances to the nearest centre of each label (`+inf` for an empty
-    /// label), by the same two passes as [`Self::nearest`], one best per label.
+    /// label), by an exhaustive exact search in vector code ([`LabelPass`]).
     fn label_distances(&self, f: &[f32; N_DIMS]) -> (f32, f32) {
-        if self.n_clusters() == 0 {
-            return (f32::INFINITY, f32::INFINITY);
-        }
-        self.with_bounds(f, |bounds, chunk_min| {
-            // The first best of each label: the exact distance of its centre with the smallest bound.
-            let best_of = |want: bool| {
-                let m = min_masked(bounds, &self.traversable, want);
-                bounds
-                    .iter()
-                    .zip(&self.traversable)
-                    .position(|(&b, &t)| t == want && b == m)
-                    .map_or(f32::INFINITY, |i| self.exact(f, i))
-            };
-            let mut best = [best_of(true), best_of(false)];
-            for (c, &cm) in chunk_min.iter().enumerate() {
-                if cm > best[0].max(best[1]) {
-                    continue;
-                }
-                let base = c * LANES;
-                for (i, &b) in bounds.iter().enumerate().skip(base).take(LANES) {
-                    let slot = usize::from(!self.traversable[i]);
-                    if b <= best[slot] {
-                        best[slot] = best[slot].min(self.exact(f, i));
-                    }
-                }
-            }
-            (best[0], best[1])
+        pulp::Arch::new().dispatch(LabelPass {
+            f,
+            w: &self.weights,
+            blocks: self.centres.blocks(),
+            traversable: &self.traversable,
         })
     }
 

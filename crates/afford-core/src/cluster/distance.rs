@@ -176,6 +176,117 @@ fn chunk_bounds(q: &BoundQuery<'_>, block: &[f32; STRIDE]) -> [f32; LANES] {
     std::array::from_fn(|t| q.bound(min_h[t], min_t[t], sum_h[t], sum_t[t]))
 }
 
+/// The exact distances `D(f, c)` to the eight centres of one block, each lane summed term by term
+/// in index order exactly as [`distance_with`] sums one centre (lanes past the last centre hold
+/// the distance to a zero centre; callers skip them). Vector divisions, eight centres at a time:
+/// pass 2 uses it on every chunk that holds a candidate.
+#[inline(always)]
+pub(crate) fn chunk_distances(f: &[f32; N_DIMS], w: &[f32; N_DIMS], block: &[f32]) -> [f32; LANES] {
+    let mut acc = [0.0f32; LANES];
+    for (j, (&fj, &wj)) in f.iter().zip(w).enumerate() {
+        let Some(row) = block.get(j * LANES..).and_then(|r| r.first_chunk::<LANES>()) else { continue };
+        for (a, &c) in acc.iter_mut().zip(row) {
+            *a += term(fj, c, wj);
+        }
+    }
+    acc
+}
+
+/// `(d_T, d_NT)` by an exhaustive exact search, eight centres at a time: prediction needs the
+/// nearest centre of *each* label, and the farther label's best distance leaves most centres of
+/// that label above their bound, so pruning does not pay there (measured). Dispatched like
+/// [`BoundPass`]; the minimum of the same exact values is the same whatever the order.
+pub(crate) struct LabelPass<'a> {
+    pub f: &'a [f32; N_DIMS],
+    pub w: &'a [f32; N_DIMS],
+    pub blocks: &'a [f32],
+    pub traversable: &'a [bool],
+}
+
+impl pulp::WithSimd for LabelPass<'_> {
+    type Output = (f32, f32);
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let LabelPass { f, w, blocks, traversable } = self;
+        let mut best_t = [f32::INFINITY; LANES];
+        let mut best_nt = [f32::INFINITY; LANES];
+        let full = traversable.len() / LANES;
+        for (block, labels) in blocks.chunks_exact(STRIDE).zip(traversable.chunks_exact(LANES)).take(full) {
+            let d = chunk_distances(f, w, block);
+            for t in 0..LANES {
+                let (is_t, v) = (labels[t], d[t]);
+                best_t[t] = lesser(best_t[t], if is_t { v } else { f32::INFINITY });
+                best_nt[t] = lesser(best_nt[t], if is_t { f32::INFINITY } else { v });
+            }
+        }
+        let (mut dt, mut dnt) = (f32::INFINITY, f32::INFINITY);
+        if full * LANES < traversable.len() {
+            let d = chunk_distances(f, w, &blocks[full * STRIDE..]);
+            for (&v, &is_t) in d.iter().zip(&traversable[full * LANES..]) {
+                if is_t {
+                    dt = lesser(dt, v);
+                } else {
+                    dnt = lesser(dnt, v);
+                }
+            }
+        }
+        for t in 0..LANES {
+            dt = lesser(dt, best_t[t]);
+            dnt = lesser(dnt, best_nt[t]);
+        }
+        (dt, dnt)
+    }
+}
+
+/// Index and exact distance of the nearest centre (ties: the lowest index) by an exhaustive search,
+/// eight centres at a time with per-lane bests: for small models, where the bound's second pass
+/// costs more than it saves.
+pub(crate) struct NearestPass<'a> {
+    pub f: &'a [f32; N_DIMS],
+    pub w: &'a [f32; N_DIMS],
+    pub blocks: &'a [f32],
+    pub len: usize,
+}
+
+impl pulp::WithSimd for NearestPass<'_> {
+    type Output = (usize, f32);
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let NearestPass { f, w, blocks, len } = self;
+        let mut best = [f32::INFINITY; LANES];
+        let mut index = [0u32; LANES];
+        let full = len / LANES;
+        for (c, block) in blocks.chunks_exact(STRIDE).take(full).enumerate() {
+            let d = chunk_distances(f, w, block);
+            for t in 0..LANES {
+                // Strict: within a lane the earlier (lower) index wins a tie.
+                let better = d[t] < best[t];
+                best[t] = if better { d[t] } else { best[t] };
+                index[t] = if better { (c * LANES + t) as u32 } else { index[t] };
+            }
+        }
+        let mut out = (usize::MAX, f32::INFINITY);
+        for t in 0..LANES {
+            let i = index[t] as usize;
+            if best[t] < out.1 || (best[t] == out.1 && i < out.0) {
+                out = (i, best[t]);
+            }
+        }
+        if full * LANES < len {
+            let d = chunk_distances(f, w, &blocks[full * STRIDE..]);
+            for (t, &v) in d.iter().enumerate().take(len - full * LANES) {
+                let i = full * LANES + t;
+                if v < out.1 || (v == out.1 && i < out.0) {
+                    out = (i, v);
+                }
+            }
+        }
+        out
+    }
+}
+
 #[inline(always)]
 fn min_lanes(a: f32, row: &[f32; LANES]) -> [f32; LANES] {
     std::array::from_fn(|t| lesser(a, row[t]))
@@ -209,21 +320,6 @@ pub(crate) fn min_value(v: &[f32]) -> f32 {
     }
     let tail = chunks.remainder().iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
     lanes.iter().fold(tail, |m, &x| lesser(m, x))
-}
-
-/// The smallest of the values whose label is `want` (`+inf` if none), branch-free in eight lanes.
-#[inline(always)]
-pub(crate) fn min_masked(v: &[f32], labels: &[bool], want: bool) -> f32 {
-    let mut lanes = [f32::INFINITY; 8];
-    for (values, labels) in v.chunks_exact(8).zip(labels.chunks_exact(8)) {
-        for ((l, &x), &t) in lanes.iter_mut().zip(values).zip(labels) {
-            *l = lesser(*l, if t == want { x } else { f32::INFINITY });
-        }
-    }
-    let done = v.len() / 8 * 8;
-    let tail =
-        v[done..].iter().zip(&labels[done..]).fold(f32::INFINITY, |m, (&x, &t)| if t == want { m.min(x) } else { m });
-    lanes.iter().fold(tail, |m, &x| m.min(x))
 }
 
 /// Checks a row of a feature matrix: finite and in `[0, MAX_VALUE]`.

@@ -86,14 +86,18 @@
 //! # Determinism and speed
 //!
 //! Training is sequential in row order and bit-reproducible. Prediction is parallel over rows
-//! (rayon) and each row's result is independent of the thread count. The nearest-centre search
-//! visits at most `max_clusters` centres stored by dimension (structure of arrays). For each
-//! centre it first computes a division-free-per-bin lower bound of `D` (Cauchy-Schwarz on each
-//! histogram, [`distance`] explains it and why it can never exceed the `f32` distance), in
-//! blocks of 64 that the compiler vectorises; only the centres whose bound does not exceed the
-//! best distance found so far get the exact distance, computed term by term in index order as
-//! [`chi_square`] does. So results are bit for bit those of an exhaustive search; see
-//! `benches/cluster.rs` and BENCHMARKS.md.
+//! (rayon) and each row's result is independent of the thread count. Centres are stored as
+//! structure of arrays in blocks of eight (`centres.rs`), and every search is branch-free vector
+//! code dispatched at run time to AVX2 (8 `f32` lanes) where the CPU has it (`pulp`; the x86-64
+//! baseline is SSE2, 4 lanes; the same bits either way: no fused or reordered operations).
+//! Prediction (the nearest centre of each label) is an exhaustive exact search. Training's
+//! nearest centre (over both labels) is exhaustive below 512 centres; from 512 on it first
+//! computes, per centre, a lower bound of `D` that needs no division per bin (Cauchy-Schwarz on
+//! each histogram; [`distance`] explains it and why it never exceeds the `f32` distance), and
+//! takes exact distances only for the chunks of eight whose smallest bound does not exceed the
+//! best distance found so far. Exact distances are always summed term by term in index order as
+//! [`chi_square`] does, so results are bit for bit those of a plain scalar search (tested
+//! against one); see `benches/cluster.rs`, `examples/cluster_rate.rs` and BENCHMARKS.md.
 
 mod centres;
 mod clusterer;
