@@ -73,9 +73,10 @@ def test_readme_scene_file_example_loads_as_documented() -> None:
     assert isinstance(box, afford.Box) and box.size == (0.3, 0.4, 0.25) and box.yaw == 0.5
     assert isinstance(cylinder, afford.Cylinder) and cylinder.lying and cylinder.length == 0.6
     assert scene.description == "two objects ahead of the robot"
-    # What save writes is the documented format: schema 1 first, and it reads back equal.
+    # What save writes is the documented format: schema 2 first, and it reads back equal.
     written = json.loads(scene.to_json())
-    assert list(written) == ["schema", "description", "objects"] and written["schema"] == 1
+    assert list(written) == ["schema", "description", "objects"] and written["schema"] == 2
+    assert [o["kind"] for o in written["objects"]] == ["box", "lying_cylinder"]
     assert afford.Scene.from_json(scene.to_json()) == scene
 
 

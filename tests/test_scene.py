@@ -56,7 +56,7 @@ def test_touching_objects_are_allowed() -> None:
 def test_standard_scene_matches_the_shipped_file(standard_scene: afford.Scene) -> None:
     assert len(standard_scene.objects) == len(STANDARD_JSON["objects"]) == 10
     for obj, record in zip(standard_scene.objects, STANDARD_JSON["objects"]):
-        assert type(obj).__name__.lower() == record["kind"]
+        assert afford.sim.object_kind(obj) == record["kind"]
         assert (obj.x, obj.y) == (record["x"], record["y"])
         for key in ("radius", "length", "yaw", "lying"):
             if key in record:
@@ -75,8 +75,6 @@ def test_json_round_trip(standard_scene: afford.Scene, tmp_path: Path) -> None:
     assert saved["description"] == STANDARD_JSON["description"]
     for out, record in zip(saved["objects"], STANDARD_JSON["objects"]):
         expected = dict(record)
-        if record["kind"] == "cylinder" and not record.get("lying", False):
-            expected.setdefault("lying", False)
         assert {k: v for k, v in out.items()} == {k: v for k, v in expected.items() if not (k == "yaw" and v == 0.0)}
 
 
@@ -107,7 +105,7 @@ def test_saved_files_carry_the_schema_and_the_description(tmp_path: Path) -> Non
     scene = afford.Scene(objects=[afford.Sphere(radius=0.2, x=1.0, y=0.0)], description="one ball")
     scene.save(tmp_path / "s.json")
     record = json.loads((tmp_path / "s.json").read_text())
-    assert record == {"schema": 1, "description": "one ball", "objects": [{"kind": "sphere", "radius": 0.2, "x": 1.0, "y": 0.0}]}
+    assert record == {"schema": 2, "description": "one ball", "objects": [{"kind": "sphere", "radius": 0.2, "x": 1.0, "y": 0.0}]}
     assert afford.Scene.load(tmp_path / "s.json") == scene
     assert afford.Scene.load(tmp_path / "s.json").description == "one ball"
 
@@ -137,7 +135,7 @@ def test_a_misspelt_key_is_refused_naming_it_and_the_object() -> None:
 
 def test_a_top_level_list_says_a_scene_is_an_object_with_objects() -> None:
     assert _parse_error('[{"kind": "sphere", "radius": 0.1, "x": 1, "y": 0}]') == (
-        'a scene is a JSON object {"schema": 1, "objects": [...]}, got a list'
+        'a scene is a JSON object {"schema": 2, "objects": [...]}, got a list'
     )
     assert _parse_error("{}") == 'the scene has no "objects" list'
 
@@ -156,12 +154,13 @@ def test_nan_and_infinity_are_named_not_a_column_number_alone() -> None:
         ('{"objects": [{"kind": "sphere", "radius": 0.1, "y": 0}]}', "objects[0].x is missing (expected a number)"),
         ('{"objects": [{"kind": "box", "size": [1, 2], "x": 0, "y": 0}]}', "objects[0].size must be a list of 3 numbers [lx, ly, lz], got a list of 2"),
         ('{"objects": [{"kind": "box", "size": [1, null, 2], "x": 0, "y": 0}]}', "objects[0].size.ly must be a number, got null"),
-        ('{"objects": [{"radius": 0.1, "x": 0, "y": 0}]}', 'objects[0].kind is missing (expected "box", "sphere" or "cylinder")'),
-        ('{"objects": [{"kind": "upright_cylinder", "x": 0, "y": 0}]}', 'objects[0].kind = "upright_cylinder" is not a kind (expected "box", "sphere" or "cylinder")'),
+        ('{"objects": [{"radius": 0.1, "x": 0, "y": 0}]}', 'objects[0].kind is missing (expected "box", "sphere", "upright_cylinder" or "lying_cylinder")'),
+        ('{"objects": [{"kind": "cylindre", "x": 0, "y": 0}]}', 'objects[0].kind = "cylindre" is not a kind (expected "box", "sphere", "upright_cylinder" or "lying_cylinder")'),
+        ('{"objects": [{"kind": "lying_cylinder", "radius": 0.1, "length": 0.5, "x": 0, "y": 0, "lying": true}]}', 'objects[0] (a cylinder): unknown key "lying" (expected one of: kind, radius, length, x, y, yaw)'),
         ('{"objects": [3]}', 'objects[0] must be an object like {"kind": "sphere", ...}, got the number 3'),
         ('{"objects": {"kind": "sphere"}}', "objects must be a list of objects, got an object"),
-        ('{"schema": "1", "objects": []}', 'schema must be 1, got the string "1"'),
-        ('{"schema": 2, "objects": []}', "schema = 2 is newer than this afford reads (schema 1); upgrade afford"),
+        ('{"schema": "1", "objects": []}', 'schema must be an integer 1 to 2, got the string "1"'),
+        ('{"schema": 3, "objects": []}', "schema = 3 is newer than this afford reads (schema 2); upgrade afford"),
         ('{"description": 5, "objects": []}', "description must be a string, got the number 5"),
         ('{"objects": [', "not valid JSON: EOF while parsing a list at line 1 column 13"),
     ],

@@ -20,7 +20,8 @@ from pathlib import Path
 from typing import Any, NoReturn
 
 import afford
-from afford.exceptions import AffordError, DatasetError, StorageError
+from afford import _fs
+from afford.exceptions import AffordError, DatasetError, DatasetLockedError, StorageError
 
 __all__ = ["EXIT_CODES", "build_parser", "main"]
 
@@ -206,10 +207,11 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     start = time.perf_counter()
     try:
         collect_traversability(out, config, workers=args.workers)
-    except BaseException:
+    except BaseException as e:
         # A run that created the directory and committed no shard leaves nothing behind, so
-        # that the corrected command does not meet a config.toml of the failed one.
-        if created and out.is_dir() and not (out / "manifest.jsonl").exists():
+        # that the corrected command does not meet a config.toml of the failed one. Not when
+        # another writer holds the directory: it is that writer's (it may have created it).
+        if created and not isinstance(e, DatasetLockedError) and out.is_dir() and not (out / "manifest.jsonl").exists():
             shutil.rmtree(out, ignore_errors=True)
         raise
     print(f"{config.episodes} episodes in {out} ({time.perf_counter() - start:.1f} s)")
@@ -224,8 +226,8 @@ def _bench(run: Callable[[argparse.Namespace], dict[str, Any]]) -> Callable[[arg
         result = run(args)
         print(render(result))
         if json_path is not None:
-            json_path.parent.mkdir(parents=True, exist_ok=True)
-            json_path.write_text(json.dumps(result, indent=2) + "\n", encoding="utf-8")
+            _fs.ensure_directory(json_path.parent, parameter="--json")
+            _fs.atomic_write_text(json_path, json.dumps(result, indent=2) + "\n")
             print(f"\nwrote {json_path}")
         return EXIT_OK
 
@@ -343,6 +345,21 @@ def build_parser() -> argparse.ArgumentParser:
     )
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard, >= 1 (default 100)")
     trav.set_defaults(run=_collect_traversability)
+
+    # `afford data verify DIR` (issue 17): the logic lives in afford.data.
+    data = sub(commands, "data", "inspect dataset directories")
+    data_commands = data.add_subparsers(dest="data_command", required=True, metavar="COMMAND", parser_class=_Parser)
+    data_verify = sub(
+        data_commands, "verify", "check every shard against its manifest sha256: one line per bad shard on stdout, exit 5 if any"
+    )
+    data_verify.add_argument("directory", help="dataset directory")
+
+    def _data_verify(args: argparse.Namespace) -> int:
+        from afford.data import report_verification
+
+        return EXIT_DATASET if report_verification(args.directory) else EXIT_OK
+
+    data_verify.set_defaults(run=_data_verify)
 
     bench = sub(commands, "bench", "measure kernels (prints the machine load, the cores and each target met or missed)")
     kernels = bench.add_subparsers(dest="kernel", required=True, metavar="KERNEL", parser_class=_Parser)

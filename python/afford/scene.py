@@ -162,7 +162,7 @@ class Cylinder:
 def _kind_counts(objects: Sequence[Any]) -> dict[str, int]:
     counts: dict[str, int] = {}
     for obj in objects:
-        kind = type(obj).__name__.lower()  # the JSON "kind"
+        kind = obj._native.kind  # the JSON "kind": box, sphere, upright_cylinder, lying_cylinder
         counts[kind] = counts.get(kind, 0) + 1
     return counts
 
@@ -248,7 +248,9 @@ class Scene:
     def from_json(cls, text: str) -> Scene:
         """Parses a scene from JSON text in the scene-file format (README, "Scene files").
 
-        Files without a ``"schema"`` field (written before it existed) read as schema 1.
+        Files without a ``"schema"`` field (written before it existed) read as schema 1; schema 1
+        spells cylinders ``"cylinder"`` + ``"lying"``, schema 2 ``"upright_cylinder"`` /
+        ``"lying_cylinder"``; both read.
 
         Raises
         ------
@@ -263,7 +265,7 @@ class Scene:
         return cls._wrap(native, description)
 
     def to_json(self) -> str:
-        """The scene as a schema-1 scene file (``{"schema": 1, "description": ..., "objects": [...]}``)."""
+        """The scene as a schema-2 scene file (``{"schema": 2, "description": ..., "objects": [...]}``)."""
         return self._native.to_document(self.description) + "\n"
 
     @classmethod
@@ -273,9 +275,11 @@ class Scene:
             return cls.from_json(f.read())
 
     def save(self, path: str | os.PathLike[str]) -> None:
-        """Writes the scene to a JSON file that :meth:`load` reads back equal."""
-        with open(path, "w", encoding="utf-8") as f:
-            f.write(self.to_json())
+        """Writes the scene to a JSON file that :meth:`load` reads back equal (temp file +
+        rename: never half a file; :class:`afford.StorageError` if it cannot be written)."""
+        from afford import _fs
+
+        _fs.atomic_write_text(path, self.to_json())
 
     @classmethod
     def standard(cls) -> Scene:

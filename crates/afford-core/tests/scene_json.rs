@@ -1,4 +1,4 @@
-//! The scene JSON format (schema 1): strict keys, afford-worded errors, old files still load.
+//! The scene JSON format (schema 2): strict keys, afford-worded errors, old files still load.
 
 use afford_core::scene::{scene_from_json, scene_to_json, SceneDocument, Shape, SCENE_SCHEMA};
 use afford_core::CoreError;
@@ -25,7 +25,7 @@ fn a_misspelt_key_is_refused_naming_the_key_and_the_object() {
 #[test]
 fn a_top_level_list_says_what_a_scene_is() {
     let m = message(r#"[{"kind": "sphere", "radius": 0.1, "x": 1, "y": 0}]"#);
-    assert_eq!(m, "a scene is a JSON object {\"schema\": 1, \"objects\": [...]}, got a list");
+    assert_eq!(m, "a scene is a JSON object {\"schema\": 2, \"objects\": [...]}, got a list");
 }
 
 #[test]
@@ -49,8 +49,12 @@ fn wrong_types_and_missing_fields_name_index_and_field() {
     assert_eq!(m, "objects[0].length is missing (expected a number)");
     let m = message(r#"{"objects": [{"kind": "cylinder", "radius": 0.1, "length": 1, "x": 0, "y": 0, "lying": 1}]}"#);
     assert_eq!(m, "objects[0].lying must be true or false, got the number 1");
-    let m = message(r#"{"schema": 2, "objects": []}"#);
+    let m = message(r#"{"schema": 3, "objects": []}"#);
     assert!(m.contains("newer than this afford reads"), "{m}");
+    let m = message(
+        r#"{"objects": [{"kind": "upright_cylinder", "radius": 0.1, "length": 1, "x": 0, "y": 0, "lying": true}]}"#,
+    );
+    assert!(m.starts_with("objects[0] (a cylinder): unknown key \"lying\""), "{m}");
 }
 
 #[test]
@@ -73,6 +77,7 @@ fn old_files_without_schema_load_and_new_files_round_trip() {
     assert_eq!(doc.scene.objects()[0].yaw, 1.5);
     let text = doc.to_json();
     assert!(text.contains(&format!("\"schema\": {SCENE_SCHEMA}")), "{text}");
+    assert!(text.contains("\"kind\": \"lying_cylinder\"") && !text.contains("lying\":"), "{text}");
     assert_eq!(SceneDocument::from_json(&text).expect("round trip"), doc);
     // The dataset column form has no schema and reads back equal.
     assert!(!scene_to_json(&doc.scene).contains("schema"));

@@ -43,7 +43,7 @@ impl PySceneObject {
         Self::validated(SceneObject::new(Shape::Cylinder { radius, length, lying }, x, y, yaw))
     }
 
-    /// `"box"`, `"sphere"` or `"cylinder"`.
+    /// `"box"`, `"sphere"`, `"upright_cylinder"` or `"lying_cylinder"` (the names of `afford.sim.OBJECT_KINDS`).
     #[getter]
     fn kind(&self) -> &'static str {
         self.inner.shape.kind()
@@ -144,14 +144,14 @@ impl PyScene {
         scene_to_json(&self.inner)
     }
 
-    /// Parses a scene file (schema 1, or none): the validated scene and its description.
+    /// Parses a scene file (schema 1 or 2, or none): the validated scene and its description.
     #[staticmethod]
     fn read_document(text: &str) -> BindResult<(Self, String)> {
         let doc = SceneDocument::from_json(text)?;
         Ok((PyScene { inner: doc.scene }, doc.description))
     }
 
-    /// The scene file's text (`"schema": 1`, the description when not empty, the objects).
+    /// The scene file's text (`"schema": 2`, the description when not empty, the objects).
     #[pyo3(signature = (description = ""))]
     fn to_document(&self, description: &str) -> String {
         SceneDocument { scene: self.inner.clone(), description: description.to_owned() }.to_json()

@@ -3,8 +3,8 @@
 use afford_core::scanner::{RobotPose, Scanner, ScannerConfig};
 use afford_core::scene::Scene;
 use afford_sim::traversability::{
-    collect_episodes, episode_rng, random_objects, ActionOutcome, EpisodeConfig, ObjectKind, TraversabilityWorld,
-    ACTIONS,
+    collect_episodes_cancellable, episode_rng, random_objects, ActionOutcome, EpisodeConfig, ObjectKind,
+    TraversabilityWorld, ACTIONS,
 };
 use afford_sim::SimError;
 use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
@@ -13,7 +13,7 @@ use pyo3::types::{PyDict, PyList};
 
 use crate::errors::BindResult;
 use crate::scene::{PyScene, PySceneObject};
-use crate::threads::detached;
+use crate::threads::detached_interruptible;
 
 fn outcome_dict<'py>(py: Python<'py>, outcome: &ActionOutcome) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -138,13 +138,17 @@ fn collect_traversability<'py>(
 ) -> BindResult<Bound<'py, PyDict>> {
     let config = episode_config(n_objects, kinds, min_distance_m, max_distance_m)?;
     let scanner = Scanner::new(ScannerConfig::default()).map_err(SimError::from)?;
-    let records = detached(py, threads, || collect_episodes(&config, root_seed, &episode_ids, &scanner))?;
+    // Ctrl-C stops the batch after the episodes in flight and raises KeyboardInterrupt.
+    let records = detached_interruptible(py, threads, |cancel| {
+        collect_episodes_cancellable(&config, root_seed, &episode_ids, &scanner, cancel)
+    })?;
     let n = records.len();
     let n_actions = ACTIONS.len();
     let width = records.first().map_or(0, |r| r.features.len());
     let mut features = Vec::with_capacity(n * width);
     let mut success = Vec::with_capacity(n * n_actions);
     let mut displacement = Vec::with_capacity(n * n_actions);
+    let mut expected = Vec::with_capacity(n * n_actions);
     let mut poses = Vec::with_capacity(n * n_actions * 3);
     let contacts = PyList::empty(py);
     let scenes = PyList::empty(py);
@@ -154,6 +158,7 @@ fn collect_traversability<'py>(
         for outcome in &record.outcomes {
             success.push(outcome.success);
             displacement.push(outcome.displacement_m);
+            expected.push(outcome.expected_displacement_m);
             poses.extend([outcome.final_pose.x, outcome.final_pose.y, outcome.final_pose.yaw]);
             episode_contacts.push(outcome.contacts.clone());
         }
@@ -166,6 +171,7 @@ fn collect_traversability<'py>(
     out.set_item("features", PyArray1::from_vec(py, features).reshape([n, width])?)?;
     out.set_item("success", PyArray1::from_vec(py, success).reshape([n, n_actions])?)?;
     out.set_item("displacement_m", PyArray1::from_vec(py, displacement).reshape([n, n_actions])?)?;
+    out.set_item("expected_displacement_m", PyArray1::from_vec(py, expected).reshape([n, n_actions])?)?;
     out.set_item("final_pose", PyArray1::from_vec(py, poses).reshape([n, n_actions, 3])?)?;
     out.set_item("contacts", contacts)?;
     out.set_item("scene_json", scenes)?;

@@ -8,6 +8,7 @@ from typing import Any
 
 import numpy as np
 
+from afford import _fs
 
 
 def _default(value: Any) -> Any:
@@ -21,7 +22,8 @@ def _default(value: Any) -> Any:
 
 
 def write_json(path: str | Path, document: Any) -> None:
-    Path(path).write_text(json.dumps(document, indent=2, default=_default) + "\n", encoding="utf-8")
+    """Writes ``document`` as indented JSON, atomically (temp file + fsync + rename)."""
+    _fs.atomic_write_text(path, json.dumps(document, indent=2, default=_default) + "\n")
 
 
 def pct(fraction: float) -> str:

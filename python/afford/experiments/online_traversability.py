@@ -31,6 +31,7 @@ from typing import Any
 
 import numpy as np
 
+from afford import _fs
 from afford.exceptions import InvalidParameterError
 from afford.bench import versions
 from afford.experiments._common import write_json
@@ -190,7 +191,7 @@ def run_online_traversability(
     train_seeds, test_seeds = split_seeds(seed_list, test_fraction)
     if not test_seeds:
         raise InvalidParameterError(f"invalid seeds = {seeds!r}: the ROC needs at least two seeds (train on some, test on held-out ones)")
-    root.mkdir(parents=True, exist_ok=True)  # only once the arguments are known to be good
+    _fs.ensure_directory(root)  # only once the arguments are known to be good
     make_world = world_factory or _default_world
     make_camera = camera_factory or _default_camera
 
@@ -289,7 +290,7 @@ def run_online_traversability(
         "files": ["report.json", "report.md", "roc.png", "trajectories.png", "patches.png"],
     }
     write_json(root / "report.json", report)
-    (root / "report.md").write_text(render_markdown(report), encoding="utf-8")
+    _fs.atomic_write_text(root / "report.md", render_markdown(report))
     return report
 
 

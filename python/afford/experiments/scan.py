@@ -10,6 +10,7 @@ from typing import Any
 import numpy as np
 
 import afford
+from afford import _fs
 from afford.bench import time_calls, versions
 from afford.experiments._common import write_json
 from afford.scanner import RangeImage, Scanner
@@ -31,6 +32,12 @@ def run_scan(out: str | os.PathLike[str], scene: str | os.PathLike[str] | None =
     scene : path, optional
         A scene file (README, "Scene files"); default :meth:`afford.Scene.standard`.
 
+    Returns
+    -------
+    dict
+        The report written to ``report.json``: the scene, hit fraction, pixels per object, the
+        fast path against the reference path, timings and versions.
+
     Raises
     ------
     afford.ParseError, afford.InvalidParameterError, afford.SceneError
@@ -45,8 +52,7 @@ def run_scan(out: str | os.PathLike[str], scene: str | os.PathLike[str] | None =
         loaded, scene_name = Scene.standard(), STANDARD_SCENE_NAME
     else:
         loaded, scene_name = Scene.load(scene), str(scene)
-    root = Path(out)
-    root.mkdir(parents=True, exist_ok=True)
+    root = _fs.ensure_directory(out)
     scanner = Scanner()
     pose = (0.0, 0.0, 0.0)
 
@@ -60,7 +66,7 @@ def run_scan(out: str | os.PathLike[str], scene: str | os.PathLike[str] | None =
 
     index = image.object_index
     per_object = [
-        {"index": i, "kind": type(obj).__name__.lower(), "pixels": int(np.count_nonzero(index == i))}
+        {"index": i, "kind": obj._native.kind, "pixels": int(np.count_nonzero(index == i))}
         for i, obj in enumerate(loaded.objects)
     ]
     report: dict[str, Any] = {
@@ -87,7 +93,20 @@ def run_scan(out: str | os.PathLike[str], scene: str | os.PathLike[str] | None =
 
 
 def summary(report: dict[str, Any], out: str | os.PathLike[str]) -> str:
-    """The lines ``afford reproduce scan`` prints."""
+    """The lines ``afford reproduce scan`` prints.
+
+    Parameters
+    ----------
+    report : dict
+        What :func:`run_scan` returns.
+    out : path
+        The directory it wrote to.
+
+    Returns
+    -------
+    str
+        The files written, the hit fraction and the fast, reference and feature timings.
+    """
     t = report["timing_s"]
     return (
         f"wrote {Path(out) / 'range_image.png'} and {Path(out) / 'report.json'}\n"

@@ -32,6 +32,7 @@ from typing import Any
 import numpy as np
 
 import afford
+from afford import _fs
 from afford.bench import versions
 from afford.experiments._common import pct, write_json
 
@@ -190,7 +191,7 @@ def run_wander(
     model = load(model_dir)
     scene_objects, kinds = room_objects(objects, seed, room_half_m=room_half_m)
     world = TraversabilityWorld(scene_objects, seed=seed)
-    root.mkdir(parents=True, exist_ok=True)
+    _fs.ensure_directory(root)
     rng = np.random.default_rng([seed, 4_3])
     relocation_rng = np.random.default_rng([seed, 5_2, 1])
     relocations: list[int] = []
@@ -320,7 +321,7 @@ def run_wander(
     )
     report["timings_s"]["total"] = time.perf_counter() - t0
     write_json(root / "wander.json", report)
-    (root / "report.md").write_text(render_markdown(report), encoding="utf-8")
+    _fs.atomic_write_text(root / "report.md", render_markdown(report))
     return report
 
 

@@ -1,17 +1,21 @@
-//! The scene JSON format (schema 1), documented in the README's "Scene files" section:
+//! The scene JSON format (schema 2), documented in the README's "Scene files" section:
 //!
 //! ```json
-//! {"schema": 1, "description": "...", "objects": [
+//! {"schema": 2, "description": "...", "objects": [
 //!   {"kind": "box", "size": [lx, ly, lz], "x": .., "y": .., "yaw": ..},
 //!   {"kind": "sphere", "radius": .., "x": .., "y": ..},
-//!   {"kind": "cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": .., "lying": false}]}
+//!   {"kind": "upright_cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": ..},
+//!   {"kind": "lying_cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": ..}]}
 //! ```
 //!
-//! `schema` is optional (files written before it existed, and the `scene_json` column of the
-//! datasets, whose own format version pins it, have none and read as schema 1); `description`
-//! is free text; `scanner` is an optional object recording the scanner geometry a scene was made
-//! for (the shipped `standard_scene.json` has one); afford does not interpret it. `yaw` defaults
-//! to 0 and `lying` to false. Every other key, at the top level or in an object, is refused.
+//! The kinds are afford's object kinds everywhere (`--kinds`, `config.toml`, results). Schema 1
+//! (and files without a `schema`, written before it existed) spelled both cylinders
+//! `{"kind": "cylinder", ..., "lying": false | true}`; that form still reads, in any schema.
+//! `schema` is optional (the `scene_json` column of the datasets, whose own format version pins
+//! it, has none); `description` is free text; `scanner` is an optional object recording the
+//! scanner geometry a scene was made for (the shipped `standard_scene.json` has one); afford does
+//! not interpret it. `yaw` defaults to 0 and `lying` to false. Every other key, at the top level
+//! or in an object, is refused.
 //!
 //! Reading goes through `serde_json::Value` and a walk that names the object index and the
 //! field of every mistake; serde's own messages ("invalid type: map, expected a sequence at line
@@ -23,14 +27,17 @@ use serde_json::{Map, Value};
 use super::{Scene, SceneObject, Shape};
 use crate::error::CoreError;
 
-/// The scene-file schema this version writes and the newest it reads.
-pub const SCENE_SCHEMA: u64 = 1;
+/// The scene-file schema this version writes and the newest it reads (1: cylinders spelled
+/// `"cylinder"` + `"lying"`; 2: `"upright_cylinder"` / `"lying_cylinder"`).
+pub const SCENE_SCHEMA: u64 = 2;
 
 const TOP_KEYS: [&str; 4] = ["schema", "description", "scanner", "objects"];
 const BOX_KEYS: [&str; 5] = ["kind", "size", "x", "y", "yaw"];
 // A sphere's yaw is allowed: scenes read back from physics record a rolled sphere's heading.
 const SPHERE_KEYS: [&str; 5] = ["kind", "radius", "x", "y", "yaw"];
-const CYLINDER_KEYS: [&str; 7] = ["kind", "radius", "length", "x", "y", "yaw", "lying"];
+const CYLINDER_KEYS: [&str; 6] = ["kind", "radius", "length", "x", "y", "yaw"];
+const OLD_CYLINDER_KEYS: [&str; 7] = ["kind", "radius", "length", "x", "y", "yaw", "lying"];
+const KINDS: &str = "\"box\", \"sphere\", \"upright_cylinder\" or \"lying_cylinder\"";
 
 /// A parsed scene file: the validated scene and its free-text description.
 #[derive(Debug, Clone, PartialEq)]
@@ -134,9 +141,7 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
     let kind = match record.get("kind") {
         Some(Value::String(k)) => k.as_str(),
         Some(v) => return Err(parse_error(format!("{at}.kind must be a string, got {}", describe(v)))),
-        None => {
-            return Err(parse_error(format!("{at}.kind is missing (expected \"box\", \"sphere\" or \"cylinder\")")))
-        }
+        None => return Err(parse_error(format!("{at}.kind is missing (expected {KINDS})"))),
     };
     let shape = match kind {
         "box" => {
@@ -176,8 +181,17 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
             check_keys(record, &SPHERE_KEYS, &format!("{at} (a sphere)"))?;
             Shape::Sphere { radius: number(record, &at, "radius", None)? }
         }
-        "cylinder" => {
+        "upright_cylinder" | "lying_cylinder" => {
             check_keys(record, &CYLINDER_KEYS, &format!("{at} (a cylinder)"))?;
+            Shape::Cylinder {
+                radius: number(record, &at, "radius", None)?,
+                length: number(record, &at, "length", None)?,
+                lying: kind == "lying_cylinder",
+            }
+        }
+        // The schema-1 spelling.
+        "cylinder" => {
+            check_keys(record, &OLD_CYLINDER_KEYS, &format!("{at} (a cylinder)"))?;
             let lying = match record.get("lying") {
                 None => false,
                 Some(Value::Bool(b)) => *b,
@@ -189,18 +203,14 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
                 lying,
             }
         }
-        other => {
-            return Err(parse_error(format!(
-                "{at}.kind = {other:?} is not a kind (expected \"box\", \"sphere\" or \"cylinder\")"
-            )))
-        }
+        other => return Err(parse_error(format!("{at}.kind = {other:?} is not a kind (expected {KINDS})"))),
     };
     let yaw = number(record, &at, "yaw", Some(0.0))?;
     Ok(SceneObject::new(shape, number(record, &at, "x", None)?, number(record, &at, "y", None)?, yaw))
 }
 
 impl SceneDocument {
-    /// Parses and validates a scene file's text (schema 1, or none).
+    /// Parses and validates a scene file's text (schema 1 or 2, or none).
     pub fn from_json(text: &str) -> Result<Self, CoreError> {
         let value: Value = serde_json::from_str(text).map_err(|e| syntax_error(text, &e))?;
         let Value::Object(top) = value else {
@@ -212,13 +222,15 @@ impl SceneDocument {
         check_keys(&top, &TOP_KEYS, "the scene")?;
         match top.get("schema") {
             None => {}
-            Some(Value::Number(n)) if n.as_u64() == Some(SCENE_SCHEMA) => {}
+            Some(Value::Number(n)) if n.as_u64().is_some_and(|s| (1..=SCENE_SCHEMA).contains(&s)) => {}
             Some(Value::Number(n)) if n.as_u64().is_some_and(|s| s > SCENE_SCHEMA) => {
                 return Err(parse_error(format!(
                     "schema = {n} is newer than this afford reads (schema {SCENE_SCHEMA}); upgrade afford"
                 )))
             }
-            Some(v) => return Err(parse_error(format!("schema must be {SCENE_SCHEMA}, got {}", describe(v)))),
+            Some(v) => {
+                return Err(parse_error(format!("schema must be an integer 1 to {SCENE_SCHEMA}, got {}", describe(v))))
+            }
         }
         let description = match top.get("description") {
             None => String::new(),
@@ -240,7 +252,7 @@ impl SceneDocument {
         Ok(SceneDocument { scene: Scene::new(objects)?, description })
     }
 
-    /// The scene file's text: pretty JSON with `"schema": 1`, the description when not empty,
+    /// The scene file's text: pretty JSON with `"schema": 2`, the description when not empty,
     /// and the objects; [`SceneDocument::from_json`] reads it back equal.
     pub fn to_json(&self) -> String {
         let doc = DocumentOut { schema: SCENE_SCHEMA, description: &self.description, objects: records(&self.scene) };
@@ -259,7 +271,7 @@ pub fn scene_from_json(text: &str) -> Result<Scene, CoreError> {
 }
 
 /// The objects as pretty JSON `{"objects": [...]}` without the schema field: the form of the
-/// datasets' `scene_json` column (unchanged, so shards stay byte-identical); reads as schema 1.
+/// datasets' `scene_json` column (the dataset's format version pins its spelling).
 pub fn scene_to_json(scene: &Scene) -> String {
     let record = SceneRecordOut { objects: records(scene) };
     // Serialising plain numbers and strings cannot fail.

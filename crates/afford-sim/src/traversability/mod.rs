@@ -7,7 +7,8 @@ mod physics;
 mod world;
 
 pub use self::episode::{
-    collect_episodes, episode_rng, random_objects, EpisodeConfig, EpisodeRecord, ObjectKind, MAX_OBJECTS,
+    collect_episodes, collect_episodes_cancellable, episode_rng, random_objects, EpisodeConfig, EpisodeRecord,
+    ObjectKind, MAX_OBJECTS,
 };
 
 pub use self::actions::{Action, ACTIONS};
