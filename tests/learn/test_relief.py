@@ -2,7 +2,10 @@
 
 from __future__ import annotations
 
+import signal
+import subprocess
 import sys
+import time
 from pathlib import Path
 
 import numpy as np
@@ -94,3 +97,42 @@ def test_no_work_in_init() -> None:
 def test_bad_input_raises_value_error(x: np.ndarray, y: list[int], message: str) -> None:
     with pytest.raises(ValueError, match=message):
         ReliefF(n_neighbors=4 if message == "n_neighbors" else 1).fit(x, y)
+
+
+_INTERRUPTIBLE_FIT = """
+import sys
+import numpy as np
+from afford.learn import ReliefF
+rng = np.random.default_rng(0)
+small_x = rng.random((60, 30), dtype=np.float32)
+small_y = rng.integers(0, 2, 60)
+estimator = ReliefF(n_neighbors=3, threads=1)
+before = estimator.fit(small_x, small_y).feature_importances_.copy()
+x = rng.random((4000, 6000), dtype=np.float32)
+y = rng.integers(0, 2, 4000)
+print("start", flush=True)
+try:
+    estimator.fit(x, y)
+except KeyboardInterrupt:
+    print("KeyboardInterrupt", flush=True)
+    # Nothing of the interrupted call lingers: the same estimator refits to the same bits.
+    after = estimator.fit(small_x, small_y).feature_importances_
+    print("refit", "same" if after.tobytes() == before.tobytes() else "different", flush=True)
+    sys.exit(130)
+print("finished", flush=True)
+"""
+
+
+def test_ctrl_c_during_fit_is_keyboard_interrupt_at_once() -> None:
+    # 4000 x 6000 on one thread takes about 12 s (its distance matrix alone about 10 s): the
+    # interrupt must come after the distance tiles in flight, not after the whole fit.
+    process = subprocess.Popen([sys.executable, "-c", _INTERRUPTIBLE_FIT], stdout=subprocess.PIPE, text=True)
+    assert process.stdout is not None and process.stdout.readline().strip() == "start"
+    time.sleep(1.0)
+    process.send_signal(signal.SIGINT)
+    start = time.monotonic()
+    output, _ = process.communicate(timeout=120)
+    assert time.monotonic() - start < 2.0
+    assert process.returncode == 130 and "KeyboardInterrupt" in output, output
+    assert "refit same" in output, output
+

@@ -42,6 +42,9 @@ pub enum CoreError {
         /// The parser's message.
         message: String,
     },
+    /// A long call stopped early because its caller set the cancel flag (e.g. on Ctrl-C).
+    #[error("cancelled before it finished")]
+    Cancelled,
 }
 
 impl CoreError {

@@ -2,7 +2,9 @@
 //! cases, properties, a naive reference for the tiled kernels, determinism across thread counts,
 //! and bad input.
 
-use afford_core::relief::{relieff, relieff_detailed, DataType, ReliefFConfig};
+use std::sync::atomic::AtomicBool;
+
+use afford_core::relief::{relieff, relieff_cancellable, relieff_detailed, DataType, ReliefFConfig};
 use afford_core::CoreError;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -273,6 +275,26 @@ fn bit_identical_whatever_the_thread_count() {
         let same = one.weights.iter().zip(&other.weights).all(|(a, b)| a.to_bits() == b.to_bits());
         assert!(same, "{threads} threads");
     }
+}
+
+#[test]
+fn an_unset_cancel_flag_changes_no_bit_and_a_set_one_stops_the_fit() {
+    let (n, p) = (150, 1300);
+    let (x, y) = mixed_data(13, n, p);
+    let pool = |threads: usize| rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+    let plain = pool(1).install(|| relieff(&x, n, p, &y, &config(10, 10)).expect("relieff"));
+    for threads in [1, 2] {
+        let flagged = pool(threads)
+            .install(|| relieff_cancellable(&x, n, p, &y, &config(10, 10), &AtomicBool::new(false)))
+            .expect("relieff_cancellable");
+        let same = plain.iter().zip(&flagged).all(|(a, b)| a.to_bits() == b.to_bits());
+        assert!(same && plain.len() == flagged.len(), "{threads} threads");
+    }
+    let cancelled = relieff_cancellable(&x, n, p, &y, &config(10, 10), &AtomicBool::new(true));
+    assert_eq!(cancelled, Err(CoreError::Cancelled));
+    // Bad input is still named first: validation runs before any work is cancelled.
+    let bad = relieff_cancellable(&x, n, p, &y, &config(0, 10), &AtomicBool::new(true));
+    assert_eq!(parameter(bad.expect_err("k = 0")), "n_neighbors");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -9,6 +9,7 @@
 //! | `CoreError::Overlap`              | `afford.SceneError` (ValueError)               |
 //! | `CoreError::Shape`                | `afford.ShapeError` (ValueError)               |
 //! | `CoreError::Parse`                | `afford.ParseError` (ValueError)               |
+//! | `CoreError::Cancelled`            | `afford.AffordError` (Ctrl-C raises KeyboardInterrupt first) |
 //! | `SimError::Core(e)`               | as `e` above                                   |
 //! | `SimError::UnknownAction`         | `afford.InvalidParameterError` (ValueError)    |
 //! | `SimError::OverlapsRobot`         | `afford.SceneError` (ValueError)               |
@@ -84,6 +85,7 @@ impl From<BindError> for PyErr {
                     CoreError::Overlap { .. } => "SceneError",
                     CoreError::Shape { .. } => "ShapeError",
                     CoreError::Parse { .. } => "ParseError",
+                    CoreError::Cancelled => "AffordError",
                 };
                 afford_exception(py, class, core.to_string())
             }

@@ -1,15 +1,16 @@
 //! ReliefF feature weights (afford-core's `relief` kernel): numpy in, numpy out.
 
-use afford_core::relief::{relieff as core_relieff, ReliefFConfig};
+use afford_core::relief::{relieff_cancellable, ReliefFConfig};
 use afford_core::CoreError;
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 
 use crate::errors::BindResult;
-use crate::threads::detached;
+use crate::threads::detached_interruptible;
 
 /// ReliefF weights (float64, one per column) of the `(n_samples, n_features)` float32 array `x`
-/// with int64 class labels `y`; the GIL is released meanwhile.
+/// with int64 class labels `y`; the GIL is released meanwhile and Ctrl-C stops the fit with
+/// `KeyboardInterrupt` (checked before each distance tile, neighbour search and score chunk).
 #[pyfunction]
 #[pyo3(signature = (x, y, *, n_neighbors = 10, discrete_threshold = 10, threads = None))]
 pub fn relieff<'py>(
@@ -29,8 +30,8 @@ pub fn relieff<'py>(
     };
     let y: Vec<i64> = y.as_array().iter().copied().collect();
     let config = ReliefFConfig { n_neighbors, discrete_threshold };
-    let weights = detached(py, threads, || -> Result<Vec<f64>, CoreError> {
-        core_relieff(&x, n_samples, n_features, &y, &config)
+    let weights = detached_interruptible(py, threads, |cancel| -> Result<Vec<f64>, CoreError> {
+        relieff_cancellable(&x, n_samples, n_features, &y, &config, cancel)
     })?;
     Ok(PyArray1::from_vec(py, weights))
 }

@@ -11,10 +11,13 @@
 //! `PANEL` samples against each of the other panel's samples broadcast, `PANEL x PANEL`
 //! independent accumulators, no reduction across lanes.
 
+use std::sync::atomic::AtomicBool;
+
 use rayon::prelude::*;
 
 use super::attributes::{canonical, Attributes};
-use super::DataType;
+use super::{check_cancel, DataType};
+use crate::error::CoreError;
 
 /// Samples per panel of `z` (one side of the micro-kernel).
 const PANEL: usize = 4;
@@ -100,22 +103,23 @@ impl Prepared {
         Prepared { n, rows, n_features: p, nc, z, nd, coded, cs, codes }
     }
 
-    /// The full symmetric distance matrix, row-major `n x n` (the diagonal is 0).
-    pub fn distance_matrix(&self, data_type: DataType) -> Vec<f64> {
+    /// The full symmetric distance matrix, row-major `n x n` (the diagonal is 0), or
+    /// `Cancelled` if `cancel` is set before a tile starts.
+    pub fn distance_matrix(&self, data_type: DataType, cancel: &AtomicBool) -> Result<Vec<f64>, CoreError> {
         let n = self.n;
         let blocks: Vec<(usize, usize)> =
             (0..self.rows).step_by(TILE).map(|s| (s, (s + TILE).min(self.rows))).collect();
         let tiles: Vec<(usize, usize)> = (0..blocks.len()).flat_map(|a| (0..=a).map(move |b| (a, b))).collect();
         let m_tiles: Vec<Vec<f64>> = if self.nc > 0 {
-            tiles.par_iter().map(|&(a, b)| self.min_sum_tile(blocks[a], blocks[b])).collect()
+            each_tile(&tiles, cancel, |a, b| self.min_sum_tile(blocks[a], blocks[b]))?
         } else {
             Vec::new()
         };
         let h_tiles: Vec<Vec<u32>> = match &self.codes {
             Codes::None => Vec::new(),
-            Codes::U8(c) => tiles.par_iter().map(|&(a, b)| count_tile(c, self.cs, blocks[a], blocks[b])).collect(),
-            Codes::U16(c) => tiles.par_iter().map(|&(a, b)| count_tile(c, self.cs, blocks[a], blocks[b])).collect(),
-            Codes::U32(c) => tiles.par_iter().map(|&(a, b)| count_tile(c, self.cs, blocks[a], blocks[b])).collect(),
+            Codes::U8(c) => each_tile(&tiles, cancel, |a, b| count_tile(c, self.cs, blocks[a], blocks[b]))?,
+            Codes::U16(c) => each_tile(&tiles, cancel, |a, b| count_tile(c, self.cs, blocks[a], blocks[b]))?,
+            Codes::U32(c) => each_tile(&tiles, cancel, |a, b| count_tile(c, self.cs, blocks[a], blocks[b]))?,
         };
         // Gather the lower triangles of the min-sums and counts.
         let mut m = vec![0.0f64; if self.nc > 0 { n * n } else { 0 }];
@@ -156,7 +160,7 @@ impl Prepared {
                 d[j * n + i] = d[i * n + j];
             }
         }
-        d
+        Ok(d)
     }
 
     /// `m(i, j)` for `i` in rows `ia`, `j` in rows `ja`, pairs with `j <= i` only (others 0).
@@ -187,6 +191,16 @@ impl Prepared {
         }
         out
     }
+}
+
+/// `tile(a, b)` for every tile, in parallel, kept in tile order. Each tile is computed whole
+/// or not at all (`Cancelled` once `cancel` is set), so the check changes no kept value.
+fn each_tile<T: Send>(
+    tiles: &[(usize, usize)],
+    cancel: &AtomicBool,
+    tile: impl Fn(usize, usize) -> Vec<T> + Sync,
+) -> Result<Vec<Vec<T>>, CoreError> {
+    tiles.par_iter().map(|&(a, b)| check_cancel(cancel).map(|()| tile(a, b))).collect()
 }
 
 /// Codes of the discrete columns `disc`, row-major with stride `cs`, padded rows/columns 0.

@@ -67,6 +67,8 @@ mod distance;
 mod neighbors;
 mod scoring;
 
+use std::sync::atomic::{AtomicBool, Ordering};
+
 use crate::error::CoreError;
 
 /// skrebate's `multiclass_threshold`: labels with more distinct values are a continuous
@@ -136,6 +138,24 @@ pub fn relieff(
     Ok(relieff_detailed(x, n_samples, n_features, y, config)?.weights)
 }
 
+/// [`relieff`] that stops early with [`CoreError::Cancelled`] once `cancel` is set. The flag
+/// is checked before each distance tile, each instance's neighbour search and each scoring
+/// chunk, so a caller waits at most for the work items in flight; when it is never set the
+/// weights are exactly those of [`relieff`].
+///
+/// # Errors
+/// As [`relieff`], and [`CoreError::Cancelled`].
+pub fn relieff_cancellable(
+    x: &[f32],
+    n_samples: usize,
+    n_features: usize,
+    y: &[i64],
+    config: &ReliefFConfig,
+    cancel: &AtomicBool,
+) -> Result<Vec<f64>, CoreError> {
+    Ok(relieff_detailed_cancellable(x, n_samples, n_features, y, config, cancel)?.weights)
+}
+
 /// [`relieff`] that also returns the feature kinds and every instance's neighbours.
 ///
 /// # Errors
@@ -147,16 +167,36 @@ pub fn relieff_detailed(
     y: &[i64],
     config: &ReliefFConfig,
 ) -> Result<ReliefFOutput, CoreError> {
+    relieff_detailed_cancellable(x, n_samples, n_features, y, config, &AtomicBool::new(false))
+}
+
+fn relieff_detailed_cancellable(
+    x: &[f32],
+    n_samples: usize,
+    n_features: usize,
+    y: &[i64],
+    config: &ReliefFConfig,
+    cancel: &AtomicBool,
+) -> Result<ReliefFOutput, CoreError> {
     let classes = validate(x, n_samples, n_features, y, config)?;
     let attrs = attributes::Attributes::compute(x, n_samples, n_features, config.discrete_threshold);
     let data_type = attrs.data_type();
     let dist = {
         let prepared = distance::Prepared::new(x, n_samples, n_features, &attrs);
-        prepared.distance_matrix(data_type)
+        prepared.distance_matrix(data_type, cancel)?
     };
-    let neighbors = neighbors::Neighbors::find(&dist, n_samples, &classes, config.n_neighbors);
-    let weights = scoring::weights(x, n_samples, n_features, &attrs, data_type, &classes, &neighbors);
+    let neighbors = neighbors::Neighbors::find(&dist, n_samples, &classes, config.n_neighbors, cancel)?;
+    let weights = scoring::weights(x, n_samples, n_features, &attrs, data_type, &classes, &neighbors, cancel)?;
     Ok(ReliefFOutput { weights, discrete: attrs.discrete.clone(), data_type, neighbors: neighbors.ordered })
+}
+
+/// `Err(Cancelled)` once `cancel` is set: the check every parallel work item makes first.
+pub(crate) fn check_cancel(cancel: &AtomicBool) -> Result<(), CoreError> {
+    if cancel.load(Ordering::Relaxed) {
+        Err(CoreError::Cancelled)
+    } else {
+        Ok(())
+    }
 }
 
 /// Labels mapped to class ids `0..n_classes` in order of first appearance (skrebate iterates

@@ -1,8 +1,11 @@
 //! Step 3: the nearest hits and misses of every instance.
 
+use std::sync::atomic::AtomicBool;
+
 use rayon::prelude::*;
 
-use super::Classes;
+use super::{check_cancel, Classes};
+use crate::error::CoreError;
 
 /// Every instance's neighbours, `k` per class.
 #[derive(Debug, Clone)]
@@ -19,11 +22,19 @@ pub(super) struct Neighbors {
 impl Neighbors {
     /// Walks each instance's other instances by increasing distance (equal distances by
     /// index) and keeps the first `k` of every class. Requires `k` smaller than every class.
-    pub fn find(dist: &[f64], n: usize, classes: &Classes, k: usize) -> Neighbors {
+    /// `Cancelled` if `cancel` is set before an instance starts.
+    pub fn find(
+        dist: &[f64],
+        n: usize,
+        classes: &Classes,
+        k: usize,
+        cancel: &AtomicBool,
+    ) -> Result<Neighbors, CoreError> {
         let nc = classes.count;
         let per_instance: Vec<(Vec<usize>, Vec<usize>)> = (0..n)
             .into_par_iter()
             .map(|i| {
+                check_cancel(cancel)?;
                 let row = &dist[i * n..(i + 1) * n];
                 let mut order: Vec<usize> = (0..n).filter(|&j| j != i).collect();
                 order.sort_unstable_by(|&a, &b| row[a].total_cmp(&row[b]).then(a.cmp(&b)));
@@ -43,15 +54,15 @@ impl Neighbors {
                         }
                     }
                 }
-                (groups, ordered)
+                Ok((groups, ordered))
             })
-            .collect();
+            .collect::<Result<_, CoreError>>()?;
         let mut groups = Vec::with_capacity(n * nc * k);
         let mut ordered = Vec::with_capacity(n);
         for (g, o) in per_instance {
             groups.extend(g);
             ordered.push(o);
         }
-        Neighbors { groups, ordered, k }
+        Ok(Neighbors { groups, ordered, k })
     }
 }

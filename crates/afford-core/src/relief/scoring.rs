@@ -3,16 +3,19 @@
 //! Parallel over chunks of features; within a chunk, instances are added in index order, so
 //! every weight is the same sum in the same order whatever the thread count.
 
+use std::sync::atomic::AtomicBool;
+
 use rayon::prelude::*;
 
 use super::attributes::Attributes;
 use super::neighbors::Neighbors;
-use super::{Classes, DataType};
+use super::{check_cancel, Classes, DataType};
+use crate::error::CoreError;
 
 /// Features per work item: a chunk of every row (`n x SCORE_CHUNK` `f32`) stays in L2.
 const SCORE_CHUNK: usize = 256;
 
-/// The ReliefF weight of every feature.
+/// The ReliefF weight of every feature, or `Cancelled` if `cancel` is set before a chunk starts.
 pub(super) fn weights(
     x: &[f32],
     n: usize,
@@ -21,7 +24,8 @@ pub(super) fn weights(
     data_type: DataType,
     classes: &Classes,
     neighbors: &Neighbors,
-) -> Vec<f64> {
+    cancel: &AtomicBool,
+) -> Result<Vec<f64>, CoreError> {
     // One formula for every kind: diff = 1 if |a - b| > threshold else |a - b| * scale.
     // Discrete: threshold 0, scale 0 (1 iff the values differ). Continuous: scale 1 / range,
     // threshold the standard deviation in mixed data (the ramp), +inf otherwise.
@@ -40,11 +44,12 @@ pub(super) fn weights(
     let chunks: Vec<Vec<f64>> = starts
         .par_iter()
         .map(|&f0| {
+            check_cancel(cancel)?;
             let f1 = (f0 + SCORE_CHUNK).min(p);
-            chunk_weights(x, n, p, f0, f1, &threshold[f0..f1], &scale[f0..f1], classes, neighbors)
+            Ok(chunk_weights(x, n, p, f0, f1, &threshold[f0..f1], &scale[f0..f1], classes, neighbors))
         })
-        .collect();
-    chunks.concat()
+        .collect::<Result<_, CoreError>>()?;
+    Ok(chunks.concat())
 }
 
 #[allow(clippy::too_many_arguments)]
