@@ -16,6 +16,7 @@ use crate::error::CoreError;
 const SCORE_CHUNK: usize = 256;
 
 /// The ReliefF weight of every feature, or `Cancelled` if `cancel` is set before a chunk starts.
+#[allow(clippy::too_many_arguments)]
 pub(super) fn weights(
     x: &[f32],
     n: usize,
