@@ -22,6 +22,20 @@ fn frame(h: usize, w: usize) -> Frame {
     (points, valid, grey, heights, truth)
 }
 
+/// `frame`'s slices as a [`FrameInput`], with its truth classes or without.
+fn input(h: usize, w: usize, frame: &Frame, with_truth: bool) -> FrameInput<'_> {
+    let (points, valid, grey, heights, truth) = frame;
+    FrameInput {
+        height: h,
+        width: w,
+        points_m: points,
+        valid,
+        grey,
+        height_above_ground_m: heights,
+        truth_class: with_truth.then_some(truth.as_slice()),
+    }
+}
+
 #[test]
 fn reregistration_is_the_identity_at_the_true_pose_and_a_shift_otherwise() {
     let pts = vec![[1.5f32, 2.0, 0.3], [f32::NAN, 0.0, 1.0]];
@@ -49,16 +63,8 @@ fn pixel_rows_follow_the_centred_grid() {
 #[test]
 fn a_frame_fills_the_maps_and_labels_each_feature_once() {
     let (h, w) = (24, 36);
-    let (points, valid, grey, heights, truth) = frame(h, w);
-    let input = FrameInput {
-        height: h,
-        width: w,
-        points_m: &points,
-        valid: &valid,
-        grey: &grey,
-        height_above_ground_m: &heights,
-        truth_class: Some(&truth),
-    };
+    let pixels = frame(h, w);
+    let input = input(h, w, &pixels, true);
     let mut p = Perception::new(grid(), PerceptionConfig::default()).expect("valid");
     let pose6 = [1.0, 0.0, 0.0, 0.0, 0.0, 0.0];
     let out = p.frame(&input, &pose6, &[1.0, 0.0, 0.0], None, None).expect("frame");
@@ -96,16 +102,9 @@ fn a_frame_fills_the_maps_and_labels_each_feature_once() {
 #[test]
 fn the_queue_keeps_the_last_n_maps_and_bad_input_changes_nothing() {
     let (h, w) = (24, 36);
-    let (points, valid, grey, heights, _) = frame(h, w);
-    let input = FrameInput {
-        height: h,
-        width: w,
-        points_m: &points,
-        valid: &valid,
-        grey: &grey,
-        height_above_ground_m: &heights,
-        truth_class: None,
-    };
+    let pixels = frame(h, w);
+    let valid = &pixels.1;
+    let input = input(h, w, &pixels, false);
     let config = PerceptionConfig { queue_size: 3, ..PerceptionConfig::default() };
     let mut p = Perception::new(grid(), config).expect("valid");
     for _ in 0..5 {
