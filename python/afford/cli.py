@@ -218,6 +218,12 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _bench_output(parser: argparse.ArgumentParser, run: Callable[[argparse.Namespace], dict[str, Any]]) -> None:
+    """Gives a bench kernel's parser the ``--json`` option every kernel shares and its command."""
+    parser.add_argument("--json", default=None, help="also write the results to this JSON file")
+    parser.set_defaults(run=_bench(run))
+
+
 def _bench(run: Callable[[argparse.Namespace], dict[str, Any]]) -> Callable[[argparse.Namespace], int]:
     def command(args: argparse.Namespace) -> int:
         from afford.bench import render
@@ -366,13 +372,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench_scan = sub(kernels, "scan", "scanner and features on the standard scene")
     bench_scan.add_argument("--repeats", type=_positive_int, default=20, help="timed repetitions per case (default 20)")
     bench_scan.add_argument("--peers", action="store_true", help="also time Open3D's RaycastingScene (pip install 'afford[bench]')")
-    bench_scan.add_argument("--json", default=None, help="also write the results to this JSON file")
-    bench_scan.set_defaults(run=_bench(_bench_scan))
+    _bench_output(bench_scan, _bench_scan)
     bench_episode = sub(kernels, "episode", "traversability episodes per second (scan + features + 7 actions)")
     bench_episode.add_argument("--episodes", type=_positive_int, default=300, help="episodes per repetition (default 300)")
     bench_episode.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per thread count (default 3)")
-    bench_episode.add_argument("--json", default=None, help="also write the results to this JSON file")
-    bench_episode.set_defaults(run=_bench(_bench_episode))
+    _bench_output(bench_episode, _bench_episode)
     bench_relief = sub(kernels, "relief", "ReliefF weights (1,000 x 35,100), optionally against skrebate")
     bench_relief.add_argument("--samples", type=_positive_int, default=1000, help="rows (default 1000)")
     bench_relief.add_argument("--features", type=_positive_int, default=35100, help="columns (default 35100)")
@@ -382,13 +386,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--peer-features", type=_positive_int, default=351,
         help="columns skrebate is timed on (default 351; it needs about 74 s for 3,510 here, linear in the width)",
     )
-    bench_relief.add_argument("--json", default=None, help="also write the results to this JSON file")
-    bench_relief.set_defaults(run=_bench(_bench_relief))
+    _bench_output(bench_relief, _bench_relief)
     bench_nav = sub(kernels, "navigation", "seed-003 navigation runs: wall time against simulated time")
     bench_nav.add_argument("--seeds", type=_positive_int, default=2, help="seeds 0 .. N-1, each both scenarios x both modes (default 2)")
     bench_nav.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run at most, > 0 (default 240)")
-    bench_nav.add_argument("--json", default=None, help="also write the results to this JSON file")
-    bench_nav.set_defaults(run=_bench(_bench_navigation))
+    _bench_output(bench_nav, _bench_navigation)
     return parser
 
 
