@@ -11,6 +11,7 @@ from pathlib import Path
 import pytest
 
 import afford
+import afford.bench  # read by the bench tests; the CLI imports it only inside a command
 from afford.cli import EXIT_CODES, main
 
 USAGE, INPUT, FILESYSTEM, DATASET = 2, 3, 4, 5
