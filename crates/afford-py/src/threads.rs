@@ -6,7 +6,7 @@
 //! measure one thread and all cores in the same process.
 //!
 //! [`detached_interruptible`] is the form for calls that run for seconds (batch episode
-//! collection): Ctrl-C stops them and becomes `KeyboardInterrupt`.
+//! collection, the ReliefF fit): Ctrl-C stops them and becomes `KeyboardInterrupt`.
 
 use std::collections::BTreeMap;
 use std::sync::atomic::{AtomicBool, Ordering};
