@@ -233,7 +233,19 @@ def test_sigkill_at_random_points_then_rerun_is_byte_identical(tmp_path: Path, c
     context = multiprocessing.get_context("forkserver")
     context.set_forkserver_preload(["afford.collect"])
     rng = random.Random(17)
-    run_s = 1.6  # a clean 40-episode run on one thread, start-up included (measured on 2 cores)
+
+    def uninterrupted_run_s(directory: Path) -> float:
+        writer = context.Process(target=collect_traversability, args=(directory, CONFIG), kwargs={"workers": 1, "progress": False})
+        started = time.perf_counter()
+        writer.start()
+        writer.join()
+        assert writer.exitcode == 0
+        return time.perf_counter() - started
+
+    # The kill times span one whole run as measured here and now (the first run also starts
+    # the fork server), so they land across the run on a fast machine and a loaded one alike.
+    uninterrupted_run_s(tmp_path / "warm-up")
+    run_s = uninterrupted_run_s(tmp_path / "timed")
     out = tmp_path / "killed"
     stages = []
     for i in range(SIGKILL_RUNS):
