@@ -32,7 +32,7 @@
 //! 1. *"For each feature f of a patch on the image, if the number of cluster is zero, then make
 //!    new cluster center f."* — `update` is called once per feature ([`OnlineClusterer::partial_fit`]
 //!    loops over rows in order). With no cluster, `f` becomes a centre with `f`'s label and count
-//!    1 ([`Step::Created`]); nothing else happens for that feature.
+//!    1 ([`Action::Created`]); nothing else happens for that feature.
 //! 2. *"If the number of cluster reaches a given maximum number, then set fixed radius,
 //!    r = r × 2. It enforces the criteria of adding new center."* — read as the guard of step 5:
 //!    when `f` would become a new centre (its nearest centre is farther than `r`) while the
@@ -47,14 +47,14 @@
 //!    the label of f and c_i is the same, then update the center of c_i."* — `c_i` is the
 //!    nearest centre over *both* label sets (ties: the older centre). The update is the running
 //!    mean `c_i ← c_i + (f − c_i) / (n_i + 1)`, `n_i ← n_i + 1`, so a centre is the mean of the
-//!    examples it absorbed ([`Step::Updated`]).
+//!    examples it absorbed ([`Action::Updated`]).
 //! 4. *"If the label of f and c_i is different, then reduce the number of example in c_i by 1.
 //!    If the number of examples in c_i reaches zero, then remove c_i."* — same nearest `c_i`,
-//!    within `r`, other label: `n_i ← n_i − 1` ([`Step::Decremented`]), and at zero the
-//!    cluster is removed ([`Step::Removed`]; the others keep their order). The feature itself is
+//!    within `r`, other label: `n_i ← n_i − 1` ([`Action::Decremented`]), and at zero the
+//!    cluster is removed ([`Action::Removed`]; the others keep their order). The feature itself is
 //!    not stored: a conflicting example only erodes the cluster it lands in.
 //! 5. *"If D(f, c_i) > r, then make new cluster center f."* — below the cap, `f` becomes a new
-//!    centre with its label and count 1 ([`Step::Created`]).
+//!    centre with its label and count 1 ([`Action::Created`]).
 //!
 //! "Separate sets of clusters are maintained for positive and negative examples": every
 //! cluster carries its label, and prediction looks for the nearest centre of each label.
