@@ -247,15 +247,20 @@ fn cells_vote_by_equation_1_and_unknown_features_abstain() {
     assert!(err.to_string().contains("cells[10]"), "{err}");
 }
 
-/// A deterministic stream of random normalised features (xorshift), with labels.
-fn stream(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
+/// A deterministic stream of uniform values in [0, 1) (xorshift64, 24-bit mantissa) from `seed`.
+fn uniform_stream(seed: u64) -> impl FnMut() -> f32 {
     let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    let mut next = move || {
+    move || {
         s ^= s << 13;
         s ^= s >> 7;
         s ^= s << 17;
         (s >> 40) as f32 / (1u64 << 24) as f32
-    };
+    }
+}
+
+/// A deterministic stream of random normalised features (xorshift), with labels.
+fn stream(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
+    let mut next = uniform_stream(seed);
     let mut x = Vec::with_capacity(n * N_DIMS);
     let mut y = Vec::with_capacity(n);
     for _ in 0..n {
@@ -423,13 +428,7 @@ impl Reference {
 
 /// Random 5- and 8-bin histograms, some bins exactly 0, some rows repeated (ties), some tiny.
 fn random_histograms(n: usize, seed: u64) -> (Vec<f32>, Vec<bool>) {
-    let mut s = seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 40) as f32 / (1u64 << 24) as f32
-    };
+    let mut next = uniform_stream(seed);
     let mut x: Vec<f32> = Vec::with_capacity(n * N_DIMS);
     let mut y = Vec::with_capacity(n);
     for i in 0..n {
