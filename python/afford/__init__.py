@@ -29,7 +29,7 @@ from afford.exceptions import (
 )
 from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere
 from afford.scanner import RangeImage, Scanner
-from afford import camera, data, features, sim
+from afford import camera, cloud, data, features, image, rgbd, sim
 
 __version__: str = _core.__version__
 """The afford version (the Rust crates and the Python package share it)."""
@@ -55,8 +55,11 @@ __all__ = [
     "StorageError",
     "__version__",
     "camera",
+    "cloud",
     "data",
     "features",
+    "image",
+    "rgbd",
     "sim",
 ]
 

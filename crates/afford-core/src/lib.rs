@@ -34,12 +34,16 @@
 //! ```
 
 pub mod camera;
+pub mod cloud;
 pub mod cluster;
 pub mod error;
 pub mod features;
+pub mod geometry;
+pub mod image;
 pub mod perception;
 pub mod planning;
 pub mod relief;
+pub mod rgbd;
 pub mod scanner;
 pub mod scene;
 pub mod terrain;

@@ -4,13 +4,16 @@
 //! which wraps these classes.
 
 mod camera;
+mod cloud;
 mod cluster;
 mod errors;
 mod features;
+mod image;
 mod learn;
 mod outdoor;
 mod perception;
 mod planning;
+mod rgbd;
 mod scanner;
 mod scene;
 mod sim;
@@ -36,5 +39,8 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     learn::register(m)?;
     perception::register(m)?;
     planning::register(m)?;
+    cloud::register(m)?;
+    image::register(m)?;
+    rgbd::register(m)?;
     Ok(())
 }

@@ -1,0 +1,1 @@
+//! Euclidean cluster extraction (PCL EuclideanClusterExtraction).

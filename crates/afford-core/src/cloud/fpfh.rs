@@ -1,0 +1,1 @@
+//! Fast Point Feature Histograms, 33 bins (PCL FPFHEstimation).

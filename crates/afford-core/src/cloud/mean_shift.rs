@@ -1,0 +1,1 @@
+//! Mean shift with a flat kernel (scikit-learn MeanShift's definition).

@@ -1,0 +1,1 @@
+//! Viewpoint Feature Histogram, 308 bins (PCL VFHEstimation).

@@ -1,0 +1,1 @@
+//! Voxel-grid downsampling (PCL VoxelGrid: the centroid of each occupied voxel).
