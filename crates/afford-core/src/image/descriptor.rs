@@ -1,0 +1,293 @@
+//! Seed 002's 2D global descriptor of an RGB crop (section 4.1.1; D1 = 256 of section 4.2).
+//!
+//! With the defaults the 256 values are, in order:
+//!
+//! | indices   | part | definition |
+//! |-----------|------|------------|
+//! | 0..64     | hue histogram        | 64 bins over [0, 1), frequencies (sum 1) |
+//! | 64..96    | saturation histogram | 32 bins over [0, 1], frequencies (sum 1) |
+//! | 96..128   | value histogram      | 32 bins over [0, 1], frequencies (sum 1) |
+//! | 128..224  | GLCM properties      | 6 properties x 4 distances (1, 2, 4, 8 px) x 4 angles (0, 45, 90, 135 deg), property-major |
+//! | 224..256  | edge orientations    | 32 bins over [0, pi), frequencies over the Canny edge pixels (all 0 without edges) |
+//!
+//! HSV is `skimage.color.rgb2hsv`; the GLCM is `graycomatrix(q, distances, angles, levels=32,
+//! symmetric=True, normed=True)` of `q = min(floor(rgb2gray * 32), 31)`, its properties
+//! `graycoprops` in the order contrast, dissimilarity, homogeneity, energy, correlation, ASM;
+//! the edges are `skimage.feature.canny(rgb2gray, sigma=1, low 0.1, high 0.2)`. The GLCM
+//! properties keep their own scales (contrast up to 31^2): seed 002 normalises each column by its
+//! maximum over the learning set (eq. 4.1), which belongs to the recogniser, not to one crop.
+
+use crate::error::CoreError;
+use crate::image::canny::{canny, edge_orientation_histogram, CannyConfig, GrayImage};
+use crate::image::color::{gray_pixel, hsv_pixel, u8_to_unit, unit_bin, HsvBins};
+use crate::image::glcm::{check_glcm_args, graycomatrix, GlcmProperty, LevelImage};
+
+/// An 8-bit RGB image: `data[(r * width + c) * 3 + k]`, channel `k` in r, g, b order.
+#[derive(Clone, Copy, Debug)]
+pub struct RgbImage<'a> {
+    /// Rows.
+    pub height: usize,
+    /// Columns.
+    pub width: usize,
+    /// Interleaved row-major channels.
+    pub data: &'a [u8],
+}
+
+impl RgbImage<'_> {
+    /// Checks the image is non-empty and matches its size.
+    ///
+    /// # Errors
+    /// A zero size or a length other than `height * width * 3`.
+    pub fn validate(&self, name: &str) -> Result<(), CoreError> {
+        let (h, w) = (self.height, self.width);
+        if h == 0 || w == 0 {
+            return Err(CoreError::invalid(name, format!("{h} x {w}"), "must have at least one pixel"));
+        }
+        if self.data.len() != h * w * 3 {
+            return Err(CoreError::Shape {
+                name: name.into(),
+                got: format!("{} values", self.data.len()),
+                expected: format!("{h} x {w} x 3 = {}", h * w * 3),
+            });
+        }
+        Ok(())
+    }
+}
+
+/// Grey levels `min(floor(gray * levels), levels - 1)` of a grey image in [0, 1].
+///
+/// # Errors
+/// `levels` outside `[1, 65536]`, or a value outside [0, 1] (NaN included).
+pub fn quantize_gray(gray: &[f64], levels: usize) -> Result<Vec<u16>, CoreError> {
+    if !(1..=crate::image::glcm::MAX_LEVELS).contains(&levels) {
+        return Err(CoreError::invalid("levels", levels, "must be in [1, 65536]"));
+    }
+    if let Some(&x) = gray.iter().find(|x| !(0.0..=1.0).contains(*x)) {
+        return Err(CoreError::invalid("gray", x, "values must be in [0, 1]"));
+    }
+    // unit_bin is below levels <= 65536, so the cast to u16 keeps it.
+    Ok(gray.iter().map(|&g| unit_bin(g, levels) as u16).collect())
+}
+
+/// The settings of [`descriptor_2d`]; the default is the 256-D layout of the module doc.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Descriptor2dConfig {
+    /// Bins of the three HSV histograms.
+    pub hsv_bins: HsvBins,
+    /// Grey levels of the co-occurrence matrices (32).
+    pub glcm_levels: usize,
+    /// Pair distances, pixels (1, 2, 4, 8).
+    pub glcm_distances: Vec<f64>,
+    /// Pair angles, radians (0, pi/4, pi/2, 3 pi/4).
+    pub glcm_angles_rad: Vec<f64>,
+    /// Canny's settings (scikit-image's defaults).
+    pub canny: CannyConfig,
+    /// Bins of the edge-orientation histogram over [0, pi) (32).
+    pub edge_bins: usize,
+}
+
+impl Default for Descriptor2dConfig {
+    fn default() -> Self {
+        use std::f64::consts::FRAC_PI_4;
+        Descriptor2dConfig {
+            hsv_bins: HsvBins::default(),
+            glcm_levels: 32,
+            glcm_distances: vec![1.0, 2.0, 4.0, 8.0],
+            glcm_angles_rad: vec![0.0, FRAC_PI_4, 2.0 * FRAC_PI_4, 3.0 * FRAC_PI_4],
+            canny: CannyConfig::default(),
+            edge_bins: 32,
+        }
+    }
+}
+
+/// The descriptor length of the default configuration (seed 002's D1).
+pub const DESCRIPTOR_2D_DIM: usize = 256;
+
+impl Descriptor2dConfig {
+    /// Number of GLCM property values: 6 properties x distances x angles.
+    #[must_use]
+    pub fn n_glcm(&self) -> usize {
+        GlcmProperty::ALL.len() * self.glcm_distances.len() * self.glcm_angles_rad.len()
+    }
+
+    /// The descriptor's length: HSV bins + GLCM values + edge bins.
+    #[must_use]
+    pub fn dim(&self) -> usize {
+        self.hsv_bins.len() + self.n_glcm() + self.edge_bins
+    }
+
+    /// Checks every setting.
+    ///
+    /// # Errors
+    /// The offending setting, named as the Python keyword.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        self.hsv_bins.validate()?;
+        if !(2..=256).contains(&self.glcm_levels) {
+            return Err(CoreError::invalid("glcm_levels", self.glcm_levels, "must be in [2, 256]"));
+        }
+        check_glcm_args(&self.glcm_distances, &self.glcm_angles_rad, self.glcm_levels)
+            .map_err(|e| rename(e, &[("distances", "glcm_distances"), ("angles", "glcm_angles_rad")]))?;
+        self.canny.validate()?;
+        crate::image::color::check_bins("edge_bins", self.edge_bins)?;
+        Ok(())
+    }
+
+    /// The name of every value, e.g. `hue_b00`, `glcm_contrast_d1_a45`, `edge_b31`.
+    #[must_use]
+    pub fn names(&self) -> Vec<String> {
+        let b = &self.hsv_bins;
+        let mut names = Vec::with_capacity(self.dim());
+        names.extend((0..b.hue).map(|i| format!("hue_b{i:02}")));
+        names.extend((0..b.saturation).map(|i| format!("saturation_b{i:02}")));
+        names.extend((0..b.value).map(|i| format!("value_b{i:02}")));
+        for p in GlcmProperty::ALL {
+            for d in &self.glcm_distances {
+                for a in &self.glcm_angles_rad {
+                    names.push(format!("glcm_{}_d{d}_a{:.0}", p.name(), a.to_degrees()));
+                }
+            }
+        }
+        names.extend((0..self.edge_bins).map(|i| format!("edge_b{i:02}")));
+        names
+    }
+}
+
+/// Renames the parameter of an InvalidParameter error whose name starts with one of `from`.
+fn rename(e: CoreError, pairs: &[(&str, &str)]) -> CoreError {
+    match e {
+        CoreError::InvalidParameter { name, value, reason } => {
+            let name = pairs
+                .iter()
+                .find(|(from, _)| name.starts_with(from))
+                .map_or(name.clone(), |(from, to)| format!("{to}{}", &name[from.len()..]));
+            CoreError::InvalidParameter { name, value, reason }
+        }
+        other => other,
+    }
+}
+
+/// Seed 002's 2D descriptor of an RGB crop: HSV histograms, GLCM properties and the Canny
+/// edge-orientation histogram, `config.dim()` values (256 by default) laid out as the module doc.
+///
+/// # Errors
+/// An empty or mis-sized image, or a bad configuration.
+pub fn descriptor_2d(rgb: &RgbImage<'_>, config: &Descriptor2dConfig) -> Result<Vec<f64>, CoreError> {
+    rgb.validate("rgb")?;
+    config.validate()?;
+    let (h, w) = (rgb.height, rgb.width);
+    let n = h * w;
+    let bins = config.hsv_bins;
+    let mut counts = vec![0u32; bins.len()];
+    let mut gray = Vec::with_capacity(n);
+    let (s0, v0) = (bins.hue, bins.hue + bins.saturation);
+    for p in rgb.data.chunks_exact(3) {
+        let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
+        let [hh, ss, vv] = hsv_pixel(r, g, b);
+        counts[unit_bin(hh, bins.hue)] += 1;
+        counts[s0 + unit_bin(ss, bins.saturation)] += 1;
+        counts[v0 + unit_bin(vv, bins.value)] += 1;
+        gray.push(gray_pixel(r, g, b));
+    }
+    let mut out = Vec::with_capacity(config.dim());
+    let scale = 1.0 / n as f64;
+    out.extend(counts.into_iter().map(|c| f64::from(c) * scale));
+
+    let levels = quantize_gray(&gray, config.glcm_levels)?;
+    let glcm = graycomatrix(
+        &LevelImage { height: h, width: w, levels: &levels },
+        &config.glcm_distances,
+        &config.glcm_angles_rad,
+        config.glcm_levels,
+        true,
+    )?;
+    out.extend(glcm.properties(&GlcmProperty::ALL)?);
+
+    let edges = canny(&GrayImage { height: h, width: w, data: &gray }, &config.canny)?;
+    out.extend(edge_orientation_histogram(&edges, config.edge_bins)?);
+    Ok(out)
+}
+
+/// [`descriptor_2d`] of many crops on rayon's pool, in input order (`(crops, dim)` values;
+/// each crop is computed alone, so the result is the same for any thread count).
+///
+/// # Errors
+/// The first crop (by index) that fails, renamed `crops[i]`, or a bad configuration.
+pub fn descriptors_2d(crops: &[RgbImage<'_>], config: &Descriptor2dConfig) -> Result<Vec<Vec<f64>>, CoreError> {
+    use rayon::prelude::*;
+    config.validate()?;
+    crops
+        .par_iter()
+        .enumerate()
+        .map(|(i, crop)| descriptor_2d(crop, config).map_err(|e| rename(e, &[("rgb", &format!("crops[{i}]"))])))
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_layout_is_256_and_named() {
+        let c = Descriptor2dConfig::default();
+        assert_eq!(c.dim(), DESCRIPTOR_2D_DIM);
+        let names = c.names();
+        assert_eq!(names.len(), 256);
+        assert_eq!(names[0], "hue_b00");
+        assert_eq!(names[128], "glcm_contrast_d1_a0");
+        assert_eq!(names[129], "glcm_contrast_d1_a45");
+        assert_eq!(names[223], "glcm_ASM_d8_a135");
+        assert_eq!(names[255], "edge_b31");
+    }
+
+    #[test]
+    fn a_uniform_crop_has_one_colour_bin_no_texture_and_no_edges() {
+        let data: Vec<u8> = std::iter::repeat([200u8, 30, 30]).take(50 * 40).flatten().collect();
+        let d = descriptor_2d(&RgbImage { height: 50, width: 40, data: &data }, &Descriptor2dConfig::default())
+            .expect("valid");
+        assert_eq!(d.len(), 256);
+        // Pure-ish red: hue 0 -> bin 0; s = 170/200 = 0.85 -> bin 27; v = 200/255 -> bin 25.
+        assert_eq!(d[0], 1.0);
+        assert_eq!(d[64 + 27], 1.0);
+        assert_eq!(d[96 + 25], 1.0);
+        // One grey level: contrast and dissimilarity 0, homogeneity, energy, correlation, ASM 1.
+        for (k, want) in [0.0, 0.0, 1.0, 1.0, 1.0, 1.0].into_iter().enumerate() {
+            assert!(d[128 + 16 * k..128 + 16 * (k + 1)].iter().all(|&x| (x - want).abs() < 1e-12), "property {k}");
+        }
+        assert!(d[224..].iter().all(|&x| x == 0.0));
+    }
+
+    #[test]
+    fn bad_inputs_are_named() {
+        let data = [0u8; 12];
+        let img = RgbImage { height: 2, width: 2, data: &data };
+        let bad = |c: Descriptor2dConfig| descriptor_2d(&img, &c).expect_err("invalid").to_string();
+        let d = Descriptor2dConfig::default();
+        assert!(bad(Descriptor2dConfig { edge_bins: 0, ..d.clone() }).contains("edge_bins"));
+        assert!(bad(Descriptor2dConfig { glcm_levels: 1, ..d.clone() }).contains("glcm_levels"));
+        assert!(bad(Descriptor2dConfig { glcm_distances: vec![-1.0], ..d.clone() }).contains("glcm_distances[0]"));
+        assert!(bad(Descriptor2dConfig { glcm_angles_rad: vec![], ..d.clone() }).contains("glcm_angles_rad"));
+        let empty = RgbImage { height: 0, width: 2, data: &[] };
+        assert!(descriptor_2d(&empty, &d).expect_err("empty").to_string().contains("rgb"));
+        let short = RgbImage { height: 2, width: 2, data: &data[..11] };
+        assert!(descriptor_2d(&short, &d).is_err());
+        let batch = descriptors_2d(&[img, empty], &d).expect_err("empty crop").to_string();
+        assert!(batch.contains("crops[1]"), "{batch}");
+    }
+
+    #[test]
+    fn batches_are_bit_identical_on_one_and_two_threads() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(11);
+        let data: Vec<Vec<u8>> = (0..6).map(|k| (0..(20 + k) * 30 * 3).map(|_| rng.random::<u8>()).collect()).collect();
+        let crops: Vec<RgbImage<'_>> =
+            data.iter().enumerate().map(|(k, d)| RgbImage { height: 20 + k, width: 30, data: d }).collect();
+        let c = Descriptor2dConfig::default();
+        let run = |n: usize| {
+            rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("a pool").install(|| descriptors_2d(&crops, &c))
+        };
+        let (one, two) = (run(1).expect("valid"), run(2).expect("valid"));
+        let bits = |v: &Vec<Vec<f64>>| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&one), bits(&two));
+        assert_eq!(one[3], descriptor_2d(&crops[3], &c).expect("valid"));
+    }
+}
