@@ -155,6 +155,10 @@ pub fn gaussian_kernel(sigma: f64, truncate: f64) -> Result<Vec<f64>, CoreError>
             format!("gives a kernel radius int(truncate * sigma + 0.5) above {MAX_GAUSSIAN_RADIUS}"),
         ));
     }
+    if sigma <= 1e-15 {
+        // scipy never builds this kernel (it skips the axis); the identity keeps it finite.
+        return Ok(vec![1.0]);
+    }
     let r = radius as isize;
     let scale = -0.5 / (sigma * sigma);
     let full: Vec<f64> = (-r..=r).map(|x| (scale * (x * x) as f64).exp()).collect();

@@ -1,0 +1,72 @@
+//! Seed 002's 2D descriptor of a 200 x 200 RGB crop (target: <= 2 ms on one thread), and its
+//! parts: HSV histogram + grey, the 16 GLCMs and their properties, Canny.
+//!
+//! `cargo bench -p afford-core --bench image`
+
+use std::hint::black_box;
+
+use afford_core::image::{
+    canny, descriptor_2d, graycomatrix, quantize_gray, rgb8_to_gray, CannyConfig, Descriptor2dConfig, GlcmProperty,
+    GrayImage, LevelImage, RgbImage,
+};
+use criterion::{criterion_main, Criterion};
+use rand::{Rng, SeedableRng};
+
+const SIDE: usize = 200;
+
+/// A textured object-like crop: two flat-coloured regions with a soft disc, plus seeded noise.
+fn crop() -> Vec<u8> {
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(2);
+    let mut data = Vec::with_capacity(SIDE * SIDE * 3);
+    for r in 0..SIDE {
+        for c in 0..SIDE {
+            let (dr, dc) = (r as f64 - 100.0, c as f64 - 90.0);
+            let base: [f64; 3] = if dr * dr + dc * dc < 60.0 * 60.0 {
+                [200.0, 40.0, 30.0]
+            } else if c < 120 {
+                [60.0, 90.0, 160.0]
+            } else {
+                [230.0, 220.0, 200.0]
+            };
+            for v in base {
+                data.push((v + rng.random_range(-20.0..20.0)).clamp(0.0, 255.0) as u8);
+            }
+        }
+    }
+    data
+}
+
+fn image(c: &mut Criterion) {
+    let data = crop();
+    let rgb = RgbImage { height: SIDE, width: SIDE, data: &data };
+    let config = Descriptor2dConfig::default();
+    let gray = rgb8_to_gray(&data).expect("valid");
+    let levels = quantize_gray(&gray, config.glcm_levels).expect("valid");
+    // One thread: the descriptor itself uses no rayon; the pool pins the measurement anyway.
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("thread pool");
+    let mut group = c.benchmark_group("image_200x200");
+    pool.install(|| {
+        group.bench_function("descriptor_2d", |b| b.iter(|| descriptor_2d(black_box(&rgb), &config).expect("valid")));
+        group.bench_function("glcm_16_and_properties", |b| {
+            b.iter(|| {
+                let level_image = LevelImage { height: SIDE, width: SIDE, levels: black_box(&levels) };
+                graycomatrix(&level_image, &config.glcm_distances, &config.glcm_angles_rad, 32, true)
+                    .and_then(|g| g.properties(&GlcmProperty::ALL))
+                    .expect("valid")
+            })
+        });
+        group.bench_function("canny", |b| {
+            b.iter(|| {
+                canny(&GrayImage { height: SIDE, width: SIDE, data: black_box(&gray) }, &CannyConfig::default())
+                    .expect("valid")
+            })
+        });
+    });
+    group.finish();
+}
+
+mod group {
+    // Inside a private module the generated `benches` function needs no documentation.
+    criterion::criterion_group!(benches, super::image);
+}
+criterion_main!(group::benches);
