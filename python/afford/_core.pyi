@@ -456,3 +456,70 @@ class Perception:
 def reregister(
     points_m: NDArray[np.float32], true_pose: tuple[float, ...], localized_pose: tuple[float, ...]
 ) -> NDArray[np.float32]: ...
+
+# --- 2D image descriptors (afford.image) -------------------------------------------------------
+
+__all__ += [
+    "BOUNDARY_MODES",
+    "DESCRIPTOR_2D_DEFAULTS",
+    "DESCRIPTOR_2D_DIM",
+    "GLCM_PROPERTIES",
+    "canny",
+    "descriptor_2d",
+    "descriptor_2d_names",
+    "descriptors_2d",
+    "edge_orientation_histogram",
+    "gaussian_filter",
+    "graycomatrix",
+    "graycoprops",
+    "hsv_histogram",
+    "quantize_gray",
+    "rgb8_to_gray",
+    "rgb8_to_hsv",
+    "rgb_to_gray",
+    "rgb_to_hsv",
+]
+
+BOUNDARY_MODES: Final[list[str]]
+DESCRIPTOR_2D_DEFAULTS: Final[dict[str, Any]]
+DESCRIPTOR_2D_DIM: Final[int]
+GLCM_PROPERTIES: Final[list[str]]
+
+def rgb8_to_hsv(rgb: NDArray[np.uint8]) -> NDArray[np.float64]: ...
+def rgb_to_hsv(rgb: NDArray[np.float64]) -> NDArray[np.float64]: ...
+def rgb8_to_gray(rgb: NDArray[np.uint8]) -> NDArray[np.float64]: ...
+def rgb_to_gray(rgb: NDArray[np.float64]) -> NDArray[np.float64]: ...
+def hsv_histogram(
+    hsv: NDArray[np.float64], *, hue_bins: int, saturation_bins: int, value_bins: int
+) -> NDArray[np.float64]: ...
+def quantize_gray(gray: NDArray[np.float64], levels: int) -> NDArray[np.uint16]: ...
+def graycomatrix(
+    image: NDArray[np.uint16],
+    distances: list[float],
+    angles: list[float],
+    levels: int,
+    symmetric: bool,
+    normed: bool,
+) -> NDArray[Any]: ...
+def graycoprops(p: NDArray[np.float64], props: list[str]) -> NDArray[np.float64]: ...
+def gaussian_filter(
+    image: NDArray[np.float64], sigma: float, *, mode: str, cval: float, truncate: float
+) -> NDArray[np.float64]: ...
+def canny(
+    image: NDArray[np.float64], *, sigma: float, low_threshold: float, high_threshold: float, mode: str, cval: float
+) -> NDArray[np.bool_]: ...
+def edge_orientation_histogram(
+    image: NDArray[np.float64],
+    bins: int,
+    *,
+    sigma: float,
+    low_threshold: float,
+    high_threshold: float,
+    mode: str,
+    cval: float,
+) -> NDArray[np.float64]: ...
+def descriptor_2d(rgb: NDArray[np.uint8], config: dict[str, Any]) -> NDArray[np.float64]: ...
+def descriptors_2d(
+    crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
+) -> NDArray[np.float64]: ...
+def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...

@@ -124,8 +124,8 @@ def rgb2hsv(rgb: ArrayLike) -> NDArray[np.float64]:
 
     Examples
     --------
-    >>> import afford
-    >>> afford.image.rgb2hsv([[0, 255, 0]]).tolist()
+    >>> import numpy as np, afford
+    >>> afford.image.rgb2hsv(np.array([[0, 255, 0]], dtype=np.uint8)).tolist()
     [[0.3333333333333333, 1.0, 1.0]]
     """
     pixels, lead = _rgb_pixels("rgb", rgb)

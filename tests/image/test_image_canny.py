@@ -104,6 +104,7 @@ def test_orientations_of_known_edges() -> None:
     image[15:] = 1.0
     hist = afford.image.edge_orientation_histogram(image, 4)
     assert hist[2] == pytest.approx(1.0)
-    # A diagonal step (bright lower right) points at 45 degrees: bin 1 of 4.
+    # A diagonal step (bright lower right) points at 45 degrees: bin 1 of 6 ([30, 60) deg),
+    # but for the ends of the line, where the border bends the gradient.
     diagonal = np.fromfunction(lambda r, c: (r + c > 30).astype(float), (31, 31))
-    assert afford.image.edge_orientation_histogram(diagonal, 4)[1] > 0.9
+    assert afford.image.edge_orientation_histogram(diagonal, 6)[1] > 0.8

@@ -5,7 +5,8 @@
 //!    a 1-D kernel `exp(-x^2 / (2 sigma^2))` over `x` in `[-r, r]`, `r = int(4 sigma + 0.5)`,
 //!    divided by its (numpy pairwise) sum, correlated along rows (axis 0) then columns (axis 1),
 //!    each output `x0 w0 + sum_{k = r..1} (x_{-k} + x_k) w_k` in that order. In `constant` mode
-//!    the result is divided by the same filter applied to an image of ones plus `f64::EPSILON`
+//!    the result is divided by the same filter (same `cval`) applied to an image of ones plus
+//!    `f64::EPSILON`
 //!    (scikit-image's "bleed-over" correction).
 //! 2. **Gradients**: `scipy.ndimage.sobel` (reflect mode) along axis 0 (`isobel`, +down) and
 //!    axis 1 (`jsobel`, +right); magnitude `sqrt(i^2 + j^2)`.
@@ -284,15 +285,16 @@ fn gaussian_with(image: &GrayImage<'_>, half: &[f64], sigma: f64, mode: Boundary
     correlate_axis1(&vertical, h, w, half, mode, cval)
 }
 
-/// The constant-mode Gaussian of an image of ones (cval 0), plus `f64::EPSILON`, computed once
+/// The constant-mode Gaussian of an image of ones (with the image's `cval`, as scikit-image
+/// passes it to both), plus `f64::EPSILON`, computed once
 /// per distinct row: after the vertical pass every row is constant, and equal rows filter to
 /// equal rows, so only the rows near the top and bottom borders need their own pass.
-fn bleed_over(h: usize, w: usize, half: &[f64], sigma: f64) -> Vec<f64> {
+fn bleed_over(h: usize, w: usize, half: &[f64], sigma: f64, cval: f64) -> Vec<f64> {
     if sigma <= 1e-15 {
         return vec![1.0 + f64::EPSILON; h * w];
     }
     let ones = vec![1.0; h];
-    let column = correlate_axis0(&ones, h, 1, half, BoundaryMode::Constant, 0.0);
+    let column = correlate_axis0(&ones, h, 1, half, BoundaryMode::Constant, cval);
     let mut out = vec![0.0; h * w];
     let mut done: Option<(u64, usize)> = None;
     for r in 0..h {
@@ -302,7 +304,7 @@ fn bleed_over(h: usize, w: usize, half: &[f64], sigma: f64) -> Vec<f64> {
             }
             _ => {
                 let line = vec![column[r]; w];
-                let row = correlate_axis1(&line, 1, w, half, BoundaryMode::Constant, 0.0);
+                let row = correlate_axis1(&line, 1, w, half, BoundaryMode::Constant, cval);
                 for (o, v) in out[r * w..(r + 1) * w].iter_mut().zip(row) {
                     *o = v + f64::EPSILON;
                 }
@@ -429,7 +431,7 @@ pub fn canny(image: &GrayImage<'_>, config: &CannyConfig) -> Result<CannyEdges, 
     let half = gaussian_kernel(config.sigma, 4.0)?;
     let mut smoothed = gaussian_with(image, &half, config.sigma, config.mode, config.cval);
     if config.mode == BoundaryMode::Constant {
-        for (s, b) in smoothed.iter_mut().zip(bleed_over(h, w, &half, config.sigma)) {
+        for (s, b) in smoothed.iter_mut().zip(bleed_over(h, w, &half, config.sigma, config.cval)) {
             *s /= b;
         }
     }
