@@ -42,10 +42,9 @@ fn image(c: &mut Criterion) {
     let config = Descriptor2dConfig::default();
     let gray = rgb8_to_gray(&data).expect("valid");
     let levels = quantize_gray(&gray, config.glcm_levels).expect("valid");
-    // One thread: the descriptor itself uses no rayon; the pool pins the measurement anyway.
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("thread pool");
+    // One thread: the descriptor of one crop uses no rayon.
     let mut group = c.benchmark_group("image_200x200");
-    pool.install(|| {
+    {
         group.bench_function("descriptor_2d", |b| b.iter(|| descriptor_2d(black_box(&rgb), &config).expect("valid")));
         group.bench_function("glcm_16_and_properties", |b| {
             b.iter(|| {
@@ -61,7 +60,7 @@ fn image(c: &mut Criterion) {
                     .expect("valid")
             })
         });
-    });
+    }
     group.finish();
 }
 

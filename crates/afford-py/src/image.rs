@@ -9,9 +9,7 @@ use afford_core::image::{
     GrayImage, HsvBins, LevelImage, RgbImage, DESCRIPTOR_2D_DIM,
 };
 use afford_core::CoreError;
-use numpy::{
-    PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods,
-};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
 
@@ -284,11 +282,8 @@ pub fn descriptors_2d<'py>(
     config: PyDescriptorConfig,
     threads: Option<usize>,
 ) -> BindResult<Bound<'py, PyArray2<f64>>> {
-    let images = crops
-        .iter()
-        .enumerate()
-        .map(|(i, c)| rgb_image(&format!("crops[{i}]"), c))
-        .collect::<BindResult<Vec<_>>>()?;
+    let images =
+        crops.iter().enumerate().map(|(i, c)| rgb_image(&format!("crops[{i}]"), c)).collect::<BindResult<Vec<_>>>()?;
     let config = Descriptor2dConfig::from(config);
     let dim = config.dim();
     let out = detached(py, threads, || core_descriptors(&images, &config))?;

@@ -458,7 +458,8 @@ fn non_maximum_suppression(isobel: &[f64], jsobel: &[f64], mag: &[f64], h: usize
     for x in 1..h - 1 {
         for y in 1..w - 1 {
             let m = at(x, y);
-            if !(m >= low) {
+            // Magnitudes of a validated (finite) image are finite: no NaN to keep out.
+            if m < low {
                 continue;
             }
             let (gi, gj) = (isobel[x * w + y], jsobel[x * w + y]);
@@ -593,6 +594,9 @@ mod tests {
         let empty = GrayImage { height: 0, width: 3, data: &[] };
         assert!(canny(&empty, &d).is_err());
         let nan = [f64::NAN; 9];
-        assert!(canny(&GrayImage { height: 3, width: 3, data: &nan }, &d).expect_err("nan").to_string().contains("image[0, 0]"));
+        assert!(canny(&GrayImage { height: 3, width: 3, data: &nan }, &d)
+            .expect_err("nan")
+            .to_string()
+            .contains("image[0, 0]"));
     }
 }

@@ -54,7 +54,7 @@ fn check_rgb_len(name: &str, len: usize) -> Result<usize, CoreError> {
     if len == 0 {
         return Err(CoreError::invalid(name, "an empty array", "must hold at least one pixel"));
     }
-    if len % 3 != 0 {
+    if !len.is_multiple_of(3) {
         return Err(CoreError::Shape {
             name: name.into(),
             got: format!("{len} values"),

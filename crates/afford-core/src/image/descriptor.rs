@@ -241,7 +241,7 @@ mod tests {
 
     #[test]
     fn a_uniform_crop_has_one_colour_bin_no_texture_and_no_edges() {
-        let data: Vec<u8> = std::iter::repeat([200u8, 30, 30]).take(50 * 40).flatten().collect();
+        let data: Vec<u8> = std::iter::repeat_n([200u8, 30, 30], 50 * 40).flatten().collect();
         let d = descriptor_2d(&RgbImage { height: 50, width: 40, data: &data }, &Descriptor2dConfig::default())
             .expect("valid");
         assert_eq!(d.len(), 256);
@@ -283,7 +283,11 @@ mod tests {
             data.iter().enumerate().map(|(k, d)| RgbImage { height: 20 + k, width: 30, data: d }).collect();
         let c = Descriptor2dConfig::default();
         let run = |n: usize| {
-            rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("a pool").install(|| descriptors_2d(&crops, &c))
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build()
+                .expect("a pool")
+                .install(|| descriptors_2d(&crops, &c))
         };
         let (one, two) = (run(1).expect("valid"), run(2).expect("valid"));
         let bits = |v: &Vec<Vec<f64>>| v.iter().flatten().map(|x| x.to_bits()).collect::<Vec<_>>();

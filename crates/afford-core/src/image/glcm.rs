@@ -101,11 +101,7 @@ pub fn glcm_offset(distance: f64, angle_rad: f64) -> (isize, isize) {
 }
 
 /// Checks distances and angles (non-empty, finite, distances >= 0) and the matrix size.
-pub(crate) fn check_glcm_args(
-    distances: &[f64],
-    angles_rad: &[f64],
-    levels: usize,
-) -> Result<(), CoreError> {
+pub(crate) fn check_glcm_args(distances: &[f64], angles_rad: &[f64], levels: usize) -> Result<(), CoreError> {
     if distances.is_empty() {
         return Err(CoreError::invalid("distances", "[]", "must hold at least one distance"));
     }
@@ -252,7 +248,7 @@ pub fn glcm_properties(p: &[f64], levels: usize, props: &[GlcmProperty]) -> Resu
         return Err(CoreError::invalid("levels", levels, format!("must be in [1, {MAX_LEVELS}]")));
     }
     let l2 = levels * levels;
-    if p.is_empty() || p.len() % l2 != 0 {
+    if p.is_empty() || !p.len().is_multiple_of(l2) {
         return Err(CoreError::Shape {
             name: "P".into(),
             got: format!("{} values", p.len()),

@@ -26,7 +26,9 @@ pub use self::color::{
     gray_pixel, hsv_histogram, hsv_pixel, rgb8_to_gray, rgb8_to_hsv, rgb_to_gray, rgb_to_hsv, u8_to_unit, HsvBins,
     GRAY_WEIGHTS, MAX_BINS,
 };
-pub use self::descriptor::{descriptor_2d, descriptors_2d, quantize_gray, Descriptor2dConfig, RgbImage, DESCRIPTOR_2D_DIM};
+pub use self::descriptor::{
+    descriptor_2d, descriptors_2d, quantize_gray, Descriptor2dConfig, RgbImage, DESCRIPTOR_2D_DIM,
+};
 pub use self::glcm::{
     glcm_offset, glcm_properties, graycomatrix, Glcm, GlcmProperty, LevelImage, MAX_GLCM_ENTRIES, MAX_LEVELS,
 };
