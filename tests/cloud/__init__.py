@@ -1,0 +1,1 @@
+"""Tests of afford.cloud; PCL fixtures via ``from .pcl_fixtures import cases, load``."""

@@ -1,0 +1,186 @@
+"""Writes afford's PCL oracle fixtures: input clouds -> the PCL generator -> tests/fixtures/pcl/<case>/.
+
+Run from the repository root after building the generator (README.md in this directory):
+
+    python tools/pcl_fixtures/make_fixtures.py [--build tools/pcl_fixtures/build] [CASE ...]
+
+Each case is an input cloud (synthetic.py's numpy tabletop, or a frame rendered by
+afford.KinectCamera) and its parameters; the generator's raw outputs become the .npy / .json
+files that tests/cloud/pcl_fixtures.py loads (format: tests/fixtures/pcl/README.md).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import subprocess
+import sys
+import tempfile
+from collections.abc import Callable
+from pathlib import Path
+
+import numpy as np
+
+HERE = Path(__file__).resolve().parent
+ROOT = HERE.parents[1]
+OUT = ROOT / "tests" / "fixtures" / "pcl"
+sys.path.insert(0, str(HERE))
+
+import synthetic  # noqa: E402  (a sibling script, not a package)
+
+# The parameters every case shares unless it overrides them (seed 002 section 3.2 where it
+# gives one: 5 cm cluster tolerance; the others are PCL tutorial values fitting ~1 cm spacing).
+BASE_PARAMS: dict[str, float | int | list[float]] = {
+    "k": 16,
+    "radius_m": 0.03,
+    "viewpoint": [0.0, 0.0, 0.0],
+    "voxel_m": 0.02,
+    "fpfh_radius_m": 0.05,
+    "tolerance_m": 0.05,
+    "min_cluster_size": 50,
+    "max_cluster_size": 25000,
+    "sv_voxel_m": 0.01,
+    "sv_seed_m": 0.05,
+    "sv_color_importance": 0.2,
+    "sv_spatial_importance": 0.4,
+    "sv_normal_importance": 1.0,
+}
+
+MAX_NAN_ROWS = 40  # "a few" holes: enough to check skipping, not a third of the file
+
+
+def _keep_few_nan_rows(cloud: np.ndarray, rng: np.random.Generator) -> np.ndarray:
+    """Keeps the row order (a Kinect's scan order) but only ``MAX_NAN_ROWS`` of the NaN rows."""
+    nan_rows = np.flatnonzero(np.isnan(cloud[:, 0]))
+    drop = rng.choice(nan_rows, size=max(0, nan_rows.size - MAX_NAN_ROWS), replace=False)
+    return np.delete(cloud, drop, axis=0)
+
+
+def synthetic_tabletop() -> tuple[np.ndarray, dict, str]:
+    """The whole numpy tabletop frame at 120 x 90 (floor, table, legs, four objects)."""
+    cloud, _ = synthetic.render(120, 90, (0.3, 0.0, 1.35), (1.1, 0.0, 0.72), seed=1, max_range_m=2.0)
+    cloud = _keep_few_nan_rows(cloud, np.random.default_rng(11))
+    note = (
+        "synthetic.py numpy ray cast (Kinect intrinsics scaled to 120 x 90, camera at (0.3, 0, 1.35) "
+        "looking at (1.1, 0, 0.72), z-squared axial noise, 1% dropouts, nothing past 2 m); camera (OpenCV) frame. "
+        "Clusters: the table with its objects and legs, and the floor (everything touches)."
+    )
+    return cloud, {"radius_m": 0.05, "fpfh_radius_m": 0.08}, note
+
+
+def synthetic_objects() -> tuple[np.ndarray, dict, str]:
+    """Only the object points (table, legs and floor removed by part id) of a 280 x 210 frame:
+    the off-plane points seed 002 clusters, one cluster per object."""
+    cloud, part = synthetic.render(280, 210, (0.3, 0.0, 1.35), (1.1, 0.0, 0.72), seed=2)
+    keep = (part > synthetic.TABLE) | (part < 0)
+    cloud = _keep_few_nan_rows(cloud[keep], np.random.default_rng(12))
+    note = (
+        "synthetic.py frame at 280 x 210 (seed 2), only rows that hit the four objects (+ a few NaN "
+        "rows): the off-plane points; one Euclidean cluster per object."
+    )
+    return cloud, {"radius_m": 0.02, "voxel_m": 0.01, "fpfh_radius_m": 0.03}, note
+
+
+CASES: dict[str, Callable[[], tuple[np.ndarray, dict, str]]] = {
+    "synthetic_tabletop": synthetic_tabletop,
+    "synthetic_objects": synthetic_objects,
+}
+
+
+def _read_matrix(path: Path) -> np.ndarray:
+    raw = path.read_bytes()
+    rows, cols = np.frombuffer(raw[:16], dtype="<i8")
+    return np.frombuffer(raw[16:], dtype="<f4").reshape(int(rows), int(cols)).copy()
+
+
+def _pcl_version() -> str:
+    out = subprocess.run(["pkg-config", "--modversion", "pcl_common"], capture_output=True, text=True, check=False)
+    return out.stdout.strip() or "unknown"
+
+
+def run_case(name: str, generator: Path) -> None:
+    cloud, overrides, note = CASES[name]()
+    params = {**BASE_PARAMS, **overrides}
+    finite = np.isfinite(cloud[:, :3]).all(axis=1)
+    with tempfile.TemporaryDirectory() as tmp_s:
+        tmp = Path(tmp_s)
+        for _attempt in range(6):
+            (tmp / "cloud.f32").write_bytes(cloud.astype("<f4").tobytes())
+            args = [str(generator), str(tmp / "cloud.f32"), str(tmp)]
+            for key, value in params.items():
+                if key == "viewpoint":
+                    args += [f"viewpoint_{a}={v!r}" for a, v in zip("xyz", value)]  # type: ignore[arg-type]
+                else:
+                    args.append(f"{key}={value!r}")
+            res = subprocess.run(args, capture_output=True, text=True, check=True)
+            stats = dict(line.split() for line in res.stdout.splitlines())
+            normals_r = _read_matrix(tmp / "normals_radius.bin")
+            lonely = finite & ~np.isfinite(normals_r[:, 0])
+            if not lonely.any():
+                break
+            # Fewer than 3 radius neighbours: PCL gives no normal, and FPFH / VFH / VCCS would
+            # then read NaN normals (undefined bins). Such points leave the input cloud.
+            print(f"{name}: dropping {int(lonely.sum())} points without a radius normal", file=sys.stderr)
+            cloud, finite = cloud[~lonely], finite[~lonely]
+        else:
+            raise RuntimeError(f"{name}: points without radius normals remain")
+        case_dir = OUT / name
+        case_dir.mkdir(parents=True, exist_ok=True)
+        np.save(case_dir / "cloud.npy", cloud.astype(np.float32))
+        for stem in ("voxel_grid", "normals_k", "normals_radius", "fpfh", "vfh", "supervoxels"):
+            np.save(case_dir / f"{stem}.npy", _read_matrix(tmp / f"{stem}.bin"))
+        clusters = [[int(i) for i in line.split()] for line in (tmp / "clusters.txt").read_text().splitlines()]
+        adjacency: dict[str, list[int]] = {}
+        for line in (tmp / "supervoxel_adjacency.txt").read_text().splitlines():
+            label, neighbour = (int(v) for v in line.split())
+            adjacency.setdefault(str(label), []).append(neighbour)
+    labels = np.unique(np.load(case_dir / "supervoxels.npy")[:, 3].astype(np.int64))
+    adjacency_out = {str(int(lab)): sorted(set(adjacency.get(str(int(lab)), []))) for lab in labels}
+    (case_dir / "clusters.json").write_text(json.dumps(clusters) + "\n")
+    (case_dir / "supervoxel_adjacency.json").write_text(json.dumps(adjacency_out, indent=0) + "\n")
+    meta = {
+        **params,
+        "case": name,
+        "pcl_version": _pcl_version(),
+        "points": int(cloud.shape[0]),
+        "nan_rows": int((~finite).sum()),
+        "clusters": len(clusters),
+        "supervoxels": int(stats.get("supervoxels", -1)),
+        "frame": "camera (OpenCV: x right, y down, z forward), metres",
+        "notes": [
+            note,
+            "NaN rows: x, y, z NaN and r, g, b 0; PCL skipped them (its KdTree holds finite points only).",
+            "normals_k / normals_radius: pcl::NormalEstimation<PointXYZRGB, Normal> with a "
+            "search::KdTree over the whole non-dense cloud; NaN rows give NaN rows.",
+            "fpfh: FPFHEstimation with setIndices(finite rows), input normals = normals_radius; "
+            "NaN rows are NaN rows here.",
+            "voxel_grid: VoxelGrid<PointXYZ> (float centroid accumulation), NaN rows filtered.",
+            "clusters / vfh: EuclideanClusterExtraction with setIndices(finite rows); VFHEstimation "
+            "defaults (normalised bins, no size component, no given normal or centroid) per cluster, "
+            "normals = normals_radius, viewpoint = params.viewpoint.",
+            "supervoxels: SupervoxelClustering<PointXYZRGB>(sv_voxel_m, sv_seed_m), "
+            "setUseSingleCameraTransform(false), setNormalCloud(normals_radius), importances as "
+            "given; rows = getLabeledVoxelCloud() (octree leaf order); label 0 = voxel left unlabelled.",
+            "Every finite point has a finite radius normal (points with fewer than 3 radius "
+            "neighbours were removed from the input before PCL ran).",
+        ],
+    }
+    (case_dir / "params.json").write_text(json.dumps(meta, indent=2) + "\n")
+    total = sum(p.stat().st_size for p in case_dir.iterdir())
+    print(f"{name}: {cloud.shape[0]} points, {len(clusters)} clusters, {meta['supervoxels']} supervoxels, {total / 1e6:.2f} MB")
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--build", type=Path, default=HERE / "build", help="the generator's CMake build directory")
+    parser.add_argument("cases", nargs="*", default=list(CASES), help=f"cases (default: all of {', '.join(CASES)})")
+    args = parser.parse_args()
+    generator = args.build / "generate"
+    if not generator.exists():
+        sys.exit(f"no generator at {generator}: cmake -S tools/pcl_fixtures -B {args.build} && cmake --build {args.build}")
+    for name in args.cases:
+        run_case(name, generator)
+
+
+if __name__ == "__main__":
+    main()
