@@ -1,4 +1,4 @@
-"""The benchmarks behind ``afford bench scan | episode | relief | navigation``.
+"""The benchmarks behind ``afford bench scan | episode | relief | navigation | perception``.
 
 Every bench returns a JSON-ready dict with the same frame: ``machine`` (cores, the load
 average before and after the run: figures measured on a loaded machine are pessimistic),
@@ -27,11 +27,15 @@ import numpy as np
 import afford
 
 __all__ = [
+    "NotBuilt",
     "PEERS_HINT",
+    "PERCEPTION",
+    "PERCEPTION_CASES",
     "TARGETS",
     "Target",
     "bench_episodes",
     "bench_navigation",
+    "bench_perception",
     "bench_relief",
     "bench_scan",
     "machine",
@@ -78,8 +82,16 @@ TARGETS: tuple[Target, ...] = (
     Target("relief", "speedup_1_thread", ">=", 100.0, "x", "afford over skrebate ReliefF, 1 thread (--peers)"),
     Target("navigation", "speedup_median", ">=", 30.0, "x", "navigation, median run, faster than simulated time by"),
     Target("navigation", "speedup_min_tall_grass", ">=", 22.0, "x", "navigation, every tall-grass run, faster than simulated time by"),
+    Target("perception", "frame_threads_1", "<=", 3.0, "ms", "640 x 480 RGB-D frame of the standard tabletop, 1 thread"),
+    Target("perception", "speedup_ransac", ">=", 10.0, "x", "RANSAC plane over Open3D segment_plane, all cores (--peers)"),
+    Target("perception", "clusters_all_cores", "<=", 10.0, "ms", "Euclidean clusters of the off-plane points, all cores"),
+    Target("perception", "normals_all_cores", "<=", 60.0, "ms", "normals of the whole frame, all cores"),
+    Target("perception", "speedup_fpfh", ">=", 20.0, "x", "FPFH on the 5 mm voxel cloud over Open3D, all cores (--peers)"),
+    Target("perception", "vfh_all_cores", "<=", 1.0, "ms", "VFH of one object, all cores"),
+    Target("perception", "descriptor_2d_all_cores", "<=", 2.0, "ms", "2D descriptor of a 200 x 200 crop, all cores"),
+    Target("perception", "localisation_all_cores", "<=", 30.0, "ms", "seed 002 localisation, frame to HD boxes, all cores"),
 )
-"""Every speed target, defined once (issues 2-5 and 10); read by the benches and BENCHMARKS.md."""
+"""Every speed target, defined once (issues 2-5, 10 and 11); read by the benches and BENCHMARKS.md."""
 
 
 def versions() -> dict[str, str]:
@@ -462,12 +474,406 @@ def _render_navigation(r: dict[str, Any]) -> list[str]:
 
 
 # ---------------------------------------------------------------------------------------------
+# perception (issue 11: seeds 001 and 002's RGB-D kernels on the standard tabletop frame)
+
+PERCEPTION = {
+    "normals_k": 16,
+    "voxel_m": 0.005,
+    "fpfh_normals_radius_m": 0.01,
+    "fpfh_radius_m": 0.025,
+    "crop_px": 200,
+    "plane_distance_m": 0.02,
+    "cluster_tolerance_m": 0.05,
+    "open3d_dbscan_min_points": 10,
+}
+"""The perception bench's settings, afford and Open3D alike: normals over the k nearest
+neighbours of every frame point; FPFH on the 5 mm voxel cloud with 1 cm normals and a 2.5 cm
+feature radius (5 voxels); the 2D descriptor of the centre crop; seed 002's 2 cm plane and 5 cm
+cluster distances (Open3D: ``segment_plane(0.02, 3, 100)``, ``cluster_dbscan(0.05, 10)``)."""
+
+
+PEER_REPEATS = 3
+"""Open3D's slow cases (FPFH takes seconds) are timed at most this many times, without warm-up."""
+
+
+class NotBuilt(Exception):
+    """A kernel of the perception bench that this build of afford does not have (yet)."""
+
+
+def _kernel(module: Any, *names: str) -> Callable[..., Any]:
+    """The first of ``names`` that ``module`` has, or :class:`NotBuilt` naming them."""
+    for name in names:
+        fn = getattr(module, name, None)
+        if fn is not None:
+            return fn  # type: ignore[no-any-return]
+    raise NotBuilt(" / ".join(f"{getattr(module, '__name__', module)}.{n}" for n in names))
+
+
+def _takes_threads(fn: Callable[..., Any]) -> bool:
+    import inspect
+
+    try:
+        return "threads" in inspect.signature(fn).parameters
+    except (TypeError, ValueError):  # a native callable without a signature
+        return False
+
+
+def _with_threads(fn: Callable[..., Any], threads: int | None, *args: Any, **kwargs: Any) -> Any:
+    """Calls ``fn`` on ``threads`` threads when it can be told (``threads=``), else as it is."""
+    if threads is not None and _takes_threads(fn):
+        kwargs["threads"] = threads
+    return fn(*args, **kwargs)
+
+
+def _standard_tabletop() -> afford.Scene:
+    for name in ("standard_tabletop",):
+        if hasattr(afford.Scene, name):
+            return getattr(afford.Scene, name)()  # type: ignore[no-any-return]
+    raise NotBuilt("afford.Scene.standard_tabletop")
+
+
+def _finite_rows(points: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(points[np.isfinite(points).all(axis=1)], dtype=np.float64)
+
+
+def _off_plane_mask(points: np.ndarray, planes: Sequence[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """Which rows of ``points`` are finite and in no plane's inliers."""
+    keep: np.ndarray = np.isfinite(points).all(axis=1)
+    for _coefficients, inliers in planes:
+        keep[np.asarray(inliers, dtype=np.int64)] = False
+    return keep
+
+
+def _off_plane(points: np.ndarray, planes: Sequence[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
+    """The rows of ``points`` (finite) not in any plane's inliers."""
+    return np.ascontiguousarray(points[_off_plane_mask(points, planes)], dtype=np.float64)
+
+
+class _Perception:
+    """The standard tabletop frame and everything the perception cases read, made once.
+
+    Each attribute is computed by afford's own kernels; a missing kernel leaves the cases that
+    need it "not built" (recorded with what is missing) instead of stopping the bench.
+    """
+
+    def __init__(self, width: int, height: int) -> None:
+        self.missing: dict[str, str] = {}
+        self.width, self.height = width, height
+        self.scene = self._try("scene", _standard_tabletop)
+        self.kinect = self._try("kinect", self._make_kinect)
+        self.rig = self._try("rig", self._make_rig, self.kinect)
+        self.pose = self._try("pose", self._make_pose)
+        self.frame = self._try("frame", lambda: self.render(None))
+        self.points = self._try("points", lambda: np.asarray(self.frame.points(), dtype=np.float64).reshape(-1, 3), self.frame)
+        self.planes = self._try("planes", lambda: self.segment_planes(self.points, None), self.points)
+        self.off_plane = self._try("off_plane", lambda: _off_plane(self.points, self.planes), self.points, self.planes)
+        self.clusters = self._try("clusters", lambda: self.clusters_of(self.off_plane, None), self.off_plane)
+        self.voxels = self._try("voxels", lambda: np.asarray(
+            _kernel(afford.cloud, "voxel_downsample")(_finite_rows(self.points), PERCEPTION["voxel_m"]), dtype=np.float64), self.points)
+        self.voxel_normals = self._try("voxel_normals", lambda: np.ascontiguousarray(np.asarray(_kernel(afford.cloud, "normals")(
+            self.voxels, radius_m=PERCEPTION["fpfh_normals_radius_m"]), dtype=np.float64)[:, :3]), self.voxels)
+        self.crop = self._try("crop", self._make_crop, self.frame)
+
+    def _try(self, what: str, make: Callable[[], Any], *needs: Any) -> Any:
+        try:
+            self.need(*needs)
+            return make()
+        except NotBuilt as e:
+            self.missing[what] = f"not built: {e}"
+        except _Missing as e:
+            self.missing[what] = str(e)
+        except Exception as e:  # a kernel that exists but fails: recorded, the others still run
+            self.missing[what] = f"failed: {type(e).__name__}: {e}"
+        return _Missing(what, self.missing[what])
+
+    def need(self, *attributes: Any) -> None:
+        for a in attributes:
+            if isinstance(a, _Missing):
+                raise a
+
+    def _make_kinect(self) -> Any:
+        cls = _kernel(afford, "KinectCamera")
+        if (self.width, self.height) == (640, 480):
+            return cls()
+        return cls(width=self.width, height=self.height)
+
+    def _make_rig(self) -> Any:
+        return _kernel(afford, "CameraRig")(self.kinect, _kernel(afford, "ColorCamera")())
+
+    def _make_pose(self) -> tuple[Any, Any]:
+        self.need(self.scene)
+        from afford.scene import STANDARD_TABLETOP_KINECT as view
+
+        return _kernel(afford, "look_at")(view["eye"], view["target"])  # type: ignore[no-any-return]
+
+    def render(self, threads: int | None) -> Any:
+        self.need(self.scene, self.kinect, self.pose)
+        position, rotation = self.pose
+        return _with_threads(self.kinect.render, threads, self.scene, position=position, rotation=rotation)
+
+    def segment_planes(self, points: np.ndarray, threads: int | None) -> Any:
+        self.need(points)
+        fn = _kernel(afford.cloud, "segment_planes")
+        return _with_threads(fn, threads, points, distance_m=PERCEPTION["plane_distance_m"], seed=0)
+
+    def clusters_of(self, points: np.ndarray, threads: int | None) -> Any:
+        self.need(points)
+        fn = _kernel(afford.cloud, "euclidean_clusters")
+        return _with_threads(fn, threads, points, tolerance_m=PERCEPTION["cluster_tolerance_m"])
+
+    def _make_crop(self) -> np.ndarray:
+        self.need(self.frame)
+        rgb = np.asarray(self.frame.rgb)
+        side = min(PERCEPTION["crop_px"], rgb.shape[0], rgb.shape[1])
+        top, left = (rgb.shape[0] - side) // 2, (rgb.shape[1] - side) // 2
+        return np.ascontiguousarray(rgb[top:top + side, left:left + side])
+
+    def localise(self, threads: int | None) -> list[Any]:
+        """Seed 002's localisation (section 3.2): a frame, its planes removed, Euclidean clusters
+        of the rest, each cluster's Kinect pixel box projected into the HD image by the rig."""
+        self.need(self.rig)
+        frame = self.render(threads)
+        points = np.asarray(frame.points(), dtype=np.float64).reshape(-1, 3)
+        rows = np.flatnonzero(_off_plane_mask(points, self.segment_planes(points, threads)))
+        boxes = []
+        width = np.asarray(frame.depth).shape[1]
+        for cluster in self.clusters_of(np.ascontiguousarray(points[rows]), threads):
+            pixels = rows[np.asarray(cluster, dtype=np.int64)]
+            v, u = np.divmod(pixels, width)
+            depth_m = float(np.median(points[pixels, 2]))
+            boxes.append(_kernel(self.rig, "project_box")(int(u.min()), int(v.min()), int(u.max()), int(v.max()), depth_m))
+        return boxes
+
+
+class _Missing(Exception):
+    """A bench input that could not be made (its reason), standing in for the value."""
+
+    def __init__(self, what: str, why: str) -> None:
+        super().__init__(f"needs {what}: {why}")
+
+
+def _perception_cases(p: _Perception) -> dict[str, Callable[[int | None], Any]]:
+    """Each timed case as a call on ``threads`` (None: the kernel's default)."""
+
+    def normals(threads: int | None) -> Any:
+        p.need(p.points)
+        return _with_threads(_kernel(afford.cloud, "normals"), threads, p.points, k=PERCEPTION["normals_k"])
+
+    def fpfh(threads: int | None) -> Any:
+        p.need(p.voxels, p.voxel_normals)
+        return _with_threads(_kernel(afford.cloud, "fpfh"), threads, p.voxels, p.voxel_normals, radius_m=PERCEPTION["fpfh_radius_m"])
+
+    def vfh(threads: int | None) -> Any:
+        p.need(p.off_plane, p.clusters)
+        if not len(p.clusters):
+            raise _Missing("clusters", "the frame has no off-plane cluster")
+        largest = np.asarray(max(p.clusters, key=len), dtype=np.int64)
+        obj = np.ascontiguousarray(p.off_plane[largest])
+        normals_fn = _kernel(afford.cloud, "normals")
+        obj_normals = np.ascontiguousarray(np.asarray(normals_fn(obj, k=PERCEPTION["normals_k"]), dtype=np.float64)[:, :3])
+        return _with_threads(_kernel(afford.cloud, "vfh"), threads, obj, obj_normals, viewpoint=(0.0, 0.0, 0.0))
+
+    def descriptor(threads: int | None) -> Any:
+        p.need(p.crop)
+        return _with_threads(_kernel(afford.image, "descriptor", "descriptor_2d", "global_descriptor"), threads, p.crop)
+
+    return {
+        "frame": p.render,
+        "ransac": lambda n: p.segment_planes(p.points, n),
+        "clusters": lambda n: p.clusters_of(p.off_plane, n),
+        "normals": normals,
+        "fpfh": fpfh,
+        "vfh": vfh,
+        "descriptor_2d": descriptor,
+        "localisation": p.localise,
+    }
+
+
+PERCEPTION_CASES = {
+    "frame": "RGB-D frame render (KinectCamera.render)",
+    "ransac": "RANSAC planes (cloud.segment_planes) of the frame",
+    "clusters": "Euclidean clusters of the off-plane points",
+    "normals": "normals of the whole frame (k nearest)",
+    "fpfh": "FPFH on the 5 mm voxel cloud",
+    "vfh": "VFH of the largest object",
+    "descriptor_2d": "2D descriptor of the 200 x 200 centre crop",
+    "localisation": "seed 002 localisation: frame -> planes -> clusters -> HD boxes",
+}
+"""The perception bench's cases and what each times."""
+
+
+def _perception_peers(p: _Perception, repeats: int) -> dict[str, Any]:
+    try:
+        import open3d as o3d
+    except ImportError as e:  # not installed, or a system library it links to is missing
+        return {"open3d": None, "note": f"open3d is not importable ({e}); {PEERS_HINT} adds it (and apt-get install libusb-1.0-0)"}
+    result: dict[str, Any] = {"open3d": o3d.__version__, "threads_note": "Open3D runs on its own (OpenMP) threads: all cores"}
+
+    def cloud(points: np.ndarray) -> Any:
+        return o3d.geometry.PointCloud(o3d.utility.Vector3dVector(_finite_rows(points)))
+
+    def timed(name: str, fn: Callable[[], object], need: Sequence[Any]) -> None:
+        try:
+            p.need(*need)
+            result[name] = stats_ms(time_calls(fn, repeats, warmup=0))
+        except _Missing as e:
+            result[name] = {"skipped": str(e)}
+
+    frame_pcd = None if isinstance(p.points, _Missing) else cloud(p.points)
+    off_pcd = None if isinstance(p.off_plane, _Missing) else cloud(p.off_plane)
+    d = PERCEPTION
+    timed("ransac", lambda: frame_pcd.segment_plane(d["plane_distance_m"], 3, 100), [p.points])  # type: ignore[union-attr]
+    timed("clusters", lambda: off_pcd.cluster_dbscan(d["cluster_tolerance_m"], d["open3d_dbscan_min_points"]), [p.off_plane])  # type: ignore[union-attr]
+
+    def normals() -> None:
+        pcd = cloud(p.points)  # a fresh cloud: estimate_normals keeps what it computed
+        pcd.estimate_normals(o3d.geometry.KDTreeSearchParamKNN(d["normals_k"]))
+
+    timed("normals", normals, [p.points])
+    if not isinstance(p.voxels, _Missing) and not isinstance(p.voxel_normals, _Missing):
+        vox = cloud(p.voxels)
+        vox.normals = o3d.utility.Vector3dVector(np.ascontiguousarray(p.voxel_normals[:, :3]))
+        search = o3d.geometry.KDTreeSearchParamRadius(d["fpfh_radius_m"])
+        timed("fpfh", lambda: o3d.pipelines.registration.compute_fpfh_feature(vox, search), [])
+    else:
+        timed("fpfh", lambda: None, [p.voxels, p.voxel_normals])
+    return result
+
+
+def bench_perception(
+    *, repeats: int = 10, peers: bool = False, width: int = 640, height: int = 480, progress: bool = True
+) -> dict[str, Any]:
+    """Seeds 001 / 002's perception kernels on a ``width`` x ``height`` Kinect frame of the
+    standard tabletop scene, each on one thread and on all cores (kernels that take
+    ``threads``; the others run as they are and say so); with ``peers`` Open3D's plane, DBSCAN,
+    normals and FPFH on the same points. Kernels this build lacks are reported "not built"."""
+    from tqdm import tqdm
+
+    load_before = os.getloadavg()
+    p = _Perception(width, height)
+    calls = _perception_cases(p)
+    cores = os.cpu_count() or 1
+    jobs = [(name, n) for name in calls for n in _thread_counts()]
+    cases: dict[str, Any] = {}
+    status: dict[str, str] = {}
+    for name, n in tqdm(jobs, desc="afford bench perception", unit="case", file=sys.stderr, disable=not progress):
+        if name in status:
+            continue
+        try:
+            calls[name](n)  # one untimed call: a missing kernel shows here, not in the timer
+        except NotBuilt as e:
+            status[name] = f"not built: {e}"
+            continue
+        except _Missing as e:
+            status[name] = str(e)
+            continue
+        except Exception as e:  # a kernel that exists but fails on this frame
+            status[name] = f"failed: {type(e).__name__}: {e}"
+            continue
+        threads_known = _takes_threads_case(name)
+        key = f"{name}_threads_{n}" if threads_known else f"{name}_threads_default"
+        if key not in cases:
+            cases[key] = stats_ms(time_calls(lambda: calls[name](n), repeats, warmup=1))
+    figures: dict[str, Any] = {
+        "scene": "standard_tabletop.json",
+        "width": width,
+        "height": height,
+        "repeats": repeats,
+        "cores": cores,
+        "settings": dict(PERCEPTION),
+        "inputs": {
+            "frame_points": None if isinstance(p.points, _Missing) else int(np.isfinite(p.points).all(axis=1).sum()),
+            "off_plane_points": None if isinstance(p.off_plane, _Missing) else int(p.off_plane.shape[0]),
+            "planes": None if isinstance(p.planes, _Missing) else len(p.planes),
+            "clusters": None if isinstance(p.clusters, _Missing) else len(p.clusters),
+            "voxel_points": None if isinstance(p.voxels, _Missing) else int(p.voxels.shape[0]),
+        },
+        "missing": {**p.missing, **status},
+        "timing_note": "wall time of one Python call after 1 warm-up call; a `_threads_default` case "
+        "could not be told its thread count (the kernel takes no `threads`)",
+        "afford": cases,
+    }
+    measured: dict[str, float | None] = {key: value["median_ms"] for key, value in cases.items()}
+    if peers:
+        result = _perception_peers(p, min(repeats, PEER_REPEATS))
+        if result.get("open3d") is not None:
+            for name in ("ransac", "clusters", "normals", "fpfh"):
+                ours = cases.get(f"{name}_threads_{cores}") or cases.get(f"{name}_threads_default")
+                if ours is not None and "median_ms" in result.get(name, {}):
+                    result[f"speedup_{name}"] = result[name]["median_ms"] / ours["median_ms"]
+                    measured[f"speedup_{name}"] = result[f"speedup_{name}"]
+        figures["peers"] = result
+    for name in calls:  # an all-cores target reads the default run of a kernel without `threads`
+        if f"{name}_threads_default" in cases:
+            measured.setdefault(f"{name}_threads_{cores}", cases[f"{name}_threads_default"]["median_ms"])
+    measured["frame_all_cores"] = measured.get(f"frame_threads_{cores}")
+    for name in ("clusters", "normals", "vfh", "descriptor_2d", "localisation"):
+        measured[f"{name}_all_cores"] = measured.get(f"{name}_threads_{cores}")
+    if (width, height) != (640, 480):
+        measured = {}  # the targets are for a 640 x 480 frame: a smaller one measures nothing
+        figures["targets_note"] = "targets are judged on a 640 x 480 frame only"
+    return _frame("perception", load_before, measured, **figures)
+
+
+def _takes_threads_case(name: str) -> bool:
+    """Whether the kernel behind a perception case takes ``threads`` (so 1 vs all cores is real)."""
+    if name == "localisation":
+        return any(_takes_threads_case(part) for part in ("frame", "ransac", "clusters"))
+    module, names = {
+        "frame": (None, ()),
+        "ransac": (getattr(afford, "cloud", None), ("segment_planes",)),
+        "clusters": (getattr(afford, "cloud", None), ("euclidean_clusters",)),
+        "normals": (getattr(afford, "cloud", None), ("normals",)),
+        "fpfh": (getattr(afford, "cloud", None), ("fpfh",)),
+        "vfh": (getattr(afford, "cloud", None), ("vfh",)),
+        "descriptor_2d": (getattr(afford, "image", None), ("descriptor", "descriptor_2d", "global_descriptor")),
+    }[name]
+    if name == "frame":
+        kinect = getattr(afford, "KinectCamera", None)
+        return kinect is not None and _takes_threads(kinect.render)
+    try:
+        return _takes_threads(_kernel(module, *names))
+    except NotBuilt:
+        return False
+
+
+def _render_perception(r: dict[str, Any]) -> list[str]:
+    lines = [f"afford {r['versions']['afford']} bench perception: standard tabletop, {r['width']} x {r['height']} Kinect frame, {r['repeats']} repeats", ""]
+    inputs = r["inputs"]
+    lines.append(", ".join(f"{k.replace('_', ' ')} {'?' if v is None else v}" for k, v in inputs.items()))
+    lines += ["", "| case | threads | median ms | min ms | max ms | IQR ms |", "|---|---|---|---|---|---|"]
+    peers = r.get("peers", {})
+    for key, s in r["afford"].items():
+        name, n = key.rsplit("_threads_", 1)
+        lines.append(f"| {name} | {n} | {s['median_ms']:.3f} | {s['min_ms']:.3f} | {s['max_ms']:.3f} | {s['iqr_ms']:.3f} |")
+    for name in ("ransac", "clusters", "normals", "fpfh"):
+        s = peers.get(name)
+        if s and "median_ms" in s:
+            lines.append(f"| open3d {name} | all | {s['median_ms']:.3f} | {s['min_ms']:.3f} | {s['max_ms']:.3f} | {s['iqr_ms']:.3f} |")
+    for name, why in r["missing"].items():
+        lines.append(f"{name}: {why}")
+    lines += ["", f"times: {r['timing_note']}"]
+    if "peers" in r:
+        lines.append("")
+        if peers.get("open3d") is None:
+            lines.append(peers["note"])
+        else:
+            for name in ("ransac", "clusters", "normals", "fpfh"):
+                if f"speedup_{name}" in peers:
+                    lines.append(f"open3d {peers['open3d']} / afford {name}, all cores: {peers[f'speedup_{name}']:.1f}x")
+                elif "skipped" in peers.get(name, {}):
+                    lines.append(f"open3d {name}: skipped ({peers[name]['skipped']})")
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
 
 _RENDERERS: dict[str, Callable[[dict[str, Any]], list[str]]] = {
     "scan": _render_scan,
     "episode": _render_episode,
     "relief": _render_relief,
     "navigation": _render_navigation,
+    "perception": _render_perception,
 }
 
 
@@ -491,7 +897,7 @@ def render(result: dict[str, Any]) -> str:
         else:
             verdict = f"{'met' if t['met'] else 'MISSED'} (measured {t['measured']:.3g})"
         lines.append(f"target: {t['target']}: {verdict}")
-    if result["bench"] in ("scan", "relief") and "peers" not in result:
+    if result["bench"] in ("scan", "relief", "perception") and "peers" not in result:
         lines.append(f"peers: --peers compares with Open3D / skrebate ({PEERS_HINT})")
     return "\n".join(lines)
 

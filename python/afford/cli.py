@@ -266,6 +266,12 @@ def _bench_relief(args: argparse.Namespace) -> dict[str, Any]:
     return bench_relief(samples=args.samples, features=args.features, repeats=args.repeats, peers=args.peers, peer_features=args.peer_features)
 
 
+def _bench_perception(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_perception
+
+    return bench_perception(repeats=args.repeats, peers=args.peers, width=args.width, height=args.height)
+
+
 def _bench_navigation(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_navigation
 
@@ -391,6 +397,14 @@ def build_parser() -> argparse.ArgumentParser:
     bench_nav.add_argument("--seeds", type=_positive_int, default=2, help="seeds 0 .. N-1, each both scenarios x both modes (default 2)")
     bench_nav.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run at most, > 0 (default 240)")
     _bench_output(bench_nav, _bench_navigation)
+    bench_perception = sub(kernels, "perception", "seeds 001/002 RGB-D kernels on a Kinect frame of the standard tabletop")
+    bench_perception.add_argument("--repeats", type=_positive_int, default=10, help="timed repetitions per case (default 10)")
+    bench_perception.add_argument("--width", type=_positive_int, default=640, help="frame width in pixels (default 640; targets are for 640 x 480)")
+    bench_perception.add_argument("--height", type=_positive_int, default=480, help="frame height in pixels (default 480)")
+    bench_perception.add_argument(
+        "--peers", action="store_true", help="also time Open3D's plane, DBSCAN, normals and FPFH (pip install 'afford[bench]')"
+    )
+    _bench_output(bench_perception, _bench_perception)
     return parser
 
 

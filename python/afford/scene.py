@@ -26,7 +26,14 @@ from typing import Any, Union
 
 from afford import _core, _validate
 
-__all__ = ["Box", "Cylinder", "Scene", "SceneObject", "Sphere"]
+__all__ = ["STANDARD_TABLETOP_KINECT", "Box", "Cylinder", "Scene", "SceneObject", "Sphere"]
+
+STANDARD_TABLETOP_KINECT: dict[str, tuple[float, float, float]] = {"eye": (0.0, 0.0, 1.4), "target": (0.85, 0.0, 0.75)}
+"""The Kinect's view of :meth:`Scene.standard_tabletop`, as ``afford.look_at(eye, target)``
+arguments (world metres): 1.4 m up, 0.5 m behind the table's near edge, looking down at the
+table top (0.75 m) about 35 degrees below the horizontal. Seed 002 gives no head height; its
+robot grasps from 1.5 m down to the floor with the head above the gripper, so 1.4 m stands for
+it. The scene file records the same pose under ``"scanner"``."""
 
 
 def _settle(instance: object, native: _core.SceneObject, **values: Any) -> None:

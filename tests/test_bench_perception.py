@@ -1,0 +1,150 @@
+"""`afford bench perception`: the command on a tiny frame, and the harness on stand-in kernels
+(threads passed where a kernel takes them, missing kernels reported, targets read)."""
+
+from __future__ import annotations
+
+import json
+import subprocess
+import sys
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import pytest
+
+import afford
+import afford.bench
+from afford.bench import PERCEPTION_CASES, bench_perception, render
+
+
+def _afford(*args: str) -> subprocess.CompletedProcess[str]:
+    return subprocess.run([sys.executable, "-m", "afford", *args], capture_output=True, text=True, check=False)
+
+
+def test_bench_perception_runs_on_a_tiny_frame(tmp_path: Path) -> None:
+    path = tmp_path / "perception.json"
+    result = _afford("bench", "perception", "--repeats", "1", "--width", "80", "--height", "60", "--peers", "--json", str(path))
+    assert result.returncode == 0, result.stderr
+    r = json.loads(path.read_text())
+    assert r["bench"] == "perception" and (r["width"], r["height"]) == (80, 60)
+    timed = {key.rsplit("_threads_", 1)[0] for key in r["afford"]}
+    for case in PERCEPTION_CASES:
+        # Every case is timed or says why not; a kernel that exists must not fail on the frame.
+        assert (case in timed) != (case in r["missing"]), case
+    assert not [why for why in r["missing"].values() if "failed:" in why], r["missing"]
+    for s in r["afford"].values():
+        assert s["repeats"] == 1 and s["median_ms"] > 0
+    assert all(t["measured"] is None for t in r["targets"])  # targets are for 640 x 480 only
+    assert [t["target"] for t in r["targets"]] == [t.describe() for t in afford.bench.TARGETS if t.bench == "perception"]
+    peers = r["peers"]
+    if peers["open3d"] is None:
+        assert afford.bench.PEERS_HINT in peers["note"] and peers["note"] in result.stdout
+    assert "bench perception: standard tabletop, 80 x 60 Kinect frame" in result.stdout
+
+
+# --- the harness on stand-ins ----------------------------------------------------------------
+
+
+class _Frame:
+    def __init__(self, width: int, height: int) -> None:
+        v, u = np.mgrid[0:height, 0:width]
+        z = np.where(v < height // 2, 2.0, 1.0)  # two "planes" by depth; a block in the middle
+        z[height // 2 - 5 : height // 2 + 5, width // 2 - 5 : width // 2 + 5] = 0.8
+        self.depth = z.astype(np.float32)
+        self.rgb = np.zeros((height, width, 3), dtype=np.uint8)
+        self._points = np.stack([(u - width / 2) * z / 500, (v - height / 2) * z / 500, z], axis=-1).reshape(-1, 3)
+
+    def points(self) -> np.ndarray:
+        return self._points
+
+
+class _Kinect:
+    def __init__(self, width: int = 640, height: int = 480) -> None:
+        self.size = (width, height)
+
+    def render(self, scene: object, *, position: object, rotation: object, threads: int | None = None) -> _Frame:
+        _CALLS.append(("render", threads))
+        return _Frame(*self.size)
+
+
+class _Rig:
+    def __init__(self, kinect: object, color: object) -> None:
+        pass
+
+    def project_box(self, u0: int, v0: int, u1: int, v1: int, depth_m: float) -> tuple[int, int, int, int]:
+        return (2 * u0, 2 * v0, 2 * u1, 2 * v1)
+
+
+_CALLS: list[tuple[str, int | None]] = []
+
+
+def _segment_planes(points: np.ndarray, *, distance_m: float, seed: int, threads: int | None = None) -> list[Any]:
+    _CALLS.append(("segment_planes", threads))
+    z = points[:, 2]
+    return [(np.array([0.0, 0.0, 1.0, -d]), np.flatnonzero(z == d)) for d in (2.0, 1.0)]
+
+
+def _euclidean_clusters(points: np.ndarray, *, tolerance_m: float, threads: int | None = None) -> list[np.ndarray]:
+    _CALLS.append(("euclidean_clusters", threads))
+    return [np.arange(points.shape[0])]
+
+
+def _normals(points: np.ndarray, k: int | None = None, radius_m: float | None = None) -> np.ndarray:  # no `threads`
+    _CALLS.append(("normals", None))
+    return np.tile([0.0, 0.0, -1.0, 0.0], (points.shape[0], 1))
+
+
+def _voxel_downsample(points: np.ndarray, voxel_m: float) -> np.ndarray:
+    return np.unique(np.floor(points / voxel_m), axis=0) * voxel_m
+
+
+def _fpfh(points: np.ndarray, normals: np.ndarray, *, radius_m: float, threads: int | None = None) -> np.ndarray:
+    assert normals.shape == points.shape
+    _CALLS.append(("fpfh", threads))
+    return np.zeros((points.shape[0], 33))
+
+
+def _vfh(points: np.ndarray, normals: np.ndarray, *, viewpoint: object) -> np.ndarray:
+    return np.zeros(308)
+
+
+def _descriptor(crop: np.ndarray) -> np.ndarray:
+    assert crop.shape == (200, 200, 3)
+    return np.zeros(256)
+
+
+def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.MonkeyPatch) -> None:
+    for name, value in [("KinectCamera", _Kinect), ("ColorCamera", lambda: None), ("CameraRig", _Rig),
+                        ("look_at", lambda eye, target: (eye, np.eye(3)))]:
+        monkeypatch.setattr(afford, name, value, raising=False)
+    monkeypatch.setattr(afford.Scene, "standard_tabletop", classmethod(lambda cls: cls(objects=[])), raising=False)
+    for name, value in [("segment_planes", _segment_planes), ("euclidean_clusters", _euclidean_clusters),
+                        ("normals", _normals), ("voxel_downsample", _voxel_downsample), ("fpfh", _fpfh), ("vfh", _vfh)]:
+        monkeypatch.setattr(afford.cloud, name, value, raising=False)
+    monkeypatch.setattr(afford.image, "descriptor", _descriptor, raising=False)
+    _CALLS.clear()
+    r = bench_perception(repeats=2, progress=False)
+    assert r["missing"] == {}
+    cores = r["cores"]
+    counts = sorted({1, cores})
+    for case in ("frame", "ransac", "clusters", "fpfh", "localisation"):
+        assert [k for k in r["afford"] if k.startswith(case + "_threads_")] == [f"{case}_threads_{n}" for n in counts]
+    for case in ("normals", "vfh", "descriptor_2d"):  # no `threads`: timed once, as they are
+        assert [k for k in r["afford"] if k.startswith(case + "_threads_")] == [f"{case}_threads_default"]
+    assert ("segment_planes", 1) in _CALLS and ("fpfh", cores) in _CALLS
+    assert r["inputs"] == {"frame_points": 640 * 480, "off_plane_points": 100, "planes": 2, "clusters": 1,
+                           "voxel_points": r["inputs"]["voxel_points"]}
+    by_metric = {t["metric"]: t for t in r["targets"]}
+    assert by_metric["frame_threads_1"]["measured"] == r["afford"]["frame_threads_1"]["median_ms"]
+    assert by_metric["normals_all_cores"]["measured"] == r["afford"]["normals_threads_default"]["median_ms"]
+    assert by_metric["speedup_ransac"]["measured"] is None  # no --peers
+    text = render(r)
+    assert "| localisation | 1 |" in text and "target: VFH of one object, all cores <= 1 ms: met" in text
+
+
+def test_a_missing_kernel_is_reported_not_raised(monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.delattr(afford, "KinectCamera", raising=False)
+    r = bench_perception(repeats=1, width=32, height=24, progress=False)
+    assert r["afford"] == {} or "frame_threads_1" not in r["afford"]
+    assert r["missing"]["kinect"] == "not built: afford.KinectCamera"
+    assert "not built: afford.KinectCamera" in render(r)
