@@ -23,7 +23,7 @@ def _afford(*args: str) -> subprocess.CompletedProcess[str]:
 
 def test_bench_perception_runs_on_a_tiny_frame(tmp_path: Path) -> None:
     path = tmp_path / "perception.json"
-    result = _afford("bench", "perception", "--repeats", "1", "--width", "80", "--height", "60", "--peers", "--json", str(path))
+    result = _afford("bench", "perception", "--repeats", "1", "--width", "80", "--height", "60", "--json", str(path))
     assert result.returncode == 0, result.stderr
     r = json.loads(path.read_text())
     assert r["bench"] == "perception" and (r["width"], r["height"]) == (80, 60)
@@ -36,9 +36,7 @@ def test_bench_perception_runs_on_a_tiny_frame(tmp_path: Path) -> None:
         assert s["repeats"] == 1 and s["median_ms"] > 0
     assert all(t["measured"] is None for t in r["targets"])  # targets are for 640 x 480 only
     assert [t["target"] for t in r["targets"]] == [t.describe() for t in afford.bench.TARGETS if t.bench == "perception"]
-    peers = r["peers"]
-    if peers["open3d"] is None:
-        assert afford.bench.PEERS_HINT in peers["note"] and peers["note"] in result.stdout
+    assert "peers: --peers compares with Open3D" in result.stdout
     assert "bench perception: standard tabletop, 80 x 60 Kinect frame" in result.stdout
 
 
@@ -113,7 +111,7 @@ def _descriptor(crop: np.ndarray) -> np.ndarray:
     return np.zeros(256)
 
 
-def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.MonkeyPatch) -> None:
+def _stand_ins(monkeypatch: pytest.MonkeyPatch) -> None:
     for name, value in [("KinectCamera", _Kinect), ("ColorCamera", lambda: None), ("CameraRig", _Rig),
                         ("look_at", lambda eye, target: (eye, np.eye(3)))]:
         monkeypatch.setattr(afford, name, value, raising=False)
@@ -122,6 +120,10 @@ def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.Mon
                         ("normals", _normals), ("voxel_downsample", _voxel_downsample), ("fpfh", _fpfh), ("vfh", _vfh)]:
         monkeypatch.setattr(afford.cloud, name, value, raising=False)
     monkeypatch.setattr(afford.image, "descriptor", _descriptor, raising=False)
+
+
+def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.MonkeyPatch) -> None:
+    _stand_ins(monkeypatch)
     _CALLS.clear()
     r = bench_perception(repeats=2, progress=False)
     assert r["missing"] == {}
@@ -140,6 +142,16 @@ def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.Mon
     assert by_metric["speedup_ransac"]["measured"] is None  # no --peers
     text = render(r)
     assert "| localisation | 1 |" in text and "target: VFH of one object, all cores <= 1 ms: met" in text
+
+
+def test_open3d_runs_on_the_same_points(monkeypatch: pytest.MonkeyPatch) -> None:
+    pytest.importorskip("open3d", exc_type=ImportError)
+    _stand_ins(monkeypatch)
+    r = bench_perception(repeats=1, width=64, height=48, peers=True, progress=False)
+    peers = r["peers"]
+    for case in ("ransac", "clusters", "normals", "fpfh"):
+        assert peers[case]["median_ms"] > 0 and peers[f"speedup_{case}"] > 0
+    assert "open3d" in render(r)
 
 
 def test_a_missing_kernel_is_reported_not_raised(monkeypatch: pytest.MonkeyPatch) -> None:
