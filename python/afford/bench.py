@@ -734,7 +734,8 @@ def _perception_peers(p: _Perception, repeats: int) -> dict[str, Any]:
         vox = cloud(p.voxels)
         vox.normals = o3d.utility.Vector3dVector(np.ascontiguousarray(p.voxel_normals[:, :3]))
         search = o3d.geometry.KDTreeSearchParamRadius(d["fpfh_radius_m"])
-        timed("fpfh", lambda: o3d.pipelines.registration.compute_fpfh_feature(vox, search), [])
+        registration: Any = o3d.pipelines.registration  # its stubs (0.20) wrongly require `indices`
+        timed("fpfh", lambda: registration.compute_fpfh_feature(vox, search), [])
     else:
         timed("fpfh", lambda: None, [p.voxels, p.voxel_normals])
     return result
