@@ -119,7 +119,7 @@ def _stand_ins(monkeypatch: pytest.MonkeyPatch) -> None:
     for name, value in [("segment_planes", _segment_planes), ("euclidean_clusters", _euclidean_clusters),
                         ("normals", _normals), ("voxel_downsample", _voxel_downsample), ("fpfh", _fpfh), ("vfh", _vfh)]:
         monkeypatch.setattr(afford.cloud, name, value, raising=False)
-    monkeypatch.setattr(afford.image, "descriptor", _descriptor, raising=False)
+    monkeypatch.setattr(afford.image, "descriptor_2d", _descriptor, raising=False)
 
 
 def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.MonkeyPatch) -> None:

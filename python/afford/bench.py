@@ -675,7 +675,7 @@ def _perception_cases(p: _Perception) -> dict[str, Callable[[int | None], Any]]:
 
     def descriptor(threads: int | None) -> Any:
         p.need(p.crop)
-        return _with_threads(_kernel(afford.image, "descriptor", "descriptor_2d", "global_descriptor"), threads, p.crop)
+        return _with_threads(_kernel(afford.image, "descriptor_2d"), threads, p.crop)
 
     return {
         "frame": p.render,
@@ -827,7 +827,7 @@ def _takes_threads_case(name: str) -> bool:
         "normals": (getattr(afford, "cloud", None), ("normals",)),
         "fpfh": (getattr(afford, "cloud", None), ("fpfh",)),
         "vfh": (getattr(afford, "cloud", None), ("vfh",)),
-        "descriptor_2d": (getattr(afford, "image", None), ("descriptor", "descriptor_2d", "global_descriptor")),
+        "descriptor_2d": (getattr(afford, "image", None), ("descriptor_2d")),
     }[name]
     if name == "frame":
         kinect = getattr(afford, "KinectCamera", None)
