@@ -827,7 +827,7 @@ def _takes_threads_case(name: str) -> bool:
         "normals": (getattr(afford, "cloud", None), ("normals",)),
         "fpfh": (getattr(afford, "cloud", None), ("fpfh",)),
         "vfh": (getattr(afford, "cloud", None), ("vfh",)),
-        "descriptor_2d": (getattr(afford, "image", None), ("descriptor_2d")),
+        "descriptor_2d": (getattr(afford, "image", None), ("descriptor_2d",)),
     }[name]
     if name == "frame":
         kinect = getattr(afford, "KinectCamera", None)
