@@ -62,10 +62,12 @@ def _pca_normals(pts: np.ndarray, neighbourhoods: list[np.ndarray], viewpoint: n
 
 
 def _assert_normals_equal(pcl: np.ndarray, ours: np.ndarray) -> None:
-    # Same orientation convention; float32 PCA in PCL against float64 here.
-    cos = np.einsum("ij,ij->i", pcl[:, :3], ours[:, :3])
-    assert np.all(cos > 1 - 1e-5), f"worst cos {cos.min()}"
-    np.testing.assert_allclose(pcl[:, 3], ours[:, 3], rtol=0, atol=1e-4)
+    # Same orientation convention. PCL's PCA runs in float32, this one in float64: measured,
+    # 99 % of the components agree within 3e-7 and the worst (a point whose two smallest
+    # eigenvalues nearly tie) within 2e-5.
+    diff = np.abs(pcl[:, :3] - ours[:, :3]).max(axis=1)
+    assert diff.max() < 5e-5 and np.percentile(diff, 99) < 1e-6, (diff.max(), np.percentile(diff, 99))
+    np.testing.assert_allclose(pcl[:, 3], ours[:, 3], rtol=0, atol=2e-6)
 
 
 @pytest.mark.parametrize("case", CASES)
