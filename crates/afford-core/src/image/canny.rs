@@ -315,41 +315,41 @@ fn bleed_over(h: usize, w: usize, half: &[f64], sigma: f64, cval: f64) -> Vec<f6
     out
 }
 
+/// `dst[c] = f(src[c - 1], src[c], src[c + 1])` with reflect mode's neighbours at the ends
+/// (`src[-1] = src[0]`, `src[w] = src[w - 1]`).
+fn along_row(src: &[f64], dst: &mut [f64], f: impl Fn(f64, f64, f64) -> f64) {
+    let w = src.len();
+    for (c, d) in dst.iter_mut().enumerate() {
+        *d = f(src[c.saturating_sub(1)], src[c], src[(c + 1).min(w - 1)]);
+    }
+}
+
 /// scipy's `sobel(x, axis=0)` (reflect mode): `[-1, 0, 1]` down the columns, then `[1, 2, 1]`
 /// along the rows; and `sobel(x, axis=1)`: the transpose roles.
 fn sobel(x: &[f64], h: usize, w: usize) -> (Vec<f64>, Vec<f64>) {
-    let m = BoundaryMode::Reflect;
-    let rows = |r: usize| -> (usize, usize) {
-        let up = m.source(r as isize - 1, h).unwrap_or(r);
-        let down = m.source(r as isize + 1, h).unwrap_or(r);
-        (up, down)
-    };
-    let cols = |c: usize| -> (usize, usize) {
-        let left = m.source(c as isize - 1, w).unwrap_or(c);
-        let right = m.source(c as isize + 1, w).unwrap_or(c);
-        (left, right)
-    };
+    // Reflect mode at distance 1 repeats the edge row.
+    let row = |r: usize| r * w..(r + 1) * w;
+    let up = |r: usize| r.saturating_sub(1);
+    let down = |r: usize| (r + 1).min(h - 1);
     // Difference kernels: scipy computes x*0 + (x[-1] - x[+1]) * -1, which is x[+1] - x[-1]
     // exactly (up to the sign of a zero, which nothing downstream sees).
     let mut di = vec![0.0; h * w];
     let mut dj = vec![0.0; h * w];
     for r in 0..h {
-        let (up, down) = rows(r);
-        for c in 0..w {
-            di[r * w + c] = x[down * w + c] - x[up * w + c];
-            let (left, right) = cols(c);
-            dj[r * w + c] = x[r * w + right] - x[r * w + left];
+        let (a, b) = (&x[row(up(r))], &x[row(down(r))]);
+        for ((d, &u), &v) in di[row(r)].iter_mut().zip(a).zip(b) {
+            *d = v - u;
         }
+        along_row(&x[row(r)], &mut dj[row(r)], |l, _, rr| rr - l);
     }
     // Smoothing kernels: x*2 + (x[-1] + x[+1]) * 1, across the difference direction.
     let mut isobel = vec![0.0; h * w];
     let mut jsobel = vec![0.0; h * w];
     for r in 0..h {
-        let (up, down) = rows(r);
-        for c in 0..w {
-            let (left, right) = cols(c);
-            isobel[r * w + c] = di[r * w + c] * 2.0 + (di[r * w + left] + di[r * w + right]);
-            jsobel[r * w + c] = dj[r * w + c] * 2.0 + (dj[up * w + c] + dj[down * w + c]);
+        along_row(&di[row(r)], &mut isobel[row(r)], |l, m, rr| m * 2.0 + (l + rr));
+        let (a, m, b) = (&dj[row(up(r))], &dj[row(r)], &dj[row(down(r))]);
+        for (((d, &u), &mm), &v) in jsobel[row(r)].iter_mut().zip(a).zip(m).zip(b) {
+            *d = mm * 2.0 + (u + v);
         }
     }
     (isobel, jsobel)

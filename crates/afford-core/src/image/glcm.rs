@@ -180,6 +180,11 @@ pub fn graycomatrix(
     Ok(Glcm { levels, n_distances: distances.len(), n_angles: angles_rad.len(), counts })
 }
 
+/// Sub-tables the counting loop rotates through when a matrix is small enough: consecutive
+/// pixels of a smooth image hit the same count, and one table would make every increment wait
+/// for the last (a store-to-load chain); four independent tables, summed after, do not.
+const LANES: usize = 4;
+
 /// Adds the pairs of one offset into `out` (`levels x levels`).
 fn count_pairs(image: &LevelImage<'_>, (dr, dc): (isize, isize), levels: usize, out: &mut [u32]) {
     let (h, w) = (image.height as isize, image.width as isize);
@@ -189,14 +194,35 @@ fn count_pairs(image: &LevelImage<'_>, (dr, dc): (isize, isize), levels: usize, 
         return;
     }
     let n = (c1 - c0) as usize;
-    for r in r0..r1 {
+    let l2 = levels * levels;
+    let rows = (r0..r1).map(|r| {
         let first = (r * w + c0) as usize;
         let second = ((r + dr) * w + c0 + dc) as usize;
-        let a = &image.levels[first..first + n];
-        let b = &image.levels[second..second + n];
-        for (&i, &j) in a.iter().zip(b) {
-            out[usize::from(i) * levels + usize::from(j)] += 1;
+        (&image.levels[first..first + n], &image.levels[second..second + n])
+    });
+    if levels > 256 {
+        for (a, b) in rows {
+            for (&i, &j) in a.iter().zip(b) {
+                out[usize::from(i) * levels + usize::from(j)] += 1;
+            }
         }
+        return;
+    }
+    let mut tables = vec![0u32; LANES * l2];
+    for (a, b) in rows {
+        let mut pairs = a.chunks_exact(LANES).zip(b.chunks_exact(LANES));
+        for (qa, qb) in &mut pairs {
+            for k in 0..LANES {
+                tables[k * l2 + usize::from(qa[k]) * levels + usize::from(qb[k])] += 1;
+            }
+        }
+        let done = n - n % LANES;
+        for (&i, &j) in a[done..].iter().zip(&b[done..]) {
+            tables[usize::from(i) * levels + usize::from(j)] += 1;
+        }
+    }
+    for (k, o) in out.iter_mut().enumerate() {
+        *o += (0..LANES).map(|t| tables[t * l2 + k]).sum::<u32>();
     }
 }
 
