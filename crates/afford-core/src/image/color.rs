@@ -31,9 +31,10 @@ pub fn hsv_pixel(r: f64, g: f64, b: f64) -> [f64; 3] {
     } else {
         (g - b) / delta
     };
-    // numpy's `%` is floored (Python's) for a positive divisor, as rem_euclid.
-    let h = (h6 / 6.0).rem_euclid(1.0);
-    [h, s, v]
+    // numpy's `% 1.0`: h6 / 6 lies in [-1/6, 5/6], where fmod is the identity, so the floored
+    // modulo only lifts negatives by one (without fmod's libm call, the hot spot otherwise).
+    let h = h6 / 6.0;
+    [if h < 0.0 { h + 1.0 } else { h }, s, v]
 }
 
 /// Grey of one pixel: `(0.2125 r + 0.7154 g) + 0.0721 b`, left to right.
