@@ -286,7 +286,9 @@ def graycomatrix(
     levels = _validate.integer("levels", levels, minimum=1, maximum=65536)
     if array.size and array.min() < 0:
         raise InvalidParameterError(f"invalid image: a level {int(array.min())} is negative")
-    if array.size and array.max() >= levels:
+    if array.size and array.max() > 65535:
+        # Beyond any accepted levels; checked here only so the uint16 conversion cannot wrap
+        # (the core checks every level against ``levels``).
         raise InvalidParameterError(
             f"invalid image: a level {int(array.max())} must be smaller than levels = {levels}"
         )
