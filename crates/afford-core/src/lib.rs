@@ -8,7 +8,8 @@
 //!
 //! | module | what | seed |
 //! |---|---|---|
-//! | [`scene`] | [`scene::Scene`]: boxes, spheres, cylinders resting on flat ground; JSON | 000 |
+//! | [`scene`] | [`scene::Scene`]: boxes, spheres, cylinders, ellipsoids, capsules, hollow cylinders, frusta and compounds resting on the ground or on supports (`z`), fixed or free, with an appearance (colour + seeded texture); JSON | 000, 001, 002 |
+//! | [`geometry`] | [`geometry::CastScene`]: world-frame rays against every scene part in its pose, analytic, with a parry reference path equal within 1e-4 m | all |
 //! | [`scanner`] | [`scanner::Scanner`] -> [`scanner::RangeImage`]: a fast analytic path and a parry reference path equal on every pixel; cell selection; seeded range noise; the ray and rotation helpers the camera shares | 000 |
 //! | [`features`] | [`features::traversability`] (35,100 `f32` per scan, with its index layout) and [`features::patches`] (13-D height + Laws-texture patch vectors) | 000, 003 |
 //! | [`relief`] | ReliefF weights, equal to skrebate 0.8.4; tiled, rayon | 000 |

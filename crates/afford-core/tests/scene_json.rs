@@ -1,6 +1,6 @@
-//! The scene JSON format (schema 2): strict keys, afford-worded errors, old files still load.
+//! The scene JSON format (schema 3): strict keys, afford-worded errors, old files still load.
 
-use afford_core::scene::{scene_from_json, scene_to_json, SceneDocument, Shape, SCENE_SCHEMA};
+use afford_core::scene::{scene_from_json, scene_to_json, Appearance, SceneDocument, SceneObject, Shape, Texture, SCENE_SCHEMA};
 use afford_core::CoreError;
 
 fn message(text: &str) -> String {
@@ -17,7 +17,7 @@ fn a_misspelt_key_is_refused_naming_the_key_and_the_object() {
         {"kind": "box", "size": [0.2, 0.2, 0.2], "x": 3, "y": 0, "yaww": 1.0}]}"#,
     );
     assert!(m.starts_with("objects[1] (a box): unknown key \"yaww\""), "{m}");
-    assert!(m.contains("kind, size, x, y, yaw"), "{m}");
+    assert!(m.contains("kind, size, x, y, z, yaw, fixed, color, texture, seed"), "{m}");
     let m = message(r#"{"objects": [], "objets": []}"#);
     assert!(m.starts_with("the scene: unknown key \"objets\""), "{m}");
 }
@@ -25,7 +25,7 @@ fn a_misspelt_key_is_refused_naming_the_key_and_the_object() {
 #[test]
 fn a_top_level_list_says_what_a_scene_is() {
     let m = message(r#"[{"kind": "sphere", "radius": 0.1, "x": 1, "y": 0}]"#);
-    assert_eq!(m, "a scene is a JSON object {\"schema\": 2, \"objects\": [...]}, got a list");
+    assert_eq!(m, "a scene is a JSON object {\"schema\": 3, \"objects\": [...]}, got a list");
 }
 
 #[test]
@@ -49,7 +49,7 @@ fn wrong_types_and_missing_fields_name_index_and_field() {
     assert_eq!(m, "objects[0].length is missing (expected a number)");
     let m = message(r#"{"objects": [{"kind": "cylinder", "radius": 0.1, "length": 1, "x": 0, "y": 0, "lying": 1}]}"#);
     assert_eq!(m, "objects[0].lying must be true or false, got the number 1");
-    let m = message(r#"{"schema": 3, "objects": []}"#);
+    let m = message(r#"{"schema": 4, "objects": []}"#);
     assert!(m.contains("newer than this afford reads"), "{m}");
     let m = message(
         r#"{"objects": [{"kind": "upright_cylinder", "radius": 0.1, "length": 1, "x": 0, "y": 0, "lying": true}]}"#,
@@ -76,10 +76,39 @@ fn old_files_without_schema_load_and_new_files_round_trip() {
     assert_eq!(doc.scene.objects()[0].shape, Shape::Cylinder { radius: 0.1, length: 0.6, lying: true });
     assert_eq!(doc.scene.objects()[0].yaw, 1.5);
     let text = doc.to_json();
-    assert!(text.contains(&format!("\"schema\": {SCENE_SCHEMA}")), "{text}");
+    // Nothing schema 3 added: written as schema 2, which older versions read.
+    assert!(text.contains("\"schema\": 2"), "{text}");
     assert!(text.contains("\"kind\": \"lying_cylinder\"") && !text.contains("lying\":"), "{text}");
     assert_eq!(SceneDocument::from_json(&text).expect("round trip"), doc);
     // The dataset column form has no schema and reads back equal.
     assert!(!scene_to_json(&doc.scene).contains("schema"));
     assert_eq!(scene_from_json(&scene_to_json(&doc.scene)).expect("column form"), doc.scene);
+}
+
+#[test]
+fn schema_3_fields_round_trip_and_are_checked() {
+    assert_eq!(SCENE_SCHEMA, 3);
+    let text = r#"{"schema": 3, "objects": [
+        {"kind": "box", "size": [1.2, 0.8, 0.05], "x": 1, "y": 0, "z": 0.7, "fixed": true, "color": [0.6, 0.4, 0.2]},
+        {"kind": "upright_cylinder", "radius": 0.04, "length": 0.12, "x": 1, "y": 0, "z": 0.75, "seed": 4,
+         "texture": {"kind": "label_band", "z_min_m": -0.03, "z_max_m": 0.03, "color": [1, 0, 0]}}]}"#;
+    let doc = SceneDocument::from_json(text).expect("reads");
+    let [table, can] = doc.scene.objects() else { panic!("two objects") };
+    assert!(table.fixed && table.z == 0.7 && table.appearance.color == [0.6, 0.4, 0.2]);
+    assert_eq!(can.appearance.seed, 4);
+    assert!(matches!(can.appearance.texture, Texture::LabelBand { z_min_m, .. } if z_min_m == -0.03));
+    assert_eq!(can.center_m()[2], 0.75 + 0.06);
+    let out = doc.to_json();
+    assert!(out.contains("\"schema\": 3"), "{out}");
+    assert_eq!(SceneDocument::from_json(&out).expect("round trip"), doc);
+    assert_eq!(scene_from_json(&scene_to_json(&doc.scene)).expect("column form"), doc.scene);
+    let m = message(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "texture": {"kind": "plaid"}}]}"#);
+    assert!(m.starts_with("objects[0].texture: unknown variant `plaid`"), "{m}");
+    let m = message(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "fixed": "yes"}]}"#);
+    assert_eq!(m, "objects[0].fixed must be true or false, got the string \"yes\"");
+    match SceneDocument::from_json(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "color": [0, 2, 0]}]}"#) {
+        Err(err) => assert_eq!(err.to_string(), "invalid objects[0].color.g = 2: must be in [0, 1]"),
+        Ok(_) => panic!("a colour out of range loads"),
+    }
+    let _ = (Appearance::default(), SceneObject::new(Shape::Sphere { radius: 0.1 }, 0.0, 0.0, 0.0));
 }

@@ -80,8 +80,8 @@ impl PySceneObject {
     #[getter]
     fn radius(&self) -> Option<f64> {
         match self.inner.shape {
-            Shape::Sphere { radius } | Shape::Cylinder { radius, .. } => Some(radius),
-            Shape::Box { .. } => None,
+            Shape::Sphere { radius } | Shape::Cylinder { radius, .. } | Shape::Capsule { radius, .. } => Some(radius),
+            _ => None,
         }
     }
 
@@ -89,7 +89,7 @@ impl PySceneObject {
     #[getter]
     fn length(&self) -> Option<f64> {
         match self.inner.shape {
-            Shape::Cylinder { length, .. } => Some(length),
+            Shape::Cylinder { length, .. } | Shape::Capsule { length, .. } => Some(length),
             _ => None,
         }
     }

@@ -55,7 +55,7 @@ fn random_objects_respect_the_config() {
     let objects = random_objects(&mut episode_rng(1, 2), &config).expect("placeable");
     assert_eq!(objects.len(), 10);
     for o in &objects {
-        assert_eq!(ObjectKind::of(o), ObjectKind::Sphere);
+        assert_eq!(ObjectKind::of(o), Some(ObjectKind::Sphere));
         let d = o.x.hypot(o.y);
         assert!(o.x >= 0.0 && (config.min_distance_m..config.max_distance_m).contains(&d), "{o:?}");
     }

@@ -10,6 +10,7 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use rayon::prelude::*;
 
+use super::directions::rotate;
 use super::geometry::{ray_box, ray_cylinder_z, ray_sphere, LocalPrimitive};
 use super::range_image::{OBJECT_INDEX_GROUND, OBJECT_INDEX_NOTHING};
 use super::{PixelRect, ScannerConfig};
@@ -114,6 +115,10 @@ fn angular_bounds(primitive: &LocalPrimitive) -> AngularBounds {
         }
         LocalPrimitive::Cylinder { center, cos, sin, radius, half_length, axis_horizontal: true, .. } => {
             rectangle_bounds(center, cos, sin, half_length, radius, (center[2] - radius, center[2] + radius))
+        }
+        // The cone of the bounding sphere: conservative for any part in any pose.
+        LocalPrimitive::General { center, radius, .. } => {
+            angular_bounds(&LocalPrimitive::Sphere { center, radius_sq: radius * radius })
         }
     }
 }
@@ -259,6 +264,12 @@ impl Band<'_> {
                     let dl = [-sin * d[0] + cos * d[1], d[2], cos * d[0] + sin * d[1]];
                     ray_cylinder_z(origin_local, dl, radius, half_length)
                 }),
+            LocalPrimitive::General { local_from_scanner, origin_local, primitive, .. } => {
+                self.rasterize(tables, max_range_m, code, rows, cols, |d| {
+                    let dl = rotate(&local_from_scanner, d);
+                    primitive.cast_local(origin_local, dl).map_or(f64::INFINITY, |(t, _)| t)
+                })
+            }
         }
     }
 }
@@ -267,13 +278,13 @@ impl Band<'_> {
 pub(crate) fn scan_fast(
     config: &ScannerConfig,
     tables: &FastTables,
-    primitives: &[LocalPrimitive],
+    primitives: &[(i32, LocalPrimitive)],
     rects: &[PixelRect],
     out: ImageOut<'_>,
 ) {
     let w = config.width;
     let band_len = ROWS_PER_BAND * w;
-    let footprints: Vec<Option<Footprint>> = primitives.iter().map(|p| footprint(config, p)).collect();
+    let footprints: Vec<Option<Footprint>> = primitives.iter().map(|(_, p)| footprint(config, p)).collect();
     let max_range = config.max_range_m as f32;
     out.ranges
         .par_chunks_mut(band_len)
@@ -300,7 +311,7 @@ pub(crate) fn scan_fast(
                 }
             }
             let mut band = Band { row0, width: w, ranges, hit, index };
-            for (i, (primitive, fp)) in primitives.iter().zip(&footprints).enumerate() {
+            for ((code, primitive), fp) in primitives.iter().zip(&footprints) {
                 let Some(fp) = fp else { continue };
                 let (fr0, fr1) = (fp.rows.0.max(row0), fp.rows.1.min(row1));
                 for rect in rects {
@@ -311,7 +322,7 @@ pub(crate) fn scan_fast(
                     for &(fc0, fc1) in &fp.cols {
                         let cols = (fc0.max(rect.col0), fc1.min(rect.col1));
                         if cols.0 < cols.1 {
-                            band.rasterize_primitive(tables, config.max_range_m, i as i32, primitive, rows, cols);
+                            band.rasterize_primitive(tables, config.max_range_m, *code, primitive, rows, cols);
                         }
                     }
                 }

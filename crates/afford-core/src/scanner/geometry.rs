@@ -3,6 +3,8 @@
 //! direction `d`. Each function returns the smallest `t >= 0` at which the ray enters the solid
 //! (0 when the origin is inside), or `f64::INFINITY` for a miss, like parry's solid casts.
 
+use super::directions::{compose, rotate, rotation_zyx, Rotation3};
+use crate::geometry::{object_parts, Primitive};
 use crate::scene::{SceneObject, Shape};
 
 /// A scene primitive moved into the scanner frame, with what each ray needs precomputed.
@@ -32,11 +34,57 @@ pub(crate) enum LocalPrimitive {
         half_length: f64,
         axis_horizontal: bool,
     },
+    /// Any other part (the household shapes, compound parts), cast through the geometry core:
+    /// `center` and `radius` are its bounding sphere (scanner frame), `local_from_scanner`
+    /// turns scanner-frame directions into the part's frame, where the scanner is `origin_local`.
+    General {
+        center: [f64; 3],
+        radius: f64,
+        local_from_scanner: Rotation3,
+        origin_local: [f64; 3],
+        primitive: Primitive,
+    },
+}
+
+/// The scene's primitives seen from a scanner at `origin` (world, m) with heading `yaw` (rad),
+/// each with the object index it reports.
+pub(crate) fn local_primitives(objects: &[SceneObject], origin: [f64; 3], yaw: f64) -> Vec<(i32, LocalPrimitive)> {
+    let mut out = Vec::with_capacity(objects.len());
+    for (i, object) in objects.iter().enumerate() {
+        if let Some(primitive) = LocalPrimitive::new(object, origin, yaw) {
+            out.push((i as i32, primitive));
+            continue;
+        }
+        // world_from_scanner = Rz(yaw); local_from_scanner = R_part^T Rz(yaw).
+        let scanner_rot = rotation_zyx(yaw, 0.0, 0.0);
+        for part in object_parts(i, object) {
+            let r_t = transpose(&part.rotation);
+            let rel = [origin[0] - part.center_m[0], origin[1] - part.center_m[1], origin[2] - part.center_m[2]];
+            let c = part.bound_center_m;
+            let c_rel = [c[0] - origin[0], c[1] - origin[1], c[2] - origin[2]];
+            out.push((
+                i as i32,
+                LocalPrimitive::General {
+                    center: rotate(&transpose(&scanner_rot), c_rel),
+                    radius: part.bound_radius_m,
+                    local_from_scanner: compose(&r_t, &scanner_rot),
+                    origin_local: rotate(&r_t, rel),
+                    primitive: part.primitive,
+                },
+            ));
+        }
+    }
+    out
+}
+
+fn transpose(r: &Rotation3) -> Rotation3 {
+    [[r[0][0], r[1][0], r[2][0]], [r[0][1], r[1][1], r[2][1]], [r[0][2], r[1][2], r[2][2]]]
 }
 
 impl LocalPrimitive {
-    /// `object` seen from a scanner at `origin` (world, m) with heading `yaw` (rad).
-    pub(crate) fn new(object: &SceneObject, origin: [f64; 3], yaw: f64) -> Self {
+    /// `object` seen from a scanner at `origin` (world, m) with heading `yaw` (rad), when it is
+    /// one of the classic primitives (`None` for the others).
+    pub(crate) fn new(object: &SceneObject, origin: [f64; 3], yaw: f64) -> Option<Self> {
         let [wx, wy, wz] = object.center_m();
         let (sy, cy) = yaw.sin_cos();
         let (dx, dy) = (wx - origin[0], wy - origin[1]);
@@ -46,7 +94,7 @@ impl LocalPrimitive {
         let (s, c) = rel_yaw.sin_cos();
         // Scanner origin in a frame rotated by rel_yaw about the centre.
         let origin_rot = [-(c * center[0] + s * center[1]), -(-s * center[0] + c * center[1]), -center[2]];
-        match object.shape {
+        Some(match object.shape {
             Shape::Sphere { radius } => LocalPrimitive::Sphere { center, radius_sq: radius * radius },
             Shape::Box { size } => LocalPrimitive::Box {
                 center,
@@ -67,7 +115,8 @@ impl LocalPrimitive {
                     axis_horizontal: lying,
                 }
             }
-        }
+            _ => return None,
+        })
     }
 }
 

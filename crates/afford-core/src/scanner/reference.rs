@@ -1,5 +1,7 @@
-//! The reference path: one parry ray per pixel through a BVH of the scene, plus the ground
-//! half-space. Slow and obviously right; the fast path is tested against it.
+//! The reference path: one parry ray per pixel through a BVH of the scene's classic primitives
+//! (box, sphere, cylinder), plus the ground half-space; the other shapes through the geometry
+//! core's parry reference casts ([`crate::geometry::CastScene::cast_part_reference`]). Slow and
+//! obviously right; the fast path is tested against it.
 
 use parry3d_f64::bounding_volume::Aabb;
 use parry3d_f64::math::{Pose, Vector};
@@ -11,6 +13,7 @@ use rayon::prelude::*;
 use super::fast::ImageOut;
 use super::range_image::{OBJECT_INDEX_GROUND, OBJECT_INDEX_NOTHING};
 use super::{PixelRect, RobotPose, ScannerConfig};
+use crate::geometry::CastScene;
 use crate::scene::Scene;
 
 pub(crate) fn scan_reference(
@@ -21,7 +24,13 @@ pub(crate) fn scan_reference(
     rects: &[PixelRect],
     out: ImageOut<'_>,
 ) {
-    let shapes: Vec<(Pose, SharedShape)> = scene.objects().iter().map(|o| (o.parry_pose(), o.parry_shape())).collect();
+    let classic: Vec<usize> = (0..scene.len()).filter(|&i| scene.objects()[i].shape.is_classic()).collect();
+    let shapes: Vec<(Pose, SharedShape)> =
+        classic.iter().map(|&i| (scene.objects()[i].parry_pose(), scene.objects()[i].parry_shape())).collect();
+    let cast_scene = CastScene::new(scene);
+    let general: Vec<usize> = (0..cast_scene.parts().len())
+        .filter(|&p| !scene.objects()[cast_scene.parts()[p].object].shape.is_classic())
+        .collect();
     let aabbs: Vec<Aabb> = shapes.iter().map(|(pose, shape)| shape.compute_aabb(pose)).collect();
     let bvh = Bvh::from_leaves(BvhBuildStrategy::default(), &aabbs);
     let ground = HalfSpace::new(Vector::Z);
@@ -53,7 +62,15 @@ pub(crate) fn scan_reference(
                 });
                 if let Some((leaf, t)) = object_hit {
                     if t < best.0 {
-                        best = (t, leaf as i32);
+                        best = (t, classic[leaf as usize] as i32);
+                    }
+                }
+                let o = [origin[0], origin[1], origin[2]];
+                for &p in &general {
+                    if let Some(h) = cast_scene.cast_part_reference(p, o, [dir.x, dir.y, dir.z]) {
+                        if h.t_m < best.0 && h.t_m <= config.max_range_m {
+                            best = (h.t_m, h.object as i32);
+                        }
                     }
                 }
                 let is_hit = best.0.is_finite();

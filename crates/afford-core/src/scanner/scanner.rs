@@ -1,5 +1,5 @@
 use super::fast::{scan_fast, FastTables, ImageOut};
-use super::geometry::LocalPrimitive;
+use super::geometry::local_primitives;
 use super::noise::add_range_noise;
 use super::range_image::{sensor_origin_m, OBJECT_INDEX_UNSCANNED};
 use super::reference::scan_reference;
@@ -163,8 +163,7 @@ impl Scanner {
         let out = ImageOut { ranges, hit, object_index, scanned };
         match options.path {
             ScanPath::Fast => {
-                let primitives: Vec<_> =
-                    scene.objects().iter().map(|o| LocalPrimitive::new(o, origin, pose.yaw)).collect();
+                let primitives = local_primitives(scene.objects(), origin, pose.yaw);
                 scan_fast(&self.config, &self.tables, &primitives, &rects, out);
             }
             ScanPath::Reference => scan_reference(&self.config, scene, &pose, origin, &rects, out),

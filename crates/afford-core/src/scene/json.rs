@@ -24,19 +24,23 @@
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use super::{Scene, SceneObject, Shape};
+use super::{Appearance, Scene, SceneObject, Shape, Texture, DEFAULT_COLOR};
 use crate::error::CoreError;
 
-/// The scene-file schema this version writes and the newest it reads (1: cylinders spelled
-/// `"cylinder"` + `"lying"`; 2: `"upright_cylinder"` / `"lying_cylinder"`).
-pub const SCENE_SCHEMA: u64 = 2;
+/// The newest scene-file schema this version reads (1: cylinders spelled `"cylinder"` +
+/// `"lying"`; 2: `"upright_cylinder"` / `"lying_cylinder"`; 3: adds base heights, fixed objects
+/// and appearances). Files are written in schema 2 when the scene needs nothing newer, so older
+/// afford versions still read them.
+pub const SCENE_SCHEMA: u64 = 3;
 
 const TOP_KEYS: [&str; 4] = ["schema", "description", "scanner", "objects"];
-const BOX_KEYS: [&str; 5] = ["kind", "size", "x", "y", "yaw"];
-// A sphere's yaw is allowed: scenes read back from physics record a rolled sphere's heading.
-const SPHERE_KEYS: [&str; 5] = ["kind", "radius", "x", "y", "yaw"];
-const CYLINDER_KEYS: [&str; 6] = ["kind", "radius", "length", "x", "y", "yaw"];
-const OLD_CYLINDER_KEYS: [&str; 7] = ["kind", "radius", "length", "x", "y", "yaw", "lying"];
+/// Keys every object may have besides its kind's own (schema 3 added all but x, y, yaw).
+/// A sphere's yaw is allowed: scenes read back from physics record a rolled sphere's heading.
+const COMMON_KEYS: [&str; 8] = ["x", "y", "z", "yaw", "fixed", "color", "texture", "seed"];
+const BOX_KEYS: [&str; 2] = ["kind", "size"];
+const SPHERE_KEYS: [&str; 2] = ["kind", "radius"];
+const CYLINDER_KEYS: [&str; 3] = ["kind", "radius", "length"];
+const OLD_CYLINDER_KEYS: [&str; 4] = ["kind", "radius", "length", "lying"];
 const KINDS: &str = "\"box\", \"sphere\", \"upright_cylinder\" or \"lying_cylinder\"";
 
 /// A parsed scene file: the validated scene and its free-text description.
@@ -55,11 +59,58 @@ struct ObjectRecord {
     x: f64,
     y: f64,
     #[serde(skip_serializing_if = "is_zero")]
+    z: f64,
+    #[serde(skip_serializing_if = "is_zero")]
     yaw: f64,
+    #[serde(skip_serializing_if = "is_false")]
+    fixed: bool,
+    #[serde(skip_serializing_if = "is_default_color")]
+    color: [f64; 3],
+    #[serde(skip_serializing_if = "is_uniform")]
+    texture: Texture,
+    #[serde(skip_serializing_if = "is_zero_seed")]
+    seed: u64,
+}
+
+impl ObjectRecord {
+    fn new(o: &SceneObject) -> Self {
+        ObjectRecord {
+            shape: o.shape,
+            x: o.x,
+            y: o.y,
+            z: o.z,
+            yaw: o.yaw,
+            fixed: o.fixed,
+            color: o.appearance.color,
+            texture: o.appearance.texture,
+            seed: o.appearance.seed,
+        }
+    }
 }
 
 fn is_zero(v: &f64) -> bool {
     *v == 0.0
+}
+
+fn is_false(v: &bool) -> bool {
+    !*v
+}
+
+fn is_default_color(c: &[f64; 3]) -> bool {
+    *c == DEFAULT_COLOR
+}
+
+fn is_uniform(t: &Texture) -> bool {
+    *t == Texture::Uniform
+}
+
+fn is_zero_seed(s: &u64) -> bool {
+    *s == 0
+}
+
+/// Whether a scene needs schema 3 (anything schema 2 could not say).
+fn needs_schema_3(scene: &Scene) -> bool {
+    scene.objects().iter().any(|o| o.z != 0.0 || o.fixed || o.appearance != Appearance::default())
 }
 
 #[derive(Serialize)]
@@ -119,6 +170,54 @@ fn check_keys(record: &Map<String, Value>, allowed: &[&str], what: &str) -> Resu
     }
 }
 
+/// A kind's keys followed by the common ones.
+fn object_keys(kind_keys: &[&'static str]) -> Vec<&'static str> {
+    kind_keys.iter().chain(COMMON_KEYS.iter()).copied().collect()
+}
+
+fn color(record: &Map<String, Value>, at: &str, field: &str) -> Result<Option<[f64; 3]>, CoreError> {
+    match record.get(field) {
+        None => Ok(None),
+        Some(Value::Array(items)) if items.len() == 3 => {
+            let mut out = [0.0; 3];
+            for (c, (slot, item)) in ["r", "g", "b"].iter().zip(out.iter_mut().zip(items)) {
+                *slot = match item {
+                    Value::Number(n) => n.as_f64().ok_or_else(|| parse_error(format!("{at}.{field}.{c} = {n} is out of range")))?,
+                    v => return Err(parse_error(format!("{at}.{field}.{c} must be a number, got {}", describe(v)))),
+                };
+            }
+            Ok(Some(out))
+        }
+        Some(v) => Err(parse_error(format!("{at}.{field} must be a list of 3 numbers [r, g, b] in [0, 1], got {}", describe(v)))),
+    }
+}
+
+/// The appearance keys of an object or part (schema 3); defaults where absent.
+fn appearance(record: &Map<String, Value>, at: &str) -> Result<Appearance, CoreError> {
+    let mut out = Appearance::default();
+    if let Some(c) = color(record, at, "color")? {
+        out.color = c;
+    }
+    if let Some(v) = record.get("texture") {
+        out.texture = serde_json::from_value(v.clone())
+            .map_err(|e| parse_error(format!("{at}.texture: {e} (kinds: uniform, stripes, checker, noise, label_band)")))?;
+    }
+    match record.get("seed") {
+        None => {}
+        Some(Value::Number(n)) if n.as_u64().is_some() => out.seed = n.as_u64().unwrap_or_default(),
+        Some(v) => return Err(parse_error(format!("{at}.seed must be a non-negative integer, got {}", describe(v)))),
+    }
+    Ok(out)
+}
+
+fn boolean(record: &Map<String, Value>, at: &str, field: &str) -> Result<bool, CoreError> {
+    match record.get(field) {
+        None => Ok(false),
+        Some(Value::Bool(b)) => Ok(*b),
+        Some(v) => Err(parse_error(format!("{at}.{field} must be true or false, got {}", describe(v)))),
+    }
+}
+
 fn number(record: &Map<String, Value>, at: &str, field: &str, default: Option<f64>) -> Result<f64, CoreError> {
     match (record.get(field), default) {
         (None, Some(d)) => Ok(d),
@@ -145,7 +244,7 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
     };
     let shape = match kind {
         "box" => {
-            check_keys(record, &BOX_KEYS, &format!("{at} (a box)"))?;
+            check_keys(record, &object_keys(&BOX_KEYS), &format!("{at} (a box)"))?;
             let size = match record.get("size") {
                 Some(Value::Array(items)) if items.len() == 3 => {
                     let mut size = [0.0; 3];
@@ -178,11 +277,11 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
             Shape::Box { size }
         }
         "sphere" => {
-            check_keys(record, &SPHERE_KEYS, &format!("{at} (a sphere)"))?;
+            check_keys(record, &object_keys(&SPHERE_KEYS), &format!("{at} (a sphere)"))?;
             Shape::Sphere { radius: number(record, &at, "radius", None)? }
         }
         "upright_cylinder" | "lying_cylinder" => {
-            check_keys(record, &CYLINDER_KEYS, &format!("{at} (a cylinder)"))?;
+            check_keys(record, &object_keys(&CYLINDER_KEYS), &format!("{at} (a cylinder)"))?;
             Shape::Cylinder {
                 radius: number(record, &at, "radius", None)?,
                 length: number(record, &at, "length", None)?,
@@ -191,7 +290,7 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
         }
         // The schema-1 spelling.
         "cylinder" => {
-            check_keys(record, &OLD_CYLINDER_KEYS, &format!("{at} (a cylinder)"))?;
+            check_keys(record, &object_keys(&OLD_CYLINDER_KEYS), &format!("{at} (a cylinder)"))?;
             let lying = match record.get("lying") {
                 None => false,
                 Some(Value::Bool(b)) => *b,
@@ -206,11 +305,14 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
         other => return Err(parse_error(format!("{at}.kind = {other:?} is not a kind (expected {KINDS})"))),
     };
     let yaw = number(record, &at, "yaw", Some(0.0))?;
-    Ok(SceneObject::new(shape, number(record, &at, "x", None)?, number(record, &at, "y", None)?, yaw))
+    Ok(SceneObject::new(shape, number(record, &at, "x", None)?, number(record, &at, "y", None)?, yaw)
+        .at_height(number(record, &at, "z", Some(0.0))?)
+        .with_fixed(boolean(record, &at, "fixed")?)
+        .with_appearance(appearance(record, &at)?))
 }
 
 impl SceneDocument {
-    /// Parses and validates a scene file's text (schema 1 or 2, or none).
+    /// Parses and validates a scene file's text (schema 1 to 3, or none).
     pub fn from_json(text: &str) -> Result<Self, CoreError> {
         let value: Value = serde_json::from_str(text).map_err(|e| syntax_error(text, &e))?;
         let Value::Object(top) = value else {
@@ -252,17 +354,19 @@ impl SceneDocument {
         Ok(SceneDocument { scene: Scene::new(objects)?, description })
     }
 
-    /// The scene file's text: pretty JSON with `"schema": 2`, the description when not empty,
-    /// and the objects; [`SceneDocument::from_json`] reads it back equal.
+    /// The scene file's text: pretty JSON with `"schema"` (2 when the scene needs nothing newer,
+    /// else 3), the description when not empty, and the objects; [`SceneDocument::from_json`]
+    /// reads it back equal.
     pub fn to_json(&self) -> String {
-        let doc = DocumentOut { schema: SCENE_SCHEMA, description: &self.description, objects: records(&self.scene) };
+        let schema = if needs_schema_3(&self.scene) { 3 } else { 2 };
+        let doc = DocumentOut { schema, description: &self.description, objects: records(&self.scene) };
         // Serialising plain numbers and strings cannot fail.
         serde_json::to_string_pretty(&doc).unwrap_or_default()
     }
 }
 
 fn records(scene: &Scene) -> Vec<ObjectRecord> {
-    scene.objects().iter().map(|o| ObjectRecord { shape: o.shape, x: o.x, y: o.y, yaw: o.yaw }).collect()
+    scene.objects().iter().map(ObjectRecord::new).collect()
 }
 
 /// Parses and validates a scene from JSON text (see [`SceneDocument::from_json`]).

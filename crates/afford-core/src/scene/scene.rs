@@ -6,7 +6,7 @@ use crate::error::CoreError;
 /// Penetration depth (m) above which two objects count as overlapping; touching is allowed.
 const OVERLAP_TOLERANCE_M: f64 = 1e-6;
 
-/// A validated set of objects on flat ground at z = 0.
+/// A validated set of objects over flat ground at z = 0, resting on it or on each other.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Scene {
     objects: Vec<SceneObject>,
@@ -21,7 +21,7 @@ impl Scene {
         for (i, object) in objects.iter().enumerate() {
             object.validate(&format!("objects[{i}]."))?;
         }
-        let shapes: Vec<_> = objects.iter().map(|o| (o.parry_pose(), o.parry_shape())).collect();
+        let pieces: Vec<_> = objects.iter().map(SceneObject::parry_pieces).collect();
         for i in 0..objects.len() {
             for j in (i + 1)..objects.len() {
                 let reach = objects[i].shape.bounding_radius_m() + objects[j].shape.bounding_radius_m();
@@ -29,11 +29,13 @@ impl Scene {
                 if dx * dx + dy * dy > reach * reach {
                     continue;
                 }
-                let (pose_i, shape_i) = &shapes[i];
-                let (pose_j, shape_j) = &shapes[j];
-                if let Ok(Some(contact)) = query::contact(pose_i, &**shape_i, pose_j, &**shape_j, 0.0) {
-                    if contact.dist < -OVERLAP_TOLERANCE_M {
-                        return Err(CoreError::Overlap { first: i, second: j });
+                for (pose_i, shape_i) in &pieces[i] {
+                    for (pose_j, shape_j) in &pieces[j] {
+                        if let Ok(Some(contact)) = query::contact(pose_i, &**shape_i, pose_j, &**shape_j, 0.0) {
+                            if contact.dist < -OVERLAP_TOLERANCE_M {
+                                return Err(CoreError::Overlap { first: i, second: j });
+                            }
+                        }
                     }
                 }
             }

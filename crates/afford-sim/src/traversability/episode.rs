@@ -50,14 +50,16 @@ impl ObjectKind {
         })
     }
 
-    /// The kind of a scene object.
-    pub fn of(object: &SceneObject) -> Self {
-        match object.shape {
+    /// The kind of a scene object; `None` for the shapes seed 000 does not draw (ellipsoids,
+    /// capsules, hollow cylinders, frusta, compounds).
+    pub fn of(object: &SceneObject) -> Option<Self> {
+        Some(match object.shape {
             Shape::Box { .. } => ObjectKind::Box,
             Shape::Sphere { .. } => ObjectKind::Sphere,
             Shape::Cylinder { lying: false, .. } => ObjectKind::UprightCylinder,
             Shape::Cylinder { lying: true, .. } => ObjectKind::LyingCylinder,
-        }
+            _ => return None,
+        })
     }
 }
 

@@ -20,27 +20,60 @@ pub(crate) struct PhysicsState {
     pub(crate) objects: Vec<RigidBodyHandle>,
 }
 
-/// The rotation of a scene object's Rapier body (Rapier's cylinders run along local y).
+/// The rotation of a scene object's Rapier body (Rapier's cylinders and capsules run along
+/// local y); the frame of [`SceneObject::parry_pose`], in f32.
 pub(crate) fn object_rotation(object: &SceneObject) -> Rotation {
     let yaw = object.yaw as f32;
     match object.shape {
-        Shape::Box { .. } | Shape::Sphere { .. } => Rotation::from_rotation_z(yaw),
-        Shape::Cylinder { lying: false, .. } => {
+        Shape::Cylinder { lying: false, .. } | Shape::Capsule { lying: false, .. } => {
             Rotation::from_rotation_z(yaw) * Rotation::from_rotation_x(std::f32::consts::FRAC_PI_2)
         }
-        Shape::Cylinder { lying: true, .. } => Rotation::from_rotation_z(yaw - std::f32::consts::FRAC_PI_2),
+        Shape::Cylinder { lying: true, .. } | Shape::Capsule { lying: true, .. } => {
+            Rotation::from_rotation_z(yaw - std::f32::consts::FRAC_PI_2)
+        }
+        _ => Rotation::from_rotation_z(yaw),
     }
 }
 
-fn object_collider(shape: &Shape) -> ColliderBuilder {
-    let builder = match *shape {
+fn to_f32(v: parry3d_f64::math::Vector) -> Vector {
+    Vector::new(v.x as f32, v.y as f32, v.z as f32)
+}
+
+/// The colliders of one object's body: the native shape for the classic primitives and the
+/// capsule (cylinders and balls are native too), convex hulls for the ellipsoid and frustum, and
+/// for the hollow cylinder a compound of convex wall segments and a disc (its bottom), all from
+/// afford-core's [`SceneObject::parry_local_pieces`].
+fn object_colliders(object: &SceneObject) -> Vec<ColliderBuilder> {
+    let builders = match object.shape {
         Shape::Box { size } => {
-            ColliderBuilder::cuboid(0.5 * size[0] as f32, 0.5 * size[1] as f32, 0.5 * size[2] as f32)
+            vec![ColliderBuilder::cuboid(0.5 * size[0] as f32, 0.5 * size[1] as f32, 0.5 * size[2] as f32)]
         }
-        Shape::Sphere { radius } => ColliderBuilder::ball(radius as f32),
-        Shape::Cylinder { radius, length, .. } => ColliderBuilder::cylinder(0.5 * length as f32, radius as f32),
+        Shape::Sphere { radius } => vec![ColliderBuilder::ball(radius as f32)],
+        Shape::Cylinder { radius, length, .. } => vec![ColliderBuilder::cylinder(0.5 * length as f32, radius as f32)],
+        Shape::Capsule { radius, length, .. } => {
+            vec![ColliderBuilder::capsule_y((0.5 * length - radius).max(0.0) as f32, radius as f32)]
+        }
+        _ => object
+            .parry_local_pieces()
+            .into_iter()
+            .filter_map(|(pose, shape)| {
+                let builder = if let Some(hull) = shape.as_convex_polyhedron() {
+                    let points: Vec<Vector> = hull.points().iter().map(|&p| to_f32(p)).collect();
+                    ColliderBuilder::convex_hull(&points)?
+                } else if let Some(c) = shape.as_cylinder() {
+                    ColliderBuilder::cylinder(c.half_height as f32, c.radius as f32)
+                } else if let Some(b) = shape.as_ball() {
+                    ColliderBuilder::ball(b.radius as f32)
+                } else {
+                    return None;
+                };
+                let r = pose.rotation;
+                let rotation = Rotation::from_xyzw(r.x as f32, r.y as f32, r.z as f32, r.w as f32);
+                Some(builder.position(Pose::from_parts(to_f32(pose.translation), rotation)))
+            })
+            .collect(),
     };
-    builder.density(OBJECT_DENSITY_KG_M3).friction(FRICTION).restitution(0.0)
+    builders.into_iter().map(|b| b.density(OBJECT_DENSITY_KG_M3).friction(FRICTION).restitution(0.0)).collect()
 }
 
 impl PhysicsState {
@@ -80,8 +113,10 @@ impl PhysicsState {
             .iter()
             .map(|object| {
                 let [cx, cy, cz] = object.center_m();
+                // Fixed objects (scenery, an object fixed to its table) never move.
+                let builder = if object.fixed { RigidBodyBuilder::fixed() } else { RigidBodyBuilder::dynamic() };
                 let body = bodies.insert(
-                    RigidBodyBuilder::dynamic()
+                    builder
                         .pose(Pose::from_parts(Vector::new(cx as f32, cy as f32, cz as f32), object_rotation(object)))
                         // Objects start at rest on the ground, so they start asleep: Rapier
                         // wakes an island as soon as an awake body touches it, and steps with
@@ -89,7 +124,9 @@ impl PhysicsState {
                         .can_sleep(true)
                         .sleeping(true),
                 );
-                colliders.insert_with_parent(object_collider(&object.shape), body, &mut bodies);
+                for collider in object_colliders(object) {
+                    colliders.insert_with_parent(collider, body, &mut bodies);
+                }
                 body
             })
             .collect();

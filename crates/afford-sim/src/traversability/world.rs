@@ -121,14 +121,17 @@ impl TraversabilityWorld {
                 let body = &self.state.sets.bodies[handle];
                 let t = body.translation();
                 let axis = match object.shape {
-                    Shape::Cylinder { lying: true, .. } => body.rotation() * Vector::Y,
+                    Shape::Cylinder { lying: true, .. } | Shape::Capsule { lying: true, .. } => {
+                        body.rotation() * Vector::Y
+                    }
                     _ => body.rotation() * Vector::X,
                 };
                 let yaw = match object.shape {
                     Shape::Sphere { .. } => object.yaw,
                     _ => f64::from(axis.y).atan2(f64::from(axis.x)),
                 };
-                SceneObject::new(object.shape, f64::from(t.x), f64::from(t.y), yaw)
+                // Base height, fixedness and appearance stay as placed.
+                SceneObject { x: f64::from(t.x), y: f64::from(t.y), yaw, ..object.clone() }
             })
             .collect();
         Ok(Scene::from_physics(objects)?)
