@@ -1,0 +1,201 @@
+//! [`KinectEffects`]: the Kinect's depth-sensor errors, each with its source, each switchable.
+
+use crate::error::CoreError;
+
+/// The depth-noise model: how the standard deviation of a depth reading grows with depth.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum DepthNoise {
+    /// No noise.
+    Off,
+    /// Khoshelham & Elberink 2012 ("Accuracy and resolution of Kinect depth data for indoor
+    /// mapping applications", Sensors 12(2), 1437-1454): the random error grows with the square
+    /// of the depth, `sigma_z = coefficient_per_m z^2` (z in m); their fit gives 1.425e-3 / m,
+    /// about 1.4 mm at 1 m and 3.6 cm at 5 m.
+    Khoshelham {
+        /// `sigma_z / z^2` (1/m).
+        coefficient_per_m: f64,
+    },
+    /// Nguyen, Izadi & Lovell 2012 ("Modeling Kinect sensor noise for improved 3D reconstruction
+    /// and tracking", 3DIMPVT), axial model: `sigma_z = 0.0012 + 0.0019 (z - 0.4)^2` m for
+    /// surface angles theta (between the surface normal and the ray) up to 60 deg, plus
+    /// `0.0001 / sqrt(z) theta^2 / (pi/2 - theta)^2` beyond; theta is capped at 85 deg, past
+    /// which their fit does not reach. (Their lateral model is not simulated.)
+    Nguyen,
+}
+
+/// The Kinect's depth errors. [`KinectEffects::default`] turns every one on;
+/// [`KinectEffects::off`] turns every one off (exact depth wherever a ray hits).
+///
+/// Order per pixel: the exact depth `z` (along the optical axis) gets Gaussian noise
+/// ([`DepthNoise`]), is quantised in disparity, then is dropped outside
+/// `[min_depth_m, max_depth_m]`, at depth edges and on black surfaces. Dropped pixels are NaN
+/// in `depth` and false in `valid`; colour is never affected.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct KinectEffects {
+    /// Nearest reported depth (m): the Kinect's blind zone, 0.45 m in seed 002 (the robot
+    /// drives into it when it approaches an object). 0 turns it off.
+    pub min_depth_m: f64,
+    /// Farthest reported depth (m); 5 m, the end of the range Khoshelham & Elberink 2012
+    /// calibrated (errors reach 4 cm there). Infinity turns it off.
+    pub max_depth_m: f64,
+    /// The depth-noise model.
+    pub depth_noise: DepthNoise,
+    /// Disparity quantisation step (pixels): the Kinect measures disparity in 1/8 pixel steps
+    /// with a 7.5 cm projector-camera baseline (Konolige & Mihelich, "Technical description of
+    /// Kinect calibration", ROS wiki, 2011), so depth `z` reads as `f b / d_q` with
+    /// `d = f b / z` rounded to a multiple of the step (`f` = the depth camera's `fx`): steps of
+    /// 3 mm at 1 m, 8 cm at 5 m. 0 turns it off.
+    pub disparity_step_px: f64,
+    /// Projector-camera baseline `b` (m) of the quantisation.
+    pub baseline_m: f64,
+    /// A pixel is a depth edge when a 4-neighbour's exact depth differs from its own by more
+    /// than this fraction of the nearer one, or the neighbour sees nothing: the projector's
+    /// shadow and the correlation window of the Kinect's matcher leave holes along depth
+    /// discontinuities (Khoshelham & Elberink 2012, section 2; Andersen et al. 2012, "Kinect depth
+    /// sensor evaluation for computer vision applications", Aarhus University tech. report).
+    pub edge_jump_fraction: f64,
+    /// Probability that a depth-edge pixel is dropped, in [0, 1]; 0 turns edge dropouts off.
+    pub edge_dropout: f64,
+    /// Surfaces whose albedo luminance (Rec. 709 weights) is below this read as black
+    /// (seed 002, end of section 3.2.3: black objects "cannot be captured in the depth
+    /// dimension"; the projector's infrared pattern is absorbed).
+    pub black_albedo: f64,
+    /// Probability that a black pixel is dropped, in [0, 1]; 0 turns black dropouts off.
+    pub black_dropout: f64,
+}
+
+impl Default for KinectEffects {
+    fn default() -> Self {
+        KinectEffects {
+            min_depth_m: 0.45,
+            max_depth_m: 5.0,
+            depth_noise: DepthNoise::Khoshelham { coefficient_per_m: 1.425e-3 },
+            disparity_step_px: 0.125,
+            baseline_m: 0.075,
+            edge_jump_fraction: 0.04,
+            edge_dropout: 0.5,
+            black_albedo: 0.1,
+            black_dropout: 0.95,
+        }
+    }
+}
+
+fn probability(name: &str, v: f64) -> Result<(), CoreError> {
+    if (0.0..=1.0).contains(&v) {
+        Ok(())
+    } else {
+        Err(CoreError::invalid(name, v, "must be a probability in [0, 1]"))
+    }
+}
+
+impl KinectEffects {
+    /// Every effect off: exact depth wherever a ray hits, no range limits, no dropouts.
+    pub fn off() -> Self {
+        KinectEffects {
+            min_depth_m: 0.0,
+            max_depth_m: f64::INFINITY,
+            depth_noise: DepthNoise::Off,
+            disparity_step_px: 0.0,
+            edge_dropout: 0.0,
+            black_dropout: 0.0,
+            ..KinectEffects::default()
+        }
+    }
+
+    /// Checks every field, naming the first bad one.
+    pub fn validate(&self) -> Result<(), CoreError> {
+        if !(self.min_depth_m.is_finite() && self.min_depth_m >= 0.0) {
+            return Err(CoreError::invalid("min_depth_m", self.min_depth_m, "must be finite and >= 0"));
+        }
+        if self.max_depth_m.is_nan() || self.max_depth_m <= self.min_depth_m {
+            return Err(CoreError::invalid("max_depth_m", self.max_depth_m, "must be greater than min_depth_m"));
+        }
+        if let DepthNoise::Khoshelham { coefficient_per_m } = self.depth_noise {
+            if !(coefficient_per_m.is_finite() && (0.0..=1.0).contains(&coefficient_per_m)) {
+                return Err(CoreError::invalid("depth_noise_per_m", coefficient_per_m, "must be in [0, 1] (1/m)"));
+            }
+        }
+        if !(self.disparity_step_px.is_finite() && (0.0..=10.0).contains(&self.disparity_step_px)) {
+            return Err(CoreError::invalid("disparity_step_px", self.disparity_step_px, "must be in [0, 10] pixels"));
+        }
+        if !(self.baseline_m.is_finite() && self.baseline_m > 0.0 && self.baseline_m <= 10.0) {
+            return Err(CoreError::invalid("baseline_m", self.baseline_m, "must be in (0, 10] m"));
+        }
+        if !(self.edge_jump_fraction.is_finite() && self.edge_jump_fraction > 0.0) {
+            return Err(CoreError::invalid("edge_jump_fraction", self.edge_jump_fraction, "must be finite and > 0"));
+        }
+        probability("edge_dropout", self.edge_dropout)?;
+        if !(self.black_albedo.is_finite() && (0.0..=1.0).contains(&self.black_albedo)) {
+            return Err(CoreError::invalid("black_albedo", self.black_albedo, "must be in [0, 1]"));
+        }
+        probability("black_dropout", self.black_dropout)?;
+        Ok(())
+    }
+
+    /// Standard deviation (m) of a depth reading at exact depth `z_m` on a surface seen at
+    /// `theta_rad` from its normal.
+    pub fn depth_sigma_m(&self, z_m: f64, theta_rad: f64) -> f64 {
+        match self.depth_noise {
+            DepthNoise::Off => 0.0,
+            DepthNoise::Khoshelham { coefficient_per_m } => coefficient_per_m * z_m * z_m,
+            DepthNoise::Nguyen => {
+                let base = 0.0012 + 0.0019 * (z_m - 0.4) * (z_m - 0.4);
+                let theta = theta_rad.clamp(0.0, 85.0_f64.to_radians());
+                if theta > 60.0_f64.to_radians() {
+                    let g = std::f64::consts::FRAC_PI_2 - theta;
+                    base + 0.0001 / z_m.max(1e-3).sqrt() * theta * theta / (g * g)
+                } else {
+                    base
+                }
+            }
+        }
+    }
+
+    /// `z_m` after disparity quantisation with focal length `fx` (pixels): unchanged when the
+    /// step is 0; infinite when the disparity rounds to 0.
+    pub fn quantise_m(&self, z_m: f64, fx: f64) -> f64 {
+        if self.disparity_step_px <= 0.0 || z_m <= 0.0 {
+            return z_m;
+        }
+        let fb = fx * self.baseline_m;
+        let steps = (fb / z_m / self.disparity_step_px).round();
+        fb / (steps * self.disparity_step_px)
+    }
+
+    /// True when the depth-noise model needs each pixel's surface angle.
+    pub(crate) fn needs_normals(&self) -> bool {
+        matches!(self.depth_noise, DepthNoise::Nguyen)
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quantisation_steps_match_the_disparity_arithmetic() {
+        let e = KinectEffects::default();
+        let fx = 521.1204;
+        // At 1 m the disparity is f b = 39.08 px; neighbouring 1/8 px steps are 3.2 mm apart.
+        let z1 = e.quantise_m(1.0, fx);
+        let fb = fx * 0.075;
+        let d = (fb / 1.0 * 8.0).round() / 8.0;
+        assert!((z1 - fb / d).abs() < 1e-12);
+        assert!((z1 - 1.0).abs() <= 0.5 * 1.0 / fb * 0.125 * 1.0 + 1e-9);
+        let step = fb / (d - 0.125) - fb / d;
+        assert!((step - 0.0032).abs() < 1e-4, "{step}");
+        assert_eq!(KinectEffects::off().quantise_m(1.234, fx), 1.234);
+    }
+
+    #[test]
+    fn noise_models_grow_as_published() {
+        let k = KinectEffects::default();
+        assert!((k.depth_sigma_m(5.0, 0.0) - 0.035625).abs() < 1e-12);
+        let n = KinectEffects { depth_noise: DepthNoise::Nguyen, ..k };
+        assert!((n.depth_sigma_m(1.4, 0.3) - (0.0012 + 0.0019)).abs() < 1e-12);
+        assert!(n.depth_sigma_m(1.4, 1.3) > n.depth_sigma_m(1.4, 0.3));
+        assert!(KinectEffects::off().validate().is_ok() && k.validate().is_ok());
+        let bad = KinectEffects { edge_dropout: 1.5, ..k };
+        assert!(bad.validate().expect_err("bad").to_string().contains("edge_dropout"));
+    }
+}
