@@ -2,8 +2,10 @@
 
 The public API: scene primitives (:class:`Box`, :class:`Sphere`, :class:`Cylinder`,
 :class:`Scene`, read from and written to scene files), the laser :class:`Scanner` and its
-:class:`RangeImage`, the exception tree rooted at :class:`AffordError` (every bad value is also a
-ValueError, every bad type an :class:`InvalidTypeError`, also a TypeError), and the submodules:
+:class:`RangeImage`, seed 002's RGB-D rig (:class:`KinectCamera`, :class:`ColorCamera`,
+:class:`CameraRig`, :func:`look_at`, :class:`RgbdFrame`; :mod:`afford.rgbd`), the exception tree
+rooted at :class:`AffordError` (every bad value is also a ValueError, every bad type an
+:class:`InvalidTypeError`, also a TypeError), and the submodules:
 :mod:`afford.features` (seed 000's range-image features, seed 003's patch features),
 :mod:`afford.sim` (the traversability and outdoor worlds), :mod:`afford.camera` (seed 003's
 stereo-like camera), :mod:`afford.data` (datasets), and, imported on use, :mod:`afford.learn`,
@@ -29,6 +31,7 @@ from afford.exceptions import (
 )
 from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere
 from afford.scanner import RangeImage, Scanner
+from afford.rgbd import CameraRig, ColorCamera, KinectCamera, RgbdFrame, look_at
 from afford import camera, cloud, data, features, image, rgbd, sim
 
 __version__: str = _core.__version__
@@ -37,6 +40,8 @@ __version__: str = _core.__version__
 __all__ = [
     "AffordError",
     "Box",
+    "CameraRig",
+    "ColorCamera",
     "CorruptShardError",
     "Cylinder",
     "DTypeError",
@@ -44,8 +49,10 @@ __all__ = [
     "DatasetLockedError",
     "InvalidParameterError",
     "InvalidTypeError",
+    "KinectCamera",
     "ParseError",
     "RangeImage",
+    "RgbdFrame",
     "Scanner",
     "Scene",
     "SceneError",
@@ -59,6 +66,7 @@ __all__ = [
     "data",
     "features",
     "image",
+    "look_at",
     "rgbd",
     "sim",
 ]

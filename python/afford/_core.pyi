@@ -456,3 +456,108 @@ class Perception:
 def reregister(
     points_m: NDArray[np.float32], true_pose: tuple[float, ...], localized_pose: tuple[float, ...]
 ) -> NDArray[np.float32]: ...
+
+# RGB-D rig (seed 002): afford.rgbd wraps these.
+__all__ += ["CameraRig", "ColorCamera", "KinectCamera", "RGBD_DEFAULTS", "RgbdFrame", "look_at"]
+
+RGBD_DEFAULTS: Final[dict[str, Any]]
+
+_Intrinsics = tuple[int, int, float, float, float, float]
+_Matrix = list[list[float]] | tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
+_Vector = tuple[float, float, float] | list[float]
+_LightTuple = tuple[_Vector, float, float]
+
+@final
+class RgbdFrame:
+    @property
+    def intrinsics(self) -> _Intrinsics: ...
+    @property
+    def position(self) -> list[float]: ...
+    @property
+    def rotation(self) -> NDArray[np.float64]: ...
+    @property
+    def depth(self) -> NDArray[np.float32]: ...
+    @property
+    def rgb(self) -> NDArray[np.uint8]: ...
+    @property
+    def object_index(self) -> NDArray[np.int32]: ...
+    @property
+    def valid(self) -> NDArray[np.bool_]: ...
+    def points_camera(self) -> NDArray[np.float32]: ...
+    def points_world(self) -> NDArray[np.float32]: ...
+
+@final
+class KinectCamera:
+    def __new__(
+        cls,
+        intrinsics: _Intrinsics,
+        *,
+        min_depth_m: float,
+        max_depth_m: float,
+        depth_noise: str,
+        depth_noise_per_m: float,
+        disparity_step_px: float,
+        baseline_m: float,
+        edge_jump_fraction: float,
+        edge_dropout: float,
+        black_albedo: float,
+        black_dropout: float,
+    ) -> KinectCamera: ...
+    @property
+    def intrinsics(self) -> _Intrinsics: ...
+    @property
+    def effects(self) -> dict[str, Any]: ...
+    def render(
+        self,
+        scene: Scene,
+        position: _Vector,
+        rotation: _Matrix,
+        *,
+        seed: int,
+        light: _LightTuple,
+        floor_albedo: _Vector,
+        reference: bool = False,
+        threads: int | None = None,
+    ) -> RgbdFrame: ...
+
+@final
+class ColorCamera:
+    def __new__(cls, intrinsics: _Intrinsics) -> ColorCamera: ...
+    @property
+    def intrinsics(self) -> _Intrinsics: ...
+    def render(
+        self,
+        scene: Scene,
+        position: _Vector,
+        rotation: _Matrix,
+        *,
+        light: _LightTuple,
+        floor_albedo: _Vector,
+        reference: bool = False,
+        threads: int | None = None,
+    ) -> RgbdFrame: ...
+
+@final
+class CameraRig:
+    def __new__(cls, kinect: KinectCamera, color: ColorCamera, rotation: _Matrix, translation_m: _Vector) -> CameraRig: ...
+    @property
+    def rotation(self) -> list[list[float]]: ...
+    @property
+    def translation_m(self) -> list[float]: ...
+    def color_pose(self, position: _Vector, rotation: _Matrix) -> tuple[list[float], list[list[float]]]: ...
+    def render(
+        self,
+        scene: Scene,
+        position: _Vector,
+        rotation: _Matrix,
+        *,
+        seed: int,
+        light: _LightTuple,
+        floor_albedo: _Vector,
+        reference: bool = False,
+        threads: int | None = None,
+    ) -> tuple[RgbdFrame, RgbdFrame]: ...
+    def project_pixel(self, u: float, v: float, depth_m: float) -> tuple[float, float]: ...
+    def project_box(self, u0: float, v0: float, u1: float, v1: float, depth_m: float) -> tuple[float, float, float, float]: ...
+
+def look_at(eye: _Vector, target: _Vector, up: _Vector) -> tuple[list[float], list[list[float]]]: ...
