@@ -14,8 +14,8 @@ Frames and units (OpenCV's conventions; metres, radians):
 * the floor, the plane z = 0, is part of every render: ``object_index`` -1, albedo
   ``floor_color`` (default ``RGBD_DEFAULTS["floor_albedo"]``, a grey-beige); a ray that hits
   nothing reads ``object_index`` -2, black, no depth. Objects come from :class:`afford.Scene`
-  (index = position in ``scene.objects``) and, having no appearance of their own, take a fixed
-  8-colour palette by index.
+  (index = position in ``scene.objects``) and show their appearance (colour and procedural
+  texture, evaluated at the hit point in the part's own frame).
 
 Calibration (seed 002, eqs. 3.3 and 3.5): the Kinect is 640 x 480, fx 521.1204, fy 520.5478,
 cx 313.4031, cy 256.1400; the HD camera fx 990.2451, fy 989.2745, cx 670.8475, cy 418.1278 at

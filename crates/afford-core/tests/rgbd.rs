@@ -62,6 +62,62 @@ fn random_pose(rng: &mut ChaCha8Rng) -> CameraPose {
         .unwrap_or_else(|_| look_at(eye, [0.0, 0.0, 0.0], [0.0, 1.0, 0.0]).expect("valid"))
 }
 
+/// `n` random non-overlapping objects of every shape (the household ones too) within 4 m of the
+/// origin, resting on the floor or on a base up to 1 m high (a table top, a shelf).
+fn household_scene(rng: &mut ChaCha8Rng, n: usize) -> Scene {
+    let mut objects: Vec<SceneObject> = Vec::new();
+    let mut attempts = 0;
+    while objects.len() < n && attempts < 200 {
+        attempts += 1;
+        let shape = match rng.random_range(0..10) {
+            0 => Shape::Box {
+                size: [rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0)],
+            },
+            1 => Shape::Sphere { radius: rng.random_range(0.03..0.6) },
+            k @ (2 | 3) => Shape::Cylinder {
+                radius: rng.random_range(0.03..0.5),
+                length: rng.random_range(0.05..1.2),
+                lying: k == 3,
+            },
+            4 => Shape::Ellipsoid {
+                semi_axes: [rng.random_range(0.03..0.5), rng.random_range(0.03..0.5), rng.random_range(0.03..0.5)],
+            },
+            k @ (5 | 6) => {
+                let radius = rng.random_range(0.03..0.4);
+                Shape::Capsule { radius, length: 2.0 * radius + rng.random_range(0.0..0.8), lying: k == 6 }
+            }
+            7 | 8 => {
+                let outer_radius = rng.random_range(0.03..0.5);
+                let height = rng.random_range(0.05..0.8);
+                Shape::HollowCylinder {
+                    outer_radius,
+                    height,
+                    wall_thickness: outer_radius * rng.random_range(0.05..0.9),
+                    bottom_thickness: height * rng.random_range(0.05..0.9),
+                }
+            }
+            _ => Shape::Frustum {
+                bottom_radius: rng.random_range(0.02..0.5),
+                top_radius: rng.random_range(0.0..0.5),
+                height: rng.random_range(0.05..0.8),
+            },
+        };
+        let object = SceneObject::new(
+            shape,
+            rng.random_range(-4.0..4.0),
+            rng.random_range(-4.0..4.0),
+            rng.random_range(-4.0..4.0),
+        )
+        .at_height(if rng.random_bool(0.5) { 0.0 } else { rng.random_range(0.0..1.0) });
+        let mut candidate = objects.clone();
+        candidate.push(object);
+        if Scene::new(candidate.clone()).is_ok() {
+            objects = candidate;
+        }
+    }
+    Scene::new(objects).expect("validated above")
+}
+
 #[test]
 fn fast_equals_reference_on_1000_random_scenes() {
     let mut rng = ChaCha8Rng::seed_from_u64(20261222);
@@ -69,7 +125,8 @@ fn fast_equals_reference_on_1000_random_scenes() {
     for case in 0..1000 {
         let intr = Intrinsics::KINECT.scaled(rng.random_range(0.04..0.12));
         let n = rng.random_range(0..12);
-        let scene = random_scene(&mut rng, n);
+        // Half the scenes hold the scanner's four kinds on the floor, half every household shape.
+        let scene = if case % 2 == 0 { random_scene(&mut rng, n) } else { household_scene(&mut rng, n) };
         let pose = random_pose(&mut rng);
         let camera = exact_camera(intr);
         let fast = camera.render(&scene, &pose, &RenderOptions::default()).expect("fast");

@@ -56,22 +56,6 @@ impl Light {
 /// The floor's default albedo: a mid grey-beige, like a lab's linoleum.
 pub const FLOOR_ALBEDO: [f64; 3] = [0.55, 0.52, 0.47];
 
-/// Albedo of object `object` of a scene whose objects carry no appearance of their own: a
-/// fixed palette of 8 distinct saturated colours, repeating.
-pub fn palette_albedo(object: usize) -> [f64; 3] {
-    const PALETTE: [[f64; 3]; 8] = [
-        [0.80, 0.15, 0.12],
-        [0.15, 0.55, 0.20],
-        [0.15, 0.30, 0.75],
-        [0.85, 0.70, 0.15],
-        [0.60, 0.20, 0.65],
-        [0.10, 0.60, 0.65],
-        [0.90, 0.45, 0.10],
-        [0.85, 0.85, 0.85],
-    ];
-    PALETTE[object % PALETTE.len()]
-}
-
 /// Rec. 709 luminance of a linear RGB albedo.
 #[inline]
 pub fn luminance(albedo: [f64; 3]) -> f64 {

@@ -1,5 +1,6 @@
 //! Seed 002's RGB-D rig: a Kinect depth + colour camera and an HD colour camera, rendered
-//! from any 6-DoF pose through analytic ray casts, with a parry reference path it equals.
+//! from any 6-DoF pose through the analytic ray core ([`crate::geometry::CastScene`]), with a
+//! parry reference path it equals.
 //!
 //! * [`Intrinsics`]: seed 002's calibration (eq. 3.3): [`Intrinsics::KINECT`] 640 x 480 and
 //!   [`Intrinsics::COLOR`] (1280 x 960, the size that fits the HD camera's centre; see there).
@@ -17,14 +18,15 @@
 //! The floor, the plane z = 0, is part of every render (`object_index` [`HIT_FLOOR`], albedo
 //! [`RenderOptions::floor_albedo`]); a ray that hits nothing reads [`HIT_NOTHING`] and black.
 //! Shading is Lambertian under a [`Light`], by default uniform illumination (albedo shown as
-//! is). Objects without their own appearance take a fixed colour palette by index.
+//! is); objects show their scene appearance (colour and texture, evaluated at the hit point in
+//! the part's frame).
 //!
 //! # Paths
 //! [`RenderPath::Fast`] casts each part only over the pixel rectangle its bounding sphere
 //! projects to, with rays `((u - cx) / fx, (v - cy) / fy, 1)` turned into each part's frame
 //! incrementally (the ray parameter is the depth itself), rayon over bands of 16 rows.
-//! [`RenderPath::Reference`] casts one unit parry ray per pixel against every object and the
-//! ground half-space. They agree within 1e-4 m on every pixel (`tests/rgbd.rs`). Noise draws
+//! [`RenderPath::Reference`] casts one unit ray per pixel through the core's parry twins
+//! (`CastScene::cast_reference`) and the ground half-space. They agree within 1e-4 m on every pixel (`tests/rgbd.rs`). Noise draws
 //! from ChaCha8 stream `v` of the seed for row `v`, so a frame is bit-identical at any thread count.
 //!
 //! # Example
@@ -54,7 +56,7 @@ pub use self::cameras::{ColorCamera, KinectCamera};
 pub use self::effects::{DepthNoise, KinectEffects};
 pub use self::frame::RgbdFrame;
 pub use self::intrinsics::Intrinsics;
-pub use self::light::{luminance, palette_albedo, Light, FLOOR_ALBEDO};
+pub use self::light::{luminance, Light, FLOOR_ALBEDO};
 pub use self::pose::{checked_rotation, look_at, CameraPose, MAX_POSITION_M, ROTATION_TOLERANCE};
 pub use self::render::{RenderOptions, RenderPath, HIT_FLOOR, HIT_NOTHING};
 pub use self::rig::{CameraRig, RIG_ROTATION, RIG_TRANSLATION_M};

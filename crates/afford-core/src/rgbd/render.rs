@@ -5,13 +5,14 @@ use rand::Rng;
 use rand_distr::StandardNormal;
 use rayon::prelude::*;
 
-use super::cast::{parts, Part, ReferenceScene};
+use super::cast::{cast_reference, parts, Part};
 use super::effects::KinectEffects;
 use super::frame::RgbdFrame;
 use super::intrinsics::Intrinsics;
 use super::light::{checked_albedo, luminance, Light, FLOOR_ALBEDO};
 use super::pose::CameraPose;
 use crate::error::CoreError;
+use crate::geometry::CastScene;
 use crate::scanner::noise::row_rng;
 use crate::scene::Scene;
 
@@ -98,18 +99,34 @@ fn screen_rect(intr: &Intrinsics, c: [f64; 3], r: f64) -> Option<(usize, usize, 
 /// ray basis (`d_local = e0 a_u + e1 b_v + e2` for pixel `(u, v)`, `a_u = (u - cx) / fx`,
 /// `b_v = (v - cy) / fy`; `t` along it is the depth along the optical axis).
 struct FramePart {
-    rect: (usize, usize, usize, usize),
+    /// `None`: the part is behind the camera.
+    rect: Option<(usize, usize, usize, usize)>,
     origin: [f64; 3],
     e: [[f64; 3]; 3],
 }
 
+impl FramePart {
+    /// The local ray of the pixel with `a_u`, `b_v`.
+    #[inline]
+    fn direction(&self, a_u: f64, b_v: f64) -> [f64; 3] {
+        let e = &self.e;
+        [
+            e[0][0] * a_u + e[1][0] * b_v + e[2][0],
+            e[0][1] * a_u + e[1][1] * b_v + e[2][1],
+            e[0][2] * a_u + e[1][2] * b_v + e[2][2],
+        ]
+    }
+}
+
+#[allow(clippy::too_many_arguments)]
 fn shade_pixel(
     light: &Light,
     floor_albedo: [f64; 3],
     parts: &[Part],
+    frame_parts: &[FramePart],
     code: i32,
-    origin: [f64; 3],
     d_world: [f64; 3],
+    (a_u, b_v): (f64, f64),
     t: f64,
     want_normal: bool,
 ) -> ([u8; 3], f32, f32) {
@@ -120,13 +137,11 @@ fn shade_pixel(
         (floor_albedo, [0.0, 0.0, 1.0])
     } else {
         let part = &parts[code as usize];
-        let normal = if want_normal {
-            let p = [origin[0] + t * d_world[0], origin[1] + t * d_world[1], origin[2] + t * d_world[2]];
-            part.normal_world(part.local_point(p))
-        } else {
-            [0.0, 0.0, 1.0]
-        };
-        (part.albedo, normal)
+        let fp = &frame_parts[code as usize];
+        let (o, d) = (fp.origin, fp.direction(a_u, b_v));
+        let p = [o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]];
+        let normal = if want_normal { part.normal_world(o, d) } else { [0.0, 0.0, 1.0] };
+        (part.albedo(p), normal)
     };
     let shade = if want_normal { light.shade(normal) } else { light.ambient };
     let rgb = albedo.map(|a| ((a * shade).clamp(0.0, 1.0) * 255.0).round() as u8);
@@ -153,24 +168,22 @@ pub(crate) fn render_exact(
     let floor_albedo = checked_albedo("floor_albedo", options.floor_albedo)?;
     let (w, h) = (intr.width, intr.height);
     let n = w * h;
-    let parts = parts(scene);
+    let cast_scene = CastScene::new(scene);
+    let parts = parts(&cast_scene);
     let r = pose.rotation();
     let origin = pose.position_m();
     let columns = [[r[0][0], r[1][0], r[2][0]], [r[0][1], r[1][1], r[2][1]], [r[0][2], r[1][2], r[2][2]]];
     let a: Vec<f64> = (0..w).map(|u| (u as f64 - intr.cx) / intr.fx).collect();
     let b: Vec<f64> = (0..h).map(|v| (v as f64 - intr.cy) / intr.fy).collect();
-    let frame_parts: Vec<Option<FramePart>> = parts
+    let frame_parts: Vec<FramePart> = parts
         .iter()
-        .map(|p| {
-            let rect = screen_rect(intr, pose.to_camera(p.center), p.bound_radius_m)?;
-            Some(FramePart {
-                rect,
-                origin: p.local_point(origin),
-                e: [p.local_direction(columns[0]), p.local_direction(columns[1]), p.local_direction(columns[2])],
-            })
+        .map(|p| FramePart {
+            rect: screen_rect(intr, pose.to_camera(p.inner.bound_center_m), p.inner.bound_radius_m),
+            origin: p.local_point(origin),
+            e: [p.local_direction(columns[0]), p.local_direction(columns[1]), p.local_direction(columns[2])],
         })
         .collect();
-    let reference = (options.path == RenderPath::Reference).then(|| ReferenceScene::new(scene));
+    let reference = options.path == RenderPath::Reference;
     let want_normal = want_incidence || light.diffuse > 0.0;
 
     let mut out = ExactImage {
@@ -200,61 +213,53 @@ pub(crate) fn render_exact(
                     columns[0][2] * au + columns[1][2] * bv + columns[2][2],
                 ]
             };
-            match &reference {
-                None => {
-                    // The floor: solid half-space z <= 0, as parry's (0 from inside).
-                    for k in 0..rows {
-                        let v = row0 + k;
-                        for u in 0..w {
-                            let dz = dir(u, v)[2];
-                            let t = if origin[2] <= 0.0 {
-                                0.0
-                            } else if dz < 0.0 {
-                                -origin[2] / dz
-                            } else {
-                                f64::INFINITY
-                            };
-                            if t.is_finite() {
-                                t_buf[k * w + u] = t;
-                                code[k * w + u] = HIT_FLOOR;
-                            }
+            if !reference {
+                // The floor: solid half-space z <= 0, as parry's (0 from inside).
+                for k in 0..rows {
+                    let v = row0 + k;
+                    for u in 0..w {
+                        let dz = dir(u, v)[2];
+                        let t = if origin[2] <= 0.0 {
+                            0.0
+                        } else if dz < 0.0 {
+                            -origin[2] / dz
+                        } else {
+                            f64::INFINITY
+                        };
+                        if t.is_finite() {
+                            t_buf[k * w + u] = t;
+                            code[k * w + u] = HIT_FLOOR;
                         }
                     }
-                    for (i, (part, fp)) in parts.iter().zip(&frame_parts).enumerate() {
-                        let Some(fp) = fp else { continue };
-                        let (c0, c1, r0, r1) = fp.rect;
-                        let (r0, r1) = (r0.max(row0), r1.min(row0 + rows));
-                        for v in r0..r1 {
-                            let bv = b[v];
-                            let base = [
-                                fp.e[1][0] * bv + fp.e[2][0],
-                                fp.e[1][1] * bv + fp.e[2][1],
-                                fp.e[1][2] * bv + fp.e[2][2],
-                            ];
-                            let k = (v - row0) * w;
-                            for u in c0..c1 {
-                                let au = a[u];
-                                let d =
-                                    [fp.e[0][0] * au + base[0], fp.e[0][1] * au + base[1], fp.e[0][2] * au + base[2]];
-                                let t = part.cast_local(fp.origin, d);
-                                if t < t_buf[k + u] {
-                                    t_buf[k + u] = t;
-                                    code[k + u] = i as i32;
-                                }
+                }
+                for (i, (part, fp)) in parts.iter().zip(&frame_parts).enumerate() {
+                    let Some((c0, c1, r0, r1)) = fp.rect else { continue };
+                    let (r0, r1) = (r0.max(row0), r1.min(row0 + rows));
+                    for v in r0..r1 {
+                        let bv = b[v];
+                        let base =
+                            [fp.e[1][0] * bv + fp.e[2][0], fp.e[1][1] * bv + fp.e[2][1], fp.e[1][2] * bv + fp.e[2][2]];
+                        let k = (v - row0) * w;
+                        for u in c0..c1 {
+                            let au = a[u];
+                            let d = [fp.e[0][0] * au + base[0], fp.e[0][1] * au + base[1], fp.e[0][2] * au + base[2]];
+                            let t = part.cast_local(fp.origin, d);
+                            if t < t_buf[k + u] {
+                                t_buf[k + u] = t;
+                                code[k + u] = i as i32;
                             }
                         }
                     }
                 }
-                Some(reference) => {
-                    for k in 0..rows {
-                        for u in 0..w {
-                            let d = dir(u, row0 + k);
-                            let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
-                            if let Some((t, c)) = reference.cast(origin, d.map(|x| x / len)) {
-                                // Unit-ray distance to depth: the unnormalised ray has depth 1 per unit t.
-                                t_buf[k * w + u] = t / len;
-                                code[k * w + u] = c;
-                            }
+            } else {
+                for k in 0..rows {
+                    for u in 0..w {
+                        let d = dir(u, row0 + k);
+                        let len = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+                        if let Some((t, c)) = cast_reference(&cast_scene, origin, d.map(|x| x / len)) {
+                            // Unit-ray distance to depth: the unnormalised ray has depth 1 per unit t.
+                            t_buf[k * w + u] = t / len;
+                            code[k * w + u] = c;
                         }
                     }
                 }
@@ -264,14 +269,24 @@ pub(crate) fn render_exact(
                     let i = k * w + u;
                     let t = t_buf[i];
                     depth[i] = t as f32;
-                    let (c, l, th) =
-                        shade_pixel(&light, floor_albedo, &parts, code[i], origin, dir(u, row0 + k), t, want_normal);
+                    let v = row0 + k;
+                    let (c, l, th) = shade_pixel(
+                        &light,
+                        floor_albedo,
+                        &parts,
+                        &frame_parts,
+                        code[i],
+                        dir(u, v),
+                        (a[u], b[v]),
+                        t,
+                        want_normal,
+                    );
                     rgb[i] = c;
                     lum[i] = l;
                     incidence[i] = th;
                     // Part index to object index (a compound's parts share one).
                     if code[i] >= 0 {
-                        code[i] = parts[code[i] as usize].object as i32;
+                        code[i] = parts[code[i] as usize].object() as i32;
                     }
                 }
             }
