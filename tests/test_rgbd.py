@@ -15,7 +15,7 @@ SMALL = rgbd.Intrinsics(64, 48, 521.1204 / 10, 520.5478 / 10, (313.4031 + 0.5) /
 
 
 def box_scene() -> afford.Scene:
-    return afford.Scene([afford.Box(size=(0.3, 0.6, 0.5), x=1.5, y=0.0)])
+    return afford.Scene(objects=[afford.Box(size=(0.3, 0.6, 0.5), x=1.5, y=0.0)])
 
 
 def test_defaults_are_seed_002s_calibration() -> None:
@@ -51,7 +51,7 @@ def test_frame_shapes_and_dtypes() -> None:
     np.testing.assert_array_equal(np.isnan(frame.points()).any(axis=1), ~frame.valid.ravel())
     assert set(np.unique(frame.object_index)) <= {0, rgbd.OBJECT_INDEX_FLOOR, rgbd.OBJECT_INDEX_NOTHING}
     assert (frame.object_index == 0).sum() > 50
-    # Uniform illumination: the box shows palette colour 0 exactly, the floor its albedo.
+    # Uniform illumination: the box shows its (uniform) appearance colour exactly, the floor its albedo.
     box_rgb = frame.rgb[frame.object_index == 0]
     assert (box_rgb == box_rgb[0]).all()
     floor = np.round(np.array(rgbd.RGBD_DEFAULTS["floor_albedo"]) * 255)
@@ -100,7 +100,8 @@ def test_points_world_of_a_box_face_lie_on_the_face() -> None:
 def test_noise_off_gives_the_exact_floor_distance() -> None:
     h = 1.2
     position, rotation = afford.look_at((0.0, 0.0, h), (2.0, 0.5, 0.0))
-    frame = afford.KinectCamera(noise=False, intrinsics=SMALL).render(afford.Scene([]), position=position, rotation=rotation)
+    camera = afford.KinectCamera(noise=False, intrinsics=SMALL)
+    frame = camera.render(afford.Scene(objects=[]), position=position, rotation=rotation)
     v, u = np.mgrid[0:48, 0:64]
     rays = np.stack([(u - SMALL.cx) / SMALL.fx, (v - SMALL.cy) / SMALL.fy, np.ones_like(u, dtype=float)], axis=-1)
     dz = rays @ rotation[2]  # world z component of each ray
@@ -110,7 +111,7 @@ def test_noise_off_gives_the_exact_floor_distance() -> None:
 
 
 def test_the_blind_zone_holds_no_depth_but_the_colour_stays() -> None:
-    scene = afford.Scene([afford.Box(size=(0.2, 3.0, 3.0), x=0.5, y=0.0)])  # face at 0.4 m
+    scene = afford.Scene(objects=[afford.Box(size=(0.2, 3.0, 3.0), x=0.5, y=0.0)])  # face at 0.4 m
     position, rotation = afford.look_at((0.0, 0.0, 1.0), (1.0, 0.0, 1.0))
     frame = afford.KinectCamera(intrinsics=SMALL).render(scene, position=position, rotation=rotation)
     assert (frame.object_index == 0).all()
@@ -140,7 +141,9 @@ def test_frames_are_seeded_and_equal_for_any_thread_count_and_path() -> None:
 def test_a_directional_light_shades_lambertian() -> None:
     light = rgbd.Light(direction=(0.0, 0.0, 2.0), diffuse=0.5, ambient=0.25)
     position, rotation = afford.look_at((0.0, 0.0, 1.0), (1.5, 0.0, 0.0))
-    frame = afford.ColorCamera(intrinsics=SMALL).render(afford.Scene([]), position=position, rotation=rotation, light=light, floor_color=(0.8, 0.4, 0.2))
+    frame = afford.ColorCamera(intrinsics=SMALL).render(
+        afford.Scene(objects=[]), position=position, rotation=rotation, light=light, floor_color=(0.8, 0.4, 0.2)
+    )
     floor = frame.rgb[frame.object_index == -1]
     np.testing.assert_array_equal(floor[0], np.round(np.array([0.8, 0.4, 0.2]) * 0.75 * 255))
 
@@ -154,7 +157,8 @@ def test_the_rig_follows_eqs_3_6_and_3_8_to_3_12() -> None:
     xyz1 = np.stack([xk, yk, np.full(4, z), np.ones(4)])
     xc, yc = (np.column_stack([R, T]) @ xyz1)[:2]
     x, y = xc / z * 990.2451 + 670.8475, yc / z * 989.2745 + 418.1278
-    assert rig.project_box(100.0, 200.0, 420.0, 330.0, z) == pytest.approx((x.min(), y.min(), x.max(), y.max()), abs=1e-9)
+    want = (x.min(), y.min(), x.max(), y.max())
+    assert rig.project_box(100.0, 200.0, 420.0, 330.0, z) == pytest.approx(want, abs=1e-9)
     assert rig.project_pixel(100.0, 200.0, z) == pytest.approx((x[0], y[0]), abs=1e-9)
     # The HD camera's pose puts a world point at R X_k + T (R's nearest rotation: within 1e-3).
     position, rotation = afford.look_at((0.2, 0.0, 1.3), (2.0, 0.4, 0.5))
@@ -217,3 +221,10 @@ def test_module_lists_its_api() -> None:
     assert dir(rgbd) == sorted(rgbd.__all__)
     for name in ("KinectCamera", "ColorCamera", "CameraRig", "look_at", "RgbdFrame"):
         assert getattr(afford, name) is getattr(rgbd, name)
+
+
+def test_docstring_examples() -> None:
+    import doctest
+
+    result = doctest.testmod(rgbd, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 2 and result.failed == 0

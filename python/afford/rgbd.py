@@ -310,7 +310,7 @@ class KinectCamera:
     Examples
     --------
     >>> import afford
-    >>> scene = afford.Scene([afford.Box(size=(0.3, 0.3, 0.4), x=1.5, y=0.0)])
+    >>> scene = afford.Scene(objects=[afford.Box(size=(0.3, 0.3, 0.4), x=1.5, y=0.0)])
     >>> position, rotation = afford.look_at((0.0, 0.0, 1.0), (1.5, 0.0, 0.2))
     >>> frame = afford.KinectCamera().render(scene, position=position, rotation=rotation, seed=1)
     >>> frame.depth.shape, frame.rgb.shape, frame.points().shape
@@ -436,7 +436,8 @@ class ColorCamera:
 
     @_validate.native_types
     def __init__(self, *, intrinsics: Intrinsics | tuple[int, int, float, float, float, float] | None = None) -> None:
-        self._native = _core.ColorCamera(_intrinsics("intrinsics", COLOR_INTRINSICS if intrinsics is None else intrinsics))
+        chosen = COLOR_INTRINSICS if intrinsics is None else intrinsics
+        self._native = _core.ColorCamera(_intrinsics("intrinsics", chosen))
 
     @property
     def intrinsics(self) -> Intrinsics:
@@ -532,7 +533,9 @@ class CameraRig:
         return _readonly(np.array(self._native.translation_m, dtype=np.float64))
 
     @_validate.native_types
-    def color_pose(self, *, position: ArrayLike, rotation: ArrayLike) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+    def color_pose(
+        self, *, position: ArrayLike, rotation: ArrayLike
+    ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
         """The HD camera's ``(position, rotation)`` when the Kinect is at ``(position, rotation)``:
         rotation ``R_wk R^T``, centre ``p_k - R_wk R^T T`` (R replaced by its nearest rotation)."""
         p, r = self._native.color_pose(_vector3("position", position), _matrix3("rotation", rotation))
@@ -577,13 +580,20 @@ class CameraRig:
         return (x, y)
 
     @_validate.native_types
-    def project_box(self, u0: float, v0: float, u1: float, v1: float, depth_m: float) -> tuple[float, float, float, float]:
+    def project_box(
+        self, u0: float, v0: float, u1: float, v1: float, depth_m: float
+    ) -> tuple[float, float, float, float]:
         """The HD-image box ``(x0, y0, x1, y1)`` of the Kinect pixel box ``[u0, u1] x [v0, v1]`` at
         depth ``depth_m``: its four corners through :meth:`project_pixel`, then their min and
         max (section 3.2.3: "transforming and projecting only the 4 points corresponding to the
         boundary")."""
-        values = [_validate.real(n, v) for n, v in (("u0", u0), ("v0", v0), ("u1", u1), ("v1", v1))]
-        x0, y0, x1, y1 = self._native.project_box(*values, _validate.real("depth_m", depth_m))
+        x0, y0, x1, y1 = self._native.project_box(
+            _validate.real("u0", u0),
+            _validate.real("v0", v0),
+            _validate.real("u1", u1),
+            _validate.real("v1", v1),
+            _validate.real("depth_m", depth_m),
+        )
         return (x0, y0, x1, y1)
 
     def __repr__(self) -> str:

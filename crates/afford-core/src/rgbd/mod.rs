@@ -26,8 +26,9 @@
 //! projects to, with rays `((u - cx) / fx, (v - cy) / fy, 1)` turned into each part's frame
 //! incrementally (the ray parameter is the depth itself), rayon over bands of 16 rows.
 //! [`RenderPath::Reference`] casts one unit ray per pixel through the core's parry twins
-//! (`CastScene::cast_reference`) and the ground half-space. They agree within 1e-4 m on every pixel (`tests/rgbd.rs`). Noise draws
-//! from ChaCha8 stream `v` of the seed for row `v`, so a frame is bit-identical at any thread count.
+//! (`CastScene::cast_reference`) and the ground half-space. They agree within 1e-4 m on every
+//! pixel (`tests/rgbd.rs`). Noise draws from ChaCha8 stream `v` of the seed for row `v`, so a
+//! frame is bit-identical at any thread count.
 //!
 //! # Example
 //! ```
