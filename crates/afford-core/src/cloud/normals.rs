@@ -1,1 +1,398 @@
-//! Surface normals (PCL NormalEstimation: PCA over k nearest or radius neighbours, flipped towards the viewpoint).
+//! Surface normals (PCL NormalEstimation: PCA over k nearest or radius neighbours, flipped
+//! towards the viewpoint).
+//!
+//! # Definition (PCL 1.13, `pcl::NormalEstimation<PointXYZ, Normal>`)
+//!
+//! For every finite point `p` (row order), with its neighbourhood from
+//! [`NeighborIndex::search`] (`k` nearest or strictly inside `radius_m`, `p` itself included):
+//!
+//! 1. Fewer than 3 neighbours: the normal and curvature are NaN (as PCL). Non-finite rows are
+//!    NaN too.
+//! 2. **Covariance** as `pcl::computeMeanAndCovarianceMatrix`, in `float`: the coordinates are
+//!    shifted by the first neighbour `K` (the point itself, at distance 0), the nine sums
+//!    `x x, x y, x z, y y, y z, z z, x, y, z` accumulated in neighbour order, divided by the
+//!    count, and `C = E[v v^T] - E[v] E[v]^T`.
+//! 3. **Smallest eigenpair** as `pcl::eigen33(C, value, vector)`: `C` scaled by its largest
+//!    absolute entry, the eigenvalues from the closed-form cubic (`pcl::computeRoots`, falling
+//!    back to the quadratic when the smallest root is not positive), the eigenvector the
+//!    longest of the three row cross products of `C - l0 I`, normalised.
+//! 4. **Curvature** `|l0 / (C00 + C11 + C22)|` (0 when the trace is 0): PCL's
+//!    `l0 / (l0 + l1 + l2)`.
+//! 5. **Orientation** as `flipNormalTowardsViewpoint`: negated when `(viewpoint - p) . n < 0`.
+//!
+//! Steps 2-5 repeat PCL's `float` operations in PCL's order, so that the results equal PCL's
+//! on the same neighbourhood to `float` rounding (the fixture target is 1e-6). Neighbours are
+//! summed sorted by distance; PCL's default search leaves radius neighbours in k-d tree order,
+//! which changes only the rounding of the sums.
+//!
+//! # Example
+//! ```
+//! use afford_core::cloud::neighbors::Search;
+//! use afford_core::cloud::normals::normals;
+//! // A tilted grid: every normal is the plane's, pointing to the viewpoint above it.
+//! let points: Vec<[f64; 3]> =
+//!     (0..100).map(|i| [f64::from(i % 10) * 0.01, f64::from(i / 10) * 0.01, 0.5 * f64::from(i % 10) * 0.01]).collect();
+//! let out = normals(&points, Search::Knn(8), [0.0, 0.0, 1.0])?;
+//! let n = out.normals[55];
+//! let s = 1.0 / 1.25f64.sqrt();
+//! assert!((n[0] + 0.5 * s).abs() < 1e-5 && n[1].abs() < 1e-5 && (n[2] - s).abs() < 1e-5);
+//! # Ok::<(), afford_core::CoreError>(())
+//! ```
+
+use rayon::prelude::*;
+
+use super::neighbors::{is_finite_point, Neighbor, NeighborIndex, Search};
+use crate::error::{finite, CoreError};
+
+/// Normals and curvature of every row of a cloud (NaN rows where PCL gives NaN).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Normals {
+    /// Unit normal per input row, towards the viewpoint (`float` values, widened).
+    pub normals: Vec<[f64; 3]>,
+    /// Surface variation `l0 / (l0 + l1 + l2)` per input row (`float` values, widened).
+    pub curvature: Vec<f64>,
+}
+
+/// Normals of every row of `points`; see the [module docs](self).
+///
+/// # Errors
+/// [`CoreError::InvalidParameter`] naming `points` (no finite row), `k` (below 3 or above
+/// the finite points), `radius_m` (not finite and positive) or `viewpoint`.
+pub fn normals(points: &[[f64; 3]], search: Search, viewpoint: [f64; 3]) -> Result<Normals, CoreError> {
+    let index = NeighborIndex::new(points)?;
+    normals_with_index(points, &index, search, viewpoint)
+}
+
+/// As [`normals`], over an index already built from the same `points` (kernels that need
+/// both normals and other neighbourhoods build it once).
+///
+/// # Errors
+/// As [`normals`]; [`CoreError::Shape`] if `index` was built from a different number of rows.
+pub fn normals_with_index(
+    points: &[[f64; 3]],
+    index: &NeighborIndex,
+    search: Search,
+    viewpoint: [f64; 3],
+) -> Result<Normals, CoreError> {
+    if index.n_rows() != points.len() {
+        return Err(CoreError::Shape {
+            name: "points".into(),
+            got: format!("({}, 3)", points.len()),
+            expected: format!("({}, 3), the rows the neighbour index was built from", index.n_rows()),
+        });
+    }
+    search.validate(3, index.len())?;
+    for (axis, v) in ["viewpoint[0]", "viewpoint[1]", "viewpoint[2]"].iter().zip(viewpoint) {
+        finite(axis, v)?;
+    }
+    // PCL keeps the viewpoint in `float`.
+    let vp = viewpoint.map(|v| v as f32);
+    let per_row: Vec<([f32; 3], f32)> = points
+        .par_iter()
+        .map_init(Vec::<Neighbor>::new, |scratch, p| {
+            if !is_finite_point(p) {
+                return ([f32::NAN; 3], f32::NAN);
+            }
+            index.search(p, search, scratch);
+            match point_normal(points, scratch) {
+                Some((n, curvature)) => (flip_towards_viewpoint(p, vp, n), curvature),
+                None => ([f32::NAN; 3], f32::NAN),
+            }
+        })
+        .collect();
+    let (normals, curvature) =
+        per_row.into_iter().map(|(n, c)| (n.map(f64::from), f64::from(c))).unzip();
+    Ok(Normals { normals, curvature })
+}
+
+/// `computePointNormal`: `None` below 3 neighbours.
+fn point_normal(points: &[[f64; 3]], neighbors: &[Neighbor]) -> Option<([f32; 3], f32)> {
+    if neighbors.len() < 3 {
+        return None;
+    }
+    let cov = mean_and_covariance_f32(neighbors.iter().map(|n| to_f32(&points[n.index])));
+    let (value, vector) = smallest_eigen_f32(&cov);
+    let trace = cov[0][0] + cov[1][1] + cov[2][2];
+    let curvature = if trace != 0.0 { (value / trace).abs() } else { 0.0 };
+    Some((vector, curvature))
+}
+
+#[inline]
+fn to_f32(p: &[f64; 3]) -> [f32; 3] {
+    p.map(|v| v as f32)
+}
+
+/// `pcl::computeMeanAndCovarianceMatrix` (shifted by the first point), in `float`; returns
+/// the covariance. `points` must not be empty.
+pub(crate) fn mean_and_covariance_f32(points: impl Iterator<Item = [f32; 3]>) -> [[f32; 3]; 3] {
+    let mut accu = [0f32; 9];
+    let mut shift: Option<[f32; 3]> = None;
+    let mut count = 0usize;
+    for p in points {
+        let k = *shift.get_or_insert(p);
+        let (x, y, z) = (p[0] - k[0], p[1] - k[1], p[2] - k[2]);
+        accu[0] += x * x;
+        accu[1] += x * y;
+        accu[2] += x * z;
+        accu[3] += y * y;
+        accu[4] += y * z;
+        accu[5] += z * z;
+        accu[6] += x;
+        accu[7] += y;
+        accu[8] += z;
+        count += 1;
+    }
+    let n = count as f32;
+    for a in &mut accu {
+        *a /= n;
+    }
+    let c00 = accu[0] - accu[6] * accu[6];
+    let c01 = accu[1] - accu[6] * accu[7];
+    let c02 = accu[2] - accu[6] * accu[8];
+    let c11 = accu[3] - accu[7] * accu[7];
+    let c12 = accu[4] - accu[7] * accu[8];
+    let c22 = accu[5] - accu[8] * accu[8];
+    [[c00, c01, c02], [c01, c11, c12], [c02, c12, c22]]
+}
+
+/// `pcl::computeRoots2`: the roots of `x^2 - b x + c` and 0, ascending.
+fn roots2(b: f32, c: f32) -> [f32; 3] {
+    // PCL writes `4.0 * c`, a double: the discriminant is formed in double, then rounded.
+    let mut d = (f64::from(b * b) - 4.0 * f64::from(c)) as f32;
+    if d < 0.0 {
+        d = 0.0;
+    }
+    let sd = d.sqrt();
+    [0.0, 0.5 * (b - sd), 0.5 * (b + sd)]
+}
+
+/// `pcl::computeRoots`: the eigenvalues of a symmetric 3x3 matrix, ascending.
+fn roots3(m: &[[f32; 3]; 3]) -> [f32; 3] {
+    let (m00, m01, m02, m11, m12, m22) = (m[0][0], m[0][1], m[0][2], m[1][1], m[1][2], m[2][2]);
+    let c0 = m00 * m11 * m22 + 2.0 * m01 * m02 * m12 - m00 * m12 * m12 - m11 * m02 * m02 - m22 * m01 * m01;
+    let c1 = m00 * m11 - m01 * m01 + m00 * m22 - m02 * m02 + m11 * m22 - m12 * m12;
+    let c2 = m00 + m11 + m22;
+    if c0.abs() < f32::EPSILON {
+        return roots2(c2, c1);
+    }
+    let s_inv3 = (1.0f64 / 3.0) as f32;
+    let s_sqrt3 = 3.0f32.sqrt();
+    let c2_over_3 = c2 * s_inv3;
+    let mut a_over_3 = (c1 - c2 * c2_over_3) * s_inv3;
+    if a_over_3 > 0.0 {
+        a_over_3 = 0.0;
+    }
+    let half_b = 0.5 * (c0 + c2_over_3 * (2.0 * c2_over_3 * c2_over_3 - c1));
+    let mut q = half_b * half_b + a_over_3 * a_over_3 * a_over_3;
+    if q > 0.0 {
+        q = 0.0;
+    }
+    let rho = (-a_over_3).sqrt();
+    let theta = (-q).sqrt().atan2(half_b) * s_inv3;
+    let cos_theta = theta.cos();
+    let sin_theta = theta.sin();
+    let mut r = [
+        c2_over_3 + 2.0 * rho * cos_theta,
+        c2_over_3 - rho * (cos_theta + s_sqrt3 * sin_theta),
+        c2_over_3 - rho * (cos_theta - s_sqrt3 * sin_theta),
+    ];
+    // PCL's three compare-and-swaps (`>=`), kept as written.
+    if r[0] >= r[1] {
+        r.swap(0, 1);
+    }
+    if r[1] >= r[2] {
+        r.swap(1, 2);
+        if r[0] >= r[1] {
+            r.swap(0, 1);
+        }
+    }
+    if r[0] <= 0.0 {
+        return roots2(c2, c1);
+    }
+    r
+}
+
+#[inline]
+fn cross_f32(a: &[f32; 3], b: &[f32; 3]) -> [f32; 3] {
+    [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+}
+
+/// `pcl::eigen33(mat, eigenvalue, eigenvector)`: the smallest eigenvalue and its unit
+/// eigenvector, in `float`.
+pub(crate) fn smallest_eigen_f32(mat: &[[f32; 3]; 3]) -> (f32, [f32; 3]) {
+    let mut scale = mat.iter().flatten().fold(0f32, |m, v| m.max(v.abs()));
+    if scale <= f32::MIN_POSITIVE {
+        scale = 1.0;
+    }
+    let mut s = mat.map(|row| row.map(|v| v / scale));
+    let roots = roots3(&s);
+    let value = roots[0] * scale;
+    for (i, row) in s.iter_mut().enumerate() {
+        row[i] -= roots[0];
+    }
+    // `detail::getLargest3x3Eigenvector`: the longest row cross product, the first on ties.
+    let crosses = [cross_f32(&s[0], &s[1]), cross_f32(&s[0], &s[2]), cross_f32(&s[1], &s[2])];
+    let lengths = crosses.map(|c| (c[0] * c[0] + c[1] * c[1] + c[2] * c[2]).sqrt());
+    let mut best = 0;
+    for i in 1..3 {
+        if lengths[i] > lengths[best] {
+            best = i;
+        }
+    }
+    let length = lengths[best];
+    (value, crosses[best].map(|v| v / length))
+}
+
+/// `flipNormalTowardsViewpoint(point, vp_x, vp_y, vp_z, nx, ny, nz)`, in `float`.
+fn flip_towards_viewpoint(p: &[f64; 3], vp: [f32; 3], n: [f32; 3]) -> [f32; 3] {
+    let p = to_f32(p);
+    let (vx, vy, vz) = (vp[0] - p[0], vp[1] - p[1], vp[2] - p[2]);
+    let cos_theta = vx * n[0] + vy * n[1] + vz * n[2];
+    if cos_theta < 0.0 {
+        n.map(|v| -v)
+    } else {
+        n
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use nalgebra::{Matrix3, SymmetricEigen, Vector3};
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// An independent oracle: the same neighbourhood, an f64 covariance and nalgebra's
+    /// symmetric eigen-decomposition.
+    /// Returns the normal, the curvature, the float conditioning `l_max / (l1 - l0)` and the
+    /// determinant of the covariance scaled by its largest entry (PCL's `c0`).
+    fn oracle(points: &[[f64; 3]], index: &NeighborIndex, row: usize, search: Search) -> Option<([f64; 3], f64, f64, f64)> {
+        let mut nb = Vec::new();
+        index.search(&points[row], search, &mut nb);
+        if nb.len() < 3 {
+            return None;
+        }
+        let n = nb.len() as f64;
+        let mean = nb.iter().fold([0.0; 3], |m, q| {
+            let p = points[q.index];
+            [m[0] + p[0] / n, m[1] + p[1] / n, m[2] + p[2] / n]
+        });
+        let mut c = Matrix3::<f64>::zeros();
+        for q in &nb {
+            let p = points[q.index];
+            let v = Vector3::new(p[0] - mean[0], p[1] - mean[1], p[2] - mean[2]);
+            c += v * v.transpose() / n;
+        }
+        let scale = c.iter().fold(0f64, |m, v| m.max(v.abs()));
+        let det_scaled = (c / scale).determinant();
+        let eig = SymmetricEigen::new(c);
+        let mut order = [0, 1, 2];
+        order.sort_by(|&a, &b| eig.eigenvalues[a].total_cmp(&eig.eigenvalues[b]));
+        let l = order.map(|i| eig.eigenvalues[i]);
+        let v = eig.eigenvectors.column(order[0]);
+        Some(([v[0], v[1], v[2]], l[0] / eig.eigenvalues.sum(), l[2] / (l[1] - l[0]), det_scaled))
+    }
+
+    fn noisy_sphere_and_plane(n: usize, seed: u64) -> Vec<[f64; 3]> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        (0..n)
+            .map(|i| {
+                if i % 50 == 7 {
+                    return [f64::NAN, f64::NAN, f64::NAN];
+                }
+                if i % 2 == 0 {
+                    let (u, v): (f64, f64) = (rng.random_range(0.0..std::f64::consts::TAU), rng.random_range(-1.0..1.0));
+                    let s = (1.0 - v * v).sqrt();
+                    [0.1 * s * u.cos(), 0.1 * s * u.sin(), 1.0 + 0.1 * v]
+                } else {
+                    [rng.random_range(-0.5..0.5), rng.random_range(-0.5..0.5), 1.3 + rng.random_range(-0.002..0.002)]
+                }
+            })
+            .collect()
+    }
+
+    #[test]
+    fn normals_equal_an_f64_nalgebra_oracle_up_to_sign_and_float_rounding() -> Result<(), CoreError> {
+        let points = noisy_sphere_and_plane(4000, 1);
+        let index = NeighborIndex::new(&points)?;
+        let viewpoint = [0.0, 0.0, 0.0];
+        for search in [Search::Knn(12), Search::RadiusM(0.03)] {
+            let out = normals_with_index(&points, &index, search, viewpoint)?;
+            let mut checked = 0;
+            for row in 0..points.len() {
+                let got = out.normals[row];
+                match oracle(&points, &index, row, search) {
+                    None => assert!(got[0].is_nan() && out.curvature[row].is_nan(), "row {row}"),
+                    Some((want, curvature, conditioning, det_scaled)) => {
+                        // The angle from the cross product (a float normal is unit only to 6e-8,
+                        // which 1 - |dot| would turn into a 3e-4 "angle").
+                        let c = [
+                            got[1] * want[2] - got[2] * want[1],
+                            got[2] * want[0] - got[0] * want[2],
+                            got[0] * want[1] - got[1] * want[0],
+                        ];
+                        let norm = |v: [f64; 3]| (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                        let angle = (norm(c) / (norm(got) * norm(want))).asin();
+                        assert!((norm(got) - 1.0).abs() < 1e-6, "row {row}: |n| = {}", norm(got));
+                        // float vs f64: the normal agrees to float rounding amplified by the
+                        // eigengap (PCL's own float error, which the kernel repeats).
+                        let bound = 64.0 * f64::from(f32::EPSILON) * conditioning.max(1.0);
+                        assert!(angle < bound, "row {row} {search:?}: {got:?} vs {want:?}, {angle} > {bound}");
+                        // PCL's computeRoots takes the smallest eigenvalue as 0 when the scaled
+                        // determinant is below float epsilon (near-collinear neighbourhoods).
+                        let eps = f64::from(f32::EPSILON);
+                        let got_c = out.curvature[row];
+                        let close = (got_c - curvature).abs() < 1e-5;
+                        let ok = if det_scaled < 0.5 * eps { got_c == 0.0 } else if det_scaled < 2.0 * eps { close || got_c == 0.0 } else { close };
+                        assert!(ok, "row {row}: curvature {got_c} vs {curvature}, scaled det {det_scaled:e}");
+                        // Towards the viewpoint.
+                        let p = points[row];
+                        assert!(got[0] * -p[0] + got[1] * -p[1] + got[2] * -p[2] >= 0.0);
+                        checked += 1;
+                    }
+                }
+            }
+            assert!(checked > 3000, "{search:?}: only {checked} normals");
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn nan_rows_and_sparse_neighbourhoods_are_nan() -> Result<(), CoreError> {
+        let points = [[0.0, 0.0, 1.0], [f64::NAN, 0.0, 0.0], [0.01, 0.0, 1.0], [0.0, 0.01, 1.0], [5.0, 5.0, 5.0]];
+        let out = normals(&points, Search::RadiusM(0.05), [0.0, 0.0, 0.0])?;
+        assert!(out.normals[1][0].is_nan() && out.normals[4][0].is_nan() && out.curvature[4].is_nan());
+        // The three close points span a plane z = 1, normal towards the origin: -z.
+        assert_eq!(out.normals[0], [0.0, 0.0, -1.0]);
+        assert_eq!(out.curvature[0], 0.0);
+        Ok(())
+    }
+
+    #[test]
+    fn bad_parameters_are_named() {
+        let points = [[0.0, 0.0, 1.0], [0.01, 0.0, 1.0], [0.0, 0.01, 1.0], [0.01, 0.01, 1.0]];
+        let name = |r: Result<Normals, CoreError>| match r {
+            Err(CoreError::InvalidParameter { name, .. }) => name,
+            other => panic!("expected an error, got {other:?}"),
+        };
+        assert_eq!(name(normals(&points, Search::Knn(5), [0.0; 3])), "k");
+        assert_eq!(name(normals(&points, Search::Knn(2), [0.0; 3])), "k");
+        assert_eq!(name(normals(&points, Search::RadiusM(0.0), [0.0; 3])), "radius_m");
+        assert_eq!(name(normals(&points, Search::RadiusM(f64::NAN), [0.0; 3])), "radius_m");
+        assert_eq!(name(normals(&points, Search::Knn(3), [0.0, f64::INFINITY, 0.0])), "viewpoint[1]");
+        assert_eq!(name(normals(&[], Search::Knn(3), [0.0; 3])), "points");
+    }
+
+    #[test]
+    fn bit_identical_for_one_and_two_threads() -> Result<(), Box<dyn std::error::Error>> {
+        let points = noisy_sphere_and_plane(3000, 2);
+        let run = |threads: usize| -> Result<Normals, Box<dyn std::error::Error>> {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            Ok(pool.install(|| normals(&points, Search::Knn(10), [0.0, 0.0, 0.0]))?)
+        };
+        let (one, two) = (run(1)?, run(2)?);
+        let bits = |n: &Normals| n.normals.iter().flatten().chain(&n.curvature).map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(&one), bits(&two));
+        Ok(())
+    }
+}
