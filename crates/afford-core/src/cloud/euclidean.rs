@@ -178,9 +178,9 @@ impl<'a> Cubes<'a> {
                 starts.push(i);
                 boxes.push((p, p));
             } else if let Some(b) = boxes.last_mut() {
-                for a in 0..3 {
-                    b.0[a] = b.0[a].min(p[a]);
-                    b.1[a] = b.1[a].max(p[a]);
+                for (a, &v) in p.iter().enumerate() {
+                    b.0[a] = b.0[a].min(v);
+                    b.1[a] = b.1[a].max(v);
                 }
             }
         }

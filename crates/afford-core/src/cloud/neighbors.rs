@@ -225,7 +225,7 @@ impl NeighborIndex {
     /// the set (region growing), which skips the sort.
     pub fn radius_unsorted(&self, query: &[f64; 3], radius_m: f64, out: &mut Vec<Neighbor>) {
         out.clear();
-        if !(radius_m > 0.0) || !radius_m.is_finite() || !is_finite_point(query) {
+        if !(radius_m.is_finite() && radius_m > 0.0 && is_finite_point(query)) {
             return;
         }
         let r2 = radius_m * radius_m;

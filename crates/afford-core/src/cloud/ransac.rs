@@ -208,7 +208,7 @@ fn plane_through(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> Option<[f64; 4]> {
     let v = Vector3::new(p2[0] - p0[0], p2[1] - p0[1], p2[2] - p0[2]);
     let c = u.cross(&v);
     let norm = c.norm();
-    if !(norm >= COLLINEAR) {
+    if norm.is_nan() || norm < COLLINEAR {
         return None;
     }
     let n = c / norm;

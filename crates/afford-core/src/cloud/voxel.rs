@@ -137,9 +137,9 @@ mod tests {
         assert_eq!(grid.centroids.len(), cells.len());
         for (v, rows) in cells.values().enumerate() {
             assert_eq!(grid.counts[v], rows.len());
-            for a in 0..3 {
+            for (a, &got) in grid.centroids[v].iter().enumerate() {
                 let mean = rows.iter().map(|&r| points[r][a]).sum::<f64>() / rows.len() as f64;
-                assert!((grid.centroids[v][a] - mean).abs() < 1e-12);
+                assert!((got - mean).abs() < 1e-12);
             }
             assert!(rows.iter().all(|&r| grid.voxel_of_row[r] == Some(v)));
         }
