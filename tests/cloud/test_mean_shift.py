@@ -48,7 +48,13 @@ def _sklearn(x: np.ndarray, bandwidth: float, **kwargs: object) -> tuple[np.ndar
 @pytest.mark.parametrize("bin_seeding", [False, True])
 def test_equal_to_sklearn(name: str, bin_seeding: bool) -> None:
     x, bandwidth = DATASETS[name]
-    want_labels, want_centers = _sklearn(x, bandwidth, bin_seeding=bin_seeding)
+    try:
+        want_labels, want_centers = _sklearn(x, bandwidth, bin_seeding=bin_seeding)
+    except ValueError as e:  # every bin seed far from the samples (39-D cells of side 60)
+        assert "No point was within bandwidth" in str(e)
+        with pytest.raises(afford.InvalidParameterError, match="bandwidth"):
+            mean_shift(x, bandwidth, bin_seeding=bin_seeding)
+        return
     labels, centers = mean_shift(x, bandwidth, bin_seeding=bin_seeding)
     assert centers.shape == want_centers.shape
     np.testing.assert_allclose(centers, want_centers, rtol=0, atol=1e-6)

@@ -9,6 +9,8 @@ import pytest
 import afford
 from afford.cloud import supervoxels
 
+from .pcl_fixtures import cases, load
+
 EPS32 = float(np.finfo(np.float32).eps)
 
 
@@ -35,6 +37,48 @@ def _pcl_keys(points: np.ndarray, voxel_m: float) -> np.ndarray:
     over = (side - (hi - lo)) / 2
     lo = np.where(over > EPS32, lo - over, lo)
     return ((p - lo) / res).astype(np.int64)
+
+
+def _run_fixture(case: str) -> tuple[dict, afford.cloud.Supervoxels]:  # type: ignore[type-arg]
+    f = load(case)
+    p = f["params"]
+    sv = supervoxels(
+        f["points"],
+        f["colors"],
+        f["normals_radius"][:, :3],
+        p["sv_voxel_m"],
+        p["sv_seed_m"],
+        color_importance=p["sv_color_importance"],
+        spatial_importance=p["sv_spatial_importance"],
+        normal_importance=p["sv_normal_importance"],
+    )
+    return f, sv
+
+
+@pytest.mark.parametrize("case", cases())
+def test_labels_equal_to_pcl(case: str) -> None:
+    f, sv = _run_fixture(case)
+    pcl = f["supervoxels"]
+    # PCL's labelled voxel cloud holds the labelled voxels only, by label; match them by centroid
+    # (the same float32 sums in the same order give the same bits).
+    ours = {tuple(np.float32(c).tolist()): int(label) for c, label in zip(sv.voxel_centroids, sv.voxel_labels)}
+    assert len(ours) == len(sv.voxel_centroids)
+    matched = [ours.get(tuple(row[:3].tolist())) for row in pcl]
+    assert sum(m is not None for m in matched) == len(pcl), "every PCL voxel centroid is one of ours"
+    agree = np.mean([m == int(row[3]) for m, row in zip(matched, pcl)])
+    assert agree >= 0.95, f"labels agree on {agree:.1%} of PCL's voxels"
+    assert np.count_nonzero(sv.voxel_labels) == len(pcl)
+    assert set(sv.labels.tolist()) == set(np.unique(f["supervoxel_labels"]).tolist())
+
+
+@pytest.mark.parametrize("case", cases())
+def test_adjacency_equal_to_pcl(case: str) -> None:
+    f, sv = _run_fixture(case)
+    want = {k: v for k, v in f["supervoxel_adjacency"].items() if v}
+    got = {k: v.tolist() for k, v in sv.adjacency.items() if len(v)}
+    same = sum(got.get(k) == v for k, v in want.items())
+    assert same >= 0.95 * len(want), f"{same} of {len(want)} adjacency lists equal"
+    assert set(got) == set(want)
 
 
 def test_voxels_are_the_means_of_their_points() -> None:

@@ -245,7 +245,7 @@ impl<'a> Grid<'a> {
         d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
     }
 
-    /// Points within `sqrt(r2)` (`r2 <= cell^2`), counted.
+    /// Points strictly within `sqrt(r2)` (`r2 <= cell^2`), counted: FLANN keeps `d2 < r2`, as PCL uses it.
     fn count_within(&self, q: &[f32; 3], r2: f32) -> usize {
         let c = Self::cell_of(q, self.cell);
         let mut n = 0;
@@ -253,7 +253,7 @@ impl<'a> Grid<'a> {
             for dy in -1..=1 {
                 for dz in -1..=1 {
                     if let Some(ids) = self.cells.get(&[c[0] + dx, c[1] + dy, c[2] + dz]) {
-                        n += ids.iter().filter(|&&i| Self::sq(&self.points[i as usize], q) <= r2).count();
+                        n += ids.iter().filter(|&&i| Self::sq(&self.points[i as usize], q) < r2).count();
                     }
                 }
             }
