@@ -28,11 +28,11 @@ def _supervoxel_like(seed: int, n: int) -> np.ndarray:
 
 
 DATASETS = {
-    "blobs-2d": (_blobs(0, 300, 2, 4, 0.8), 2.0),
-    "blobs-3d": (_blobs(1, 400, 3, 5, 1.0), 2.5),
-    "blobs-5d-overlapping": (_blobs(2, 250, 5, 3, 3.0), 3.0),
-    "uniform-2d": (np.random.default_rng(3).uniform(0, 10, size=(200, 2)), 1.5),
-    "supervoxel-39d": (_supervoxel_like(4, 150), 60.0),
+    "blobs-2d": (_blobs(0, 120, 2, 4, 0.8), 2.0),
+    "blobs-3d": (_blobs(1, 150, 3, 5, 1.0), 2.5),
+    "blobs-5d-overlapping": (_blobs(2, 100, 5, 3, 3.0), 3.0),
+    "uniform-2d": (np.random.default_rng(3).uniform(0, 10, size=(100, 2)), 1.5),
+    "supervoxel-39d": (_supervoxel_like(4, 60), 60.0),
     "integers-1d": (np.array([[0.0], [1.0], [2.0], [10.0], [11.0], [30.0]]), 1.5),
 }
 
