@@ -13,6 +13,7 @@ __all__ = [
     "CLUSTER_DEFAULTS",
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
+    "FPFH_LEN",
     "GRID_COLS",
     "GRID_ROWS",
     "LAWS_MASK_NAMES",
@@ -45,9 +46,11 @@ __all__ = [
     "TRAVERSABILITY_SUCCESS_FRACTION",
     "Terrain",
     "TraversabilityWorld",
+    "VFH_LEN",
     "collect_traversability",
     "feature_layout",
     "feature_names",
+    "fpfh",
     "laws_masks",
     "laws_responses",
     "patch_features",
@@ -57,6 +60,7 @@ __all__ = [
     "reregister",
     "relieff",
     "traversability_features",
+    "vfh",
 ]
 
 __version__: Final[str]
@@ -455,4 +459,15 @@ class Perception:
 
 def reregister(
     points_m: NDArray[np.float32], true_pose: tuple[float, ...], localized_pose: tuple[float, ...]
+) -> NDArray[np.float32]: ...
+
+# cloud: descriptors (afford.cloud.fpfh / vfh)
+FPFH_LEN: Final[int]
+VFH_LEN: Final[int]
+
+def fpfh(
+    points: NDArray[np.float64], normals: NDArray[np.float64], radius_m: float, *, threads: int | None = None
+) -> NDArray[np.float32]: ...
+def vfh(
+    points: NDArray[np.float64], normals: NDArray[np.float64], viewpoint: tuple[float, float, float]
 ) -> NDArray[np.float32]: ...

@@ -1,1 +1,235 @@
-//! Viewpoint Feature Histogram, 308 bins (PCL VFHEstimation).
+//! Viewpoint Feature Histogram, 308 bins (PCL 1.13 `VFHEstimation` with its defaults).
+//!
+//! Seed 002 (section 4.1) describes each localised object by its VFH (Rusu et al. 2010).
+//!
+//! # Definition (PCL 1.13's, with its defaults)
+//!
+//! PCL's defaults are `nr_bins_f = {45, 45, 45, 45}`, 128 viewpoint bins, `normalize_bins_ =
+//! true`, `normalize_distances_ = false`, `size_component_ = false`. In `f32` with Eigen's
+//! operation order, as [`crate::cloud::fpfh`] explains; over the `n` valid rows, in row order:
+//!
+//! 1. **Centroids.** `c` = the mean of the points (summed in `float`, then divided); `m` = the
+//!    mean of the normals, *not* renormalised (PCL uses the raw mean).
+//! 2. **Shape part** (bins `0..180`): for every point `p` with normal `n`, the pair features
+//!    `(f1, f2, f3, f4)` of `(c, m)` and `(p, n)` ([`pair_features`]); each of `f1, f2, f3` is
+//!    binned with the *angle* formula `floor(45 (f + pi) / (2 pi))` (PCL 1.13 uses it for all
+//!    three, so the cosines `f2, f3` only reach bins 15..=29), adding `100 / (n - 1)` (the pair
+//!    count PCL normalises by, although all `n` points pair with the centroid). The fourth block
+//!    of 45 (the distance `f4`) stays zero: `size_component_` is false by default.
+//! 3. **Viewpoint part** (bins `180..308`): `dv = (v - c, -1) / |(v - c, -1)|`. The `-1` is
+//!    PCL's: the centroid is a 4-vector with `w = 1` and the viewpoint one with `w = 0`, and the
+//!    difference is normalised with its fourth lane. Each normal adds `100 / n` at bin
+//!    `floor(128 (n.dv + 1) / 2)`, clamped to `0..=127`.
+//!
+//! # Invalid rows
+//!
+//! Rows whose point or normal is not finite are left out of every step (PCL skips non-finite
+//! points in the centroid but would bin a NaN normal's features, which is undefined behaviour
+//! in C++). At least two valid rows are needed, as in PCL.
+//!
+//! # Example
+//! ```
+//! use afford_core::cloud::vfh::{vfh, VFH_LEN};
+//! // A 10 x 10 patch of the plane z = 1, facing a viewpoint at the origin.
+//! let points: Vec<[f64; 3]> = (0..100).map(|i| [(i % 10) as f64 * 0.01, (i / 10) as f64 * 0.01, 1.0]).collect();
+//! let normals = vec![[0.0, 0.0, -1.0]; 100];
+//! let histogram = vfh(&points, &normals, [0.0, 0.0, 0.0])?;
+//! assert_eq!(histogram.len(), VFH_LEN);
+//! // Every normal faces the viewpoint: all 100 % in one viewpoint bin.
+//! let viewpoint = &histogram[180..];
+//! assert!((viewpoint.iter().sum::<f32>() - 100.0).abs() < 1e-3);
+//! assert_eq!(viewpoint.iter().filter(|&&v| v > 0.0).count(), 1);
+//! # Ok::<(), afford_core::CoreError>(())
+//! ```
+
+use crate::cloud::fpfh::{angle_bin, check_pairs, pair_features};
+use crate::cloud::neighbors::is_finite_point;
+use crate::error::CoreError;
+
+/// Bins of each of the four shape features (PCL's `nr_bins_f_`).
+pub const VFH_SHAPE_BINS: usize = 45;
+/// Bins of the viewpoint component (PCL's `nr_bins_vp_`).
+pub const VFH_VIEWPOINT_BINS: usize = 128;
+/// Length of one VFH signature: 4 x 45 + 128 (PCL's `VFHSignature308`).
+pub const VFH_LEN: usize = 4 * VFH_SHAPE_BINS + VFH_VIEWPOINT_BINS;
+
+/// The VFH-308 of one object: its `points` and their `normals`, seen from `viewpoint` (PCL's
+/// `setViewPoint`, default the sensor origin). See the [module docs](self) for the definition.
+///
+/// # Errors
+/// [`CoreError::InvalidParameter`] for empty `points`, fewer than two valid rows (finite point
+/// and normal), or a non-finite `viewpoint`; [`CoreError::Shape`] if `normals` and `points`
+/// differ in length.
+pub fn vfh(points: &[[f64; 3]], normals: &[[f64; 3]], viewpoint: [f64; 3]) -> Result<[f32; VFH_LEN], CoreError> {
+    check_pairs(points, normals)?;
+    if !is_finite_point(&viewpoint) {
+        return Err(CoreError::invalid("viewpoint", format!("{viewpoint:?}"), "must be finite"));
+    }
+    let rows: Vec<([f32; 3], [f32; 3])> = points
+        .iter()
+        .zip(normals)
+        .filter(|(p, n)| is_finite_point(p) && is_finite_point(n))
+        .map(|(p, n)| ([p[0] as f32, p[1] as f32, p[2] as f32], [n[0] as f32, n[1] as f32, n[2] as f32]))
+        .collect();
+    if rows.len() < 2 {
+        return Err(CoreError::invalid(
+            "points",
+            format!("{} rows, {} with a finite point and normal", points.len(), rows.len()),
+            "must have at least 2 valid rows",
+        ));
+    }
+    let count = rows.len() as f32;
+    let (mut c, mut m) = ([0f32; 3], [0f32; 3]);
+    for (p, n) in &rows {
+        for k in 0..3 {
+            c[k] += p[k];
+            m[k] += n[k];
+        }
+    }
+    let c = c.map(|x| x / count);
+    let m = m.map(|x| x / count);
+
+    let mut histogram = [0f32; VFH_LEN];
+    let shape_incr = 100.0f32 / (rows.len() - 1) as f32;
+    for (p, n) in &rows {
+        let Some([f1, f2, f3, _]) = pair_features(c, m, *p, *n) else { continue };
+        for (block, f) in [f1, f2, f3].into_iter().enumerate() {
+            histogram[block * VFH_SHAPE_BINS + angle_bin(f, VFH_SHAPE_BINS)] += shape_incr;
+        }
+    }
+
+    // (v - c, 0 - 1), normalised with Eigen's lane order: (x^2 + z^2) + (y^2 + w^2).
+    let v = viewpoint.map(|x| x as f32);
+    let d = [v[0] - c[0], v[1] - c[1], v[2] - c[2], -1.0f32];
+    let length = ((d[0] * d[0] + d[2] * d[2]) + (d[1] * d[1] + d[3] * d[3])).sqrt();
+    let d = d.map(|x| x / length);
+    let viewpoint_incr = (100.0f64 / rows.len() as f64) as f32;
+    let offset = 4 * VFH_SHAPE_BINS;
+    for (_, n) in &rows {
+        // The normal's fourth lane is +0, so its product with d's is -0.
+        let cosine = (n[0] * d[0] + n[2] * d[2]) + (n[1] * d[1] + 0.0 * d[3]);
+        let alpha = (cosine as f64 + 1.0) * 0.5;
+        let bin = ((alpha * VFH_VIEWPOINT_BINS as f64).floor().max(0.0) as usize).min(VFH_VIEWPOINT_BINS - 1);
+        histogram[offset + bin] += viewpoint_incr;
+    }
+    Ok(histogram)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A sphere cap of radius 5 cm around (0, 0, 1), normals outward, seen from the origin.
+    fn cap(n: usize, seed: u64) -> (Vec<[f64; 3]>, Vec<[f64; 3]>) {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let (mut points, mut normals) = (Vec::new(), Vec::new());
+        while points.len() < n {
+            let d: [f64; 3] = [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-1.0..0.0)];
+            let l = (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]).sqrt();
+            if !(0.1..1.0).contains(&l) {
+                continue;
+            }
+            let u = d.map(|x| x / l);
+            points.push([0.05 * u[0], 0.05 * u[1], 1.0 + 0.05 * u[2]].map(|x| x as f32 as f64));
+            normals.push(u.map(|x| x as f32 as f64));
+        }
+        (points, normals)
+    }
+
+    /// An f64 oracle written from the definition (vector form, its own pair features).
+    fn vfh_oracle(points: &[[f64; 3]], normals: &[[f64; 3]], vp: [f64; 3]) -> Vec<f64> {
+        let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
+        let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+        let n = points.len() as f64;
+        let mean = |rows: &[[f64; 3]]| {
+            let mut s = [0.0; 3];
+            rows.iter().for_each(|r| (0..3).for_each(|k| s[k] += r[k]));
+            s.map(|x| x / n)
+        };
+        let (c, m) = (mean(points), mean(normals));
+        let mut out = vec![0.0; VFH_LEN];
+        let bin45 = |f: f64| ((45.0 * (f + std::f64::consts::PI) / (2.0 * std::f64::consts::PI)).floor() as usize).min(44);
+        for (p, nn) in points.iter().zip(normals) {
+            let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
+            let len = dot(d, d).sqrt();
+            let (a1, a2) = (dot(m, d) / len, dot(*nn, d) / len);
+            let (u, n2, d, f3) = if a1.abs().acos() > a2.abs().acos() { (*nn, m, d.map(|x| -x), -a2) } else { (m, *nn, d, a1) };
+            let v = cross(d, u);
+            let v = v.map(|x| x / dot(v, v).sqrt());
+            let w = cross(u, v);
+            for (block, f) in [dot(w, n2).atan2(dot(u, n2)), dot(v, n2), f3].into_iter().enumerate() {
+                out[block * 45 + bin45(f)] += 100.0 / (n - 1.0);
+            }
+        }
+        let d = [vp[0] - c[0], vp[1] - c[1], vp[2] - c[2]];
+        let l = (dot(d, d) + 1.0).sqrt();
+        for nn in normals {
+            let alpha = (dot(*nn, d) / l + 1.0) * 0.5;
+            out[180 + ((alpha * 128.0).floor() as usize).min(127)] += 100.0 / n;
+        }
+        out
+    }
+
+    #[test]
+    fn vfh_agrees_with_an_f64_oracle() -> Result<(), CoreError> {
+        for seed in 0..20 {
+            let (points, normals) = cap(300, seed);
+            let vp = [0.1 * seed as f64, -0.05, 0.2];
+            let got = vfh(&points, &normals, vp)?;
+            let want = vfh_oracle(&points, &normals, vp);
+            for b in 0..VFH_LEN {
+                assert!((got[b] as f64 - want[b]).abs() < 1e-3, "seed {seed} bin {b}: {} vs {}", got[b], want[b]);
+            }
+            // Shape bins of f1..f3 sum to 100 n / (n - 1), the f4 block is empty, the viewpoint 100.
+            let n = points.len() as f32;
+            for block in 0..3 {
+                let s: f32 = got[block * 45..block * 45 + 45].iter().sum();
+                assert!((s - 100.0 * n / (n - 1.0)).abs() < 1e-2, "block {block} sums to {s}");
+            }
+            assert!(got[135..180].iter().all(|&v| v == 0.0));
+            assert!((got[180..].iter().sum::<f32>() - 100.0).abs() < 1e-2);
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn cosines_fall_in_pcl_bins_15_to_29() -> Result<(), CoreError> {
+        let (points, normals) = cap(500, 1);
+        let got = vfh(&points, &normals, [0.0; 3])?;
+        for block in 1..3 {
+            for b in (0..15).chain(30..45) {
+                assert_eq!(got[block * 45 + b], 0.0, "block {block} bin {b}");
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn invalid_rows_are_left_out() -> Result<(), CoreError> {
+        let (mut points, mut normals) = cap(200, 2);
+        let clean = vfh(&points, &normals, [0.0; 3])?;
+        points.insert(17, [f64::NAN; 3]);
+        normals.insert(17, [0.0, 0.0, 1.0]);
+        points.push([0.0, 0.0, 1.0]);
+        normals.push([f64::NAN, 0.0, 0.0]);
+        assert_eq!(vfh(&points, &normals, [0.0; 3])?, clean);
+        Ok(())
+    }
+
+    #[test]
+    fn bad_input_is_refused_by_name() {
+        let name = |e: CoreError| match e {
+            CoreError::InvalidParameter { name, .. } | CoreError::Shape { name, .. } => name,
+            other => panic!("unexpected {other}"),
+        };
+        let p = [[0.0; 3], [1.0, 0.0, 0.0]];
+        let n = [[0.0, 0.0, 1.0]; 2];
+        assert_eq!(vfh(&[], &[], [0.0; 3]).map_err(name), Err("points".to_string()));
+        assert_eq!(vfh(&p, &n[..1], [0.0; 3]).map_err(name), Err("normals".to_string()));
+        assert_eq!(vfh(&p[..1], &n[..1], [0.0; 3]).map_err(name), Err("points".to_string()));
+        assert_eq!(vfh(&p, &n, [f64::NAN, 0.0, 0.0]).map_err(name), Err("viewpoint".to_string()));
+        assert!(vfh(&p, &n, [0.0; 3]).is_ok());
+    }
+}
