@@ -17,6 +17,7 @@
 //! | [`cluster`] | [`cluster::OnlineClusterer`] (Algorithm 1), the weighted chi-square distance, the cell vote | 003 |
 //! | [`perception`] | [`perception::Perception`]: one camera frame's perception in one call (re-registration, patch features, local-map queue, elevation and prediction grids, the vote) | 003 |
 //! | [`planning`] | [`planning::plan_grid_path`]: A* on an 8-connected cost grid | 003 |
+//! | [`cloud::fpfh`], [`cloud::vfh`] | FPFH-33 per point, VFH-308 per object: PCL 1.13's definitions and bins | 001, 002 |
 //! | [`error`] | [`CoreError`]: every variant names the offending input | all |
 //!
 //! Frames are right-handed with z up; the robot frame has x forward and y left. Units are SI
