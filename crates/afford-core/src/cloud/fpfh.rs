@@ -14,13 +14,16 @@
 //!   (duplicate points) or `|d x u| = 0`.
 //! - **Neighbourhood.** Every valid point `q` with `|p - q|^2 < radius_m^2` in `f32` (FLANN's
 //!   strict rule, `dx^2 + dy^2 + dz^2` summed in that order, against `(float)(r * r)`),
-//!   the point itself included; taken in row order (PCL takes FLANN's unsorted traversal order,
-//!   which only moves the last `f32` digit of a sum).
+//!   the point itself included, in the order of `pcl::search::KdTree`'s sorted results: by that
+//!   `f32` squared distance, ties by row (FLANN's `DistanceIndex` order). The order matters:
+//!   PCL sums the weighted histograms in `float`, and another order moves a bin of 100 by up
+//!   to ~2e-4.
 //! - **SPFH** of `p`: over its `n` neighbours `q != p`, bin `f1` at
 //!   `floor(11 (f1 + pi) / (2 pi))`, `f2` and `f3` at `floor(11 (f + 1) / 2)` (clamped to
 //!   `0..=10`), each adding `100 / (n - 1)` (`n` counts `p` and the pairs that gave no features).
 //! - **FPFH** of `p`: `sum over neighbours q at d2 = |p - q|^2 != 0 of SPFH(q) / d2`, each
-//!   11-bin sub-histogram then scaled to sum to 100 (all zeros if it summed to 0). PCL's weight
+//!   11-bin sub-histogram then scaled to sum to 100 (all zeros if it summed to 0); the bins
+//!   are summed in `float` in the neighbourhood's order, as PCL sums them. PCL's weight
 //!   is the reciprocal of the *squared* distance (FLANN reports squared distances) and PCL leaves
 //!   out the `SPFH(p)` term of Rusu et al.'s formula: both are kept here, being PCL's output.
 //!
@@ -160,8 +163,8 @@ fn cosine_bin(f: f32, bins: usize) -> usize {
     (raw.max(0.0) as usize).min(bins - 1)
 }
 
-/// The valid rows' neighbourhoods: for valid row `i`, `rows[i]` lists `(row, d2)` of every
-/// valid point within the radius (itself included), in row order.
+/// The valid rows' neighbourhoods: for valid row `i`, `of(i)` lists `(row, d2)` of every
+/// valid point within the radius (itself included), sorted by `d2` then row.
 struct Neighborhoods {
     /// `offsets[i]..offsets[i + 1]` indexes `entries` for row `i` (empty for invalid rows).
     offsets: Vec<usize>,
@@ -218,7 +221,8 @@ fn neighborhoods(points: &[V3], valid: &[bool], radius_m: f64) -> Result<Neighbo
                             entries.push((n.index as u32, d2));
                         }
                     }
-                    entries[before..].sort_unstable_by_key(|e| e.0);
+                    // FLANN's sorted order: (distance, index); its indices increase with the row.
+                    entries[before..].sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
                 }
                 counts.push(entries.len() - before);
             }
@@ -259,7 +263,8 @@ fn spfh(row: usize, neighbors: &[(u32, f32)], points: &[V3], normals: &[V3]) -> 
 }
 
 /// PCL's `weightPointSPFHSignature`: the neighbours' SPFH weighted by `1 / d2`, each 11-bin
-/// part scaled to sum to 100 (the sums in `double`, the histogram in `float`, as PCL).
+/// part scaled to sum to 100: the bins summed in `float` in the neighbours' order (PCL's
+/// sorted FLANN results), the part totals in `double`, as PCL.
 fn weighted(neighbors: &[(u32, f32)], spfh: &[[f32; FPFH_LEN]]) -> [f32; FPFH_LEN] {
     let mut hist = [0f32; FPFH_LEN];
     let mut sums = [0f64; 3];
