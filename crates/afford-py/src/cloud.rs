@@ -1,25 +1,17 @@
 //! `afford._core` point-cloud kernels; see `afford.cloud`.
 
+use afford_core::cloud::fpfh::{fpfh as core_fpfh, FPFH_LEN};
 use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftParams};
 use afford_core::cloud::supervoxels::{supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_IMPORTANCE_DEFAULTS};
-use numpy::{PyArray1, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use afford_core::cloud::vfh::{vfh as core_vfh, VFH_LEN};
+use afford_core::CoreError;
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::errors::BindResult;
 use crate::features::shape_error;
 use crate::threads::detached;
-
-/// A C-contiguous `(n, 3)` float64 array as rows.
-fn rows3<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>) -> BindResult<&'a [[f64; 3]]> {
-    if a.shape()[1] != 3 {
-        return Err(shape_error(name, a.shape(), "(n, 3)").into());
-    }
-    let flat = a.as_slice().map_err(|_| shape_error(name, a.shape(), "a C-contiguous (n, 3) array"))?;
-    let (rows, rest) = flat.as_chunks::<3>();
-    debug_assert!(rest.is_empty());
-    Ok(rows)
-}
 
 fn array_n3<'py>(py: Python<'py>, rows: &[[f64; 3]]) -> PyResult<Bound<'py, PyAny>> {
     Ok(PyArray1::from_iter(py, rows.iter().flatten().copied()).reshape([rows.len(), 3])?.into_any())
@@ -67,7 +59,7 @@ fn supervoxels<'py>(
     normal_importance: f64,
     threads: Option<usize>,
 ) -> BindResult<Bound<'py, PyDict>> {
-    let (p, c, n) = (rows3("points", &points)?, rows3("colors", &colors)?, rows3("normals", &normals)?);
+    let (p, c, n) = (xyz_rows("points", &points)?, xyz_rows("colors", &colors)?, xyz_rows("normals", &normals)?);
     let params = SupervoxelParams { voxel_m, seed_m, color_importance, spatial_importance, normal_importance };
     let s = detached(py, threads, || core_supervoxels(p, c, n, &params))?;
     let d = PyDict::new(py);
@@ -87,6 +79,47 @@ fn supervoxels<'py>(
     Ok(d)
 }
 
+/// The rows of a C-contiguous `(N, 3)` float64 array.
+fn xyz_rows<'a>(name: &str, a: &'a PyReadonlyArray2<'_, f64>) -> BindResult<&'a [[f64; 3]]> {
+    let shape = a.shape();
+    let error = |expected: &str| CoreError::Shape { name: name.into(), got: format!("{shape:?}"), expected: expected.into() };
+    if shape[1] != 3 {
+        return Err(error("(N, 3)").into());
+    }
+    let flat = a.as_slice().map_err(|_| error("a C-contiguous (N, 3) array"))?;
+    Ok(flat.as_chunks::<3>().0)
+}
+
+/// FPFH-33 of every row: `(N, 33)` float32, NaN rows where the point or normal is not
+/// finite; the GIL is released meanwhile.
+#[pyfunction]
+#[pyo3(signature = (points, normals, radius_m, *, threads = None))]
+pub fn fpfh<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'_, f64>,
+    normals: PyReadonlyArray2<'_, f64>,
+    radius_m: f64,
+    threads: Option<usize>,
+) -> BindResult<Bound<'py, PyArray2<f32>>> {
+    let (points, normals) = (xyz_rows("points", &points)?, xyz_rows("normals", &normals)?);
+    let rows = detached(py, threads, || core_fpfh(points, normals, radius_m))?;
+    Ok(PyArray1::from_slice(py, rows.as_flattened()).reshape([rows.len(), FPFH_LEN])?)
+}
+
+/// VFH-308 of one object: `(308,)` float32.
+#[pyfunction]
+#[pyo3(signature = (points, normals, viewpoint))]
+pub fn vfh<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'_, f64>,
+    normals: PyReadonlyArray2<'_, f64>,
+    viewpoint: [f64; 3],
+) -> BindResult<Bound<'py, PyArray1<f32>>> {
+    let (points, normals) = (xyz_rows("points", &points)?, xyz_rows("normals", &normals)?);
+    let histogram = detached(py, None, || core_vfh(points, normals, viewpoint))?;
+    Ok(PyArray1::from_slice(py, &histogram))
+}
+
 /// Adds this area's classes and functions to `afford._core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(mean_shift, m)?)?;
@@ -97,5 +130,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     defaults.set_item("spatial_importance", spatial)?;
     defaults.set_item("normal_importance", normal)?;
     m.add("SUPERVOXEL_DEFAULTS", defaults)?;
+    m.add_function(wrap_pyfunction!(fpfh, m)?)?;
+    m.add_function(wrap_pyfunction!(vfh, m)?)?;
+    m.add("FPFH_LEN", FPFH_LEN)?;
+    m.add("VFH_LEN", VFH_LEN)?;
     Ok(())
 }
