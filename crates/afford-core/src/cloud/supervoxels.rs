@@ -34,13 +34,15 @@
 //! the voxel unreachable); supervoxel colours are the float means (PCL's `Supervoxel` truncates
 //! them to 8 bits). Voxels no supervoxel reached, and non-finite points, have label 0.
 //!
-//! [`supervoxel_features`] gives seed 001's `[x, y, z, L, a, b, FPFH_1..33]` per supervoxel.
+//! [`supervoxel_features`] gives seed 001's `[x, y, z, L, a, b, FPFH_1..33]` per supervoxel
+//! (its definition of a supervoxel's FPFH is on the function).
 
 use std::cmp::Ordering;
 use std::collections::{BTreeSet, HashMap};
 
 use rayon::prelude::*;
 
+use crate::cloud::fpfh::{fpfh, FPFH_LEN};
 use crate::error::CoreError;
 
 /// PCL's importance defaults (`SupervoxelClustering`'s constructor): colour, spatial, normal.
@@ -587,6 +589,77 @@ pub fn supervoxels(
     })
 }
 
+/// Length of seed 001's supervoxel feature: `[x, y, z, L, a, b]` and the 33 FPFH bins.
+pub const SUPERVOXEL_FEATURE_LEN: usize = 6 + FPFH_LEN;
+
+/// Seed 001's 39-D feature `[x, y, z, L, a, b, FPFH_1..33]` of each supervoxel of `sv` (in
+/// `sv.labels` order), for the cloud `points` / `normals` that `sv` was computed from:
+///
+/// - `x, y, z`: the supervoxel's centroid (m);
+/// - `L, a, b`: CIE L*a*b* of its mean colour / 255 ([`rgb_to_lab`], scikit-image's `rgb2lab`);
+/// - `FPFH`: PCL's FPFH-33 ([`crate::cloud::fpfh::fpfh`], neighbours within `fpfh_radius_m`
+///   over the whole cloud) of the supervoxel's *representative point*: of the input points the
+///   supervoxel labels that have a finite normal, the one nearest its centroid (lowest row on
+///   ties). A point of the cloud rather than the centroid itself, so the histogram describes
+///   surface the sensor saw (a centroid of a curved patch lies off it) and is PCL's own value
+///   for that point.
+///
+/// # Errors
+/// [`CoreError::Shape`] when `points` / `normals` are not the rows `sv` was computed from;
+/// [`CoreError::InvalidParameter`] for a bad `fpfh_radius_m`, or naming `normals` when a
+/// supervoxel has no point with a finite normal.
+pub fn supervoxel_features(
+    sv: &Supervoxels,
+    points: &[[f64; 3]],
+    normals: &[[f64; 3]],
+    fpfh_radius_m: f64,
+) -> Result<Vec<[f64; SUPERVOXEL_FEATURE_LEN]>, CoreError> {
+    if points.len() != sv.point_labels.len() {
+        return Err(CoreError::Shape {
+            name: "points".into(),
+            got: format!("({}, 3)", points.len()),
+            expected: format!("({}, 3), the cloud the supervoxels were computed from", sv.point_labels.len()),
+        });
+    }
+    if !(fpfh_radius_m.is_finite() && fpfh_radius_m > 0.0) {
+        return Err(CoreError::invalid("fpfh_radius_m", fpfh_radius_m, "must be finite and > 0"));
+    }
+    let slot: HashMap<u32, usize> = sv.labels.iter().enumerate().map(|(i, &l)| (l, i)).collect();
+    let mut best: Vec<(f64, usize)> = vec![(f64::INFINITY, usize::MAX); sv.labels.len()];
+    for (row, (&label, p)) in sv.point_labels.iter().zip(points).enumerate() {
+        let Some(&i) = slot.get(&label) else { continue };
+        if !normals.get(row).is_some_and(|n| n.iter().all(|v| v.is_finite())) {
+            continue;
+        }
+        let c = sv.centroids[i];
+        let d2 = (p[0] - c[0]).powi(2) + (p[1] - c[1]).powi(2) + (p[2] - c[2]).powi(2);
+        if d2 < best[i].0 {
+            best[i] = (d2, row);
+        }
+    }
+    if let Some(i) = best.iter().position(|b| b.1 == usize::MAX) {
+        return Err(CoreError::invalid(
+            "normals",
+            format!("no finite normal among supervoxel {}'s points", sv.labels[i]),
+            "every supervoxel needs one point with a finite normal for its FPFH",
+        ));
+    }
+    let histograms = fpfh(points, normals, fpfh_radius_m)?;
+    Ok(best
+        .iter()
+        .enumerate()
+        .map(|(i, &(_, row))| {
+            let mut f = [0.0; SUPERVOXEL_FEATURE_LEN];
+            f[..3].copy_from_slice(&sv.centroids[i]);
+            f[3..6].copy_from_slice(&rgb_to_lab(sv.colors[i].map(|v| v / 255.0)));
+            for (out, h) in f[6..].iter_mut().zip(histograms[row]) {
+                *out = f64::from(h);
+            }
+            f
+        })
+        .collect())
+}
+
 /// CIE L*a*b* (D65, 2-degree observer) of an sRGB colour in [0, 1], as scikit-image's
 /// `rgb2lab`: the sRGB curve, its `xyz_from_rgb` matrix, the white (0.95047, 1, 1.08883) and the
 /// 0.008856 / 7.787 linear segment.
@@ -698,6 +771,33 @@ mod tests {
         let nan = vec![[f64::NAN; 3]; 4];
         let e = supervoxels(&nan, &c[..4], &n[..4], &SupervoxelParams::new(0.01, 0.05)).expect_err("no finite point");
         assert!(e.to_string().contains("points"), "{e}");
+    }
+
+    #[test]
+    fn features_are_centroid_lab_and_a_member_points_fpfh() {
+        let (p, c, n) = two_planes(5);
+        let sv = supervoxels(&p, &c, &n, &SupervoxelParams::new(0.01, 0.05)).expect("valid input");
+        let f = supervoxel_features(&sv, &p, &n, 0.03).expect("valid input");
+        let all = fpfh(&p, &n, 0.03).expect("valid input");
+        assert_eq!(f.len(), sv.labels.len());
+        for (i, row) in f.iter().enumerate() {
+            assert_eq!(row[..3], sv.centroids[i]);
+            // Brute force: the labelled point nearest the centroid.
+            let c = sv.centroids[i];
+            let d2 = |q: &[f64; 3]| (0..3).map(|k| (q[k] - c[k]).powi(2)).sum::<f64>();
+            let (rep, _) = p
+                .iter()
+                .enumerate()
+                .filter(|(r, _)| sv.point_labels[*r] == sv.labels[i])
+                .min_by(|a, b| d2(a.1).total_cmp(&d2(b.1)))
+                .expect("non-empty supervoxel");
+            assert!(row[6..].iter().zip(&all[rep]).all(|(a, b)| *a == f64::from(*b)));
+            assert!(row[3] > 0.0 && row[3] < 100.0);
+        }
+        let e = supervoxel_features(&sv, &p[..10], &n[..10], 0.03).expect_err("other cloud");
+        assert!(e.to_string().contains("points"), "{e}");
+        let e = supervoxel_features(&sv, &p, &n, 0.0).expect_err("zero radius");
+        assert!(e.to_string().contains("fpfh_radius_m"), "{e}");
     }
 
     #[test]
