@@ -77,13 +77,11 @@ fn bench(c: &mut Criterion) {
     for threads in [1, 0] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
         let label = if threads == 1 { "1 thread" } else { "all cores" };
-        pool.install(|| {
-            c.bench_function(&format!("kinect 640x480 frame, {label}"), |b| {
-                b.iter(|| black_box(kinect.render(&scene, &pose, &options).expect("render")))
-            });
-            c.bench_function(&format!("hd 1280x960 frame, {label}"), |b| {
-                b.iter(|| black_box(color.render(&scene, &pose, &options).expect("render")))
-            });
+        c.bench_function(&format!("kinect 640x480 frame, {label}"), |b| {
+            b.iter(|| pool.install(|| black_box(kinect.render(&scene, &pose, &options).expect("render"))))
+        });
+        c.bench_function(&format!("hd 1280x960 frame, {label}"), |b| {
+            b.iter(|| pool.install(|| black_box(color.render(&scene, &pose, &options).expect("render"))))
         });
     }
 }
