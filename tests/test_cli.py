@@ -91,7 +91,7 @@ def test_a_bad_scene_through_a_subprocess_has_no_traceback(tmp_path: Path) -> No
     bad.write_text("[]")
     result = _afford("reproduce", "scan", "--out", str(tmp_path / "out"), "--scene", str(bad))
     assert result.returncode == INPUT
-    assert result.stderr == 'afford: error: could not parse scene JSON: a scene is a JSON object {"schema": 2, "objects": [...]}, got a list\n'
+    assert result.stderr == 'afford: error: could not parse scene JSON: a scene is a JSON object {"schema": 3, "objects": [...]}, got a list\n'
     debug = _afford("--debug", "reproduce", "scan", "--out", str(tmp_path / "out"), "--scene", str(bad))
     assert debug.returncode != 0 and "Traceback" in debug.stderr and "afford.exceptions.ParseError" in debug.stderr
 

@@ -83,7 +83,12 @@ def test_readme_scene_file_example_loads_as_documented() -> None:
 def test_readme_scene_key_table_is_what_the_parser_accepts() -> None:
     section = _section(README.read_text(), "Scene files")
     keys = {k for row in re.findall(r"^\| (`[^|]+`) \|", section, re.M) for k in re.findall(r"`(\w+)`", row)}
-    assert keys == {"schema", "description", "scanner", "objects", "kind", "size", "radius", "length", "x", "y", "yaw", "lying"}
+    assert keys == {
+        "schema", "description", "scanner", "objects", "kind", "size", "radius", "length", "x", "y", "yaw", "lying",
+        # schema 3
+        "semi_axes", "outer_radius", "height", "wall_thickness", "bottom_thickness", "bottom_radius", "top_radius",
+        "parts", "z", "fixed", "color", "texture", "seed", "pitch", "roll",
+    }
     # Each key the table lists is accepted where it says, and one it does not list is refused.
     afford.Scene.from_json('{"schema": 1, "description": "", "scanner": {}, "objects": []}')
     with pytest.raises(afford.ParseError, match='unknown key "colour"'):
@@ -95,7 +100,7 @@ def test_readme_error_examples_are_the_messages() -> None:
     bad = '{"objects": [{"kind": "sphere", "radius": 0.1, "x": 3, "y": 0},\n {"kind": "box", "size": [0.2, 0.2, 0.2], "x": 1, "y": 0, "yaww": 1}]}'
     with pytest.raises(afford.ParseError) as info:
         afford.Scene.from_json(bad)
-    quoted = 'objects[1] (a box): unknown key "yaww" (expected one of: kind,\nsize, x, y, yaw)'
+    quoted = 'objects[1] (a box): unknown key "yaww" (expected one of: kind,\nsize, x, y, z, yaw, fixed, color, texture, seed)'
     assert " ".join(quoted.split()) in " ".join(section.split())
     assert str(info.value).endswith(" ".join(quoted.split()))
     nan = '{\n "objects": [\n  {"kind": "sphere", "radius": 0.1, "x": 1, "y": NaN}\n ]\n}'

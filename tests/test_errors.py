@@ -34,7 +34,7 @@ def test_exception_tree() -> None:
     [
         (lambda: afford.Box(size=(0.4, 0.4, 0.3), x="1.0", y=0), "x must be a real number, got '1.0' (str)"),
         (lambda: afford.Sphere(radius=0.2, x=None, y=0), "x must be a real number, got None (NoneType)"),
-        (lambda: afford.Scene(objects=["s"]), "objects[0] must be an afford.Box, afford.Sphere or afford.Cylinder, got 's' (str)"),
+        (lambda: afford.Scene(objects=["s"]), "objects[0] must be an afford scene object (afford.Box, afford.Sphere, afford.Cylinder, afford.Ellipsoid, afford.Capsule, afford.HollowCylinder, afford.Frustum or afford.Compound), got 's' (str)"),
         (lambda: afford.Box(size=None, x=0, y=0), "size must be three numbers (lx, ly, lz), got None (NoneType)"),
         (lambda: afford.Cylinder(radius=0.1, length=0.5, x=0, y=0, lying=1), "lying must be a bool, got 1 (int)"),
         (lambda: afford.Sphere(radius=True, x=0, y=0), "radius must be a real number, got True (bool)"),

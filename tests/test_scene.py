@@ -124,7 +124,7 @@ def test_a_misspelt_key_is_refused_naming_it_and_the_object() -> None:
         {"kind": "sphere", "radius": 0.1, "x": 3.0, "y": 0.0},
         {"kind": "box", "size": [0.2, 0.2, 0.2], "x": 1.0, "y": 0.0, "yaww": 1.0},
     ]})
-    assert _parse_error(text) == 'objects[1] (a box): unknown key "yaww" (expected one of: kind, size, x, y, yaw)'
+    assert _parse_error(text) == 'objects[1] (a box): unknown key "yaww" (expected one of: kind, size, x, y, z, yaw, fixed, color, texture, seed)'
     assert _parse_error('{"objects": [], "object": []}') == (
         'the scene: unknown key "object" (expected one of: schema, description, scanner, objects)'
     )
@@ -135,7 +135,7 @@ def test_a_misspelt_key_is_refused_naming_it_and_the_object() -> None:
 
 def test_a_top_level_list_says_a_scene_is_an_object_with_objects() -> None:
     assert _parse_error('[{"kind": "sphere", "radius": 0.1, "x": 1, "y": 0}]') == (
-        'a scene is a JSON object {"schema": 2, "objects": [...]}, got a list'
+        'a scene is a JSON object {"schema": 3, "objects": [...]}, got a list'
     )
     assert _parse_error("{}") == 'the scene has no "objects" list'
 
@@ -154,13 +154,13 @@ def test_nan_and_infinity_are_named_not_a_column_number_alone() -> None:
         ('{"objects": [{"kind": "sphere", "radius": 0.1, "y": 0}]}', "objects[0].x is missing (expected a number)"),
         ('{"objects": [{"kind": "box", "size": [1, 2], "x": 0, "y": 0}]}', "objects[0].size must be a list of 3 numbers [lx, ly, lz], got a list of 2"),
         ('{"objects": [{"kind": "box", "size": [1, null, 2], "x": 0, "y": 0}]}', "objects[0].size.ly must be a number, got null"),
-        ('{"objects": [{"radius": 0.1, "x": 0, "y": 0}]}', 'objects[0].kind is missing (expected "box", "sphere", "upright_cylinder" or "lying_cylinder")'),
-        ('{"objects": [{"kind": "cylindre", "x": 0, "y": 0}]}', 'objects[0].kind = "cylindre" is not a kind (expected "box", "sphere", "upright_cylinder" or "lying_cylinder")'),
-        ('{"objects": [{"kind": "lying_cylinder", "radius": 0.1, "length": 0.5, "x": 0, "y": 0, "lying": true}]}', 'objects[0] (a cylinder): unknown key "lying" (expected one of: kind, radius, length, x, y, yaw)'),
+        ('{"objects": [{"radius": 0.1, "x": 0, "y": 0}]}', 'objects[0].kind is missing (expected "box", "sphere", "upright_cylinder", "lying_cylinder", "ellipsoid", "upright_capsule", "lying_capsule", "hollow_cylinder", "frustum" or "compound")'),
+        ('{"objects": [{"kind": "cylindre", "x": 0, "y": 0}]}', 'objects[0].kind = "cylindre" is not a kind (expected "box", "sphere", "upright_cylinder", "lying_cylinder", "ellipsoid", "upright_capsule", "lying_capsule", "hollow_cylinder", "frustum" or "compound")'),
+        ('{"objects": [{"kind": "lying_cylinder", "radius": 0.1, "length": 0.5, "x": 0, "y": 0, "lying": true}]}', 'objects[0] (a cylinder): unknown key "lying" (expected one of: kind, radius, length, x, y, z, yaw, fixed, color, texture, seed)'),
         ('{"objects": [3]}', 'objects[0] must be an object like {"kind": "sphere", ...}, got the number 3'),
         ('{"objects": {"kind": "sphere"}}', "objects must be a list of objects, got an object"),
-        ('{"schema": "1", "objects": []}', 'schema must be an integer 1 to 2, got the string "1"'),
-        ('{"schema": 3, "objects": []}', "schema = 3 is newer than this afford reads (schema 2); upgrade afford"),
+        ('{"schema": "1", "objects": []}', 'schema must be an integer 1 to 3, got the string "1"'),
+        ('{"schema": 4, "objects": []}', "schema = 4 is newer than this afford reads (schema 3); upgrade afford"),
         ('{"description": 5, "objects": []}', "description must be a string, got the number 5"),
         ('{"objects": [', "not valid JSON: EOF while parsing a list at line 1 column 13"),
     ],

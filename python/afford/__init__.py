@@ -27,7 +27,23 @@ from afford.exceptions import (
     ShapeError,
     StorageError,
 )
-from afford.scene import Box, Cylinder, Scene, SceneObject, Sphere
+from afford.scene import (
+    Box,
+    Capsule,
+    Checker,
+    Compound,
+    Cylinder,
+    Ellipsoid,
+    Frustum,
+    HollowCylinder,
+    LabelBand,
+    Noise,
+    Scene,
+    SceneObject,
+    Sphere,
+    Stripes,
+    Uniform,
+)
 from afford.scanner import RangeImage, Scanner
 from afford import camera, cloud, data, features, image, rgbd, sim
 
@@ -37,13 +53,21 @@ __version__: str = _core.__version__
 __all__ = [
     "AffordError",
     "Box",
+    "Capsule",
+    "Checker",
+    "Compound",
     "CorruptShardError",
     "Cylinder",
     "DTypeError",
     "DatasetError",
     "DatasetLockedError",
+    "Ellipsoid",
+    "Frustum",
+    "HollowCylinder",
     "InvalidParameterError",
     "InvalidTypeError",
+    "LabelBand",
+    "Noise",
     "ParseError",
     "RangeImage",
     "Scanner",
@@ -53,6 +77,8 @@ __all__ = [
     "ShapeError",
     "Sphere",
     "StorageError",
+    "Stripes",
+    "Uniform",
     "__version__",
     "camera",
     "cloud",

@@ -1,6 +1,7 @@
 //! `afford._core.SceneObject` and `afford._core.Scene`: handles on validated core objects.
 
-use afford_core::scene::{scene_from_json, scene_to_json, Scene, SceneDocument, SceneObject, Shape};
+use afford_core::scene::{scene_from_json, scene_to_json, Appearance, Scene, SceneDocument, SceneObject, Shape, Texture};
+use afford_core::CoreError;
 use pyo3::prelude::*;
 
 use crate::errors::BindResult;
@@ -43,7 +44,80 @@ impl PySceneObject {
         Self::validated(SceneObject::new(Shape::Cylinder { radius, length, lying }, x, y, yaw))
     }
 
-    /// `"box"`, `"sphere"`, `"upright_cylinder"` or `"lying_cylinder"` (the names of `afford.sim.OBJECT_KINDS`).
+    /// An ellipsoid of `semi_axes = (a, b, c)` (m) resting on its c pole.
+    #[staticmethod]
+    #[pyo3(signature = (*, semi_axes, x, y, yaw = 0.0))]
+    fn ellipsoid(semi_axes: [f64; 3], x: f64, y: f64, yaw: f64) -> BindResult<Self> {
+        Self::validated(SceneObject::new(Shape::Ellipsoid { semi_axes }, x, y, yaw))
+    }
+
+    /// A capsule of `radius` and tip-to-tip `length` (m), upright or lying along `yaw`.
+    #[staticmethod]
+    #[pyo3(signature = (*, radius, length, x, y, yaw = 0.0, lying = false))]
+    fn capsule(radius: f64, length: f64, x: f64, y: f64, yaw: f64, lying: bool) -> BindResult<Self> {
+        Self::validated(SceneObject::new(Shape::Capsule { radius, length, lying }, x, y, yaw))
+    }
+
+    /// An open-topped hollow cylinder (a cup).
+    #[staticmethod]
+    #[pyo3(signature = (*, outer_radius, height, wall_thickness, bottom_thickness, x, y, yaw = 0.0))]
+    fn hollow_cylinder(
+        outer_radius: f64,
+        height: f64,
+        wall_thickness: f64,
+        bottom_thickness: f64,
+        x: f64,
+        y: f64,
+        yaw: f64,
+    ) -> BindResult<Self> {
+        let shape = Shape::HollowCylinder { outer_radius, height, wall_thickness, bottom_thickness };
+        Self::validated(SceneObject::new(shape, x, y, yaw))
+    }
+
+    /// A cone frustum standing upright.
+    #[staticmethod]
+    #[pyo3(signature = (*, bottom_radius, top_radius, height, x, y, yaw = 0.0))]
+    fn frustum(bottom_radius: f64, top_radius: f64, height: f64, x: f64, y: f64, yaw: f64) -> BindResult<Self> {
+        Self::validated(SceneObject::new(Shape::Frustum { bottom_radius, top_radius, height }, x, y, yaw))
+    }
+
+    /// Rigid `parts` (placed in the compound's frame) with one identity.
+    #[staticmethod]
+    #[pyo3(signature = (*, parts, x, y, yaw = 0.0))]
+    fn compound(parts: Vec<PySceneObject>, x: f64, y: f64, yaw: f64) -> BindResult<Self> {
+        let parts = parts.into_iter().map(|p| p.inner).collect();
+        Self::validated(SceneObject::new(Shape::Compound { parts }, x, y, yaw))
+    }
+
+    /// This object with a base height, tilt, fixedness and appearance (`texture_json`: the
+    /// scene file's texture record, e.g. `{"kind": "stripes", "period_m": 0.02, "color": [1, 0, 0]}`).
+    #[pyo3(signature = (*, z = 0.0, pitch = 0.0, roll = 0.0, fixed = false, color = afford_core::scene::DEFAULT_COLOR, texture_json = None, seed = 0))]
+    #[allow(clippy::too_many_arguments)]
+    fn placed(
+        &self,
+        z: f64,
+        pitch: f64,
+        roll: f64,
+        fixed: bool,
+        color: [f64; 3],
+        texture_json: Option<&str>,
+        seed: u64,
+    ) -> BindResult<Self> {
+        let texture = match texture_json {
+            None => Texture::Uniform,
+            Some(text) => serde_json::from_str(text).map_err(|e| CoreError::invalid("texture", text, e.to_string()))?,
+        };
+        let object = self.inner.clone().at_height(z).tilted(pitch, roll).with_fixed(fixed).with_appearance(Appearance {
+            color,
+            texture,
+            seed,
+        });
+        Self::validated(object)
+    }
+
+    /// `"box"`, `"sphere"`, `"upright_cylinder"`, `"lying_cylinder"` (the names of
+    /// `afford.sim.OBJECT_KINDS`), `"ellipsoid"`, `"upright_capsule"`, `"lying_capsule"`,
+    /// `"hollow_cylinder"`, `"frustum"` or `"compound"`.
     #[getter]
     fn kind(&self) -> &'static str {
         self.inner.shape.kind()
@@ -65,6 +139,122 @@ impl PySceneObject {
     #[getter]
     fn yaw(&self) -> f64 {
         self.inner.yaw
+    }
+
+    /// Height the base rests at (m).
+    #[getter]
+    fn z(&self) -> f64 {
+        self.inner.z
+    }
+
+    /// Tilt about y after the yaw (rad; compound parts only).
+    #[getter]
+    fn pitch(&self) -> f64 {
+        self.inner.pitch
+    }
+
+    /// Tilt about x after yaw and pitch (rad; compound parts only).
+    #[getter]
+    fn roll(&self) -> f64 {
+        self.inner.roll
+    }
+
+    /// Never moves in physics.
+    #[getter]
+    fn fixed(&self) -> bool {
+        self.inner.fixed
+    }
+
+    /// Base colour `(r, g, b)` in [0, 1].
+    #[getter]
+    fn color(&self) -> (f64, f64, f64) {
+        let [r, g, b] = self.inner.appearance.color;
+        (r, g, b)
+    }
+
+    /// The texture as the scene file's JSON record.
+    #[getter]
+    fn texture_json(&self) -> String {
+        // Plain numbers and strings always serialise.
+        serde_json::to_string(&self.inner.appearance.texture).unwrap_or_default()
+    }
+
+    /// The texture's seed.
+    #[getter]
+    fn seed(&self) -> u64 {
+        self.inner.appearance.seed
+    }
+
+    /// Semi-axes of an ellipsoid (m), else None.
+    #[getter]
+    fn semi_axes(&self) -> Option<(f64, f64, f64)> {
+        match self.inner.shape {
+            Shape::Ellipsoid { semi_axes: [a, b, c] } => Some((a, b, c)),
+            _ => None,
+        }
+    }
+
+    /// Outer radius of a hollow cylinder (m), else None.
+    #[getter]
+    fn outer_radius(&self) -> Option<f64> {
+        match self.inner.shape {
+            Shape::HollowCylinder { outer_radius, .. } => Some(outer_radius),
+            _ => None,
+        }
+    }
+
+    /// Height of a hollow cylinder or frustum (m), else None.
+    #[getter]
+    fn height(&self) -> Option<f64> {
+        match self.inner.shape {
+            Shape::HollowCylinder { height, .. } | Shape::Frustum { height, .. } => Some(height),
+            _ => None,
+        }
+    }
+
+    /// Wall thickness of a hollow cylinder (m), else None.
+    #[getter]
+    fn wall_thickness(&self) -> Option<f64> {
+        match self.inner.shape {
+            Shape::HollowCylinder { wall_thickness, .. } => Some(wall_thickness),
+            _ => None,
+        }
+    }
+
+    /// Bottom thickness of a hollow cylinder (m), else None.
+    #[getter]
+    fn bottom_thickness(&self) -> Option<f64> {
+        match self.inner.shape {
+            Shape::HollowCylinder { bottom_thickness, .. } => Some(bottom_thickness),
+            _ => None,
+        }
+    }
+
+    /// Bottom radius of a frustum (m), else None.
+    #[getter]
+    fn bottom_radius(&self) -> Option<f64> {
+        match self.inner.shape {
+            Shape::Frustum { bottom_radius, .. } => Some(bottom_radius),
+            _ => None,
+        }
+    }
+
+    /// Top radius of a frustum (m), else None.
+    #[getter]
+    fn top_radius(&self) -> Option<f64> {
+        match self.inner.shape {
+            Shape::Frustum { top_radius, .. } => Some(top_radius),
+            _ => None,
+        }
+    }
+
+    /// The parts of a compound (empty for other shapes).
+    #[getter]
+    fn parts(&self) -> Vec<PySceneObject> {
+        match self.inner.shape {
+            Shape::Compound { ref parts } => parts.iter().map(|p| PySceneObject { inner: p.clone() }).collect(),
+            _ => Vec::new(),
+        }
     }
 
     /// Full extents of a box (m), else None.
@@ -94,10 +284,10 @@ impl PySceneObject {
         }
     }
 
-    /// Whether a cylinder lies on its side (False for other shapes).
+    /// Whether a cylinder or capsule lies on its side (False for other shapes).
     #[getter]
     fn lying(&self) -> bool {
-        matches!(self.inner.shape, Shape::Cylinder { lying: true, .. })
+        matches!(self.inner.shape, Shape::Cylinder { lying: true, .. } | Shape::Capsule { lying: true, .. })
     }
 
     /// World position of the centre (m).
@@ -144,14 +334,15 @@ impl PyScene {
         scene_to_json(&self.inner)
     }
 
-    /// Parses a scene file (schema 1 or 2, or none): the validated scene and its description.
+    /// Parses a scene file (schema 1 to 3, or none): the validated scene and its description.
     #[staticmethod]
     fn read_document(text: &str) -> BindResult<(Self, String)> {
         let doc = SceneDocument::from_json(text)?;
         Ok((PyScene { inner: doc.scene }, doc.description))
     }
 
-    /// The scene file's text (`"schema": 2`, the description when not empty, the objects).
+    /// The scene file's text (`"schema": 2`, or 3 when it uses what schema 3 added; the
+    /// description when not empty; the objects).
     #[pyo3(signature = (description = ""))]
     fn to_document(&self, description: &str) -> String {
         SceneDocument { scene: self.inner.clone(), description: description.to_owned() }.to_json()
@@ -160,7 +351,7 @@ impl PyScene {
     /// The objects, in order.
     #[getter]
     fn objects(&self) -> Vec<PySceneObject> {
-        self.inner.objects().iter().map(|&inner| PySceneObject { inner }).collect()
+        self.inner.objects().iter().map(|inner| PySceneObject { inner: inner.clone() }).collect()
     }
 
     fn __len__(&self) -> usize {

@@ -51,9 +51,11 @@ fn compose(a: &Rotation3, b: &Rotation3) -> Rotation3 {
     crate::scanner::compose(a, b)
 }
 
-/// The primitive of a shape and the rotation from its local frame to the shape's frame.
-fn primitive_of(shape: &Shape) -> (Primitive, Rotation3) {
-    match *shape {
+/// The primitive of a single shape and the rotation from its local frame to the shape's frame
+/// (`None` for a compound).
+fn primitive_of(shape: &Shape) -> Option<(Primitive, Rotation3)> {
+    Some(match *shape {
+        Shape::Compound { .. } => return None,
         Shape::Box { size } => (Primitive::Box { half_m: [0.5 * size[0], 0.5 * size[1], 0.5 * size[2]] }, IDENTITY),
         Shape::Sphere { radius } => (Primitive::Sphere { radius_m: radius }, IDENTITY),
         Shape::Cylinder { radius, length, lying } => (
@@ -78,15 +80,25 @@ fn primitive_of(shape: &Shape) -> (Primitive, Rotation3) {
             Primitive::Frustum { bottom_radius_m: bottom_radius, top_radius_m: top_radius, half_height_m: 0.5 * height },
             IDENTITY,
         ),
-    }
+    })
 }
 
 impl CastPart {
-    fn new(object: usize, part_in_object: usize, scene_object: &SceneObject) -> Self {
-        let (primitive, base) = primitive_of(&scene_object.shape);
-        let rotation = compose(&rotation_zyx(scene_object.yaw, 0.0, 0.0), &base);
-        let center_m = scene_object.center_m();
-        CastPart {
+    /// `shape_object` (a single shape) placed in a frame at `origin_m` turned by `frame`
+    /// (the world for an object, its compound's frame for a part).
+    fn placed(
+        object: usize,
+        part_in_object: usize,
+        shape_object: &SceneObject,
+        frame: &Rotation3,
+        origin_m: [f64; 3],
+    ) -> Option<Self> {
+        let (primitive, base) = primitive_of(&shape_object.shape)?;
+        let local = compose(&rotation_zyx(shape_object.yaw, shape_object.pitch, shape_object.roll), &base);
+        let rotation = compose(frame, &local);
+        let c = rotate(frame, shape_object.center_m());
+        let center_m = [origin_m[0] + c[0], origin_m[1] + c[1], origin_m[2] + c[2]];
+        Some(CastPart {
             object,
             part_in_object,
             primitive,
@@ -94,8 +106,8 @@ impl CastPart {
             rotation,
             bound_center_m: center_m,
             bound_radius_m: primitive.bounding_radius_m(),
-            appearance: scene_object.appearance,
-        }
+            appearance: shape_object.appearance,
+        })
     }
 
     /// `origin` and `dir` in the part's local frame.
@@ -192,7 +204,14 @@ impl CastScene {
 
 /// The parts of scene object `index`, posed in the world.
 pub(crate) fn object_parts(index: usize, object: &SceneObject) -> Vec<CastPart> {
-    vec![CastPart::new(index, 0, object)]
+    match object.shape {
+        Shape::Compound { ref parts } => {
+            let frame = rotation_zyx(object.yaw, 0.0, 0.0);
+            let origin = [object.x, object.y, object.z];
+            parts.iter().enumerate().filter_map(|(j, p)| CastPart::placed(index, j, p, &frame, origin)).collect()
+        }
+        _ => CastPart::placed(index, 0, object, &IDENTITY, [0.0; 3]).into_iter().collect(),
+    }
 }
 
 fn nearest(hits: impl Iterator<Item = RayHit>) -> Option<RayHit> {

@@ -83,7 +83,26 @@ fn random_shape(rng: &mut ChaCha8Rng) -> Shape {
 }
 
 fn random_object(rng: &mut ChaCha8Rng) -> SceneObject {
-    SceneObject::new(random_shape(rng), rng.random_range(-1.5..1.5), rng.random_range(-1.5..1.5), rng.random_range(-4.0..4.0))
+    let shape = if rng.random_bool(0.2) {
+        // A compound of tilted parts around its origin.
+        let n = rng.random_range(1..4);
+        let parts = (0..n)
+            .map(|_| {
+                SceneObject::new(
+                    random_shape(rng),
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-0.3..0.3),
+                    rng.random_range(-4.0..4.0),
+                )
+                .at_height(rng.random_range(-0.2..0.3))
+                .tilted(rng.random_range(-2.0..2.0), rng.random_range(-2.0..2.0))
+            })
+            .collect();
+        Shape::Compound { parts }
+    } else {
+        random_shape(rng)
+    };
+    SceneObject::new(shape, rng.random_range(-1.5..1.5), rng.random_range(-1.5..1.5), rng.random_range(-4.0..4.0))
         .at_height(rng.random_range(0.0..1.0))
 }
 
@@ -172,6 +191,52 @@ fn fast_and_reference_agree_on_a_thousand_random_scenes() {
         hits += compare(&scene, &mut rng, 20);
     }
     assert!(hits > 40_000, "too few hits to mean anything: {hits}");
+}
+
+#[test]
+fn a_mug_is_one_object_of_two_parts_and_its_cavity_is_seen_from_above() {
+    use crate::scene::Appearance;
+    let white = Appearance::uniform([0.9, 0.9, 0.9]);
+    let red = Appearance::uniform([0.8, 0.1, 0.1]);
+    // A cup 10 cm tall, 4 cm outer radius, 5 mm wall, 8 mm bottom; a handle standing sideways
+    // (a lying capsule pitched upright) 5.5 cm off its axis.
+    let cup = SceneObject::new(
+        Shape::HollowCylinder { outer_radius: 0.04, height: 0.1, wall_thickness: 0.005, bottom_thickness: 0.008 },
+        0.0,
+        0.0,
+        0.0,
+    )
+    .with_appearance(white);
+    let handle = SceneObject::new(Shape::Capsule { radius: 0.006, length: 0.06, lying: true }, 0.052, 0.0, 0.0)
+        .at_height(0.05 - 0.006)
+        .tilted(std::f64::consts::FRAC_PI_2, 0.0)
+        .with_appearance(red);
+    let table = SceneObject::new(Shape::Box { size: [1.0, 0.6, 0.04] }, 1.0, 0.0, 0.0).at_height(0.71).with_fixed(true);
+    let mug = SceneObject::new(Shape::Compound { parts: vec![cup, handle] }, 1.0, 0.0, 0.3).at_height(0.75);
+    let scene = Scene::new(vec![table, mug]).expect("the mug rests on the table");
+    let cast = CastScene::new(&scene);
+    assert_eq!(cast.parts().iter().map(|p| (p.object, p.part_in_object)).collect::<Vec<_>>(), [(0, 0), (1, 0), (1, 1)]);
+    // Straight down into the cup: through the opening onto its floor at 0.75 + 0.008.
+    let down = [0.0, 0.0, -1.0];
+    let hit = cast.cast([1.0, 0.0, 2.0], down).expect("the floor");
+    assert_eq!((hit.object, hit.part), (1, 1));
+    assert!((hit.t_m - (2.0 - 0.758)).abs() < 1e-12, "{hit:?}");
+    assert!((hit.normal_world[2] - 1.0).abs() < 1e-12);
+    assert_eq!(cast.parts()[hit.part].appearance, white);
+    // Onto the rim: the wall's top at 0.85.
+    let (s, c) = 0.3f64.sin_cos();
+    let rim = [1.0 + 0.0375 * c, 0.0375 * s, 2.0];
+    let hit = cast.cast(rim, down).expect("the rim");
+    assert!((hit.t_m - 1.15).abs() < 1e-12, "{hit:?}");
+    // The handle, on the compound's local +x (turned by its yaw 0.3), seen from above.
+    let over_handle = [1.0 + 0.052 * c, 0.052 * s, 2.0];
+    let hit = cast.cast(over_handle, down).expect("the handle");
+    assert_eq!((hit.object, hit.part), (1, 2));
+    assert!((hit.t_m - (2.0 - (0.75 + 0.05 + 0.03))).abs() < 1e-9, "{hit:?}");
+    assert_eq!(cast.parts()[hit.part].appearance, red);
+    // Beside the table: the ground is not a part.
+    assert!(cast.cast([3.0, 0.0, 2.0], down).is_none());
+    assert_eq!(super::ground_t([3.0, 0.0, 2.0], down), Some(2.0));
 }
 
 #[test]

@@ -24,7 +24,7 @@
 use serde::Serialize;
 use serde_json::{Map, Value};
 
-use super::{Appearance, Scene, SceneObject, Shape, Texture, DEFAULT_COLOR};
+use super::{Appearance, Scene, SceneObject, Shape};
 use crate::error::CoreError;
 
 /// The newest scene-file schema this version reads (1: cylinders spelled `"cylinder"` +
@@ -37,11 +37,17 @@ const TOP_KEYS: [&str; 4] = ["schema", "description", "scanner", "objects"];
 /// Keys every object may have besides its kind's own (schema 3 added all but x, y, yaw).
 /// A sphere's yaw is allowed: scenes read back from physics record a rolled sphere's heading.
 const COMMON_KEYS: [&str; 8] = ["x", "y", "z", "yaw", "fixed", "color", "texture", "seed"];
+/// Keys of a compound's part besides its kind's own: no `fixed` (the compound's), a tilt.
+const PART_KEYS: [&str; 9] = ["x", "y", "z", "yaw", "pitch", "roll", "color", "texture", "seed"];
+const COMPOUND_KEYS: [&str; 7] = ["kind", "parts", "x", "y", "z", "yaw", "fixed"];
+const ELLIPSOID_KEYS: [&str; 2] = ["kind", "semi_axes"];
+const HOLLOW_KEYS: [&str; 5] = ["kind", "outer_radius", "height", "wall_thickness", "bottom_thickness"];
+const FRUSTUM_KEYS: [&str; 4] = ["kind", "bottom_radius", "top_radius", "height"];
 const BOX_KEYS: [&str; 2] = ["kind", "size"];
 const SPHERE_KEYS: [&str; 2] = ["kind", "radius"];
 const CYLINDER_KEYS: [&str; 3] = ["kind", "radius", "length"];
 const OLD_CYLINDER_KEYS: [&str; 4] = ["kind", "radius", "length", "lying"];
-const KINDS: &str = "\"box\", \"sphere\", \"upright_cylinder\" or \"lying_cylinder\"";
+const KINDS: &str = "\"box\", \"sphere\", \"upright_cylinder\", \"lying_cylinder\", \"ellipsoid\", \"upright_capsule\", \"lying_capsule\", \"hollow_cylinder\", \"frustum\" or \"compound\"";
 
 /// A parsed scene file: the validated scene and its free-text description.
 #[derive(Debug, Clone, PartialEq)]
@@ -52,70 +58,14 @@ pub struct SceneDocument {
     pub description: String,
 }
 
-#[derive(Serialize)]
-struct ObjectRecord {
-    #[serde(flatten)]
-    shape: Shape,
-    x: f64,
-    y: f64,
-    #[serde(skip_serializing_if = "is_zero")]
-    z: f64,
-    #[serde(skip_serializing_if = "is_zero")]
-    yaw: f64,
-    #[serde(skip_serializing_if = "is_false")]
-    fixed: bool,
-    #[serde(skip_serializing_if = "is_default_color")]
-    color: [f64; 3],
-    #[serde(skip_serializing_if = "is_uniform")]
-    texture: Texture,
-    #[serde(skip_serializing_if = "is_zero_seed")]
-    seed: u64,
-}
-
-impl ObjectRecord {
-    fn new(o: &SceneObject) -> Self {
-        ObjectRecord {
-            shape: o.shape,
-            x: o.x,
-            y: o.y,
-            z: o.z,
-            yaw: o.yaw,
-            fixed: o.fixed,
-            color: o.appearance.color,
-            texture: o.appearance.texture,
-            seed: o.appearance.seed,
-        }
-    }
-}
-
-fn is_zero(v: &f64) -> bool {
-    *v == 0.0
-}
-
-fn is_false(v: &bool) -> bool {
-    !*v
-}
-
-fn is_default_color(c: &[f64; 3]) -> bool {
-    *c == DEFAULT_COLOR
-}
-
-fn is_uniform(t: &Texture) -> bool {
-    *t == Texture::Uniform
-}
-
-fn is_zero_seed(s: &u64) -> bool {
-    *s == 0
-}
-
 /// Whether a scene needs schema 3 (anything schema 2 could not say).
 fn needs_schema_3(scene: &Scene) -> bool {
-    scene.objects().iter().any(|o| o.z != 0.0 || o.fixed || o.appearance != Appearance::default())
+    scene.objects().iter().any(|o| o.z != 0.0 || o.fixed || o.appearance != Appearance::default() || !o.shape.is_classic())
 }
 
 #[derive(Serialize)]
-struct SceneRecordOut {
-    objects: Vec<ObjectRecord>,
+struct SceneRecordOut<'a> {
+    objects: &'a [SceneObject],
 }
 
 #[derive(Serialize)]
@@ -123,7 +73,7 @@ struct DocumentOut<'a> {
     schema: u64,
     #[serde(skip_serializing_if = "str::is_empty")]
     description: &'a str,
-    objects: Vec<ObjectRecord>,
+    objects: &'a [SceneObject],
 }
 
 fn parse_error(message: impl Into<String>) -> CoreError {
@@ -229,8 +179,41 @@ fn number(record: &Map<String, Value>, at: &str, field: &str, default: Option<f6
     }
 }
 
-fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> {
-    let at = format!("objects[{i}]");
+/// Three numbers `[a, b, c]` named `names` (`size`: lx, ly, lz; `semi_axes`: a, b, c).
+fn triple(record: &Map<String, Value>, at: &str, field: &str, names: [&str; 3]) -> Result<[f64; 3], CoreError> {
+    let spelled = format!("[{}]", names.join(", "));
+    match record.get(field) {
+        Some(Value::Array(items)) if items.len() == 3 => {
+            let mut out = [0.0; 3];
+            for (axis, (slot, item)) in names.iter().zip(out.iter_mut().zip(items)) {
+                *slot = match item {
+                    Value::Number(n) => {
+                        n.as_f64().ok_or_else(|| parse_error(format!("{at}.{field}.{axis} = {n} is out of range")))?
+                    }
+                    v => return Err(parse_error(format!("{at}.{field}.{axis} must be a number, got {}", describe(v)))),
+                };
+            }
+            Ok(out)
+        }
+        Some(v) => Err(parse_error(format!(
+            "{at}.{field} must be a list of 3 numbers {spelled}, got {}",
+            match v {
+                Value::Array(items) => format!("a list of {}", items.len()),
+                other => describe(other),
+            }
+        ))),
+        None => Err(parse_error(format!("{at}.{field} is missing (expected {spelled} in metres)"))),
+    }
+}
+
+/// Whether a record is a top-level object or a compound's part (which may be tilted, never fixed).
+#[derive(Clone, Copy, PartialEq)]
+enum Role {
+    Object,
+    Part,
+}
+
+fn object_from_value(at: &str, value: &Value, role: Role) -> Result<SceneObject, CoreError> {
     let Value::Object(record) = value else {
         return Err(parse_error(format!(
             "{at} must be an object like {{\"kind\": \"sphere\", ...}}, got {}",
@@ -242,73 +225,83 @@ fn object_from_value(i: usize, value: &Value) -> Result<SceneObject, CoreError> 
         Some(v) => return Err(parse_error(format!("{at}.kind must be a string, got {}", describe(v)))),
         None => return Err(parse_error(format!("{at}.kind is missing (expected {KINDS})"))),
     };
+    let keys = |kind_keys: &[&'static str], what: &str| {
+        let allowed: Vec<&str> = match role {
+            Role::Object => object_keys(kind_keys),
+            Role::Part => kind_keys.iter().chain(PART_KEYS.iter()).copied().collect(),
+        };
+        check_keys(record, &allowed, &format!("{at} ({what})"))
+    };
+    let num = |field: &str| number(record, at, field, None);
     let shape = match kind {
         "box" => {
-            check_keys(record, &object_keys(&BOX_KEYS), &format!("{at} (a box)"))?;
-            let size = match record.get("size") {
-                Some(Value::Array(items)) if items.len() == 3 => {
-                    let mut size = [0.0; 3];
-                    for (axis, (slot, item)) in ["lx", "ly", "lz"].iter().zip(size.iter_mut().zip(items)) {
-                        *slot = match item {
-                            Value::Number(n) => n
-                                .as_f64()
-                                .ok_or_else(|| parse_error(format!("{at}.size.{axis} = {n} is out of range")))?,
-                            v => {
-                                return Err(parse_error(format!(
-                                    "{at}.size.{axis} must be a number, got {}",
-                                    describe(v)
-                                )))
-                            }
-                        };
-                    }
-                    size
-                }
-                Some(v) => {
-                    return Err(parse_error(format!(
-                        "{at}.size must be a list of 3 numbers [lx, ly, lz], got {}",
-                        match v {
-                            Value::Array(items) => format!("a list of {}", items.len()),
-                            other => describe(other),
-                        }
-                    )))
-                }
-                None => return Err(parse_error(format!("{at}.size is missing (expected [lx, ly, lz] in metres)"))),
-            };
-            Shape::Box { size }
+            keys(&BOX_KEYS, "a box")?;
+            Shape::Box { size: triple(record, at, "size", ["lx", "ly", "lz"])? }
         }
         "sphere" => {
-            check_keys(record, &object_keys(&SPHERE_KEYS), &format!("{at} (a sphere)"))?;
-            Shape::Sphere { radius: number(record, &at, "radius", None)? }
+            keys(&SPHERE_KEYS, "a sphere")?;
+            Shape::Sphere { radius: num("radius")? }
         }
         "upright_cylinder" | "lying_cylinder" => {
-            check_keys(record, &object_keys(&CYLINDER_KEYS), &format!("{at} (a cylinder)"))?;
-            Shape::Cylinder {
-                radius: number(record, &at, "radius", None)?,
-                length: number(record, &at, "length", None)?,
-                lying: kind == "lying_cylinder",
-            }
+            keys(&CYLINDER_KEYS, "a cylinder")?;
+            Shape::Cylinder { radius: num("radius")?, length: num("length")?, lying: kind == "lying_cylinder" }
         }
         // The schema-1 spelling.
         "cylinder" => {
-            check_keys(record, &object_keys(&OLD_CYLINDER_KEYS), &format!("{at} (a cylinder)"))?;
+            keys(&OLD_CYLINDER_KEYS, "a cylinder")?;
             let lying = match record.get("lying") {
                 None => false,
                 Some(Value::Bool(b)) => *b,
                 Some(v) => return Err(parse_error(format!("{at}.lying must be true or false, got {}", describe(v)))),
             };
-            Shape::Cylinder {
-                radius: number(record, &at, "radius", None)?,
-                length: number(record, &at, "length", None)?,
-                lying,
+            Shape::Cylinder { radius: num("radius")?, length: num("length")?, lying }
+        }
+        "ellipsoid" => {
+            keys(&ELLIPSOID_KEYS, "an ellipsoid")?;
+            Shape::Ellipsoid { semi_axes: triple(record, at, "semi_axes", ["a", "b", "c"])? }
+        }
+        "upright_capsule" | "lying_capsule" => {
+            keys(&CYLINDER_KEYS, "a capsule")?;
+            Shape::Capsule { radius: num("radius")?, length: num("length")?, lying: kind == "lying_capsule" }
+        }
+        "hollow_cylinder" => {
+            keys(&HOLLOW_KEYS, "a hollow cylinder")?;
+            Shape::HollowCylinder {
+                outer_radius: num("outer_radius")?,
+                height: num("height")?,
+                wall_thickness: num("wall_thickness")?,
+                bottom_thickness: num("bottom_thickness")?,
             }
         }
+        "frustum" => {
+            keys(&FRUSTUM_KEYS, "a frustum")?;
+            Shape::Frustum { bottom_radius: num("bottom_radius")?, top_radius: num("top_radius")?, height: num("height")? }
+        }
+        "compound" if role == Role::Object => {
+            check_keys(record, &COMPOUND_KEYS, &format!("{at} (a compound)"))?;
+            let parts = match record.get("parts") {
+                Some(Value::Array(items)) => items
+                    .iter()
+                    .enumerate()
+                    .map(|(j, v)| object_from_value(&format!("{at}.parts[{j}]"), v, Role::Part))
+                    .collect::<Result<Vec<_>, _>>()?,
+                Some(v) => return Err(parse_error(format!("{at}.parts must be a list of objects, got {}", describe(v)))),
+                None => return Err(parse_error(format!("{at}.parts is missing (expected a list of parts)"))),
+            };
+            Shape::Compound { parts }
+        }
+        "compound" => return Err(parse_error(format!("{at}.kind = \"compound\": a part cannot be a compound"))),
         other => return Err(parse_error(format!("{at}.kind = {other:?} is not a kind (expected {KINDS})"))),
     };
-    let yaw = number(record, &at, "yaw", Some(0.0))?;
-    Ok(SceneObject::new(shape, number(record, &at, "x", None)?, number(record, &at, "y", None)?, yaw)
-        .at_height(number(record, &at, "z", Some(0.0))?)
-        .with_fixed(boolean(record, &at, "fixed")?)
-        .with_appearance(appearance(record, &at)?))
+    let yaw = number(record, at, "yaw", Some(0.0))?;
+    let mut object = SceneObject::new(shape, number(record, at, "x", None)?, number(record, at, "y", None)?, yaw)
+        .at_height(number(record, at, "z", Some(0.0))?)
+        .with_fixed(boolean(record, at, "fixed")?)
+        .with_appearance(appearance(record, at)?);
+    if role == Role::Part {
+        object = object.tilted(number(record, at, "pitch", Some(0.0))?, number(record, at, "roll", Some(0.0))?);
+    }
+    Ok(object)
 }
 
 impl SceneDocument {
@@ -350,7 +343,7 @@ impl SceneDocument {
             None => return Err(parse_error("the scene has no \"objects\" list")),
         };
         let objects =
-            objects.iter().enumerate().map(|(i, v)| object_from_value(i, v)).collect::<Result<Vec<_>, _>>()?;
+            objects.iter().enumerate().map(|(i, v)| object_from_value(&format!("objects[{i}]"), v, Role::Object)).collect::<Result<Vec<_>, _>>()?;
         Ok(SceneDocument { scene: Scene::new(objects)?, description })
     }
 
@@ -359,15 +352,12 @@ impl SceneDocument {
     /// reads it back equal.
     pub fn to_json(&self) -> String {
         let schema = if needs_schema_3(&self.scene) { 3 } else { 2 };
-        let doc = DocumentOut { schema, description: &self.description, objects: records(&self.scene) };
+        let doc = DocumentOut { schema, description: &self.description, objects: self.scene.objects() };
         // Serialising plain numbers and strings cannot fail.
         serde_json::to_string_pretty(&doc).unwrap_or_default()
     }
 }
 
-fn records(scene: &Scene) -> Vec<ObjectRecord> {
-    scene.objects().iter().map(ObjectRecord::new).collect()
-}
 
 /// Parses and validates a scene from JSON text (see [`SceneDocument::from_json`]).
 pub fn scene_from_json(text: &str) -> Result<Scene, CoreError> {
@@ -377,7 +367,7 @@ pub fn scene_from_json(text: &str) -> Result<Scene, CoreError> {
 /// The objects as pretty JSON `{"objects": [...]}` without the schema field: the form of the
 /// datasets' `scene_json` column (the dataset's format version pins its spelling).
 pub fn scene_to_json(scene: &Scene) -> String {
-    let record = SceneRecordOut { objects: records(scene) };
+    let record = SceneRecordOut { objects: scene.objects() };
     // Serialising plain numbers and strings cannot fail.
     serde_json::to_string_pretty(&record).unwrap_or_default()
 }

@@ -3,7 +3,9 @@ use std::f64::consts::{FRAC_PI_2, PI};
 
 use parry3d_f64::shape::{Ball, Capsule, Cuboid, Cylinder, SharedShape};
 
-use super::{Appearance, Shape};
+use serde::Serialize;
+
+use super::{Appearance, Shape, Texture, DEFAULT_COLOR};
 use crate::error::{finite, positive_at_most, CoreError};
 
 /// Largest accepted object extent (m). Larger values are almost surely unit mistakes.
@@ -13,9 +15,13 @@ pub const MAX_COORDINATE_M: f64 = 10_000.0;
 /// Largest accepted |z| of an object's base (m).
 pub const MAX_BASE_HEIGHT_M: f64 = 1_000.0;
 
-/// One primitive whose base rests at height `z` (0: the ground; a table top: its height) at
-/// `(x, y)`, with heading `yaw` (rad), an appearance and whether physics may move it.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// One primitive (or a compound of them) whose base rests at height `z` (0: the ground; a table
+/// top: its height) at `(x, y)`, with heading `yaw` (rad), an appearance and whether physics may
+/// move it. As a compound's part it is placed in the compound's frame and may be tilted.
+///
+/// Serialises as one scene-file object record (the optional fields only when not default).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(into = "ObjectRecord")]
 pub struct SceneObject {
     /// Its shape and size.
     pub shape: Shape,
@@ -25,6 +31,10 @@ pub struct SceneObject {
     pub y: f64,
     /// Heading about z (rad); for a lying cylinder, the direction of its axis.
     pub yaw: f64,
+    /// Tilt about the (yawed) y axis, positive nose down (rad); compound parts only.
+    pub pitch: f64,
+    /// Tilt about the (yawed, pitched) x axis (rad); compound parts only.
+    pub roll: f64,
     /// Height its base rests at (m): 0 on the ground, a support's top height on a support.
     pub z: f64,
     /// Never moves in physics (seed 001's object fixed to the table; static scenery).
@@ -37,7 +47,21 @@ impl SceneObject {
     /// An object; call [`SceneObject::validate`] (or build a [`super::Scene`]) to check it.
     /// It rests on the ground, is free to move and is the default grey.
     pub fn new(shape: Shape, x: f64, y: f64, yaw: f64) -> Self {
-        SceneObject { shape, x, y, yaw, z: 0.0, fixed: false, appearance: Appearance::default() }
+        SceneObject { shape, x, y, yaw, pitch: 0.0, roll: 0.0, z: 0.0, fixed: false, appearance: Appearance::default() }
+    }
+
+    /// The same object tilted by `pitch_rad` and `roll_rad` after its yaw (as a compound's part:
+    /// a mug's handle standing sideways).
+    #[must_use]
+    pub fn tilted(mut self, pitch_rad: f64, roll_rad: f64) -> Self {
+        self.pitch = pitch_rad;
+        self.roll = roll_rad;
+        self
+    }
+
+    /// Whether it is tilted (non-zero pitch or roll).
+    pub fn is_tilted(&self) -> bool {
+        self.pitch != 0.0 || self.roll != 0.0
     }
 
     /// The same object with its base at height `z_m` (m).
@@ -64,6 +88,36 @@ impl SceneObject {
     /// Checks sizes, position and heading; `name` prefixes parameter names in errors.
     pub fn validate(&self, name: &str) -> Result<(), CoreError> {
         match self.shape {
+            Shape::Compound { ref parts } => {
+                if parts.is_empty() {
+                    return Err(CoreError::invalid(format!("{name}parts"), "[]", "a compound needs at least one part"));
+                }
+                for (j, part) in parts.iter().enumerate() {
+                    let at = format!("{name}parts[{j}].");
+                    if matches!(part.shape, Shape::Compound { .. }) {
+                        return Err(CoreError::invalid(
+                            format!("{at}kind"),
+                            "compound",
+                            "a compound's parts are single shapes (add the inner parts directly)",
+                        ));
+                    }
+                    if part.fixed {
+                        return Err(CoreError::invalid(
+                            format!("{at}fixed"),
+                            true,
+                            "parts move with their compound: set fixed on the compound",
+                        ));
+                    }
+                    part.validate(&at)?;
+                }
+                if self.appearance != Appearance::default() {
+                    return Err(CoreError::invalid(
+                        format!("{name}color"),
+                        format!("{:?}", self.appearance.color),
+                        "a compound has no appearance of its own: give each part its colour and texture",
+                    ));
+                }
+            }
             Shape::Box { size } => {
                 for (axis, v) in ["lx", "ly", "lz"].iter().zip(size) {
                     positive_at_most(&format!("{name}size.{axis}"), v, MAX_SIZE_M)?;
@@ -136,6 +190,8 @@ impl SceneObject {
             }
         }
         finite(&format!("{name}yaw"), self.yaw)?;
+        finite(&format!("{name}pitch"), self.pitch)?;
+        finite(&format!("{name}roll"), self.roll)?;
         finite(&format!("{name}z"), self.z)?;
         if self.z.abs() > MAX_BASE_HEIGHT_M {
             return Err(CoreError::invalid(
@@ -164,11 +220,25 @@ impl SceneObject {
             Shape::Cylinder { lying: true, .. } | Shape::Capsule { lying: true, .. } => {
                 Rotation::from_rotation_z(self.yaw - FRAC_PI_2)
             }
-            // The others (and the pieces of the hollow cylinder and frustum) are built in the
-            // object's own frame, axis along z.
+            // The others (and the pieces of the hollow cylinder, frustum and compound) are
+            // built in the object's own frame, axis along z.
             _ => Rotation::from_rotation_z(self.yaw),
         };
+        let tilt = self.tilt_rotation();
+        let rotation = match tilt {
+            // Untilted objects keep their rotation bit for bit.
+            None => rotation,
+            Some(t) => {
+                let base = Rotation::from_rotation_z(self.yaw).inverse() * rotation;
+                Rotation::from_rotation_z(self.yaw) * t * base
+            }
+        };
         Pose::from_parts(Vector::new(x, y, z), rotation)
+    }
+
+    /// `Ry(pitch) Rx(roll)` when tilted.
+    fn tilt_rotation(&self) -> Option<Rotation> {
+        self.is_tilted().then(|| Rotation::from_rotation_y(self.pitch) * Rotation::from_rotation_x(self.roll))
     }
 
     /// The object as a parry shape, centred at the origin of its local frame (placed by
@@ -224,6 +294,9 @@ const HULL_SEGMENTS: usize = 32;
 
 fn local_pieces(shape: &Shape) -> Piece {
     match *shape {
+        Shape::Compound { ref parts } => {
+            Piece::Many(parts.iter().flat_map(SceneObject::parry_pieces).collect())
+        }
         Shape::Box { size } => {
             Piece::One(SharedShape::new(Cuboid::new(Vector::new(0.5 * size[0], 0.5 * size[1], 0.5 * size[2]))))
         }
@@ -272,4 +345,67 @@ fn local_pieces(shape: &Shape) -> Piece {
             Piece::Many(pieces)
         }
     }
+}
+
+/// The scene-file spelling of one object or part.
+#[derive(Serialize)]
+struct ObjectRecord {
+    #[serde(flatten)]
+    shape: Shape,
+    x: f64,
+    y: f64,
+    #[serde(skip_serializing_if = "is_zero")]
+    z: f64,
+    #[serde(skip_serializing_if = "is_zero")]
+    yaw: f64,
+    #[serde(skip_serializing_if = "is_zero")]
+    pitch: f64,
+    #[serde(skip_serializing_if = "is_zero")]
+    roll: f64,
+    #[serde(skip_serializing_if = "is_false")]
+    fixed: bool,
+    #[serde(skip_serializing_if = "is_default_color")]
+    color: [f64; 3],
+    #[serde(skip_serializing_if = "is_uniform")]
+    texture: Texture,
+    #[serde(skip_serializing_if = "is_zero_seed")]
+    seed: u64,
+}
+
+impl From<SceneObject> for ObjectRecord {
+    fn from(o: SceneObject) -> Self {
+        ObjectRecord {
+            shape: o.shape,
+            x: o.x,
+            y: o.y,
+            z: o.z,
+            yaw: o.yaw,
+            pitch: o.pitch,
+            roll: o.roll,
+            fixed: o.fixed,
+            color: o.appearance.color,
+            texture: o.appearance.texture,
+            seed: o.appearance.seed,
+        }
+    }
+}
+
+fn is_zero(v: &f64) -> bool {
+    *v == 0.0
+}
+
+fn is_false(v: &bool) -> bool {
+    !*v
+}
+
+fn is_default_color(c: &[f64; 3]) -> bool {
+    *c == DEFAULT_COLOR
+}
+
+fn is_uniform(t: &Texture) -> bool {
+    *t == Texture::Uniform
+}
+
+fn is_zero_seed(s: &u64) -> bool {
+    *s == 0
 }

@@ -6,6 +6,23 @@ use crate::error::CoreError;
 /// Penetration depth (m) above which two objects count as overlapping; touching is allowed.
 const OVERLAP_TOLERANCE_M: f64 = 1e-6;
 
+/// Every object valid, and none tilted (only a compound's parts may be).
+fn validate_objects(objects: &[SceneObject]) -> Result<(), CoreError> {
+    for (i, object) in objects.iter().enumerate() {
+        object.validate(&format!("objects[{i}]."))?;
+        for (field, v) in [("pitch", object.pitch), ("roll", object.roll)] {
+            if v != 0.0 {
+                return Err(CoreError::invalid(
+                    format!("objects[{i}].{field}"),
+                    v,
+                    "only a compound's parts may be tilted: wrap the shape in a Compound",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
 /// A validated set of objects over flat ground at z = 0, resting on it or on each other.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Scene {
@@ -18,9 +35,7 @@ impl Scene {
     /// # Errors
     /// [`CoreError::InvalidParameter`] naming `objects[i].<field>`, or [`CoreError::Overlap`].
     pub fn new(objects: Vec<SceneObject>) -> Result<Self, CoreError> {
-        for (i, object) in objects.iter().enumerate() {
-            object.validate(&format!("objects[{i}]."))?;
-        }
+        validate_objects(&objects)?;
         let pieces: Vec<_> = objects.iter().map(SceneObject::parry_pieces).collect();
         for i in 0..objects.len() {
             for j in (i + 1)..objects.len() {
@@ -46,9 +61,7 @@ impl Scene {
     /// Validates every object but not overlaps: for scenes read back from a physics engine,
     /// whose resting contacts interpenetrate by a few millimetres.
     pub fn from_physics(objects: Vec<SceneObject>) -> Result<Self, CoreError> {
-        for (i, object) in objects.iter().enumerate() {
-            object.validate(&format!("objects[{i}]."))?;
-        }
+        validate_objects(&objects)?;
         Ok(Scene { objects })
     }
 

@@ -1,5 +1,7 @@
 use serde::{Deserialize, Serialize};
 
+use super::SceneObject;
+
 /// The shape of a scene object; sizes are full extents in metres (radii and semi-axes aside).
 ///
 /// In JSON the `kind` is one of the object-kind names used everywhere else in afford (config
@@ -11,7 +13,7 @@ use serde::{Deserialize, Serialize};
 /// Every shape's centre is its local origin; shapes with an axis have it along local z when
 /// upright (a lying cylinder or capsule has it horizontal along the yaw). Resting on its base,
 /// a shape's centre is [`Shape::rest_height_m`] above the base height.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(from = "ShapeRecord", into = "ShapeRecord")]
 pub enum Shape {
     /// A rectangular box with full extents `size = [lx, ly, lz]` along its local axes.
@@ -67,6 +69,15 @@ pub enum Shape {
         /// Height (m).
         height: f64,
     },
+    /// Rigid parts with one identity (a mug: a hollow cylinder and a handle; a table: a top and
+    /// four legs). Each part is a non-compound [`SceneObject`] placed in the compound's frame
+    /// (origin at the compound's `(x, y, z)`, turned by its yaw): its `x, y, z` and `yaw` are
+    /// relative to that frame, and it may also be tilted (`pitch`, `roll`). Parts may overlap
+    /// each other; `fixed` is the compound's, never a part's.
+    Compound {
+        /// The parts, at least one.
+        parts: Vec<SceneObject>,
+    },
 }
 
 /// The JSON spelling of a [`Shape`]: one `kind` per object kind, plus the older
@@ -74,6 +85,11 @@ pub enum Shape {
 #[derive(Serialize, Deserialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 enum ShapeRecord {
+    // Written through the scene file's writer (json.rs), read only by its walk.
+    #[serde(skip_deserializing)]
+    Compound {
+        parts: Vec<SceneObject>,
+    },
     Box {
         size: [f64; 3],
     },
@@ -136,6 +152,7 @@ impl From<ShapeRecord> for Shape {
             ShapeRecord::Frustum { bottom_radius, top_radius, height } => {
                 Shape::Frustum { bottom_radius, top_radius, height }
             }
+            ShapeRecord::Compound { parts } => Shape::Compound { parts },
         }
     }
 }
@@ -156,6 +173,7 @@ impl From<Shape> for ShapeRecord {
             Shape::Frustum { bottom_radius, top_radius, height } => {
                 ShapeRecord::Frustum { bottom_radius, top_radius, height }
             }
+            Shape::Compound { parts } => ShapeRecord::Compound { parts },
         }
     }
 }
@@ -175,6 +193,7 @@ impl Shape {
             Shape::Capsule { lying: true, .. } => "lying_capsule",
             Shape::HollowCylinder { .. } => "hollow_cylinder",
             Shape::Frustum { .. } => "frustum",
+            Shape::Compound { .. } => "compound",
         }
     }
 
@@ -184,7 +203,8 @@ impl Shape {
         matches!(self, Shape::Box { .. } | Shape::Sphere { .. } | Shape::Cylinder { .. })
     }
 
-    /// Height of the shape's centre above the ground when it rests there (m).
+    /// Height of the shape's centre above the ground when it rests there (m); 0 for a
+    /// compound, whose origin is its base point.
     pub fn rest_height_m(&self) -> f64 {
         match *self {
             Shape::Box { size } => 0.5 * size[2],
@@ -198,10 +218,12 @@ impl Shape {
             }
             Shape::Ellipsoid { semi_axes } => semi_axes[2],
             Shape::HollowCylinder { height, .. } | Shape::Frustum { height, .. } => 0.5 * height,
+            Shape::Compound { .. } => 0.0,
         }
     }
 
-    /// Radius of the smallest sphere about the centre that contains the shape (m).
+    /// Radius of a sphere about the centre that contains the shape (m): the smallest for the
+    /// single shapes, the parts' spheres' reach from the origin for a compound.
     pub fn bounding_radius_m(&self) -> f64 {
         match *self {
             Shape::Box { size } => 0.5 * (size[0] * size[0] + size[1] * size[1] + size[2] * size[2]).sqrt(),
@@ -211,6 +233,13 @@ impl Shape {
             Shape::Capsule { length, .. } => 0.5 * length,
             Shape::HollowCylinder { outer_radius, height, .. } => outer_radius.hypot(0.5 * height),
             Shape::Frustum { bottom_radius, top_radius, height } => bottom_radius.max(top_radius).hypot(0.5 * height),
+            Shape::Compound { ref parts } => parts
+                .iter()
+                .map(|p| {
+                    let [x, y, z] = p.center_m();
+                    (x * x + y * y + z * z).sqrt() + p.shape.bounding_radius_m()
+                })
+                .fold(0.0, f64::max),
         }
     }
 }
@@ -223,16 +252,16 @@ mod tests {
     fn cylinders_are_spelled_by_kind_and_the_old_form_still_reads() {
         let lying = Shape::Cylinder { radius: 0.1, length: 0.5, lying: true };
         let upright = Shape::Cylinder { radius: 0.1, length: 0.5, lying: false };
-        let json = serde_json::to_value(lying).expect("serialises");
+        let json = serde_json::to_value(&lying).expect("serialises");
         assert_eq!(json, serde_json::json!({"kind": "lying_cylinder", "radius": 0.1, "length": 0.5}));
-        assert_eq!(serde_json::to_value(upright).expect("serialises")["kind"], "upright_cylinder");
+        assert_eq!(serde_json::to_value(&upright).expect("serialises")["kind"], "upright_cylinder");
         for (text, expected) in [
-            (r#"{"kind": "lying_cylinder", "radius": 0.1, "length": 0.5}"#, lying),
-            (r#"{"kind": "upright_cylinder", "radius": 0.1, "length": 0.5}"#, upright),
-            (r#"{"kind": "cylinder", "radius": 0.1, "length": 0.5, "lying": true}"#, lying),
-            (r#"{"kind": "cylinder", "radius": 0.1, "length": 0.5}"#, upright),
+            (r#"{"kind": "lying_cylinder", "radius": 0.1, "length": 0.5}"#, &lying),
+            (r#"{"kind": "upright_cylinder", "radius": 0.1, "length": 0.5}"#, &upright),
+            (r#"{"kind": "cylinder", "radius": 0.1, "length": 0.5, "lying": true}"#, &lying),
+            (r#"{"kind": "cylinder", "radius": 0.1, "length": 0.5}"#, &upright),
         ] {
-            assert_eq!(serde_json::from_str::<Shape>(text).expect(text), expected, "{text}");
+            assert_eq!(serde_json::from_str::<Shape>(text).expect(text), *expected, "{text}");
         }
         assert_eq!(lying.kind(), "lying_cylinder");
         assert_eq!(upright.kind(), "upright_cylinder");
