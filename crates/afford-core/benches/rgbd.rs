@@ -65,7 +65,7 @@ fn tabletop() -> (Scene, CameraPose) {
     (scene, pose)
 }
 
-fn bench(c: &mut Criterion) {
+fn rgbd(c: &mut Criterion) {
     let (scene, pose) = tabletop();
     let kinect = KinectCamera::default();
     let color = ColorCamera::default();
@@ -74,23 +74,23 @@ fn bench(c: &mut Criterion) {
     let objects = frame.object_index.iter().filter(|&&i| i >= 5).count();
     let valid = frame.valid.iter().filter(|&&v| v).count();
     eprintln!("tabletop frame: {objects} pixels on the 7 objects, {valid} of {} valid", frame.valid.len());
-    for threads in [1, 0] {
-        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
-        let label = if threads == 1 { "1 thread" } else { "all cores" };
-        pool.install(|| {
-            c.bench_function(&format!("kinect 640x480 frame, {label}"), |b| {
-                b.iter(|| black_box(kinect.render(&scene, &pose, &options).expect("render")))
-            });
-            c.bench_function(&format!("hd 1280x960 frame, {label}"), |b| {
-                b.iter(|| black_box(color.render(&scene, &pose, &options).expect("render")))
-            });
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let mut group = c.benchmark_group("rgbd_tabletop");
+    group.sample_size(30);
+    for threads in [1, cores] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
+        group.bench_function(format!("kinect_640x480_{threads}_threads"), |b| {
+            pool.install(|| b.iter(|| kinect.render(black_box(&scene), black_box(&pose), &options).expect("render")))
+        });
+        group.bench_function(format!("hd_1280x960_{threads}_threads"), |b| {
+            pool.install(|| b.iter(|| color.render(black_box(&scene), black_box(&pose), &options).expect("render")))
         });
     }
+    group.finish();
 }
 
-fn benches() {
-    let mut c = Criterion::default().configure_from_args().sample_size(30);
-    bench(&mut c);
+mod group {
+    // Inside a private module the generated `benches` function needs no documentation.
+    criterion::criterion_group!(benches, super::rgbd);
 }
-
-criterion_main!(benches);
+criterion_main!(group::benches);

@@ -235,8 +235,7 @@ pub(crate) fn render_exact(
                 for (i, (part, fp)) in parts.iter().zip(&frame_parts).enumerate() {
                     let Some((c0, c1, r0, r1)) = fp.rect else { continue };
                     let (r0, r1) = (r0.max(row0), r1.min(row0 + rows));
-                    for v in r0..r1 {
-                        let bv = b[v];
+                    for (v, &bv) in b.iter().enumerate().take(r1).skip(r0) {
                         let base =
                             [fp.e[1][0] * bv + fp.e[2][0], fp.e[1][1] * bv + fp.e[2][1], fp.e[1][2] * bv + fp.e[2][2]];
                         let k = (v - row0) * w;
@@ -265,7 +264,7 @@ pub(crate) fn render_exact(
                 }
             }
             for k in 0..rows {
-                for u in 0..w {
+                for (u, &au) in a.iter().enumerate() {
                     let i = k * w + u;
                     let t = t_buf[i];
                     depth[i] = t as f32;
@@ -277,7 +276,7 @@ pub(crate) fn render_exact(
                         &frame_parts,
                         code[i],
                         dir(u, v),
-                        (a[u], b[v]),
+                        (au, b[v]),
                         t,
                         want_normal,
                     );
