@@ -14,6 +14,15 @@ from afford import rgbd
 SMALL = rgbd.Intrinsics(64, 48, 521.1204 / 10, 520.5478 / 10, (313.4031 + 0.5) / 10 - 0.5, (256.14 + 0.5) / 10 - 0.5)
 
 
+def test_width_and_height_resize_the_intrinsics() -> None:
+    assert rgbd.KINECT_INTRINSICS.resized(64, 48) == pytest.approx(SMALL)
+    camera = afford.KinectCamera(width=64, height=48)
+    assert camera.intrinsics == pytest.approx(SMALL)
+    assert afford.ColorCamera(width=128, height=96).intrinsics[:2] == (128, 96)
+    with pytest.raises(afford.InvalidParameterError, match="width"):
+        afford.KinectCamera(width=0)
+
+
 def box_scene() -> afford.Scene:
     return afford.Scene(objects=[afford.Box(size=(0.3, 0.6, 0.5), x=1.5, y=0.0)])
 

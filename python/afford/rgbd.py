@@ -103,6 +103,15 @@ class Intrinsics(NamedTuple):
     cx: float
     cy: float
 
+    def resized(self, width: int, height: int) -> Intrinsics:
+        """The same camera imaging at ``width x height``: focal lengths scaled by the size
+        ratios, the principal point scaled about the pixel centres (``(c + 0.5) s - 0.5``), so
+        the field of view is the same (for small, fast test images)."""
+        w = _validate.integer("width", width, minimum=1)
+        h = _validate.integer("height", height, minimum=1)
+        sx, sy = w / self.width, h / self.height
+        return Intrinsics(w, h, self.fx * sx, self.fy * sy, (self.cx + 0.5) * sx - 0.5, (self.cy + 0.5) * sy - 0.5)
+
 
 #: The Kinect's intrinsics (seed 002, eq. 3.3).
 KINECT_INTRINSICS = Intrinsics(*RGBD_DEFAULTS["kinect_intrinsics"])
@@ -122,6 +131,15 @@ def _intrinsics(name: str, value: Any) -> tuple[int, int, float, float, float, f
         _validate.real(f"{name}.cx", cx),
         _validate.real(f"{name}.cy", cy),
     )
+
+
+def _sized(value: Any, width: Any, height: Any) -> tuple[int, int, float, float, float, float]:
+    """Validated intrinsics, resized when ``width`` or ``height`` is given (the other keeps its size)."""
+    checked = Intrinsics(*_intrinsics("intrinsics", value))
+    if width is None and height is None:
+        return tuple(checked)  # type: ignore[return-value]
+    resized = checked.resized(checked.width if width is None else width, checked.height if height is None else height)
+    return tuple(resized)  # type: ignore[return-value]
 
 
 def _vector3(name: str, value: Any) -> tuple[float, float, float]:
@@ -288,6 +306,9 @@ class KinectCamera:
         (exact depth wherever a ray hits). An effect keyword given explicitly overrides either.
     intrinsics : Intrinsics, optional
         Default :data:`KINECT_INTRINSICS`.
+    width, height : int, optional
+        Image size: the intrinsics (given or default) :meth:`Intrinsics.resized` to it, the
+        same field of view.
     min_depth_m, max_depth_m : float, optional
         The blind zone and far limit (m).
     depth_noise : {"khoshelham", "nguyen", "off"}, optional
@@ -325,6 +346,8 @@ class KinectCamera:
         noise: bool = True,
         *,
         intrinsics: Intrinsics | tuple[int, int, float, float, float, float] | None = None,
+        width: int | None = None,
+        height: int | None = None,
         min_depth_m: float | None = None,
         max_depth_m: float | None = None,
         depth_noise: str | None = None,
@@ -352,9 +375,8 @@ class KinectCamera:
         for name, value in given.items():
             if value is not None:
                 base[name] = _validate.text(name, value) if name == "depth_noise" else _validate.real(name, value)
-        self._native = _core.KinectCamera(
-            _intrinsics("intrinsics", KINECT_INTRINSICS if intrinsics is None else intrinsics), **base
-        )
+        chosen = _sized(KINECT_INTRINSICS if intrinsics is None else intrinsics, width, height)
+        self._native = _core.KinectCamera(chosen, **base)
 
     @property
     def intrinsics(self) -> Intrinsics:
@@ -430,14 +452,21 @@ class ColorCamera:
     ----------
     intrinsics : Intrinsics, optional
         Default :data:`COLOR_INTRINSICS`.
+    width, height : int, optional
+        Image size, as for :class:`KinectCamera`.
     """
 
     __slots__ = ("_native",)
 
     @_validate.native_types
-    def __init__(self, *, intrinsics: Intrinsics | tuple[int, int, float, float, float, float] | None = None) -> None:
-        chosen = COLOR_INTRINSICS if intrinsics is None else intrinsics
-        self._native = _core.ColorCamera(_intrinsics("intrinsics", chosen))
+    def __init__(
+        self,
+        *,
+        intrinsics: Intrinsics | tuple[int, int, float, float, float, float] | None = None,
+        width: int | None = None,
+        height: int | None = None,
+    ) -> None:
+        self._native = _core.ColorCamera(_sized(COLOR_INTRINSICS if intrinsics is None else intrinsics, width, height))
 
     @property
     def intrinsics(self) -> Intrinsics:
