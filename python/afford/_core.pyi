@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 __all__ = [
     "__version__",
     "CAMERA_DEFAULTS",
+    "CLOUD_DEFAULTS",
     "CLUSTER_DEFAULTS",
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
@@ -46,17 +47,21 @@ __all__ = [
     "Terrain",
     "TraversabilityWorld",
     "collect_traversability",
+    "euclidean_clusters",
     "feature_layout",
     "feature_names",
     "laws_masks",
     "laws_responses",
+    "normals",
     "patch_features",
     "patch_grid",
     "plan_grid_path",
     "random_traversability_objects",
     "reregister",
+    "segment_planes",
     "relieff",
     "traversability_features",
+    "voxel_downsample",
 ]
 
 __version__: Final[str]
@@ -456,3 +461,29 @@ class Perception:
 def reregister(
     points_m: NDArray[np.float32], true_pose: tuple[float, ...], localized_pose: tuple[float, ...]
 ) -> NDArray[np.float32]: ...
+
+# Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
+CLOUD_DEFAULTS: Final[dict[str, Any]]
+
+def voxel_downsample(points: NDArray[np.float64], voxel_m: float) -> NDArray[np.float64]: ...
+def normals(
+    points: NDArray[np.float64],
+    k: int | None,
+    radius_m: float | None,
+    viewpoint: tuple[float, float, float],
+    *,
+    threads: int | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def segment_planes(
+    points: NDArray[np.float64],
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    *,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]: ...
+def euclidean_clusters(
+    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int
+) -> list[NDArray[np.int64]]: ...

@@ -1,0 +1,133 @@
+//! Point-cloud kernel speed on a 640 x 480 tabletop frame (issue 11 targets: normals of the whole
+//! frame <= 60 ms on two cores, Euclidean clusters of the ~16k off-plane points <= 10 ms, one
+//! RANSAC plane >= 10x Open3D's `segment_plane(0.02, 3, 100)`, 94 ms). `cargo bench -p
+//! afford-core --bench cloud`
+//!
+//! The frame is synthesised here (the checked-in standard tabletop scene renders it once the
+//! camera lands): the Kinect intrinsics of seed 002 (fx 521.1204, fy 520.5478, cx 313.4031, cy
+//! 256.1400) ray-cast from 1.2 m above a floor at a table top 0.75 m high with eight boxes on it,
+//! every pixel a point (307,200), 2 mm of Gaussian-like depth jitter.
+
+use std::hint::black_box;
+
+use afford_core::cloud::euclidean::euclidean_clusters;
+use afford_core::cloud::neighbors::Search;
+use afford_core::cloud::normals::normals;
+use afford_core::cloud::ransac::{fit_plane, segment_planes, PlaneConfig};
+use afford_core::cloud::voxel::voxel_downsample;
+use criterion::{criterion_main, Criterion};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+/// xorshift64 in [-1, 1): jitter for the bench frame.
+struct Jitter(u64);
+
+impl Jitter {
+    fn next(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 52) as f64 - 1.0
+    }
+}
+
+/// Axis-aligned box `[lo, hi]`: the ray parameter of the first hit, if any.
+fn hit_box(o: [f64; 3], d: [f64; 3], lo: [f64; 3], hi: [f64; 3]) -> Option<f64> {
+    let (mut t0, mut t1) = (0.0f64, f64::INFINITY);
+    for a in 0..3 {
+        let (ta, tb) = ((lo[a] - o[a]) / d[a], (hi[a] - o[a]) / d[a]);
+        t0 = t0.max(ta.min(tb));
+        t1 = t1.min(ta.max(tb));
+    }
+    (t0 <= t1).then_some(t0)
+}
+
+/// The frame in world coordinates (z up), its camera position, and which rows are on a box.
+fn tabletop_frame() -> (Vec<[f64; 3]>, [f64; 3], Vec<bool>) {
+    let (fx, fy, cx, cy) = (521.1204, 520.5478, 313.4031, 256.1400);
+    let eye = [0.0, 0.0, 1.2];
+    // Optical axis pitched 40 degrees down towards +x; image x to -y, image y down.
+    let pitch = 40f64.to_radians();
+    let forward = [pitch.cos(), 0.0, -pitch.sin()];
+    let right = [0.0, -1.0, 0.0];
+    let down = [-pitch.sin(), 0.0, -pitch.cos()];
+    let table = ([0.4, -0.8, 0.0], [2.2, 0.8, 0.75]);
+    let boxes: Vec<([f64; 3], [f64; 3])> = (0..8)
+        .map(|i| {
+            let (x, y) = (0.9 + 0.25 * f64::from(i % 4), -0.35 + 0.3 * f64::from(i / 4));
+            ([x, y, 0.75], [x + 0.08, y + 0.06, 0.75 + 0.05 + 0.02 * f64::from(i)])
+        })
+        .collect();
+    let mut jitter = Jitter(0x5EED_1234_ABCD_0001);
+    let mut points = Vec::with_capacity(640 * 480);
+    let mut on_box = Vec::with_capacity(640 * 480);
+    for v in 0..480 {
+        for u in 0..640 {
+            let (a, b) = ((f64::from(u) - cx) / fx, (f64::from(v) - cy) / fy);
+            let d: [f64; 3] = std::array::from_fn(|k| forward[k] + a * right[k] + b * down[k]);
+            let floor_t = if d[2] < 0.0 { -eye[2] / d[2] } else { f64::INFINITY };
+            let mut best = (floor_t, false);
+            if let Some(t) = hit_box(eye, d, table.0, table.1) {
+                best = best.min((t, false));
+            }
+            for (lo, hi) in &boxes {
+                if let Some(t) = hit_box(eye, d, *lo, *hi) {
+                    if t < best.0 {
+                        best = (t, true);
+                    }
+                }
+            }
+            let t = best.0 * (1.0 + 0.002 * jitter.next());
+            points.push(std::array::from_fn(|k| eye[k] + t * d[k]));
+            on_box.push(best.1);
+        }
+    }
+    (points, eye, on_box)
+}
+
+fn bench_cloud(c: &mut Criterion) {
+    let (frame, eye, on_box) = tabletop_frame();
+    let off_plane: Vec<[f64; 3]> = frame.iter().zip(&on_box).filter(|(_, b)| **b).map(|(p, _)| *p).collect();
+    let pools: Vec<(usize, rayon::ThreadPool)> = [1, 2]
+        .into_iter()
+        .map(|n| (n, rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool")))
+        .collect();
+    let mut group = c.benchmark_group(format!("cloud/frame_{}_points/off_plane_{}", frame.len(), off_plane.len()));
+    group.sample_size(10);
+    for (n, pool) in &pools {
+        pool.install(|| {
+            group.bench_function(format!("normals_k10_{n}_threads"), |b| {
+                b.iter(|| normals(black_box(&frame), Search::Knn(10), eye).expect("valid"))
+            });
+            group.bench_function(format!("normals_radius_1cm_{n}_threads"), |b| {
+                b.iter(|| normals(black_box(&frame), Search::RadiusM(0.01), eye).expect("valid"))
+            });
+            group.bench_function(format!("euclidean_off_plane_5cm_{n}_threads"), |b| {
+                b.iter(|| euclidean_clusters(black_box(&off_plane), 0.05, 1, usize::MAX).expect("valid"))
+            });
+            let rows: Vec<usize> = (0..frame.len()).collect();
+            for (name, probability) in [("adaptive", 0.99), ("all_100", 1.0)] {
+                let config = PlaneConfig { probability, ..PlaneConfig::default() };
+                group.bench_function(format!("ransac_plane_{name}_{n}_threads"), |b| {
+                    b.iter(|| {
+                        let mut rng = ChaCha8Rng::seed_from_u64(0);
+                        fit_plane(black_box(&frame), &rows, &config, &mut rng).expect("valid")
+                    })
+                });
+            }
+            group.bench_function(format!("segment_planes_{n}_threads"), |b| {
+                b.iter(|| segment_planes(black_box(&frame), &PlaneConfig::default()).expect("valid"))
+            });
+            group.bench_function(format!("voxel_5mm_{n}_threads"), |b| {
+                b.iter(|| voxel_downsample(black_box(&frame), 0.005).expect("valid"))
+            });
+        });
+    }
+    group.finish();
+}
+
+mod group {
+    // Inside a private module the generated `benches` function needs no documentation.
+    criterion::criterion_group!(benches, super::bench_cloud);
+}
+criterion_main!(group::benches);
