@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 __all__ = [
     "__version__",
     "CAMERA_DEFAULTS",
+    "CLOUD_DEFAULTS",
     "CLUSTER_DEFAULTS",
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
@@ -48,19 +49,23 @@ __all__ = [
     "TraversabilityWorld",
     "VFH_LEN",
     "collect_traversability",
+    "euclidean_clusters",
     "feature_layout",
     "feature_names",
     "fpfh",
     "laws_masks",
     "laws_responses",
+    "normals",
     "patch_features",
     "patch_grid",
     "plan_grid_path",
     "random_traversability_objects",
     "reregister",
+    "segment_planes",
     "relieff",
     "traversability_features",
     "vfh",
+    "voxel_downsample",
 ]
 
 __version__: Final[str]
@@ -718,3 +723,28 @@ def descriptors_2d(
     crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
 ) -> NDArray[np.float64]: ...
 def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...
+# Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
+CLOUD_DEFAULTS: Final[dict[str, Any]]
+
+def voxel_downsample(points: NDArray[np.float64], voxel_m: float) -> NDArray[np.float64]: ...
+def normals(
+    points: NDArray[np.float64],
+    k: int | None,
+    radius_m: float | None,
+    viewpoint: tuple[float, float, float],
+    *,
+    threads: int | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def segment_planes(
+    points: NDArray[np.float64],
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    *,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]: ...
+def euclidean_clusters(
+    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int
+) -> list[NDArray[np.int64]]: ...
