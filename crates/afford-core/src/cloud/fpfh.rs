@@ -103,6 +103,9 @@ fn acos_greater(x1: f32, x2: f32) -> bool {
     // Beyond 1 (a rounding of a unit cosine) acosf is NaN and PCL's comparison false.
     if x1 <= 1.0 && x2 <= 1.0 && (x1 - x2).abs() > ACOS_TIE_BAND {
         x1 < x2
+    } else if x1 == x2 {
+        // Equal inputs (parallel normals on a plane): equal outputs, NaN never compares equal.
+        false
     } else {
         x1.acos() > x2.acos()
     }
