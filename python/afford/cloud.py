@@ -409,11 +409,7 @@ def vfh(points: ArrayLike, normals: ArrayLike, viewpoint: ArrayLike = (0.0, 0.0,
     normals_array = _points_array("normals", normals)
     if normals_array.shape[0] != points_array.shape[0]:
         raise ShapeError(f"normals has shape {normals_array.shape}, expected ({points_array.shape[0]}, 3): one per point")
-    view = _validate.real_array("viewpoint", viewpoint)
-    if view.shape != (3,):
-        raise ShapeError(f"viewpoint has shape {view.shape}, expected (3,) = (x, y, z)")
-    vx, vy, vz = (float(v) for v in view)
-    result: NDArray[np.float32] = _core.vfh(points_array, normals_array, (vx, vy, vz))
+    result: NDArray[np.float32] = _core.vfh(points_array, normals_array, _triple("viewpoint", viewpoint))
     return result
 
 
