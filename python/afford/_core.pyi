@@ -33,6 +33,7 @@ __all__ = [
     "PIXEL_CLASSES",
     "RangeImage",
     "SCANNER_DEFAULTS",
+    "SUPERVOXEL_DEFAULTS",
     "SURFACE_CLASSES",
     "Scanner",
     "Scene",
@@ -53,12 +54,14 @@ __all__ = [
     "fpfh",
     "laws_masks",
     "laws_responses",
+    "mean_shift",
     "patch_features",
     "patch_grid",
     "plan_grid_path",
     "random_traversability_objects",
     "reregister",
     "relieff",
+    "supervoxels",
     "traversability_features",
     "vfh",
 ]
@@ -471,3 +474,30 @@ def fpfh(
 def vfh(
     points: NDArray[np.float64], normals: NDArray[np.float64], viewpoint: tuple[float, float, float]
 ) -> NDArray[np.float32]: ...
+
+# cloud: segmentation (afford.cloud.supervoxels / mean_shift)
+SUPERVOXEL_DEFAULTS: Final[dict[str, float]]
+
+def mean_shift(
+    features: NDArray[np.float64],
+    bandwidth: float,
+    *,
+    bin_seeding: bool,
+    min_bin_freq: int,
+    cluster_all: bool,
+    max_iter: int,
+    threads: int | None = None,
+) -> tuple[NDArray[np.int64], NDArray[np.float64], int]: ...
+def supervoxels(
+    points: NDArray[np.float64],
+    colors: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    voxel_m: float,
+    seed_m: float,
+    *,
+    color_importance: float,
+    spatial_importance: float,
+    normal_importance: float,
+    fpfh_radius_m: float | None = None,
+    threads: int | None = None,
+) -> dict[str, Any]: ...

@@ -260,6 +260,13 @@ class Supervoxels:
     """label -> ascending labels of the adjacent supervoxels."""
     iterations: int
     """Expansion passes run: ``int(1.8 seed_m / voxel_m) - 1``."""
+    features: NDArray[np.float64] | None
+    """(S, 39) seed 001's ``[x, y, z, L, a, b, FPFH_1..33]`` per supervoxel when
+    ``fpfh_radius_m`` was given: the centroid, CIE L*a*b* of the mean colour / 255 (D65, as
+    ``skimage.color.rgb2lab``), and PCL's FPFH-33 (:func:`fpfh` over the whole cloud within
+    ``fpfh_radius_m``) of the supervoxel's representative point, the labelled input point with a
+    finite normal nearest the centroid (a surface point, where the centroid of a curved patch
+    is not)."""
 
     def __repr__(self) -> str:
         return f"Supervoxels({len(self.labels)} supervoxels over {len(self.voxel_labels)} voxels)"
@@ -275,6 +282,7 @@ def supervoxels(
     color_importance: float = SUPERVOXEL_DEFAULTS["color_importance"],
     spatial_importance: float = SUPERVOXEL_DEFAULTS["spatial_importance"],
     normal_importance: float = SUPERVOXEL_DEFAULTS["normal_importance"],
+    fpfh_radius_m: float | None = None,
     threads: int | None = None,
 ) -> Supervoxels:
     """VCCS supervoxels (Papon et al. 2013) as PCL 1.13's ``SupervoxelClustering`` computes them
@@ -296,6 +304,9 @@ def supervoxels(
     color_importance, spatial_importance, normal_importance : float
         Weights (>= 0) of the colour (RGB / 255), spatial (m / ``seed_m``) and normal
         (1 - |cos|) distances; PCL's defaults.
+    fpfh_radius_m : float, optional
+        Also compute seed 001's 39-D features (:attr:`Supervoxels.features`) with FPFH
+        neighbourhoods of this radius (m, > 0).
     threads : int, optional
         Run on a pool of this many threads (the result is the same for any count).
 
@@ -306,8 +317,9 @@ def supervoxels(
     Raises
     ------
     afford.InvalidParameterError
-        A non-positive resolution, ``seed_m`` too small for one pass, a negative importance, a
-        colour outside [0, 255], or no finite point.
+        A non-positive resolution or ``fpfh_radius_m``, ``seed_m`` too small for one pass, a
+        negative importance, a colour outside [0, 255], no finite point, or (with
+        ``fpfh_radius_m``) a supervoxel none of whose points has a finite normal.
     afford.ShapeError
         Arrays not ``(N, 3)`` or of different lengths.
     """
@@ -323,6 +335,7 @@ def supervoxels(
         color_importance=_validate.real("color_importance", color_importance),
         spatial_importance=_validate.real("spatial_importance", spatial_importance),
         normal_importance=_validate.real("normal_importance", normal_importance),
+        fpfh_radius_m=None if fpfh_radius_m is None else _validate.real("fpfh_radius_m", fpfh_radius_m),
         threads=_validate.threads(threads),
     )
     labels = out["labels"]

@@ -186,3 +186,29 @@ def test_bad_arrays() -> None:
         supervoxels(np.zeros((0, 3)), np.zeros((0, 3)), np.zeros((0, 3)), 0.01, 0.05)
     with pytest.raises(afford.InvalidTypeError):
         supervoxels(points, colors, normals, "0.01", 0.05)  # type: ignore[arg-type]
+
+
+@pytest.mark.parametrize("case", cases())
+def test_features_lab_and_pcl_fpfh(case: str) -> None:
+    from skimage.color import rgb2lab
+
+    f = load(case)
+    p = f["params"]
+    sv = supervoxels(
+        f["points"], f["colors"], f["normals_radius"][:, :3], p["sv_voxel_m"], p["sv_seed_m"],
+        color_importance=p["sv_color_importance"], spatial_importance=p["sv_spatial_importance"],
+        normal_importance=p["sv_normal_importance"], fpfh_radius_m=p["fpfh_radius_m"],
+    )
+    assert sv.features is not None and sv.features.shape == (len(sv.labels), 39)
+    np.testing.assert_array_equal(sv.features[:, :3], sv.centroids)
+    np.testing.assert_allclose(sv.features[:, 3:6], rgb2lab(sv.colors[None] / 255.0)[0], rtol=0, atol=1e-6)
+    # FPFH: PCL's own histogram (the fixture) of the labelled point nearest each centroid.
+    points = f["points"].astype(np.float64)
+    for i, label in enumerate(sv.labels):
+        rows = np.flatnonzero(sv.point_labels == label)
+        d2 = ((points[rows] - sv.centroids[i]) ** 2).sum(axis=1)
+        rep = rows[np.argmin(d2)]
+        np.testing.assert_allclose(sv.features[i, 6:], f["fpfh"][rep], rtol=0, atol=1e-4, err_msg=f"supervoxel {label}")
+    assert supervoxels(f["points"], f["colors"], f["normals_radius"][:, :3], 0.01, 0.05).features is None
+    with pytest.raises(afford.InvalidParameterError, match="fpfh_radius_m"):
+        supervoxels(f["points"], f["colors"], f["normals_radius"][:, :3], 0.01, 0.05, fpfh_radius_m=0.0)

@@ -2,7 +2,9 @@
 
 use afford_core::cloud::fpfh::{fpfh as core_fpfh, FPFH_LEN};
 use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftParams};
-use afford_core::cloud::supervoxels::{supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_IMPORTANCE_DEFAULTS};
+use afford_core::cloud::supervoxels::{
+    supervoxel_features, supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_FEATURE_LEN, SUPERVOXEL_IMPORTANCE_DEFAULTS,
+};
 use afford_core::cloud::vfh::{vfh as core_vfh, VFH_LEN};
 use afford_core::CoreError;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
@@ -43,9 +45,10 @@ fn mean_shift<'py>(
 }
 
 /// VCCS supervoxels (PCL SupervoxelClustering); see `afford.cloud.supervoxels`. Returns a dict
-/// of arrays (voxels, points, supervoxels) and the adjacency as a list of label lists.
+/// of arrays (voxels, points, supervoxels), the adjacency as a list of label lists and, with
+/// `fpfh_radius_m`, seed 001's `(S, 39)` features (else None).
 #[pyfunction]
-#[pyo3(signature = (points, colors, normals, voxel_m, seed_m, *, color_importance, spatial_importance, normal_importance, threads=None))]
+#[pyo3(signature = (points, colors, normals, voxel_m, seed_m, *, color_importance, spatial_importance, normal_importance, fpfh_radius_m=None, threads=None))]
 #[allow(clippy::too_many_arguments)] // the documented keywords
 fn supervoxels<'py>(
     py: Python<'py>,
@@ -57,12 +60,24 @@ fn supervoxels<'py>(
     color_importance: f64,
     spatial_importance: f64,
     normal_importance: f64,
+    fpfh_radius_m: Option<f64>,
     threads: Option<usize>,
 ) -> BindResult<Bound<'py, PyDict>> {
     let (p, c, n) = (xyz_rows("points", &points)?, xyz_rows("colors", &colors)?, xyz_rows("normals", &normals)?);
     let params = SupervoxelParams { voxel_m, seed_m, color_importance, spatial_importance, normal_importance };
-    let s = detached(py, threads, || core_supervoxels(p, c, n, &params))?;
+    let (s, features) = detached(py, threads, || {
+        let s = core_supervoxels(p, c, n, &params)?;
+        let features = fpfh_radius_m.map(|r| supervoxel_features(&s, p, n, r)).transpose()?;
+        Ok::<_, CoreError>((s, features))
+    })?;
     let d = PyDict::new(py);
+    match features {
+        Some(f) => {
+            let rows = f.len();
+            d.set_item("features", PyArray1::from_vec(py, f.into_flattened()).reshape([rows, SUPERVOXEL_FEATURE_LEN])?)?
+        }
+        None => d.set_item("features", py.None())?,
+    }
     d.set_item("voxel_centroids", array_n3(py, &s.voxel_centroids)?)?;
     d.set_item("voxel_colors", array_n3(py, &s.voxel_colors)?)?;
     d.set_item("voxel_normals", array_n3(py, &s.voxel_normals)?)?;
