@@ -27,7 +27,11 @@ type Cloud = (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>);
 fn tabletop() -> Cloud {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let (mut p, mut c, mut n) = (Vec::new(), Vec::new(), Vec::new());
-    let boxes = [([-0.3, -0.1], [0.9, 1.1], 0.12, [220.0, 40.0, 40.0]), ([0.0, 0.2], [1.0, 1.2], 0.2, [40.0, 200.0, 40.0]), ([0.3, 0.5], [0.8, 0.95], 0.08, [40.0, 40.0, 220.0])];
+    let boxes = [
+        ([-0.3, -0.1], [0.9, 1.1], 0.12, [220.0, 40.0, 40.0]),
+        ([0.0, 0.2], [1.0, 1.2], 0.2, [40.0, 200.0, 40.0]),
+        ([0.3, 0.5], [0.8, 0.95], 0.08, [40.0, 40.0, 220.0]),
+    ];
     let step = 0.002;
     for i in 0..600 {
         for j in 0..400 {
@@ -52,7 +56,12 @@ fn bench_supervoxels(c: &mut Criterion) {
     let (p, col, n) = tabletop();
     let params = SupervoxelParams { color_importance: 0.2, ..SupervoxelParams::new(0.01, 0.05) };
     let sv = supervoxels(&p, &col, &n, &params).expect("valid cloud");
-    let mut group = c.benchmark_group(format!("supervoxels/{}_points/{}_voxels/{}_supervoxels", p.len(), sv.voxel_labels.len(), sv.labels.len()));
+    let mut group = c.benchmark_group(format!(
+        "supervoxels/{}_points/{}_voxels/{}_supervoxels",
+        p.len(),
+        sv.voxel_labels.len(),
+        sv.labels.len()
+    ));
     group.sample_size(10);
     for threads in [1, 2] {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
@@ -62,7 +71,12 @@ fn bench_supervoxels(c: &mut Criterion) {
     }
     group.finish();
 
-    let rows: Vec<f64> = sv.centroids.iter().zip(&sv.colors).flat_map(|(x, c)| [x[0], x[1], x[2], c[0] / 255.0, c[1] / 255.0, c[2] / 255.0]).collect();
+    let rows: Vec<f64> = sv
+        .centroids
+        .iter()
+        .zip(&sv.colors)
+        .flat_map(|(x, c)| [x[0], x[1], x[2], c[0] / 255.0, c[1] / 255.0, c[2] / 255.0])
+        .collect();
     let mut group = c.benchmark_group(format!("mean_shift/{}_rows_6d", sv.labels.len()));
     group.sample_size(10);
     for threads in [1, 2] {

@@ -138,7 +138,7 @@ pub fn mean_shift(features: &[f64], n_features: usize, params: &MeanShiftParams)
     if n_features == 0 {
         return Err(CoreError::invalid("n_features", n_features, "must be at least 1"));
     }
-    if features.is_empty() || features.len() % n_features != 0 {
+    if features.is_empty() || !features.len().is_multiple_of(n_features) {
         return Err(CoreError::Shape {
             name: "features".into(),
             got: format!("{} values", features.len()),
@@ -203,7 +203,8 @@ pub fn mean_shift(features: &[f64], n_features: usize, params: &MeanShiftParams)
             unique[i] = true;
         }
     }
-    let centers: Vec<f64> = ends.iter().zip(&unique).filter(|(_, u)| **u).flat_map(|(e, _)| e.0.iter().copied()).collect();
+    let centers: Vec<f64> =
+        ends.iter().zip(&unique).filter(|(_, u)| **u).flat_map(|(e, _)| e.0.iter().copied()).collect();
 
     let labels: Vec<i64> = features
         .par_chunks_exact(d)
@@ -215,7 +216,11 @@ pub fn mean_shift(features: &[f64], n_features: usize, params: &MeanShiftParams)
                     best = (dist, k);
                 }
             }
-            if params.cluster_all || best.0 <= r2 { best.1 as i64 } else { -1 }
+            if params.cluster_all || best.0 <= r2 {
+                best.1 as i64
+            } else {
+                -1
+            }
         })
         .collect();
     Ok(MeanShift { n_features: d, centers, labels, n_iter })
@@ -230,10 +235,12 @@ mod tests {
     fn blobs(n: usize, seed: u64) -> Vec<f64> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let centres = [[0.0, 0.0], [5.0, 5.0], [0.0, 6.0]];
-        (0..n).flat_map(|i| {
-            let c = centres[i % 3];
-            [c[0] + rng.random_range(-1.0..1.0), c[1] + rng.random_range(-1.0..1.0)]
-        }).collect()
+        (0..n)
+            .flat_map(|i| {
+                let c = centres[i % 3];
+                [c[0] + rng.random_range(-1.0..1.0), c[1] + rng.random_range(-1.0..1.0)]
+            })
+            .collect()
     }
 
     #[test]

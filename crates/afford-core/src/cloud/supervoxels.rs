@@ -216,10 +216,7 @@ fn seed_cell_centres(points: &[[f32; 3]], res: f64) -> Vec<[f32; 3]> {
     }
     let mut sorted: Vec<[u32; 3]> = keys.into_keys().collect();
     sorted.sort_by(morton_cmp);
-    sorted
-        .iter()
-        .map(|key| [0, 1, 2].map(|k| ((f64::from(key[k]) + 0.5) * res + min[k]) as f32))
-        .collect()
+    sorted.iter().map(|key| [0, 1, 2].map(|k| ((f64::from(key[k]) + 0.5) * res + min[k]) as f32)).collect()
 }
 
 /// A uniform hash grid over the voxel centroids for the seed searches.
@@ -347,7 +344,10 @@ pub fn supervoxels(
         return Err(CoreError::invalid(
             "seed_m",
             params.seed_m,
-            format!("must exceed voxel_m / 0.9 = {} (PCL runs int(1.8 seed_m / voxel_m) - 1 expansion passes)", params.voxel_m / 0.9),
+            format!(
+                "must exceed voxel_m / 0.9 = {} (PCL runs int(1.8 seed_m / voxel_m) - 1 expansion passes)",
+                params.voxel_m / 0.9
+            ),
         ));
     }
     // PCL reads float32 clouds: every kernel step below is in f32, the octree boxes in f64.
@@ -403,9 +403,7 @@ pub fn supervoxels(
         }
         let nv = normals[i].map(|v| v as f32);
         if nv.iter().all(|v| v.is_finite()) {
-            for k in 0..3 {
-                data.normal[k] += nv[k];
-            }
+            data.normal.iter_mut().zip(nv).for_each(|(s, v)| *s += v);
         }
     }
     let mut order: Vec<usize> = (0..keys.len()).collect();
@@ -457,7 +455,8 @@ pub fn supervoxels(
     let centres = seed_cell_centres(&centroids, seed_res);
     let radius = 0.5f32 * params.seed_m as f32;
     let vres = params.voxel_m as f32;
-    let min_points = 0.05f32 * radius * radius * 3.141_592_7_f32 / (vres * vres);
+    // PCL writes 3.1415926536f, which is f32's PI.
+    let min_points = 0.05f32 * radius * radius * std::f32::consts::PI / (vres * vres);
     let grid = Grid::new(&centroids, f64::from(radius));
     let seeds: Vec<usize> = centres
         .par_iter()
@@ -488,7 +487,12 @@ pub fn supervoxels(
     let mut helpers: Vec<Helper> = seeds
         .iter()
         .enumerate()
-        .map(|(i, _)| Helper { label: i as u32 + 1, leaves: BTreeSet::new(), centroid: VoxelData::default(), alive: true })
+        .map(|(i, _)| Helper {
+            label: i as u32 + 1,
+            leaves: BTreeSet::new(),
+            centroid: VoxelData::default(),
+            alive: true,
+        })
         .collect();
     for (h, &s) in seeds.iter().enumerate() {
         helpers[h].leaves.insert(s as u32);
@@ -551,8 +555,7 @@ pub fn supervoxels(
     // 4. Outputs.
     let label_of = |o: Option<usize>| o.map_or(0, |h| helpers[h].label);
     let voxel_labels: Vec<u32> = owner.iter().map(|o| label_of(*o)).collect();
-    let point_voxels: Vec<i64> =
-        point_tmp.iter().map(|&t| if t == usize::MAX { -1 } else { rank[t] as i64 }).collect();
+    let point_voxels: Vec<i64> = point_tmp.iter().map(|&t| if t == usize::MAX { -1 } else { rank[t] as i64 }).collect();
     let point_labels: Vec<u32> =
         point_voxels.iter().map(|&v| if v < 0 { 0 } else { voxel_labels[v as usize] }).collect();
     let alive: Vec<&Helper> = helpers.iter().filter(|h| h.alive).collect();
@@ -582,7 +585,10 @@ pub fn supervoxels(
         labels: alive.iter().map(|h| h.label).collect(),
         centroids: alive.iter().map(|h| widen(h.centroid.xyz)).collect(),
         colors: alive.iter().map(|h| widen(h.centroid.rgb)).collect(),
-        normals: alive.iter().map(|h| widen([h.centroid.normal[0], h.centroid.normal[1], h.centroid.normal[2]])).collect(),
+        normals: alive
+            .iter()
+            .map(|h| widen([h.centroid.normal[0], h.centroid.normal[1], h.centroid.normal[2]]))
+            .collect(),
         sizes: alive.iter().map(|h| h.leaves.len()).collect(),
         adjacency,
         iterations,
@@ -670,7 +676,11 @@ pub fn rgb_to_lab(rgb: [f64; 3]) -> [f64; 3] {
     let lin = rgb.map(|c| if c > 0.04045 { ((c + 0.055) / 1.055).powf(2.4) } else { c / 12.92 });
     let f = |k: usize| {
         let t = (M[k][0] * lin[0] + M[k][1] * lin[1] + M[k][2] * lin[2]) / WHITE[k];
-        if t > 0.008856 { t.cbrt() } else { 7.787 * t + 16.0 / 116.0 }
+        if t > 0.008856 {
+            t.cbrt()
+        } else {
+            7.787 * t + 16.0 / 116.0
+        }
     };
     let (fx, fy, fz) = (f(0), f(1), f(2));
     [116.0 * fy - 16.0, 500.0 * (fx - fy), 200.0 * (fy - fz)]
@@ -683,7 +693,9 @@ mod tests {
     use rand_chacha::ChaCha8Rng;
 
     /// Two parallel noisy planes 5 cm apart with different colours.
-    fn two_planes(seed: u64) -> (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>) {
+    type Cloud = (Vec<[f64; 3]>, Vec<[f64; 3]>, Vec<[f64; 3]>);
+
+    fn two_planes(seed: u64) -> Cloud {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let (mut p, mut c, mut n) = (Vec::new(), Vec::new(), Vec::new());
         for i in 0..6000 {
@@ -733,7 +745,11 @@ mod tests {
         let mut upper = BTreeSet::new();
         for (i, &l) in sv.point_labels.iter().enumerate() {
             if l != 0 {
-                if i % 2 == 0 { lower.insert(l) } else { upper.insert(l) };
+                if i % 2 == 0 {
+                    lower.insert(l)
+                } else {
+                    upper.insert(l)
+                };
             }
         }
         assert!(lower.len() > 5 && upper.len() > 5);
