@@ -19,6 +19,7 @@
 //! | [`planning`] | [`planning::plan_grid_path`]: A* on an 8-connected cost grid | 003 |
 //! | [`image`] | [`image::descriptor_2d`]: the 256-D 2D descriptor (HSV histograms, GLCM properties, Canny edge orientations), each part equal to scikit-image | 002 |
 //! | [`cloud::fpfh`], [`cloud::vfh`] | FPFH-33 per point, VFH-308 per object: PCL 1.13's definitions and bins | 001, 002 |
+//! | [`cloud::supervoxels`], [`cloud::mean_shift`] | VCCS supervoxels (PCL 1.13 SupervoxelClustering, labels equal to PCL's), seed 001's 39-D supervoxel features; mean shift equal to scikit-learn's MeanShift | 001 |
 //! | [`error`] | [`CoreError`]: every variant names the offending input | all |
 //!
 //! Frames are right-handed with z up; the robot frame has x forward and y left. Units are SI
