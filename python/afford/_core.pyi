@@ -34,6 +34,7 @@ __all__ = [
     "PIXEL_CLASSES",
     "RangeImage",
     "SCANNER_DEFAULTS",
+    "SUPERVOXEL_DEFAULTS",
     "SURFACE_CLASSES",
     "Scanner",
     "Scene",
@@ -56,6 +57,7 @@ __all__ = [
     "laws_masks",
     "laws_responses",
     "normals",
+    "mean_shift",
     "patch_features",
     "patch_grid",
     "plan_grid_path",
@@ -63,6 +65,7 @@ __all__ = [
     "reregister",
     "segment_planes",
     "relieff",
+    "supervoxels",
     "traversability_features",
     "vfh",
     "voxel_downsample",
@@ -748,3 +751,30 @@ def segment_planes(
 def euclidean_clusters(
     points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int
 ) -> list[NDArray[np.int64]]: ...
+
+# cloud: segmentation (afford.cloud.supervoxels / mean_shift)
+SUPERVOXEL_DEFAULTS: Final[dict[str, float]]
+
+def mean_shift(
+    features: NDArray[np.float64],
+    bandwidth: float,
+    *,
+    bin_seeding: bool,
+    min_bin_freq: int,
+    cluster_all: bool,
+    max_iter: int,
+    threads: int | None = None,
+) -> tuple[NDArray[np.int64], NDArray[np.float64], int]: ...
+def supervoxels(
+    points: NDArray[np.float64],
+    colors: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    voxel_m: float,
+    seed_m: float,
+    *,
+    color_importance: float,
+    spatial_importance: float,
+    normal_importance: float,
+    fpfh_radius_m: float | None = None,
+    threads: int | None = None,
+) -> dict[str, Any]: ...

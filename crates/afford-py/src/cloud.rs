@@ -9,7 +9,9 @@ use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftPar
 use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals as core_normals;
 use afford_core::cloud::ransac::{segment_planes as core_segment_planes, PlaneConfig};
-use afford_core::cloud::supervoxels::{supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_IMPORTANCE_DEFAULTS};
+use afford_core::cloud::supervoxels::{
+    supervoxel_features, supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_FEATURE_LEN, SUPERVOXEL_IMPORTANCE_DEFAULTS,
+};
 use afford_core::cloud::vfh::{vfh as core_vfh, VFH_LEN};
 use afford_core::cloud::voxel::voxel_downsample as core_voxel_downsample;
 use afford_core::CoreError;
@@ -165,9 +167,10 @@ fn mean_shift<'py>(
 }
 
 /// VCCS supervoxels (PCL SupervoxelClustering); see `afford.cloud.supervoxels`. Returns a dict
-/// of arrays (voxels, points, supervoxels) and the adjacency as a list of label lists.
+/// of arrays (voxels, points, supervoxels), the adjacency as a list of label lists and, with
+/// `fpfh_radius_m`, seed 001's `(S, 39)` features (else None).
 #[pyfunction]
-#[pyo3(signature = (points, colors, normals, voxel_m, seed_m, *, color_importance, spatial_importance, normal_importance, threads=None))]
+#[pyo3(signature = (points, colors, normals, voxel_m, seed_m, *, color_importance, spatial_importance, normal_importance, fpfh_radius_m=None, threads=None))]
 #[allow(clippy::too_many_arguments)] // the documented keywords
 fn supervoxels<'py>(
     py: Python<'py>,
@@ -179,12 +182,24 @@ fn supervoxels<'py>(
     color_importance: f64,
     spatial_importance: f64,
     normal_importance: f64,
+    fpfh_radius_m: Option<f64>,
     threads: Option<usize>,
 ) -> BindResult<Bound<'py, PyDict>> {
     let (p, c, n) = (points_rows("points", &points)?, points_rows("colors", &colors)?, points_rows("normals", &normals)?);
     let params = SupervoxelParams { voxel_m, seed_m, color_importance, spatial_importance, normal_importance };
-    let s = detached(py, threads, || core_supervoxels(p, c, n, &params))?;
+    let (s, features) = detached(py, threads, || {
+        let s = core_supervoxels(p, c, n, &params)?;
+        let features = fpfh_radius_m.map(|r| supervoxel_features(&s, p, n, r)).transpose()?;
+        Ok::<_, CoreError>((s, features))
+    })?;
     let d = PyDict::new(py);
+    match features {
+        Some(f) => {
+            let rows = f.len();
+            d.set_item("features", PyArray1::from_vec(py, f.into_flattened()).reshape([rows, SUPERVOXEL_FEATURE_LEN])?)?
+        }
+        None => d.set_item("features", py.None())?,
+    }
     d.set_item("voxel_centroids", rows_to_array(py, &s.voxel_centroids)?)?;
     d.set_item("voxel_colors", rows_to_array(py, &s.voxel_colors)?)?;
     d.set_item("voxel_normals", rows_to_array(py, &s.voxel_normals)?)?;
