@@ -57,8 +57,8 @@ class _Frame:
 
 
 class _Kinect:
-    def __init__(self, width: int = 640, height: int = 480) -> None:
-        self.size = (width, height)
+    def __init__(self, *, intrinsics: tuple[int, int, float, float, float, float] | None = None) -> None:
+        self.size = (640, 480) if intrinsics is None else (intrinsics[0], intrinsics[1])
 
     def render(self, scene: object, *, position: object, rotation: object, threads: int | None = None) -> _Frame:
         _CALLS.append(("render", threads))

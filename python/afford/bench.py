@@ -595,7 +595,11 @@ class _Perception:
         cls = _kernel(afford, "KinectCamera")
         if (self.width, self.height) == (640, 480):
             return cls()
-        return cls(width=self.width, height=self.height)
+        # A smaller frame: the Kinect's intrinsics scaled to the width (the same field of view).
+        from afford.rgbd import KINECT_INTRINSICS as k
+
+        s = self.width / k.width
+        return cls(intrinsics=(self.width, self.height, k.fx * s, k.fy * s, k.cx * s, k.cy * self.height / k.height))
 
     def _make_rig(self) -> Any:
         return _kernel(afford, "CameraRig")(self.kinect, _kernel(afford, "ColorCamera")())

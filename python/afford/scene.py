@@ -297,6 +297,17 @@ class Scene:
         text = (resources.files("afford") / "data" / "standard_scene.json").read_text(encoding="utf-8")
         return cls.from_json(text)
 
+    @classmethod
+    def standard_tabletop(cls) -> Scene:
+        """The standard tabletop of seeds 001 and 002 (issue 11's perception benchmarks): a fixed
+        table (top at 0.75 m, four legs) with six household objects resting on it, each with its
+        own colour and seeded texture; the Kinect views it from :data:`STANDARD_TABLETOP_KINECT`.
+
+        It is shipped in the package as ``afford/data/standard_tabletop.json``.
+        """
+        text = (resources.files("afford") / "data" / "standard_tabletop.json").read_text(encoding="utf-8")
+        return cls.from_json(text)
+
 
 def __dir__() -> list[str]:
     # dir() lists the public API (__all__), not the imports and `annotations` the module uses.

@@ -50,8 +50,15 @@ MAX_NAN_ROWS = 40  # "a few" holes: enough to check skipping, not a third of the
 
 
 def _keep_few_nan_rows(cloud: np.ndarray, rng: np.random.Generator) -> np.ndarray:
-    """Keeps the row order (a Kinect's scan order) but only ``MAX_NAN_ROWS`` of the NaN rows."""
+    """Keeps the row order (a Kinect's scan order) but only ``MAX_NAN_ROWS`` of the NaN rows
+    (or, in a cloud without any, makes ``MAX_NAN_ROWS / 2`` random rows NaN)."""
     nan_rows = np.flatnonzero(np.isnan(cloud[:, 0]))
+    if nan_rows.size == 0:  # an exact render has no holes: punch a few, to check skipping
+        cloud = cloud.copy()
+        holes = rng.choice(cloud.shape[0], size=MAX_NAN_ROWS // 2, replace=False)
+        cloud[holes, :3] = np.nan
+        cloud[holes, 3:] = 0.0
+        return cloud
     drop = rng.choice(nan_rows, size=max(0, nan_rows.size - MAX_NAN_ROWS), replace=False)
     return np.delete(cloud, drop, axis=0)
 
@@ -81,9 +88,66 @@ def synthetic_objects() -> tuple[np.ndarray, dict, str]:
     return cloud, {"radius_m": 0.02, "voxel_m": 0.01, "fpfh_radius_m": 0.03}, note
 
 
+MAX_POINTS = 8000  # FPFH's 33 floats a point keep a case within ~2 MB
+
+
+def _rendered(eye: tuple[float, float, float], target: tuple[float, float, float], *, noise: bool, seed: int,
+              objects_only: bool, stride: int | None = None) -> tuple[np.ndarray, str]:
+    """A 640 x 480 frame of the standard tabletop rendered by afford.KinectCamera, as PCL reads
+    it: the camera-frame points and colours of every ``stride``-th pixel in both directions
+    (row-major, as the sensor scans), or with ``objects_only`` only the household objects' pixels
+    (object index >= 5: not the table's top and legs, not the floor), the stride the smallest
+    that keeps at most MAX_POINTS rows."""
+    import afford
+
+    scene = afford.Scene.standard_tabletop()
+    position, rotation = afford.look_at(eye, target)
+    frame = afford.KinectCamera(noise).render(scene, position=position, rotation=rotation, seed=seed)
+    height, width = frame.depth.shape
+    v, u = np.divmod(np.arange(height * width), width)
+    cloud = np.concatenate([frame.points().astype(np.float32), frame.rgb.reshape(-1, 3).astype(np.float32)], axis=1)
+    cloud[~np.isfinite(cloud[:, :3]).all(axis=1), 3:] = 0.0
+    keep = frame.object_index.reshape(-1) >= 5 if objects_only else np.ones(height * width, dtype=bool)
+    keep_holes = ~frame.valid.reshape(-1)
+    for s in ([stride] if stride else range(1, 16)):
+        chosen = (u % s == 0) & (v % s == 0) & (keep | keep_holes)
+        if objects_only:
+            chosen &= keep | (np.random.default_rng(seed).random(chosen.size) < 0.002)  # a few holes
+        if (chosen & ~keep_holes).sum() <= MAX_POINTS or stride:
+            break
+    note = (f"afford.KinectCamera({noise}) frame of Scene.standard_tabletop() (seed {seed}) from {eye} looking at "
+            f"{target}; every {s}th pixel in u and v{', household objects only' if objects_only else ''}; camera frame")
+    return cloud[chosen], note
+
+
+def rendered_tabletop() -> tuple[np.ndarray, dict, str]:
+    """The whole standard tabletop frame (noise on) from the standard Kinect pose, every 6th pixel."""
+    from afford.scene import STANDARD_TABLETOP_KINECT as view
+
+    cloud, note = _rendered(view["eye"], view["target"], noise=True, seed=3, objects_only=False, stride=6)
+    return _keep_few_nan_rows(cloud, np.random.default_rng(13)), {"radius_m": 0.05, "fpfh_radius_m": 0.08}, note
+
+
+def rendered_objects() -> tuple[np.ndarray, dict, str]:
+    """Only the household objects of the standard frame (noise on): seed 002's off-plane points."""
+    from afford.scene import STANDARD_TABLETOP_KINECT as view
+
+    cloud, note = _rendered(view["eye"], view["target"], noise=True, seed=4, objects_only=True)
+    return _keep_few_nan_rows(cloud, np.random.default_rng(14)), {"radius_m": 0.02, "voxel_m": 0.01, "fpfh_radius_m": 0.03}, note
+
+
+def rendered_side_exact() -> tuple[np.ndarray, dict, str]:
+    """The tabletop from its side, 1.2 m up, without sensor effects (exact depth), every 6th pixel."""
+    cloud, note = _rendered((0.9, -1.1, 1.2), (0.9, 0.0, 0.75), noise=False, seed=5, objects_only=False, stride=6)
+    return _keep_few_nan_rows(cloud, np.random.default_rng(15)), {"radius_m": 0.05, "fpfh_radius_m": 0.08}, note
+
+
 CASES: dict[str, Callable[[], tuple[np.ndarray, dict, str]]] = {
     "synthetic_tabletop": synthetic_tabletop,
     "synthetic_objects": synthetic_objects,
+    "rendered_tabletop": rendered_tabletop,
+    "rendered_objects": rendered_objects,
+    "rendered_side_exact": rendered_side_exact,
 }
 
 
