@@ -92,12 +92,13 @@ MAX_POINTS = 8000  # FPFH's 33 floats a point keep a case within ~2 MB
 
 
 def _rendered(eye: tuple[float, float, float], target: tuple[float, float, float], *, noise: bool, seed: int,
-              objects_only: bool, stride: int | None = None) -> tuple[np.ndarray, str]:
+              objects_only: bool, max_depth_m: float = 2.0) -> tuple[np.ndarray, str]:
     """A 640 x 480 frame of the standard tabletop rendered by afford.KinectCamera, as PCL reads
     it: the camera-frame points and colours of every ``stride``-th pixel in both directions
     (row-major, as the sensor scans), or with ``objects_only`` only the household objects' pixels
-    (object index >= 5: not the table's top and legs, not the floor), the stride the smallest
-    that keeps at most MAX_POINTS rows."""
+    (object index >= 5: not the table's top and legs, not the floor); cropped to ``max_depth_m``
+    (the far floor is too sparse for any neighbourhood); the stride the smallest that keeps at
+    most MAX_POINTS rows."""
     import afford
 
     scene = afford.Scene.standard_tabletop()
@@ -109,22 +110,25 @@ def _rendered(eye: tuple[float, float, float], target: tuple[float, float, float
     cloud[~np.isfinite(cloud[:, :3]).all(axis=1), 3:] = 0.0
     keep = frame.object_index.reshape(-1) >= 5 if objects_only else np.ones(height * width, dtype=bool)
     keep_holes = ~frame.valid.reshape(-1)
-    for s in ([stride] if stride else range(1, 16)):
+    with np.errstate(invalid="ignore"):
+        keep &= ~(cloud[:, 2] > max_depth_m)
+    for s in range(1, 16):
         chosen = (u % s == 0) & (v % s == 0) & (keep | keep_holes)
         if objects_only:
             chosen &= keep | (np.random.default_rng(seed).random(chosen.size) < 0.002)  # a few holes
-        if (chosen & ~keep_holes).sum() <= MAX_POINTS or stride:
+        if (chosen & ~keep_holes).sum() <= MAX_POINTS:
             break
     note = (f"afford.KinectCamera({noise}) frame of Scene.standard_tabletop() (seed {seed}) from {eye} looking at "
-            f"{target}; every {s}th pixel in u and v{', household objects only' if objects_only else ''}; camera frame")
+            f"{target}; every {s}th pixel in u and v{', household objects only' if objects_only else ''}, depth <= "
+            f"{max_depth_m} m; camera frame")
     return cloud[chosen], note
 
 
 def rendered_tabletop() -> tuple[np.ndarray, dict, str]:
-    """The whole standard tabletop frame (noise on) from the standard Kinect pose, every 6th pixel."""
+    """The standard tabletop frame (noise on) from the standard Kinect pose, up to 2 m deep."""
     from afford.scene import STANDARD_TABLETOP_KINECT as view
 
-    cloud, note = _rendered(view["eye"], view["target"], noise=True, seed=3, objects_only=False, stride=6)
+    cloud, note = _rendered(view["eye"], view["target"], noise=True, seed=3, objects_only=False)
     return _keep_few_nan_rows(cloud, np.random.default_rng(13)), {"radius_m": 0.05, "fpfh_radius_m": 0.08}, note
 
 
@@ -136,9 +140,10 @@ def rendered_objects() -> tuple[np.ndarray, dict, str]:
     return _keep_few_nan_rows(cloud, np.random.default_rng(14)), {"radius_m": 0.02, "voxel_m": 0.01, "fpfh_radius_m": 0.03}, note
 
 
-def rendered_side_exact() -> tuple[np.ndarray, dict, str]:
-    """The tabletop from its side, 1.2 m up, without sensor effects (exact depth), every 6th pixel."""
-    cloud, note = _rendered((0.9, -1.1, 1.2), (0.9, 0.0, 0.75), noise=False, seed=5, objects_only=False, stride=6)
+def rendered_side() -> tuple[np.ndarray, dict, str]:
+    """The tabletop from its side, 1.2 m up (noise on: an exact render on a pixel grid ties most
+    k-nearest distances), up to 2 m deep."""
+    cloud, note = _rendered((0.9, -1.1, 1.2), (0.9, 0.0, 0.75), noise=True, seed=5, objects_only=False)
     return _keep_few_nan_rows(cloud, np.random.default_rng(15)), {"radius_m": 0.05, "fpfh_radius_m": 0.08}, note
 
 
@@ -147,8 +152,37 @@ CASES: dict[str, Callable[[], tuple[np.ndarray, dict, str]]] = {
     "synthetic_objects": synthetic_objects,
     "rendered_tabletop": rendered_tabletop,
     "rendered_objects": rendered_objects,
-    "rendered_side_exact": rendered_side_exact,
+    "rendered_side": rendered_side,
 }
+
+
+def _ill_posed(cloud: np.ndarray, params: dict) -> np.ndarray:
+    """Rows whose normal no two correct implementations need agree on: the k-th and (k+1)-th
+    neighbour at the same distance (which one is in is the k-d tree's tie-break), a neighbour on
+    the radius sphere (strict or not), or a neighbourhood whose two smallest covariance
+    eigenvalues are within 1 % of the trace of each other (a line of points: any normal about
+    it fits; float32 and float64 PCA then differ by far more than 1e-6)."""
+    from scipy.spatial import cKDTree
+
+    finite = np.isfinite(cloud[:, :3]).all(axis=1)
+    rows = np.flatnonzero(finite)
+    pts = cloud[rows, :3].astype(np.float64)
+    tree = cKDTree(pts)
+    k, radius = int(params["k"]), float(params["radius_m"])
+    dist, knn = tree.query(pts, k=k + 1)
+    bad = np.abs(dist[:, k] - dist[:, k - 1]) < 1e-6
+    for i, nb in enumerate(tree.query_ball_point(pts, radius + 1e-6)):
+        nb = np.asarray(nb)
+        d = np.linalg.norm(pts[nb] - pts[i], axis=1)
+        for hood in (knn[i, :k], nb[d < radius]):
+            if hood.size < 3:
+                continue
+            w = np.linalg.eigvalsh(np.cov(pts[hood].T, bias=True))
+            bad[i] |= (w[1] - w[0]) < 0.01 * w.sum()
+        bad[i] |= bool(np.any(np.abs(d - radius) < 1e-6))
+    out = np.zeros(cloud.shape[0], dtype=bool)
+    out[rows[bad]] = True
+    return out
 
 
 def _read_matrix(path: Path) -> np.ndarray:
@@ -168,7 +202,7 @@ def run_case(name: str, generator: Path) -> None:
     finite = np.isfinite(cloud[:, :3]).all(axis=1)
     with tempfile.TemporaryDirectory() as tmp_s:
         tmp = Path(tmp_s)
-        for _attempt in range(6):
+        for _attempt in range(10):
             (tmp / "cloud.f32").write_bytes(cloud.astype("<f4").tobytes())
             args = [str(generator), str(tmp / "cloud.f32"), str(tmp)]
             for key, value in params.items():
@@ -179,15 +213,18 @@ def run_case(name: str, generator: Path) -> None:
             res = subprocess.run(args, capture_output=True, text=True, check=True)
             stats = dict(line.split() for line in res.stdout.splitlines())
             normals_r = _read_matrix(tmp / "normals_radius.bin")
-            lonely = finite & ~np.isfinite(normals_r[:, 0])
-            if not lonely.any():
-                break
             # Fewer than 3 radius neighbours: PCL gives no normal, and FPFH / VFH / VCCS would
-            # then read NaN normals (undefined bins). Such points leave the input cloud.
-            print(f"{name}: dropping {int(lonely.sum())} points without a radius normal", file=sys.stderr)
-            cloud, finite = cloud[~lonely], finite[~lonely]
+            # then read NaN normals (undefined bins); ill-posed normals (see _ill_posed) would
+            # make the fixture a test of tie-breaks. Such points leave the input cloud.
+            lonely = finite & ~np.isfinite(normals_r[:, 0])
+            drop = lonely | _ill_posed(cloud, params)
+            if not drop.any():
+                break
+            print(f"{name}: dropping {int(lonely.sum())} points without a radius normal, "
+                  f"{int((drop & ~lonely).sum())} with an ill-posed normal", file=sys.stderr)
+            cloud, finite = cloud[~drop], finite[~drop]
         else:
-            raise RuntimeError(f"{name}: points without radius normals remain")
+            raise RuntimeError(f"{name}: points without well-posed normals remain")
         case_dir = OUT / name
         case_dir.mkdir(parents=True, exist_ok=True)
         np.save(case_dir / "cloud.npy", cloud.astype(np.float32))
@@ -225,8 +262,10 @@ def run_case(name: str, generator: Path) -> None:
             "supervoxels: SupervoxelClustering<PointXYZRGB>(sv_voxel_m, sv_seed_m), "
             "setUseSingleCameraTransform(false), setNormalCloud(normals_radius), importances as "
             "given; rows = getLabeledVoxelCloud() (octree leaf order); label 0 = voxel left unlabelled.",
-            "Every finite point has a finite radius normal (points with fewer than 3 radius "
-            "neighbours were removed from the input before PCL ran).",
+            "Every finite point has a finite, well-posed normal: points with fewer than 3 radius "
+            "neighbours, a tie between the k-th and (k+1)-th neighbour distance, a neighbour within "
+            "1e-6 m of the radius, or two smallest covariance eigenvalues within 1 % of the trace "
+            "(k or radius neighbourhood) were removed from the input before PCL ran.",
         ],
     }
     (case_dir / "params.json").write_text(json.dumps(meta, indent=2) + "\n")
