@@ -10,9 +10,11 @@ from numpy.typing import NDArray
 __all__ = [
     "__version__",
     "CAMERA_DEFAULTS",
+    "CLOUD_DEFAULTS",
     "CLUSTER_DEFAULTS",
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
+    "FPFH_LEN",
     "GRID_COLS",
     "GRID_ROWS",
     "LAWS_MASK_NAMES",
@@ -32,6 +34,7 @@ __all__ = [
     "PIXEL_CLASSES",
     "RangeImage",
     "SCANNER_DEFAULTS",
+    "SUPERVOXEL_DEFAULTS",
     "SURFACE_CLASSES",
     "Scanner",
     "Scene",
@@ -45,18 +48,27 @@ __all__ = [
     "TRAVERSABILITY_SUCCESS_FRACTION",
     "Terrain",
     "TraversabilityWorld",
+    "VFH_LEN",
     "collect_traversability",
+    "euclidean_clusters",
     "feature_layout",
     "feature_names",
+    "fpfh",
     "laws_masks",
     "laws_responses",
+    "normals",
+    "mean_shift",
     "patch_features",
     "patch_grid",
     "plan_grid_path",
     "random_traversability_objects",
     "reregister",
+    "segment_planes",
     "relieff",
+    "supervoxels",
     "traversability_features",
+    "vfh",
+    "voxel_downsample",
 ]
 
 __version__: Final[str]
@@ -79,14 +91,91 @@ class SceneObject:
     def cylinder(
         *, radius: float, length: float, x: float, y: float, yaw: float = 0.0, lying: bool = False
     ) -> SceneObject: ...
+    @staticmethod
+    def ellipsoid(*, semi_axes: tuple[float, float, float], x: float, y: float, yaw: float = 0.0) -> SceneObject: ...
+    @staticmethod
+    def capsule(
+        *, radius: float, length: float, x: float, y: float, yaw: float = 0.0, lying: bool = False
+    ) -> SceneObject: ...
+    @staticmethod
+    def hollow_cylinder(
+        *,
+        outer_radius: float,
+        height: float,
+        wall_thickness: float,
+        bottom_thickness: float,
+        x: float,
+        y: float,
+        yaw: float = 0.0,
+    ) -> SceneObject: ...
+    @staticmethod
+    def frustum(
+        *, bottom_radius: float, top_radius: float, height: float, x: float, y: float, yaw: float = 0.0
+    ) -> SceneObject: ...
+    @staticmethod
+    def compound(*, parts: list[SceneObject], x: float, y: float, yaw: float = 0.0) -> SceneObject: ...
+    def placed(
+        self,
+        *,
+        z: float = 0.0,
+        pitch: float = 0.0,
+        roll: float = 0.0,
+        fixed: bool = False,
+        color: tuple[float, float, float] = (0.5, 0.5, 0.5),
+        texture_json: str | None = None,
+        seed: int = 0,
+    ) -> SceneObject: ...
     @property
-    def kind(self) -> Literal["box", "sphere", "upright_cylinder", "lying_cylinder"]: ...
+    def kind(
+        self,
+    ) -> Literal[
+        "box",
+        "sphere",
+        "upright_cylinder",
+        "lying_cylinder",
+        "ellipsoid",
+        "upright_capsule",
+        "lying_capsule",
+        "hollow_cylinder",
+        "frustum",
+        "compound",
+    ]: ...
     @property
     def x(self) -> float: ...
     @property
     def y(self) -> float: ...
     @property
     def yaw(self) -> float: ...
+    @property
+    def z(self) -> float: ...
+    @property
+    def pitch(self) -> float: ...
+    @property
+    def roll(self) -> float: ...
+    @property
+    def fixed(self) -> bool: ...
+    @property
+    def color(self) -> tuple[float, float, float]: ...
+    @property
+    def texture_json(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def semi_axes(self) -> tuple[float, float, float] | None: ...
+    @property
+    def outer_radius(self) -> float | None: ...
+    @property
+    def height(self) -> float | None: ...
+    @property
+    def wall_thickness(self) -> float | None: ...
+    @property
+    def bottom_thickness(self) -> float | None: ...
+    @property
+    def bottom_radius(self) -> float | None: ...
+    @property
+    def top_radius(self) -> float | None: ...
+    @property
+    def parts(self) -> list[SceneObject]: ...
     @property
     def size(self) -> tuple[float, float, float] | None: ...
     @property
@@ -457,6 +546,120 @@ def reregister(
     points_m: NDArray[np.float32], true_pose: tuple[float, ...], localized_pose: tuple[float, ...]
 ) -> NDArray[np.float32]: ...
 
+# RGB-D rig (seed 002): afford.rgbd wraps these.
+__all__ += ["CameraRig", "ColorCamera", "KinectCamera", "RGBD_DEFAULTS", "RgbdFrame", "look_at"]
+
+RGBD_DEFAULTS: Final[dict[str, Any]]
+
+_Intrinsics = tuple[int, int, float, float, float, float]
+_Matrix = list[list[float]] | tuple[tuple[float, float, float], tuple[float, float, float], tuple[float, float, float]]
+_Vector = tuple[float, float, float] | list[float]
+_LightTuple = tuple[_Vector, float, float]
+
+@final
+class RgbdFrame:
+    @property
+    def intrinsics(self) -> _Intrinsics: ...
+    @property
+    def position(self) -> list[float]: ...
+    @property
+    def rotation(self) -> NDArray[np.float64]: ...
+    @property
+    def depth(self) -> NDArray[np.float32]: ...
+    @property
+    def rgb(self) -> NDArray[np.uint8]: ...
+    @property
+    def object_index(self) -> NDArray[np.int32]: ...
+    @property
+    def valid(self) -> NDArray[np.bool_]: ...
+    def points_camera(self) -> NDArray[np.float32]: ...
+    def points_world(self) -> NDArray[np.float32]: ...
+
+@final
+class KinectCamera:
+    def __new__(
+        cls,
+        intrinsics: _Intrinsics,
+        *,
+        min_depth_m: float,
+        max_depth_m: float,
+        depth_noise: str,
+        depth_noise_per_m: float,
+        disparity_step_px: float,
+        baseline_m: float,
+        edge_jump_fraction: float,
+        edge_dropout: float,
+        black_albedo: float,
+        black_dropout: float,
+    ) -> KinectCamera: ...
+    @property
+    def intrinsics(self) -> _Intrinsics: ...
+    @property
+    def effects(self) -> dict[str, Any]: ...
+    def render(
+        self,
+        scene: Scene,
+        position: _Vector,
+        rotation: _Matrix,
+        *,
+        seed: int,
+        light: _LightTuple,
+        floor_albedo: _Vector,
+        reference: bool = False,
+        threads: int | None = None,
+    ) -> RgbdFrame: ...
+
+@final
+class ColorCamera:
+    def __new__(cls, intrinsics: _Intrinsics) -> ColorCamera: ...
+    @property
+    def intrinsics(self) -> _Intrinsics: ...
+    def render(
+        self,
+        scene: Scene,
+        position: _Vector,
+        rotation: _Matrix,
+        *,
+        light: _LightTuple,
+        floor_albedo: _Vector,
+        reference: bool = False,
+        threads: int | None = None,
+    ) -> RgbdFrame: ...
+
+@final
+class CameraRig:
+    def __new__(cls, kinect: KinectCamera, color: ColorCamera, rotation: _Matrix, translation_m: _Vector) -> CameraRig: ...
+    @property
+    def rotation(self) -> list[list[float]]: ...
+    @property
+    def translation_m(self) -> list[float]: ...
+    def color_pose(self, position: _Vector, rotation: _Matrix) -> tuple[list[float], list[list[float]]]: ...
+    def render(
+        self,
+        scene: Scene,
+        position: _Vector,
+        rotation: _Matrix,
+        *,
+        seed: int,
+        light: _LightTuple,
+        floor_albedo: _Vector,
+        reference: bool = False,
+        threads: int | None = None,
+    ) -> tuple[RgbdFrame, RgbdFrame]: ...
+    def project_pixel(self, u: float, v: float, depth_m: float) -> tuple[float, float]: ...
+    def project_box(self, u0: float, v0: float, u1: float, v1: float, depth_m: float) -> tuple[float, float, float, float]: ...
+
+def look_at(eye: _Vector, target: _Vector, up: _Vector) -> tuple[list[float], list[list[float]]]: ...
+# cloud: descriptors (afford.cloud.fpfh / vfh)
+FPFH_LEN: Final[int]
+VFH_LEN: Final[int]
+
+def fpfh(
+    points: NDArray[np.float64], normals: NDArray[np.float64], radius_m: float, *, threads: int | None = None
+) -> NDArray[np.float32]: ...
+def vfh(
+    points: NDArray[np.float64], normals: NDArray[np.float64], viewpoint: tuple[float, float, float]
+) -> NDArray[np.float32]: ...
 # --- 2D image descriptors (afford.image) -------------------------------------------------------
 
 __all__ += [
@@ -523,3 +726,55 @@ def descriptors_2d(
     crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
 ) -> NDArray[np.float64]: ...
 def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...
+# Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
+CLOUD_DEFAULTS: Final[dict[str, Any]]
+
+def voxel_downsample(points: NDArray[np.float64], voxel_m: float) -> NDArray[np.float64]: ...
+def normals(
+    points: NDArray[np.float64],
+    k: int | None,
+    radius_m: float | None,
+    viewpoint: tuple[float, float, float],
+    *,
+    threads: int | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def segment_planes(
+    points: NDArray[np.float64],
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    *,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]: ...
+def euclidean_clusters(
+    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int
+) -> list[NDArray[np.int64]]: ...
+
+# cloud: segmentation (afford.cloud.supervoxels / mean_shift)
+SUPERVOXEL_DEFAULTS: Final[dict[str, float]]
+
+def mean_shift(
+    features: NDArray[np.float64],
+    bandwidth: float,
+    *,
+    bin_seeding: bool,
+    min_bin_freq: int,
+    cluster_all: bool,
+    max_iter: int,
+    threads: int | None = None,
+) -> tuple[NDArray[np.int64], NDArray[np.float64], int]: ...
+def supervoxels(
+    points: NDArray[np.float64],
+    colors: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    voxel_m: float,
+    seed_m: float,
+    *,
+    color_importance: float,
+    spatial_importance: float,
+    normal_importance: float,
+    fpfh_radius_m: float | None = None,
+    threads: int | None = None,
+) -> dict[str, Any]: ...

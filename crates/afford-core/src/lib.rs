@@ -8,7 +8,8 @@
 //!
 //! | module | what | seed |
 //! |---|---|---|
-//! | [`scene`] | [`scene::Scene`]: boxes, spheres, cylinders resting on flat ground; JSON | 000 |
+//! | [`scene`] | [`scene::Scene`]: boxes, spheres, cylinders, ellipsoids, capsules, hollow cylinders, frusta and compounds resting on the ground or on supports (`z`), fixed or free, with an appearance (colour + seeded texture); JSON | 000, 001, 002 |
+//! | [`geometry`] | [`geometry::CastScene`]: world-frame rays against every scene part in its pose, analytic, with a parry reference path equal within 1e-4 m | all |
 //! | [`scanner`] | [`scanner::Scanner`] -> [`scanner::RangeImage`]: a fast analytic path and a parry reference path equal on every pixel; cell selection; seeded range noise; the ray and rotation helpers the camera shares | 000 |
 //! | [`features`] | [`features::traversability`] (35,100 `f32` per scan, with its index layout) and [`features::patches`] (13-D height + Laws-texture patch vectors) | 000, 003 |
 //! | [`relief`] | ReliefF weights, equal to skrebate 0.8.4; tiled, rayon | 000 |
@@ -17,7 +18,11 @@
 //! | [`cluster`] | [`cluster::OnlineClusterer`] (Algorithm 1), the weighted chi-square distance, the cell vote | 003 |
 //! | [`perception`] | [`perception::Perception`]: one camera frame's perception in one call (re-registration, patch features, local-map queue, elevation and prediction grids, the vote) | 003 |
 //! | [`planning`] | [`planning::plan_grid_path`]: A* on an 8-connected cost grid | 003 |
+//! | [`cloud`] | PCL's point-cloud kernels over `[f64; 3]` rows, NaN rows skipped: [`cloud::neighbors::NeighborIndex`] (k nearest, radius), [`cloud::voxel::voxel_downsample`], [`cloud::normals::normals`], [`cloud::ransac::segment_planes`], [`cloud::euclidean::euclidean_clusters`] | 001, 002 |
 //! | [`image`] | [`image::descriptor_2d`]: the 256-D 2D descriptor (HSV histograms, GLCM properties, Canny edge orientations), each part equal to scikit-image | 002 |
+//! | [`rgbd`] | [`rgbd::KinectCamera`], [`rgbd::ColorCamera`], [`rgbd::CameraRig`] -> [`rgbd::RgbdFrame`]: seed 002's calibrated Kinect + HD rig from any 6-DoF pose, the Kinect's depth effects, eqs. 3.7-3.12's box projection; fast analytic path + parry reference | 002 |
+//! | [`cloud::fpfh`], [`cloud::vfh`] | FPFH-33 per point, VFH-308 per object: PCL 1.13's definitions and bins | 001, 002 |
+//! | [`cloud::supervoxels`], [`cloud::mean_shift`] | VCCS supervoxels (PCL 1.13 SupervoxelClustering, labels equal to PCL's), seed 001's 39-D supervoxel features; mean shift equal to scikit-learn's MeanShift | 001 |
 //! | [`error`] | [`CoreError`]: every variant names the offending input | all |
 //!
 //! Frames are right-handed with z up; the robot frame has x forward and y left. Units are SI
