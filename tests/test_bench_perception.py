@@ -82,14 +82,15 @@ def _segment_planes(points: np.ndarray, *, distance_m: float, seed: int, threads
     return [(np.array([0.0, 0.0, 1.0, -d]), np.flatnonzero(z == d)) for d in (2.0, 1.0)]
 
 
-def _euclidean_clusters(points: np.ndarray, *, tolerance_m: float, threads: int | None = None) -> list[np.ndarray]:
+def _euclidean_clusters(points: np.ndarray, *, tolerance_m: float, min_size: int, max_size: int,
+                        threads: int | None = None) -> list[np.ndarray]:
     _CALLS.append(("euclidean_clusters", threads))
     return [np.arange(points.shape[0])]
 
 
-def _normals(points: np.ndarray, k: int | None = None, radius_m: float | None = None) -> np.ndarray:  # no `threads`
-    _CALLS.append(("normals", None))
-    return np.tile([0.0, 0.0, -1.0, 0.0], (points.shape[0], 1))
+def _normals(points: np.ndarray, k: int | None = None, radius_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+    _CALLS.append(("normals", None))  # no `threads`
+    return np.tile([0.0, 0.0, -1.0], (points.shape[0], 1)), np.zeros(points.shape[0])
 
 
 def _voxel_downsample(points: np.ndarray, voxel_m: float) -> np.ndarray:

@@ -484,12 +484,15 @@ PERCEPTION = {
     "crop_px": 200,
     "plane_distance_m": 0.02,
     "cluster_tolerance_m": 0.05,
+    "cluster_min_size": 100,
     "open3d_dbscan_min_points": 10,
 }
 """The perception bench's settings, afford and Open3D alike: normals over the k nearest
 neighbours of every frame point; FPFH on the 5 mm voxel cloud with 1 cm normals and a 2.5 cm
 feature radius (5 voxels); the 2D descriptor of the centre crop; seed 002's 2 cm plane and 5 cm
-cluster distances (Open3D: ``segment_plane(0.02, 3, 100)``, ``cluster_dbscan(0.05, 10)``)."""
+cluster distances (Open3D: ``segment_plane(0.02, 3, 100)``, ``cluster_dbscan(0.05, 10)``), the
+clusters taken on the frame's own off-plane points (no voxel grid) with at least 100 points
+and no upper size (seed 002's 500 is meant for a 5 mm voxel cloud)."""
 
 
 PEER_REPEATS = 3
@@ -532,6 +535,13 @@ def _standard_tabletop() -> afford.Scene:
     raise NotBuilt("afford.Scene.standard_tabletop")
 
 
+def _normal_vectors(result: Any) -> np.ndarray:
+    """The (N, 3) normals of ``afford.cloud.normals``' result (``(normals, curvature)``, or an
+    (N, 3) / (N, 4) array), contiguous float64."""
+    array = result[0] if isinstance(result, tuple) else result
+    return np.ascontiguousarray(np.asarray(array, dtype=np.float64)[:, :3])
+
+
 def _finite_rows(points: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(points[np.isfinite(points).all(axis=1)], dtype=np.float64)
 
@@ -570,8 +580,7 @@ class _Perception:
         self.clusters = self._try("clusters", lambda: self.clusters_of(self.off_plane, None), self.off_plane)
         self.voxels = self._try("voxels", lambda: np.asarray(
             _kernel(afford.cloud, "voxel_downsample")(_finite_rows(self.points), PERCEPTION["voxel_m"]), dtype=np.float64), self.points)
-        self.voxel_normals = self._try("voxel_normals", lambda: np.ascontiguousarray(np.asarray(_kernel(afford.cloud, "normals")(
-            self.voxels, radius_m=PERCEPTION["fpfh_normals_radius_m"]), dtype=np.float64)[:, :3]), self.voxels)
+        self.voxel_normals = self._try("voxel_normals", self._make_voxel_normals, self.voxels)
         self.crop = self._try("crop", self._make_crop, self.frame)
 
     def _try(self, what: str, make: Callable[[], Any], *needs: Any) -> Any:
@@ -601,6 +610,12 @@ class _Perception:
         s = self.width / k.width
         return cls(intrinsics=(self.width, self.height, k.fx * s, k.fy * s, k.cx * s, k.cy * self.height / k.height))
 
+    def _make_voxel_normals(self) -> np.ndarray:
+        normals = _normal_vectors(_kernel(afford.cloud, "normals")(self.voxels, radius_m=PERCEPTION["fpfh_normals_radius_m"]))
+        if not np.isfinite(normals).all(axis=1).any():  # a frame too coarse for 1 cm neighbourhoods
+            raise _Missing("voxel_normals", f"no voxel has 3 neighbours within {PERCEPTION['fpfh_normals_radius_m']} m at this frame size")
+        return normals
+
     def _make_rig(self) -> Any:
         return _kernel(afford, "CameraRig")(self.kinect, _kernel(afford, "ColorCamera")())
 
@@ -623,7 +638,8 @@ class _Perception:
     def clusters_of(self, points: np.ndarray, threads: int | None) -> Any:
         self.need(points)
         fn = _kernel(afford.cloud, "euclidean_clusters")
-        return _with_threads(fn, threads, points, tolerance_m=PERCEPTION["cluster_tolerance_m"])
+        return _with_threads(fn, threads, points, tolerance_m=PERCEPTION["cluster_tolerance_m"],
+                             min_size=PERCEPTION["cluster_min_size"], max_size=max(len(points), PERCEPTION["cluster_min_size"]))
 
     def _make_crop(self) -> np.ndarray:
         self.need(self.frame)
@@ -674,7 +690,7 @@ def _perception_cases(p: _Perception) -> dict[str, Callable[[int | None], Any]]:
         largest = np.asarray(max(p.clusters, key=len), dtype=np.int64)
         obj = np.ascontiguousarray(p.off_plane[largest])
         normals_fn = _kernel(afford.cloud, "normals")
-        obj_normals = np.ascontiguousarray(np.asarray(normals_fn(obj, k=PERCEPTION["normals_k"]), dtype=np.float64)[:, :3])
+        obj_normals = _normal_vectors(normals_fn(obj, k=PERCEPTION["normals_k"]))
         return _with_threads(_kernel(afford.cloud, "vfh"), threads, obj, obj_normals, viewpoint=(0.0, 0.0, 0.0))
 
     def descriptor(threads: int | None) -> Any:
