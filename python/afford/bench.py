@@ -591,8 +591,8 @@ class _Perception:
             return make()
         except NotBuilt as e:
             self.missing[what] = f"not built: {e}"
-        except _Missing as e:
-            self.missing[what] = str(e)
+        except _Missing as e:  # an input it needs is missing, or (e.what == what) it is itself
+            self.missing[what] = e.why if e.what == what else str(e)
         except Exception as e:  # a kernel that exists but fails: recorded, the others still run
             self.missing[what] = f"failed: {type(e).__name__}: {e}"
         return _Missing(what, self.missing[what])
@@ -672,6 +672,7 @@ class _Missing(Exception):
 
     def __init__(self, what: str, why: str) -> None:
         super().__init__(f"needs {what}: {why}")
+        self.what, self.why = what, why
 
 
 def _perception_cases(p: _Perception) -> dict[str, Callable[[int | None], Any]]:
