@@ -226,7 +226,7 @@ def mean_shift(
     return labels, centers
 
 
-@dataclass(frozen=True, repr=False)
+@dataclass(frozen=True, repr=False, eq=False)  # arrays: compare fields, not results
 class Supervoxels:
     """VCCS supervoxels of one cloud (:func:`supervoxels`). Labels start at 1; 0 is "none".
 

@@ -381,6 +381,15 @@ pub fn supervoxels(
             hi[k] = hi[k].max(f64::from(p32[i][k]));
         }
     }
+    // Octree keys are u32 and the seed octree doubles its side: keep well inside both.
+    let span_voxels = (0..3).map(|k| (hi[k] - lo[k]) / voxel_res).fold(0.0, f64::max);
+    if span_voxels > f64::from(1u32 << 30) {
+        return Err(CoreError::invalid(
+            "voxel_m",
+            params.voxel_m,
+            format!("the cloud spans {span_voxels:.3e} voxels; at most 2^30 per axis"),
+        ));
+    }
     let (min, _, _) = octree_box(lo, hi, voxel_res);
     let mut first_seen: HashMap<[u32; 3], usize> = HashMap::new();
     let mut keys: Vec<[u32; 3]> = Vec::new();
@@ -787,6 +796,9 @@ mod tests {
         let nan = vec![[f64::NAN; 3]; 4];
         let e = supervoxels(&nan, &c[..4], &n[..4], &SupervoxelParams::new(0.01, 0.05)).expect_err("no finite point");
         assert!(e.to_string().contains("points"), "{e}");
+        let far = [[0.0, 0.0, 0.0], [1e30, 0.0, 0.0]];
+        let e = supervoxels(&far, &c[..2], &n[..2], &SupervoxelParams::new(0.01, 0.05)).expect_err("too many voxels");
+        assert!(e.to_string().contains("voxel_m"), "{e}");
     }
 
     #[test]
