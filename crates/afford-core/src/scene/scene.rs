@@ -6,7 +6,24 @@ use crate::error::CoreError;
 /// Penetration depth (m) above which two objects count as overlapping; touching is allowed.
 const OVERLAP_TOLERANCE_M: f64 = 1e-6;
 
-/// A validated set of objects on flat ground at z = 0.
+/// Every object valid, and none tilted (only a compound's parts may be).
+fn validate_objects(objects: &[SceneObject]) -> Result<(), CoreError> {
+    for (i, object) in objects.iter().enumerate() {
+        object.validate(&format!("objects[{i}]."))?;
+        for (field, v) in [("pitch", object.pitch), ("roll", object.roll)] {
+            if v != 0.0 {
+                return Err(CoreError::invalid(
+                    format!("objects[{i}].{field}"),
+                    v,
+                    "only a compound's parts may be tilted: wrap the shape in a Compound",
+                ));
+            }
+        }
+    }
+    Ok(())
+}
+
+/// A validated set of objects over flat ground at z = 0, resting on it or on each other.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Scene {
     objects: Vec<SceneObject>,
@@ -18,10 +35,8 @@ impl Scene {
     /// # Errors
     /// [`CoreError::InvalidParameter`] naming `objects[i].<field>`, or [`CoreError::Overlap`].
     pub fn new(objects: Vec<SceneObject>) -> Result<Self, CoreError> {
-        for (i, object) in objects.iter().enumerate() {
-            object.validate(&format!("objects[{i}]."))?;
-        }
-        let shapes: Vec<_> = objects.iter().map(|o| (o.parry_pose(), o.parry_shape())).collect();
+        validate_objects(&objects)?;
+        let pieces: Vec<_> = objects.iter().map(SceneObject::parry_pieces).collect();
         for i in 0..objects.len() {
             for j in (i + 1)..objects.len() {
                 let reach = objects[i].shape.bounding_radius_m() + objects[j].shape.bounding_radius_m();
@@ -29,11 +44,13 @@ impl Scene {
                 if dx * dx + dy * dy > reach * reach {
                     continue;
                 }
-                let (pose_i, shape_i) = &shapes[i];
-                let (pose_j, shape_j) = &shapes[j];
-                if let Ok(Some(contact)) = query::contact(pose_i, &**shape_i, pose_j, &**shape_j, 0.0) {
-                    if contact.dist < -OVERLAP_TOLERANCE_M {
-                        return Err(CoreError::Overlap { first: i, second: j });
+                for (pose_i, shape_i) in &pieces[i] {
+                    for (pose_j, shape_j) in &pieces[j] {
+                        if let Ok(Some(contact)) = query::contact(pose_i, &**shape_i, pose_j, &**shape_j, 0.0) {
+                            if contact.dist < -OVERLAP_TOLERANCE_M {
+                                return Err(CoreError::Overlap { first: i, second: j });
+                            }
+                        }
                     }
                 }
             }
@@ -44,9 +61,7 @@ impl Scene {
     /// Validates every object but not overlaps: for scenes read back from a physics engine,
     /// whose resting contacts interpenetrate by a few millimetres.
     pub fn from_physics(objects: Vec<SceneObject>) -> Result<Self, CoreError> {
-        for (i, object) in objects.iter().enumerate() {
-            object.validate(&format!("objects[{i}]."))?;
-        }
+        validate_objects(&objects)?;
         Ok(Scene { objects })
     }
 
