@@ -10,6 +10,7 @@ from numpy.typing import NDArray
 __all__ = [
     "__version__",
     "CAMERA_DEFAULTS",
+    "CLOUD_DEFAULTS",
     "CLUSTER_DEFAULTS",
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
@@ -33,6 +34,7 @@ __all__ = [
     "PIXEL_CLASSES",
     "RangeImage",
     "SCANNER_DEFAULTS",
+    "SUPERVOXEL_DEFAULTS",
     "SURFACE_CLASSES",
     "Scanner",
     "Scene",
@@ -48,19 +50,25 @@ __all__ = [
     "TraversabilityWorld",
     "VFH_LEN",
     "collect_traversability",
+    "euclidean_clusters",
     "feature_layout",
     "feature_names",
     "fpfh",
     "laws_masks",
     "laws_responses",
+    "normals",
+    "mean_shift",
     "patch_features",
     "patch_grid",
     "plan_grid_path",
     "random_traversability_objects",
     "reregister",
+    "segment_planes",
     "relieff",
+    "supervoxels",
     "traversability_features",
     "vfh",
+    "voxel_downsample",
 ]
 
 __version__: Final[str]
@@ -83,14 +91,91 @@ class SceneObject:
     def cylinder(
         *, radius: float, length: float, x: float, y: float, yaw: float = 0.0, lying: bool = False
     ) -> SceneObject: ...
+    @staticmethod
+    def ellipsoid(*, semi_axes: tuple[float, float, float], x: float, y: float, yaw: float = 0.0) -> SceneObject: ...
+    @staticmethod
+    def capsule(
+        *, radius: float, length: float, x: float, y: float, yaw: float = 0.0, lying: bool = False
+    ) -> SceneObject: ...
+    @staticmethod
+    def hollow_cylinder(
+        *,
+        outer_radius: float,
+        height: float,
+        wall_thickness: float,
+        bottom_thickness: float,
+        x: float,
+        y: float,
+        yaw: float = 0.0,
+    ) -> SceneObject: ...
+    @staticmethod
+    def frustum(
+        *, bottom_radius: float, top_radius: float, height: float, x: float, y: float, yaw: float = 0.0
+    ) -> SceneObject: ...
+    @staticmethod
+    def compound(*, parts: list[SceneObject], x: float, y: float, yaw: float = 0.0) -> SceneObject: ...
+    def placed(
+        self,
+        *,
+        z: float = 0.0,
+        pitch: float = 0.0,
+        roll: float = 0.0,
+        fixed: bool = False,
+        color: tuple[float, float, float] = (0.5, 0.5, 0.5),
+        texture_json: str | None = None,
+        seed: int = 0,
+    ) -> SceneObject: ...
     @property
-    def kind(self) -> Literal["box", "sphere", "upright_cylinder", "lying_cylinder"]: ...
+    def kind(
+        self,
+    ) -> Literal[
+        "box",
+        "sphere",
+        "upright_cylinder",
+        "lying_cylinder",
+        "ellipsoid",
+        "upright_capsule",
+        "lying_capsule",
+        "hollow_cylinder",
+        "frustum",
+        "compound",
+    ]: ...
     @property
     def x(self) -> float: ...
     @property
     def y(self) -> float: ...
     @property
     def yaw(self) -> float: ...
+    @property
+    def z(self) -> float: ...
+    @property
+    def pitch(self) -> float: ...
+    @property
+    def roll(self) -> float: ...
+    @property
+    def fixed(self) -> bool: ...
+    @property
+    def color(self) -> tuple[float, float, float]: ...
+    @property
+    def texture_json(self) -> str: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def semi_axes(self) -> tuple[float, float, float] | None: ...
+    @property
+    def outer_radius(self) -> float | None: ...
+    @property
+    def height(self) -> float | None: ...
+    @property
+    def wall_thickness(self) -> float | None: ...
+    @property
+    def bottom_thickness(self) -> float | None: ...
+    @property
+    def bottom_radius(self) -> float | None: ...
+    @property
+    def top_radius(self) -> float | None: ...
+    @property
+    def parts(self) -> list[SceneObject]: ...
     @property
     def size(self) -> tuple[float, float, float] | None: ...
     @property
@@ -641,3 +726,55 @@ def descriptors_2d(
     crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
 ) -> NDArray[np.float64]: ...
 def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...
+# Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
+CLOUD_DEFAULTS: Final[dict[str, Any]]
+
+def voxel_downsample(points: NDArray[np.float64], voxel_m: float) -> NDArray[np.float64]: ...
+def normals(
+    points: NDArray[np.float64],
+    k: int | None,
+    radius_m: float | None,
+    viewpoint: tuple[float, float, float],
+    *,
+    threads: int | None = None,
+) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
+def segment_planes(
+    points: NDArray[np.float64],
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    *,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]: ...
+def euclidean_clusters(
+    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int
+) -> list[NDArray[np.int64]]: ...
+
+# cloud: segmentation (afford.cloud.supervoxels / mean_shift)
+SUPERVOXEL_DEFAULTS: Final[dict[str, float]]
+
+def mean_shift(
+    features: NDArray[np.float64],
+    bandwidth: float,
+    *,
+    bin_seeding: bool,
+    min_bin_freq: int,
+    cluster_all: bool,
+    max_iter: int,
+    threads: int | None = None,
+) -> tuple[NDArray[np.int64], NDArray[np.float64], int]: ...
+def supervoxels(
+    points: NDArray[np.float64],
+    colors: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    voxel_m: float,
+    seed_m: float,
+    *,
+    color_importance: float,
+    spatial_importance: float,
+    normal_importance: float,
+    fpfh_radius_m: float | None = None,
+    threads: int | None = None,
+) -> dict[str, Any]: ...
