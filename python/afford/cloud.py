@@ -216,7 +216,7 @@ def segment_planes(
     --------
     >>> import numpy as np, afford
     >>> floor = np.array([[x, y, 0.0] for x in range(40) for y in range(40)]) * 0.025
-    >>> [(c.round(6), len(i)) for c, i in afford.cloud.segment_planes(floor)]
+    >>> [(c.round(6) + 0.0, len(i)) for c, i in afford.cloud.segment_planes(floor)]
     [(array([0., 0., 1., 0.]), 1600)]
     """
     cloud = _points_array("points", points)

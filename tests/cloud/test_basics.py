@@ -3,6 +3,8 @@ outputs on the checked-in fixtures and against independent numpy / scipy oracles
 
 from __future__ import annotations
 
+import doctest
+
 import numpy as np
 import pytest
 from scipy.sparse import coo_matrix
@@ -236,3 +238,8 @@ def test_nan_rows_are_skipped_and_keep_their_numbers() -> None:
     clusters = cloud.euclidean_clusters(pts, tolerance_m=0.05, min_size=1)
     assert [c.tolist() for c in clusters] == [[0, 2], [3]]
     assert cloud.voxel_downsample(pts, 1.0).shape == (2, 3)
+
+
+def test_docstring_examples_run() -> None:
+    result = doctest.testmod(cloud, optionflags=doctest.NORMALIZE_WHITESPACE)
+    assert result.attempted >= 4 and result.failed == 0

@@ -96,8 +96,8 @@ fn bench_cloud(c: &mut Criterion) {
     group.sample_size(10);
     for (n, pool) in &pools {
         pool.install(|| {
-            group.bench_function(format!("normals_k10_{n}_threads"), |b| {
-                b.iter(|| normals(black_box(&frame), Search::Knn(10), eye).expect("valid"))
+            group.bench_function(format!("normals_k16_{n}_threads"), |b| {
+                b.iter(|| normals(black_box(&frame), Search::Knn(16), eye).expect("valid"))
             });
             group.bench_function(format!("normals_radius_1cm_{n}_threads"), |b| {
                 b.iter(|| normals(black_box(&frame), Search::RadiusM(0.01), eye).expect("valid"))
