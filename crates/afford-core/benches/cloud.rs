@@ -68,7 +68,9 @@ fn tabletop_frame() -> (Vec<[f64; 3]>, [f64; 3], Vec<bool>) {
             let floor_t = if d[2] < 0.0 { -eye[2] / d[2] } else { f64::INFINITY };
             let mut best = (floor_t, false);
             if let Some(t) = hit_box(eye, d, table.0, table.1) {
-                best = best.min((t, false));
+                if t < best.0 {
+                    best = (t, false);
+                }
             }
             for (lo, hi) in &boxes {
                 if let Some(t) = hit_box(eye, d, *lo, *hi) {
@@ -94,33 +96,32 @@ fn bench_cloud(c: &mut Criterion) {
         .collect();
     let mut group = c.benchmark_group(format!("cloud/frame_{}_points/off_plane_{}", frame.len(), off_plane.len()));
     group.sample_size(10);
+    // The pool is entered inside each timed call: criterion's own state cannot cross threads.
     for (n, pool) in &pools {
-        pool.install(|| {
-            group.bench_function(format!("normals_k16_{n}_threads"), |b| {
-                b.iter(|| normals(black_box(&frame), Search::Knn(16), eye).expect("valid"))
+        group.bench_function(format!("normals_k16_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals(black_box(&frame), Search::Knn(16), eye).expect("valid")))
+        });
+        group.bench_function(format!("normals_radius_1cm_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals(black_box(&frame), Search::RadiusM(0.01), eye).expect("valid")))
+        });
+        group.bench_function(format!("euclidean_off_plane_5cm_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| euclidean_clusters(black_box(&off_plane), 0.05, 1, usize::MAX).expect("valid")))
+        });
+        let rows: Vec<usize> = (0..frame.len()).collect();
+        for (name, probability) in [("adaptive", 0.99), ("all_100", 1.0)] {
+            let config = PlaneConfig { probability, ..PlaneConfig::default() };
+            group.bench_function(format!("ransac_plane_{name}_{n}_threads"), |b| {
+                b.iter(|| {
+                    let mut rng = ChaCha8Rng::seed_from_u64(0);
+                    pool.install(|| fit_plane(black_box(&frame), &rows, &config, &mut rng).expect("valid"))
+                })
             });
-            group.bench_function(format!("normals_radius_1cm_{n}_threads"), |b| {
-                b.iter(|| normals(black_box(&frame), Search::RadiusM(0.01), eye).expect("valid"))
-            });
-            group.bench_function(format!("euclidean_off_plane_5cm_{n}_threads"), |b| {
-                b.iter(|| euclidean_clusters(black_box(&off_plane), 0.05, 1, usize::MAX).expect("valid"))
-            });
-            let rows: Vec<usize> = (0..frame.len()).collect();
-            for (name, probability) in [("adaptive", 0.99), ("all_100", 1.0)] {
-                let config = PlaneConfig { probability, ..PlaneConfig::default() };
-                group.bench_function(format!("ransac_plane_{name}_{n}_threads"), |b| {
-                    b.iter(|| {
-                        let mut rng = ChaCha8Rng::seed_from_u64(0);
-                        fit_plane(black_box(&frame), &rows, &config, &mut rng).expect("valid")
-                    })
-                });
-            }
-            group.bench_function(format!("segment_planes_{n}_threads"), |b| {
-                b.iter(|| segment_planes(black_box(&frame), &PlaneConfig::default()).expect("valid"))
-            });
-            group.bench_function(format!("voxel_5mm_{n}_threads"), |b| {
-                b.iter(|| voxel_downsample(black_box(&frame), 0.005).expect("valid"))
-            });
+        }
+        group.bench_function(format!("segment_planes_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| segment_planes(black_box(&frame), &PlaneConfig::default()).expect("valid")))
+        });
+        group.bench_function(format!("voxel_5mm_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| voxel_downsample(black_box(&frame), 0.005).expect("valid")))
         });
     }
     group.finish();
