@@ -112,8 +112,10 @@ fn bench_cloud(c: &mut Criterion) {
             let config = PlaneConfig { probability, ..PlaneConfig::default() };
             group.bench_function(format!("ransac_plane_{name}_{n}_threads"), |b| {
                 b.iter(|| {
-                    let mut rng = ChaCha8Rng::seed_from_u64(0);
-                    pool.install(|| fit_plane(black_box(&frame), &rows, &config, &mut rng).expect("valid"))
+                    pool.install(|| {
+                        let mut rng = ChaCha8Rng::seed_from_u64(0);
+                        fit_plane(black_box(&frame), &rows, &config, &mut rng).expect("valid")
+                    })
                 })
             });
         }
