@@ -96,9 +96,10 @@ fn bench_cloud(c: &mut Criterion) {
         .collect();
     let mut group = c.benchmark_group(format!("cloud/frame_{}_points/off_plane_{}", frame.len(), off_plane.len()));
     group.sample_size(10);
+    // The pool is entered inside each timed call: criterion's own state cannot cross threads.
     for (n, pool) in &pools {
-        group.bench_function(format!("normals_k10_{n}_threads"), |b| {
-            b.iter(|| pool.install(|| normals(black_box(&frame), Search::Knn(10), eye).expect("valid")))
+        group.bench_function(format!("normals_k16_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals(black_box(&frame), Search::Knn(16), eye).expect("valid")))
         });
         group.bench_function(format!("normals_radius_1cm_{n}_threads"), |b| {
             b.iter(|| pool.install(|| normals(black_box(&frame), Search::RadiusM(0.01), eye).expect("valid")))
