@@ -175,10 +175,12 @@ def _open3d_scene(scene: afford.Scene) -> Any:
             mesh = posed(mesh, rot_z(obj.yaw), center)
         elif isinstance(obj, afford.Sphere):
             mesh = posed(o3d.geometry.TriangleMesh.create_sphere(radius=obj.radius, resolution=60), np.eye(3), center)
-        else:
+        elif isinstance(obj, afford.Cylinder):
             mesh = o3d.geometry.TriangleMesh.create_cylinder(radius=obj.radius, height=obj.length, resolution=120, split=1)
             rotation = rot_z(obj.yaw) @ rot_y_90 if obj.lying else rot_z(obj.yaw)
             mesh = posed(mesh, rotation, center)
+        else:  # the standard scene holds only the seed-000 primitives
+            raise TypeError(f"the Open3D peer meshes boxes, spheres and cylinders only, got {type(obj).__name__}")
         raycasting.add_triangles(o3d.t.geometry.TriangleMesh.from_legacy(mesh))
     ground = o3d.geometry.TriangleMesh.create_box(width=60.0, height=60.0, depth=0.01)
     ground.translate((-30.0, -30.0, -0.01))

@@ -1,12 +1,23 @@
-//! The scene JSON format (schema 2), documented in the README's "Scene files" section:
+//! The scene JSON format (schema 3; written as schema 2 when a scene needs nothing newer),
+//! documented in the README's "Scene files" section:
 //!
 //! ```json
 //! {"schema": 2, "description": "...", "objects": [
 //!   {"kind": "box", "size": [lx, ly, lz], "x": .., "y": .., "yaw": ..},
 //!   {"kind": "sphere", "radius": .., "x": .., "y": ..},
 //!   {"kind": "upright_cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": ..},
-//!   {"kind": "lying_cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": ..}]}
+//!   {"kind": "lying_cylinder", "radius": .., "length": .., "x": .., "y": .., "yaw": ..},
+//!   {"kind": "hollow_cylinder", "outer_radius": .., "height": .., "wall_thickness": ..,
+//!    "bottom_thickness": .., "x": .., "y": .., "z": 0.75, "color": [r, g, b],
+//!    "texture": {"kind": "label_band", "z_min_m": .., "z_max_m": .., "color": [..]}, "seed": 3},
+//!   {"kind": "compound", "x": .., "y": .., "z": .., "yaw": .., "fixed": true, "parts": [
+//!     {"kind": "box", "size": [..], "x": .., "y": .., "z": .., "pitch": .., "roll": ..}]}]}
 //! ```
+//!
+//! Schema 3 added `z`, `fixed`, `color`, `texture`, `seed` on objects (the last three and
+//! `pitch` / `roll` on parts; a part is never `fixed` and a compound has no appearance of its
+//! own) and the kinds `ellipsoid`, `upright_capsule`, `lying_capsule`, `hollow_cylinder`,
+//! `frustum`, `compound`.
 //!
 //! The kinds are afford's object kinds everywhere (`--kinds`, `config.toml`, results). Schema 1
 //! (and files without a `schema`, written before it existed) spelled both cylinders
