@@ -109,7 +109,7 @@ class SceneObject:
         pitch: float = 0.0,
         roll: float = 0.0,
         fixed: bool = False,
-        color: tuple[float, float, float] = (0.5, 0.5, 0.5),
+        color: tuple[float, float, float] = ...,
         texture_json: str | None = None,
         seed: int = 0,
     ) -> SceneObject: ...
