@@ -111,7 +111,7 @@ impl CastPart {
     }
 
     /// `origin` and `dir` in the part's local frame.
-    fn to_local(&self, origin: [f64; 3], dir: [f64; 3]) -> ([f64; 3], [f64; 3]) {
+    fn ray_in_local(&self, origin: [f64; 3], dir: [f64; 3]) -> ([f64; 3], [f64; 3]) {
         let rel = [origin[0] - self.center_m[0], origin[1] - self.center_m[1], origin[2] - self.center_m[2]];
         (rotate_inverse(&self.rotation, rel), rotate_inverse(&self.rotation, dir))
     }
@@ -178,7 +178,7 @@ impl CastScene {
         if !p.may_hit(origin, dir) {
             return None;
         }
-        let (o, d) = p.to_local(origin, dir);
+        let (o, d) = p.ray_in_local(origin, dir);
         let (t, n) = p.primitive.cast_local(o, d)?;
         Some(p.hit(part, t, n, o, d))
     }
@@ -186,7 +186,7 @@ impl CastScene {
     /// [`CastScene::cast_part`] through parry (the reference path).
     pub fn cast_part_reference(&self, part: usize, origin: [f64; 3], dir: [f64; 3]) -> Option<RayHit> {
         let p = &self.parts[part];
-        let (o, d) = p.to_local(origin, dir);
+        let (o, d) = p.ray_in_local(origin, dir);
         let (t, n) = reference_cast_local(&p.primitive, o, d)?;
         Some(p.hit(part, t, n, o, d))
     }

@@ -49,7 +49,7 @@ impl Frame {
         }
     }
 
-    fn from_parry(self, v: Vector) -> [f64; 3] {
+    fn vector_from_parry(self, v: Vector) -> [f64; 3] {
         match self {
             Frame::YUp => from_parry_y_axis(v),
             Frame::YDown => [v.x, v.z, -v.y],
@@ -72,7 +72,7 @@ impl Placed<'_> {
         let o = [o[0], o[1], o[2] - self.center_z];
         let ray = Ray::new(self.frame.to_parry(o), self.frame.to_parry(d));
         let (toi, normal) = refined_cast(self.shape, &ray)?;
-        Some((toi, self.frame.from_parry(normal)))
+        Some((toi, self.frame.vector_from_parry(normal)))
     }
 
     /// The span of the whole line `o + t d` inside the shape: a cast from far before `o`
