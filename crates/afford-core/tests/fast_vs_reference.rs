@@ -81,7 +81,9 @@ fn fast_equals_reference_on_the_standard_scene_at_full_resolution() {
 /// A single household shape (the shapes the scanner casts through the geometry core).
 fn household_shape(rng: &mut ChaCha8Rng) -> Shape {
     match rng.random_range(0..5) {
-        0 => Shape::Ellipsoid { semi_axes: [rng.random_range(0.03..0.4), rng.random_range(0.03..0.4), rng.random_range(0.03..0.4)] },
+        0 => Shape::Ellipsoid {
+            semi_axes: [rng.random_range(0.03..0.4), rng.random_range(0.03..0.4), rng.random_range(0.03..0.4)],
+        },
         1 => {
             let radius = rng.random_range(0.03..0.3);
             Shape::Capsule { radius, length: 2.0 * radius + rng.random_range(0.0..0.6), lying: rng.random_bool(0.5) }
@@ -101,7 +103,9 @@ fn household_shape(rng: &mut ChaCha8Rng) -> Shape {
             top_radius: rng.random_range(0.02..0.4),
             height: rng.random_range(0.05..0.6),
         },
-        _ => Shape::Box { size: [rng.random_range(0.05..0.6), rng.random_range(0.05..0.6), rng.random_range(0.05..0.6)] },
+        _ => {
+            Shape::Box { size: [rng.random_range(0.05..0.6), rng.random_range(0.05..0.6), rng.random_range(0.05..0.6)] }
+        }
     }
 }
 
@@ -117,22 +121,33 @@ fn fast_equals_reference_on_300_random_household_scenes() {
                 let shape = if rng.random_bool(0.3) {
                     let parts = (0..rng.random_range(1..4))
                         .map(|_| {
-                            SceneObject::new(household_shape(&mut rng), rng.random_range(-0.3..0.3), rng.random_range(-0.3..0.3), rng.random_range(-3.0..3.0))
-                                .at_height(rng.random_range(0.0..0.3))
-                                .tilted(rng.random_range(-1.5..1.5), rng.random_range(-1.5..1.5))
+                            SceneObject::new(
+                                household_shape(&mut rng),
+                                rng.random_range(-0.3..0.3),
+                                rng.random_range(-0.3..0.3),
+                                rng.random_range(-3.0..3.0),
+                            )
+                            .at_height(rng.random_range(0.0..0.3))
+                            .tilted(rng.random_range(-1.5..1.5), rng.random_range(-1.5..1.5))
                         })
                         .collect();
                     Shape::Compound { parts }
                 } else {
                     household_shape(&mut rng)
                 };
-                SceneObject::new(shape, rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0), rng.random_range(-3.0..3.0))
-                    .at_height(rng.random_range(0.0..0.8))
+                SceneObject::new(
+                    shape,
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                    rng.random_range(-3.0..3.0),
+                )
+                .at_height(rng.random_range(0.0..0.8))
             })
             .collect();
         // Overlaps do not matter to a scan.
         let scene = Scene::from_physics(objects).expect("valid objects");
-        let pose = RobotPose::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-4.0..4.0));
+        let pose =
+            RobotPose::new(rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-4.0..4.0));
         let scanner = Scanner::new(config).expect("valid config");
         let fast = scanner.scan(&scene, pose, &ScanOptions::default()).expect("fast scan");
         let reference = scanner

@@ -1,6 +1,8 @@
 //! The scene JSON format (schema 3): strict keys, afford-worded errors, old files still load.
 
-use afford_core::scene::{scene_from_json, scene_to_json, Appearance, SceneDocument, SceneObject, Shape, Texture, SCENE_SCHEMA};
+use afford_core::scene::{
+    scene_from_json, scene_to_json, Appearance, SceneDocument, SceneObject, Shape, Texture, SCENE_SCHEMA,
+};
 use afford_core::CoreError;
 
 fn message(text: &str) -> String {
@@ -102,11 +104,14 @@ fn schema_3_fields_round_trip_and_are_checked() {
     assert!(out.contains("\"schema\": 3"), "{out}");
     assert_eq!(SceneDocument::from_json(&out).expect("round trip"), doc);
     assert_eq!(scene_from_json(&scene_to_json(&doc.scene)).expect("column form"), doc.scene);
-    let m = message(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "texture": {"kind": "plaid"}}]}"#);
+    let m =
+        message(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "texture": {"kind": "plaid"}}]}"#);
     assert!(m.starts_with("objects[0].texture: unknown variant `plaid`"), "{m}");
     let m = message(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "fixed": "yes"}]}"#);
     assert_eq!(m, "objects[0].fixed must be true or false, got the string \"yes\"");
-    match SceneDocument::from_json(r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "color": [0, 2, 0]}]}"#) {
+    match SceneDocument::from_json(
+        r#"{"objects": [{"kind": "sphere", "radius": 0.1, "x": 0, "y": 0, "color": [0, 2, 0]}]}"#,
+    ) {
         Err(err) => assert_eq!(err.to_string(), "invalid objects[0].color.g = 2: must be in [0, 1]"),
         Ok(_) => panic!("a colour out of range loads"),
     }

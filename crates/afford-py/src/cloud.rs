@@ -10,7 +10,8 @@ use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals as core_normals;
 use afford_core::cloud::ransac::{segment_planes as core_segment_planes, PlaneConfig};
 use afford_core::cloud::supervoxels::{
-    supervoxel_features, supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_FEATURE_LEN, SUPERVOXEL_IMPORTANCE_DEFAULTS,
+    supervoxel_features, supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_FEATURE_LEN,
+    SUPERVOXEL_IMPORTANCE_DEFAULTS,
 };
 use afford_core::cloud::vfh::{vfh as core_vfh, VFH_LEN};
 use afford_core::cloud::voxel::voxel_downsample as core_voxel_downsample;
@@ -102,12 +103,10 @@ pub fn segment_planes<'py>(
     threads: Option<usize>,
 ) -> BindResult<Vec<(Bound<'py, PyArray1<f64>>, Bound<'py, PyArray1<i64>>)>> {
     let rows = points_rows("points", &points)?;
-    let config = PlaneConfig { distance_m, max_iterations, min_inliers, remaining_fraction, seed, ..PlaneConfig::default() };
+    let config =
+        PlaneConfig { distance_m, max_iterations, min_inliers, remaining_fraction, seed, ..PlaneConfig::default() };
     let planes = detached(py, threads, || core_segment_planes(rows, &config))?;
-    Ok(planes
-        .iter()
-        .map(|p| (PyArray1::from_slice(py, &p.coefficients), indices_array(py, &p.inliers)))
-        .collect())
+    Ok(planes.iter().map(|p| (PyArray1::from_slice(py, &p.coefficients), indices_array(py, &p.inliers))).collect())
 }
 
 /// PCL EuclideanClusterExtraction: a list of sorted int64 row arrays, largest first. GIL
@@ -157,7 +156,8 @@ fn mean_shift<'py>(
     threads: Option<usize>,
 ) -> BindResult<(Bound<'py, PyAny>, Bound<'py, PyAny>, usize)> {
     let d = features.shape()[1];
-    let flat = features.as_slice().map_err(|_| shape_error("features", features.shape(), "a C-contiguous (n, d) array"))?;
+    let flat =
+        features.as_slice().map_err(|_| shape_error("features", features.shape(), "a C-contiguous (n, d) array"))?;
     let params = MeanShiftParams { bandwidth, bin_seeding, min_bin_freq, cluster_all, max_iter };
     let r = detached(py, threads, || core_mean_shift(flat, d, &params))?;
     let k = r.n_centers();
@@ -185,7 +185,8 @@ fn supervoxels<'py>(
     fpfh_radius_m: Option<f64>,
     threads: Option<usize>,
 ) -> BindResult<Bound<'py, PyDict>> {
-    let (p, c, n) = (points_rows("points", &points)?, points_rows("colors", &colors)?, points_rows("normals", &normals)?);
+    let (p, c, n) =
+        (points_rows("points", &points)?, points_rows("colors", &colors)?, points_rows("normals", &normals)?);
     let params = SupervoxelParams { voxel_m, seed_m, color_importance, spatial_importance, normal_importance };
     let (s, features) = detached(py, threads, || {
         let s = core_supervoxels(p, c, n, &params)?;
@@ -215,7 +216,6 @@ fn supervoxels<'py>(
     d.set_item("iterations", s.iterations)?;
     Ok(d)
 }
-
 
 /// FPFH-33 of every row: `(N, 33)` float32, NaN rows where the point or normal is not
 /// finite; the GIL is released meanwhile.

@@ -1,6 +1,8 @@
 //! `afford._core.SceneObject` and `afford._core.Scene`: handles on validated core objects.
 
-use afford_core::scene::{scene_from_json, scene_to_json, Appearance, Scene, SceneDocument, SceneObject, Shape, Texture};
+use afford_core::scene::{
+    scene_from_json, scene_to_json, Appearance, Scene, SceneDocument, SceneObject, Shape, Texture,
+};
 use afford_core::CoreError;
 use pyo3::prelude::*;
 
@@ -107,11 +109,12 @@ impl PySceneObject {
             None => Texture::Uniform,
             Some(text) => serde_json::from_str(text).map_err(|e| CoreError::invalid("texture", text, e.to_string()))?,
         };
-        let object = self.inner.clone().at_height(z).tilted(pitch, roll).with_fixed(fixed).with_appearance(Appearance {
-            color,
-            texture,
-            seed,
-        });
+        let object =
+            self.inner.clone().at_height(z).tilted(pitch, roll).with_fixed(fixed).with_appearance(Appearance {
+                color,
+                texture,
+                seed,
+            });
         Self::validated(object)
     }
 

@@ -31,7 +31,8 @@ fn table_and_mug() -> Vec<SceneObject> {
 fn a_fixed_box_stops_the_robot_that_pushes_the_same_box_free() {
     let light = SceneObject::new(Shape::Box { size: [0.1, 0.1, 0.1] }, 0.5, 0.0, 0.0);
     let free = TraversabilityWorld::new(vec![light.clone()]).expect("scene").try_action("forward").expect("action");
-    let fixed = TraversabilityWorld::new(vec![light.with_fixed(true)]).expect("scene").try_action("forward").expect("action");
+    let fixed =
+        TraversabilityWorld::new(vec![light.with_fixed(true)]).expect("scene").try_action("forward").expect("action");
     assert!(free.success, "{free:?}");
     assert!(!fixed.success && fixed.contacts == vec![0], "{fixed:?}");
     assert!(fixed.displacement_m < 0.5 * free.displacement_m, "{fixed:?} vs {free:?}");

@@ -52,7 +52,7 @@
 
 use rayon::prelude::*;
 
-use crate::cloud::neighbors::{is_finite_point, NeighborIndex, Neighbor};
+use crate::cloud::neighbors::{is_finite_point, Neighbor, NeighborIndex};
 use crate::error::CoreError;
 
 /// Bins of each of the three angular features (PCL's `nr_bins_f1_ = nr_bins_f2_ = nr_bins_f3_`).
@@ -196,7 +196,11 @@ fn neighborhoods(points: &[V3], valid: &[bool], radius_m: f64) -> Result<Neighbo
         .map(|(p, &ok)| if ok { [p[0] as f64, p[1] as f64, p[2] as f64] } else { [f64::NAN; 3] })
         .collect();
     let index = NeighborIndex::new(&searched).map_err(|_| {
-        CoreError::invalid("points", format!("{} rows, none with a finite point and normal", points.len()), "must have at least one valid row")
+        CoreError::invalid(
+            "points",
+            format!("{} rows, none with a finite point and normal", points.len()),
+            "must have at least one valid row",
+        )
     })?;
     // PCL's bound: the double radius squared, then rounded to float.
     let bound_sq = (radius_m * radius_m) as f32;
@@ -350,18 +354,17 @@ mod tests {
     /// with vectors (no PCL operation order): agrees with the `f32` path to ~1e-5.
     fn pair_f64(p1: [f64; 3], n1: [f64; 3], p2: [f64; 3], n2: [f64; 3]) -> Option<[f64; 4]> {
         let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-        let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        };
         let d = [p2[0] - p1[0], p2[1] - p1[1], p2[2] - p1[2]];
         let len = dot(d, d).sqrt();
         if len == 0.0 {
             return None;
         }
         let (a1, a2) = (dot(n1, d) / len, dot(n2, d) / len);
-        let (u, n2, d, f3) = if a1.abs().acos() > a2.abs().acos() {
-            (n2, n1, [-d[0], -d[1], -d[2]], -a2)
-        } else {
-            (n1, n2, d, a1)
-        };
+        let (u, n2, d, f3) =
+            if a1.abs().acos() > a2.abs().acos() { (n2, n1, [-d[0], -d[1], -d[2]], -a2) } else { (n1, n2, d, a1) };
         let v = cross(d, u);
         let vl = dot(v, v).sqrt();
         let v = [v[0] / vl, v[1] / vl, v[2] / vl];
@@ -408,7 +411,11 @@ mod tests {
         for i in 0..200_000 {
             // Half the pairs are within a few ulps of each other, where ties matter.
             let x1: f32 = rng.random_range(0.0..1.0) * if i % 3 == 0 { 1e-6 } else { 1.0 };
-            let x2 = if i % 2 == 0 { f32::from_bits(x1.to_bits().wrapping_add(rng.random_range(0..4))) } else { rng.random_range(0.0..1.0) };
+            let x2 = if i % 2 == 0 {
+                f32::from_bits(x1.to_bits().wrapping_add(rng.random_range(0..4)))
+            } else {
+                rng.random_range(0.0..1.0)
+            };
             let x2 = if i % 5 == 0 { 1.0 + f32::EPSILON } else { x2.min(1.0) };
             assert_eq!(acos_greater(x1, x2), x1.acos() > x2.acos(), "{x1} {x2}");
         }
@@ -456,7 +463,8 @@ mod tests {
                     }
                     if let Some([f1, f2, f3, _]) = pair_f64(points[i], normals[i], points[j], normals[j]) {
                         let b = |x: f64| (x.floor().max(0.0) as usize).min(10);
-                        hist[b(11.0 * (f1 + std::f64::consts::PI) / (2.0 * std::f64::consts::PI))] += 100.0 / (h.len() - 1) as f64;
+                        hist[b(11.0 * (f1 + std::f64::consts::PI) / (2.0 * std::f64::consts::PI))] +=
+                            100.0 / (h.len() - 1) as f64;
                         hist[11 + b(11.0 * (f2 + 1.0) / 2.0)] += 100.0 / (h.len() - 1) as f64;
                         hist[22 + b(11.0 * (f3 + 1.0) / 2.0)] += 100.0 / (h.len() - 1) as f64;
                     }
@@ -494,7 +502,10 @@ mod tests {
                 let x = i as f64 * 0.01 + rng.random_range(-0.003..0.003);
                 let y = j as f64 * 0.01 + rng.random_range(-0.003..0.003);
                 let z = 0.05 * (x * 20.0).sin() * (y * 15.0).cos();
-                let (gx, gy) = (0.05 * 20.0 * (x * 20.0).cos() * (y * 15.0).cos(), -0.05 * 15.0 * (x * 20.0).sin() * (y * 15.0).sin());
+                let (gx, gy) = (
+                    0.05 * 20.0 * (x * 20.0).cos() * (y * 15.0).cos(),
+                    -0.05 * 15.0 * (x * 20.0).sin() * (y * 15.0).sin(),
+                );
                 let l = (gx * gx + gy * gy + 1.0).sqrt();
                 // Round to f32 first, so the oracle sees PCL's inputs.
                 points.push(f64s(f32s([x, y, z])));

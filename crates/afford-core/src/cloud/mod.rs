@@ -1,12 +1,12 @@
 //! Point-cloud kernels for seeds 001 and 002, each the definition PCL uses (both seeds ran
 //! PCL). Points are `[f64; 3]` rows; non-finite rows (Kinect holes) are skipped by definition.
 
-pub mod neighbors;
-pub mod voxel;
-pub mod normals;
-pub mod ransac;
 pub mod euclidean;
 pub mod fpfh;
-pub mod vfh;
-pub mod supervoxels;
 pub mod mean_shift;
+pub mod neighbors;
+pub mod normals;
+pub mod ransac;
+pub mod supervoxels;
+pub mod vfh;
+pub mod voxel;

@@ -75,11 +75,9 @@ impl Search {
     pub fn validate(&self, min_k: usize, finite: usize) -> Result<(), CoreError> {
         match *self {
             Search::Knn(k) if k < min_k => Err(CoreError::invalid("k", k, format!("must be at least {min_k}"))),
-            Search::Knn(k) if k > finite => Err(CoreError::invalid(
-                "k",
-                k,
-                format!("must not exceed the cloud's {finite} finite points"),
-            )),
+            Search::Knn(k) if k > finite => {
+                Err(CoreError::invalid("k", k, format!("must not exceed the cloud's {finite} finite points")))
+            }
             Search::Knn(_) => Ok(()),
             Search::RadiusM(r) if !(r.is_finite() && r > 0.0) => {
                 Err(CoreError::invalid("radius_m", r, "must be finite and > 0"))

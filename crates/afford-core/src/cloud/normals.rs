@@ -100,8 +100,7 @@ pub fn normals_with_index(
             }
         })
         .collect();
-    let (normals, curvature) =
-        per_row.into_iter().map(|(n, c)| (n.map(f64::from), f64::from(c))).unzip();
+    let (normals, curvature) = per_row.into_iter().map(|(n, c)| (n.map(f64::from), f64::from(c))).unzip();
     Ok(Normals { normals, curvature })
 }
 
@@ -266,7 +265,12 @@ mod tests {
     /// symmetric eigen-decomposition.
     /// Returns the normal, the curvature, the float conditioning `l_max / (l1 - l0)` and the
     /// determinant of the covariance scaled by its largest entry (PCL's `c0`).
-    fn oracle(points: &[[f64; 3]], index: &NeighborIndex, row: usize, search: Search) -> Option<([f64; 3], f64, f64, f64)> {
+    fn oracle(
+        points: &[[f64; 3]],
+        index: &NeighborIndex,
+        row: usize,
+        search: Search,
+    ) -> Option<([f64; 3], f64, f64, f64)> {
         let mut nb = Vec::new();
         index.search(&points[row], search, &mut nb);
         if nb.len() < 3 {
@@ -301,7 +305,8 @@ mod tests {
                     return [f64::NAN, f64::NAN, f64::NAN];
                 }
                 if i % 2 == 0 {
-                    let (u, v): (f64, f64) = (rng.random_range(0.0..std::f64::consts::TAU), rng.random_range(-1.0..1.0));
+                    let (u, v): (f64, f64) =
+                        (rng.random_range(0.0..std::f64::consts::TAU), rng.random_range(-1.0..1.0));
                     let s = (1.0 - v * v).sqrt();
                     [0.1 * s * u.cos(), 0.1 * s * u.sin(), 1.0 + 0.1 * v]
                 } else {
@@ -343,7 +348,13 @@ mod tests {
                         let eps = f64::from(f32::EPSILON);
                         let got_c = out.curvature[row];
                         let close = (got_c - curvature).abs() < 1e-5;
-                        let ok = if det_scaled < 0.5 * eps { got_c == 0.0 } else if det_scaled < 2.0 * eps { close || got_c == 0.0 } else { close };
+                        let ok = if det_scaled < 0.5 * eps {
+                            got_c == 0.0
+                        } else if det_scaled < 2.0 * eps {
+                            close || got_c == 0.0
+                        } else {
+                            close
+                        };
                         assert!(ok, "row {row}: curvature {got_c} vs {curvature}, scaled det {det_scaled:e}");
                         // Towards the viewpoint.
                         let p = points[row];
@@ -391,7 +402,8 @@ mod tests {
             Ok(pool.install(|| normals(&points, Search::Knn(10), [0.0, 0.0, 0.0]))?)
         };
         let (one, two) = (run(1)?, run(2)?);
-        let bits = |n: &Normals| n.normals.iter().flatten().chain(&n.curvature).map(|v| v.to_bits()).collect::<Vec<_>>();
+        let bits =
+            |n: &Normals| n.normals.iter().flatten().chain(&n.curvature).map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&one), bits(&two));
         Ok(())
     }

@@ -402,7 +402,11 @@ mod tests {
         for b in 0..4 {
             let (cx, cy) = (0.7 + 0.2 * f64::from(b), -0.3 + 0.2 * f64::from(b));
             for _ in 0..300 {
-                let p = [cx + rng.random_range(-0.04..0.04), cy + rng.random_range(-0.04..0.04), 0.75 + rng.random_range(0.03..0.1)];
+                let p = [
+                    cx + rng.random_range(-0.04..0.04),
+                    cy + rng.random_range(-0.04..0.04),
+                    0.75 + rng.random_range(0.03..0.1),
+                ];
                 push(p, &mut rng);
             }
         }
@@ -424,15 +428,33 @@ mod tests {
             let planes = segment_planes(&points, &config)?;
             assert!(planes.len() >= 3, "seed {seed}: {} planes", planes.len());
             for (plane, want) in planes.iter().zip(&truth) {
-                assert!(angle_deg(&plane.coefficients, want) < 1.0, "seed {seed}: {:?} vs {want:?}", plane.coefficients);
+                assert!(
+                    angle_deg(&plane.coefficients, want) < 1.0,
+                    "seed {seed}: {:?} vs {want:?}",
+                    plane.coefficients
+                );
                 // Offset: distance from the true plane's point closest to the origin direction.
-                let sign = if plane.coefficients[0] * want[0] + plane.coefficients[1] * want[1] + plane.coefficients[2] * want[2] < 0.0 { -1.0 } else { 1.0 };
-                assert!((plane.coefficients[3] - sign * want[3]).abs() < 0.005, "seed {seed}: {:?} vs {want:?}", plane.coefficients);
+                let sign = if plane.coefficients[0] * want[0]
+                    + plane.coefficients[1] * want[1]
+                    + plane.coefficients[2] * want[2]
+                    < 0.0
+                {
+                    -1.0
+                } else {
+                    1.0
+                };
+                assert!(
+                    (plane.coefficients[3] - sign * want[3]).abs() < 0.005,
+                    "seed {seed}: {:?} vs {want:?}",
+                    plane.coefficients
+                );
                 assert!(plane.coefficients[3] >= 0.0);
                 assert!(plane.inliers.windows(2).all(|w| w[0] < w[1]));
             }
             // Sizes in decreasing order for the three true planes.
-            assert!(planes[0].inliers.len() > planes[1].inliers.len() && planes[1].inliers.len() > planes[2].inliers.len());
+            assert!(
+                planes[0].inliers.len() > planes[1].inliers.len() && planes[1].inliers.len() > planes[2].inliers.len()
+            );
         }
         Ok(())
     }

@@ -141,7 +141,9 @@ mod tests {
     /// An f64 oracle written from the definition (vector form, its own pair features).
     fn vfh_oracle(points: &[[f64; 3]], normals: &[[f64; 3]], vp: [f64; 3]) -> Vec<f64> {
         let dot = |a: [f64; 3], b: [f64; 3]| a[0] * b[0] + a[1] * b[1] + a[2] * b[2];
-        let cross = |a: [f64; 3], b: [f64; 3]| [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]];
+        let cross = |a: [f64; 3], b: [f64; 3]| {
+            [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
+        };
         let n = points.len() as f64;
         let mean = |rows: &[[f64; 3]]| {
             let mut s = [0.0; 3];
@@ -150,12 +152,14 @@ mod tests {
         };
         let (c, m) = (mean(points), mean(normals));
         let mut out = vec![0.0; VFH_LEN];
-        let bin45 = |f: f64| ((45.0 * (f + std::f64::consts::PI) / (2.0 * std::f64::consts::PI)).floor() as usize).min(44);
+        let bin45 =
+            |f: f64| ((45.0 * (f + std::f64::consts::PI) / (2.0 * std::f64::consts::PI)).floor() as usize).min(44);
         for (p, nn) in points.iter().zip(normals) {
             let d = [p[0] - c[0], p[1] - c[1], p[2] - c[2]];
             let len = dot(d, d).sqrt();
             let (a1, a2) = (dot(m, d) / len, dot(*nn, d) / len);
-            let (u, n2, d, f3) = if a1.abs().acos() > a2.abs().acos() { (*nn, m, d.map(|x| -x), -a2) } else { (m, *nn, d, a1) };
+            let (u, n2, d, f3) =
+                if a1.abs().acos() > a2.abs().acos() { (*nn, m, d.map(|x| -x), -a2) } else { (m, *nn, d, a1) };
             let v = cross(d, u);
             let v = v.map(|x| x / dot(v, v).sqrt());
             let w = cross(u, v);

@@ -77,7 +77,11 @@ fn primitive_of(shape: &Shape) -> Option<(Primitive, Rotation3)> {
             IDENTITY,
         ),
         Shape::Frustum { bottom_radius, top_radius, height } => (
-            Primitive::Frustum { bottom_radius_m: bottom_radius, top_radius_m: top_radius, half_height_m: 0.5 * height },
+            Primitive::Frustum {
+                bottom_radius_m: bottom_radius,
+                top_radius_m: top_radius,
+                half_height_m: 0.5 * height,
+            },
             IDENTITY,
         ),
     })

@@ -327,7 +327,11 @@ pub(crate) fn frustum_span(o: [f64; 3], d: [f64; 3], bottom: f64, top: f64, half
         }
     };
     // Of two pieces meeting the slab (only at the apex, a single point), keep the longer.
-    pieces.into_iter().flatten().filter_map(|p| p.intersect(slab)).max_by(|x, y| (x.t1 - x.t0).total_cmp(&(y.t1 - y.t0)))
+    pieces
+        .into_iter()
+        .flatten()
+        .filter_map(|p| p.intersect(slab))
+        .max_by(|x, y| (x.t1 - x.t0).total_cmp(&(y.t1 - y.t0)))
 }
 
 #[cfg(test)]

@@ -138,7 +138,9 @@ fn solid_cast(shape: &dyn Shape, o: [f64; 3], d: [f64; 3], y_axis: bool) -> Opti
 /// [`Primitive::cast_local`] through parry.
 pub(crate) fn reference_cast_local(primitive: &Primitive, o: [f64; 3], d: [f64; 3]) -> Option<(f64, [f64; 3])> {
     match *primitive {
-        Primitive::Box { half_m } => solid_cast(&Cuboid::new(Vector::new(half_m[0], half_m[1], half_m[2])), o, d, false),
+        Primitive::Box { half_m } => {
+            solid_cast(&Cuboid::new(Vector::new(half_m[0], half_m[1], half_m[2])), o, d, false)
+        }
         Primitive::Sphere { radius_m } => solid_cast(&Ball::new(radius_m), o, d, false),
         Primitive::Cylinder { radius_m, half_length_m } => {
             solid_cast(&Cylinder::new(half_length_m, radius_m), o, d, true)
@@ -157,7 +159,12 @@ pub(crate) fn reference_cast_local(primitive: &Primitive, o: [f64; 3], d: [f64; 
         }
         Primitive::HollowCylinder { outer_radius_m, inner_radius_m, half_height_m, floor_z_m } => {
             let outer_shape = Cylinder::new(half_height_m, outer_radius_m);
-            let outer = Placed { shape: &outer_shape, frame: Frame::YUp, center_z: 0.0, reach_m: outer_radius_m.hypot(half_height_m) };
+            let outer = Placed {
+                shape: &outer_shape,
+                frame: Frame::YUp,
+                center_z: 0.0,
+                reach_m: outer_radius_m.hypot(half_height_m),
+            };
             // The cavity, closed well above the rim (only its part inside the outer cylinder matters).
             let top = 2.0 * half_height_m + 1.0;
             let cavity_half = 0.5 * (top - floor_z_m);
@@ -173,7 +180,8 @@ pub(crate) fn reference_cast_local(primitive: &Primitive, o: [f64; 3], d: [f64; 
         Primitive::Frustum { bottom_radius_m, top_radius_m, half_height_m } => {
             let big = bottom_radius_m.max(top_radius_m);
             let slab_shape = Cylinder::new(half_height_m, big);
-            let slab = Placed { shape: &slab_shape, frame: Frame::YUp, center_z: 0.0, reach_m: big.hypot(half_height_m) };
+            let slab =
+                Placed { shape: &slab_shape, frame: Frame::YUp, center_z: 0.0, reach_m: big.hypot(half_height_m) };
             if bottom_radius_m == top_radius_m {
                 return solid_cast(&slab_shape, o, d, true);
             }

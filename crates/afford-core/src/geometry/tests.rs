@@ -50,10 +50,16 @@ fn edge_margin(primitive: &Primitive, p: [f64; 3]) -> f64 {
 
 fn random_shape(rng: &mut ChaCha8Rng) -> Shape {
     match rng.random_range(0..10) {
-        0 => Shape::Box { size: [rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0)] },
+        0 => {
+            Shape::Box { size: [rng.random_range(0.05..1.0), rng.random_range(0.05..1.0), rng.random_range(0.05..1.0)] }
+        }
         1 => Shape::Sphere { radius: rng.random_range(0.03..0.6) },
-        k @ (2 | 3) => Shape::Cylinder { radius: rng.random_range(0.03..0.5), length: rng.random_range(0.05..1.2), lying: k == 3 },
-        4 => Shape::Ellipsoid { semi_axes: [rng.random_range(0.03..0.5), rng.random_range(0.03..0.5), rng.random_range(0.03..0.5)] },
+        k @ (2 | 3) => {
+            Shape::Cylinder { radius: rng.random_range(0.03..0.5), length: rng.random_range(0.05..1.2), lying: k == 3 }
+        }
+        4 => Shape::Ellipsoid {
+            semi_axes: [rng.random_range(0.03..0.5), rng.random_range(0.03..0.5), rng.random_range(0.03..0.5)],
+        },
         k @ (5 | 6) => {
             let radius = rng.random_range(0.03..0.4);
             Shape::Capsule { radius, length: 2.0 * radius + rng.random_range(0.0..0.8), lying: k == 6 }
@@ -162,7 +168,13 @@ fn compare(scene: &Scene, rng: &mut ChaCha8Rng, side: usize) -> usize {
                             f.normal_world[1] - r.normal_world[1],
                             f.normal_world[2] - r.normal_world[2],
                         ]);
-                        assert!(dn <= 1e-6, "normals {:?} vs {:?} ({f:?} {:?})", f.normal_world, r.normal_world, part.primitive);
+                        assert!(
+                            dn <= 1e-6,
+                            "normals {:?} vs {:?} ({f:?} {:?})",
+                            f.normal_world,
+                            r.normal_world,
+                            part.primitive
+                        );
                     }
                     let dl = norm([
                         f.point_local[0] - r.point_local[0],

@@ -222,8 +222,7 @@ impl Appearance {
                 }
             }
             Texture::Checker { cell_m, color } => {
-                let parity: i64 =
-                    (0..3).map(|i| (p[i] / cell_m + unit(self.seed, 2 + i as u64)).floor() as i64).sum();
+                let parity: i64 = (0..3).map(|i| (p[i] / cell_m + unit(self.seed, 2 + i as u64)).floor() as i64).sum();
                 if parity.rem_euclid(2) == 0 {
                     self.color
                 } else {
@@ -281,7 +280,9 @@ mod tests {
         assert_eq!(a.albedo_rgb([0.0, 0.0, 0.113]), p);
         // Different seeds shift the phase: some height reads differently.
         let b = stripes(4);
-        assert!((0..100).any(|i| a.albedo_rgb([0.0, 0.0, i as f64 * 1e-3]) != b.albedo_rgb([0.0, 0.0, i as f64 * 1e-3])));
+        assert!(
+            (0..100).any(|i| a.albedo_rgb([0.0, 0.0, i as f64 * 1e-3]) != b.albedo_rgb([0.0, 0.0, i as f64 * 1e-3]))
+        );
         let band = Appearance {
             color: [0.5; 3],
             texture: Texture::LabelBand { z_min_m: -0.02, z_max_m: 0.03, color: red },
@@ -313,6 +314,8 @@ mod tests {
         assert_eq!(v["texture"]["axis"], "x");
         assert_eq!(serde_json::from_value::<Appearance>(v).expect("reads"), a);
         assert!(serde_json::from_str::<Texture>(r#"{"kind": "plaid"}"#).is_err());
-        assert!(serde_json::from_str::<Texture>(r#"{"kind": "checker", "cell_m": 1, "color": [0,0,0], "x": 1}"#).is_err());
+        assert!(
+            serde_json::from_str::<Texture>(r#"{"kind": "checker", "cell_m": 1, "color": [0,0,0], "x": 1}"#).is_err()
+        );
     }
 }

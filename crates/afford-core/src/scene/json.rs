@@ -71,7 +71,10 @@ pub struct SceneDocument {
 
 /// Whether a scene needs schema 3 (anything schema 2 could not say).
 fn needs_schema_3(scene: &Scene) -> bool {
-    scene.objects().iter().any(|o| o.z != 0.0 || o.fixed || o.appearance != Appearance::default() || !o.shape.is_classic())
+    scene
+        .objects()
+        .iter()
+        .any(|o| o.z != 0.0 || o.fixed || o.appearance != Appearance::default() || !o.shape.is_classic())
 }
 
 #[derive(Serialize)]
@@ -143,13 +146,18 @@ fn color(record: &Map<String, Value>, at: &str, field: &str) -> Result<Option<[f
             let mut out = [0.0; 3];
             for (c, (slot, item)) in ["r", "g", "b"].iter().zip(out.iter_mut().zip(items)) {
                 *slot = match item {
-                    Value::Number(n) => n.as_f64().ok_or_else(|| parse_error(format!("{at}.{field}.{c} = {n} is out of range")))?,
+                    Value::Number(n) => {
+                        n.as_f64().ok_or_else(|| parse_error(format!("{at}.{field}.{c} = {n} is out of range")))?
+                    }
                     v => return Err(parse_error(format!("{at}.{field}.{c} must be a number, got {}", describe(v)))),
                 };
             }
             Ok(Some(out))
         }
-        Some(v) => Err(parse_error(format!("{at}.{field} must be a list of 3 numbers [r, g, b] in [0, 1], got {}", describe(v)))),
+        Some(v) => Err(parse_error(format!(
+            "{at}.{field} must be a list of 3 numbers [r, g, b] in [0, 1], got {}",
+            describe(v)
+        ))),
     }
 }
 
@@ -160,8 +168,9 @@ fn appearance(record: &Map<String, Value>, at: &str) -> Result<Appearance, CoreE
         out.color = c;
     }
     if let Some(v) = record.get("texture") {
-        out.texture = serde_json::from_value(v.clone())
-            .map_err(|e| parse_error(format!("{at}.texture: {e} (kinds: uniform, stripes, checker, noise, label_band)")))?;
+        out.texture = serde_json::from_value(v.clone()).map_err(|e| {
+            parse_error(format!("{at}.texture: {e} (kinds: uniform, stripes, checker, noise, label_band)"))
+        })?;
     }
     match record.get("seed") {
         None => {}
@@ -286,7 +295,11 @@ fn object_from_value(at: &str, value: &Value, role: Role) -> Result<SceneObject,
         }
         "frustum" => {
             keys(&FRUSTUM_KEYS, "a frustum")?;
-            Shape::Frustum { bottom_radius: num("bottom_radius")?, top_radius: num("top_radius")?, height: num("height")? }
+            Shape::Frustum {
+                bottom_radius: num("bottom_radius")?,
+                top_radius: num("top_radius")?,
+                height: num("height")?,
+            }
         }
         "compound" if role == Role::Object => {
             check_keys(record, &COMPOUND_KEYS, &format!("{at} (a compound)"))?;
@@ -296,7 +309,9 @@ fn object_from_value(at: &str, value: &Value, role: Role) -> Result<SceneObject,
                     .enumerate()
                     .map(|(j, v)| object_from_value(&format!("{at}.parts[{j}]"), v, Role::Part))
                     .collect::<Result<Vec<_>, _>>()?,
-                Some(v) => return Err(parse_error(format!("{at}.parts must be a list of objects, got {}", describe(v)))),
+                Some(v) => {
+                    return Err(parse_error(format!("{at}.parts must be a list of objects, got {}", describe(v))))
+                }
                 None => return Err(parse_error(format!("{at}.parts is missing (expected a list of parts)"))),
             };
             Shape::Compound { parts }
@@ -353,8 +368,11 @@ impl SceneDocument {
             Some(v) => return Err(parse_error(format!("objects must be a list of objects, got {}", describe(v)))),
             None => return Err(parse_error("the scene has no \"objects\" list")),
         };
-        let objects =
-            objects.iter().enumerate().map(|(i, v)| object_from_value(&format!("objects[{i}]"), v, Role::Object)).collect::<Result<Vec<_>, _>>()?;
+        let objects = objects
+            .iter()
+            .enumerate()
+            .map(|(i, v)| object_from_value(&format!("objects[{i}]"), v, Role::Object))
+            .collect::<Result<Vec<_>, _>>()?;
         Ok(SceneDocument { scene: Scene::new(objects)?, description })
     }
 
@@ -368,7 +386,6 @@ impl SceneDocument {
         serde_json::to_string_pretty(&doc).unwrap_or_default()
     }
 }
-
 
 /// Parses and validates a scene from JSON text (see [`SceneDocument::from_json`]).
 pub fn scene_from_json(text: &str) -> Result<Scene, CoreError> {

@@ -170,11 +170,19 @@ impl SceneObject {
                 for (field, v) in [("bottom_radius", bottom_radius), ("top_radius", top_radius)] {
                     finite(&format!("{name}{field}"), v)?;
                     if !(0.0..=MAX_SIZE_M).contains(&v) {
-                        return Err(CoreError::invalid(format!("{name}{field}"), v, format!("must be in [0, {MAX_SIZE_M}]")));
+                        return Err(CoreError::invalid(
+                            format!("{name}{field}"),
+                            v,
+                            format!("must be in [0, {MAX_SIZE_M}]"),
+                        ));
                     }
                 }
                 if bottom_radius == 0.0 && top_radius == 0.0 {
-                    return Err(CoreError::invalid(format!("{name}top_radius"), top_radius, "the bottom and top radii cannot both be 0"));
+                    return Err(CoreError::invalid(
+                        format!("{name}top_radius"),
+                        top_radius,
+                        "the bottom and top radii cannot both be 0",
+                    ));
                 }
                 positive_at_most(&format!("{name}height"), height, MAX_SIZE_M)?;
             }
@@ -294,9 +302,7 @@ const HULL_SEGMENTS: usize = 32;
 
 fn local_pieces(shape: &Shape) -> Piece {
     match *shape {
-        Shape::Compound { ref parts } => {
-            Piece::Many(parts.iter().flat_map(SceneObject::parry_pieces).collect())
-        }
+        Shape::Compound { ref parts } => Piece::Many(parts.iter().flat_map(SceneObject::parry_pieces).collect()),
         Shape::Box { size } => {
             Piece::One(SharedShape::new(Cuboid::new(Vector::new(0.5 * size[0], 0.5 * size[1], 0.5 * size[2]))))
         }

@@ -243,12 +243,8 @@ pub(crate) fn overlaps_robot_at_origin(object: &SceneObject) -> bool {
 pub(crate) fn overlaps_robot_at(object: &SceneObject, pose: RobotPose) -> bool {
     let (sin, cos) = pose.yaw.sin_cos();
     let (dx, dy) = (object.x - pose.x, object.y - pose.y);
-    let in_robot_frame = SceneObject {
-        x: cos * dx + sin * dy,
-        y: -sin * dx + cos * dy,
-        yaw: object.yaw - pose.yaw,
-        ..object.clone()
-    };
+    let in_robot_frame =
+        SceneObject { x: cos * dx + sin * dy, y: -sin * dx + cos * dy, yaw: object.yaw - pose.yaw, ..object.clone() };
     overlaps_robot_at_origin(&in_robot_frame)
 }
 
