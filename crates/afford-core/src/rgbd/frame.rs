@@ -36,24 +36,17 @@ impl RgbdFrame {
     /// The measured points in the camera frame (m), one per pixel in row-major order (pixel
     /// `(u, v)` is row `v * width + u`), NaN where not valid: `((u - cx) / fx z, (v - cy) / fy z, z)`.
     pub fn points_camera(&self) -> Vec<[f32; 3]> {
-        let w = self.width();
-        self.depth_m
-            .iter()
-            .enumerate()
-            .map(|(i, &z)| {
-                if z.is_nan() {
-                    [f32::NAN; 3]
-                } else {
-                    let p = self.intrinsics.unproject((i % w) as f64, (i / w) as f64, f64::from(z));
-                    [p[0] as f32, p[1] as f32, p[2] as f32]
-                }
-            })
-            .collect()
+        self.points_in(|p| p)
     }
 
     /// The measured points in the world frame (m), ordered and NaN like
     /// [`RgbdFrame::points_camera`].
     pub fn points_world(&self) -> Vec<[f32; 3]> {
+        self.points_in(|p| self.pose.to_world(p))
+    }
+
+    /// Every pixel's camera-frame point moved by `to_frame` (NaN rows where not valid).
+    fn points_in(&self, to_frame: impl Fn([f64; 3]) -> [f64; 3]) -> Vec<[f32; 3]> {
         let w = self.width();
         self.depth_m
             .iter()
@@ -62,8 +55,7 @@ impl RgbdFrame {
                 if z.is_nan() {
                     [f32::NAN; 3]
                 } else {
-                    let p = self.intrinsics.unproject((i % w) as f64, (i / w) as f64, f64::from(z));
-                    let q = self.pose.to_world(p);
+                    let q = to_frame(self.intrinsics.unproject((i % w) as f64, (i / w) as f64, f64::from(z)));
                     [q[0] as f32, q[1] as f32, q[2] as f32]
                 }
             })
