@@ -40,6 +40,7 @@ use std::cmp::Ordering;
 use std::num::NonZeroUsize;
 
 use kiddo::{ImmutableKdTree, SquaredEuclidean};
+use rayon::prelude::*;
 
 use crate::error::CoreError;
 
@@ -248,6 +249,508 @@ impl NeighborIndex {
     }
 }
 
+/// Columns of a [`GridIndex`] allowed per finite point before the cell is widened (memory
+/// bound for clouds with far outliers; a wider cell is still exact, only slower).
+const MAX_COLUMNS_PER_POINT: usize = 4;
+
+/// Largest block (in cells either side of the query's cell) a [`GridIndex`] k-nearest query
+/// grows to before it asks the k-d tree instead (isolated points far from the rest).
+const MAX_RING: usize = 4;
+
+/// One non-empty cell of a [`GridIndex`]: its column (`x * ny + y`), its `z` cell and its
+/// first slot; the cell ends where the next begins.
+#[derive(Debug, Clone, Copy)]
+struct Cell {
+    column: u32,
+    z: u32,
+    start: u32,
+}
+
+/// A uniform voxel-bucket grid over the finite rows of a cloud, the points stored sorted by
+/// cell: the same neighbourhoods as [`NeighborIndex`] (the [module definition](self), ties
+/// included), found by scanning the few cells a query's sphere can reach.
+///
+/// Queries run per cell ([`Self::map_knn`], [`Self::map_radius`], [`Self::map_blocks`]): every
+/// point of a cell shares the cell's block of candidate slots, visited in memory order. A
+/// point's *slot* is its place in the sorted order ([`Self::points`], [`Self::rows`]).
+///
+/// - **Radius** `r`: the cell is at least `r` wide, so the 3 x 3 x 3 block around a query's
+///   cell holds every point strictly within `r`; the block's points are then filtered by the
+///   exact `d2`.
+/// - **K nearest**: the `k` nearest of the 3 x 3 x 3 block are exact when the k-th is closer
+///   than any point outside the block can be (the distance from the query to the block's
+///   faces, with a relative margin of 1e-6 for rounding); otherwise the block grows ring by
+///   ring, and past [`MAX_RING`] the query goes to a k-d tree built on first need.
+pub struct GridIndex {
+    cell_m: f64,
+    origin: [f64; 3],
+    dims: [usize; 3],
+    /// Finite points sorted by (column, z cell), rows increasing within a cell.
+    points: Vec<[f64; 3]>,
+    /// `rows[slot]`: the input row of `points[slot]`.
+    rows: Vec<u32>,
+    /// `columns[c]..columns[c + 1]` indexes the cells of column `c` in `cells`.
+    columns: Vec<u32>,
+    /// The non-empty cells in slot order, then a sentinel whose `start` is the point count.
+    cells: Vec<Cell>,
+    n_rows: usize,
+    /// The k-d tree for the rare k-nearest query no small block settles.
+    tree: std::sync::OnceLock<Result<NeighborIndex, CoreError>>,
+}
+
+impl std::fmt::Debug for GridIndex {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GridIndex")
+            .field("n_rows", &self.n_rows)
+            .field("finite", &self.points.len())
+            .field("cell_m", &self.cell_m)
+            .field("cells", &(self.cells.len() - 1))
+            .finish()
+    }
+}
+
+/// The finite rows of `points` and their bounding box, or the error naming `points`.
+fn finite_rows(points: &[[f64; 3]]) -> Result<(Vec<u32>, [f64; 3], [f64; 3]), CoreError> {
+    if u32::try_from(points.len()).is_err() {
+        return Err(CoreError::invalid("points", format!("{} rows", points.len()), "must have fewer than 2^32 rows"));
+    }
+    let mut rows = Vec::with_capacity(points.len());
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for (row, p) in points.iter().enumerate() {
+        if is_finite_point(p) {
+            rows.push(row as u32);
+            for a in 0..3 {
+                lo[a] = lo[a].min(p[a]);
+                hi[a] = hi[a].max(p[a]);
+            }
+        }
+    }
+    if rows.is_empty() {
+        return Err(CoreError::invalid(
+            "points",
+            format!("{} rows, none finite", points.len()),
+            "must have at least one finite row",
+        ));
+    }
+    Ok((rows, lo, hi))
+}
+
+/// Cell counts per axis for `cell_m` over `[lo, hi]`.
+fn grid_dims(lo: &[f64; 3], hi: &[f64; 3], cell_m: f64) -> [usize; 3] {
+    std::array::from_fn(|a| ((hi[a] - lo[a]) / cell_m).floor() as usize + 1)
+}
+
+/// The smallest cell at least `cell_m` wide whose grid has at most
+/// [`MAX_COLUMNS_PER_POINT`] columns per point and fewer than 2^31 cells along each axis.
+fn feasible_cell(lo: &[f64; 3], hi: &[f64; 3], cell_m: f64, n: usize) -> f64 {
+    let extent = (0..3).map(|a| hi[a] - lo[a]).fold(0.0f64, f64::max);
+    // A cloud of one point (or coincident ones) fits any cell; 1 m keeps the arithmetic finite.
+    let mut cell_m = if cell_m.is_finite() && cell_m > 0.0 { cell_m } else { 1.0 };
+    cell_m = cell_m.max(extent * 1e-9);
+    loop {
+        let d = grid_dims(lo, hi, cell_m);
+        let columns = d[0].saturating_mul(d[1]);
+        if columns <= MAX_COLUMNS_PER_POINT.saturating_mul(n).max(4096) && d.iter().all(|&x| x < (1 << 31)) {
+            return cell_m;
+        }
+        cell_m *= 2.0;
+    }
+}
+
+impl GridIndex {
+    /// Builds the grid over the finite rows of `points` with cells `cell_m` wide (or wider:
+    /// the cell grows until the grid has at most four columns per point).
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] naming `points` if no row is finite (an empty cloud
+    /// included) or the cloud has 2^32 rows or more.
+    pub fn new(points: &[[f64; 3]], cell_m: f64) -> Result<Self, CoreError> {
+        let (finite, lo, hi) = finite_rows(points)?;
+        Ok(Self::build(points, finite, lo, hi, cell_m))
+    }
+
+    /// A grid for radius queries up to `radius_m`: cells `radius_m` wide, widened by 1e-5
+    /// relative so that a point at a `float` rounding outside the radius is still in the
+    /// block (kernels that compare in `float`, as FPFH, rely on it).
+    ///
+    /// # Errors
+    /// As [`Self::new`]; [`CoreError::InvalidParameter`] naming `radius_m` if it is not
+    /// finite and positive.
+    pub fn for_radius(points: &[[f64; 3]], radius_m: f64) -> Result<Self, CoreError> {
+        if !(radius_m.is_finite() && radius_m > 0.0) {
+            return Err(CoreError::invalid("radius_m", radius_m, "must be finite and > 0"));
+        }
+        Self::new(points, radius_m * (1.0 + 1e-5))
+    }
+
+    /// A grid for `k`-nearest queries: the cell chosen so that a typical point's cell holds
+    /// about `k / 2` points (then the k-th neighbour of most points is closer than one cell),
+    /// estimated from a first, coarse count.
+    ///
+    /// # Errors
+    /// As [`Self::new`].
+    pub fn for_knn(points: &[[f64; 3]], k: usize) -> Result<Self, CoreError> {
+        let (finite, lo, hi) = finite_rows(points)?;
+        let n = finite.len();
+        let extent: [f64; 3] = std::array::from_fn(|a| hi[a] - lo[a]);
+        let max_extent = extent.iter().copied().fold(0.0f64, f64::max);
+        if max_extent == 0.0 {
+            return Ok(Self::build(points, finite, lo, hi, 1.0));
+        }
+        // About one cell per point over the bounding box, then the point-weighted mean
+        // occupancy `sum m^2 / n` of that grid; clouds are surfaces, so occupancy grows as the
+        // cell squared.
+        let volume: f64 = extent.iter().map(|e| e.max(max_extent * 1e-3)).product();
+        let coarse = feasible_cell(&lo, &hi, (volume / n as f64).cbrt(), n);
+        let d = grid_dims(&lo, &hi, coarse);
+        let key = |row: u32| {
+            let c = cell_of(&points[row as usize], &lo, coarse, &d);
+            (c[0] * d[1] + c[1]) * d[2] + c[2]
+        };
+        let total = d[0].saturating_mul(d[1]).saturating_mul(d[2]);
+        let occupancy = if total <= 16 * n + 4096 {
+            let mut counts = vec![0u32; total];
+            finite.iter().for_each(|&row| counts[key(row)] += 1);
+            counts.iter().map(|&m| f64::from(m) * f64::from(m)).sum::<f64>()
+        } else {
+            let mut counts = std::collections::HashMap::<usize, u32>::with_capacity(n);
+            finite.iter().for_each(|&row| *counts.entry(key(row)).or_insert(0) += 1);
+            counts.values().map(|&m| f64::from(m) * f64::from(m)).sum::<f64>()
+        } / n as f64;
+        let target = (k as f64 * 0.5).max(2.0);
+        let cell_m = coarse * (target / occupancy).sqrt().clamp(1e-3, 1e3);
+        Ok(Self::build(points, finite, lo, hi, cell_m))
+    }
+
+    fn build(points: &[[f64; 3]], finite: Vec<u32>, lo: [f64; 3], hi: [f64; 3], cell_m: f64) -> Self {
+        let n = finite.len();
+        let cell_m = feasible_cell(&lo, &hi, cell_m, n);
+        let dims = grid_dims(&lo, &hi, cell_m);
+        let n_columns = dims[0] * dims[1];
+        // Counting sort by column (stable: rows increase), then by z cell within each column.
+        let keys: Vec<(u32, u32)> = finite
+            .iter()
+            .map(|&row| {
+                let c = cell_of(&points[row as usize], &lo, cell_m, &dims);
+                ((c[0] * dims[1] + c[1]) as u32, c[2] as u32)
+            })
+            .collect();
+        let mut column_start = vec![0u32; n_columns + 1];
+        for &(col, _) in &keys {
+            column_start[col as usize + 1] += 1;
+        }
+        for c in 0..n_columns {
+            column_start[c + 1] += column_start[c];
+        }
+        let mut fill = column_start.clone();
+        let mut order = vec![(0u32, 0u32); n]; // (z cell, index into finite)
+        for (i, &(col, z)) in keys.iter().enumerate() {
+            let at = &mut fill[col as usize];
+            order[*at as usize] = (z, i as u32);
+            *at += 1;
+        }
+        let mut columns = Vec::with_capacity(n_columns + 1);
+        let mut cells = Vec::new();
+        for c in 0..n_columns {
+            columns.push(cells.len() as u32);
+            let (a, b) = (column_start[c] as usize, column_start[c + 1] as usize);
+            let slice = &mut order[a..b];
+            if slice.len() > 1 {
+                slice.sort_unstable(); // (z, index): index breaks ties, so rows stay increasing
+            }
+            let mut last = None;
+            for (s, &(z, _)) in slice.iter().enumerate() {
+                if last != Some(z) {
+                    cells.push(Cell { column: c as u32, z, start: (a + s) as u32 });
+                    last = Some(z);
+                }
+            }
+        }
+        columns.push(cells.len() as u32);
+        cells.push(Cell { column: u32::MAX, z: u32::MAX, start: n as u32 });
+        let rows: Vec<u32> = order.iter().map(|&(_, i)| finite[i as usize]).collect();
+        let sorted = rows.iter().map(|&r| points[r as usize]).collect();
+        Self {
+            cell_m,
+            origin: lo,
+            dims,
+            points: sorted,
+            rows,
+            columns,
+            cells,
+            n_rows: points.len(),
+            tree: std::sync::OnceLock::new(),
+        }
+    }
+
+    /// Number of finite points (the ones searched).
+    pub fn len(&self) -> usize {
+        self.points.len()
+    }
+
+    /// Always false: a grid holds at least one finite point.
+    pub fn is_empty(&self) -> bool {
+        self.points.is_empty()
+    }
+
+    /// Number of rows of the input, non-finite ones included.
+    pub fn n_rows(&self) -> usize {
+        self.n_rows
+    }
+
+    /// Width of a cell, in metres (at least the one asked for).
+    pub fn cell_m(&self) -> f64 {
+        self.cell_m
+    }
+
+    /// The finite points in slot order (sorted by cell).
+    pub fn points(&self) -> &[[f64; 3]] {
+        &self.points
+    }
+
+    /// `rows()[slot]`: the input row of the point in `slot`.
+    pub fn rows(&self) -> &[u32] {
+        &self.rows
+    }
+
+    /// The slot ranges of the block of cells within `ring` cells of `cell` along each axis:
+    /// one contiguous range per column (a column's cells are consecutive slots).
+    fn block(&self, cell: &Cell, ring: usize, out: &mut Vec<std::ops::Range<usize>>) {
+        out.clear();
+        let (cx, cy) = (cell.column as usize / self.dims[1], cell.column as usize % self.dims[1]);
+        let z_lo = (cell.z as usize).saturating_sub(ring) as u32;
+        let z_hi = (cell.z as usize + ring) as u32;
+        for x in cx.saturating_sub(ring)..=(cx + ring).min(self.dims[0] - 1) {
+            for y in cy.saturating_sub(ring)..=(cy + ring).min(self.dims[1] - 1) {
+                let col = x * self.dims[1] + y;
+                let (a, b) = (self.columns[col] as usize, self.columns[col + 1] as usize);
+                if a == b {
+                    continue;
+                }
+                let cells = &self.cells[a..b];
+                let first = a + cells.partition_point(|c| c.z < z_lo);
+                let last = a + cells.partition_point(|c| c.z <= z_hi);
+                if first < last {
+                    out.push(self.cells[first].start as usize..self.cells[last].start as usize);
+                }
+            }
+        }
+    }
+
+    /// The distance from `q` (in `cell`) to the nearest face of the block `ring` cells
+    /// around it behind which a point may lie (faces at the grid's edge do not count),
+    /// shrunk by 1e-6 relative for rounding; infinite when the block covers the grid.
+    fn block_clearance(&self, q: &[f64; 3], cell: &Cell, ring: usize) -> f64 {
+        let c = [cell.column as usize / self.dims[1], cell.column as usize % self.dims[1], cell.z as usize];
+        let mut clearance = f64::INFINITY;
+        for a in 0..3 {
+            let t = (q[a] - self.origin[a]) / self.cell_m;
+            if c[a] > ring {
+                // Cells below c - ring exist.
+                clearance = clearance.min((t - (c[a] - ring) as f64) * self.cell_m);
+            }
+            if c[a] + ring + 1 < self.dims[a] {
+                clearance = clearance.min(((c[a] + ring + 1) as f64 - t) * self.cell_m);
+            }
+        }
+        clearance * (1.0 - 1e-6)
+    }
+
+    /// Calls `f(slot, block)` for every slot, the cells in parallel (rayon): `block` holds the
+    /// slot ranges of the 3 x 3 x 3 cells around the slot's cell (every point within one cell
+    /// width). Returns the results in slot order; bit-identical for any thread count.
+    pub fn map_blocks<T, F>(&self, f: F) -> Vec<T>
+    where
+        T: Send,
+        F: Fn(usize, &[std::ops::Range<usize>]) -> T + Sync,
+    {
+        self.map_cells(|| (), |(), cell, block, out: &mut Vec<T>| {
+            for slot in self.cells[cell].start as usize..self.cells[cell + 1].start as usize {
+                out.push(f(slot, block));
+            }
+        })
+    }
+
+    /// Runs `body(scratch, cell, block, out)` for every non-empty cell in parallel chunks, the
+    /// cell's results appended to `out`; concatenates in cell (= slot) order.
+    fn map_cells<T, S, I, B>(&self, init: I, body: B) -> Vec<T>
+    where
+        T: Send,
+        I: Fn() -> S + Sync,
+        B: Fn(&mut S, usize, &[std::ops::Range<usize>], &mut Vec<T>) + Sync,
+    {
+        const CHUNK_SLOTS: usize = 2048;
+        let n_cells = self.cells.len() - 1;
+        // Chunks of about CHUNK_SLOTS points each, cut at cell boundaries (fixed by the
+        // data, not the thread count).
+        let mut bounds = vec![0usize];
+        let mut next = CHUNK_SLOTS;
+        for (i, cell) in self.cells[..n_cells].iter().enumerate() {
+            if cell.start as usize >= next {
+                bounds.push(i);
+                next = cell.start as usize + CHUNK_SLOTS;
+            }
+        }
+        bounds.push(n_cells);
+        let parts: Vec<Vec<T>> = bounds
+            .par_windows(2)
+            .map(|w| {
+                let mut scratch = init();
+                let mut block = Vec::with_capacity(9);
+                let slots = self.cells[w[1]].start as usize - self.cells[w[0]].start as usize;
+                let mut out = Vec::with_capacity(slots);
+                for cell in w[0]..w[1] {
+                    self.block(&self.cells[cell], 1, &mut block);
+                    body(&mut scratch, cell, &block, &mut out);
+                }
+                out
+            })
+            .collect();
+        let mut all = Vec::with_capacity(self.points.len());
+        for part in parts {
+            all.extend(part);
+        }
+        all
+    }
+
+    /// `f(slot, neighbours)` for every slot, `neighbours` the `min(k, len)` nearest finite
+    /// points of the slot's point, exactly as [`NeighborIndex::knn`] gives them (sorted by
+    /// squared distance then row, [`Neighbor::index`] the input row). Results in slot order;
+    /// cells in parallel, bit-identical for any thread count.
+    pub fn map_knn<T, F>(&self, k: usize, f: F) -> Vec<T>
+    where
+        T: Send,
+        F: Fn(usize, &[Neighbor]) -> T + Sync,
+    {
+        let k = k.min(self.points.len());
+        self.map_cells(
+            || (Vec::<Neighbor>::new(), Vec::new()),
+            |(scratch, wide), cell, block, out| {
+                let c = self.cells[cell];
+                for slot in c.start as usize..self.cells[cell + 1].start as usize {
+                    self.knn_in_blocks(slot, &c, k, block, scratch, wide);
+                    out.push(f(slot, scratch));
+                }
+            },
+        )
+    }
+
+    /// The k nearest of the point in `slot` (in `cell`) into `out`: from `block` if that
+    /// settles it, else from wider rings, else from the k-d tree.
+    fn knn_in_blocks(
+        &self,
+        slot: usize,
+        cell: &Cell,
+        k: usize,
+        block: &[std::ops::Range<usize>],
+        out: &mut Vec<Neighbor>,
+        wide: &mut Vec<std::ops::Range<usize>>,
+    ) {
+        let q = self.points[slot];
+        if k == 0 {
+            out.clear();
+            return;
+        }
+        if self.nearest_in(&q, k, block, out) && out[k - 1].distance_sq_m2 < sq(self.block_clearance(&q, cell, 1)) {
+            return;
+        }
+        for ring in 2..=MAX_RING {
+            self.block(cell, ring, wide);
+            if self.nearest_in(&q, k, wide, out)
+                && out[k - 1].distance_sq_m2 < sq(self.block_clearance(&q, cell, ring))
+            {
+                return;
+            }
+        }
+        match self.tree.get_or_init(|| self.kd_tree()) {
+            Ok(tree) => tree.knn(&q, k, out),
+            // Unreachable (the grid's rows are finite and few enough); brute force is exact.
+            Err(_) => {
+                self.nearest_in(&q, k, &[0..self.points.len()], out);
+            }
+        }
+    }
+
+    /// The `k` smallest (d2, row) among the slots of `ranges` into `out`, sorted; false (and
+    /// `out` unspecified) if the ranges hold fewer than `k` points.
+    fn nearest_in(&self, q: &[f64; 3], k: usize, ranges: &[std::ops::Range<usize>], out: &mut Vec<Neighbor>) -> bool {
+        out.clear();
+        for r in ranges {
+            for slot in r.clone() {
+                out.push(Neighbor { index: self.rows[slot] as usize, distance_sq_m2: distance_sq(&self.points[slot], q) });
+            }
+        }
+        if out.len() < k {
+            return false;
+        }
+        if out.len() > k {
+            out.select_nth_unstable_by(k - 1, by_distance_then_row);
+            out.truncate(k);
+        }
+        out.sort_unstable_by(by_distance_then_row);
+        true
+    }
+
+    /// The k-d tree over the same points, rows as in the input.
+    fn kd_tree(&self) -> Result<NeighborIndex, CoreError> {
+        let mut rows = vec![[f64::NAN; 3]; self.n_rows];
+        for (slot, &row) in self.rows.iter().enumerate() {
+            rows[row as usize] = self.points[slot];
+        }
+        NeighborIndex::new(&rows)
+    }
+
+    /// `f(slot, neighbours)` for every slot, `neighbours` every finite point with squared
+    /// distance `< radius_m^2`, exactly as [`NeighborIndex::radius`] gives them (sorted by
+    /// squared distance then row). `radius_m` must not exceed [`Self::cell_m`] (a grid from
+    /// [`Self::for_radius`] with that radius or a larger one).
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] naming `radius_m` if it is not finite and positive or
+    /// wider than the cells.
+    pub fn map_radius<T, F>(&self, radius_m: f64, f: F) -> Result<Vec<T>, CoreError>
+    where
+        T: Send,
+        F: Fn(usize, &[Neighbor]) -> T + Sync,
+    {
+        if !(radius_m.is_finite() && radius_m > 0.0 && radius_m * (1.0 + 1e-6) <= self.cell_m) {
+            return Err(CoreError::invalid(
+                "radius_m",
+                radius_m,
+                format!("must be finite, > 0 and within the grid's {} m cells", self.cell_m),
+            ));
+        }
+        let r2 = radius_m * radius_m;
+        Ok(self.map_cells(Vec::<Neighbor>::new, |scratch, cell, block, out| {
+            for slot in self.cells[cell].start as usize..self.cells[cell + 1].start as usize {
+                let q = self.points[slot];
+                scratch.clear();
+                for r in block {
+                    for s in r.clone() {
+                        let d2 = distance_sq(&self.points[s], &q);
+                        if d2 < r2 {
+                            scratch.push(Neighbor { index: self.rows[s] as usize, distance_sq_m2: d2 });
+                        }
+                    }
+                }
+                scratch.sort_unstable_by(by_distance_then_row);
+                out.push(f(slot, scratch));
+            }
+        }))
+    }
+}
+
+#[inline]
+fn sq(x: f64) -> f64 {
+    x * x
+}
+
+/// The cell of `p` (clamped to the grid: `p` is inside its bounding box).
+#[inline]
+fn cell_of(p: &[f64; 3], lo: &[f64; 3], cell_m: f64, dims: &[usize; 3]) -> [usize; 3] {
+    std::array::from_fn(|a| (((p[a] - lo[a]) / cell_m).floor().max(0.0) as usize).min(dims[a] - 1))
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -361,5 +864,111 @@ mod tests {
                 other => panic!("expected an error naming points, got {other:?}"),
             }
         }
+    }
+
+    /// Every slot's grid neighbourhood against the brute-force definition, by input row.
+    fn check_grid(points: &[[f64; 3]], grid: &GridIndex, k: Option<usize>, radius_m: Option<f64>, what: &str) {
+        let got: Vec<(u32, Vec<Neighbor>)> = match (k, radius_m) {
+            (Some(k), _) => grid.map_knn(k, |slot, nb| (grid.rows()[slot], nb.to_vec())),
+            (_, Some(r)) => grid.map_radius(r, |slot, nb| (grid.rows()[slot], nb.to_vec())).expect("radius fits"),
+            _ => unreachable!("one search"),
+        };
+        assert_eq!(got.len(), points.iter().filter(|p| is_finite_point(p)).count(), "{what}");
+        for (row, nb) in got {
+            let q = points[row as usize];
+            let want = match (k, radius_m) {
+                (Some(k), _) => {
+                    let mut all = brute(points, &q, |_| true);
+                    all.truncate(k);
+                    all
+                }
+                (_, Some(r)) => brute(points, &q, |d| d < r * r),
+                _ => unreachable!("one search"),
+            };
+            assert_eq!(nb, want, "{what}: row {row}");
+        }
+    }
+
+    #[test]
+    fn grid_knn_and_radius_equal_brute_force() -> Result<(), CoreError> {
+        for seed in 0..3 {
+            let points = random_cloud(2500, seed);
+            for k in [1, 3, 16, 40] {
+                let grid = GridIndex::for_knn(&points, k)?;
+                check_grid(&points, &grid, Some(k), None, &format!("knn {k} seed {seed}"));
+            }
+            for radius_m in [0.02, 0.08, 0.3] {
+                let grid = GridIndex::for_radius(&points, radius_m)?;
+                check_grid(&points, &grid, None, Some(radius_m), &format!("radius {radius_m} seed {seed}"));
+                // A grid of wider cells answers a smaller radius too.
+                let coarse = GridIndex::new(&points, 2.0 * radius_m)?;
+                check_grid(&points, &coarse, None, Some(radius_m), &format!("coarse radius {radius_m} seed {seed}"));
+            }
+            // Cells far too small for k: every query needs wider rings or the k-d tree.
+            let tiny = GridIndex::new(&points, 0.004)?;
+            check_grid(&points, &tiny, Some(10), None, &format!("tiny cells seed {seed}"));
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn grid_ties_outliers_and_small_clouds() -> Result<(), CoreError> {
+        // A regular grid (exact ties at the boundary) with rows reversed.
+        let mut points = Vec::new();
+        for i in 0..12 {
+            for j in 0..12 {
+                points.push([f64::from(i) * 0.25, f64::from(j) * 0.25, 0.0]);
+            }
+        }
+        points.reverse();
+        for k in [2, 5, 9, 13, 144, 500] {
+            check_grid(&points, &GridIndex::for_knn(&points, k)?, Some(k), None, &format!("lattice knn {k}"));
+            for cell_m in [0.1, 0.25, 0.5, 7.0] {
+                check_grid(&points, &GridIndex::new(&points, cell_m)?, Some(k), None, &format!("lattice {cell_m} {k}"));
+            }
+        }
+        check_grid(&points, &GridIndex::for_radius(&points, 0.5)?, None, Some(0.5), "lattice radius");
+        // Far outliers (cells widened to bound the columns; lone points need the tree).
+        let mut far = random_cloud(500, 9);
+        far.extend([[1e4, 0.0, 0.0], [-1e4, 3e3, 1.0], [0.0, 0.0, 5e3], [1e4, 0.0, 0.001]]);
+        check_grid(&far, &GridIndex::for_knn(&far, 8)?, Some(8), None, "outliers knn");
+        check_grid(&far, &GridIndex::new(&far, 1e-3)?, Some(3), None, "outliers tiny cells");
+        check_grid(&far, &GridIndex::for_radius(&far, 0.05)?, None, Some(0.05), "outliers radius");
+        // One point, coincident points, NaN rows.
+        let one = [[f64::NAN, 0.0, 0.0], [1.0, 2.0, 3.0]];
+        check_grid(&one, &GridIndex::for_knn(&one, 3)?, Some(3), None, "one point");
+        let same = [[0.5; 3]; 7];
+        check_grid(&same, &GridIndex::for_knn(&same, 4)?, Some(4), None, "coincident");
+        check_grid(&same, &GridIndex::for_radius(&same, 0.1)?, None, Some(0.1), "coincident radius");
+        Ok(())
+    }
+
+    #[test]
+    fn grid_refuses_what_the_tree_refuses() -> Result<(), CoreError> {
+        for points in [vec![], vec![[f64::NAN, 0.0, 0.0]]] {
+            match GridIndex::for_knn(&points, 3) {
+                Err(CoreError::InvalidParameter { name, .. }) => assert_eq!(name, "points"),
+                other => panic!("expected an error naming points, got {other:?}"),
+            }
+        }
+        let points = random_cloud(100, 1);
+        for r in [0.0, -1.0, f64::NAN] {
+            assert!(matches!(GridIndex::for_radius(&points, r), Err(CoreError::InvalidParameter { .. })));
+        }
+        let grid = GridIndex::for_radius(&points, 0.1)?;
+        assert!(grid.map_radius(0.2, |_, _| ()).is_err(), "a radius wider than the cells");
+        Ok(())
+    }
+
+    #[test]
+    fn grid_results_are_bit_identical_for_one_and_two_threads() -> Result<(), Box<dyn std::error::Error>> {
+        let points = random_cloud(20_000, 4);
+        let grid = GridIndex::for_knn(&points, 16)?;
+        let run = |threads: usize| -> Result<Vec<Vec<Neighbor>>, Box<dyn std::error::Error>> {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            Ok(pool.install(|| grid.map_knn(16, |_, nb| nb.to_vec())))
+        };
+        assert_eq!(run(1)?, run(2)?);
+        Ok(())
     }
 }
