@@ -12,7 +12,7 @@ use std::hint::black_box;
 
 use afford_core::cloud::euclidean::euclidean_clusters;
 use afford_core::cloud::neighbors::Search;
-use afford_core::cloud::normals::normals;
+use afford_core::cloud::normals::{normals, normals_reference};
 use afford_core::cloud::ransac::{fit_plane, segment_planes, PlaneConfig};
 use afford_core::cloud::voxel::voxel_downsample;
 use criterion::{criterion_main, Criterion};
@@ -100,6 +100,12 @@ fn bench_cloud(c: &mut Criterion) {
     for (n, pool) in &pools {
         group.bench_function(format!("normals_k16_{n}_threads"), |b| {
             b.iter(|| pool.install(|| normals(black_box(&frame), Search::Knn(16), eye).expect("valid")))
+        });
+        group.bench_function(format!("normals_k16_reference_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals_reference(black_box(&frame), Search::Knn(16), eye).expect("valid")))
+        });
+        group.bench_function(format!("normals_radius_1cm_reference_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals_reference(black_box(&frame), Search::RadiusM(0.01), eye).expect("valid")))
         });
         group.bench_function(format!("normals_radius_1cm_{n}_threads"), |b| {
             b.iter(|| pool.install(|| normals(black_box(&frame), Search::RadiusM(0.01), eye).expect("valid")))

@@ -257,6 +257,10 @@ const MAX_COLUMNS_PER_POINT: usize = 4;
 /// grows to before it asks the k-d tree instead (isolated points far from the rest).
 const MAX_RING: usize = 4;
 
+/// A k-nearest query starts from the smallest block holding at least this many times `k`
+/// points: enough that the k-th neighbour of most of the cell's points is inside it.
+const KNN_BLOCK_FILL: usize = 3;
+
 /// One non-empty cell of a [`GridIndex`]: its column (`x * ny + y`), its `z` cell and its
 /// first slot; the cell ends where the next begins.
 #[derive(Debug, Clone, Copy)]
@@ -384,7 +388,8 @@ impl GridIndex {
     }
 
     /// A grid for `k`-nearest queries: the cell chosen so that a typical point's cell holds
-    /// about `k / 2` points (then the k-th neighbour of most points is closer than one cell),
+    /// about `k / 4` points (each query then grows its block to the ring that holds
+    /// [`KNN_BLOCK_FILL`] `k` points),
     /// estimated from a first, coarse count.
     ///
     /// # Errors
@@ -417,7 +422,7 @@ impl GridIndex {
             finite.iter().for_each(|&row| *counts.entry(key(row)).or_insert(0) += 1);
             counts.values().map(|&m| f64::from(m) * f64::from(m)).sum::<f64>()
         } / n as f64;
-        let target = (k as f64 * 0.5).max(2.0);
+        let target = (k as f64 * 0.25).max(2.0);
         let cell_m = coarse * (target / occupancy).sqrt().clamp(1e-3, 1e3);
         Ok(Self::build(points, finite, lo, hi, cell_m))
     }
@@ -532,6 +537,11 @@ impl GridIndex {
                 let last = a + cells.partition_point(|c| c.z <= z_hi);
                 if first < last {
                     out.push(self.cells[first].start as usize..self.cells[last].start as usize);
+                    if (x, y) == (cx, cy) {
+                        // The query's own column first: its k nearest tighten the bound sooner.
+                        let end = out.len() - 1;
+                        out.swap(0, end);
+                    }
                 }
             }
         }
@@ -627,21 +637,33 @@ impl GridIndex {
             || (Vec::<Neighbor>::new(), Vec::new()),
             |(scratch, wide), cell, block, out| {
                 let c = self.cells[cell];
+                // The smallest ring whose block holds enough points that most of the cell's
+                // queries settle in it (the cloud's density varies: a near table, a far floor).
+                let mut ring = 1;
+                let mut own = block;
+                while ring < MAX_RING && own.iter().map(|r| r.len()).sum::<usize>() < KNN_BLOCK_FILL * k {
+                    ring += 1;
+                    self.block(&c, ring, wide);
+                    own = wide;
+                }
+                let own: Vec<std::ops::Range<usize>> = own.to_vec();
                 for slot in c.start as usize..self.cells[cell + 1].start as usize {
-                    self.knn_in_blocks(slot, &c, k, block, scratch, wide);
+                    self.knn_in_blocks(slot, &c, k, ring, &own, scratch, wide);
                     out.push(f(slot, scratch));
                 }
             },
         )
     }
 
-    /// The k nearest of the point in `slot` (in `cell`) into `out`: from `block` if that
-    /// settles it, else from wider rings, else from the k-d tree.
+    /// The k nearest of the point in `slot` (in `cell`) into `out`: from `block` (the cells
+    /// within `ring`) if that settles it, else from wider rings, else from the k-d tree.
+    #[allow(clippy::too_many_arguments)] // one query's state, kept off the heap
     fn knn_in_blocks(
         &self,
         slot: usize,
         cell: &Cell,
         k: usize,
+        ring: usize,
         block: &[std::ops::Range<usize>],
         out: &mut Vec<Neighbor>,
         wide: &mut Vec<std::ops::Range<usize>>,
@@ -651,10 +673,10 @@ impl GridIndex {
             out.clear();
             return;
         }
-        if self.nearest_in(&q, k, block, out) && out[k - 1].distance_sq_m2 < sq(self.block_clearance(&q, cell, 1)) {
+        if self.nearest_in(&q, k, block, out) && out[k - 1].distance_sq_m2 < sq(self.block_clearance(&q, cell, ring)) {
             return;
         }
-        for ring in 2..=MAX_RING {
+        for ring in ring + 1..=MAX_RING {
             self.block(cell, ring, wide);
             if self.nearest_in(&q, k, wide, out)
                 && out[k - 1].distance_sq_m2 < sq(self.block_clearance(&q, cell, ring))
@@ -673,22 +695,36 @@ impl GridIndex {
 
     /// The `k` smallest (d2, row) among the slots of `ranges` into `out`, sorted; false (and
     /// `out` unspecified) if the ranges hold fewer than `k` points.
+    ///
+    /// A sorted top-k by insertion: once `k` are held, a candidate costs one comparison with
+    /// the k-th unless it is nearer (the order is total, so the set is the sort's).
     fn nearest_in(&self, q: &[f64; 3], k: usize, ranges: &[std::ops::Range<usize>], out: &mut Vec<Neighbor>) -> bool {
         out.clear();
+        // `d2` is a sum of squares, never -0 or NaN here: `<` is `total_cmp`'s order.
+        let less = |a: &Neighbor, b: &Neighbor| {
+            a.distance_sq_m2 < b.distance_sq_m2 || (a.distance_sq_m2 == b.distance_sq_m2 && a.index < b.index)
+        };
         for r in ranges {
             for slot in r.clone() {
-                out.push(Neighbor { index: self.rows[slot] as usize, distance_sq_m2: distance_sq(&self.points[slot], q) });
+                let d2 = distance_sq(&self.points[slot], q);
+                let cand = Neighbor { index: self.rows[slot] as usize, distance_sq_m2: d2 };
+                let mut i = out.len();
+                if i == k {
+                    if !less(&cand, &out[k - 1]) {
+                        continue;
+                    }
+                    i -= 1;
+                } else {
+                    out.push(cand);
+                }
+                while i > 0 && less(&cand, &out[i - 1]) {
+                    out[i] = out[i - 1];
+                    i -= 1;
+                }
+                out[i] = cand;
             }
         }
-        if out.len() < k {
-            return false;
-        }
-        if out.len() > k {
-            out.select_nth_unstable_by(k - 1, by_distance_then_row);
-            out.truncate(k);
-        }
-        out.sort_unstable_by(by_distance_then_row);
-        true
+        out.len() == k
     }
 
     /// The k-d tree over the same points, rows as in the input.
@@ -970,5 +1006,53 @@ mod tests {
         };
         assert_eq!(run(1)?, run(2)?);
         Ok(())
+    }
+}
+#[cfg(test)]
+mod stats_tmp {
+    use super::*;
+    #[test]
+    #[ignore]
+    fn print_stats() {
+        let (w, h) = (320usize, 240usize);
+        let mut points = Vec::new();
+        let (fx, fy, cx, cy) = (521.1204 / 2.0, 520.5478 / 2.0, 313.4031 / 2.0, 256.14 / 2.0);
+        let pitch = 40f64.to_radians();
+        for v in 0..h {
+            for u in 0..w {
+                let (a, b) = ((u as f64 - cx) / fx, (v as f64 - cy) / fy);
+                let d = [pitch.cos() - b * pitch.sin(), -a, -pitch.sin() - b * pitch.cos()];
+                let t = if d[2] < 0.0 { 1.2 / -d[2] } else { 50.0 };
+                // Camera frame: x = -world y, z along the optical axis, y down.
+                let pw = [t * d[0], t * d[1], t * d[2]];
+                let f = [pitch.cos(), 0.0, -pitch.sin()];
+                let dn = [-pitch.sin(), 0.0, -pitch.cos()];
+                points.push([-pw[1], pw[0] * dn[0] + pw[2] * dn[2], pw[0] * f[0] + pw[2] * f[2]]);
+            }
+        }
+        for target in [16usize] {
+            let grid = GridIndex::for_knn(&points, target).unwrap();
+            let mut cands = 0usize;
+            let mut fails = 0usize;
+            let mut block = Vec::new();
+            let mut out = Vec::new();
+            for (ci, c) in grid.cells[..grid.cells.len() - 1].iter().enumerate() {
+                let mut ring = 1;
+                grid.block(c, ring, &mut block);
+                while ring < MAX_RING && block.iter().map(|r| r.len()).sum::<usize>() < KNN_BLOCK_FILL * 16 {
+                    ring += 1;
+                    grid.block(c, ring, &mut block);
+                }
+                let m: usize = block.iter().map(|r| r.len()).sum();
+                for slot in c.start as usize..grid.cells[ci + 1].start as usize {
+                    cands += m;
+                    let q = grid.points[slot];
+                    if !(grid.nearest_in(&q, 16, &block, &mut out) && out[15].distance_sq_m2 < sq(grid.block_clearance(&q, c, ring))) {
+                        fails += 1;
+                    }
+                }
+            }
+            eprintln!("cell {} dims {:?} cells {} mean cands {} fails {}/{}", grid.cell_m, grid.dims, grid.cells.len(), cands as f64 / grid.len() as f64, fails, grid.len());
+        }
     }
 }

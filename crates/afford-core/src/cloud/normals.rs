@@ -41,7 +41,7 @@
 
 use rayon::prelude::*;
 
-use super::neighbors::{is_finite_point, Neighbor, NeighborIndex, Search};
+use super::neighbors::{is_finite_point, GridIndex, Neighbor, NeighborIndex, Search};
 use crate::error::{finite, CoreError};
 
 /// Normals and curvature of every row of a cloud (NaN rows where PCL gives NaN).
@@ -55,12 +55,63 @@ pub struct Normals {
 
 /// Normals of every row of `points`; see the [module docs](self).
 ///
+/// The neighbourhoods come from a [`GridIndex`] (the same sets and order as the k-d tree of
+/// [`normals_reference`], whose results these equal bit for bit), the cells in parallel.
+///
 /// # Errors
 /// [`CoreError::InvalidParameter`] naming `points` (no finite row), `k` (below 3 or above
 /// the finite points), `radius_m` (not finite and positive) or `viewpoint`.
 pub fn normals(points: &[[f64; 3]], search: Search, viewpoint: [f64; 3]) -> Result<Normals, CoreError> {
+    let finite_rows = points.iter().filter(|p| is_finite_point(p)).count();
+    if finite_rows == 0 {
+        return Err(CoreError::invalid(
+            "points",
+            format!("{} rows, none finite", points.len()),
+            "must have at least one finite row",
+        ));
+    }
+    search.validate(3, finite_rows)?;
+    let vp = checked_viewpoint(viewpoint)?;
+    let one = |slot_point: &[f64; 3], nb: &[Neighbor]| match point_normal(points, nb) {
+        Some((n, curvature)) => (flip_towards_viewpoint(slot_point, vp, n), curvature),
+        None => ([f32::NAN; 3], f32::NAN),
+    };
+    let (grid, per_slot) = match search {
+        Search::Knn(k) => {
+            let grid = GridIndex::for_knn(points, k)?;
+            let per_slot = grid.map_knn(k, |slot, nb| one(&grid.points()[slot], nb));
+            (grid, per_slot)
+        }
+        Search::RadiusM(r) => {
+            let grid = GridIndex::for_radius(points, r)?;
+            let per_slot = grid.map_radius(r, |slot, nb| one(&grid.points()[slot], nb))?;
+            (grid, per_slot)
+        }
+    };
+    let mut out = Normals { normals: vec![[f64::NAN; 3]; points.len()], curvature: vec![f64::NAN; points.len()] };
+    for (&row, (n, c)) in grid.rows().iter().zip(per_slot) {
+        out.normals[row as usize] = n.map(f64::from);
+        out.curvature[row as usize] = f64::from(c);
+    }
+    Ok(out)
+}
+
+/// The k-d tree path [`normals`] replaced, kept as its reference: the same definition
+/// through [`NeighborIndex`], one query per row.
+///
+/// # Errors
+/// As [`normals`].
+pub fn normals_reference(points: &[[f64; 3]], search: Search, viewpoint: [f64; 3]) -> Result<Normals, CoreError> {
     let index = NeighborIndex::new(points)?;
     normals_with_index(points, &index, search, viewpoint)
+}
+
+/// The viewpoint, checked finite, in `float` as PCL keeps it.
+fn checked_viewpoint(viewpoint: [f64; 3]) -> Result<[f32; 3], CoreError> {
+    for (axis, v) in ["viewpoint[0]", "viewpoint[1]", "viewpoint[2]"].iter().zip(viewpoint) {
+        finite(axis, v)?;
+    }
+    Ok(viewpoint.map(|v| v as f32))
 }
 
 /// As [`normals`], over an index already built from the same `points` (kernels that need
@@ -82,11 +133,7 @@ pub fn normals_with_index(
         });
     }
     search.validate(3, index.len())?;
-    for (axis, v) in ["viewpoint[0]", "viewpoint[1]", "viewpoint[2]"].iter().zip(viewpoint) {
-        finite(axis, v)?;
-    }
-    // PCL keeps the viewpoint in `float`.
-    let vp = viewpoint.map(|v| v as f32);
+    let vp = checked_viewpoint(viewpoint)?;
     let per_row: Vec<([f32; 3], f32)> = points
         .par_iter()
         .map_init(Vec::<Neighbor>::new, |scratch, p| {
@@ -405,6 +452,50 @@ mod tests {
         let bits =
             |n: &Normals| n.normals.iter().flatten().chain(&n.curvature).map(|v| v.to_bits()).collect::<Vec<_>>();
         assert_eq!(bits(&one), bits(&two));
+        Ok(())
+    }
+
+    /// A rendered-like cloud: the bench's kind of frame at a small size (a plane, boxes, a
+    /// far floor), NaN holes included, rows in image order.
+    fn frame_like(w: usize, h: usize, seed: u64) -> Vec<[f64; 3]> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut points = Vec::with_capacity(w * h);
+        for v in 0..h {
+            for u in 0..w {
+                let (a, b) = ((u as f64 - w as f64 / 2.0) / 500.0, (v as f64 - h as f64 / 2.0) / 500.0);
+                if rng.random_range(0.0..1.0) < 0.02 {
+                    points.push([f64::NAN; 3]);
+                    continue;
+                }
+                // Floor plane y = 0.6 seen obliquely, boxes nearer the camera.
+                let mut z = if b > 0.0 { (0.6 / b).min(6.0) } else { 6.0 };
+                if (a.abs() < 0.1 && b.abs() < 0.08) || ((a - 0.2).abs() < 0.05 && b > -0.1 && b < 0.02) {
+                    z = 1.0 + 0.3 * a;
+                }
+                let z = z * (1.0 + 0.002 * rng.random_range(-1.0..1.0));
+                points.push([a * z, b * z, z]);
+            }
+        }
+        points
+    }
+
+    fn bits(n: &Normals) -> Vec<u64> {
+        n.normals.iter().flatten().chain(&n.curvature).map(|v| v.to_bits()).collect()
+    }
+
+    #[test]
+    fn grid_normals_equal_the_kd_tree_reference_bit_for_bit() -> Result<(), Box<dyn std::error::Error>> {
+        let clouds = [frame_like(160, 120, 3), noisy_sphere_and_plane(5000, 4)];
+        for (c, points) in clouds.iter().enumerate() {
+            for search in [Search::Knn(3), Search::Knn(16), Search::Knn(40), Search::RadiusM(0.01), Search::RadiusM(0.05)] {
+                let want = normals_reference(points, search, [0.0, 0.0, 0.0])?;
+                for threads in [1, 2] {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+                    let got = pool.install(|| normals(points, search, [0.0, 0.0, 0.0]))?;
+                    assert_eq!(bits(&got), bits(&want), "cloud {c} {search:?} {threads} threads");
+                }
+            }
+        }
         Ok(())
     }
 }
