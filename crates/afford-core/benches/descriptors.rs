@@ -10,7 +10,7 @@
 
 use std::hint::black_box;
 
-use afford_core::cloud::fpfh::fpfh;
+use afford_core::cloud::fpfh::{fpfh, fpfh_reference};
 use afford_core::cloud::vfh::vfh;
 use criterion::{criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
@@ -68,6 +68,9 @@ fn descriptors(c: &mut Criterion) {
         let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("thread pool");
         group.bench_function(format!("{threads}_threads"), |b| {
             pool.install(|| b.iter(|| fpfh(black_box(&points), black_box(&normals), 0.025).expect("fpfh")))
+        });
+        group.bench_function(format!("reference_{threads}_threads"), |b| {
+            pool.install(|| b.iter(|| fpfh_reference(black_box(&points), black_box(&normals), 0.025).expect("fpfh")))
         });
     }
     group.finish();

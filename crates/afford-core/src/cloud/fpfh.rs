@@ -52,7 +52,7 @@
 
 use rayon::prelude::*;
 
-use crate::cloud::neighbors::{is_finite_point, Neighbor, NeighborIndex};
+use crate::cloud::neighbors::{is_finite_point, GridIndex, Neighbor, NeighborIndex};
 use crate::error::CoreError;
 
 /// Bins of each of the three angular features (PCL's `nr_bins_f1_ = nr_bins_f2_ = nr_bins_f3_`).
@@ -155,28 +155,29 @@ pub fn pair_features(p1: [f32; 3], n1: [f32; 3], p2: [f32; 3], n2: [f32; 3]) -> 
 /// clamped to `0..bins` (NaN, which cannot occur on valid rows, would give bin 0).
 #[inline]
 pub(crate) fn angle_bin(f: f32, bins: usize) -> usize {
-    let raw = (bins as f64 * ((f as f64 + std::f64::consts::PI) * D_PI_F32 as f64)).floor();
-    (raw.max(0.0) as usize).min(bins - 1)
+    let raw = bins as f64 * ((f as f64 + std::f64::consts::PI) * D_PI_F32 as f64);
+    // `as` truncates (= floor for raw >= 0) and saturates negatives and NaN to 0, as
+    // `floor().max(0.0)` would: the same bin without a libm call.
+    (raw as usize).min(bins - 1)
 }
 
 /// PCL's bin of a cosine in `[-1, 1]`: `floor(bins * ((f + 1.0) * 0.5))`, clamped.
 #[inline]
 fn cosine_bin(f: f32, bins: usize) -> usize {
-    let raw = (bins as f64 * ((f as f64 + 1.0) * 0.5)).floor();
-    (raw.max(0.0) as usize).min(bins - 1)
+    let raw = bins as f64 * ((f as f64 + 1.0) * 0.5);
+    (raw as usize).min(bins - 1) // as in `angle_bin`
 }
 
 /// The valid rows' neighbourhoods: for valid row `i`, `of(i)` lists `(row, d2)` of every
 /// valid point within the radius (itself included), sorted by `d2` then row.
 struct Neighborhoods {
-    /// `offsets[i]..offsets[i + 1]` indexes `entries` for row `i` (empty for invalid rows).
-    offsets: Vec<usize>,
-    entries: Vec<(u32, f32)>,
+    /// Indexed by row (empty for invalid rows).
+    lists: Vec<Vec<(u32, f32)>>,
 }
 
 impl Neighborhoods {
     fn of(&self, row: usize) -> &[(u32, f32)] {
-        &self.entries[self.offsets[row]..self.offsets[row + 1]]
+        &self.lists[row]
     }
 }
 
@@ -187,65 +188,83 @@ fn flann_distance_sq(q: V3, p: V3) -> f32 {
     dx * dx + dy * dy + dz * dz
 }
 
-/// The neighbourhood of every valid row, searched in parallel and gathered in row order.
-fn neighborhoods(points: &[V3], valid: &[bool], radius_m: f64) -> Result<Neighborhoods, CoreError> {
-    // The search sees only valid rows: invalid ones become NaN, which the index leaves out.
-    let searched: Vec<[f64; 3]> = points
+/// The search cloud: valid rows widened to `f64`, invalid ones NaN (which indexes leave out).
+fn searched_rows(points: &[V3], valid: &[bool]) -> Vec<[f64; 3]> {
+    points
         .iter()
         .zip(valid)
         .map(|(p, &ok)| if ok { [p[0] as f64, p[1] as f64, p[2] as f64] } else { [f64::NAN; 3] })
-        .collect();
-    let index = NeighborIndex::new(&searched).map_err(|_| {
-        CoreError::invalid(
-            "points",
-            format!("{} rows, none with a finite point and normal", points.len()),
-            "must have at least one valid row",
-        )
-    })?;
+        .collect()
+}
+
+fn no_valid_row(n: usize) -> CoreError {
+    CoreError::invalid(
+        "points",
+        format!("{n} rows, none with a finite point and normal"),
+        "must have at least one valid row",
+    )
+}
+
+/// The neighbourhood of every valid row from a [`GridIndex`] whose cells are the radius
+/// widened by 1e-5 (far more than the `f32` rounding of a squared distance, a few 1e-7
+/// relative): the 3 x 3 x 3 block holds every candidate, then the `f32` rule decides. The
+/// same sets and order as [`neighborhoods_reference`].
+fn neighborhoods(points: &[V3], valid: &[bool], radius_m: f64) -> Result<Neighborhoods, CoreError> {
+    let searched = searched_rows(points, valid);
+    let grid = GridIndex::for_radius(&searched, radius_m).map_err(|_| no_valid_row(points.len()))?;
     // PCL's bound: the double radius squared, then rounded to float.
     let bound_sq = (radius_m * radius_m) as f32;
-    // The f64 search is widened by far more than the f32 rounding of a squared distance
-    // (a few 1e-7 relative), then the f32 rule decides.
-    let wide_m = radius_m * (1.0 + 1e-5);
-    const CHUNK: usize = 512;
-    let chunks: Vec<(Vec<usize>, Vec<(u32, f32)>)> = (0..points.len().div_ceil(CHUNK))
-        .into_par_iter()
-        .map(|chunk| {
-            let start = chunk * CHUNK;
-            let end = (start + CHUNK).min(points.len());
-            let mut counts = Vec::with_capacity(end - start);
-            let mut entries = Vec::new();
-            let mut found: Vec<Neighbor> = Vec::new();
-            for row in start..end {
-                let before = entries.len();
-                if valid[row] {
-                    index.radius_unsorted(&searched[row], wide_m, &mut found);
-                    let q = points[row];
-                    for n in &found {
-                        let d2 = flann_distance_sq(q, points[n.index]);
-                        if d2 < bound_sq {
-                            // Rows are < u32::MAX: NeighborIndex refuses larger clouds.
-                            entries.push((n.index as u32, d2));
-                        }
-                    }
-                    // FLANN's sorted order: (distance, index); its indices increase with the row.
-                    entries[before..].sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+    let rows = grid.rows();
+    let per_slot = grid.map_blocks(|slot, block| {
+        let q = points[rows[slot] as usize];
+        let mut list = Vec::new();
+        for r in block {
+            for s in r.clone() {
+                let row = rows[s];
+                let d2 = flann_distance_sq(q, points[row as usize]);
+                if d2 < bound_sq {
+                    list.push((row, d2));
                 }
-                counts.push(entries.len() - before);
             }
-            (counts, entries)
+        }
+        // FLANN's sorted order: (distance, index); its indices increase with the row. The key
+        // packs both (a non-negative float's bits order as the float).
+        list.sort_unstable_by_key(|&(row, d2)| (u64::from(d2.to_bits()) << 32) | u64::from(row));
+        list
+    });
+    let mut lists = vec![Vec::new(); points.len()];
+    for (&row, list) in rows.iter().zip(per_slot) {
+        lists[row as usize] = list;
+    }
+    Ok(Neighborhoods { lists })
+}
+
+/// The k-d tree search [`neighborhoods`] replaced, kept as its reference (tests, benches).
+fn neighborhoods_reference(points: &[V3], valid: &[bool], radius_m: f64) -> Result<Neighborhoods, CoreError> {
+    let searched = searched_rows(points, valid);
+    let index = NeighborIndex::new(&searched).map_err(|_| no_valid_row(points.len()))?;
+    let bound_sq = (radius_m * radius_m) as f32;
+    let wide_m = radius_m * (1.0 + 1e-5);
+    let lists = (0..points.len())
+        .into_par_iter()
+        .map_init(Vec::<Neighbor>::new, |found, row| {
+            let mut list = Vec::new();
+            if valid[row] {
+                index.radius_unsorted(&searched[row], wide_m, found);
+                let q = points[row];
+                for n in found.iter() {
+                    let d2 = flann_distance_sq(q, points[n.index]);
+                    if d2 < bound_sq {
+                        // Rows are < u32::MAX: NeighborIndex refuses larger clouds.
+                        list.push((n.index as u32, d2));
+                    }
+                }
+                list.sort_unstable_by(|a: &(u32, f32), b| a.1.total_cmp(&b.1).then(a.0.cmp(&b.0)));
+            }
+            list
         })
         .collect();
-    let mut offsets = Vec::with_capacity(points.len() + 1);
-    offsets.push(0);
-    let mut entries = Vec::with_capacity(chunks.iter().map(|c| c.1.len()).sum());
-    for (counts, chunk) in chunks {
-        for c in counts {
-            offsets.push(offsets[offsets.len() - 1] + c);
-        }
-        entries.extend_from_slice(&chunk);
-    }
-    Ok(Neighborhoods { offsets, entries })
+    Ok(Neighborhoods { lists })
 }
 
 /// PCL's `computePointSPFHSignature` of `row` over its neighbourhood.
@@ -329,13 +348,37 @@ pub(crate) fn check_pairs(points: &[[f64; 3]], normals: &[[f64; 3]]) -> Result<(
 /// positive, or a cloud without any valid row; [`CoreError::Shape`] if `normals` and `points`
 /// differ in length.
 pub fn fpfh(points: &[[f64; 3]], normals: &[[f64; 3]], radius_m: f64) -> Result<Vec<[f32; FPFH_LEN]>, CoreError> {
+    fpfh_with(points, normals, radius_m, neighborhoods)
+}
+
+/// [`fpfh`] over the k-d tree neighbourhoods it used before the grid, kept as its reference
+/// (the same sets in the same order, so the same bits; benches time the two side by side).
+///
+/// # Errors
+/// As [`fpfh`].
+pub fn fpfh_reference(
+    points: &[[f64; 3]],
+    normals: &[[f64; 3]],
+    radius_m: f64,
+) -> Result<Vec<[f32; FPFH_LEN]>, CoreError> {
+    fpfh_with(points, normals, radius_m, neighborhoods_reference)
+}
+
+type Search = fn(&[V3], &[bool], f64) -> Result<Neighborhoods, CoreError>;
+
+fn fpfh_with(
+    points: &[[f64; 3]],
+    normals: &[[f64; 3]],
+    radius_m: f64,
+    search: Search,
+) -> Result<Vec<[f32; FPFH_LEN]>, CoreError> {
     check_pairs(points, normals)?;
     if !(radius_m.is_finite() && radius_m > 0.0) {
         return Err(CoreError::invalid("radius_m", radius_m, "must be finite and > 0"));
     }
     let valid: Vec<bool> = points.iter().zip(normals).map(|(p, n)| is_finite_point(p) && is_finite_point(n)).collect();
     let (points, normals) = (to_f32(points), to_f32(normals));
-    let hoods = neighborhoods(&points, &valid, radius_m)?;
+    let hoods = search(&points, &valid, radius_m)?;
     let spfhs: Vec<[f32; FPFH_LEN]> =
         (0..points.len()).into_par_iter().map(|row| spfh(row, hoods.of(row), &points, &normals)).collect();
     Ok((0..points.len())
@@ -585,6 +628,57 @@ mod tests {
         let (one, two) = (run(1)?, run(2)?);
         let bits = |v: &Vec<[f32; FPFH_LEN]>| v.iter().flat_map(|r| r.map(f32::to_bits)).collect::<Vec<_>>();
         assert_eq!(bits(&one), bits(&two));
+        Ok(())
+    }
+
+    #[test]
+    fn grid_neighbourhoods_equal_the_kd_tree_reference() -> Result<(), Box<dyn std::error::Error>> {
+        let (mut points, mut normals) = surface(40, 8);
+        let mut rng = ChaCha8Rng::seed_from_u64(9);
+        for _ in 0..300 {
+            points.push([rng.random_range(0.0..0.4), rng.random_range(0.0..0.4), rng.random_range(-0.05..0.05)]);
+            normals.push(unit(&mut rng));
+        }
+        points[17] = [f64::NAN; 3];
+        normals[33] = [f64::NAN; 3];
+        points.push(points[100]); // a duplicate point
+        normals.push(normals[100]);
+        let valid: Vec<bool> = points.iter().zip(&normals).map(|(p, n)| is_finite_point(p) && is_finite_point(n)).collect();
+        let p32 = to_f32(&points);
+        for radius_m in [0.005, 0.0125, 0.025, 0.06] {
+            let want = neighborhoods_reference(&p32, &valid, radius_m)?;
+            for threads in [1, 2] {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+                let got = pool.install(|| neighborhoods(&p32, &valid, radius_m))?;
+                for row in 0..points.len() {
+                    let bits = |l: &[(u32, f32)]| l.iter().map(|&(r, d)| (r, d.to_bits())).collect::<Vec<_>>();
+                    assert_eq!(bits(got.of(row)), bits(want.of(row)), "radius {radius_m} row {row}");
+                }
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn bins_by_cast_equal_bins_by_floor() {
+        let floor_bin = |raw: f64, bins: usize| (raw.floor().max(0.0) as usize).min(bins - 1);
+        let mut rng = ChaCha8Rng::seed_from_u64(12);
+        let specials = [0.0f32, -0.0, 1.0, -1.0, std::f32::consts::PI, -std::f32::consts::PI, f32::NAN, 2.0, -2.0];
+        for i in 0..100_000 {
+            let f = if i < specials.len() { specials[i] } else { rng.random_range(-3.2f32..3.2) };
+            let a = 11.0 * ((f as f64 + std::f64::consts::PI) * D_PI_F32 as f64);
+            assert_eq!(angle_bin(f, 11), floor_bin(a, 11), "angle {f}");
+            assert_eq!(cosine_bin(f, 11), floor_bin(11.0 * ((f as f64 + 1.0) * 0.5), 11), "cosine {f}");
+        }
+    }
+
+    #[test]
+    fn fpfh_equals_its_reference_bit_for_bit() -> Result<(), CoreError> {
+        let (points, normals) = surface(30, 10);
+        let bits = |v: &Vec<[f32; FPFH_LEN]>| v.iter().flat_map(|r| r.map(f32::to_bits)).collect::<Vec<_>>();
+        for radius_m in [0.015, 0.03] {
+            assert_eq!(bits(&fpfh(&points, &normals, radius_m)?), bits(&fpfh_reference(&points, &normals, radius_m)?));
+        }
         Ok(())
     }
 }

@@ -255,11 +255,15 @@ const MAX_COLUMNS_PER_POINT: usize = 4;
 
 /// Largest block (in cells either side of the query's cell) a [`GridIndex`] k-nearest query
 /// grows to before it asks the k-d tree instead (isolated points far from the rest).
-const MAX_RING: usize = 4;
+const MAX_RING: usize = 6;
 
 /// A k-nearest query starts from the smallest block holding at least this many times `k`
 /// points: enough that the k-th neighbour of most of the cell's points is inside it.
 const KNN_BLOCK_FILL: usize = 3;
+
+/// A k-nearest grid aims at this many times `k` points in a point's cell (point-weighted
+/// mean): enough that the 3 x 3 x 3 block of a surface holds [`KNN_BLOCK_FILL`] `k`.
+const KNN_CELL_FILL: f64 = 0.4;
 
 /// One non-empty cell of a [`GridIndex`]: its column (`x * ny + y`), its `z` cell and its
 /// first slot; the cell ends where the next begins.
@@ -314,7 +318,9 @@ impl std::fmt::Debug for GridIndex {
 }
 
 /// The finite rows of `points` and their bounding box, or the error naming `points`.
-fn finite_rows(points: &[[f64; 3]]) -> Result<(Vec<u32>, [f64; 3], [f64; 3]), CoreError> {
+type FiniteRows = (Vec<u32>, [f64; 3], [f64; 3]);
+
+fn finite_rows(points: &[[f64; 3]]) -> Result<FiniteRows, CoreError> {
     if u32::try_from(points.len()).is_err() {
         return Err(CoreError::invalid("points", format!("{} rows", points.len()), "must have fewer than 2^32 rows"));
     }
@@ -422,9 +428,16 @@ impl GridIndex {
             finite.iter().for_each(|&row| *counts.entry(key(row)).or_insert(0) += 1);
             counts.values().map(|&m| f64::from(m) * f64::from(m)).sum::<f64>()
         } / n as f64;
-        let target = (k as f64 * 0.25).max(2.0);
+        let target = (k as f64 * KNN_CELL_FILL).max(2.0);
         let cell_m = coarse * (target / occupancy).sqrt().clamp(1e-3, 1e3);
-        Ok(Self::build(points, finite, lo, hi, cell_m))
+        let grid = Self::build(points, finite.clone(), lo, hi, cell_m);
+        // The coarse cells mix surfaces: one correction from the grid's own occupancy.
+        let occupancy = grid.occupancy();
+        if occupancy > 1.5 * target || occupancy < target / 1.5 {
+            let cell_m = grid.cell_m * (target / occupancy).sqrt().clamp(0.1, 10.0);
+            return Ok(Self::build(points, finite, lo, hi, cell_m));
+        }
+        Ok(grid)
     }
 
     fn build(points: &[[f64; 3]], finite: Vec<u32>, lo: [f64; 3], hi: [f64; 3], cell_m: f64) -> Self {
@@ -491,6 +504,12 @@ impl GridIndex {
     /// Number of finite points (the ones searched).
     pub fn len(&self) -> usize {
         self.points.len()
+    }
+
+    /// The point-weighted mean number of points in a point's cell, `sum m^2 / n`.
+    fn occupancy(&self) -> f64 {
+        let sum: f64 = self.cells.windows(2).map(|w| f64::from(w[1].start - w[0].start).powi(2)).sum();
+        sum / self.points.len() as f64
     }
 
     /// Always false: a grid holds at least one finite point.
@@ -688,7 +707,7 @@ impl GridIndex {
             Ok(tree) => tree.knn(&q, k, out),
             // Unreachable (the grid's rows are finite and few enough); brute force is exact.
             Err(_) => {
-                self.nearest_in(&q, k, &[0..self.points.len()], out);
+                self.nearest_in(&q, k, std::slice::from_ref(&(0..self.points.len())), out);
             }
         }
     }
@@ -1006,53 +1025,5 @@ mod tests {
         };
         assert_eq!(run(1)?, run(2)?);
         Ok(())
-    }
-}
-#[cfg(test)]
-mod stats_tmp {
-    use super::*;
-    #[test]
-    #[ignore]
-    fn print_stats() {
-        let (w, h) = (320usize, 240usize);
-        let mut points = Vec::new();
-        let (fx, fy, cx, cy) = (521.1204 / 2.0, 520.5478 / 2.0, 313.4031 / 2.0, 256.14 / 2.0);
-        let pitch = 40f64.to_radians();
-        for v in 0..h {
-            for u in 0..w {
-                let (a, b) = ((u as f64 - cx) / fx, (v as f64 - cy) / fy);
-                let d = [pitch.cos() - b * pitch.sin(), -a, -pitch.sin() - b * pitch.cos()];
-                let t = if d[2] < 0.0 { 1.2 / -d[2] } else { 50.0 };
-                // Camera frame: x = -world y, z along the optical axis, y down.
-                let pw = [t * d[0], t * d[1], t * d[2]];
-                let f = [pitch.cos(), 0.0, -pitch.sin()];
-                let dn = [-pitch.sin(), 0.0, -pitch.cos()];
-                points.push([-pw[1], pw[0] * dn[0] + pw[2] * dn[2], pw[0] * f[0] + pw[2] * f[2]]);
-            }
-        }
-        for target in [16usize] {
-            let grid = GridIndex::for_knn(&points, target).unwrap();
-            let mut cands = 0usize;
-            let mut fails = 0usize;
-            let mut block = Vec::new();
-            let mut out = Vec::new();
-            for (ci, c) in grid.cells[..grid.cells.len() - 1].iter().enumerate() {
-                let mut ring = 1;
-                grid.block(c, ring, &mut block);
-                while ring < MAX_RING && block.iter().map(|r| r.len()).sum::<usize>() < KNN_BLOCK_FILL * 16 {
-                    ring += 1;
-                    grid.block(c, ring, &mut block);
-                }
-                let m: usize = block.iter().map(|r| r.len()).sum();
-                for slot in c.start as usize..grid.cells[ci + 1].start as usize {
-                    cands += m;
-                    let q = grid.points[slot];
-                    if !(grid.nearest_in(&q, 16, &block, &mut out) && out[15].distance_sq_m2 < sq(grid.block_clearance(&q, c, ring))) {
-                        fails += 1;
-                    }
-                }
-            }
-            eprintln!("cell {} dims {:?} cells {} mean cands {} fails {}/{}", grid.cell_m, grid.dims, grid.cells.len(), cands as f64 / grid.len() as f64, fails, grid.len());
-        }
     }
 }
