@@ -6,7 +6,7 @@
 
 use std::hint::black_box;
 
-use afford_core::rgbd::{look_at, CameraPose, ColorCamera, KinectCamera, RenderOptions};
+use afford_core::rgbd::{look_at, CameraPose, ColorCamera, KinectCamera, KinectEffects, RenderOptions, RgbdFrame};
 use afford_core::scene::{Appearance, Scene, SceneObject, Shape, Texture};
 use criterion::{criterion_main, Criterion};
 
@@ -65,6 +65,71 @@ fn tabletop() -> (Scene, CameraPose) {
     (scene, pose)
 }
 
+/// The standard tabletop (`Scene.standard_tabletop()`, the checked-in scene file) from
+/// `afford.scene.STANDARD_TABLETOP_KINECT`'s pose: what `afford bench perception`'s "frame" times.
+fn standard_tabletop() -> (Scene, CameraPose) {
+    let text = include_str!("../../../python/afford/data/standard_tabletop.json");
+    let scene = afford_core::scene::scene_from_json(text).expect("the standard tabletop loads");
+    let pose = look_at([0.0, 0.0, 1.4], [0.85, 0.0, 0.75], [0.0, 0.0, 1.0]).expect("valid pose");
+    (scene, pose)
+}
+
+/// The issue-11 "frame" case: one 640 x 480 Kinect frame (default effects) of the standard
+/// tabletop on one thread (the target: <= 3 ms), and the HD frame of the same view.
+fn standard(c: &mut Criterion) {
+    let (scene, pose) = standard_tabletop();
+    let kinect = KinectCamera::default();
+    let color = ColorCamera::default();
+    let options = RenderOptions::default();
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("thread pool");
+    // CPU time per frame as well as criterion's wall time: on a machine shared with other work
+    // the wall time counts the waits for a core.
+    let exact = KinectCamera::new(*kinect.intrinsics(), KinectEffects::off()).expect("valid camera");
+    let renders: [(&str, &(dyn Fn() -> RgbdFrame + Sync)); 3] = [
+        ("kinect", &|| kinect.render(&scene, &pose, &options).expect("render")),
+        ("kinect, effects off", &|| exact.render(&scene, &pose, &options).expect("render")),
+        ("hd", &|| color.render(&scene, &pose, &options).expect("render")),
+    ];
+    for (what, render) in renders {
+        let frames = 20;
+        let (cpu_ns, wall) = pool.install(|| {
+            let (cpu0, wall0) = (thread_cpu_ns(), std::time::Instant::now());
+            for _ in 0..frames {
+                black_box(render());
+            }
+            (thread_cpu_ns().zip(cpu0).map(|(b, a)| b - a), wall0.elapsed())
+        });
+        let n = if what == "hd" { 1280.0 * 960.0 } else { 640.0 * 480.0 };
+        match cpu_ns {
+            Some(ns) => eprintln!(
+                "standard tabletop, {what}: {:.2} ms CPU per frame ({:.1} ns per pixel), {:.2} ms wall",
+                ns as f64 / frames as f64 / 1e6,
+                ns as f64 / frames as f64 / n,
+                wall.as_secs_f64() * 1e3 / frames as f64
+            ),
+            None => eprintln!("standard tabletop, {what}: {:.2} ms wall", wall.as_secs_f64() * 1e3 / frames as f64),
+        }
+    }
+    let mut group = c.benchmark_group("rgbd_standard");
+    group.sample_size(30);
+    group.bench_function("kinect_640x480_1_threads", |b| {
+        pool.install(|| b.iter(|| kinect.render(black_box(&scene), black_box(&pose), &options).expect("render")))
+    });
+    // The stages apart: casting and shading alone (no effects), and the HD camera.
+    group.bench_function("kinect_effects_off_640x480_1_threads", |b| {
+        pool.install(|| b.iter(|| exact.render(black_box(&scene), black_box(&pose), &options).expect("render")))
+    });
+    group.bench_function("hd_1280x960_1_threads", |b| {
+        pool.install(|| b.iter(|| color.render(black_box(&scene), black_box(&pose), &options).expect("render")))
+    });
+    group.finish();
+}
+
+/// This thread's CPU time (ns) from Linux's `/proc/thread-self/schedstat`; `None` elsewhere.
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat").ok()?.split_whitespace().next()?.parse().ok()
+}
+
 fn rgbd(c: &mut Criterion) {
     let (scene, pose) = tabletop();
     let kinect = KinectCamera::default();
@@ -91,6 +156,6 @@ fn rgbd(c: &mut Criterion) {
 
 mod group {
     // Inside a private module the generated `benches` function needs no documentation.
-    criterion::criterion_group!(benches, super::rgbd);
+    criterion::criterion_group!(benches, super::standard, super::rgbd);
 }
 criterion_main!(group::benches);

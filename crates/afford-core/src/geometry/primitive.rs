@@ -81,6 +81,26 @@ impl Primitive {
         }
     }
 
+    /// Half extents (m) of the smallest local-axis-aligned box about the local origin that
+    /// holds the primitive: a tighter bound than the sphere for long or flat parts (a camera
+    /// projects its corners to bound the pixels the part can cover).
+    pub fn half_extents_m(&self) -> [f64; 3] {
+        match *self {
+            Primitive::Box { half_m } => half_m,
+            Primitive::Sphere { radius_m } => [radius_m; 3],
+            Primitive::Cylinder { radius_m, half_length_m } => [radius_m, radius_m, half_length_m],
+            Primitive::Ellipsoid { semi_axes_m } => semi_axes_m,
+            Primitive::Capsule { radius_m, half_segment_m } => [radius_m, radius_m, radius_m + half_segment_m],
+            Primitive::HollowCylinder { outer_radius_m, half_height_m, .. } => {
+                [outer_radius_m, outer_radius_m, half_height_m]
+            }
+            Primitive::Frustum { bottom_radius_m, top_radius_m, half_height_m } => {
+                let r = bottom_radius_m.max(top_radius_m);
+                [r, r, half_height_m]
+            }
+        }
+    }
+
     /// The entry of the ray `o + t d` (t >= 0) into the solid: `(t, outward unit normal)` in
     /// the local frame; `t = 0` with normal `-d` when `o` is inside; `None` for a miss.
     /// `d` must be a unit vector for `t` to be a distance.

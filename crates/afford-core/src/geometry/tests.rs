@@ -157,6 +157,14 @@ fn compare(scene: &Scene, rng: &mut ChaCha8Rng, side: usize) -> usize {
                 (Some(f), Some(r)) => {
                     hits += 1;
                     assert!((f.t_m - r.t_m).abs() <= 1e-4, "t {} vs {} ({f:?} {r:?})", f.t_m, r.t_m);
+                    // Parry's surface point lies in the box the renderer's screen bounds project.
+                    let he = cast.parts()[r.part].primitive.half_extents_m();
+                    assert!(
+                        (0..3).all(|k| r.point_local[k].abs() <= he[k] + 1e-6),
+                        "{:?} outside the half extents {he:?} of {:?}",
+                        r.point_local,
+                        cast.parts()[r.part].primitive
+                    );
                     if f.part != r.part {
                         // Two parts at the same distance (touching): either is right.
                         continue;

@@ -45,7 +45,8 @@ impl KinectCamera {
     /// Renders `scene` (and the floor z = 0) from `pose`; the effects draw from
     /// `options.seed`. Bit-identical for the same inputs at any rayon thread count.
     pub fn render(&self, scene: &Scene, pose: &CameraPose, options: &RenderOptions) -> Result<RgbdFrame, CoreError> {
-        let exact = render_exact(&self.intrinsics, pose, scene, options, self.effects.needs_normals())?;
+        let e = &self.effects;
+        let exact = render_exact(&self.intrinsics, pose, scene, options, e.needs_normals(), e.black_dropout > 0.0)?;
         Ok(kinect_frame(&self.intrinsics, pose, exact, &self.effects, options.seed))
     }
 }
@@ -78,7 +79,7 @@ impl ColorCamera {
 
     /// Renders `scene` (and the floor) from `pose`.
     pub fn render(&self, scene: &Scene, pose: &CameraPose, options: &RenderOptions) -> Result<RgbdFrame, CoreError> {
-        let exact = render_exact(&self.intrinsics, pose, scene, options, false)?;
+        let exact = render_exact(&self.intrinsics, pose, scene, options, false, false)?;
         Ok(exact_frame(&self.intrinsics, pose, exact))
     }
 }

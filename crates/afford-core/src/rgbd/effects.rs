@@ -158,13 +158,33 @@ impl KinectEffects {
             return z_m;
         }
         let fb = fx * self.baseline_m;
-        let steps = (fb / z_m / self.disparity_step_px).round();
+        let steps = round_fast(fb / z_m / self.disparity_step_px);
         fb / (steps * self.disparity_step_px)
     }
 
     /// True when the depth-noise model needs each pixel's surface angle.
     pub(crate) fn needs_normals(&self) -> bool {
         matches!(self.depth_noise, DepthNoise::Nguyen)
+    }
+}
+
+/// `x.round()` (half away from zero) without the libm call the baseline x86-64 target makes
+/// for it: the same value for every `x` (below 2^52 the truncation and `x - t` are exact).
+#[inline(always)]
+pub(crate) fn round_fast(x: f64) -> f64 {
+    if x.abs() < 4.0e15 {
+        let t = x as i64 as f64;
+        let r = x - t;
+        let y = if r >= 0.5 {
+            t + 1.0
+        } else if r <= -0.5 {
+            t - 1.0
+        } else {
+            t
+        };
+        y.copysign(x) // -0.3 rounds to -0.0
+    } else {
+        x.round()
     }
 }
 
@@ -185,6 +205,22 @@ mod tests {
         let step = fb / (d - 0.125) - fb / d;
         assert!((step - 0.0032).abs() < 1e-4, "{step}");
         assert_eq!(KinectEffects::off().quantise_m(1.234, fx), 1.234);
+    }
+
+    #[test]
+    fn fast_rounding_is_rounding() {
+        let mut cases = vec![0.0, -0.0, 0.5, -0.5, 1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994];
+        cases.extend([254.5, 254.49999999999997, 3.9e15 + 0.5, 4.5e15, 1e300, f64::INFINITY, f64::NEG_INFINITY]);
+        let mut x = 0.123_f64;
+        for _ in 0..100_000 {
+            x = (x * 3.7 + 0.31).fract();
+            cases.push((x - 0.5) * 600.0);
+            cases.push(x * 255.0);
+        }
+        for c in cases {
+            assert_eq!(round_fast(c).to_bits(), c.round().to_bits(), "{c}");
+        }
+        assert!(round_fast(f64::NAN).is_nan());
     }
 
     #[test]

@@ -22,9 +22,12 @@
 //! the part's frame).
 //!
 //! # Paths
-//! [`RenderPath::Fast`] casts each part only over the pixel rectangle its bounding sphere
-//! projects to, with rays `((u - cx) / fx, (v - cy) / fy, 1)` turned into each part's frame
-//! incrementally (the ray parameter is the depth itself), rayon over bands of 16 rows.
+//! [`RenderPath::Fast`] casts each part only over the pixel rectangle its bounding sphere and
+//! its local bounding box project to (the smaller), with rays `((u - cx) / fx, (v - cy) / fy, 1)`
+//! turned into each part's frame incrementally (the ray parameter is the depth itself; boxes by
+//! a slab test on the unnormalised ray), rayon over bands of 16 rows. Untextured surfaces take
+//! their bytes from a per-frame table and noise textures keep their lattice cell between
+//! pixels, with the bits of [`crate::scene::Appearance::albedo_rgb`].
 //! [`RenderPath::Reference`] casts one unit ray per pixel through the core's parry twins
 //! (`CastScene::cast_reference`) and the ground half-space. They agree within 1e-4 m on every
 //! pixel (`tests/rgbd.rs`). Noise draws from ChaCha8 stream `v` of the seed for row `v`, so a

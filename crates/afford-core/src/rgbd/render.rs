@@ -6,7 +6,7 @@ use rand_distr::StandardNormal;
 use rayon::prelude::*;
 
 use super::cast::{cast_reference, parts, Part};
-use super::effects::KinectEffects;
+use super::effects::{round_fast, KinectEffects};
 use super::frame::RgbdFrame;
 use super::intrinsics::Intrinsics;
 use super::light::{checked_albedo, luminance, Light, FLOOR_ALBEDO};
@@ -14,7 +14,7 @@ use super::pose::CameraPose;
 use crate::error::CoreError;
 use crate::geometry::CastScene;
 use crate::scanner::noise::row_rng;
-use crate::scene::Scene;
+use crate::scene::{NoiseCell, Scene};
 
 /// `object_index` of a pixel that sees the floor (the ground plane z = 0, part of every render).
 pub const HIT_FLOOR: i32 = -1;
@@ -27,8 +27,8 @@ const ROWS_PER_BAND: usize = 16;
 /// Which ray caster renders a frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
 pub enum RenderPath {
-    /// Analytic intersections, each part only over the pixel rectangle its bounding sphere
-    /// projects to.
+    /// Analytic intersections, each part only over the pixel rectangle its bounding sphere and
+    /// its local bounding box project to.
     #[default]
     Fast,
     /// One parry ray per pixel against every object and the ground half-space: slow and
@@ -61,9 +61,10 @@ pub(crate) struct ExactImage {
     pub(crate) depth_m: Vec<f32>,
     pub(crate) code: Vec<i32>,
     pub(crate) rgb: Vec<[u8; 3]>,
-    /// Albedo luminance of the surface hit (black-surface dropouts).
+    /// Albedo luminance of the surface hit (black-surface dropouts); empty when not asked for.
     pub(crate) albedo_luminance: Vec<f32>,
-    /// Angle between the surface normal and the ray (rad), where the noise model needs it.
+    /// Angle between the surface normal and the ray (rad), where the noise model needs it;
+    /// empty when not asked for.
     pub(crate) incidence_rad: Vec<f32>,
 }
 
@@ -103,6 +104,11 @@ struct FramePart {
     rect: Option<(usize, usize, usize, usize)>,
     origin: [f64; 3],
     e: [[f64; 3]; 3],
+    /// A box's slab numerators `(-h - o, h - o)` (per axis, local frame): its fast cast.
+    slabs: Option<([f64; 3], [f64; 3])>,
+    /// The part's bytes and albedo luminance when they are the same all over it (no texture,
+    /// no directional light).
+    flat: Option<([u8; 3], f32)>,
 }
 
 impl FramePart {
@@ -144,7 +150,7 @@ fn shade_pixel(
         (part.albedo(p), normal)
     };
     let shade = if want_normal { light.shade(normal) } else { light.ambient };
-    let rgb = albedo.map(|a| ((a * shade).clamp(0.0, 1.0) * 255.0).round() as u8);
+    let rgb = to_bytes(albedo, shade);
     let incidence = if want_normal {
         let n = (d_world[0] * d_world[0] + d_world[1] * d_world[1] + d_world[2] * d_world[2]).sqrt();
         let cos = (normal[0] * d_world[0] + normal[1] * d_world[1] + normal[2] * d_world[2]).abs() / n;
@@ -155,13 +161,96 @@ fn shade_pixel(
     (rgb, luminance(albedo) as f32, incidence)
 }
 
-/// Casts and shades every pixel.
+/// The pixel rectangle (as [`screen_rect`]) of the part's local bounding box: the convex hull
+/// of its eight projected corners bounds every pixel whose ray can meet the part, far tighter
+/// than the sphere for flat or long parts (a table top, its legs). `None` when a corner is not
+/// in front of the camera (the projection does not bound then; the caller keeps the sphere's).
+fn box_rect(intr: &Intrinsics, pose: &CameraPose, part: &Part) -> Option<Option<(usize, usize, usize, usize)>> {
+    let he = part.inner.primitive.half_extents_m();
+    let (c, r) = (part.inner.center_m, &part.inner.rotation);
+    let (mut u_lo, mut u_hi, mut v_lo, mut v_hi) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for corner in 0..8 {
+        let s = [0, 1, 2].map(|k| if corner >> k & 1 == 1 { he[k] } else { -he[k] });
+        let q = crate::scanner::rotate(r, s);
+        let p = pose.to_camera([c[0] + q[0], c[1] + q[1], c[2] + q[2]]);
+        if !(p[2] > 1e-6) {
+            return None;
+        }
+        let (u, v) = (intr.cx + intr.fx * p[0] / p[2], intr.cy + intr.fy * p[1] / p[2]);
+        (u_lo, u_hi, v_lo, v_hi) = (u_lo.min(u), u_hi.max(u), v_lo.min(v), v_hi.max(v));
+    }
+    // Widened by a pixel against rounding, as the sphere's.
+    let span = |lo: f64, hi: f64, n: usize| -> Option<(usize, usize)> {
+        let first = (lo.floor() - 1.0).max(0.0);
+        let last = (hi.ceil() + 1.0).min(n as f64 - 1.0);
+        (first <= last).then_some((first as usize, last as usize + 1))
+    };
+    let rect = (|| {
+        let (c0, c1) = span(u_lo, u_hi, intr.width)?;
+        let (r0, r1) = span(v_lo, v_hi, intr.height)?;
+        Some((c0, c1, r0, r1))
+    })();
+    Some(rect)
+}
+
+/// The smaller of two rectangles' overlap, `None` when either is empty or they do not meet.
+fn overlap(
+    a: Option<(usize, usize, usize, usize)>,
+    b: Option<(usize, usize, usize, usize)>,
+) -> Option<(usize, usize, usize, usize)> {
+    let (a, b) = (a?, b?);
+    let r = (a.0.max(b.0), a.1.min(b.1), a.2.max(b.2), a.3.min(b.3));
+    (r.0 < r.1 && r.2 < r.3).then_some(r)
+}
+
+/// Entry `t` (in units of `d`, any length) of the ray `o + t d` into the box `|p_k| <= h_k`,
+/// from the slab numerators `lo = -h - o` and `hi = h - o`: infinity on a miss, 0 from inside.
+/// The slab test of the core's box span without normalising `d` first (no square root).
+#[inline(always)]
+fn box_entry(lo: &[f64; 3], hi: &[f64; 3], d: [f64; 3]) -> f64 {
+    let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
+    for k in 0..3 {
+        if d[k] == 0.0 {
+            // Parallel to the slab: inside it or a miss.
+            if lo[k] > 0.0 || hi[k] < 0.0 {
+                return f64::INFINITY;
+            }
+            continue;
+        }
+        let inv = 1.0 / d[k];
+        let (a, b) = (lo[k] * inv, hi[k] * inv);
+        let (near, far) = if a < b { (a, b) } else { (b, a) };
+        if near > t0 {
+            t0 = near;
+        }
+        if far < t1 {
+            t1 = far;
+        }
+    }
+    if t0 > t1 || t1 < 0.0 {
+        f64::INFINITY
+    } else if t0 >= 0.0 {
+        t0
+    } else {
+        0.0
+    }
+}
+
+/// Albedo times shade as 0-255 bytes.
+#[inline(always)]
+fn to_bytes(albedo: [f64; 3], shade: f64) -> [u8; 3] {
+    albedo.map(|a| round_fast((a * shade).clamp(0.0, 1.0) * 255.0) as u8)
+}
+
+/// Casts and shades every pixel. `want_incidence`: fill `incidence_rad` (else it stays empty);
+/// `want_luminance`: fill `albedo_luminance` (else empty).
 pub(crate) fn render_exact(
     intr: &Intrinsics,
     pose: &CameraPose,
     scene: &Scene,
     options: &RenderOptions,
     want_incidence: bool,
+    want_luminance: bool,
 ) -> Result<ExactImage, CoreError> {
     intr.validate()?;
     let light = options.light.validated()?;
@@ -175,31 +264,56 @@ pub(crate) fn render_exact(
     let columns = [[r[0][0], r[1][0], r[2][0]], [r[0][1], r[1][1], r[2][1]], [r[0][2], r[1][2], r[2][2]]];
     let a: Vec<f64> = (0..w).map(|u| (u as f64 - intr.cx) / intr.fx).collect();
     let b: Vec<f64> = (0..h).map(|v| (v as f64 - intr.cy) / intr.fy).collect();
+    let want_normal = want_incidence || light.diffuse > 0.0;
     let frame_parts: Vec<FramePart> = parts
         .iter()
-        .map(|p| FramePart {
-            rect: screen_rect(intr, pose.to_camera(p.inner.bound_center_m), p.inner.bound_radius_m),
-            origin: p.local_point(origin),
-            e: [p.local_direction(columns[0]), p.local_direction(columns[1]), p.local_direction(columns[2])],
+        .map(|p| {
+            let sphere = screen_rect(intr, pose.to_camera(p.inner.bound_center_m), p.inner.bound_radius_m);
+            let rect = match box_rect(intr, pose, p) {
+                Some(tight) => overlap(sphere, tight),
+                None => sphere,
+            };
+            let origin = p.local_point(origin);
+            let slabs = match p.inner.primitive {
+                crate::geometry::Primitive::Box { half_m: hm } => {
+                    Some(([0, 1, 2].map(|k| -hm[k] - origin[k]), [0, 1, 2].map(|k| hm[k] - origin[k])))
+                }
+                _ => None,
+            };
+            let ap = &p.inner.appearance;
+            let flat = (!want_normal && ap.is_uniform())
+                .then(|| (to_bytes(ap.color, light.ambient), luminance(ap.color) as f32));
+            FramePart {
+                rect,
+                origin,
+                e: [p.local_direction(columns[0]), p.local_direction(columns[1]), p.local_direction(columns[2])],
+                slabs,
+                flat,
+            }
         })
         .collect();
     let reference = options.path == RenderPath::Reference;
-    let want_normal = want_incidence || light.diffuse > 0.0;
+    // The floor's colour is one colour: its normal is the same everywhere.
+    let floor_flat = (to_bytes(floor_albedo, light.shade([0.0, 0.0, 1.0])), luminance(floor_albedo) as f32);
 
+    // Unwanted outputs stay empty; their bands get a one-element stand-in (never read).
+    let band_len = ROWS_PER_BAND * w;
+    let bands = n.div_ceil(band_len);
+    let sized = |wanted: bool| if wanted { vec![f32::NAN; n] } else { vec![f32::NAN; bands] };
+    let chunk = |wanted: bool| if wanted { band_len } else { 1 };
     let mut out = ExactImage {
         depth_m: vec![f32::INFINITY; n],
         code: vec![HIT_NOTHING; n],
         rgb: vec![[0; 3]; n],
-        albedo_luminance: vec![f32::NAN; n],
-        incidence_rad: vec![f32::NAN; n],
+        albedo_luminance: sized(want_luminance),
+        incidence_rad: sized(want_incidence),
     };
-    let band_len = ROWS_PER_BAND * w;
     out.depth_m
         .par_chunks_mut(band_len)
         .zip(out.code.par_chunks_mut(band_len))
         .zip(out.rgb.par_chunks_mut(band_len))
-        .zip(out.albedo_luminance.par_chunks_mut(band_len))
-        .zip(out.incidence_rad.par_chunks_mut(band_len))
+        .zip(out.albedo_luminance.par_chunks_mut(chunk(want_luminance)))
+        .zip(out.incidence_rad.par_chunks_mut(chunk(want_incidence)))
         .enumerate()
         .for_each(|(band, ((((depth, code), rgb), lum), incidence))| {
             let row0 = band * ROWS_PER_BAND;
@@ -216,19 +330,21 @@ pub(crate) fn render_exact(
             if !reference {
                 // The floor: solid half-space z <= 0, as parry's (0 from inside).
                 for k in 0..rows {
-                    let v = row0 + k;
-                    for u in 0..w {
-                        let dz = dir(u, v)[2];
-                        let t = if origin[2] <= 0.0 {
-                            0.0
-                        } else if dz < 0.0 {
-                            -origin[2] / dz
-                        } else {
-                            f64::INFINITY
-                        };
-                        if t.is_finite() {
-                            t_buf[k * w + u] = t;
-                            code[k * w + u] = HIT_FLOOR;
+                    let (row_t, row_code) = (&mut t_buf[k * w..(k + 1) * w], &mut code[k * w..(k + 1) * w]);
+                    if origin[2] <= 0.0 {
+                        row_t.fill(0.0);
+                        row_code.fill(HIT_FLOOR);
+                        continue;
+                    }
+                    let bz = columns[1][2] * b[row0 + k];
+                    for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(&a) {
+                        let dz = columns[0][2] * au + bz + columns[2][2];
+                        if dz < 0.0 {
+                            let t = -origin[2] / dz;
+                            if t.is_finite() {
+                                *t_out = t;
+                                *code_out = HIT_FLOOR;
+                            }
                         }
                     }
                 }
@@ -239,13 +355,28 @@ pub(crate) fn render_exact(
                         let base =
                             [fp.e[1][0] * bv + fp.e[2][0], fp.e[1][1] * bv + fp.e[2][1], fp.e[1][2] * bv + fp.e[2][2]];
                         let k = (v - row0) * w;
-                        for u in c0..c1 {
-                            let au = a[u];
-                            let d = [fp.e[0][0] * au + base[0], fp.e[0][1] * au + base[1], fp.e[0][2] * au + base[2]];
-                            let t = part.cast_local(fp.origin, d);
-                            if t < t_buf[k + u] {
-                                t_buf[k + u] = t;
-                                code[k + u] = i as i32;
+                        let (row_t, row_code) = (&mut t_buf[k + c0..k + c1], &mut code[k + c0..k + c1]);
+                        let cols = &a[c0..c1];
+                        let ray =
+                            |au: f64| [fp.e[0][0] * au + base[0], fp.e[0][1] * au + base[1], fp.e[0][2] * au + base[2]];
+                        match &fp.slabs {
+                            Some((lo, hi)) => {
+                                for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(cols) {
+                                    let t = box_entry(lo, hi, ray(au));
+                                    if t < *t_out {
+                                        *t_out = t;
+                                        *code_out = i as i32;
+                                    }
+                                }
+                            }
+                            None => {
+                                for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(cols) {
+                                    let t = part.cast_local(fp.origin, ray(au));
+                                    if t < *t_out {
+                                        *t_out = t;
+                                        *code_out = i as i32;
+                                    }
+                                }
                             }
                         }
                     }
@@ -263,47 +394,75 @@ pub(crate) fn render_exact(
                     }
                 }
             }
+            for (out, &t) in depth.iter_mut().zip(&t_buf) {
+                *out = t as f32;
+            }
+            let (want_lum, want_inc) = (lum.len() == depth.len(), incidence.len() == depth.len());
+            // One noise-lattice cell per part: consecutive pixels of a surface share it.
+            let mut cells = vec![NoiseCell::default(); parts.len()];
             for k in 0..rows {
+                let v = row0 + k;
                 for (u, &au) in a.iter().enumerate() {
                     let i = k * w + u;
+                    let c = code[i];
+                    if c == HIT_NOTHING {
+                        continue; // black, NaN luminance and incidence: as allocated
+                    }
                     let t = t_buf[i];
-                    depth[i] = t as f32;
-                    let v = row0 + k;
-                    let (c, l, th) = shade_pixel(
-                        &light,
-                        floor_albedo,
-                        &parts,
-                        &frame_parts,
-                        code[i],
-                        dir(u, v),
-                        (au, b[v]),
-                        t,
-                        want_normal,
-                    );
-                    rgb[i] = c;
-                    lum[i] = l;
-                    incidence[i] = th;
+                    if want_normal {
+                        let (rgb_i, l, th) = shade_pixel(
+                            &light,
+                            floor_albedo,
+                            &parts,
+                            &frame_parts,
+                            c,
+                            dir(u, v),
+                            (au, b[v]),
+                            t,
+                            want_normal,
+                        );
+                        rgb[i] = rgb_i;
+                        if want_lum {
+                            lum[i] = l;
+                        }
+                        if want_inc {
+                            incidence[i] = th;
+                        }
+                    } else {
+                        let (rgb_i, l) = if c == HIT_FLOOR {
+                            floor_flat
+                        } else {
+                            let fp = &frame_parts[c as usize];
+                            match fp.flat {
+                                Some(flat) => flat,
+                                None => {
+                                    let (o, d) = (fp.origin, fp.direction(au, b[v]));
+                                    let p = [o[0] + t * d[0], o[1] + t * d[1], o[2] + t * d[2]];
+                                    let albedo =
+                                        parts[c as usize].inner.appearance.albedo_rgb_cached(p, &mut cells[c as usize]);
+                                    (to_bytes(albedo, light.ambient), luminance(albedo) as f32)
+                                }
+                            }
+                        };
+                        rgb[i] = rgb_i;
+                        if want_lum {
+                            lum[i] = l;
+                        }
+                    }
                     // Part index to object index (a compound's parts share one).
-                    if code[i] >= 0 {
-                        code[i] = parts[code[i] as usize].object() as i32;
+                    if c >= 0 {
+                        code[i] = parts[c as usize].object() as i32;
                     }
                 }
             }
         });
+    if !want_luminance {
+        out.albedo_luminance = Vec::new();
+    }
+    if !want_incidence {
+        out.incidence_rad = Vec::new();
+    }
     Ok(out)
-}
-
-/// True when pixel `i`'s exact depth jumps against a 4-neighbour (or a neighbour sees nothing).
-fn is_depth_edge(depth: &[f32], w: usize, h: usize, u: usize, v: usize, fraction: f64) -> bool {
-    let z = f64::from(depth[v * w + u]);
-    let jumps = |uu: usize, vv: usize| {
-        let zn = f64::from(depth[vv * w + uu]);
-        !zn.is_finite() || (z - zn).abs() > fraction * z.min(zn)
-    };
-    (u > 0 && jumps(u - 1, v))
-        || (u + 1 < w && jumps(u + 1, v))
-        || (v > 0 && jumps(u, v - 1))
-        || (v + 1 < h && jumps(u, v + 1))
 }
 
 /// A colour camera's frame: exact depth wherever a ray hits a surface in front of it.
@@ -327,36 +486,49 @@ pub(crate) fn kinect_frame(
     let mut depth_m = vec![f32::NAN; w * h];
     let mut valid = vec![false; w * h];
     let noisy = !matches!(effects.depth_noise, super::effects::DepthNoise::Off);
+    let fraction = effects.edge_jump_fraction;
+    let exact_depth = &exact.depth_m;
     depth_m.par_chunks_mut(w).zip(valid.par_chunks_mut(w)).enumerate().for_each(|(v, (depth_row, valid_row))| {
         let mut rng = row_rng(seed, v as u64);
+        let row = &exact_depth[v * w..(v + 1) * w];
+        // The rows above and below (the image's own row stands in at its border: no jump).
+        let up = if v > 0 { &exact_depth[(v - 1) * w..v * w] } else { row };
+        let down = if v + 1 < h { &exact_depth[(v + 1) * w..(v + 2) * w] } else { row };
+        let luminance = exact.albedo_luminance.get(v * w..(v + 1) * w);
+        let incidence = exact.incidence_rad.get(v * w..(v + 1) * w);
         for u in 0..w {
-            let i = v * w + u;
-            let z = f64::from(exact.depth_m[i]);
+            let z = f64::from(row[u]);
             if !(z.is_finite() && z > 0.0) {
                 continue;
             }
             let mut measured = z;
             if noisy {
                 let g: f64 = rng.sample(StandardNormal);
-                measured += effects.depth_sigma_m(z, f64::from(exact.incidence_rad[i])) * g;
+                let theta = incidence.map_or(f64::NAN, |r| f64::from(r[u]));
+                measured += effects.depth_sigma_m(z, theta) * g;
             }
             measured = effects.quantise_m(measured, intr.fx);
             if !(measured > 0.0 && measured >= effects.min_depth_m && measured <= effects.max_depth_m) {
                 continue;
             }
+            // A depth edge: a 4-neighbour's exact depth jumps (or it sees nothing).
+            let jumps = |zn: f32| {
+                let zn = f64::from(zn);
+                !zn.is_finite() || (z - zn).abs() > fraction * z.min(zn)
+            };
             let p_edge = if effects.edge_dropout > 0.0
-                && is_depth_edge(&exact.depth_m, w, h, u, v, effects.edge_jump_fraction)
+                && ((u > 0 && jumps(row[u - 1])) || (u + 1 < w && jumps(row[u + 1])) || jumps(up[u]) || jumps(down[u]))
             {
                 effects.edge_dropout
             } else {
                 0.0
             };
-            let p_black = if effects.black_dropout > 0.0 && f64::from(exact.albedo_luminance[i]) < effects.black_albedo
-            {
-                effects.black_dropout
-            } else {
-                0.0
-            };
+            let p_black =
+                if effects.black_dropout > 0.0 && luminance.is_some_and(|l| f64::from(l[u]) < effects.black_albedo) {
+                    effects.black_dropout
+                } else {
+                    0.0
+                };
             if p_edge > 0.0 || p_black > 0.0 {
                 let x: f64 = rng.random();
                 if x >= (1.0 - p_edge) * (1.0 - p_black) {

@@ -165,6 +165,63 @@ fn value_noise(seed: u64, p: [f64; 3]) -> f64 {
     acc
 }
 
+/// The eight lattice values of the value-noise cell last evaluated, so that neighbouring
+/// pixels in one cell (a camera sees ~10 per cell) hash nothing: see
+/// [`Appearance::albedo_rgb_cached`]. Start from [`NoiseCell::default`].
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct NoiseCell {
+    key: Option<(u64, i64, i64, i64)>,
+    values: [f64; 8],
+}
+
+/// `x.floor()` without the libm call (the baseline x86-64 target has no rounding instruction);
+/// the same value for every finite `x` (a truncation is exact below 2^63).
+#[inline(always)]
+fn floor_fast(x: f64) -> f64 {
+    if x.abs() < 9.0e15 {
+        let t = x as i64 as f64;
+        if t > x {
+            t - 1.0
+        } else if t == x {
+            x // keeps -0.0
+        } else {
+            t
+        }
+    } else {
+        x.floor()
+    }
+}
+
+/// [`value_noise`] through `cell`: the same operations in the same order, hence the same bits.
+#[inline]
+fn value_noise_cached(seed: u64, p: [f64; 3], cell: &mut NoiseCell) -> f64 {
+    let c = p.map(floor_fast);
+    let f = [p[0] - c[0], p[1] - c[1], p[2] - c[2]].map(|t| t * t * (3.0 - 2.0 * t));
+    let (i, j, k) = (c[0] as i64, c[1] as i64, c[2] as i64);
+    if cell.key != Some((seed, i, j, k)) {
+        for dk in 0..2 {
+            for dj in 0..2 {
+                for di in 0..2 {
+                    cell.values[(dk * 2 + dj) * 2 + di] = lattice(seed, i + di as i64, j + dj as i64, k + dk as i64);
+                }
+            }
+        }
+        cell.key = Some((seed, i, j, k));
+    }
+    let mut acc = 0.0;
+    for dk in 0..2 {
+        for dj in 0..2 {
+            for di in 0..2 {
+                let w = (if di == 1 { f[0] } else { 1.0 - f[0] })
+                    * (if dj == 1 { f[1] } else { 1.0 - f[1] })
+                    * (if dk == 1 { f[2] } else { 1.0 - f[2] });
+                acc += w * cell.values[(dk * 2 + dj) * 2 + di];
+            }
+        }
+    }
+    acc
+}
+
 impl Appearance {
     /// A uniform colour.
     pub fn uniform(color: [f64; 3]) -> Self {
@@ -242,6 +299,24 @@ impl Appearance {
             }
         }
     }
+
+    /// [`Appearance::albedo_rgb`] (the same bits) with the noise texture's lattice cached in
+    /// `cell` between calls: what a renderer calls pixel after pixel on one surface.
+    #[inline]
+    pub(crate) fn albedo_rgb_cached(&self, local_point_m: [f64; 3], cell: &mut NoiseCell) -> [f64; 3] {
+        match self.texture {
+            Texture::Noise { scale_m, amplitude } => {
+                let n = value_noise_cached(self.seed, local_point_m.map(|v| v / scale_m), cell);
+                self.color.map(|c| (c * (1.0 + amplitude * n)).clamp(0.0, 1.0))
+            }
+            _ => self.albedo_rgb(local_point_m),
+        }
+    }
+
+    /// True when the albedo is the same everywhere (no texture).
+    pub(crate) fn is_uniform(&self) -> bool {
+        matches!(self.texture, Texture::Uniform)
+    }
 }
 
 #[cfg(test)]
@@ -262,6 +337,33 @@ mod tests {
         assert!(bad.validate("").expect_err("empty band").to_string().contains("texture.z_max_m = 0"));
         let bad = Appearance { texture: Texture::Noise { scale_m: 0.1, amplitude: 2.0 }, ..Appearance::default() };
         assert!(bad.validate("").expect_err("amplitude").to_string().contains("texture.amplitude = 2"));
+    }
+
+    #[test]
+    fn cached_noise_has_the_bits_of_the_uncached() {
+        let a = Appearance {
+            color: [0.55, 0.38, 0.22],
+            texture: Texture::Noise { scale_m: 0.04, amplitude: 0.15 },
+            seed: 1,
+        };
+        let b = Appearance { seed: 9, ..a };
+        let mut cell = NoiseCell::default();
+        let mut state = 0x1234_5678_u64;
+        for n in 0..20_000 {
+            state = mix64(state);
+            let r = |s: u64| ((s >> 11) as f64 / (1u64 << 53) as f64 - 0.5) * 0.9;
+            // Runs of nearby points (cache hits), jumps (misses), two seeds sharing one cache.
+            let p = if n % 7 == 0 {
+                [r(state), r(state.rotate_left(21)), r(state.rotate_left(42))]
+            } else {
+                [0.01 * (n % 40) as f64 - 0.2, -0.003 * (n % 13) as f64, 0.0]
+            };
+            let x = if n % 3 == 0 { b } else { a };
+            assert_eq!(x.albedo_rgb_cached(p, &mut cell).map(f64::to_bits), x.albedo_rgb(p).map(f64::to_bits), "{p:?}");
+        }
+        for x in [-2.5, -1.0, -0.5, -1e-300, -0.0, 0.0, 0.3, 1.0, 7.999999999999999, 1e16, -1e17] {
+            assert_eq!(floor_fast(x).to_bits(), x.floor().to_bits(), "{x}");
+        }
     }
 
     #[test]
