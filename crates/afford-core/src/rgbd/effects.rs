@@ -162,9 +162,56 @@ impl KinectEffects {
         fb / (steps * self.disparity_step_px)
     }
 
+    /// [`KinectEffects::quantise_m`] for focal length `fx`, ready for a frame's pixels.
+    pub(crate) fn quantiser(&self, fx: f64) -> Quantiser {
+        let step = self.disparity_step_px;
+        let off = step <= 0.0;
+        let fb = fx * self.baseline_m;
+        // A power of two divides exactly as its reciprocal multiplies (0.125, the default).
+        let inv_step = (step.is_normal() && step.to_bits() & ((1u64 << 52) - 1) == 0).then(|| 1.0 / step);
+        let table = if off { Vec::new() } else { (0..QUANTISER_TABLE).map(|s| fb / (s as f64 * step)).collect() };
+        Quantiser { off, fb, step, inv_step, table }
+    }
+
     /// True when the depth-noise model needs each pixel's surface angle.
     pub(crate) fn needs_normals(&self) -> bool {
         matches!(self.depth_noise, DepthNoise::Nguyen)
+    }
+}
+
+/// Disparity step counts whose quantised depth a [`Quantiser`] keeps in a table (the default
+/// Kinect needs about 700 for its 0.45-5 m range).
+const QUANTISER_TABLE: usize = 4096;
+
+/// [`KinectEffects::quantise_m`] at one focal length with the same bits and one division per
+/// depth instead of three: a power-of-two step multiplies by its exact reciprocal, and the
+/// depth of each whole number of steps below [`QUANTISER_TABLE`] is computed once.
+pub(crate) struct Quantiser {
+    off: bool,
+    fb: f64,
+    step: f64,
+    inv_step: Option<f64>,
+    /// `fb / (s step)` for `s = 0, 1, ...`: the same expression as `quantise_m`'s.
+    table: Vec<f64>,
+}
+
+impl Quantiser {
+    /// `z_m` after disparity quantisation (see [`KinectEffects::quantise_m`]).
+    #[inline]
+    pub(crate) fn quantise_m(&self, z_m: f64) -> f64 {
+        if self.off || z_m <= 0.0 {
+            return z_m;
+        }
+        let d = self.fb / z_m;
+        let steps = round_fast(match self.inv_step {
+            Some(inv) => d * inv,
+            None => d / self.step,
+        });
+        if steps >= 0.0 && steps < self.table.len() as f64 {
+            self.table[steps as usize]
+        } else {
+            self.fb / (steps * self.step)
+        }
     }
 }
 
@@ -175,17 +222,21 @@ pub(crate) fn round_fast(x: f64) -> f64 {
     if x.abs() < 4.0e15 {
         let t = x as i64 as f64;
         let r = x - t;
-        let y = if r >= 0.5 {
-            t + 1.0
-        } else if r <= -0.5 {
-            t - 1.0
-        } else {
-            t
-        };
+        // Branch-free: the fraction is a coin flip for a varying input.
+        let y = t + f64::from(i8::from(r >= 0.5) - i8::from(r <= -0.5));
         y.copysign(x) // -0.3 rounds to -0.0
     } else {
         x.round()
     }
+}
+
+/// `x.round() as u8` for the colour bytes, branch-free: the same byte for every `x` (NaN and
+/// negatives 0, above 255 saturated, as the cast saturates).
+#[inline(always)]
+pub(crate) fn round_byte(x: f64) -> u8 {
+    let t = x as u32; // truncates; NaN and negatives give 0
+    let up = u32::from(x - f64::from(t) >= 0.5);
+    t.saturating_add(up).min(255) as u8
 }
 
 #[cfg(test)]
@@ -208,6 +259,26 @@ mod tests {
     }
 
     #[test]
+    fn the_quantiser_has_the_bits_of_quantise_m() {
+        let fx = 521.1204;
+        let mut zs = vec![0.0, -0.1, 1e-9, 1e-3, 0.01, 0.45, 1.0, 5.0, 50.0, 1e6, f64::INFINITY, f64::NAN];
+        let mut x = 0.377_f64;
+        for _ in 0..50_000 {
+            x = (x * 3.9 + 0.13).fract();
+            zs.push(0.3 + 6.0 * x);
+            zs.push(0.004 + 0.05 * x); // beyond the table's step counts
+        }
+        for step in [0.125, 0.1, 0.25, 1.0, 0.0] {
+            let e = KinectEffects { disparity_step_px: step, ..KinectEffects::default() };
+            let q = e.quantiser(fx);
+            for &z in &zs {
+                let (a, b) = (q.quantise_m(z), e.quantise_m(z, fx));
+                assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "step {step}, z {z}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
     fn fast_rounding_is_rounding() {
         let mut cases = vec![0.0, -0.0, 0.5, -0.5, 1.5, 2.5, -2.5, 0.49999999999999994, -0.49999999999999994];
         cases.extend([254.5, 254.49999999999997, 3.9e15 + 0.5, 4.5e15, 1e300, f64::INFINITY, f64::NEG_INFINITY]);
@@ -221,6 +292,11 @@ mod tests {
             assert_eq!(round_fast(c).to_bits(), c.round().to_bits(), "{c}");
         }
         assert!(round_fast(f64::NAN).is_nan());
+        let mut bytes = vec![f64::NAN, -1.0, -0.4, 254.5, 254.49999999999997, 255.0, 255.4, 256.0, 1e10];
+        bytes.extend((0..200_000).map(|i| i as f64 * (255.0 / 200_000.0)));
+        for b in bytes {
+            assert_eq!(round_byte(b), b.round() as u8, "{b}");
+        }
     }
 
     #[test]

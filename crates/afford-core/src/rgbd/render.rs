@@ -6,7 +6,7 @@ use rand_distr::StandardNormal;
 use rayon::prelude::*;
 
 use super::cast::{cast_reference, parts, Part};
-use super::effects::{round_fast, KinectEffects};
+use super::effects::{round_byte, KinectEffects};
 use super::frame::RgbdFrame;
 use super::intrinsics::Intrinsics;
 use super::light::{checked_albedo, luminance, Light, FLOOR_ALBEDO};
@@ -239,7 +239,7 @@ fn box_entry(lo: &[f64; 3], hi: &[f64; 3], d: [f64; 3]) -> f64 {
 /// Albedo times shade as 0-255 bytes.
 #[inline(always)]
 fn to_bytes(albedo: [f64; 3], shade: f64) -> [u8; 3] {
-    albedo.map(|a| round_fast((a * shade).clamp(0.0, 1.0) * 255.0) as u8)
+    albedo.map(|a| round_byte((a * shade).clamp(0.0, 1.0) * 255.0))
 }
 
 /// Casts and shades every pixel. `want_incidence`: fill `incidence_rad` (else it stays empty);
@@ -487,6 +487,7 @@ pub(crate) fn kinect_frame(
     let mut valid = vec![false; w * h];
     let noisy = !matches!(effects.depth_noise, super::effects::DepthNoise::Off);
     let fraction = effects.edge_jump_fraction;
+    let quantiser = effects.quantiser(intr.fx);
     let exact_depth = &exact.depth_m;
     depth_m.par_chunks_mut(w).zip(valid.par_chunks_mut(w)).enumerate().for_each(|(v, (depth_row, valid_row))| {
         let mut rng = row_rng(seed, v as u64);
@@ -507,7 +508,7 @@ pub(crate) fn kinect_frame(
                 let theta = incidence.map_or(f64::NAN, |r| f64::from(r[u]));
                 measured += effects.depth_sigma_m(z, theta) * g;
             }
-            measured = effects.quantise_m(measured, intr.fx);
+            measured = quantiser.quantise_m(measured);
             if !(measured > 0.0 && measured >= effects.min_depth_m && measured <= effects.max_depth_m) {
                 continue;
             }
