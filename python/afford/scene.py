@@ -36,8 +36,8 @@ import json
 import os
 from dataclasses import dataclass, field
 from importlib import resources
-from collections.abc import Sequence
-from typing import Any, Union
+from collections.abc import Callable, Sequence
+from typing import Any, ClassVar, Union
 
 from afford import _core, _validate
 from afford.exceptions import ShapeError
@@ -215,8 +215,26 @@ _PLACEMENT_DOC = """
 """
 
 
+class _Shape:
+    """What the shape classes share: ``__post_init__`` hands the shape's own fields, each
+    through its check, to ``_core.SceneObject.<_NATIVE>`` (where the rules live), then places it
+    and stores the normalised values (``_SETTLED``: the fields read back from the core)."""
+
+    _NATIVE: ClassVar[str]
+    _CHECKS: ClassVar[tuple[tuple[str, Callable[[str, Any], Any]], ...]]
+    _SETTLED: ClassVar[tuple[str, ...]]
+
+    def __post_init__(self) -> None:
+        make = getattr(_core.SceneObject, self._NATIVE)
+        native = make(**{name: check(name, getattr(self, name)) for name, check in self._CHECKS})
+        _settle(self, native, **{name: getattr(native, name) for name in self._SETTLED})
+
+
+_REAL, _SIZE3, _BOOL = _validate.real, _validate.size3, _validate.boolean
+
+
 @dataclass(frozen=True, kw_only=True)
-class Box:
+class Box(_Shape):
     """A box resting on the ground.
 
     Parameters
@@ -257,18 +275,13 @@ class Box:
     seed: int = 0
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        native = _core.SceneObject.box(
-            size=_validate.size3("size", self.size),
-            x=_validate.real("x", self.x),
-            y=_validate.real("y", self.y),
-            yaw=_validate.real("yaw", self.yaw),
-        )
-        _settle(self, native, size=native.size, x=native.x, y=native.y, yaw=native.yaw)
+    _NATIVE = "box"
+    _CHECKS = (("size", _SIZE3), ("x", _REAL), ("y", _REAL), ("yaw", _REAL))
+    _SETTLED = ("size", "x", "y", "yaw")
 
 
 @dataclass(frozen=True, kw_only=True)
-class Sphere:
+class Sphere(_Shape):
     """A sphere resting on the ground (centre at ``z = radius``).
 
     Parameters
@@ -296,15 +309,13 @@ class Sphere:
     seed: int = 0
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        native = _core.SceneObject.sphere(
-            radius=_validate.real("radius", self.radius), x=_validate.real("x", self.x), y=_validate.real("y", self.y)
-        )
-        _settle(self, native, radius=native.radius, x=native.x, y=native.y)
+    _NATIVE = "sphere"
+    _CHECKS = (("radius", _REAL), ("x", _REAL), ("y", _REAL))
+    _SETTLED = ("radius", "x", "y")
 
 
 @dataclass(frozen=True, kw_only=True)
-class Cylinder:
+class Cylinder(_Shape):
     """A cylinder resting on the ground, upright or lying on its side.
 
     Parameters
@@ -343,22 +354,13 @@ class Cylinder:
     seed: int = 0
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        native = _core.SceneObject.cylinder(
-            radius=_validate.real("radius", self.radius),
-            length=_validate.real("length", self.length),
-            x=_validate.real("x", self.x),
-            y=_validate.real("y", self.y),
-            yaw=_validate.real("yaw", self.yaw),
-            lying=_validate.boolean("lying", self.lying),
-        )
-        _settle(
-            self, native, radius=native.radius, length=native.length, x=native.x, y=native.y, yaw=native.yaw
-        )
+    _NATIVE = "cylinder"
+    _CHECKS = (("radius", _REAL), ("length", _REAL), ("x", _REAL), ("y", _REAL), ("yaw", _REAL), ("lying", _BOOL))
+    _SETTLED = ("radius", "length", "x", "y", "yaw")
 
 
 @dataclass(frozen=True, kw_only=True)
-class Ellipsoid:
+class Ellipsoid(_Shape):
     """An ellipsoid (apples, balls) resting on its c pole (centre at ``z + c``).
 
     Parameters
@@ -384,18 +386,13 @@ class Ellipsoid:
     seed: int = 0
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        native = _core.SceneObject.ellipsoid(
-            semi_axes=_validate.size3("semi_axes", self.semi_axes),
-            x=_validate.real("x", self.x),
-            y=_validate.real("y", self.y),
-            yaw=_validate.real("yaw", self.yaw),
-        )
-        _settle(self, native, semi_axes=native.semi_axes, x=native.x, y=native.y, yaw=native.yaw)
+    _NATIVE = "ellipsoid"
+    _CHECKS = (("semi_axes", _SIZE3), ("x", _REAL), ("y", _REAL), ("yaw", _REAL))
+    _SETTLED = ("semi_axes", "x", "y", "yaw")
 
 
 @dataclass(frozen=True, kw_only=True)
-class Capsule:
+class Capsule(_Shape):
     """A capsule (a cylinder with hemispherical ends), upright or lying like a :class:`Cylinder`.
 
     Parameters
@@ -427,20 +424,13 @@ class Capsule:
     seed: int = 0
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        native = _core.SceneObject.capsule(
-            radius=_validate.real("radius", self.radius),
-            length=_validate.real("length", self.length),
-            x=_validate.real("x", self.x),
-            y=_validate.real("y", self.y),
-            yaw=_validate.real("yaw", self.yaw),
-            lying=_validate.boolean("lying", self.lying),
-        )
-        _settle(self, native, radius=native.radius, length=native.length, x=native.x, y=native.y, yaw=native.yaw)
+    _NATIVE = "capsule"
+    _CHECKS = (("radius", _REAL), ("length", _REAL), ("x", _REAL), ("y", _REAL), ("yaw", _REAL), ("lying", _BOOL))
+    _SETTLED = ("radius", "length", "x", "y", "yaw")
 
 
 @dataclass(frozen=True, kw_only=True)
-class HollowCylinder:
+class HollowCylinder(_Shape):
     """An open-topped hollow cylinder standing upright (cups, bowls, cans seen from above).
 
     Parameters
@@ -475,31 +465,16 @@ class HollowCylinder:
     seed: int = 0
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        native = _core.SceneObject.hollow_cylinder(
-            outer_radius=_validate.real("outer_radius", self.outer_radius),
-            height=_validate.real("height", self.height),
-            wall_thickness=_validate.real("wall_thickness", self.wall_thickness),
-            bottom_thickness=_validate.real("bottom_thickness", self.bottom_thickness),
-            x=_validate.real("x", self.x),
-            y=_validate.real("y", self.y),
-            yaw=_validate.real("yaw", self.yaw),
-        )
-        _settle(
-            self,
-            native,
-            outer_radius=native.outer_radius,
-            height=native.height,
-            wall_thickness=native.wall_thickness,
-            bottom_thickness=native.bottom_thickness,
-            x=native.x,
-            y=native.y,
-            yaw=native.yaw,
-        )
+    _NATIVE = "hollow_cylinder"
+    _CHECKS = (
+        ("outer_radius", _REAL), ("height", _REAL), ("wall_thickness", _REAL), ("bottom_thickness", _REAL),
+        ("x", _REAL), ("y", _REAL), ("yaw", _REAL),
+    )
+    _SETTLED = ("outer_radius", "height", "wall_thickness", "bottom_thickness", "x", "y", "yaw")
 
 
 @dataclass(frozen=True, kw_only=True)
-class Frustum:
+class Frustum(_Shape):
     """A cone frustum standing upright (centre at ``z + height / 2``); a radius of 0 makes a cone.
 
     Parameters
@@ -529,25 +504,11 @@ class Frustum:
     seed: int = 0
     _native: _core.SceneObject = field(init=False, repr=False, compare=False)
 
-    def __post_init__(self) -> None:
-        native = _core.SceneObject.frustum(
-            bottom_radius=_validate.real("bottom_radius", self.bottom_radius),
-            top_radius=_validate.real("top_radius", self.top_radius),
-            height=_validate.real("height", self.height),
-            x=_validate.real("x", self.x),
-            y=_validate.real("y", self.y),
-            yaw=_validate.real("yaw", self.yaw),
-        )
-        _settle(
-            self,
-            native,
-            bottom_radius=native.bottom_radius,
-            top_radius=native.top_radius,
-            height=native.height,
-            x=native.x,
-            y=native.y,
-            yaw=native.yaw,
-        )
+    _NATIVE = "frustum"
+    _CHECKS = (
+        ("bottom_radius", _REAL), ("top_radius", _REAL), ("height", _REAL), ("x", _REAL), ("y", _REAL), ("yaw", _REAL),
+    )
+    _SETTLED = ("bottom_radius", "top_radius", "height", "x", "y", "yaw")
 
 
 _PART_KINDS: tuple[type, ...] = (Box, Sphere, Cylinder, Ellipsoid, Capsule, HollowCylinder, Frustum)
