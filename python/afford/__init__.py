@@ -8,7 +8,8 @@ rooted at :class:`AffordError` (every bad value is also a ValueError, every bad 
 :class:`InvalidTypeError`, also a TypeError), and the submodules:
 :mod:`afford.features` (seed 000's range-image features, seed 003's patch features),
 :mod:`afford.sim` (the traversability and outdoor worlds), :mod:`afford.camera` (seed 003's
-stereo-like camera), :mod:`afford.data` (datasets), and, imported on use, :mod:`afford.learn`,
+stereo-like camera), :mod:`afford.objects` (seed 002's household object set),
+:mod:`afford.data` (datasets), and, imported on use, :mod:`afford.learn`,
 :mod:`afford.online`, :mod:`afford.experiments`, :mod:`afford.bench` and :mod:`afford.viz`.
 The native code lives in ``afford._core`` (Rust, PyO3); use this package rather than that module.
 """
@@ -48,7 +49,7 @@ from afford.scene import (
 )
 from afford.scanner import RangeImage, Scanner
 from afford.rgbd import CameraRig, ColorCamera, KinectCamera, RgbdFrame, look_at
-from afford import camera, cloud, data, features, image, rgbd, sim
+from afford import camera, cloud, data, features, image, objects, rgbd, sim
 
 __version__: str = _core.__version__
 """The afford version (the Rust crates and the Python package share it)."""
@@ -93,6 +94,7 @@ __all__ = [
     "features",
     "image",
     "look_at",
+    "objects",
     "rgbd",
     "sim",
 ]
