@@ -6,6 +6,8 @@
   splits (:func:`split_episodes`), ReliefF weights, a threshold tuned by linear-SVM accuracy,
   the final SVM (:func:`fit_action`, :func:`fit_traversability`), and pickle-free model files
   (:meth:`TraversabilityModel.save`, :func:`load`: JSON, ``.npy`` and allow-listed skops).
+* :class:`DominanceNN` (:mod:`afford.learn.dominance`) -- seed 002's recogniser: column-maximum
+  and dominance normalisation (eqs. 4.1-4.6) and the L1 nearest neighbour (eq. 4.7).
 * :class:`OnlineTraversability` (:mod:`afford.learn.online`) -- seed 003's on-line clusterer
   (Algorithm 1, ``partial_fit``) and cell vote on the Rust kernel ``afford_core::cluster``.
 """
@@ -23,12 +25,14 @@ from afford.learn.protocol import (
     load,
     split_episodes,
 )
+from afford.learn.dominance import DominanceNN
 from afford.learn.online import OnlineTraversability
 from afford.learn.relief import ReliefF
 
 __all__ = [
     "K_GRID",
     "ActionModel",
+    "DominanceNN",
     "OnlineTraversability",
     "ProtocolConfig",
     "ReliefF",

@@ -469,8 +469,8 @@ class TraversabilityModel:
 def load(path: str | os.PathLike[str]) -> Any:
     """Loads a model written by :meth:`TraversabilityModel.save` (no pickle: JSON, ``.npy``
     without objects and skops files restricted to the SVM pipeline's types) or by
-    :meth:`afford.learn.OnlineTraversability.save` (JSON and ``.npy``), as ``model.json``'s
-    ``format`` says.
+    :meth:`afford.learn.OnlineTraversability.save` or :meth:`afford.learn.DominanceNN.save`
+    (JSON and ``.npy``), as ``model.json``'s ``format`` says.
 
     Parameters
     ----------
@@ -480,8 +480,8 @@ def load(path: str | os.PathLike[str]) -> Any:
 
     Returns
     -------
-    TraversabilityModel
-        The saved models and weights; predictions equal the saved model's.
+    TraversabilityModel, OnlineTraversability or DominanceNN
+        The saved model; its predictions equal the saved model's.
 
     Raises
     ------
@@ -497,10 +497,12 @@ def load(path: str | os.PathLike[str]) -> Any:
     if not (root / "model.json").exists():
         raise InvalidParameterError(f"path = {str(path)!r} holds no model.json")
     document = json.loads((root / "model.json").read_text())
-    from afford.learn import online
+    from afford.learn import dominance, online
 
     if document.get("format") == online.MODEL_FORMAT:
         return online._load(root, document)
+    if document.get("format") == dominance.MODEL_FORMAT:
+        return dominance._load(root, document)
     if document.get("format") != MODEL_FORMAT or document.get("format_version") != MODEL_FORMAT_VERSION:
         raise InvalidParameterError(f"{root / 'model.json'} is not a {MODEL_FORMAT} v{MODEL_FORMAT_VERSION} file")
     weights = np.load(root / "weights.npy", allow_pickle=False)
