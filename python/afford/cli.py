@@ -218,6 +218,25 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _collect_objects(args: argparse.Namespace) -> int:
+    from afford.collect import ObjectsCollectConfig, collect_objects
+
+    config = ObjectsCollectConfig(seed=args.seed, instances=args.instances, turn_step_deg=args.turn_step)
+    config.validate()
+    out = _output_dir(args.out)
+    created = not out.exists()
+    start = time.perf_counter()
+    try:
+        collect_objects(out, config, workers=args.workers)
+    except BaseException as e:
+        # As `collect traversability`: a failed first run leaves no half-made directory.
+        if created and not isinstance(e, DatasetLockedError) and out.is_dir() and not (out / "manifest.jsonl").exists():
+            shutil.rmtree(out, ignore_errors=True)
+        raise
+    print(f"{len(config.views())} views in {out} ({time.perf_counter() - start:.1f} s)")
+    return EXIT_OK
+
+
 def _bench_output(parser: argparse.ArgumentParser, run: Callable[[argparse.Namespace], dict[str, Any]]) -> None:
     """Gives a bench kernel's parser the ``--json`` option every kernel shares and its command."""
     parser.add_argument("--json", default=None, help="also write the results to this JSON file")
@@ -357,6 +376,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard, >= 1 (default 100)")
     trav.set_defaults(run=_collect_traversability)
+    objs = sub(datasets, "objects", "seed 002 turntable views of the household object set: boxes, descriptors (2D + VFH)")
+    objs.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and RANSAC, in [0, 2**64) (default 0)")
+    objs.add_argument("--out", required=True, help="dataset directory (completed if it exists)")
+    objs.add_argument("--turn-step", type=_positive_float, default=15.0, help="turntable step in degrees, dividing 360 (default 15)")
+    objs.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
+    objs.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
+    objs.set_defaults(run=_collect_objects)
 
     # `afford data verify DIR` (issue 17): the logic lives in afford.data.
     data = sub(commands, "data", "inspect dataset directories")

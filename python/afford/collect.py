@@ -1,4 +1,4 @@
-"""Dataset collection: ``afford collect traversability``.
+"""Dataset collection: ``afford collect traversability`` and ``afford collect objects``.
 
 Episodes are simulated in Rust (rayon over episodes, GIL released) a shard at a time and
 written through the generic store, :class:`afford.data.store.DatasetWriter` (locking,
@@ -24,7 +24,14 @@ from afford.exceptions import InvalidParameterError
 from afford.scanner import Scanner
 from afford.sim import ACTIONS, OBJECT_KINDS
 
-__all__ = ["TraversabilityCollectConfig", "collect_traversability", "episode_table"]
+__all__ = [
+    "ObjectsCollectConfig",
+    "TraversabilityCollectConfig",
+    "collect_objects",
+    "collect_traversability",
+    "episode_table",
+    "observe_view",
+]
 
 SHARD_SIZE = 100
 """Episodes per shard: small enough that a kill loses little, large enough for good Parquet."""
@@ -155,6 +162,162 @@ def collect_traversability(
                 batch = _collect_batch(config, list(range(shard.start, shard.stop)), workers)
                 writer.write(shard, episode_table(batch, int(config.seed)))
                 bar.update(shard.rows)
+    return Path(out)
+
+
+# --- seed 002's object views ---------------------------------------------------------------
+
+
+@dataclass(frozen=True, kw_only=True)
+class ObjectsCollectConfig:
+    """What ``afford collect objects`` collects (CLI flags override these).
+
+    The object set's design and seed (:data:`afford.objects.OBJECT_SET_SEED`) are fixed;
+    ``seed`` seeds the views' Kinect noise and the localisation's RANSAC.
+    """
+
+    seed: int = 0
+    instances: int = 5
+    turn_step_deg: float = 15.0
+    elevations_deg: Sequence[float] = (30.0, 45.0, 60.0)
+    distance_m: float = 0.8
+
+    def validate(self) -> None:
+        from afford import objects
+
+        if not isinstance(self.seed, (int, np.integer)) or isinstance(self.seed, bool) or not 0 <= self.seed < 2**64:
+            raise InvalidParameterError(f"invalid seed = {self.seed!r}: must be an integer in [0, 2**64)")
+        objects.object_set(instances=self.instances)  # names a bad instance count
+        step = self.turn_step_deg
+        if not isinstance(step, (int, float)) or isinstance(step, bool) or not 0 < step <= 360 or abs(360 / step - round(360 / step)) > 1e-9:
+            raise InvalidParameterError(f"invalid turn_step_deg = {step!r}: must divide 360 (e.g. 10, 15, 30)")
+        for e in self.elevations_deg:
+            if not 0 < float(e) < 90:
+                raise InvalidParameterError(f"invalid elevations_deg = {list(self.elevations_deg)!r}: each must be in (0, 90)")
+        if not self.distance_m > 0:
+            raise InvalidParameterError(f"invalid distance_m = {self.distance_m!r}: must be > 0")
+
+    def views(self) -> list[Any]:
+        """Every view of this collection, in ``view_id`` order."""
+        from afford import objects
+        from afford.data.objects import plan_views
+
+        return plan_views(self.instances * len(objects.CATEGORIES), self.elevations_deg, self.turn_step_deg)
+
+    def views_per_instance(self) -> int:
+        return len(self.elevations_deg) * int(round(360.0 / self.turn_step_deg))
+
+    def to_toml(self) -> dict[str, dict[str, Any]]:
+        """The resolved config as written to ``config.toml``."""
+        from afford import objects, tabletop
+
+        return {
+            "dataset": {
+                "kind": "objects",
+                "format_version": store.FORMAT_VERSION,
+                "episodes": len(self.views()),
+                "seed": int(self.seed),
+                "shard_size": self.views_per_instance(),
+            },
+            "views": {
+                "object_set_seed": objects.OBJECT_SET_SEED,
+                "instances": int(self.instances),
+                "categories": list(objects.CATEGORIES),
+                "turn_step_deg": float(self.turn_step_deg),
+                "elevations_deg": [float(e) for e in self.elevations_deg],
+                "distance_m": float(self.distance_m),
+            },
+            "localise": dict(tabletop.LOCALISE_DEFAULTS),
+            "describe": dict(tabletop.DESCRIBE_DEFAULTS),
+        }
+
+
+def _view_seed(root_seed: int, view_id: int) -> int:
+    """The view's noise seed: independent streams per (dataset seed, view)."""
+    return int(np.random.SeedSequence([root_seed, view_id]).generate_state(1, dtype=np.uint64)[0])
+
+
+def observe_view(view: Any, config: ObjectsCollectConfig, *, rig: Any = None, threads: int | None = None,
+                 frames: bool = False) -> dict[str, Any]:
+    """Renders, localises and describes one planned view (a row of the objects dataset).
+
+    With ``frames=True`` the row also holds the rendered ``"kinect"`` and ``"hd"`` frames and the
+    chosen ``"candidate"`` (for figures); they are not stored.
+    """
+    from afford import objects, tabletop
+    from afford.rgbd import CameraRig
+
+    rig = CameraRig() if rig is None else rig
+    instance = objects.object_set(instances=config.instances)[view.instance_index]
+    scene = objects.turntable_scene(instance, yaw=float(np.radians(view.turn_deg)))
+    position, rotation = objects.view_pose(instance, view.elevation_deg, distance_m=config.distance_m)
+    seed = _view_seed(int(config.seed), view.view_id)
+    kinect, hd = rig.render(scene, position=position, rotation=rotation, seed=seed, threads=threads)
+    candidates = tabletop.localise(kinect, rig, seed=int(config.seed))
+    row: dict[str, Any] = {
+        "view_id": view.view_id, "object": instance.name, "category": instance.category, "instance": instance.instance,
+        "elevation_deg": view.elevation_deg, "turn_deg": view.turn_deg, "render_seed": seed, "candidates": len(candidates),
+        "found": False, "kinect_box": None, "depth_m": None, "hd_box": None, "n_points": None, "iou_hd": None,
+        "descriptor": None,
+    }
+    # The robot knows where its turntable is, not what is on it: the object is the candidate
+    # whose centroid is nearest the turntable axis point it looks at (in the Kinect's frame).
+    axis_point = np.asarray(rotation).T @ (np.asarray(objects.view_target(instance)) - np.asarray(position))
+    truth = tabletop.hd_box_of(hd.object_index, len(scene.objects) - 1)
+    row["truth_hd_box"] = truth
+    chosen = min(candidates, key=lambda c: float(np.linalg.norm(c.centroid - axis_point)), default=None)
+    if chosen is not None:
+        row.update(found=True, kinect_box=chosen.kinect_box, depth_m=chosen.depth_m, hd_box=chosen.hd_box,
+                   n_points=len(chosen.points), descriptor=tabletop.describe(chosen, hd.rgb))
+        row["iou_hd"] = None if truth is None else tabletop.box_iou(chosen.hd_box, truth)
+    if frames:
+        row.update(kinect=kinect, hd=hd, candidate=chosen)
+    return row
+
+
+def collect_objects(
+    out: str | os.PathLike[str],
+    config: ObjectsCollectConfig = ObjectsCollectConfig(),
+    *,
+    workers: int | None = None,
+    progress: bool = True,
+    note: Callable[[str], object] | None = None,
+) -> Path:
+    """Collects (or completes) the object-views dataset in ``out``, a shard per instance.
+
+    Every view is a pure function of the config and its ``view_id`` (renders are bit-identical
+    for any thread count), so shards are byte-identical whatever ``workers`` is and a run
+    killed at any point resumes where it stopped, losing at most the shard in flight.
+
+    Raises
+    ------
+    afford.DatasetError, afford.DatasetLockedError, afford.StorageError, afford.InvalidParameterError
+        As :func:`collect_traversability`.
+    """
+    from tqdm import tqdm
+
+    from afford.data import objects as objects_data
+    from afford.rgbd import CameraRig
+
+    config.validate()
+    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
+        raise InvalidParameterError(f"invalid workers = {workers!r}: must be a positive integer")
+    say = note if note is not None else print
+    views = config.views()
+    rig = CameraRig()
+    toml = config.to_toml()
+    with store.DatasetWriter(out, toml, metadata=objects_data.shard_metadata()) as writer:
+        for line in writer.report.notes():
+            say(line)
+        todo = writer.missing(store.plan_shards(len(views), toml["dataset"]["shard_size"]))
+        done = len(views) - sum(shard.rows for shard in todo)
+        with tqdm(total=len(views), initial=done, unit="view", disable=not progress, desc="collect objects") as bar:
+            for shard in todo:
+                rows = []
+                for view in views[shard.start:shard.stop]:
+                    rows.append(observe_view(view, config, rig=rig, threads=workers))
+                    bar.update(1)
+                writer.write(shard, objects_data.view_table(rows))
     return Path(out)
 
 

@@ -74,6 +74,7 @@ __all__ = [
     "object_set",
     "turntable_scene",
     "view_pose",
+    "view_target",
 ]
 
 OBJECT_SET_SEED = 0
@@ -155,6 +156,7 @@ class ObjectInstance:
         return Compound(parts=list(self.parts), x=x, y=y, z=z, yaw=yaw)
 
 
+@functools.lru_cache(maxsize=8)
 def object_set(seed: int = OBJECT_SET_SEED, instances: int = 5) -> tuple[ObjectInstance, ...]:
     """The household object set: every category of :data:`CATEGORIES` times ``instances``.
 
@@ -213,10 +215,18 @@ def view_pose(
     distance = _validate.real("distance_m", distance_m)
     if not distance > 0.0:
         raise InvalidParameterError(f"invalid distance_m = {distance_m}: must be > 0")
+    x, y, z = view_target(obj)
+    eye = (x - distance * math.cos(elevation), y, z + distance * math.sin(elevation))
+    return look_at(eye, (x, y, z))
+
+
+def view_target(obj: ObjectInstance) -> tuple[float, float, float]:
+    """The point the camera of :func:`view_pose` looks at (world, m): the turntable axis at the
+    object's mid-height. The robot knows it (it knows its turntable), not what stands there."""
+    if not isinstance(obj, ObjectInstance):
+        raise _validate.type_error("obj", obj, "an afford.objects.ObjectInstance")
     x, y = TURNTABLE_XY
-    target = (x, y, _table_top_m() + obj.height_m / 2)
-    eye = (x - distance * math.cos(elevation), y, target[2] + distance * math.sin(elevation))
-    return look_at(eye, target)
+    return (x, y, _table_top_m() + obj.height_m / 2)
 
 
 @functools.cache

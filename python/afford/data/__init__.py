@@ -23,7 +23,7 @@ import os as _os
 import sys as _sys
 from typing import TextIO as _TextIO
 
-from afford.data import online_runs, store, traversability
+from afford.data import objects, online_runs, store, traversability
 from afford.data.store import (
     FORMAT_VERSION,
     ShardProblem,
@@ -44,6 +44,7 @@ __all__ = [
     "committed_shards",
     "config_hash",
     "dump_toml",
+    "objects",
     "online_runs",
     "open",
     "repair_hint",
