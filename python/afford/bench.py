@@ -1,4 +1,4 @@
-"""The benchmarks behind ``afford bench scan | episode | relief | navigation | perception``.
+"""The benchmarks behind ``afford bench scan | episode | relief | navigation | perception | bn``.
 
 Every bench returns a JSON-ready dict with the same frame: ``machine`` (cores, the load
 average before and after the run: figures measured on a loaded machine are pessimistic),
@@ -33,6 +33,8 @@ __all__ = [
     "PERCEPTION_CASES",
     "TARGETS",
     "Target",
+    "bench_bn",
+    "bn_bench_data",
     "bench_episodes",
     "bench_navigation",
     "bench_perception",
@@ -90,6 +92,8 @@ TARGETS: tuple[Target, ...] = (
     Target("perception", "vfh_all_cores", "<=", 1.0, "ms", "VFH of one object, all cores"),
     Target("perception", "descriptor_2d_all_cores", "<=", 2.0, "ms", "2D descriptor of a 200 x 200 crop, all cores"),
     Target("perception", "localisation_all_cores", "<=", 30.0, "ms", "seed 002 localisation, frame to HD boxes, all cores"),
+    Target("bn", "speedup_pgmpy_hc", ">=", 10.0, "x", "BN structure, 14 x 400, hill climbing over pgmpy HillClimbSearch (--peers)"),
+    Target("bn", "speedup_pyagrum_hc", ">=", 1.0, "x", "BN structure, 14 x 400, hill climbing over pyAgrum greedy search (--peers)"),
 )
 """Every speed target, defined once (issues 2-5, 10 and 11); read by the benches and BENCHMARKS.md."""
 
@@ -422,6 +426,109 @@ def _render_relief(r: dict[str, Any]) -> list[str]:
         )
     elif peers:
         lines.append(peers["note"])
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+# Bayesian-network structure (seed 001)
+
+
+def bn_bench_data(variables: int = 14, rows: int = 400, seed: int = 0) -> Any:
+    """``rows`` samples of a fixed random network over ``variables`` nodes with 2-4 states
+    (pgmpy's ``get_random`` and ``simulate``, seeded): the size of seed 001's network."""
+    import warnings
+
+    from pgmpy.models import DiscreteBayesianNetwork
+
+    rng = np.random.default_rng(seed)
+    states = {f"v{i:02d}": int(k) for i, k in enumerate(rng.integers(2, 5, size=variables))}
+    truth = DiscreteBayesianNetwork.get_random(n_nodes=variables, edge_prob=0.2, node_names=list(states),
+                                               n_states=states, seed=seed)
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)  # pgmpy's sampler imports its own deprecated module
+        return truth.simulate(rows, seed=seed, show_progress=False)
+
+
+def bench_bn(*, variables: int = 14, rows: int = 400, repeats: int = 20, peers: bool = False,
+             peer_repeats: int = 3) -> dict[str, Any]:
+    """Structure learning (DataFrame in, structure out, BIC) by :func:`afford.learn.bn.search_structure`,
+    hill climbing alone and with annealing; with ``peers`` also pgmpy's ``HillClimbSearch("bic-d")``
+    (``peer_repeats`` times: it is slow) and pyAgrum's greedy hill climbing with BIC, on the same
+    data, with each one's BIC by afford's :func:`afford.learn.bn.bic_score`."""
+    from afford.learn import bn
+
+    load_before = os.getloadavg()
+    data = bn_bench_data(variables, rows)
+    rows_out = []
+    results: dict[str, Any] = {}
+    for search in bn.SEARCHES:
+        times = time_calls(lambda: results.__setitem__(search, bn.search_structure(data, search, fit=False)), repeats,
+                           warmup=1)
+        r = results[search]
+        rows_out.append({**stats_ms(times), "case": f"afford {search}", "bic": r.bic, "edges": len(r.edges),
+                         "families_scored": r.stats["families_scored"], "sets_counted": r.stats["sets_counted"]})
+    figures: dict[str, Any] = {"variables": variables, "rows": rows, "repeats": repeats, "cases": rows_out}
+    measured: dict[str, float | None] = {}
+    ours_hc = rows_out[0]["median_ms"]
+    if peers:
+        peer_rows: list[dict[str, Any]] = []
+        notes: list[str] = []
+        try:
+            import warnings
+
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", FutureWarning)  # pgmpy's own deprecation notices
+                from pgmpy.causal_discovery import HillClimbSearch
+        except ImportError as e:  # pragma: no cover - pgmpy is a dependency
+            notes.append(f"pgmpy is not importable ({e})")
+        else:
+            found: list[Any] = []
+            times = time_calls(lambda: found.append(HillClimbSearch(scoring_method="bic-d", return_type="dag",
+                                                                    show_progress=False).fit(data)), peer_repeats)
+            graph = found[-1].causal_graph_
+            peer_rows.append({**stats_ms(times), "case": "pgmpy HillClimbSearch bic-d",
+                              "bic": bn.bic_score(data, graph), "edges": graph.number_of_edges()})
+            measured["speedup_pgmpy_hc"] = peer_rows[-1]["median_ms"] / ours_hc
+        try:
+            import pyagrum  # type: ignore[import-untyped]
+        except ImportError as e:
+            notes.append(f"pyAgrum is not importable ({e}); {PEERS_HINT} adds it")
+        else:
+            text = data.astype(str)
+            learned: list[Any] = []
+
+            def agrum() -> None:
+                learner = pyagrum.BNLearner(text)
+                learner.useScoreBIC()
+                learner.useGreedyHillClimbing()
+                learned.append(learner.learnDAG())
+
+            times = time_calls(agrum, repeats, warmup=1)
+            dag = learned[-1]
+            from pgmpy.base import DAG
+
+            names = list(text.columns)
+            graph = DAG()
+            graph.add_nodes_from(names)
+            graph.add_edges_from((names[a], names[b]) for a, b in dag.arcs())
+            peer_rows.append({**stats_ms(times), "case": f"pyAgrum {pyagrum.__version__} greedy BIC (default threads)",
+                              "bic": bn.bic_score(data, graph), "edges": dag.sizeArcs()})
+            measured["speedup_pyagrum_hc"] = peer_rows[-1]["median_ms"] / ours_hc
+        figures["peers"] = {"cases": peer_rows, "notes": notes,
+                            "note": "every case starts from the same DataFrame (pyAgrum's from its text copy) "
+                            "and ends with a structure; BIC of each structure by afford's bic_score"}
+    figures.update({k: v for k, v in measured.items()})
+    return _frame("bn", load_before, measured, **figures)
+
+
+def _render_bn(r: dict[str, Any]) -> list[str]:
+    lines = [f"afford {r['versions']['afford']} bench bn: {r['variables']} variables x {r['rows']} rows, BIC", ""]
+    lines += ["| case | median ms | min ms | max ms | BIC | edges |", "|---|---|---|---|---|---|"]
+    for row in r["cases"] + (r.get("peers") or {}).get("cases", []):
+        lines.append(f"| {row['case']} | {row['median_ms']:.2f} | {row['min_ms']:.2f} | {row['max_ms']:.2f} | "
+                     f"{row['bic']:.2f} | {row['edges']} |")
+    for note in (r.get("peers") or {}).get("notes", []):
+        lines.append(note)
     return lines
 
 
@@ -898,6 +1005,7 @@ _RENDERERS: dict[str, Callable[[dict[str, Any]], list[str]]] = {
     "relief": _render_relief,
     "navigation": _render_navigation,
     "perception": _render_perception,
+    "bn": _render_bn,
 }
 
 
@@ -923,6 +1031,8 @@ def render(result: dict[str, Any]) -> str:
         lines.append(f"target: {t['target']}: {verdict}")
     if result["bench"] in ("scan", "relief", "perception") and "peers" not in result:
         lines.append(f"peers: --peers compares with Open3D / skrebate ({PEERS_HINT})")
+    if result["bench"] == "bn" and "peers" not in result:
+        lines.append(f"peers: --peers compares with pgmpy's HillClimbSearch and pyAgrum ({PEERS_HINT})")
     return "\n".join(lines)
 
 

@@ -291,6 +291,12 @@ def _bench_perception(args: argparse.Namespace) -> dict[str, Any]:
     return bench_perception(repeats=args.repeats, peers=args.peers, width=args.width, height=args.height)
 
 
+def _bench_bn(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_bn
+
+    return bench_bn(repeats=args.repeats, peers=args.peers)
+
+
 def _bench_navigation(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_navigation
 
@@ -431,6 +437,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--peers", action="store_true", help="also time Open3D's plane, DBSCAN, normals and FPFH (pip install 'afford[bench]')"
     )
     _bench_output(bench_perception, _bench_perception)
+    bench_bn = sub(kernels, "bn", "seed 001's Bayesian-network structure learning, 14 variables x 400 rows")
+    bench_bn.add_argument("--repeats", type=_positive_int, default=20, help="timed repetitions per afford case (default 20)")
+    bench_bn.add_argument(
+        "--peers", action="store_true", help="also time pgmpy's HillClimbSearch and pyAgrum's greedy search (pip install 'afford[bench]')"
+    )
+    _bench_output(bench_bn, _bench_bn)
     return parser
 
 

@@ -10,6 +10,9 @@
   and dominance normalisation (eqs. 4.1-4.6) and the L1 nearest neighbour (eq. 4.7).
 * :class:`OnlineTraversability` (:mod:`afford.learn.online`) -- seed 003's on-line clusterer
   (Algorithm 1, ``partial_fit``) and cell vote on the Rust kernel ``afford_core::cluster``.
+* :mod:`afford.learn.bn` -- seed 001's affordance network: :func:`learn_structure` (hill
+  climbing + simulated annealing over a cached decomposable BIC, eq. 5) returning pgmpy
+  networks, :func:`bic_score`, likelihood-weighting queries, XMLBIF files (:func:`save_network`).
 """
 
 from __future__ import annotations
@@ -25,6 +28,7 @@ from afford.learn.protocol import (
     load,
     split_episodes,
 )
+from afford.learn.bn import bic_score, learn_structure, save_network
 from afford.learn.dominance import DominanceNN
 from afford.learn.online import OnlineTraversability
 from afford.learn.relief import ReliefF
@@ -38,9 +42,12 @@ __all__ = [
     "ReliefF",
     "Splits",
     "TraversabilityModel",
+    "bic_score",
     "fit_action",
     "fit_traversability",
+    "learn_structure",
     "load",
+    "save_network",
     "split_episodes",
 ]
 

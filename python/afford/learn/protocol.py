@@ -470,7 +470,8 @@ def load(path: str | os.PathLike[str]) -> Any:
     """Loads a model written by :meth:`TraversabilityModel.save` (no pickle: JSON, ``.npy``
     without objects and skops files restricted to the SVM pipeline's types) or by
     :meth:`afford.learn.OnlineTraversability.save` or :meth:`afford.learn.DominanceNN.save`
-    (JSON and ``.npy``), as ``model.json``'s ``format`` says.
+    (JSON and ``.npy``) or by :func:`afford.learn.bn.save_network` (XMLBIF + JSON), as
+    ``model.json``'s ``format`` says.
 
     Parameters
     ----------
@@ -480,7 +481,7 @@ def load(path: str | os.PathLike[str]) -> Any:
 
     Returns
     -------
-    TraversabilityModel, OnlineTraversability or DominanceNN
+    TraversabilityModel, OnlineTraversability, DominanceNN or pgmpy DiscreteBayesianNetwork
         The saved model; its predictions equal the saved model's.
 
     Raises
@@ -497,8 +498,10 @@ def load(path: str | os.PathLike[str]) -> Any:
     if not (root / "model.json").exists():
         raise InvalidParameterError(f"path = {str(path)!r} holds no model.json")
     document = json.loads((root / "model.json").read_text())
-    from afford.learn import dominance, online
+    from afford.learn import bn, dominance, online
 
+    if document.get("format") == bn.MODEL_FORMAT:
+        return bn._load(root, document)
     if document.get("format") == online.MODEL_FORMAT:
         return online._load(root, document)
     if document.get("format") == dominance.MODEL_FORMAT:
