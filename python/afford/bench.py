@@ -446,7 +446,9 @@ def bn_bench_data(variables: int = 14, rows: int = 400, seed: int = 0) -> Any:
                                                n_states=states, seed=seed)
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", FutureWarning)  # pgmpy's sampler imports its own deprecated module
-        return truth.simulate(rows, seed=seed, show_progress=False)
+        data = truth.simulate(rows, seed=seed, show_progress=False)
+    # pgmpy's column order follows string hashing (it changes per process); the values do not.
+    return data[sorted(data.columns)]
 
 
 def bench_bn(*, variables: int = 14, rows: int = 400, repeats: int = 20, peers: bool = False,

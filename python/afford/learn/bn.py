@@ -27,9 +27,11 @@ additions, removals, reversals, each by (child, parent) index.
   ``max_indegree`` are rejected (and count as steps);
 * *acceptance*: Metropolis, ``min(1, exp(delta / T))`` for a score change ``delta`` (nats);
 * *temperature schedule*: geometric from ``t0`` to ``t_end`` over the ``sa_steps`` steps,
-  ``T_k = t0 (t_end / t0) ** (k / (sa_steps - 1))``; by default ``t0 = log(N) / 2`` (a
-  move that costs one free parameter's penalty is accepted with probability 1/e at the
-  start) and ``t_end = t0 / 1000``;
+  ``T_k = t0 (t_end / t0) ** (k / (sa_steps - 1))``. By default ``t0`` is White's rule: the
+  median cost of the single-edge additions and removals that lower the hill-climbed graph's
+  score, over ``ln 2``, so that a typical worsening move is accepted with probability 1/2 at
+  the start (a fixed ``t0`` would be too cold for large data and too hot for small: score
+  changes grow with ``N``); ``t_end = t0 / 1000``;
 * *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables); the
   best graph seen is then hill-climbed again (a last greedy polish), so the annealed score is
   never below the hill-climbed one.
@@ -319,10 +321,10 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             np.where(rev_ok, delta + delta.T, -np.inf),
         ])
         flat = int(np.argmax(values))
-        kind, i, j = np.unravel_index(flat, values.shape)
-        if not values[kind, i, j] > epsilon:
+        kind, row, column = (int(k) for k in np.unravel_index(flat, values.shape))
+        if not values[kind, row, column] > epsilon:
             return parents, moves
-        i, j = int(i), int(j)
+        i, j = row, column
         if kind == 0:
             parents[i] |= 1 << j
             edge[i, j] = True
@@ -338,6 +340,22 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             refresh(i)
             refresh(j)
         moves += 1
+
+
+def _start_temperature(scorer: BicScorer, parents: list[int]) -> float:
+    """The median cost (nats) of the single-edge additions and removals that lower the score
+    of the graph ``parents``, over ln 2: a typical worsening move is accepted with probability
+    1/2 at the start (White's rule). ``log(N) / 2`` if no move lowers it."""
+    n = scorer.n_vars
+    costs = []
+    for i in range(n):
+        own = scorer.local(i, parents[i])
+        for j in range(n):
+            if j != i and not parents[j] >> i & 1:
+                change = scorer.local(i, parents[i] ^ 1 << j) - own
+                if change < 0:
+                    costs.append(-change)
+    return float(np.median(costs)) / math.log(2.0) if costs else scorer.penalty
 
 
 @dataclass(frozen=True)
@@ -464,18 +482,18 @@ class StructureResult:
 
 
 def _check_search(search: Any, seed: Any, max_indegree: Any, sa_steps: Any, t0: Any, t_end: Any, epsilon: Any,
-                  n_vars: int, n_rows: int) -> tuple[str, int, int, int, float, float, float]:
+                  n_vars: int, n_rows: int) -> tuple[str, int, int, int, float | None, float | None, float]:
     """Validates the search options (before any work); returns them normalised."""
     if search not in SEARCHES:
         raise InvalidParameterError(f"invalid search = {search!r}: must be one of {', '.join(map(repr, SEARCHES))}")
     seed = _validate.integer("seed", seed)
     indegree = n_vars if max_indegree is None else _validate.integer("max_indegree", max_indegree)
     steps = 200 * n_vars if sa_steps is None else _validate.integer("sa_steps", sa_steps, minimum=1)
-    start = 0.5 * math.log(max(n_rows, 2)) if t0 is None else _validate.real("t0", t0)
-    if not (math.isfinite(start) and start > 0):
+    start = None if t0 is None else _validate.real("t0", t0)
+    if start is not None and not (math.isfinite(start) and start > 0):
         raise InvalidParameterError(f"invalid t0 = {start!r}: must be finite and > 0")
-    end = start / 1000.0 if t_end is None else _validate.real("t_end", t_end)
-    if not (math.isfinite(end) and 0 < end <= start):
+    end = None if t_end is None else _validate.real("t_end", t_end)
+    if end is not None and not (math.isfinite(end) and 0 < end and (start is None or end <= start)):
         raise InvalidParameterError(f"invalid t_end = {end!r}: must be finite, > 0 and <= t0 = {start!r}")
     eps = _validate.real("epsilon", epsilon)
     if not (math.isfinite(eps) and eps >= 0):
@@ -516,14 +534,16 @@ def search_structure(
     stats: dict[str, Any] = {"hc_moves": hc_moves}
     sa_bic = None
     if search == "hc+sa" and n_vars > 1:
-        annealed, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, temp0, temp1, indegree)
+        hot = _start_temperature(scorer, parents) if temp0 is None else temp0
+        cold = hot / 1000.0 if temp1 is None else min(temp1, hot)
+        annealed, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, hot, cold, indegree)
         annealed, polish_moves = _hill_climb(scorer, annealed, indegree, eps)
         sa_bic = scorer.score(annealed)
         if sa_bic >= hc_bic:
             parents = annealed
         else:  # cannot happen (the annealer starts at the hill-climbed graph); kept as a guard
             sa_bic = hc_bic
-        stats.update(sa_steps=steps, sa_accepted=anneal_stats.accepted,
+        stats.update(sa_steps=steps, sa_t0=hot, sa_t_end=cold, sa_accepted=anneal_stats.accepted,
                      sa_rejected_illegal=anneal_stats.rejected_illegal, polish_moves=polish_moves)
     elif search == "hc+sa":
         sa_bic = hc_bic
@@ -582,7 +602,8 @@ def learn_structure(
     sa_steps : int, optional
         Annealing proposals (default 200 x the number of variables).
     t0, t_end : float, optional
-        Start and end temperatures in nats (defaults ``log(N) / 2`` and ``t0 / 1000``).
+        Start and end temperatures in nats (defaults: White's rule from the hill-climbed graph,
+        see the module doc, and ``t0 / 1000``).
     epsilon : float
         Hill climbing stops when no move gains more than this (pgmpy's default, 1e-4).
     fit : bool
@@ -712,8 +733,11 @@ def query(
         if state not in cpds[name].state_names[name]:
             raise InvalidParameterError(f"invalid evidence {name!r} = {state!r}: states are {cpds[name].state_names[name]!r}")
     sampler = BayesianModelSampling(model)
-    samples = sampler.likelihood_weighted_sample(
-        evidence=[State(k, v) for k, v in evidence.items()], size=n_samples, seed=seed, show_progress=False, n_jobs=1)
+    with warnings.catch_warnings():
+        # pgmpy 1.1.2 calls DataFrame.drop(inplace=True), which pandas >= 3.1 deprecates.
+        warnings.filterwarnings("ignore", message="The inplace keyword")
+        samples = sampler.likelihood_weighted_sample(
+            evidence=[State(k, v) for k, v in evidence.items()], size=n_samples, seed=seed, show_progress=False, n_jobs=1)
     weights = samples["_weight"].to_numpy(dtype=np.float64)
     total = math.fsum(weights)
     if not total > 0:
