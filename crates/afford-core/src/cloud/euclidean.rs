@@ -14,12 +14,17 @@
 //!
 //! Not by region growing: the points are binned in cubes of side just under
 //! `tolerance_m / sqrt(3)`, so two points in one cube are always closer than the tolerance and
-//! each cube is connected at once; neighbouring cubes (offsets up to 2 per axis) are joined by
-//! a union-find as soon as one pair of their points is closer than the tolerance (pairs
-//! checked with the [exact distance](super::neighbors::distance_sq), points farther than the
-//! tolerance from the other cube's bounding box skipped). The partition is the same as region
-//! growing's; the work is per cube pair, not per neighbour, which on dense Kinect clouds (a
-//! thousand points inside 5 cm) is most of the saving.
+//! each cube is connected at once; neighbouring cubes (offsets up to 2 per axis, nearest
+//! first) are joined by a union-find as soon as one pair of their points is closer than the
+//! tolerance (pairs checked with the [exact distance](super::neighbors::distance_sq), points
+//! farther than the tolerance from the other cube's bounding box skipped, pairs already joined
+//! not checked). The partition is the same as region growing's; the work is per cube pair, not
+//! per neighbour, which on dense Kinect clouds (a thousand points inside 5 cm) is most of the
+//! saving. Cubes are numbered in order of their first point (one hash per point with a
+//! multiply-xorshift hash, then a counting sort, instead of sorting the keys), and the cube
+//! pairs are checked in parts over rayon, each with its own union-find, the parts' joins then
+//! applied in one: the components, hence the result, are the same for any thread count.
+//! [`euclidean_clusters_reference`] keeps the previous single-threaded implementation.
 //!
 //! # Example
 //! ```
@@ -31,6 +36,9 @@
 //! ```
 
 use std::collections::HashMap;
+use std::hash::{BuildHasherDefault, Hash, Hasher};
+
+use rayon::prelude::*;
 
 use super::neighbors::{distance_sq, is_finite_point};
 use crate::error::CoreError;
@@ -52,13 +60,89 @@ pub const SEED_002_VOXEL_M: f64 = 0.005;
 const SHRINK: f64 = 1.0 - 1e-9;
 
 /// Connected components of `points` under `d < tolerance_m`, sizes in `[min_size, max_size]`;
-/// see the [module docs](self).
+/// see the [module docs](self). Runs on rayon's current pool; the result is the same for any
+/// thread count (the components are a fixed function of the cloud).
 ///
 /// # Errors
 /// [`CoreError::InvalidParameter`] naming `tolerance_m` (not finite and positive, or so
 /// small the cloud's extent overflows the cube index), `max_size` (below `min_size`) or
 /// `points` (no finite row).
 pub fn euclidean_clusters(
+    points: &[[f64; 3]],
+    tolerance_m: f64,
+    min_size: usize,
+    max_size: usize,
+) -> Result<Vec<Vec<usize>>, CoreError> {
+    if !(tolerance_m.is_finite() && tolerance_m > 0.0) {
+        return Err(CoreError::invalid("tolerance_m", tolerance_m, "must be finite and > 0"));
+    }
+    if max_size < min_size {
+        return Err(CoreError::invalid("max_size", max_size, format!("must be at least min_size = {min_size}")));
+    }
+    let side = tolerance_m / 3f64.sqrt() * SHRINK;
+    let tol2 = tolerance_m * tolerance_m;
+    let grid = Grid::new(points, side, tolerance_m)?;
+    let n_cubes = grid.keys.len();
+    // Nearest first: face neighbours join most often, and a joined pair is not checked again.
+    let mut offsets = half_neighbourhood(tol2 / (side * side));
+    offsets.sort_by_key(|o| (o.iter().map(|v| v * v).sum::<i64>(), *o));
+    // Each part joins the cube pairs of its own cubes with its own union-find (skipping a pair
+    // already joined in that part); the global union-find then applies every part's joins. The
+    // components do not depend on the split, so neither does the result.
+    let threads = rayon::current_num_threads();
+    let parts = if threads > 1 { (4 * threads).min(n_cubes) } else { 1 };
+    let per_part = n_cubes.div_ceil(parts.max(1));
+    let joins: Vec<Vec<(usize, usize)>> = (0..parts)
+        .into_par_iter()
+        .map(|part| {
+            let mut sets = UnionFind::new(n_cubes);
+            let mut out = Vec::new();
+            for c in part * per_part..((part + 1) * per_part).min(n_cubes) {
+                let k = grid.keys[c];
+                for o in &offsets {
+                    let Some(n) = grid.lookup(Key([k.0[0] + o[0], k.0[1] + o[1], k.0[2] + o[2]])) else { continue };
+                    if sets.find(c) != sets.find(n) && grid.touch(c, n, tol2) {
+                        sets.union(c, n);
+                        out.push((c, n));
+                    }
+                }
+            }
+            out
+        })
+        .collect();
+    let mut sets = UnionFind::new(n_cubes);
+    for &(a, b) in joins.iter().flatten() {
+        sets.union(a, b);
+    }
+    // Gather the rows of each component (cubes in grid order, rows sorted at the end).
+    let mut slot_of_root: Vec<usize> = vec![usize::MAX; n_cubes];
+    let mut clusters: Vec<Vec<usize>> = Vec::new();
+    for c in 0..n_cubes {
+        let root = sets.find(c);
+        if slot_of_root[root] == usize::MAX {
+            slot_of_root[root] = clusters.len();
+            clusters.push(Vec::new());
+        }
+        clusters[slot_of_root[root]].extend_from_slice(grid.rows(c));
+    }
+    let mut kept: Vec<Vec<usize>> = clusters
+        .into_iter()
+        .filter(|c| c.len() >= min_size && c.len() <= max_size)
+        .map(|mut c| {
+            c.sort_unstable();
+            c
+        })
+        .collect();
+    kept.sort_by(|a, b| b.len().cmp(&a.len()).then(a[0].cmp(&b[0])));
+    Ok(kept)
+}
+
+/// The previous [`euclidean_clusters`] (cubes sorted by key, std `HashMap`, one thread), kept
+/// as the reference of the equality tests and benches.
+///
+/// # Errors
+/// As [`euclidean_clusters`].
+pub fn euclidean_clusters_reference(
     points: &[[f64; 3]],
     tolerance_m: f64,
     min_size: usize,
@@ -100,7 +184,7 @@ pub fn euclidean_clusters(
         ));
     }
     keyed.sort_unstable();
-    let cubes = Cubes::new(points, &keyed);
+    let cubes = ReferenceCubes::new(points, &keyed);
     let mut sets = UnionFind::new(cubes.keys.len());
     let offsets = half_neighbourhood(tol2 / (side * side));
     for c in 0..cubes.keys.len() {
@@ -157,8 +241,8 @@ fn half_neighbourhood(ratio_sq: f64) -> Vec<[i64; 3]> {
     out
 }
 
-/// The occupied cubes: key, the slice of `keyed` holding their rows, a bounding box.
-struct Cubes<'a> {
+/// The reference's occupied cubes: key, the slice of `keyed` holding their rows, a bounding box.
+struct ReferenceCubes<'a> {
     keyed: &'a [([i64; 3], usize)],
     keys: Vec<[i64; 3]>,
     starts: Vec<usize>,
@@ -166,7 +250,7 @@ struct Cubes<'a> {
     lookup: HashMap<[i64; 3], usize>,
 }
 
-impl<'a> Cubes<'a> {
+impl<'a> ReferenceCubes<'a> {
     fn new(points: &[[f64; 3]], keyed: &'a [([i64; 3], usize)]) -> Self {
         let mut keys = Vec::new();
         let mut starts = Vec::new();
@@ -207,6 +291,155 @@ impl<'a> Cubes<'a> {
                 continue;
             }
             if self.rows(b).any(|r| distance_sq(&pa, &points[r]) < tol2) {
+                return true;
+            }
+        }
+        false
+    }
+}
+
+/// A cube index, hashed by one multiply-xorshift mix (std's SipHash was a third of the time).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Key([i64; 3]);
+
+impl Hash for Key {
+    fn hash<H: Hasher>(&self, state: &mut H) {
+        let k = self.0.map(|v| v as u64);
+        let mut h = k[0].wrapping_mul(0x9E37_79B9_7F4A_7C15);
+        h = (h ^ k[1]).wrapping_mul(0xC2B2_AE3D_27D4_EB4F).rotate_left(29);
+        h = (h ^ k[2]).wrapping_mul(0x1656_67B1_9E37_79F9);
+        state.write_u64(h ^ (h >> 32));
+    }
+}
+
+/// Passes the one `u64` that [`Key`] writes through unchanged.
+#[derive(Default)]
+struct KeyHasher(u64);
+
+impl Hasher for KeyHasher {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+
+    fn write(&mut self, bytes: &[u8]) {
+        // Not used by Key; a plain FNV step keeps it a valid hasher.
+        for &b in bytes {
+            self.0 = (self.0 ^ u64::from(b)).wrapping_mul(0x0100_0000_01B3);
+        }
+    }
+
+    fn write_u64(&mut self, v: u64) {
+        self.0 = v;
+    }
+}
+
+type KeyMap = HashMap<Key, usize, BuildHasherDefault<KeyHasher>>;
+
+/// The occupied cubes, numbered in order of their first point; each cube's points (and rows)
+/// contiguous, with a bounding box.
+struct Grid {
+    keys: Vec<Key>,
+    /// `starts[c]..starts[c + 1]` indexes `points` and `rows` for cube `c`.
+    starts: Vec<usize>,
+    points: Vec<[f64; 3]>,
+    rows: Vec<usize>,
+    boxes: Vec<([f64; 3], [f64; 3])>,
+    lookup: KeyMap,
+}
+
+impl Grid {
+    fn new(points: &[[f64; 3]], side: f64, tolerance_m: f64) -> Result<Self, CoreError> {
+        let mut lookup = KeyMap::default();
+        let mut keys: Vec<Key> = Vec::new();
+        // Cube of every finite row (counting sort by cube number below).
+        let mut cube_of: Vec<(usize, usize)> = Vec::with_capacity(points.len());
+        for (row, p) in points.iter().enumerate() {
+            if !is_finite_point(p) {
+                continue;
+            }
+            let mut key = [0i64; 3];
+            for a in 0..3 {
+                let c = (p[a] / side).floor();
+                if c.abs() >= 2f64.powi(52) {
+                    return Err(CoreError::invalid(
+                        "tolerance_m",
+                        tolerance_m,
+                        format!("is too small for a cloud reaching {} m", p[a]),
+                    ));
+                }
+                key[a] = c as i64;
+            }
+            let next = keys.len();
+            let cube = *lookup.entry(Key(key)).or_insert(next);
+            if cube == next {
+                keys.push(Key(key));
+            }
+            cube_of.push((cube, row));
+        }
+        if cube_of.is_empty() {
+            return Err(CoreError::invalid(
+                "points",
+                format!("{} rows, none finite", points.len()),
+                "must have at least one finite row",
+            ));
+        }
+        let mut starts = vec![0usize; keys.len() + 1];
+        for &(cube, _) in &cube_of {
+            starts[cube + 1] += 1;
+        }
+        for c in 0..keys.len() {
+            starts[c + 1] += starts[c];
+        }
+        let mut fill = starts.clone();
+        let mut rows = vec![0usize; cube_of.len()];
+        for &(cube, row) in &cube_of {
+            rows[fill[cube]] = row;
+            fill[cube] += 1;
+        }
+        let gathered: Vec<[f64; 3]> = rows.iter().map(|&r| points[r]).collect();
+        let boxes = (0..keys.len())
+            .map(|c| {
+                let cube = &gathered[starts[c]..starts[c + 1]];
+                cube.iter().fold((cube[0], cube[0]), |(mut lo, mut hi), p| {
+                    for a in 0..3 {
+                        lo[a] = lo[a].min(p[a]);
+                        hi[a] = hi[a].max(p[a]);
+                    }
+                    (lo, hi)
+                })
+            })
+            .collect();
+        Ok(Self { keys, starts, points: gathered, rows, boxes, lookup })
+    }
+
+    fn lookup(&self, key: Key) -> Option<usize> {
+        self.lookup.get(&key).copied()
+    }
+
+    fn rows(&self, c: usize) -> &[usize] {
+        &self.rows[self.starts[c]..self.starts[c + 1]]
+    }
+
+    fn points(&self, c: usize) -> &[[f64; 3]] {
+        &self.points[self.starts[c]..self.starts[c + 1]]
+    }
+
+    /// Whether some point of cube `a` is closer than the tolerance to some point of cube `b`
+    /// (the [exact distance](super::neighbors::distance_sq)).
+    fn touch(&self, a: usize, b: usize, tol2: f64) -> bool {
+        let (lo, hi) = self.boxes[b];
+        let others = self.points(b);
+        for pa in self.points(a) {
+            // Squared distance from pa to b's box: a lower bound on its distance to b's points.
+            let mut box_d2 = 0.0;
+            for k in 0..3 {
+                let d = (lo[k] - pa[k]).max(pa[k] - hi[k]).max(0.0);
+                box_d2 += d * d;
+            }
+            if box_d2 >= tol2 {
+                continue;
+            }
+            if others.iter().any(|q| distance_sq(pa, q) < tol2) {
                 return true;
             }
         }
@@ -314,6 +547,31 @@ mod tests {
             for (tol, min, max) in [(0.02, 1, usize::MAX), (0.05, 10, 400), (0.011, 3, 50)] {
                 let got = euclidean_clusters(&points, tol, min, max)?;
                 assert_eq!(got, region_growing(&points, tol, min, max), "seed {seed} tol {tol}");
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn equals_the_reference_for_one_and_two_threads() -> Result<(), Box<dyn std::error::Error>> {
+        for seed in 0..4 {
+            let mut points = blobs(seed + 10);
+            // Dense sheets too (Kinect-like: many points per cube, cubes that nearly touch).
+            let mut rng = ChaCha8Rng::seed_from_u64(seed);
+            for s in 0..3 {
+                let x0 = 2.0 + 0.0501 * f64::from(s);
+                for _ in 0..1500 {
+                    points.push([x0 + 0.0005 * rng.random_range(-1.0..1.0), rng.random_range(0.0..0.3), rng.random_range(0.0..0.3)]);
+                }
+            }
+            for (tol, min, max) in [(0.05, 1, usize::MAX), (0.02, 10, 400), (0.0499, 3, 5000)] {
+                let want = euclidean_clusters_reference(&points, tol, min, max)?;
+                assert_eq!(want, region_growing(&points, tol, min, max), "seed {seed} tol {tol}");
+                for threads in [1, 2] {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+                    let got = pool.install(|| euclidean_clusters(&points, tol, min, max))?;
+                    assert_eq!(got, want, "seed {seed} tol {tol} {threads} threads");
+                }
             }
         }
         Ok(())

@@ -39,10 +39,26 @@
 //!
 //! # Computation
 //!
-//! Hypotheses are drawn in PCL's sequential order and scored in batches of
-//! [`BATCH`] per pass over the points (one pass reads the cloud once for all of them), the
-//! passes split over rayon in fixed chunks; the adaptive stop is then applied to the batch in
-//! order, so the result is that of the sequential loop, bit-identical for any thread count.
+//! Hypotheses are drawn in PCL's sequential order and scored in batches of [`BATCH`]; the
+//! adaptive stop is then applied to the batch in order, so the result is that of the
+//! sequential loop, bit-identical for any thread count. Three shortcuts, none of which changes
+//! a count that can matter:
+//!
+//! - **`f32` pre-count.** The points are also kept as a centred `f32` copy. Per sub-block of
+//!   64 points, the `f32` distance counts the points surely inside (`|d32| < t - e`) and those
+//!   not surely outside (`|d32| < t + e`), `e` a rigorous bound of `|d32 - d64|` (16 unit
+//!   roundoffs of the terms' magnitudes); when the two agree the sub-block's count is the
+//!   `f64` count, otherwise the sub-block is counted again in `f64`. Eight lanes per vector
+//!   (AVX2, dispatched at run time through `pulp`) instead of four, and half the memory.
+//! - **Early exit.** A hypothesis whose count plus the points left cannot exceed the best
+//!   count of the earlier batches stops counting (it can never be chosen).
+//! - **No re-gather.** The remaining points stay in one set of columns, compacted in order
+//!   when a plane's inliers are removed.
+//!
+//! The hypotheses of a batch are split over rayon; every count is a fixed function of its
+//! hypothesis, so the split changes nothing. [`segment_planes_reference`] and
+//! [`fit_plane_reference`] keep the previous implementation (full `f64` counts) as the
+//! equality tests' and benches' reference.
 //!
 //! # Example
 //! ```
@@ -71,7 +87,8 @@ pub const SEED_002_REMAINING_FRACTION: f64 = 0.4;
 /// Hypotheses scored per pass over the points.
 pub const BATCH: usize = 8;
 
-/// Points per rayon work item when scoring (fixed, so the split does not depend on threads).
+/// Points per rayon work item of the reference's scoring (fixed, so the split does not depend
+/// on threads).
 const CHUNK: usize = 16_384;
 
 /// PCL's collinearity threshold on `|(p1 - p0) x (p2 - p0)|` (`NumTraits<float>::dummy_precision`).
@@ -142,64 +159,263 @@ pub struct Plane {
     pub inliers: Vec<usize>,
 }
 
-/// The points' coordinates as three contiguous columns (the scoring loop vectorises).
-struct Columns {
-    x: Vec<f64>,
-    y: Vec<f64>,
-    z: Vec<f64>,
+/// `f32` unit roundoff (`2^-24`), for the error bound of the `f32` pre-count.
+const U32: f64 = 1.0 / 16_777_216.0;
+
+/// Points per sub-block of the `f32` pre-count: a sub-block whose every point is surely in or
+/// surely out by the `f32` bound keeps its `f32` count; any other is counted again in `f64`.
+const SUB: usize = 64;
+
+/// Points per block of the early-exit check: after each block, a hypothesis that can no longer
+/// beat the best count of the previous batches stops counting.
+const BLOCK: usize = 2048;
+
+/// Above this centred extent (m) the `f32` copy could overflow; every count is then `f64`.
+const F32_EXTENT_LIMIT_M: f64 = 1e30;
+
+/// The remaining points: a centred `f32` copy in columns (the fast pre-count) and the input
+/// row of each position; the `f64` values (the definition's arithmetic) are read from the
+/// input rows where the `f32` copy cannot decide.
+struct Columns<'a> {
+    points: &'a [[f64; 3]],
+    x32: Vec<f32>,
+    y32: Vec<f32>,
+    z32: Vec<f32>,
+    rows: Vec<usize>,
+    /// Centre of the `f32` copy: `x32 = (x - centre.x) as f32`.
+    centre: [f64; 3],
+    /// Per axis, an upper bound of `|x - centre|` over the columns (it only shrinks as
+    /// points are removed).
+    extent: [f64; 3],
+    /// No `f32` pre-count (an extent beyond [`F32_EXTENT_LIMIT_M`]).
+    exact_only: bool,
 }
 
-impl Columns {
-    fn gather(points: &[[f64; 3]], rows: &[usize]) -> Self {
-        Self {
-            x: rows.iter().map(|&r| points[r][0]).collect(),
-            y: rows.iter().map(|&r| points[r][1]).collect(),
-            z: rows.iter().map(|&r| points[r][2]).collect(),
+impl<'a> Columns<'a> {
+    /// The columns of `rows` (each finite) of `points`.
+    fn gather(points: &'a [[f64; 3]], rows: Vec<usize>) -> Self {
+        // Any centre is correct (the bound uses the measured extent); the middle of a sample's
+        // box keeps the extent, hence the bound, small.
+        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+        for &r in rows.iter().step_by(61) {
+            for a in 0..3 {
+                lo[a] = lo[a].min(points[r][a]);
+                hi[a] = hi[a].max(points[r][a]);
+            }
         }
+        let centre: [f64; 3] = std::array::from_fn(|a| if lo[a].is_finite() { 0.5 * lo[a] + 0.5 * hi[a] } else { 0.0 });
+        let mut extent = [0.0f64; 3];
+        let (mut x32, mut y32, mut z32) =
+            (Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()));
+        for &r in &rows {
+            let p = points[r];
+            let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+            for a in 0..3 {
+                extent[a] = extent[a].max(d[a].abs());
+            }
+            x32.push(d[0] as f32);
+            y32.push(d[1] as f32);
+            z32.push(d[2] as f32);
+        }
+        let exact_only = !extent.iter().all(|&e| e < F32_EXTENT_LIMIT_M);
+        Self { points, x32, y32, z32, rows, centre, extent, exact_only }
     }
 
     fn len(&self) -> usize {
-        self.x.len()
+        self.rows.len()
     }
 
     fn point(&self, i: usize) -> [f64; 3] {
-        [self.x[i], self.y[i], self.z[i]]
+        self.points[self.rows[i]]
     }
 
-    /// Inlier counts of up to [`BATCH`] planes in one pass.
-    fn count_batch(&self, planes: &[[f64; 4]], distance_m: f64) -> Vec<usize> {
-        let n = self.len();
-        let chunks = n.div_ceil(CHUNK);
-        let per_chunk: Vec<[usize; BATCH]> = (0..chunks)
-            .into_par_iter()
-            .map(|c| {
-                let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
-                let mut counts = [0usize; BATCH];
-                for (slot, m) in planes.iter().enumerate() {
-                    counts[slot] = count_within(&self.x[lo..hi], &self.y[lo..hi], &self.z[lo..hi], m, distance_m);
-                }
-                counts
-            })
-            .collect();
-        (0..planes.len()).map(|s| per_chunk.iter().map(|c| c[s]).sum()).collect()
+    /// Removes the positions `gone` (ascending), keeping the others in order.
+    fn remove(&mut self, gone: &[usize]) {
+        let mut write = 0;
+        let mut read = 0;
+        // Copy each run between two removed positions in one go.
+        for &g in gone.iter().chain(std::iter::once(&self.len())) {
+            if g > read {
+                self.x32.copy_within(read..g, write);
+                self.y32.copy_within(read..g, write);
+                self.z32.copy_within(read..g, write);
+                self.rows.copy_within(read..g, write);
+                write += g - read;
+            }
+            read = g + 1;
+        }
+        self.x32.truncate(write);
+        self.y32.truncate(write);
+        self.z32.truncate(write);
+        self.rows.truncate(write);
     }
 
-    /// Positions (into the gathered rows) within `distance_m` of `m`.
+    /// The `f32` form of hypothesis `m`: centred coefficients and the thresholds below which
+    /// a point is surely an inlier (`lo`) and at or above which surely not (`hi`).
+    fn hypothesis(&self, m: &[f64; 4], distance_m: f64) -> Hypothesis {
+        let c = self.centre;
+        let offset = m[3] + (m[0] * c[0] + m[1] * c[1] + m[2] * c[2]);
+        let m32 = [m[0] as f32, m[1] as f32, m[2] as f32, offset as f32];
+        // |d32 - d64| <= 7u (sum |m_i| |x_i - c_i| + |offset|) to first order (two input
+        // roundings, a product and three sums per term); 16u leaves room for every second-order
+        // term, 4u t for rounding the thresholds to f32, and the f64 terms are the f64
+        // evaluation's own error (a few 1e-16 of the uncentred magnitudes).
+        let e = self.extent;
+        let s32 = m[0].abs() * e[0] + m[1].abs() * e[1] + m[2].abs() * e[2] + offset.abs();
+        let s64 = m[3].abs() + (0..3).map(|a| m[a].abs() * (c[a].abs() + e[a])).sum::<f64>();
+        let margin = 16.0 * U32 * s32 + 4.0 * U32 * distance_m + 1e-15 * s64 + 1e-30;
+        Hypothesis { m: *m, m32, lo: (distance_m - margin) as f32, hi: (distance_m + margin) as f32 }
+    }
+
+    /// Whether position `i` is within `distance_m` of `m`: the definition's `f64` test.
+    #[inline(always)]
+    fn inside(&self, i: usize, m: &[f64; 4], distance_m: f64) -> bool {
+        let p = self.points[self.rows[i]];
+        (m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3]).abs() < distance_m
+    }
+
+    /// Positions within `distance_m` of `m` (the definition's `f64` test), ascending.
     fn select(&self, m: &[f64; 4], distance_m: f64) -> Vec<usize> {
-        (0..self.len())
-            .filter(|&i| (m[0] * self.x[i] + m[1] * self.y[i] + m[2] * self.z[i] + m[3]).abs() < distance_m)
-            .collect()
+        let n = self.len();
+        let mut out = Vec::with_capacity(n);
+        if self.exact_only {
+            out.extend((0..n).filter(|&i| self.inside(i, m, distance_m)));
+            return out;
+        }
+        let h = self.hypothesis(m, distance_m);
+        let mut start = 0;
+        while start < n {
+            let end = (start + SUB).min(n);
+            let (sure, maybe) = count_bracket(&self.x32[start..end], &self.y32[start..end], &self.z32[start..end], &h);
+            if maybe == 0 {
+                // Every point surely out.
+            } else if sure as usize == end - start {
+                out.extend(start..end);
+            } else if sure == maybe {
+                // Each point decided in f32: its f32 test is the f64 test.
+                out.extend((start..end).filter(|&i| {
+                    (h.m32[0] * self.x32[i] + h.m32[1] * self.y32[i] + h.m32[2] * self.z32[i] + h.m32[3]).abs() < h.lo
+                }));
+            } else {
+                out.extend((start..end).filter(|&i| self.inside(i, m, distance_m)));
+            }
+            start = end;
+        }
+        out
+    }
+
+    /// The exact `f64` count of positions `lo..hi` from the input rows.
+    #[inline(always)]
+    fn count_exact(&self, m: &[f64; 4], distance_m: f64, lo: usize, hi: usize) -> usize {
+        self.rows[lo..hi]
+            .iter()
+            .map(|&r| {
+                let p = self.points[r];
+                usize::from((m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3]).abs() < distance_m)
+            })
+            .sum()
     }
 }
 
-#[inline]
-fn count_within(x: &[f64], y: &[f64], z: &[f64], m: &[f64; 4], distance_m: f64) -> usize {
-    // Branch-free so the loop vectorises.
-    x.iter()
-        .zip(y)
-        .zip(z)
-        .map(|((&x, &y), &z)| usize::from((m[0] * x + m[1] * y + m[2] * z + m[3]).abs() < distance_m))
-        .sum()
+/// One hypothesis in both precisions.
+#[derive(Clone, Copy)]
+struct Hypothesis {
+    m: [f64; 4],
+    m32: [f32; 4],
+    lo: f32,
+    hi: f32,
+}
+
+/// `(surely in, in or uncertain)` counts of one sub-block in `f32`, branch-free.
+#[inline(always)]
+fn count_bracket(x: &[f32], y: &[f32], z: &[f32], h: &Hypothesis) -> (u32, u32) {
+    let m = h.m32;
+    let (mut sure, mut maybe) = (0u32, 0u32);
+    for ((&x, &y), &z) in x.iter().zip(y).zip(z) {
+        let d = (m[0] * x + m[1] * y + m[2] * z + m[3]).abs();
+        sure += u32::from(d < h.lo);
+        maybe += u32::from(d < h.hi);
+    }
+    (sure, maybe)
+}
+
+/// The exact `f64` count of positions `lo..hi` for `h`: `f32` sub-blocks where decided, `f64`
+/// where a point lies within the `f32` error of the threshold.
+#[inline(always)]
+fn count_range(columns: &Columns<'_>, h: &Hypothesis, distance_m: f64, lo: usize, hi: usize) -> usize {
+    if columns.exact_only {
+        return columns.count_exact(&h.m, distance_m, lo, hi);
+    }
+    let mut total = 0usize;
+    let mut start = lo;
+    while start < hi {
+        let end = (start + SUB).min(hi);
+        let (sure, maybe) =
+            count_bracket(&columns.x32[start..end], &columns.y32[start..end], &columns.z32[start..end], h);
+        total += if sure == maybe { sure as usize } else { columns.count_exact(&h.m, distance_m, start, end) };
+        start = end;
+    }
+    total
+}
+
+/// Scores some hypotheses over all positions, block by block; a hypothesis stops once its
+/// count plus the points left cannot exceed `bound` (its count is then at most `bound`).
+/// Dispatched through [`pulp::Arch`] so the loops compile for AVX2 where the CPU has it; no
+/// fused or reordered operations, so the counts are the same on every path.
+struct ScorePass<'a> {
+    columns: &'a Columns<'a>,
+    hypotheses: &'a [Hypothesis],
+    distance_m: f64,
+    bound: Option<usize>,
+}
+
+impl pulp::WithSimd for ScorePass<'_> {
+    type Output = Vec<usize>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let ScorePass { columns, hypotheses, distance_m, bound } = self;
+        let n = columns.len();
+        let mut counts = vec![0usize; hypotheses.len()];
+        let mut live = vec![true; hypotheses.len()];
+        let mut start = 0;
+        while start < n {
+            let end = (start + BLOCK).min(n);
+            let mut any = false;
+            for ((h, count), alive) in hypotheses.iter().zip(&mut counts).zip(&mut live) {
+                if !*alive {
+                    continue;
+                }
+                *count += count_range(columns, h, distance_m, start, end);
+                if bound.is_some_and(|b| *count + (n - end) <= b) {
+                    *alive = false;
+                } else {
+                    any = true;
+                }
+            }
+            if !any {
+                break;
+            }
+            start = end;
+        }
+        counts
+    }
+}
+
+/// Inlier counts of a batch: exact for every hypothesis that can beat `bound`, at most `bound`
+/// for the others. Hypotheses are split over rayon by index (each count is a fixed function
+/// of its hypothesis, so the split does not change any result).
+fn count_batch(columns: &Columns<'_>, batch: &[[f64; 4]], distance_m: f64, bound: Option<usize>) -> Vec<usize> {
+    let hypotheses: Vec<Hypothesis> = batch.iter().map(|m| columns.hypothesis(m, distance_m)).collect();
+    let groups = rayon::current_num_threads().clamp(1, hypotheses.len().max(1));
+    let per_group: Vec<Vec<usize>> = (0..groups)
+        .into_par_iter()
+        .map(|g| {
+            let mine: Vec<Hypothesis> = hypotheses.iter().skip(g).step_by(groups).copied().collect();
+            pulp::Arch::new().dispatch(ScorePass { columns, hypotheses: &mine, distance_m, bound })
+        })
+        .collect();
+    (0..hypotheses.len()).map(|i| per_group[i % groups][i / groups]).collect()
 }
 
 /// The plane through three points, or `None` when PCL would call them collinear.
@@ -215,22 +431,35 @@ fn plane_through(p0: [f64; 3], p1: [f64; 3], p2: [f64; 3]) -> Option<[f64; 4]> {
     Some([n[0], n[1], n[2], -(n[0] * p0[0] + n[1] * p0[1] + n[2] * p0[2])])
 }
 
-/// The least-squares plane of the points at `positions` (PCL's `optimizeModelCoefficients`).
-fn least_squares(columns: &Columns, positions: &[usize]) -> Option<[f64; 4]> {
+/// The least-squares plane of the points at `positions` (PCL's `optimizeModelCoefficients`):
+/// the sums in position order, as `f64` scalars (the same operations, in the same order, as
+/// nalgebra's vector form; the covariance is symmetric bit for bit, so six sums suffice).
+fn least_squares(columns: &Columns<'_>, positions: &[usize]) -> Option<[f64; 4]> {
     if positions.len() < 3 {
         return None;
     }
     let n = positions.len() as f64;
-    let mut mean = Vector3::zeros();
+    let (mut mx, mut my, mut mz) = (0.0f64, 0.0f64, 0.0f64);
     for &i in positions {
-        mean += Vector3::from(columns.point(i));
+        let p = columns.point(i);
+        mx += p[0];
+        my += p[1];
+        mz += p[2];
     }
-    mean /= n;
-    let mut cov = Matrix3::zeros();
+    let (mx, my, mz) = (mx / n, my / n, mz / n);
+    let (mut xx, mut xy, mut xz, mut yy, mut yz, mut zz) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
     for &i in positions {
-        let v = Vector3::from(columns.point(i)) - mean;
-        cov += v * v.transpose();
+        let p = columns.point(i);
+        let (a, b, c) = (p[0] - mx, p[1] - my, p[2] - mz);
+        xx += a * a;
+        xy += a * b;
+        xz += a * c;
+        yy += b * b;
+        yz += b * c;
+        zz += c * c;
     }
+    let cov = Matrix3::new(xx, xy, xz, xy, yy, yz, xz, yz, zz);
+    let mean = Vector3::new(mx, my, mz);
     let eig = SymmetricEigen::new(cov / n);
     let smallest = eig.eigenvalues.imin();
     let normal = eig.eigenvectors.column(smallest).normalize();
@@ -266,14 +495,226 @@ pub fn fit_plane(
     if rows.len() < 3 {
         return Ok(None);
     }
-    let columns = Columns::gather(points, rows);
+    let columns = Columns::gather(points, rows.to_vec());
     Ok(fit_columns(&columns, config, rng).map(|(coefficients, positions)| Plane {
+        coefficients,
+        inliers: positions.into_iter().map(|i| columns.rows[i]).collect(),
+    }))
+}
+
+fn fit_columns(columns: &Columns<'_>, config: &PlaneConfig, rng: &mut ChaCha8Rng) -> Option<([f64; 4], Vec<usize>)> {
+    let n = columns.len();
+    if n < 3 {
+        return None;
+    }
+    let log_probability = (1.0 - config.probability).ln();
+    let max_skip = config.max_iterations.saturating_mul(10);
+    let (mut iterations, mut skipped) = (0usize, 0usize);
+    let mut k = f64::INFINITY;
+    let mut best: Option<([f64; 4], usize)> = None;
+    'search: loop {
+        // Draw the next batch of hypotheses in PCL's order.
+        let mut batch: Vec<[f64; 4]> = Vec::with_capacity(BATCH);
+        while batch.len() < BATCH && iterations + batch.len() < config.max_iterations {
+            let a = rng.random_range(0..n);
+            let mut b = rng.random_range(0..n - 1);
+            if b >= a {
+                b += 1;
+            }
+            let mut c = rng.random_range(0..n - 2);
+            for lower in [a.min(b), a.max(b)] {
+                if c >= lower {
+                    c += 1;
+                }
+            }
+            match plane_through(columns.point(a), columns.point(b), columns.point(c)) {
+                Some(m) => batch.push(m),
+                None => {
+                    skipped += 1;
+                    if skipped >= max_skip {
+                        break;
+                    }
+                }
+            }
+        }
+        if batch.is_empty() {
+            break;
+        }
+        // A hypothesis that cannot beat the best so far is never chosen, so its count may
+        // stop early (the best only grows within the batch).
+        let counts = count_batch(columns, &batch, config.distance_m, best.map(|(_, c)| c));
+        for (m, count) in batch.iter().zip(counts) {
+            if best.is_none_or(|(_, c)| count > c) {
+                best = Some((*m, count));
+                let w = count as f64 / n as f64;
+                let p_outliers = (1.0 - w.powi(3)).clamp(f64::EPSILON, 1.0 - f64::EPSILON);
+                k = log_probability / p_outliers.ln();
+            }
+            iterations += 1;
+            if iterations as f64 > k {
+                break 'search;
+            }
+        }
+        if iterations >= config.max_iterations || skipped >= max_skip {
+            break;
+        }
+    }
+    let (model, _) = best?;
+    let first = columns.select(&model, config.distance_m);
+    let refit = least_squares(columns, &first)?;
+    let positions = columns.select(&refit, config.distance_m);
+    if positions.len() < config.min_inliers {
+        return None;
+    }
+    Some((orient(refit), positions))
+}
+
+/// Seed 002's plane extraction: planes largest first while enough points remain; see the
+/// [module docs](self). Non-finite rows are skipped.
+///
+/// # Errors
+/// As [`PlaneConfig::validate`]; [`CoreError::InvalidParameter`] naming `points` if no row is
+/// finite.
+pub fn segment_planes(points: &[[f64; 3]], config: &PlaneConfig) -> Result<Vec<Plane>, CoreError> {
+    config.validate()?;
+    let finite: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r])).collect();
+    if finite.is_empty() {
+        return Err(CoreError::invalid(
+            "points",
+            format!("{} rows, none finite", points.len()),
+            "must have at least one finite row",
+        ));
+    }
+    let initial = finite.len() as f64;
+    let mut columns = Columns::gather(points, finite);
+    let mut planes = Vec::new();
+    while columns.len() as f64 >= config.remaining_fraction * initial && columns.len() >= config.min_inliers {
+        let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
+        rng.set_stream(planes.len() as u64);
+        let Some((coefficients, positions)) = fit_columns(&columns, config, &mut rng) else { break };
+        let inliers = positions.iter().map(|&i| columns.rows[i]).collect();
+        columns.remove(&positions);
+        planes.push(Plane { coefficients, inliers });
+    }
+    Ok(planes)
+}
+
+// ---------------------------------------------------------------------------------------------
+// The reference: the previous implementation, kept for the equality tests and the benches.
+
+/// The points' coordinates as three contiguous columns (the scoring loop vectorises).
+struct ReferenceColumns {
+    x: Vec<f64>,
+    y: Vec<f64>,
+    z: Vec<f64>,
+}
+
+impl ReferenceColumns {
+    fn gather(points: &[[f64; 3]], rows: &[usize]) -> Self {
+        Self {
+            x: rows.iter().map(|&r| points[r][0]).collect(),
+            y: rows.iter().map(|&r| points[r][1]).collect(),
+            z: rows.iter().map(|&r| points[r][2]).collect(),
+        }
+    }
+
+    fn len(&self) -> usize {
+        self.x.len()
+    }
+
+    fn point(&self, i: usize) -> [f64; 3] {
+        [self.x[i], self.y[i], self.z[i]]
+    }
+
+    /// Inlier counts of up to [`BATCH`] planes in one pass.
+    fn count_batch(&self, planes: &[[f64; 4]], distance_m: f64) -> Vec<usize> {
+        let n = self.len();
+        let chunks = n.div_ceil(CHUNK);
+        let per_chunk: Vec<[usize; BATCH]> = (0..chunks)
+            .into_par_iter()
+            .map(|c| {
+                let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
+                let mut counts = [0usize; BATCH];
+                for (slot, m) in planes.iter().enumerate() {
+                    counts[slot] = count_within_reference(&self.x[lo..hi], &self.y[lo..hi], &self.z[lo..hi], m, distance_m);
+                }
+                counts
+            })
+            .collect();
+        (0..planes.len()).map(|s| per_chunk.iter().map(|c| c[s]).sum()).collect()
+    }
+
+    /// Positions (into the gathered rows) within `distance_m` of `m`.
+    fn select(&self, m: &[f64; 4], distance_m: f64) -> Vec<usize> {
+        (0..self.len())
+            .filter(|&i| (m[0] * self.x[i] + m[1] * self.y[i] + m[2] * self.z[i] + m[3]).abs() < distance_m)
+            .collect()
+    }
+}
+
+#[inline]
+fn count_within_reference(x: &[f64], y: &[f64], z: &[f64], m: &[f64; 4], distance_m: f64) -> usize {
+    // Branch-free so the loop vectorises.
+    x.iter()
+        .zip(y)
+        .zip(z)
+        .map(|((&x, &y), &z)| usize::from((m[0] * x + m[1] * y + m[2] * z + m[3]).abs() < distance_m))
+        .sum()
+}
+
+
+/// The least-squares plane of the points at `positions` (PCL's `optimizeModelCoefficients`).
+fn least_squares_reference(columns: &ReferenceColumns, positions: &[usize]) -> Option<[f64; 4]> {
+    if positions.len() < 3 {
+        return None;
+    }
+    let n = positions.len() as f64;
+    let mut mean = Vector3::zeros();
+    for &i in positions {
+        mean += Vector3::from(columns.point(i));
+    }
+    mean /= n;
+    let mut cov = Matrix3::zeros();
+    for &i in positions {
+        let v = Vector3::from(columns.point(i)) - mean;
+        cov += v * v.transpose();
+    }
+    let eig = SymmetricEigen::new(cov / n);
+    let smallest = eig.eigenvalues.imin();
+    let normal = eig.eigenvectors.column(smallest).normalize();
+    if !normal.iter().all(|v| v.is_finite()) {
+        return None;
+    }
+    Some([normal[0], normal[1], normal[2], -normal.dot(&mean)])
+}
+
+
+/// The previous [`fit_plane`], kept as the reference the equality tests and benches compare
+/// against: the same definition, scored with full `f64` counts in batches over point chunks.
+/// One RANSAC plane over `rows` of `points` (each finite), drawing from `rng`; see the
+/// [module docs](self). `None` when no non-degenerate sample was found or the refit plane
+/// has fewer than `config.min_inliers` inliers. Inliers are input rows, ascending if `rows` is.
+///
+/// # Errors
+/// As [`PlaneConfig::validate`].
+pub fn fit_plane_reference(
+    points: &[[f64; 3]],
+    rows: &[usize],
+    config: &PlaneConfig,
+    rng: &mut ChaCha8Rng,
+) -> Result<Option<Plane>, CoreError> {
+    config.validate()?;
+    if rows.len() < 3 {
+        return Ok(None);
+    }
+    let columns = ReferenceColumns::gather(points, rows);
+    Ok(fit_columns_reference(&columns, config, rng).map(|(coefficients, positions)| Plane {
         coefficients,
         inliers: positions.into_iter().map(|i| rows[i]).collect(),
     }))
 }
 
-fn fit_columns(columns: &Columns, config: &PlaneConfig, rng: &mut ChaCha8Rng) -> Option<([f64; 4], Vec<usize>)> {
+fn fit_columns_reference(columns: &ReferenceColumns, config: &PlaneConfig, rng: &mut ChaCha8Rng) -> Option<([f64; 4], Vec<usize>)> {
     let n = columns.len();
     let log_probability = (1.0 - config.probability).ln();
     let max_skip = config.max_iterations.saturating_mul(10);
@@ -327,7 +768,7 @@ fn fit_columns(columns: &Columns, config: &PlaneConfig, rng: &mut ChaCha8Rng) ->
     }
     let (model, _) = best?;
     let first = columns.select(&model, config.distance_m);
-    let refit = least_squares(columns, &first)?;
+    let refit = least_squares_reference(columns, &first)?;
     let positions = columns.select(&refit, config.distance_m);
     if positions.len() < config.min_inliers {
         return None;
@@ -335,13 +776,15 @@ fn fit_columns(columns: &Columns, config: &PlaneConfig, rng: &mut ChaCha8Rng) ->
     Some((orient(refit), positions))
 }
 
+/// The previous [`segment_planes`] (full re-gather of the remaining rows per plane), kept as
+/// the reference of the equality tests and benches.
 /// Seed 002's plane extraction: planes largest first while enough points remain; see the
 /// [module docs](self). Non-finite rows are skipped.
 ///
 /// # Errors
 /// As [`PlaneConfig::validate`]; [`CoreError::InvalidParameter`] naming `points` if no row is
 /// finite.
-pub fn segment_planes(points: &[[f64; 3]], config: &PlaneConfig) -> Result<Vec<Plane>, CoreError> {
+pub fn segment_planes_reference(points: &[[f64; 3]], config: &PlaneConfig) -> Result<Vec<Plane>, CoreError> {
     config.validate()?;
     let mut remaining: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r])).collect();
     if remaining.is_empty() {
@@ -356,7 +799,7 @@ pub fn segment_planes(points: &[[f64; 3]], config: &PlaneConfig) -> Result<Vec<P
     while remaining.len() as f64 >= config.remaining_fraction * initial && remaining.len() >= config.min_inliers {
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         rng.set_stream(planes.len() as u64);
-        let Some(plane) = fit_plane(points, &remaining, config, &mut rng)? else { break };
+        let Some(plane) = fit_plane_reference(points, &remaining, config, &mut rng)? else { break };
         // Both lists are ascending: one merge pass removes the inliers.
         let mut inliers = plane.inliers.iter().peekable();
         remaining.retain(|r| {
@@ -481,10 +924,112 @@ mod tests {
             Ok(pool.install(|| segment_planes(&points, &PlaneConfig { seed: 9, ..PlaneConfig::default() }))?)
         };
         let (one, two) = (run(1)?, run(2)?);
+        assert_same(&one, &segment_planes_reference(&points, &PlaneConfig { seed: 9, ..PlaneConfig::default() })?, "1 thread");
         assert_eq!(one.len(), two.len());
         for (a, b) in one.iter().zip(&two) {
             assert_eq!(a.coefficients.map(f64::to_bits), b.coefficients.map(f64::to_bits));
             assert_eq!(a.inliers, b.inliers);
+        }
+        Ok(())
+    }
+
+    fn assert_same(fast: &[Plane], reference: &[Plane], what: &str) {
+        assert_eq!(fast.len(), reference.len(), "{what}: plane count");
+        for (a, b) in fast.iter().zip(reference) {
+            assert_eq!(a.coefficients.map(f64::to_bits), b.coefficients.map(f64::to_bits), "{what}");
+            assert_eq!(a.inliers, b.inliers, "{what}");
+        }
+    }
+
+    #[test]
+    fn fast_equals_reference_bit_for_bit() -> Result<(), CoreError> {
+        for seed in 0..4 {
+            let (mut points, _) = scene(seed, 0.004 + 0.002 * seed as f64);
+            // Far from the origin too (the f32 copy is centred, its bound grows with the offset).
+            if seed == 3 {
+                points.iter_mut().for_each(|p| p[0] += 1000.0);
+            }
+            for config in [
+                PlaneConfig { seed, ..PlaneConfig::default() },
+                PlaneConfig { seed, remaining_fraction: 0.0, probability: 1.0, ..PlaneConfig::default() },
+                PlaneConfig { seed: seed + 7, distance_m: 0.005, max_iterations: 37, ..PlaneConfig::default() },
+            ] {
+                let fast = segment_planes(&points, &config)?;
+                let reference = segment_planes_reference(&points, &config)?;
+                assert_same(&fast, &reference, &format!("seed {seed} {config:?}"));
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn counts_are_exact_for_points_on_the_threshold() {
+        // Points at distance t(1 + eps) of random planes, eps a few f32 and f64 ulps either
+        // side: the f32 pre-count must defer every one of them to the f64 test.
+        let mut rng = ChaCha8Rng::seed_from_u64(11);
+        for trial in 0..40 {
+            let t = [0.02, 0.005, 0.3][trial % 3];
+            let normal = {
+                let v: [f64; 3] = std::array::from_fn(|_| rng.random_range(-1.0..1.0));
+                let l = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
+                v.map(|x| x / l)
+            };
+            let offset = rng.random_range(-3.0..3.0);
+            let m = [normal[0], normal[1], normal[2], offset];
+            let mut points = Vec::new();
+            for i in 0..3000 {
+                let base: [f64; 3] = std::array::from_fn(|_| rng.random_range(-2.0..2.0));
+                let d = m[0] * base[0] + m[1] * base[1] + m[2] * base[2] + m[3];
+                let eps = [0.0, 1e-16, -1e-16, 1e-9, -1e-9, 3e-8, -3e-8, 1e-7, -1e-7, 0.01][i % 10];
+                let sign = if i % 20 < 10 { 1.0 } else { -1.0 };
+                let target = sign * t * (1.0 + eps);
+                points.push(std::array::from_fn(|a| base[a] + (target - d) * normal[a]));
+            }
+            if trial % 5 == 0 {
+                points.iter_mut().for_each(|p| p[2] += 250.0);
+            }
+            let columns = Columns::gather(&points, (0..points.len()).collect());
+            let h = columns.hypothesis(&m, t);
+            let exact = points.iter().filter(|p| (m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3]).abs() < t).count();
+            assert_eq!(count_range(&columns, &h, t, 0, columns.len()), exact, "trial {trial}");
+            assert_eq!(
+                pulp::Arch::new().dispatch(ScorePass {
+                    columns: &columns,
+                    hypotheses: &[h],
+                    distance_m: t,
+                    bound: None
+                }),
+                vec![exact]
+            );
+            assert_eq!(columns.select(&m, t).len(), exact);
+        }
+    }
+
+    #[test]
+    fn huge_extents_count_in_f64_only() -> Result<(), CoreError> {
+        let (mut points, _) = scene(6, 0.004);
+        points.push([1e31, 0.0, 0.0]);
+        let config = PlaneConfig { remaining_fraction: 0.0, ..PlaneConfig::default() };
+        let finite: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r])).collect();
+        assert!(Columns::gather(&points, finite).exact_only);
+        assert_same(&segment_planes(&points, &config)?, &segment_planes_reference(&points, &config)?, "huge");
+        Ok(())
+    }
+
+    #[test]
+    fn fit_plane_equals_reference_for_one_and_two_threads() -> Result<(), Box<dyn std::error::Error>> {
+        let (points, _) = scene(8, 0.006);
+        let rows: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r]) && r % 3 != 0).collect();
+        let config = PlaneConfig::default();
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let want = fit_plane_reference(&points, &rows, &config, &mut rng)?;
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            let got = pool.install(|| {
+                let mut rng = ChaCha8Rng::seed_from_u64(3);
+                fit_plane(&points, &rows, &config, &mut rng)
+            })?;
+            assert_eq!(got, want, "{threads} threads");
         }
         Ok(())
     }

@@ -42,7 +42,9 @@
 //! # Ok::<(), afford_core::CoreError>(())
 //! ```
 
-use crate::cloud::fpfh::{angle_bin, check_pairs, pair_features};
+use rayon::prelude::*;
+
+use crate::cloud::fpfh::{angle_bin, check_pairs, pair_features, D_PI_F32};
 use crate::cloud::neighbors::is_finite_point;
 use crate::error::CoreError;
 
@@ -53,14 +55,116 @@ pub const VFH_VIEWPOINT_BINS: usize = 128;
 /// Length of one VFH signature: 4 x 45 + 128 (PCL's `VFHSignature308`).
 pub const VFH_LEN: usize = 4 * VFH_SHAPE_BINS + VFH_VIEWPOINT_BINS;
 
+/// Rows per rayon work item when binning (fixed, so the split does not depend on threads).
+const CHUNK: usize = 1024;
+
+/// [`angle_bin`] without the `floor` call (a libm call on baseline x86-64): for `raw >= 0`
+/// truncation is `floor`, and any `raw < 0` (or NaN) clamps to bin 0 either way.
+#[inline]
+fn angle_bin_fast(f: f32, bins: usize) -> usize {
+    let raw = bins as f64 * ((f as f64 + std::f64::consts::PI) * D_PI_F32 as f64);
+    (raw.max(0.0) as usize).min(bins - 1)
+}
+
+/// A valid row in `f32`, or `None` (a non-finite point or normal).
+#[inline]
+fn valid_row(p: &[f64; 3], n: &[f64; 3]) -> Option<([f32; 3], [f32; 3])> {
+    (is_finite_point(p) && is_finite_point(n))
+        .then(|| ([p[0] as f32, p[1] as f32, p[2] as f32], [n[0] as f32, n[1] as f32, n[2] as f32]))
+}
+
 /// The VFH-308 of one object: its `points` and their `normals`, seen from `viewpoint` (PCL's
 /// `setViewPoint`, default the sensor origin). See the [module docs](self) for the definition.
+///
+/// Runs on rayon's current pool, bit-identical for any thread count: the rows' bins are
+/// counted in parallel, and each bin's value is then the `float` sum of its count's equal
+/// increments, in sequence, which is exactly what adding them point by point gives.
 ///
 /// # Errors
 /// [`CoreError::InvalidParameter`] for empty `points`, fewer than two valid rows (finite point
 /// and normal), or a non-finite `viewpoint`; [`CoreError::Shape`] if `normals` and `points`
 /// differ in length.
 pub fn vfh(points: &[[f64; 3]], normals: &[[f64; 3]], viewpoint: [f64; 3]) -> Result<[f32; VFH_LEN], CoreError> {
+    check_pairs(points, normals)?;
+    if !is_finite_point(&viewpoint) {
+        return Err(CoreError::invalid("viewpoint", format!("{viewpoint:?}"), "must be finite"));
+    }
+    // Centroids: float sums in row order (sequential, as PCL).
+    let (mut c, mut m) = ([0f32; 3], [0f32; 3]);
+    let mut valid = 0usize;
+    for (p, n) in points.iter().zip(normals) {
+        let Some((p, n)) = valid_row(p, n) else { continue };
+        for k in 0..3 {
+            c[k] += p[k];
+            m[k] += n[k];
+        }
+        valid += 1;
+    }
+    if valid < 2 {
+        return Err(CoreError::invalid(
+            "points",
+            format!("{} rows, {valid} with a finite point and normal", points.len()),
+            "must have at least 2 valid rows",
+        ));
+    }
+    let count = valid as f32;
+    let c = c.map(|x| x / count);
+    let m = m.map(|x| x / count);
+
+    // (v - c, 0 - 1), normalised with Eigen's lane order: (x^2 + z^2) + (y^2 + w^2).
+    let v = viewpoint.map(|x| x as f32);
+    let d = [v[0] - c[0], v[1] - c[1], v[2] - c[2], -1.0f32];
+    let length = ((d[0] * d[0] + d[2] * d[2]) + (d[1] * d[1] + d[3] * d[3])).sqrt();
+    let d = d.map(|x| x / length);
+    let offset = 4 * VFH_SHAPE_BINS;
+
+    let per_chunk: Vec<Vec<u32>> = (0..points.len().div_ceil(CHUNK))
+        .into_par_iter()
+        .map(|k| {
+            let mut counts = vec![0u32; VFH_LEN];
+            let range = k * CHUNK..((k + 1) * CHUNK).min(points.len());
+            for (p, n) in points[range.clone()].iter().zip(&normals[range]) {
+                let Some((p, n)) = valid_row(p, n) else { continue };
+                if let Some([f1, f2, f3, _]) = pair_features(c, m, p, n) {
+                    for (block, f) in [f1, f2, f3].into_iter().enumerate() {
+                        counts[block * VFH_SHAPE_BINS + angle_bin_fast(f, VFH_SHAPE_BINS)] += 1;
+                    }
+                }
+                // The normal's fourth lane is +0, so its product with d's is -0.
+                let cosine = (n[0] * d[0] + n[2] * d[2]) + (n[1] * d[1] + 0.0 * d[3]);
+                let alpha = (cosine as f64 + 1.0) * 0.5;
+                // Truncation is floor here, as in angle_bin_fast.
+                let bin = ((alpha * VFH_VIEWPOINT_BINS as f64).max(0.0) as usize).min(VFH_VIEWPOINT_BINS - 1);
+                counts[offset + bin] += 1;
+            }
+            counts
+        })
+        .collect();
+
+    let shape_incr = 100.0f32 / (valid - 1) as f32;
+    let viewpoint_incr = (100.0f64 / valid as f64) as f32;
+    let mut histogram = [0f32; VFH_LEN];
+    for (b, value) in histogram.iter_mut().enumerate() {
+        let hits: u32 = per_chunk.iter().map(|c| c[b]).sum();
+        let incr = if b < offset { shape_incr } else { viewpoint_incr };
+        // The float sum of `hits` equal increments, in sequence (not hits * incr: the
+        // point-by-point sum rounds at every step).
+        for _ in 0..hits {
+            *value += incr;
+        }
+    }
+    Ok(histogram)
+}
+
+/// The previous [`vfh`] (one thread, bins accumulated point by point), kept as the reference of
+/// the equality tests and benches. The VFH-308 of one object: its `points` and their `normals`, seen from `viewpoint` (PCL's
+/// `setViewPoint`, default the sensor origin). See the [module docs](self) for the definition.
+///
+/// # Errors
+/// [`CoreError::InvalidParameter`] for empty `points`, fewer than two valid rows (finite point
+/// and normal), or a non-finite `viewpoint`; [`CoreError::Shape`] if `normals` and `points`
+/// differ in length.
+pub fn vfh_reference(points: &[[f64; 3]], normals: &[[f64; 3]], viewpoint: [f64; 3]) -> Result<[f32; VFH_LEN], CoreError> {
     check_pairs(points, normals)?;
     if !is_finite_point(&viewpoint) {
         return Err(CoreError::invalid("viewpoint", format!("{viewpoint:?}"), "must be finite"));
@@ -196,6 +300,46 @@ mod tests {
             assert!((got[180..].iter().sum::<f32>() - 100.0).abs() < 1e-2);
         }
         Ok(())
+    }
+
+    #[test]
+    fn equals_the_reference_for_one_and_two_threads() -> Result<(), Box<dyn std::error::Error>> {
+        for (seed, n) in [(0u64, 2usize), (1, 3), (2, 1023), (3, 1025), (4, 5000), (5, 12_250)] {
+            let (mut points, mut normals) = cap(n, seed);
+            if seed % 2 == 1 {
+                points[n / 2] = [f64::NAN; 3];
+                normals[0] = [0.0, f64::INFINITY, 0.0];
+                points.push([0.0, 0.0, 1.0]);
+                normals.push([0.0, 0.0, -1.0]);
+            }
+            let vp = [0.05 * seed as f64, 0.1, -0.3];
+            let want = vfh_reference(&points, &normals, vp);
+            for threads in [1, 2] {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+                let got = pool.install(|| vfh(&points, &normals, vp));
+                match (&got, &want) {
+                    (Ok(a), Ok(b)) => assert_eq!(a.map(f32::to_bits), b.map(f32::to_bits), "n {n} {threads} threads"),
+                    (a, b) => assert_eq!(a.is_err(), b.is_err(), "n {n}: {a:?} vs {b:?}"),
+                }
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn the_bin_without_floor_is_the_bin_with_it() {
+        let pi = std::f32::consts::PI;
+        let mut values: Vec<f32> = (0..=20_000).map(|i| -pi + 2.0 * pi * i as f32 / 20_000.0).collect();
+        for k in 0..=45 {
+            // Every bin edge and its neighbouring floats.
+            let edge = (k as f64 / 45.0 * 2.0 * std::f64::consts::PI - std::f64::consts::PI) as f32;
+            values.extend([edge, f32::from_bits(edge.to_bits() + 1), f32::from_bits(edge.to_bits().wrapping_sub(1))]);
+        }
+        values.extend([-4.0, 4.0, f32::NAN, f32::INFINITY, f32::NEG_INFINITY, -0.0, -1.0, 1.0]);
+        for f in values {
+            assert_eq!(angle_bin_fast(f, 45), angle_bin(f, 45), "{f}");
+            assert_eq!(angle_bin_fast(f, 128), angle_bin(f, 128), "{f}");
+        }
     }
 
     #[test]
