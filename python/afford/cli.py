@@ -174,6 +174,21 @@ def _reproduce_apertures(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _reproduce_recognition(args: argparse.Namespace) -> int:
+    from afford.experiments.recognition import run_recognition
+
+    out = _output_dir(args.out)
+    r = run_recognition(out, seed=args.seed, splits=args.splits, turn_step_deg=args.turn_step, instances=args.instances,
+                        workers=args.workers)
+    for row in r["rows"]:
+        print(f"{row['descriptor']:>5} {'normalised' if row['normalized'] else 'raw':>10}: {100 * row['precision_mean']:.1f} % "
+              f"(thesis {100 * row['paper_precision']:.2f} %)")
+    loc = r["localisation"]
+    print(f"found {100 * loc['found_fraction']:.1f} % of the objects, mean HD IoU {loc['mean_iou_hd']:.3f}; "
+          f"wrote {out / 'report.json'}, report.md, confusion.png, misrecognised.png ({r['timings_s']['total']:.0f} s)")
+    return EXIT_OK
+
+
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.online_traversability import run_online_traversability
 
@@ -358,6 +373,14 @@ def build_parser() -> argparse.ArgumentParser:
                         help="first seed S (default 0); the last 30 %% of the seeds are the held-out ROC seeds")
     online.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run, > 0 (default 240)")
     online.set_defaults(run=_reproduce_online_traversability)
+    rec = sub(experiments, "recognition", "seed 002 section 4.2, Table 4.1: object recognition (2D / 2D + VFH, dominance normalisation)")
+    rec.add_argument("--out", required=True, help="output directory (its views/ dataset is reused and completed)")
+    rec.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and of the splits (default 0)")
+    rec.add_argument("--splits", type=_int_in(2), default=10, help="random 10 %% / 90 %% splits, >= 2 (default 10)")
+    rec.add_argument("--turn-step", type=_positive_float, default=15.0, help="turntable step in degrees, dividing 360 (default 15)")
+    rec.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
+    rec.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
+    rec.set_defaults(run=_reproduce_recognition)
 
     collect = sub(commands, "collect", "collect a dataset of episodes (resumable)")
     datasets = collect.add_subparsers(dest="dataset", required=True, metavar="DATASET", parser_class=_Parser)

@@ -1,0 +1,349 @@
+"""``afford reproduce recognition``: seed 002, section 4.2 and Table 4.1 (object recognition).
+
+The household object set of :mod:`afford.objects` stands in for the Washington RGB-D Object
+Dataset the thesis used: every instance on a turntable, seen by the Kinect + HD rig from three
+elevations every ``turn_step_deg`` degrees (``afford collect objects``, stored in ``OUT/views``
+and resumed there). Each view is localised as chapter 3 says (planes removed, Euclidean
+clusters, the box carried into the HD image) and described by the 2D descriptor of its HD crop
+and the VFH of its points.
+
+For each of ``splits`` random splits a random 10 % of each instance's found views train
+:class:`afford.learn.DominanceNN` and the other 90 % test it, so no test view is ever in its
+split's training set. Table 4.1's four rows (the 2D descriptor alone or with VFH, each without and
+with the normalisation of eqs. 4.1-4.6) are reported as the mean and the standard deviation of
+the precision (the share of test views recognised) over the splits, at the instance level as in
+the thesis (the label is the instance, e.g. ``soda_can_2``) and at the category level (the label
+is the category; the same splits).
+
+The ground truth (the frame's object index) only checks the localisation: the share of views
+whose chosen candidate overlaps the object's true HD box with an IoU of at least
+:data:`FOUND_IOU`, and the mean IoU. Views where localisation found no candidate have no
+descriptor and are left out of training and testing (their share is reported).
+"""
+
+from __future__ import annotations
+
+import time
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from afford import _fs
+from afford.bench import versions
+from afford.experiments._common import pct, write_json
+
+__all__ = ["FOUND_IOU", "PAPER_TABLE_4_1", "TARGETS", "ROWS", "run_recognition", "split_views"]
+
+PAPER_TABLE_4_1: dict[tuple[str, bool], float] = {
+    ("2d", False): 0.8130,
+    ("2d", True): 0.8660,
+    ("2d+3d", False): 0.8771,
+    ("2d+3d", True): 0.9155,
+}
+"""Table 4.1 of the thesis (precision on the Washington RGB-D subset, 10 % of the views for
+training, uniform illumination)."""
+
+ROWS: tuple[tuple[str, bool], ...] = (("2d", False), ("2d", True), ("2d+3d", False), ("2d+3d", True))
+"""Table 4.1's rows, in its order: (descriptor, normalized)."""
+
+FOUND_IOU = 0.5
+"""A view's object counts as found when its HD box overlaps the truth by at least this IoU."""
+
+TARGETS = {"precision_2d3d_normalized": 0.9155, "found_fraction": 0.98, "mean_iou_hd": 0.8}
+"""The issue's targets: 2D + 3D with normalisation at least Table 4.1's 91.55 %; localisation
+finds at least 98 % of the objects with a mean HD-box IoU of at least 0.8."""
+
+TRAIN_FRACTION = 0.1
+"""The share of each instance's views that train (the thesis's "random 10 %")."""
+
+
+def split_views(objects: NDArray[np.str_], seed: int, split: int, train_fraction: float = TRAIN_FRACTION) -> NDArray[np.bool_]:
+    """Which views train in split ``split``: a random ``train_fraction`` of each instance's views
+    (at least one), drawn from ``(seed, split)``; the rest test."""
+    rng = np.random.default_rng([seed, 4_2, split])
+    train = np.zeros(len(objects), dtype=bool)
+    for name in np.unique(objects):
+        rows = np.flatnonzero(objects == name)
+        k = max(1, int(round(train_fraction * len(rows))))
+        train[rng.choice(rows, size=k, replace=False)] = True
+    return train
+
+
+def _columns(descriptor: str) -> slice:
+    from afford.tabletop import DESCRIPTOR_DIMS
+
+    return slice(0, DESCRIPTOR_DIMS["2d"]) if descriptor == "2d" else slice(0, None)
+
+
+def _evaluate(X: NDArray[np.float64], labels: dict[str, NDArray[np.str_]], objects: NDArray[np.str_], seed: int,
+              splits: int) -> tuple[dict[str, list[dict[str, Any]]], dict[str, Any]]:
+    """Precision per row and level over the splits, plus what the figures need (split 0's
+    predictions, the pooled category confusion of the last row)."""
+    from afford.learn import DominanceNN
+
+    precision: dict[tuple[str, str, bool], list[float]] = {}
+    extra: dict[str, Any] = {"confusion": {}, "split0": {}}
+    for s in range(splits):
+        train = split_views(objects, seed, s)
+        test = ~train
+        for descriptor, normalized in ROWS:
+            F = X[:, _columns(descriptor)]
+            for level, y in labels.items():
+                model = DominanceNN(normalize=normalized).fit(F[train], y[train])
+                predicted = model.predict(F[test])
+                precision.setdefault((level, descriptor, normalized), []).append(float(np.mean(predicted == y[test])))
+                if (descriptor, normalized) == ("2d+3d", True) or (descriptor, normalized) == ("2d", True):
+                    key = f"{level}:{descriptor}"
+                    pair = extra["confusion"].setdefault(key, ([], []))
+                    pair[0].extend(y[test].tolist())
+                    pair[1].extend(predicted.tolist())
+                    if s == 0:
+                        extra["split0"][key] = (np.flatnonzero(test), predicted)
+    out: dict[str, list[dict[str, Any]]] = {}
+    for level in labels:
+        out[level] = [
+            {
+                "descriptor": descriptor,
+                "normalized": normalized,
+                "precision_mean": float(np.mean(precision[(level, descriptor, normalized)])),
+                "precision_std": float(np.std(precision[(level, descriptor, normalized)], ddof=1)) if splits > 1 else 0.0,
+                "paper_precision": PAPER_TABLE_4_1[(descriptor, normalized)] if level == "instance" else None,
+            }
+            for descriptor, normalized in ROWS
+        ]
+    return out, extra
+
+
+def run_recognition(
+    out: str | Path,
+    *,
+    seed: int = 0,
+    splits: int = 10,
+    turn_step_deg: float = 15.0,
+    instances: int = 5,
+    workers: int | None = None,
+    progress: bool = True,
+) -> dict[str, Any]:
+    """Collects (or completes) the views in ``out/views``, then evaluates Table 4.1's rows;
+    writes ``report.json``, ``report.md``, ``confusion.png`` and ``misrecognised.png``.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        Output directory, created if missing; its ``views/`` dataset is reused and completed.
+    seed : int, default 0
+        Seed of the views' Kinect noise and of the splits.
+    splits : int, default 10
+        Random 10 % / 90 % splits, at least 2 (for a spread).
+    turn_step_deg : float, default 15
+        Turntable step (degrees, dividing 360).
+    instances : int, default 5
+        Instances per category.
+    workers : int, optional
+        Render threads (default: all cores); the results do not depend on it.
+    progress : bool, default True
+
+    Returns
+    -------
+    dict
+        The report written to ``report.json``.
+    """
+    from afford import objects as object_set
+    from afford.collect import ObjectsCollectConfig, collect_objects
+    from afford.data import objects as objects_data
+    from afford.exceptions import InvalidParameterError
+
+    if not isinstance(splits, int) or isinstance(splits, bool) or splits < 2:
+        raise InvalidParameterError(f"invalid splits = {splits!r}: must be an integer >= 2")
+    out = _fs.ensure_directory(out)
+    config = ObjectsCollectConfig(seed=seed, instances=instances, turn_step_deg=turn_step_deg)
+    config.validate()
+    t0 = time.perf_counter()
+    collect_objects(out / "views", config, workers=workers, progress=progress)
+    t_collect = time.perf_counter() - t0
+
+    views = objects_data.open(out / "views")
+    table = views.table
+    ious = np.array([np.nan if v is None else v for v in table.column("iou_hd").to_pylist()])
+    found = np.array(table.column("found").to_pylist())
+    localisation = {
+        "views": int(len(views)),
+        "candidate_fraction": float(found.mean()),
+        "found_fraction": float(np.mean(np.nan_to_num(ious, nan=0.0) >= FOUND_IOU)),
+        "mean_iou_hd": float(np.nanmean(ious)) if np.isfinite(ious).any() else 0.0,
+        "found_iou": FOUND_IOU,
+    }
+    t1 = time.perf_counter()
+    labels = {"instance": views.objects, "category": views.categories}
+    rows, extra = _evaluate(views.descriptors, labels, views.objects, seed, splits)
+    t_eval = time.perf_counter() - t1
+
+    best = next(r for r in rows["instance"] if r["descriptor"] == "2d+3d" and r["normalized"])
+    report: dict[str, Any] = {
+        "experiment": "recognition",
+        "rows": rows["instance"],
+        "category_rows": rows["category"],
+        "localisation": localisation,
+        "set": {
+            "categories": list(object_set.CATEGORIES),
+            "instances_per_category": instances,
+            "instances": instances * len(object_set.CATEGORIES),
+            "views": int(len(views)),
+            "views_described": int(len(views.descriptors)),
+            "views_per_instance": config.views_per_instance(),
+            "object_set_seed": object_set.OBJECT_SET_SEED,
+        },
+        "splits": splits,
+        "train_fraction": TRAIN_FRACTION,
+        "targets": {
+            "precision_2d3d_normalized": {"target": TARGETS["precision_2d3d_normalized"], "value": best["precision_mean"],
+                                          "met": best["precision_mean"] >= TARGETS["precision_2d3d_normalized"]},
+            "found_fraction": {"target": TARGETS["found_fraction"], "value": localisation["found_fraction"],
+                               "met": localisation["found_fraction"] >= TARGETS["found_fraction"]},
+            "mean_iou_hd": {"target": TARGETS["mean_iou_hd"], "value": localisation["mean_iou_hd"],
+                            "met": localisation["mean_iou_hd"] >= TARGETS["mean_iou_hd"]},
+        },
+        "pattern": _pattern(rows["instance"]),
+        "paper": {f"{d}{' normalized' if n else ''}": v for (d, n), v in PAPER_TABLE_4_1.items()},
+        "config": {"seed": seed, "splits": splits, "turn_step_deg": turn_step_deg, "instances": instances,
+                   "views": views.config.get("views", {}), "localise": views.config.get("localise", {}),
+                   "describe": views.config.get("describe", {})},
+        "timings_s": {"collect": t_collect, "evaluate": t_eval},
+        "versions": versions(),
+    }
+    t2 = time.perf_counter()
+    _figures(out, extra, views, config)
+    report["timings_s"]["figures"] = time.perf_counter() - t2
+    report["timings_s"]["total"] = time.perf_counter() - t0
+    write_json(out / "report.json", report)
+    _fs.atomic_write_text(out / "report.md", render_report(report))
+    return report
+
+
+def _pattern(rows: list[dict[str, Any]]) -> dict[str, bool]:
+    """Table 4.1's conclusions, checked on the measured rows."""
+    p = {(r["descriptor"], r["normalized"]): r["precision_mean"] for r in rows}
+    return {
+        "normalisation_raises_2d": p[("2d", True)] > p[("2d", False)],
+        "normalisation_raises_2d3d": p[("2d+3d", True)] > p[("2d+3d", False)],
+        "vfh_raises_raw": p[("2d+3d", False)] > p[("2d", False)],
+        "vfh_raises_normalized": p[("2d+3d", True)] > p[("2d", True)],
+    }
+
+
+def _figures(out: Path, extra: dict[str, Any], views: Any, config: Any) -> None:
+    """``confusion.png`` (category level, pooled over the splits) and ``misrecognised.png``
+    (split 0's first misrecognised views at the instance level, 2D + 3D normalised, re-rendered)."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    from afford.collect import observe_view
+    from afford.tabletop import hd_crop
+
+    panels = [k for k in ("category:2d", "category:2d+3d") if k in extra["confusion"]]
+    fig, axes = plt.subplots(1, len(panels), figsize=(6.5 * len(panels), 6), squeeze=False)
+    for ax, key in zip(axes[0], panels):
+        truth, predicted = (np.asarray(v) for v in extra["confusion"][key])
+        names = sorted(set(truth))
+        index = {n: i for i, n in enumerate(names)}
+        matrix = np.zeros((len(names), len(names)))
+        for t, p in zip(truth, predicted):
+            matrix[index[t], index[p]] += 1
+        matrix /= np.maximum(matrix.sum(axis=1, keepdims=True), 1)
+        ax.imshow(matrix, cmap="Blues", vmin=0, vmax=1)
+        ax.set_xticks(range(len(names)), names, rotation=60, ha="right", fontsize=8)
+        ax.set_yticks(range(len(names)), names, fontsize=8)
+        for i in range(len(names)):
+            for j in range(len(names)):
+                if matrix[i, j] >= 0.01:
+                    ax.text(j, i, f"{100 * matrix[i, j]:.0f}", ha="center", va="center", fontsize=6,
+                            color="white" if matrix[i, j] > 0.5 else "black")
+        ax.set_xlabel("recognised as")
+        ax.set_ylabel("true category")
+        ax.set_title(f"{key.split(':')[1].upper()} descriptor, normalised: % of test views")
+    fig.tight_layout()
+    _fs.save_figure(fig, out / "confusion.png", dpi=110)
+    plt.close(fig)
+
+    key = "instance:2d+3d"
+    rows, predicted = extra["split0"].get(key, (np.array([], dtype=np.int64), np.array([])))
+    wrong = [(int(r), str(p)) for r, p in zip(rows, predicted) if views.objects[r] != p][:12]
+    cols = 4
+    fig, axes = plt.subplots(max(1, (len(wrong) + cols - 1) // cols), cols, figsize=(3 * cols, 3 * max(1, (len(wrong) + cols - 1) // cols)),
+                             squeeze=False)
+    for ax in axes.ravel():
+        ax.set_axis_off()
+    plan = {v.view_id: v for v in config.views()}
+    for ax, (row, guess) in zip(axes.ravel(), wrong):
+        view = plan[int(views.view_ids[row])]
+        seen = observe_view(view, config, frames=True)
+        ax.imshow(hd_crop(np.asarray(seen["hd"].rgb), seen["hd_box"]))
+        ax.set_title(f"{views.objects[row]} ({view.elevation_deg:.0f} deg, {view.turn_deg:.0f} deg)\ntaken for {guess}", fontsize=8)
+    if not wrong:
+        axes[0, 0].text(0.5, 0.5, "no misrecognised view in split 0", ha="center", va="center")
+    fig.suptitle("Misrecognised test views (split 0, instance level, 2D + 3D normalised): HD crops")
+    fig.tight_layout()
+    _fs.save_figure(fig, out / "misrecognised.png", dpi=90)
+    plt.close(fig)
+
+
+def render_report(r: dict[str, Any]) -> str:
+    """``report.md``: the measured rows beside Table 4.1, the localisation, the targets."""
+    s = r["set"]
+    lines = [
+        "# Seed 002, Table 4.1: object recognition (afford reproduce recognition)",
+        "",
+        f"{s['instances']} instances ({s['instances_per_category']} per category x {len(s['categories'])} categories), "
+        f"{s['views']} turntable views ({s['views_per_instance']} per instance: 3 elevations, a turn every "
+        f"{r['config']['turn_step_deg']:g} deg), {s['views_described']} localised and described; "
+        f"{r['splits']} random splits, {100 * r['train_fraction']:.0f} % of each instance's views for training.",
+        "The object set's design and seed were fixed before any recognition figure was measured.",
+        "",
+        "| descriptor | normalised | instance level (mean +- sd) | thesis (Washington subset) | category level (mean +- sd) |",
+        "|---|---|---|---|---|",
+    ]
+    for row, cat in zip(r["rows"], r["category_rows"]):
+        lines.append(
+            f"| {row['descriptor'].upper()} | {'yes' if row['normalized'] else 'no'} | "
+            f"{pct(row['precision_mean'])} +- {100 * row['precision_std']:.1f} | {100 * row['paper_precision']:.2f} % | "
+            f"{pct(cat['precision_mean'])} +- {100 * cat['precision_std']:.1f} |"
+        )
+    loc = r["localisation"]
+    p = r["pattern"]
+    lines += [
+        "",
+        "Table 4.1's pattern on this set:",
+        f"- normalisation raises the 2D descriptor: **{'yes' if p['normalisation_raises_2d'] else 'no'}**; "
+        f"raises 2D + 3D: **{'yes' if p['normalisation_raises_2d3d'] else 'no'}**",
+        f"- adding VFH raises the raw descriptor: **{'yes' if p['vfh_raises_raw'] else 'no'}**; "
+        f"the normalised one: **{'yes' if p['vfh_raises_normalized'] else 'no'}**",
+        "",
+        "## Localisation (chapter 3), checked against the ground truth",
+        "",
+        f"- views with a candidate near the turntable: {pct(loc['candidate_fraction'])}",
+        f"- objects found (HD-box IoU >= {loc['found_iou']}): {pct(loc['found_fraction'])} (target >= 98 %)",
+        f"- mean HD-box IoU: {loc['mean_iou_hd']:.3f} (target >= 0.8)",
+        "",
+        "## Targets",
+        "",
+    ]
+    for name, t in r["targets"].items():
+        lines.append(f"- {name}: {t['value']:.4f} against {t['target']}: **{'met' if t['met'] else 'MISSED'}**")
+    lines += [
+        "",
+        "Figures: `confusion.png` (category level, pooled over the splits), `misrecognised.png` (HD crops of split 0's "
+        "misrecognised views and what they were taken for).",
+        "",
+        f"Timings: collection {r['timings_s']['collect']:.1f} s, evaluation {r['timings_s']['evaluate']:.1f} s, "
+        f"figures {r['timings_s'].get('figures', 0.0):.1f} s.",
+        "",
+    ]
+    return "\n".join(lines)
+
+
+def __dir__() -> list[str]:
+    return sorted(__all__)
