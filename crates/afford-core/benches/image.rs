@@ -6,7 +6,7 @@
 use std::hint::black_box;
 
 use afford_core::image::{
-    canny, descriptor_2d, graycomatrix, quantize_gray, rgb8_to_gray, CannyConfig, Descriptor2dConfig, GlcmProperty,
+    canny, canny_reference, descriptor_2d, descriptor_2d_reference, glcm_properties, graycomatrix, quantize_gray, rgb8_to_gray, CannyConfig, Descriptor2dConfig, GlcmProperty,
     GrayImage, LevelImage, RgbImage,
 };
 use criterion::{criterion_main, Criterion};
@@ -46,6 +46,23 @@ fn image(c: &mut Criterion) {
     let mut group = c.benchmark_group("image_200x200");
     {
         group.bench_function("descriptor_2d", |b| b.iter(|| descriptor_2d(black_box(&rgb), &config).expect("valid")));
+        group.bench_function("descriptor_2d_reference", |b| {
+            b.iter(|| descriptor_2d_reference(black_box(&rgb), &config).expect("valid"))
+        });
+        group.bench_function("glcm_16_and_properties_reference", |b| {
+            b.iter(|| {
+                let level_image = LevelImage { height: SIDE, width: SIDE, levels: black_box(&levels) };
+                graycomatrix(&level_image, &config.glcm_distances, &config.glcm_angles_rad, 32, true)
+                    .and_then(|g| glcm_properties(&g.normalized(), 32, &GlcmProperty::ALL))
+                    .expect("valid")
+            })
+        });
+        group.bench_function("canny_reference", |b| {
+            b.iter(|| {
+                canny_reference(&GrayImage { height: SIDE, width: SIDE, data: black_box(&gray) }, &CannyConfig::default())
+                    .expect("valid")
+            })
+        });
         group.bench_function("glcm_16_and_properties", |b| {
             b.iter(|| {
                 let level_image = LevelImage { height: SIDE, width: SIDE, levels: black_box(&levels) };

@@ -205,14 +205,32 @@ impl GrayImage<'_> {
 /// Symmetric correlation along axis 0 (down the columns): `out[r][c] = x[r][c] w0 + sum_{k =
 /// r..1} (x[r-k][c] + x[r+k][c]) w_k`.
 fn correlate_axis0(x: &[f64], h: usize, w: usize, half: &[f64], mode: BoundaryMode, cval: f64) -> Vec<f64> {
-    let cval_row = vec![cval; w];
+    let mut out = vec![0.0; h * w];
+    correlate_axis0_into(x, h, w, half, mode, cval, &mut Vec::new(), &mut out);
+    out
+}
+
+/// [`correlate_axis0`] into `out` (`h * w`, every value overwritten); `cval_row` is scratch.
+#[allow(clippy::too_many_arguments)] // the filter's parameters plus its two buffers
+fn correlate_axis0_into(
+    x: &[f64],
+    h: usize,
+    w: usize,
+    half: &[f64],
+    mode: BoundaryMode,
+    cval: f64,
+    cval_row: &mut Vec<f64>,
+    out: &mut [f64],
+) {
+    cval_row.clear();
+    cval_row.resize(w, cval);
+    let cval_row: &[f64] = cval_row;
     let row = |r: isize| -> &[f64] {
         match mode.source(r, h) {
             Some(s) => &x[s * w..(s + 1) * w],
-            None => &cval_row,
+            None => cval_row,
         }
     };
-    let mut out = vec![0.0; h * w];
     for r in 0..h {
         let acc = &mut out[r * w..(r + 1) * w];
         for (a, &v) in acc.iter_mut().zip(&x[r * w..(r + 1) * w]) {
@@ -226,7 +244,6 @@ fn correlate_axis0(x: &[f64], h: usize, w: usize, half: &[f64], mode: BoundaryMo
             }
         }
     }
-    out
 }
 
 /// A line extended by `pad` values on each side by `mode`.
@@ -238,11 +255,26 @@ fn extend_line(line: &[f64], pad: usize, mode: BoundaryMode, cval: f64, buf: &mu
 
 /// Symmetric correlation along axis 1 (along the rows), same order of operations.
 fn correlate_axis1(x: &[f64], h: usize, w: usize, half: &[f64], mode: BoundaryMode, cval: f64) -> Vec<f64> {
-    let pad = half.len() - 1;
-    let mut buf = Vec::with_capacity(w + 2 * pad);
     let mut out = vec![0.0; h * w];
+    correlate_axis1_into(x, h, w, half, mode, cval, &mut Vec::new(), &mut out);
+    out
+}
+
+/// [`correlate_axis1`] into `out` (`h * w`, every value overwritten); `buf` is scratch.
+#[allow(clippy::too_many_arguments)] // the filter's parameters plus its two buffers
+fn correlate_axis1_into(
+    x: &[f64],
+    h: usize,
+    w: usize,
+    half: &[f64],
+    mode: BoundaryMode,
+    cval: f64,
+    buf: &mut Vec<f64>,
+    out: &mut [f64],
+) {
+    let pad = half.len() - 1;
     for r in 0..h {
-        extend_line(&x[r * w..(r + 1) * w], pad, mode, cval, &mut buf);
+        extend_line(&x[r * w..(r + 1) * w], pad, mode, cval, buf);
         let acc = &mut out[r * w..(r + 1) * w];
         for (a, &v) in acc.iter_mut().zip(&buf[pad..pad + w]) {
             *a = v * half[0];
@@ -255,7 +287,6 @@ fn correlate_axis1(x: &[f64], h: usize, w: usize, half: &[f64], mode: BoundaryMo
             }
         }
     }
-    out
 }
 
 /// `scipy.ndimage.gaussian_filter(image, sigma, mode=mode, cval=cval, truncate=truncate)` on
@@ -427,6 +458,212 @@ pub struct CannyEdges {
 pub fn canny(image: &GrayImage<'_>, config: &CannyConfig) -> Result<CannyEdges, CoreError> {
     image.validate("image")?;
     config.validate()?;
+    let mut s = CannyScratch::default();
+    canny_into(image, config, &mut s)?;
+    Ok(CannyEdges { height: image.height, width: image.width, edges: s.edges, isobel: s.isobel, jsobel: s.jsobel })
+}
+
+/// The buffers of [`canny`]'s passes, one image's worth each, kept between calls so that a
+/// thread describing crop after crop allocates (and page-faults) nothing after its first.
+#[derive(Debug, Default)]
+pub(crate) struct CannyScratch {
+    /// The vertical Gaussian pass, then the Sobel column differences.
+    vertical: Vec<f64>,
+    smoothed: Vec<f64>,
+    /// Gradient along axis 0 (rows), as [`CannyEdges::isobel`].
+    pub(crate) isobel: Vec<f64>,
+    /// Gradient along axis 1 (columns), as [`CannyEdges::jsobel`].
+    pub(crate) jsobel: Vec<f64>,
+    magnitude: Vec<f64>,
+    /// Non-maximum suppression's verdict: 0 dropped, 1 kept, 2 kept and `>= high_threshold`.
+    marks: Vec<u8>,
+    /// The edge map, as [`CannyEdges::edges`].
+    pub(crate) edges: Vec<bool>,
+    line: Vec<f64>,
+    row: Vec<f64>,
+    bleed: Vec<f64>,
+    stack: Vec<usize>,
+}
+
+/// `v` with length `n`; its values are stale unless it was resized (callers overwrite all).
+fn sized<T: Copy + Default>(v: &mut Vec<T>, n: usize) -> &mut [T] {
+    if v.len() != n {
+        v.clear();
+        v.resize(n, T::default());
+    }
+    v
+}
+
+/// [`canny`] of a checked image and configuration into `s` (`s.edges`, `s.isobel`,
+/// `s.jsobel`), every step the same operations in the same order as the reference pipeline
+/// (so the same bits), on reused buffers: the bleed-over correction is divided in row by row
+/// (no image of ones), the Sobel row differences live in one row, NMS writes one byte a pixel.
+pub(crate) fn canny_into(image: &GrayImage<'_>, config: &CannyConfig, s: &mut CannyScratch) -> Result<(), CoreError> {
+    let (h, w) = (image.height, image.width);
+    let n = h * w;
+    let half = gaussian_kernel(config.sigma, 4.0)?;
+    let constant = config.mode == BoundaryMode::Constant;
+    sized(&mut s.smoothed, n);
+    if config.sigma <= 1e-15 {
+        // scipy skips the axes; the bleed-over image is then 1 + eps everywhere.
+        s.smoothed.copy_from_slice(image.data);
+        if constant {
+            s.smoothed.iter_mut().for_each(|v| *v /= 1.0 + f64::EPSILON);
+        }
+    } else {
+        sized(&mut s.vertical, n);
+        correlate_axis0_into(image.data, h, w, &half, config.mode, config.cval, &mut s.row, &mut s.vertical);
+        correlate_axis1_into(&s.vertical, h, w, &half, config.mode, config.cval, &mut s.line, &mut s.smoothed);
+        if constant {
+            divide_bleed_over(&mut s.smoothed, h, w, &half, config.cval, &mut s.bleed, &mut s.line);
+        }
+    }
+    sobel_into(&s.smoothed, h, w, &mut s.row, sized(&mut s.vertical, n), sized(&mut s.isobel, n), sized(&mut s.jsobel, n));
+    for ((m, &i), &j) in sized(&mut s.magnitude, n).iter_mut().zip(&s.isobel).zip(&s.jsobel) {
+        *m = (i * i + j * j).sqrt();
+    }
+    // scikit-image passes low_threshold through a C float.
+    let mut low = f64::from(config.low_threshold as f32);
+    if low == 0.0 {
+        low = f64::from(1e-14f32);
+    }
+    s.marks.clear();
+    s.marks.resize(n, 0);
+    nms_into(&s.isobel, &s.jsobel, &s.magnitude, h, w, low, config.high_threshold, &mut s.marks);
+    s.edges.clear();
+    s.edges.resize(n, false);
+    hysteresis_into(&s.marks, h, w, &mut s.edges, &mut s.stack);
+    Ok(())
+}
+
+/// Divides each row of the constant-mode smoothed image by the constant-mode Gaussian of an
+/// image of ones (same `cval`) plus `f64::EPSILON`: after the vertical pass of the ones every
+/// row is constant, so a row's correction is computed only when its constant changes (the
+/// rows near the top and bottom borders), from a one-column vertical pass.
+#[allow(clippy::too_many_arguments)] // the image, the filter and two reused buffers
+fn divide_bleed_over(
+    smoothed: &mut [f64],
+    h: usize,
+    w: usize,
+    half: &[f64],
+    cval: f64,
+    bleed: &mut Vec<f64>,
+    line: &mut Vec<f64>,
+) {
+    let column = correlate_axis0(&vec![1.0; h], h, 1, half, BoundaryMode::Constant, cval);
+    let mut ones_row = vec![0.0; w];
+    let mut current: Option<u64> = None;
+    let bleed = sized(bleed, w);
+    for r in 0..h {
+        if current != Some(column[r].to_bits()) {
+            ones_row.fill(column[r]);
+            correlate_axis1_into(&ones_row, 1, w, half, BoundaryMode::Constant, cval, line, bleed);
+            bleed.iter_mut().for_each(|b| *b += f64::EPSILON);
+            current = Some(column[r].to_bits());
+        }
+        for (v, &b) in smoothed[r * w..(r + 1) * w].iter_mut().zip(bleed.iter()) {
+            *v /= b;
+        }
+    }
+}
+
+/// scipy's `sobel(x, axis=0)` and `sobel(x, axis=1)` (reflect mode) into `isobel` and
+/// `jsobel`, as the reference `sobel`: the column differences of a row are used by that row
+/// only (one row of scratch, `di`), the row differences by three rows (`dj`, a whole image).
+fn sobel_into(x: &[f64], h: usize, w: usize, di: &mut Vec<f64>, dj: &mut [f64], isobel: &mut [f64], jsobel: &mut [f64]) {
+    let row = |r: usize| r * w..(r + 1) * w;
+    let up = |r: usize| r.saturating_sub(1);
+    let down = |r: usize| (r + 1).min(h - 1);
+    for r in 0..h {
+        along_row(&x[row(r)], &mut dj[row(r)], |l, _, rr| rr - l);
+    }
+    sized(di, w);
+    for r in 0..h {
+        // Difference kernels: x[+1] - x[-1] (see the reference `sobel`).
+        let (a, b) = (&x[row(up(r))], &x[row(down(r))]);
+        for ((d, &u), &v) in di.iter_mut().zip(a).zip(b) {
+            *d = v - u;
+        }
+        along_row(di, &mut isobel[row(r)], |l, m, rr| m * 2.0 + (l + rr));
+        let (a, m, b) = (&dj[row(up(r))], &dj[row(r)], &dj[row(down(r))]);
+        for (((d, &u), &mm), &v) in jsobel[row(r)].iter_mut().zip(a).zip(m).zip(b) {
+            *d = mm * 2.0 + (u + v);
+        }
+    }
+}
+
+/// Non-maximum suppression as the reference `non_maximum_suppression`, writing `marks`
+/// (zeroed by the caller): 1 where a magnitude `>= low` is kept, 2 where it is also `>= high`.
+#[allow(clippy::too_many_arguments)] // gradients, magnitude, size, thresholds and the output
+fn nms_into(isobel: &[f64], jsobel: &[f64], mag: &[f64], h: usize, w: usize, low: f64, high: f64, marks: &mut [u8]) {
+    if h < 3 || w < 3 {
+        return;
+    }
+    for x in 1..h - 1 {
+        let (above, here, below) = (&mag[(x - 1) * w..x * w], &mag[x * w..(x + 1) * w], &mag[(x + 1) * w..(x + 2) * w]);
+        let (gis, gjs) = (&isobel[x * w..(x + 1) * w], &jsobel[x * w..(x + 1) * w]);
+        let out = &mut marks[x * w..(x + 1) * w];
+        for y in 1..w - 1 {
+            let m = here[y];
+            if m < low {
+                continue;
+            }
+            let (gi, gj) = (gis[y], gjs[y]);
+            let (down, left) = (gi <= 0.0, gj <= 0.0);
+            let (up, right) = (!down, !left);
+            let same_sign = (up && right) || (down && left);
+            let (ai, aj) = (gi.abs(), gj.abs());
+            let (wgt, n11, n12, n21, n22) = if same_sign {
+                if ai > aj {
+                    (aj / ai, below[y], below[y + 1], above[y], above[y - 1])
+                } else {
+                    (ai / aj, here[y + 1], below[y + 1], here[y - 1], above[y - 1])
+                }
+            } else if ai < aj {
+                (ai / aj, here[y + 1], above[y + 1], here[y - 1], below[y - 1])
+            } else {
+                (aj / ai, above[y], above[y + 1], below[y], below[y - 1])
+            };
+            if n12 * wgt + n11 * (1.0 - wgt) <= m && n22 * wgt + n21 * (1.0 - wgt) <= m {
+                out[y] = if m >= high { 2 } else { 1 };
+            }
+        }
+    }
+}
+
+/// Hysteresis on NMS marks: the 8-connected components of kept pixels that hold a strong
+/// one, as the reference `hysteresis` (`edges` all false on entry).
+fn hysteresis_into(marks: &[u8], h: usize, w: usize, edges: &mut [bool], stack: &mut Vec<usize>) {
+    stack.clear();
+    for (i, &m) in marks.iter().enumerate() {
+        if m == 2 && !edges[i] {
+            edges[i] = true;
+            stack.push(i);
+            while let Some(p) = stack.pop() {
+                let (r, c) = (p / w, p % w);
+                for nr in r.saturating_sub(1)..(r + 2).min(h) {
+                    for nc in c.saturating_sub(1)..(c + 2).min(w) {
+                        let q = nr * w + nc;
+                        if marks[q] != 0 && !edges[q] {
+                            edges[q] = true;
+                            stack.push(q);
+                        }
+                    }
+                }
+            }
+        }
+    }
+}
+
+/// [`canny`] as first written (a fresh buffer per pass, a whole bleed-over image), kept as the
+/// oracle of the equality test and the bench's baseline.
+///
+/// # Errors
+/// As [`canny`].
+#[doc(hidden)]
+pub fn canny_reference(image: &GrayImage<'_>, config: &CannyConfig) -> Result<CannyEdges, CoreError> {
+    image.validate("image")?;
+    config.validate()?;
     let (h, w) = (image.height, image.width);
     let half = gaussian_kernel(config.sigma, 4.0)?;
     let mut smoothed = gaussian_with(image, &half, config.sigma, config.mode, config.cval);
@@ -437,7 +674,6 @@ pub fn canny(image: &GrayImage<'_>, config: &CannyConfig) -> Result<CannyEdges, 
     }
     let (isobel, jsobel) = sobel(&smoothed, h, w);
     let magnitude: Vec<f64> = isobel.iter().zip(&jsobel).map(|(i, j)| (i * i + j * j).sqrt()).collect();
-    // scikit-image passes low_threshold through a C float.
     let mut low = f64::from(config.low_threshold as f32);
     if low == 0.0 {
         low = f64::from(1e-14f32);
@@ -523,16 +759,21 @@ fn hysteresis(kept: &[f64], h: usize, w: usize, high: f64) -> Vec<bool> {
 /// `bins` outside `[1, 4096]`.
 pub fn edge_orientation_histogram(edges: &CannyEdges, bins: usize) -> Result<Vec<f64>, CoreError> {
     crate::image::color::check_bins("edge_bins", bins)?;
+    Ok(orientation_histogram(&edges.edges, &edges.isobel, &edges.jsobel, bins))
+}
+
+/// [`edge_orientation_histogram`] of an edge map and its gradients (`bins` checked).
+pub(crate) fn orientation_histogram(edges: &[bool], isobel: &[f64], jsobel: &[f64], bins: usize) -> Vec<f64> {
     let mut counts = vec![0u32; bins];
     let mut n = 0u32;
-    for (i, _) in edges.edges.iter().enumerate().filter(|(_, e)| **e) {
-        let theta = edges.isobel[i].atan2(edges.jsobel[i]).rem_euclid(PI);
+    for (i, _) in edges.iter().enumerate().filter(|(_, e)| **e) {
+        let theta = isobel[i].atan2(jsobel[i]).rem_euclid(PI);
         let bin = ((theta / PI * bins as f64) as usize).min(bins - 1);
         counts[bin] += 1;
         n += 1;
     }
     let scale = if n == 0 { 0.0 } else { 1.0 / f64::from(n) };
-    Ok(counts.into_iter().map(|c| f64::from(c) * scale).collect())
+    counts.into_iter().map(|c| f64::from(c) * scale).collect()
 }
 
 #[cfg(test)]
@@ -580,6 +821,34 @@ mod tests {
         // Gradient points right (+x): angle 0, bin 0, or just below pi (bin 7, the same
         // orientation) where rounding leaves a tiny negative vertical gradient.
         assert!((hist[0] + hist[7] - 1.0).abs() < 1e-12, "{hist:?}");
+    }
+
+    #[test]
+    fn the_buffered_pipeline_has_the_reference_bits() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(7);
+        // One scratch for every image, sizes changing up and down: stale buffers must not leak.
+        let mut scratch = CannyScratch::default();
+        let sizes = [(1, 1), (2, 3), (3, 3), (40, 33), (5, 60), (64, 64), (17, 2), (40, 33)];
+        for (k, &(h, w)) in sizes.iter().enumerate() {
+            let smooth = k % 2 == 0;
+            let data: Vec<f64> = (0..h * w)
+                .map(|i| if smooth { ((i % w) as f64 / w as f64 + rng.random_range(0.0..0.05)).min(1.0) } else { rng.random::<f64>() })
+                .collect();
+            let img = GrayImage { height: h, width: w, data: &data };
+            for (mode, _) in BoundaryMode::ALL {
+                for sigma in [0.0, 1.0, 2.5] {
+                    let c = CannyConfig { sigma, mode, cval: 0.25, low_threshold: 0.05, high_threshold: 0.1 };
+                    let want = canny_reference(&img, &c).expect("valid");
+                    canny_into(&img, &c, &mut scratch).expect("valid");
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+                    assert_eq!(scratch.edges, want.edges, "{h} x {w} {mode:?} sigma {sigma}");
+                    assert_eq!(bits(&scratch.isobel), bits(&want.isobel), "{h} x {w} {mode:?} sigma {sigma}");
+                    assert_eq!(bits(&scratch.jsobel), bits(&want.jsobel), "{h} x {w} {mode:?} sigma {sigma}");
+                    assert_eq!(canny(&img, &c).expect("valid"), want);
+                }
+            }
+        }
     }
 
     #[test]

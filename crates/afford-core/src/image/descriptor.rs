@@ -18,9 +18,10 @@
 //! maximum over the learning set (eq. 4.1), which belongs to the recogniser, not to one crop.
 
 use crate::error::CoreError;
-use crate::image::canny::{canny, edge_orientation_histogram, CannyConfig, GrayImage};
+use crate::image::canny::{canny_into, orientation_histogram, CannyConfig, CannyScratch, GrayImage};
+use crate::image::canny::edge_orientation_histogram;
 use crate::image::color::{gray_pixel, hsv_pixel, u8_to_unit, unit_bin, HsvBins};
-use crate::image::glcm::{check_glcm_args, graycomatrix, GlcmProperty, LevelImage};
+use crate::image::glcm::{check_glcm_args, count_into, properties_from_counts, GlcmProperty, LevelImage};
 
 /// An 8-bit RGB image: `data[(r * width + c) * 3 + k]`, channel `k` in r, g, b order.
 #[derive(Clone, Copy, Debug)]
@@ -174,6 +175,87 @@ fn rename(e: CoreError, pairs: &[(&str, &str)]) -> CoreError {
 pub fn descriptor_2d(rgb: &RgbImage<'_>, config: &Descriptor2dConfig) -> Result<Vec<f64>, CoreError> {
     rgb.validate("rgb")?;
     config.validate()?;
+    SCRATCH.with(|cell| {
+        let mut scratch = cell.borrow_mut();
+        let out = descriptor_into(rgb, config, &mut scratch);
+        if rgb.height * rgb.width > KEEP_SCRATCH_PIXELS {
+            *scratch = Scratch::default(); // a huge crop's buffers are not kept for the next
+        }
+        out
+    })
+}
+
+/// The reused buffers of one thread's descriptors: grey, GLCM levels and counts, Canny's.
+#[derive(Debug, Default)]
+struct Scratch {
+    gray: Vec<f64>,
+    levels: Vec<u16>,
+    counts: Vec<u32>,
+    tables: Vec<u32>,
+    canny: CannyScratch,
+}
+
+/// Crops above this many pixels leave no buffers behind (about 90 MB for 2 M pixels).
+const KEEP_SCRATCH_PIXELS: usize = 1 << 21;
+
+thread_local! {
+    /// Each thread's buffers: descriptor_2d calls no rayon inside, so a borrow never nests.
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
+/// [`descriptor_2d`] of a checked crop and configuration on `s`'s buffers. One pass over the
+/// pixels gives the HSV bins, the grey and the GLCM level; the GLCM properties come from the
+/// integer counts; Canny runs on reused buffers.
+fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scratch) -> Result<Vec<f64>, CoreError> {
+    let (h, w) = (rgb.height, rgb.width);
+    let n = h * w;
+    let bins = config.hsv_bins;
+    let mut counts = vec![0u32; bins.len()];
+    let (hue, rest) = counts.split_at_mut(bins.hue);
+    let (sat, val) = rest.split_at_mut(bins.saturation);
+    s.gray.clear();
+    s.levels.clear();
+    let n_levels = config.glcm_levels;
+    for p in rgb.data.chunks_exact(3) {
+        let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
+        let [hh, ss, vv] = hsv_pixel(r, g, b);
+        hue[unit_bin(hh, bins.hue)] += 1;
+        sat[unit_bin(ss, bins.saturation)] += 1;
+        val[unit_bin(vv, bins.value)] += 1;
+        let gray = gray_pixel(r, g, b);
+        s.gray.push(gray);
+        // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level;
+        // unit_bin is below n_levels <= 256.
+        s.levels.push(unit_bin(gray, n_levels) as u16);
+    }
+    let mut out = Vec::with_capacity(config.dim());
+    let scale = 1.0 / n as f64;
+    out.extend(counts.into_iter().map(|c| f64::from(c) * scale));
+
+    let level_image = LevelImage { height: h, width: w, levels: &s.levels };
+    let (distances, angles) = (&config.glcm_distances, &config.glcm_angles_rad);
+    count_into(&level_image, distances, angles, n_levels, true, &mut s.counts, &mut s.tables);
+    let start = out.len();
+    out.resize(start + config.n_glcm(), 0.0);
+    properties_from_counts(&s.counts, n_levels, &GlcmProperty::ALL, &mut out[start..]);
+
+    canny_into(&GrayImage { height: h, width: w, data: &s.gray }, &config.canny, &mut s.canny)?;
+    let c = &s.canny;
+    out.extend(orientation_histogram(&c.edges, &c.isobel, &c.jsobel, config.edge_bins));
+    Ok(out)
+}
+
+/// [`descriptor_2d`] as first written (separate passes, normalised float GLCMs, the reference
+/// Canny), kept as the oracle of the equality test and the bench's baseline.
+///
+/// # Errors
+/// As [`descriptor_2d`].
+#[doc(hidden)]
+pub fn descriptor_2d_reference(rgb: &RgbImage<'_>, config: &Descriptor2dConfig) -> Result<Vec<f64>, CoreError> {
+    use crate::image::canny::canny_reference;
+    use crate::image::glcm::{glcm_properties, graycomatrix};
+    rgb.validate("rgb")?;
+    config.validate()?;
     let (h, w) = (rgb.height, rgb.width);
     let n = h * w;
     let bins = config.hsv_bins;
@@ -191,7 +273,6 @@ pub fn descriptor_2d(rgb: &RgbImage<'_>, config: &Descriptor2dConfig) -> Result<
     let mut out = Vec::with_capacity(config.dim());
     let scale = 1.0 / n as f64;
     out.extend(counts.into_iter().map(|c| f64::from(c) * scale));
-
     let levels = quantize_gray(&gray, config.glcm_levels)?;
     let glcm = graycomatrix(
         &LevelImage { height: h, width: w, levels: &levels },
@@ -200,9 +281,8 @@ pub fn descriptor_2d(rgb: &RgbImage<'_>, config: &Descriptor2dConfig) -> Result<
         config.glcm_levels,
         true,
     )?;
-    out.extend(glcm.properties(&GlcmProperty::ALL)?);
-
-    let edges = canny(&GrayImage { height: h, width: w, data: &gray }, &config.canny)?;
+    out.extend(glcm_properties(&glcm.normalized(), glcm.levels, &GlcmProperty::ALL)?);
+    let edges = canny_reference(&GrayImage { height: h, width: w, data: &gray }, &config.canny)?;
     out.extend(edge_orientation_histogram(&edges, config.edge_bins)?);
     Ok(out)
 }
@@ -272,6 +352,38 @@ mod tests {
         assert!(descriptor_2d(&short, &d).is_err());
         let batch = descriptors_2d(&[img, empty], &d).expect_err("empty crop").to_string();
         assert!(batch.contains("crops[1]"), "{batch}");
+    }
+
+    #[test]
+    fn the_fused_descriptor_equals_the_reference() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
+        let c = Descriptor2dConfig::default();
+        let small = Descriptor2dConfig { hsv_bins: HsvBins { hue: 7, saturation: 3, value: 5 }, glcm_levels: 8,
+            glcm_distances: vec![1.0, 30.0], edge_bins: 5, ..c.clone() };
+        // Sizes up and down on one thread's scratch; noisy and blocky crops.
+        for (k, (h, w)) in [(1, 1), (2, 3), (60, 45), (8, 90), (120, 100), (3, 3), (60, 45)].into_iter().enumerate() {
+            let block: Vec<[u8; 3]> = (0..4).map(|_| [rng.random(), rng.random(), rng.random()]).collect();
+            let data: Vec<u8> = (0..h * w)
+                .flat_map(|i| {
+                    let base = block[(i / w / 7 + i % w / 9) % 4];
+                    base.map(|v| if k % 2 == 0 { rng.random() } else { v.saturating_add(rng.random_range(0..8)) })
+                })
+                .collect();
+            let img = RgbImage { height: h, width: w, data: &data };
+            for config in [&c, &small] {
+                let fast = descriptor_2d(&img, config).expect("valid");
+                let want = descriptor_2d_reference(&img, config).expect("valid");
+                let glcm = config.hsv_bins.len()..config.hsv_bins.len() + config.n_glcm();
+                for (i, (a, b)) in fast.iter().zip(&want).enumerate() {
+                    if glcm.contains(&i) {
+                        assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "{h} x {w} value {i}: {a} vs {b}");
+                    } else {
+                        assert_eq!(a.to_bits(), b.to_bits(), "{h} x {w} value {i}");
+                    }
+                }
+            }
+        }
     }
 
     #[test]

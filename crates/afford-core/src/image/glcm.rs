@@ -165,19 +165,35 @@ pub fn graycomatrix(
             ));
         }
     }
+    let mut counts = Vec::new();
+    count_into(image, distances, angles_rad, levels, symmetric, &mut counts, &mut Vec::new());
+    Ok(Glcm { levels, n_distances: distances.len(), n_angles: angles_rad.len(), counts })
+}
+
+/// The counts of [`graycomatrix`] (arguments already checked) into `counts`, with `tables` as
+/// the counting loop's scratch: both are reused buffers, resized here.
+pub(crate) fn count_into(
+    image: &LevelImage<'_>,
+    distances: &[f64],
+    angles_rad: &[f64],
+    levels: usize,
+    symmetric: bool,
+    counts: &mut Vec<u32>,
+    tables: &mut Vec<u32>,
+) {
     let l2 = levels * levels;
-    let mut counts = vec![0u32; l2 * distances.len() * angles_rad.len()];
+    counts.clear();
+    counts.resize(l2 * distances.len() * angles_rad.len(), 0);
     for (d_idx, &d) in distances.iter().enumerate() {
         for (a_idx, &a) in angles_rad.iter().enumerate() {
             let m = (d_idx * angles_rad.len() + a_idx) * l2;
             let out = &mut counts[m..m + l2];
-            count_pairs(image, glcm_offset(d, a), levels, out);
+            count_pairs(image, glcm_offset(d, a), levels, out, tables);
             if symmetric {
                 symmetrize(out, levels);
             }
         }
     }
-    Ok(Glcm { levels, n_distances: distances.len(), n_angles: angles_rad.len(), counts })
 }
 
 /// Sub-tables the counting loop rotates through when a matrix is small enough: consecutive
@@ -186,7 +202,7 @@ pub fn graycomatrix(
 const LANES: usize = 4;
 
 /// Adds the pairs of one offset into `out` (`levels x levels`).
-fn count_pairs(image: &LevelImage<'_>, (dr, dc): (isize, isize), levels: usize, out: &mut [u32]) {
+fn count_pairs(image: &LevelImage<'_>, (dr, dc): (isize, isize), levels: usize, out: &mut [u32], tables: &mut Vec<u32>) {
     let (h, w) = (image.height as isize, image.width as isize);
     let (r0, r1) = (0.max(-dr), h.min(h - dr));
     let (c0, c1) = (0.max(-dc), w.min(w - dc));
@@ -208,7 +224,8 @@ fn count_pairs(image: &LevelImage<'_>, (dr, dc): (isize, isize), levels: usize, 
         }
         return;
     }
-    let mut tables = vec![0u32; LANES * l2];
+    tables.clear();
+    tables.resize(LANES * l2, 0);
     for (a, b) in rows {
         let mut pairs = a.chunks_exact(LANES).zip(b.chunks_exact(LANES));
         for (qa, qb) in &mut pairs {
@@ -258,8 +275,92 @@ impl Glcm {
     /// # Errors
     /// None for a matrix built by [`graycomatrix`]; the `Result` is [`glcm_properties`]'.
     pub fn properties(&self, props: &[GlcmProperty]) -> Result<Vec<f64>, CoreError> {
-        glcm_properties(&self.normalized(), self.levels, props)
+        let mut out = vec![0.0; props.len() * self.n_distances * self.n_angles];
+        properties_from_counts(&self.counts, self.levels, props, &mut out);
+        Ok(out)
     }
+}
+
+/// The properties `props` of count matrices (`levels x levels` each, one after another) into
+/// `out`, in `(property, matrix)` order: [`glcm_properties`] of the normalised matrices, from
+/// exact integer sums (each property is a sum over cells, so it needs the cell counts, not a
+/// normalised float copy: `sum c (i-j)^2`, `sum c |i-j|`, the counts per `|i-j|`, `sum c^2`,
+/// and the marginal moments), divided by the total once at the end. scikit-image sums the
+/// normalised floats, so the two differ by rounding only (about 1e-16 relative), and the
+/// correlation's variances and covariance are exact here where a float sum cancels.
+pub(crate) fn properties_from_counts(counts: &[u32], levels: usize, props: &[GlcmProperty], out: &mut [f64]) {
+    let l2 = levels * levels;
+    let n_matrices = counts.len() / l2;
+    let mut by_diff = vec![0u64; levels];
+    let mut rows = vec![0u64; levels];
+    let mut cols = vec![0u64; levels];
+    for (k, m) in counts.chunks_exact(l2).enumerate() {
+        by_diff.fill(0);
+        rows.fill(0);
+        cols.fill(0);
+        let (mut sq, mut cross) = (0u128, 0u128);
+        for (i, row) in m.chunks_exact(levels).enumerate() {
+            let mut row_sum = 0u64;
+            let mut row_cross = 0u64;
+            for (j, &c) in row.iter().enumerate() {
+                if c == 0 {
+                    continue;
+                }
+                let c = u64::from(c);
+                by_diff[i.abs_diff(j)] += c;
+                row_sum += c;
+                cols[j] += c;
+                row_cross += c * j as u64;
+                sq += u128::from(c) * u128::from(c);
+            }
+            rows[i] = row_sum;
+            cross += u128::from(row_cross) * i as u128;
+        }
+        let total: u64 = rows.iter().sum();
+        // An all-zero matrix stays zero when normalised (graycoprops divides by a sum of 1).
+        let inv = if total == 0 { 1.0 } else { 1.0 / total as f64 };
+        let (mut contrast, mut dissimilarity, mut homogeneity) = (0u128, 0u128, 0.0f64);
+        for (d, &c) in by_diff.iter().enumerate() {
+            let d = d as u128;
+            contrast += u128::from(c) * d * d;
+            dissimilarity += u128::from(c) * d;
+            homogeneity += c as f64 / (1.0 + (d * d) as f64);
+        }
+        let asm = sq as f64 * inv * inv;
+        for (pi, &prop) in props.iter().enumerate() {
+            out[pi * n_matrices + k] = match prop {
+                GlcmProperty::Contrast => contrast as f64 * inv,
+                GlcmProperty::Dissimilarity => dissimilarity as f64 * inv,
+                GlcmProperty::Homogeneity => homogeneity * inv,
+                GlcmProperty::Asm => asm,
+                GlcmProperty::Energy => asm.sqrt(),
+                GlcmProperty::Correlation => correlation_from_counts(&rows, &cols, cross, total),
+            };
+        }
+    }
+}
+
+/// The correlation of a count matrix from its marginals, `sum c i j` and its total `n`:
+/// `(n sum c i j - sum_i sum_j) / sqrt((n sum c i^2 - (sum c i)^2) (n sum c j^2 - (sum c j)^2))`,
+/// every bracket an exact integer; 1 where a standard deviation is below 1e-15 (scikit-image).
+fn correlation_from_counts(rows: &[u64], cols: &[u64], cross: u128, total: u64) -> f64 {
+    let moments = |marginal: &[u64]| -> (u128, u128) {
+        marginal.iter().enumerate().fold((0, 0), |(s1, s2), (i, &c)| {
+            let (c, i) = (u128::from(c), i as u128);
+            (s1 + c * i, s2 + c * i * i)
+        })
+    };
+    let ((si, sii), (sj, sjj)) = (moments(rows), moments(cols));
+    let n = u128::from(total);
+    // n sum c i^2 >= (sum c i)^2 (Cauchy-Schwarz), so the variances' numerators are >= 0.
+    let (var_i, var_j) = ((n * sii - si * si) as f64, (n * sjj - sj * sj) as f64);
+    let n_f = total as f64;
+    if total == 0 || var_i.sqrt() / n_f < 1e-15 || var_j.sqrt() / n_f < 1e-15 {
+        return 1.0;
+    }
+    // Exact in i128 (each product is below 2^128 / 2 for any image this crate accepts).
+    let cov = ((n * cross) as i128 - (si * sj) as i128) as f64;
+    cov / (var_i.sqrt() * var_j.sqrt())
 }
 
 /// Texture properties of co-occurrence matrices `p` (`n` matrices of `levels x levels`, one
@@ -406,6 +507,30 @@ mod tests {
         assert_eq!(glcm_properties(&[0.0; 4], 2, &[GlcmProperty::Correlation]).expect("valid"), vec![1.0]);
         assert!(glcm_properties(&[1.0, f64::NAN, 0.0, 0.0], 2, &[GlcmProperty::Asm]).is_err());
         assert!(GlcmProperty::from_name("entropy").is_err());
+    }
+
+    #[test]
+    fn integer_properties_equal_the_float_sums() {
+        // The float path (graycoprops' sums over the normalised matrix) is the oracle here;
+        // the count path may differ by rounding only.
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for case in 0..60 {
+            let (h, w) = (rng.random_range(1..40), rng.random_range(1..40));
+            let levels = [2, 3, 8, 32, 64, 256][case % 6];
+            // Half the cases nearly flat (one level and a few others): correlation's hard case.
+            let flat = case % 2 == 1;
+            let img: Vec<u16> = (0..h * w)
+                .map(|_| if flat && rng.random::<f64>() < 0.97 { 1 } else { rng.random_range(0..levels) as u16 })
+                .collect();
+            let image = LevelImage { height: h, width: w, levels: &img };
+            let g = graycomatrix(&image, &[1.0, 3.0, 50.0], &[0.0, PI / 4.0, 2.0], levels, case % 3 != 0).expect("valid");
+            let fast = g.properties(&GlcmProperty::ALL).expect("valid");
+            let reference = glcm_properties(&g.normalized(), levels, &GlcmProperty::ALL).expect("valid");
+            for (k, (a, b)) in fast.iter().zip(&reference).enumerate() {
+                assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "case {case} value {k}: {a} vs {b}");
+            }
+        }
     }
 
     #[test]

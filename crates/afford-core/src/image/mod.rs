@@ -18,6 +18,10 @@ mod color;
 mod descriptor;
 mod glcm;
 
+#[doc(hidden)]
+pub use self::canny::canny_reference;
+#[doc(hidden)]
+pub use self::descriptor::descriptor_2d_reference;
 pub use self::canny::{
     canny, edge_orientation_histogram, gaussian_filter, gaussian_kernel, BoundaryMode, CannyConfig, CannyEdges,
     GrayImage, MAX_GAUSSIAN_RADIUS,
