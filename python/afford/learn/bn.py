@@ -126,50 +126,54 @@ def _encode(data: Any, parameter: str = "data") -> _Encoded:
         raise InvalidParameterError(f"invalid {parameter}: duplicate column names in {names!r}")
     codes = np.empty((data.shape[0], len(names)), dtype=np.int64)
     states: list[list[Any]] = []
-    for i, name in enumerate(names):
-        column = data[name]
+    for i, (name, column) in enumerate(data.items()):
         dtype = column.dtype
-        discrete = (isinstance(dtype, pd.CategoricalDtype) or pd.api.types.is_bool_dtype(dtype)
-                    or pd.api.types.is_integer_dtype(dtype) or pd.api.types.is_string_dtype(dtype)
-                    or pd.api.types.is_object_dtype(dtype))
+        if isinstance(dtype, pd.CategoricalDtype):
+            observed = _encode_categorical(column.array, codes[:, i], parameter, name)
+            states.append(observed)
+            continue
+        discrete = (pd.api.types.is_bool_dtype(dtype) or pd.api.types.is_integer_dtype(dtype)
+                    or pd.api.types.is_string_dtype(dtype) or pd.api.types.is_object_dtype(dtype))
         if not discrete:
             raise InvalidParameterError(
                 f"invalid {parameter}: column {name!r} has dtype {dtype}, not discrete "
                 "(integers, booleans, strings or categories)"
             )
-        # numpy integer and bool columns cannot hold missing values; categories mark them -1.
-        missing = ((column.cat.codes.to_numpy() < 0).any() if isinstance(dtype, pd.CategoricalDtype)
-                   else not isinstance(dtype, np.dtype) or dtype.kind == "O" and column.isna().any())
-        if missing and column.isna().any():
+        # numpy integer and bool columns cannot hold missing values.
+        if (not isinstance(dtype, np.dtype) or dtype.kind == "O") and column.isna().any():
             raise InvalidParameterError(f"invalid {parameter}: column {name!r} has missing values")
-        if isinstance(dtype, pd.CategoricalDtype):
-            # Renumber the categories in use to their sorted order (as pgmpy's state names).
-            category_codes = column.cat.codes.to_numpy()
-            used = np.unique(category_codes)
-            all_labels = column.cat.categories.tolist()
-            labels = [all_labels[u] for u in used.tolist()]
-            try:
-                order = sorted(range(len(labels)), key=labels.__getitem__)
-            except TypeError:
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
-            if any(isinstance(labels[k], (float, np.floating)) for k in order):
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
-            lookup = np.zeros(len(column.cat.categories), dtype=np.int64)
-            lookup[used[order]] = np.arange(len(order))
-            codes[:, i] = lookup[category_codes]
-            observed = [labels[k] for k in order]
-        else:
-            values = column.to_numpy()
-            if values.dtype == object and any(isinstance(v, (float, np.floating)) for v in values):
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
-            try:
-                uniques, inverse = np.unique(values, return_inverse=True)
-            except TypeError:
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
-            codes[:, i] = inverse.reshape(-1)
-            observed = uniques.tolist()
+        values = column.to_numpy()
+        if values.dtype == object and any(isinstance(v, (float, np.floating)) for v in values):
+            raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
+        try:
+            uniques, inverse = np.unique(values, return_inverse=True)
+        except TypeError:
+            raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
+        codes[:, i] = inverse.reshape(-1)
+        observed = uniques.tolist()
         states.append(observed)
     return _Encoded(names, codes, states)
+
+
+def _encode_categorical(values: Any, out: NDArray[np.int64], parameter: str, name: Any) -> list[Any]:
+    """Writes a pandas Categorical's codes into ``out``, renumbered so that the categories in use
+    are in sorted order (pgmpy's state names); returns those categories."""
+    category_codes = np.asarray(values.codes)
+    if (category_codes < 0).any():
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} has missing values")
+    used = np.unique(category_codes)
+    all_labels = values.categories.tolist()
+    labels = [all_labels[u] for u in used.tolist()]
+    if any(isinstance(label, (float, np.floating)) for label in labels):
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
+    try:
+        order = sorted(range(len(labels)), key=labels.__getitem__)
+    except TypeError:
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
+    lookup = np.zeros(len(all_labels), dtype=np.int64)
+    lookup[used[order]] = np.arange(len(order))
+    out[:] = lookup[category_codes]
+    return [labels[k] for k in order]
 
 
 class BicScorer:
@@ -194,7 +198,9 @@ class BicScorer:
         self.n_rows = int(codes.shape[0])
         self.n_vars = int(codes.shape[1])
         self.cardinalities = [int(c) for c in cardinalities]
-        self._columns = [np.ascontiguousarray(codes[:, i]) for i in range(self.n_vars)]
+        # _table[i] is column i (rows contiguous); _columns its rows as separate arrays.
+        self._table = np.ascontiguousarray(codes.T, dtype=np.int64)
+        self._columns = list(self._table)
         counts = np.arange(self.n_rows + 1, dtype=np.float64)
         # n log n for every possible count, 0 log 0 = 0.
         self._nlogn = np.zeros(self.n_rows + 1)
@@ -209,19 +215,53 @@ class BicScorer:
         cached = self._joint.get(mask)
         if cached is not None:
             return cached
-        members = [v for v in range(self.n_vars) if mask >> v & 1]
-        code = self._columns[members[0]]
-        size = self.cardinalities[members[0]]
-        for v in members[1:]:
-            if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
-                uniques, code = np.unique(code, return_inverse=True)
-                size = len(uniques)
-            code = code * self.cardinalities[v] + self._columns[v]
-            size *= self.cardinalities[v]
+        code, _ = self._code(mask)
         value = float(self._nlogn[np.bincount(code, minlength=0)].sum())
         self._joint[mask] = value
         self.n_counted += 1
         return value
+
+    def _code(self, mask: int) -> tuple[NDArray[np.int64], int]:
+        """Each row's joint configuration index of the set ``mask`` and the number of indices."""
+        code = np.zeros(self.n_rows, dtype=np.int64)
+        size = 1
+        for v in range(self.n_vars):
+            if mask >> v & 1:
+                if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
+                    uniques, code = np.unique(code, return_inverse=True)
+                    size = len(uniques)
+                code = code * self.cardinalities[v] + self._columns[v]
+                size *= self.cardinalities[v]
+        return code, size
+
+    def _extend(self, base: int, extras: list[int]) -> None:
+        """Caches ``H(base + {j})`` for every ``j`` in ``extras`` in one counting pass: the
+        configurations of all the sets are numbered into one table, counted by one bincount and
+        summed per set."""
+        code, size = self._code(base)
+        cards = np.asarray([self.cardinalities[j] for j in extras], dtype=np.int64)
+        sizes = size * cards
+        if len(extras) < 2 or int(sizes.sum()) > _MAX_DENSE_CONFIGS:
+            for j in extras:
+                self.joint(base | 1 << j)
+            return
+        starts = np.zeros(len(extras), dtype=np.int64)
+        np.cumsum(sizes[:-1], out=starts[1:])
+        table = self._table[extras] + (cards[:, None] * code[None, :] + starts[:, None])
+        counts = np.bincount(table.ravel(), minlength=int(sizes.sum()))
+        sums = np.add.reduceat(self._nlogn[counts], starts)
+        for j, value in zip(extras, sums.tolist()):
+            self._joint[base | 1 << j] = value
+        self.n_counted += len(extras)
+
+    def prefetch(self, child: int, parents: int) -> None:
+        """Counts, in a few passes, every set that the families (``child``, ``parents`` with one
+        variable added or removed) need: what a hill-climbing step scores next."""
+        extras = [j for j in range(self.n_vars) if j != child and not parents >> j & 1]
+        for base in (parents, parents | 1 << child):
+            missing = [j for j in extras if base | 1 << j not in self._joint]
+            if missing:
+                self._extend(base, missing)
 
     def local(self, child: int, parents: int) -> float:
         """The BIC term of family (``child``, parent set ``parents``): its log-likelihood
@@ -294,6 +334,7 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             edge[i, j] = bool(parents[i] >> j & 1)
 
     def refresh(i: int) -> None:
+        scorer.prefetch(i, parents[i])
         local[i] = scorer.local(i, parents[i])
         for j in range(n):
             if j != i:
