@@ -208,6 +208,7 @@ class BicScorer:
         self.penalty = 0.5 * math.log(self.n_rows)
         self._joint: dict[int, float] = {0: float(self._nlogn[self.n_rows])}
         self._local: dict[tuple[int, int], float] = {}
+        self._configs: dict[int, int] = {}  # parent set -> q, its number of configurations
         self.n_counted = 0
 
     def joint(self, mask: int) -> float:
@@ -239,16 +240,19 @@ class BicScorer:
         configurations of all the sets are numbered into one table, counted by one bincount and
         summed per set."""
         code, size = self._code(base)
-        cards = np.asarray([self.cardinalities[j] for j in extras], dtype=np.int64)
-        sizes = size * cards
-        if len(extras) < 2 or int(sizes.sum()) > _MAX_DENSE_CONFIGS:
+        card_list = [self.cardinalities[j] for j in extras]
+        total = size * sum(card_list)
+        if len(extras) < 2 or total > _MAX_DENSE_CONFIGS:
             for j in extras:
                 self.joint(base | 1 << j)
             return
-        starts = np.zeros(len(extras), dtype=np.int64)
-        np.cumsum(sizes[:-1], out=starts[1:])
+        start_list = [0]
+        for card in card_list[:-1]:
+            start_list.append(start_list[-1] + size * card)
+        cards = np.array(card_list, dtype=np.int64)
+        starts = np.array(start_list, dtype=np.int64)
         table = self._table[extras] + (cards[:, None] * code[None, :] + starts[:, None])
-        counts = np.bincount(table.ravel(), minlength=int(sizes.sum()))
+        counts = np.bincount(table.reshape(-1), minlength=total)
         sums = np.add.reduceat(self._nlogn[counts], starts)
         for j, value in zip(extras, sums.tolist()):
             self._joint[base | 1 << j] = value
@@ -270,10 +274,10 @@ class BicScorer:
         cached = self._local.get(key)
         if cached is not None:
             return cached
-        q = 1
-        for v in range(self.n_vars):
-            if parents >> v & 1:
-                q *= self.cardinalities[v]
+        q = self._configs.get(parents)
+        if q is None:
+            q = math.prod(self.cardinalities[v] for v in range(self.n_vars) if parents >> v & 1)
+            self._configs[parents] = q
         ll = self.joint(parents | 1 << child) - self.joint(parents)
         value = ll - self.penalty * q * (self.cardinalities[child] - 1)
         self._local[key] = value
@@ -302,21 +306,23 @@ class BicScorer:
 
 
 def _descendants(children: Sequence[int]) -> list[int]:
-    """Bit mask of every node reachable from each node (the node itself excluded)."""
-    n = len(children)
-    out = [0] * n
-    for source in range(n):
-        seen = 0
-        frontier = children[source]
-        while frontier:
-            seen |= frontier
-            step = 0
-            while frontier:
-                low = frontier & -frontier
-                step |= children[low.bit_length() - 1]
-                frontier ^= low
-            frontier = step & ~seen
-        out[source] = seen
+    """Bit mask of every node reachable from each node (the node itself excluded), for a DAG:
+    each node's mask is its children's masks and bits, each node and edge visited once."""
+    out = [-1] * len(children)
+
+    def visit(v: int) -> int:
+        if out[v] < 0:
+            mask = 0
+            rest = children[v]
+            while rest:
+                low = rest & -rest
+                mask |= low | visit(low.bit_length() - 1)
+                rest ^= low
+            out[v] = mask
+        return out[v]
+
+    for v in range(len(children)):
+        visit(v)
     return out
 
 
