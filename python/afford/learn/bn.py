@@ -32,9 +32,10 @@ additions, removals, reversals, each by (child, parent) index.
   score, over ``ln 2``, so that a typical worsening move is accepted with probability 1/2 at
   the start (a fixed ``t0`` would be too cold for large data and too hot for small: score
   changes grow with ``N``); ``t_end = t0 / 1000``;
-* *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables); the
-  best graph seen is then hill-climbed again (a last greedy polish), so the annealed score is
-  never below the hill-climbed one.
+* *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables). The
+  best graph seen and the chain's last graph are then each hill-climbed again (a last greedy
+  polish) and the better one is kept, so the annealed score is never below the hill-climbed
+  one.
 
 Randomness is numpy's PCG64 from ``seed``: the same data, parameters and seed give the same
 network.
@@ -412,8 +413,9 @@ class _AnnealStats:
 
 
 def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_steps: int, t0: float,
-            t_end: float, max_indegree: int) -> tuple[list[int], _AnnealStats]:
-    """Simulated annealing from ``parents`` (see the module doc); returns the best graph seen."""
+            t_end: float, max_indegree: int) -> tuple[list[int], list[int], _AnnealStats]:
+    """Simulated annealing from ``parents`` (see the module doc); returns the best graph seen
+    and the chain's last graph."""
     n = scorer.n_vars
     current = list(parents)
     children = [0] * n
@@ -497,7 +499,7 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
             total = math.fsum(scorer.local(i, current[i]) for i in range(n))
             if total > best_total:
                 best, best_total = list(current), total
-    return best, _AnnealStats(accepted, illegal)
+    return best, current, _AnnealStats(accepted, illegal)
 
 
 @dataclass(frozen=True)
@@ -583,9 +585,14 @@ def search_structure(
     if search == "hc+sa" and n_vars > 1:
         hot = _start_temperature(scorer, parents) if temp0 is None else temp0
         cold = hot / 1000.0 if temp1 is None else min(temp1, hot)
-        annealed, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, hot, cold, indegree)
-        annealed, polish_moves = _hill_climb(scorer, annealed, indegree, eps)
+        best_seen, last, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, hot, cold, indegree)
+        # Polish both the best graph seen and the cooled chain's last one; keep the better
+        # (the first on a tie).
+        annealed, polish_moves = _hill_climb(scorer, best_seen, indegree, eps)
         sa_bic = scorer.score(annealed)
+        end, end_moves = _hill_climb(scorer, last, indegree, eps)
+        if scorer.score(end) > sa_bic:
+            annealed, polish_moves, sa_bic = end, end_moves, scorer.score(end)
         if sa_bic >= hc_bic:
             parents = annealed
         else:  # cannot happen (the annealer starts at the hill-climbed graph); kept as a guard
