@@ -682,8 +682,8 @@ def learn_structure(
     >>> import pandas as pd
     >>> from afford.learn.bn import learn_structure
     >>> data = pd.DataFrame({"a": [0, 1] * 50, "b": [0, 1] * 50, "c": [0, 0, 1, 1] * 25})
-    >>> sorted(learn_structure(data, search="hc", fit=False).edges())
-    [('a', 'b')]
+    >>> sorted(learn_structure(data, search="hc", fit=False).edges())  # a tie: the lower child index wins
+    [('b', 'a')]
     """
     return search_structure(data, search, seed, max_indegree=max_indegree, sa_steps=sa_steps, t0=t0, t_end=t_end,
                             epsilon=epsilon, fit=fit).model
