@@ -341,3 +341,67 @@ def test_bench_bn_through_the_cli(tmp_path: Any, capsys: pytest.CaptureFixture[s
     targets = [t.describe() for t in afford.bench.TARGETS if t.bench == "bn"]
     assert [t["target"] for t in result["targets"]] == targets and all(t["met"] is None for t in result["targets"])
     assert "--peers compares with pgmpy" in out and "| afford hc |" in out
+
+
+# ---------------------------------------------------------------------------------------------
+# cross-validation (Fig. 5's loss, Table I's prediction error)
+
+
+def _folds(n_rows: int, folds: int, seed: int) -> list[np.ndarray]:
+    order = np.random.default_rng(seed).permutation(n_rows)
+    return [(np.setdiff1d(order, test), test) for test in np.array_split(order, folds)]
+
+
+def _pgmpy_fold_model(data: pd.DataFrame, edges: Any, train: np.ndarray) -> DiscreteBayesianNetwork:
+    from pgmpy.parameter_estimator import DiscreteBayesianEstimator
+
+    model = DiscreteBayesianNetwork()
+    model.add_nodes_from(data.columns)
+    model.add_edges_from(edges)
+    states = {c: sorted(data[c].unique().tolist()) for c in data.columns}
+    model.fit(data.iloc[train], estimator=DiscreteBayesianEstimator(state_names=states, prior_type="BDeu",
+                                                                    equivalent_sample_size=1))
+    return model
+
+
+def test_cross_validated_loss_is_pgmpys_bdeu_log_likelihood_of_held_out_rows(samples: Any) -> None:
+    _, data = samples["asia"]
+    data = data.iloc[:200]
+    cv = bn.cross_validate(data, folds=3, search="hc+sa", seed=4)
+    assert len(cv.fold_losses) == 3 and cv.loss_mean == pytest.approx(np.mean(cv.fold_losses))
+    for (train, test), edges, loss in zip(_folds(len(data), 3, 4), cv.fold_edges, cv.fold_losses):
+        # the fold's structure comes from its training rows only
+        assert edges == bn.search_structure(data.iloc[train], "hc+sa", 4, fit=False).edges
+        model = _pgmpy_fold_model(data, edges, train)
+        total = 0.0
+        for _, row in data.iloc[test].iterrows():
+            for cpd in model.get_cpds():
+                total += math.log(cpd.get_value(**{v: row[v] for v in cpd.variables}))
+        assert loss == pytest.approx(-total / len(test), abs=1e-9)
+
+
+def test_prediction_error_is_the_exact_posterior_argmax(samples: Any) -> None:
+    _, data = samples["asia"]
+    data = data.iloc[:40]
+    cv = bn.cross_validate(data, folds=2, search="hc", seed=1)
+    wrong = dict.fromkeys(data.columns, 0)
+    for (train, test), edges in zip(_folds(len(data), 2, 1), cv.fold_edges):
+        inference = VariableElimination(_pgmpy_fold_model(data, edges, train))
+        for _, row in data.iloc[test].iterrows():
+            for v in data.columns:
+                posterior = inference.query([v], evidence={u: row[u] for u in data.columns if u != v}, show_progress=False)
+                best = posterior.state_names[v][int(np.argmax(posterior.values))]
+                wrong[v] += best != row[v]
+    assert cv.prediction_error == pytest.approx({v: n / len(data) for v, n in wrong.items()}, abs=1e-12)
+
+
+def test_cross_validate_rejects_bad_options(samples: Any) -> None:
+    _, data = samples["asia"]
+    with pytest.raises(InvalidParameterError, match="folds"):
+        bn.cross_validate(data.iloc[:5], folds=6)
+    with pytest.raises(InvalidParameterError, match="folds"):
+        bn.cross_validate(data, folds=1)
+    with pytest.raises(InvalidParameterError, match="equivalent_sample_size"):
+        bn.cross_validate(data, equivalent_sample_size=0.0)
+    with pytest.raises(InvalidParameterError, match="search"):
+        bn.cross_validate(data, search="nope")

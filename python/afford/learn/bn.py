@@ -76,7 +76,9 @@ __all__ = [
     "SEARCHES",
     "BicScorer",
     "StructureResult",
+    "CrossValidation",
     "bic_score",
+    "cross_validate",
     "learn_structure",
     "query",
     "save_network",
@@ -801,6 +803,155 @@ def query(
         column = samples[name].to_numpy()
         out[name] = {state: math.fsum(weights[column == state]) / total for state in cpds[name].state_names[name]}
     return out
+
+
+def _config_index(codes: NDArray[np.int64], members: Sequence[int], cards: Sequence[int]) -> NDArray[np.int64]:
+    """Each row's parent-configuration index over ``members`` (mixed radix, first member slowest)."""
+    index = np.zeros(codes.shape[0], dtype=np.int64)
+    for v in members:
+        index = index * cards[v] + codes[:, v]
+    return index
+
+
+def _bdeu_log_tables(codes: NDArray[np.int64], cards: Sequence[int], parents: Sequence[Sequence[int]],
+                     ess: float) -> list[NDArray[np.float64]]:
+    """``log P(x_i | pa_i)`` tables ``(q_i, r_i)`` by BDeu (pgmpy's estimate): ``(N_ijk + ess /
+    (q_i r_i)) / (N_ij + ess / q_i)`` from the rows ``codes``."""
+    tables = []
+    for i, members in enumerate(parents):
+        q = math.prod(cards[v] for v in members)
+        r = cards[i]
+        counts = np.bincount(_config_index(codes, members, cards) * r + codes[:, i], minlength=q * r)
+        smoothed = counts.reshape(q, r).astype(np.float64) + ess / (q * r)
+        tables.append(np.log(smoothed) - np.log(smoothed.sum(axis=1, keepdims=True)))
+    return tables
+
+
+@dataclass(frozen=True)
+class CrossValidation:
+    """What :func:`cross_validate` measured.
+
+    Attributes
+    ----------
+    loss_mean, loss_std : float
+        Mean and (population) standard deviation over the folds of each fold's negative
+        log-likelihood per held-out row (natural log).
+    fold_losses : list of float
+        Each fold's loss.
+    prediction_error : dict
+        variable -> fraction of held-out rows (all folds) whose value is not the most probable
+        one given every other variable of the row.
+    fold_edges : list of list of (parent, child)
+        Each fold's learned structure.
+    hc_bic, sa_bic : list
+        Each fold's hill-climbed and annealed BIC on its training rows.
+    """
+
+    loss_mean: float
+    loss_std: float
+    fold_losses: list[float]
+    prediction_error: dict[Any, float]
+    fold_edges: list[list[tuple[Any, Any]]]
+    hc_bic: list[float]
+    sa_bic: list[float | None]
+
+
+def cross_validate(
+    data: pd.DataFrame,
+    *,
+    folds: int = 10,
+    search: str = "hc+sa",
+    seed: int = 0,
+    equivalent_sample_size: float = 1.0,
+    **search_options: Any,
+) -> CrossValidation:
+    """K-fold cross-validation of structure + parameter learning (seed 001's Fig. 5 and
+    Table I): each fold learns a network (:func:`search_structure`, then BDeu parameters) on
+    the other folds' rows only and is scored on its own rows.
+
+    The loss is the negative log-likelihood per held-out row. The prediction error of a
+    variable is the fraction of held-out rows where the most probable value given all the
+    other variables (the posterior that likelihood weighting estimates, here computed exactly
+    from the variable's Markov blanket: ``P(v | pa_v) prod_c P(c | pa_c)`` over its children
+    ``c``; ties go to the first state) is not the row's value.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        Discrete columns (see :func:`learn_structure`). Each variable's states are those seen
+        anywhere in ``data`` (the variable's domain; a state seen only in a test fold gets the
+        prior's probability, not an error).
+    folds : int
+        Number of folds, at least 2 and at most the number of rows; rows are shuffled by
+        ``seed`` and split into nearly equal folds.
+    search, seed, **search_options
+        Passed to :func:`search_structure` (``fit`` excluded); ``seed`` also shuffles the rows.
+    equivalent_sample_size : float
+        BDeu's equivalent sample size (> 0).
+
+    Returns
+    -------
+    CrossValidation
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        Bad ``data``, ``folds`` out of range, a non-positive ``equivalent_sample_size`` or a bad
+        search option.
+    """
+    encoded = _encode(data)
+    n_rows, n_vars = encoded.codes.shape
+    folds = _validate.integer("folds", folds, minimum=2, maximum=max(2, n_rows))
+    if folds > n_rows:
+        raise InvalidParameterError(f"invalid folds = {folds}: data has only {n_rows} rows")
+    seed = _validate.integer("seed", seed)
+    ess = _validate.real("equivalent_sample_size", equivalent_sample_size)
+    if not (math.isfinite(ess) and ess > 0):
+        raise InvalidParameterError(f"invalid equivalent_sample_size = {ess!r}: must be finite and > 0")
+    if "fit" in search_options:
+        raise InvalidParameterError("invalid fit: cross_validate fits the parameters itself")
+    cards = [len(states) for states in encoded.states]
+    index = {name: i for i, name in enumerate(encoded.names)}
+    order = np.random.default_rng(seed).permutation(n_rows)
+    losses: list[float] = []
+    wrong = np.zeros(n_vars, dtype=np.int64)
+    fold_edges, hc_bics, sa_bics = [], [], []
+    for test in np.array_split(order, folds):
+        train = np.setdiff1d(order, test)
+        result = search_structure(data.iloc[train], search, seed, fit=False, **search_options)
+        parents: list[list[int]] = [[] for _ in range(n_vars)]
+        for parent, child in result.edges:
+            parents[index[child]].append(index[parent])
+        for members in parents:
+            members.sort()
+        tables = _bdeu_log_tables(encoded.codes[train], cards, parents, ess)
+        rows = encoded.codes[test]
+        logp = sum(tables[i][_config_index(rows, parents[i], cards), rows[:, i]] for i in range(n_vars))
+        losses.append(-float(np.mean(logp)))
+        for v in range(n_vars):
+            wrong[v] += int(np.count_nonzero(_markov_blanket_argmax(rows, v, parents, tables, cards) != rows[:, v]))
+        fold_edges.append(result.edges)
+        hc_bics.append(result.hc_bic)
+        sa_bics.append(result.sa_bic)
+    return CrossValidation(
+        loss_mean=float(np.mean(losses)), loss_std=float(np.std(losses)), fold_losses=losses,
+        prediction_error={name: float(wrong[i]) / n_rows for i, name in enumerate(encoded.names)},
+        fold_edges=fold_edges, hc_bic=hc_bics, sa_bic=sa_bics)
+
+
+def _markov_blanket_argmax(rows: NDArray[np.int64], v: int, parents: Sequence[Sequence[int]],
+                           tables: Sequence[NDArray[np.float64]], cards: Sequence[int]) -> NDArray[np.int64]:
+    """Each row's most probable state of ``v`` given all its other values (first on ties)."""
+    children = [c for c in range(len(parents)) if v in parents[c]]
+    scores = np.empty((rows.shape[0], cards[v]))
+    trial = rows.copy()
+    for state in range(cards[v]):
+        trial[:, v] = state
+        score = tables[v][_config_index(trial, parents[v], cards), state]
+        for c in children:
+            score = score + tables[c][_config_index(trial, parents[c], cards), trial[:, c]]
+        scores[:, state] = score
+    return np.argmax(scores, axis=1)
 
 
 def _json_state(value: Any, variable: Any) -> Any:
