@@ -38,6 +38,7 @@ __all__ = [
     "bench_episodes",
     "bench_navigation",
     "bench_perception",
+    "bench_recognition",
     "bench_relief",
     "bench_scan",
     "machine",
@@ -92,6 +93,8 @@ TARGETS: tuple[Target, ...] = (
     Target("perception", "vfh_all_cores", "<=", 1.0, "ms", "VFH of one object, all cores"),
     Target("perception", "descriptor_2d_all_cores", "<=", 2.0, "ms", "2D descriptor of a 200 x 200 crop, all cores"),
     Target("perception", "localisation_all_cores", "<=", 30.0, "ms", "seed 002 localisation, frame to HD boxes, all cores"),
+    Target("recognition", "describe_ms", "<=", 5.0, "ms", "describing one localised object (2D + VFH), the largest of the set"),
+    Target("recognition", "recognise_ms", "<=", 1.0, "ms", "recognising one view against the default training matrix"),
     Target("bn", "speedup_pgmpy_hc", ">=", 10.0, "x", "BN structure, 14 x 400, hill climbing over pgmpy HillClimbSearch (--peers)"),
     Target("bn", "speedup_pyagrum_hc", ">=", 1.0, "x", "BN structure, 14 x 400, hill climbing over pyAgrum greedy search (--peers)"),
 )
@@ -529,6 +532,79 @@ def _render_bn(r: dict[str, Any]) -> list[str]:
                      f"{row['bic']:.2f} | {row['edges']} |")
     for note in (r.get("peers") or {}).get("notes", []):
         lines.append(note)
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+# recognition (issue 13: seed 002's description and recognition of one view)
+
+
+def bench_recognition(*, repeats: int = 20, progress: bool = True) -> dict[str, Any]:
+    """Seed 002's per-view costs on turntable views of the object set: the rig render, the
+    localisation, describing the object (2D + VFH) and recognising it (:class:`DominanceNN`,
+    normalised) against a training matrix the size of ``reproduce recognition``'s default split
+    (10 % of 55 instances x 72 views). The description is timed on the set's largest object (the
+    slowest); the per-view total projects the default experiment's collection time."""
+    from afford import objects, tabletop
+    from afford.collect import ObjectsCollectConfig, observe_view
+    from afford.learn import DominanceNN
+    from afford.rgbd import CameraRig
+
+    load_before = os.getloadavg()
+    config = ObjectsCollectConfig()
+    views = config.views()
+    per_instance = config.views_per_instance()
+    rig = CameraRig()
+    cases: list[dict[str, Any]] = []
+    measured: dict[str, float | None] = {}
+    largest: dict[str, Any] | None = None
+    for name in ("soda_can_1", "cereal_box_1"):
+        k = next(i for i, o in enumerate(objects.object_set()) if o.name == name)
+        view = views[k * per_instance + 1]  # 30 deg elevation, the first turn past 0
+        seen: dict[str, Any] = {}
+        times = time_calls(lambda: seen.update(observe_view(view, config, rig=rig, frames=True)), max(3, repeats // 4), warmup=1)
+        cases.append({**stats_ms(times), "case": f"one view end to end ({name}): render, localise, describe"})
+        instance = objects.object_set()[k]
+        scene = objects.turntable_scene(instance, yaw=float(np.radians(view.turn_deg)))
+        position, rotation = objects.view_pose(instance, view.elevation_deg)
+        times = time_calls(lambda: rig.render(scene, position=position, rotation=rotation, seed=1), max(3, repeats // 4), warmup=1)
+        cases.append({**stats_ms(times), "case": f"rig render, Kinect 640 x 480 + HD 1280 x 960 ({name})"})
+        times = time_calls(lambda: tabletop.localise(seen["kinect"], rig), repeats, warmup=1)
+        cases.append({**stats_ms(times), "case": f"localise ({name})"})
+        candidate = seen["candidate"]
+        times = time_calls(lambda: tabletop.describe(candidate, seen["hd"].rgb), repeats, warmup=1)
+        cases.append({**stats_ms(times), "case": f"describe, 2D + VFH ({name}: {len(candidate.points)} points)"})
+        if largest is None or len(candidate.points) > len(largest["candidate"].points):
+            largest = {**seen, "describe_ms": cases[-1]["median_ms"]}
+        if progress:
+            print(f"bench recognition: {name} done", file=sys.stderr)
+    assert largest is not None
+    measured["describe_ms"] = largest["describe_ms"]
+    # Recognition cost does not depend on the values: the training matrix is the described view
+    # jittered, at the default split's size.
+    n_train = int(round(0.1 * len(views)))
+    rng = np.random.default_rng(0)
+    g = np.asarray(largest["descriptor"], dtype=np.float64)
+    train = g * rng.uniform(0.5, 1.5, size=(n_train, g.size))
+    model = DominanceNN().fit(train, np.arange(n_train) % (len(views) // per_instance))
+    query = g[None, :]
+    times = time_calls(lambda: model.predict(query), repeats * 5, warmup=3)
+    cases.append({**stats_ms(times), "case": f"recognise one view against {n_train} x {g.size} (DominanceNN, normalised)"})
+    measured["recognise_ms"] = cases[-1]["median_ms"]
+    view_ms = float(np.median([c["median_ms"] for c in cases if c["case"].startswith("one view end to end")]))
+    figures = {"repeats": repeats, "cases": cases, "views_default": len(views),
+               "projected_collection_s": view_ms * len(views) / 1000.0, **measured}
+    return _frame("recognition", load_before, measured, **figures)
+
+
+def _render_recognition(r: dict[str, Any]) -> list[str]:
+    lines = [f"afford {r['versions']['afford']} bench recognition: seed 002's per-view costs", ""]
+    lines += ["| case | median ms | min ms | max ms |", "|---|---|---|---|"]
+    for row in r["cases"]:
+        lines.append(f"| {row['case']} | {row['median_ms']:.2f} | {row['min_ms']:.2f} | {row['max_ms']:.2f} |")
+    lines.append("")
+    lines.append(f"projected collection of the default {r['views_default']} views at the median end-to-end view: "
+                 f"{r['projected_collection_s']:.0f} s (the experiment's target: the whole run <= 300 s)")
     return lines
 
 
@@ -1006,6 +1082,7 @@ _RENDERERS: dict[str, Callable[[dict[str, Any]], list[str]]] = {
     "navigation": _render_navigation,
     "perception": _render_perception,
     "bn": _render_bn,
+    "recognition": _render_recognition,
 }
 
 

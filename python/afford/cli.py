@@ -306,6 +306,12 @@ def _bench_perception(args: argparse.Namespace) -> dict[str, Any]:
     return bench_perception(repeats=args.repeats, peers=args.peers, width=args.width, height=args.height)
 
 
+def _bench_recognition(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_recognition
+
+    return bench_recognition(repeats=args.repeats)
+
+
 def _bench_bn(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_bn
 
@@ -460,6 +466,9 @@ def build_parser() -> argparse.ArgumentParser:
         "--peers", action="store_true", help="also time Open3D's plane, DBSCAN, normals and FPFH (pip install 'afford[bench]')"
     )
     _bench_output(bench_perception, _bench_perception)
+    bench_rec = sub(kernels, "recognition", "seed 002's per-view costs: render, localise, describe (2D + VFH), recognise")
+    bench_rec.add_argument("--repeats", type=_positive_int, default=20, help="timed repetitions per case (default 20)")
+    _bench_output(bench_rec, _bench_recognition)
     bench_bn = sub(kernels, "bn", "seed 001's Bayesian-network structure learning, 14 variables x 400 rows")
     bench_bn.add_argument("--repeats", type=_positive_int, default=20, help="timed repetitions per afford case (default 20)")
     bench_bn.add_argument(
