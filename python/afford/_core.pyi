@@ -57,6 +57,7 @@ __all__ = [
     "laws_masks",
     "laws_responses",
     "normals",
+    "off_plane_rows",
     "mean_shift",
     "patch_features",
     "patch_grid",
@@ -658,7 +659,11 @@ def fpfh(
     points: NDArray[np.float64], normals: NDArray[np.float64], radius_m: float, *, threads: int | None = None
 ) -> NDArray[np.float32]: ...
 def vfh(
-    points: NDArray[np.float64], normals: NDArray[np.float64], viewpoint: tuple[float, float, float]
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    viewpoint: tuple[float, float, float],
+    *,
+    threads: int | None = None,
 ) -> NDArray[np.float32]: ...
 # --- 2D image descriptors (afford.image) -------------------------------------------------------
 
@@ -749,8 +754,9 @@ def segment_planes(
     threads: int | None = None,
 ) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]: ...
 def euclidean_clusters(
-    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int
+    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int, *, threads: int | None = None
 ) -> list[NDArray[np.int64]]: ...
+def off_plane_rows(points: NDArray[np.float64], inliers: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
 
 # cloud: segmentation (afford.cloud.supervoxels / mean_shift)
 SUPERVOXEL_DEFAULTS: Final[dict[str, float]]

@@ -11,6 +11,7 @@ definition (and where it departs from PCL) is in its Rust module doc, ``afford_c
 * :func:`segment_planes` - seed 002 section 3.2: RANSAC planes (``pcl::SACSegmentation``),
   largest first, refit by least squares.
 * :func:`euclidean_clusters` - ``pcl::EuclideanClusterExtraction``.
+* :func:`off_plane_rows` - the finite rows in no plane: the cloud seed 002 clusters.
 
 :data:`CLOUD_DEFAULTS` holds the seed-002 defaults. The cluster sizes (100 to 500 points,
 section 3.2.1) are meant for a cloud voxel-downsampled at ``CLOUD_DEFAULTS["cluster_voxel_m"]``
@@ -28,6 +29,7 @@ VCCS) and :func:`mean_shift` over their features (scikit-learn's ``MeanShift``).
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
@@ -35,7 +37,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from afford import _core, _validate
-from afford.exceptions import ShapeError
+from afford.exceptions import InvalidTypeError, ShapeError
 
 __all__ = [
     "CLOUD_DEFAULTS",
@@ -47,6 +49,7 @@ __all__ = [
     "fpfh",
     "mean_shift",
     "normals",
+    "off_plane_rows",
     "segment_planes",
     "supervoxels",
     "vfh",
@@ -254,6 +257,8 @@ def euclidean_clusters(
     tolerance_m: float = CLOUD_DEFAULTS["tolerance_m"],
     min_size: int = CLOUD_DEFAULTS["min_size"],
     max_size: int = CLOUD_DEFAULTS["max_size"],
+    *,
+    threads: int | None = None,
 ) -> list[NDArray[np.int64]]:
     """Euclidean clusters (``pcl::EuclideanClusterExtraction``): the connected components of
     the points joined when strictly closer than ``tolerance_m``, kept if their size is in
@@ -270,6 +275,9 @@ def euclidean_clusters(
     tolerance_m : float, default 0.05
     min_size, max_size : int, default 100, 500
         Clusters outside the range are dropped (not split).
+    threads : int, optional
+        Run on a pool of exactly this many threads (default: rayon's global pool). The result
+        does not depend on it.
 
     Returns
     -------
@@ -295,7 +303,52 @@ def euclidean_clusters(
         _validate.real("tolerance_m", tolerance_m),
         _validate.integer("min_size", min_size),
         _validate.integer("max_size", max_size),
+        threads=_validate.threads(threads),
     )
+
+
+def off_plane_rows(points: ArrayLike, planes: Sequence[Any]) -> NDArray[np.int64]:
+    """The rows of ``points`` that are finite and in no plane's inliers: what seed 002 clusters
+    once :func:`segment_planes` has removed the planes (section 3.2).
+
+    Parameters
+    ----------
+    points : array_like, shape (N, 3)
+        The cloud the planes were found in.
+    planes : sequence
+        :func:`segment_planes`' result: ``(coefficients, inliers)`` pairs (only the inlier rows
+        are read), or the inlier row arrays themselves.
+
+    Returns
+    -------
+    ndarray of int64
+        Ascending rows.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        An inlier row outside ``0..N`` (named ``planes``).
+    afford.ShapeError, afford.DTypeError, afford.InvalidTypeError
+        Wrong shapes, dtypes or types.
+
+    Examples
+    --------
+    >>> import numpy as np, afford
+    >>> points = np.array([[0, 0, 0], [1, 0, 0], [np.nan, 0, 0], [2, 0, 0]])
+    >>> afford.cloud.off_plane_rows(points, [(np.zeros(4), np.array([1]))])
+    array([0, 3])
+    """
+    cloud = _points_array("points", points)
+    if isinstance(planes, (str, bytes)) or not isinstance(planes, Sequence):
+        raise InvalidTypeError(f"planes must be a sequence of (coefficients, inliers) pairs, got {type(planes).__name__}")
+    inliers = []
+    for i, plane in enumerate(planes):
+        rows = plane[1] if isinstance(plane, tuple) else plane
+        array = np.asarray(rows)
+        if array.ndim != 1 or not (array.dtype.kind in "iu" or array.size == 0):
+            raise ShapeError(f"planes[{i}] inliers have shape {array.shape} and dtype {array.dtype}, expected (K,) integer rows")
+        inliers.append(np.ascontiguousarray(array, dtype=np.int64))
+    return _core.off_plane_rows(cloud, inliers)
 
 
 FPFH_LEN: int = _core.FPFH_LEN
@@ -362,7 +415,9 @@ def fpfh(points: ArrayLike, normals: ArrayLike, radius_m: float, *, threads: int
     return result
 
 
-def vfh(points: ArrayLike, normals: ArrayLike, viewpoint: ArrayLike = (0.0, 0.0, 0.0)) -> NDArray[np.float32]:
+def vfh(
+    points: ArrayLike, normals: ArrayLike, viewpoint: ArrayLike = (0.0, 0.0, 0.0), *, threads: int | None = None
+) -> NDArray[np.float32]:
     """The Viewpoint Feature Histogram of one object (PCL 1.13 ``VFHEstimation``, defaults).
 
     The pair features between the centroid (with the mean normal) and every point, binned
@@ -379,6 +434,9 @@ def vfh(points: ArrayLike, normals: ArrayLike, viewpoint: ArrayLike = (0.0, 0.0,
         One unit normal per point; rows with a non-finite component are skipped.
     viewpoint : array_like, shape (3,)
         The sensor position in the points' frame (default the origin, a camera-frame cloud).
+    threads : int, optional
+        Run on a pool of exactly this many threads (default: rayon's global pool). The result
+        is the same, bit for bit, for any count.
 
     Returns
     -------
@@ -409,7 +467,9 @@ def vfh(points: ArrayLike, normals: ArrayLike, viewpoint: ArrayLike = (0.0, 0.0,
     normals_array = _points_array("normals", normals)
     if normals_array.shape[0] != points_array.shape[0]:
         raise ShapeError(f"normals has shape {normals_array.shape}, expected ({points_array.shape[0]}, 3): one per point")
-    result: NDArray[np.float32] = _core.vfh(points_array, normals_array, _triple("viewpoint", viewpoint))
+    result: NDArray[np.float32] = _core.vfh(
+        points_array, normals_array, _triple("viewpoint", viewpoint), threads=_validate.threads(threads)
+    )
     return result
 
 

@@ -10,10 +10,13 @@
 
 use std::hint::black_box;
 
-use afford_core::cloud::euclidean::euclidean_clusters;
+use afford_core::cloud::euclidean::{euclidean_clusters, euclidean_clusters_reference};
 use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals;
-use afford_core::cloud::ransac::{fit_plane, segment_planes, PlaneConfig};
+use afford_core::cloud::ransac::{
+    fit_plane, fit_plane_reference, off_plane_rows, segment_planes, segment_planes_reference, PlaneConfig,
+};
+use afford_core::cloud::vfh::{vfh, vfh_reference};
 use afford_core::cloud::voxel::voxel_downsample;
 use criterion::{criterion_main, Criterion};
 use rand::SeedableRng;
@@ -94,6 +97,16 @@ fn bench_cloud(c: &mut Criterion) {
         .into_iter()
         .map(|n| (n, rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool")))
         .collect();
+    let rows_all: Vec<usize> = (0..frame.len()).collect();
+    let planes = segment_planes(&frame, &PlaneConfig::default()).expect("valid");
+    let plane_rows: Vec<&[usize]> = planes.iter().map(|p| p.inliers.as_slice()).collect();
+    // The largest cluster of the box points, with its k = 16 normals.
+    let object: Vec<[f64; 3]> = euclidean_clusters(&off_plane, 0.05, 1, usize::MAX)
+        .expect("valid")
+        .first()
+        .map(|c| c.iter().map(|&r| off_plane[r]).collect())
+        .unwrap_or_default();
+    let object_normals = normals(&object, Search::Knn(16), eye).expect("valid").normals;
     let mut group = c.benchmark_group(format!("cloud/frame_{}_points/off_plane_{}", frame.len(), off_plane.len()));
     group.sample_size(10);
     // The pool is entered inside each timed call: criterion's own state cannot cross threads.
@@ -107,6 +120,12 @@ fn bench_cloud(c: &mut Criterion) {
         group.bench_function(format!("euclidean_off_plane_5cm_{n}_threads"), |b| {
             b.iter(|| pool.install(|| euclidean_clusters(black_box(&off_plane), 0.05, 1, usize::MAX).expect("valid")))
         });
+        if *n == 1 {
+            // The previous implementation (one thread), timed beside the new one.
+            group.bench_function("euclidean_off_plane_5cm_reference", |b| {
+                b.iter(|| euclidean_clusters_reference(black_box(&off_plane), 0.05, 1, usize::MAX).expect("valid"))
+            });
+        }
         let rows: Vec<usize> = (0..frame.len()).collect();
         for (name, probability) in [("adaptive", 0.99), ("all_100", 1.0)] {
             let config = PlaneConfig { probability, ..PlaneConfig::default() };
@@ -121,6 +140,28 @@ fn bench_cloud(c: &mut Criterion) {
         }
         group.bench_function(format!("segment_planes_{n}_threads"), |b| {
             b.iter(|| pool.install(|| segment_planes(black_box(&frame), &PlaneConfig::default()).expect("valid")))
+        });
+        group.bench_function(format!("segment_planes_reference_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| segment_planes_reference(black_box(&frame), &PlaneConfig::default()).expect("valid")))
+        });
+        group.bench_function(format!("ransac_plane_adaptive_reference_{n}_threads"), |b| {
+            let config = PlaneConfig::default();
+            b.iter(|| {
+                pool.install(|| {
+                    let mut rng = ChaCha8Rng::seed_from_u64(0);
+                    fit_plane_reference(black_box(&frame), &rows_all, &config, &mut rng).expect("valid")
+                })
+            })
+        });
+        group.bench_function(format!("off_plane_rows_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| off_plane_rows(black_box(&frame), &plane_rows).expect("valid")))
+        });
+        // VFH of the largest box (its normals made once, outside the timed call).
+        group.bench_function(format!("vfh_largest_box_{}_points_{n}_threads", object.len()), |b| {
+            b.iter(|| pool.install(|| vfh(black_box(&object), &object_normals, eye).expect("valid")))
+        });
+        group.bench_function(format!("vfh_largest_box_{}_points_reference_{n}_threads", object.len()), |b| {
+            b.iter(|| pool.install(|| vfh_reference(black_box(&object), &object_normals, eye).expect("valid")))
         });
         group.bench_function(format!("voxel_5mm_{n}_threads"), |b| {
             b.iter(|| pool.install(|| voxel_downsample(black_box(&frame), 0.005).expect("valid")))

@@ -8,7 +8,7 @@ use afford_core::cloud::fpfh::{fpfh as core_fpfh, FPFH_LEN};
 use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftParams};
 use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals as core_normals;
-use afford_core::cloud::ransac::{segment_planes as core_segment_planes, PlaneConfig};
+use afford_core::cloud::ransac::{off_plane_rows as core_off_plane_rows, segment_planes as core_segment_planes, PlaneConfig};
 use afford_core::cloud::supervoxels::{
     supervoxel_features, supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_FEATURE_LEN,
     SUPERVOXEL_IMPORTANCE_DEFAULTS,
@@ -16,7 +16,7 @@ use afford_core::cloud::supervoxels::{
 use afford_core::cloud::vfh::{vfh as core_vfh, VFH_LEN};
 use afford_core::cloud::voxel::voxel_downsample as core_voxel_downsample;
 use afford_core::CoreError;
-use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyUntypedArrayMethods};
+use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
@@ -112,16 +112,45 @@ pub fn segment_planes<'py>(
 /// PCL EuclideanClusterExtraction: a list of sorted int64 row arrays, largest first. GIL
 /// released.
 #[pyfunction]
+#[pyo3(signature = (points, tolerance_m, min_size, max_size, *, threads = None))]
 pub fn euclidean_clusters<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'_, f64>,
     tolerance_m: f64,
     min_size: usize,
     max_size: usize,
+    threads: Option<usize>,
 ) -> BindResult<Vec<Bound<'py, PyArray1<i64>>>> {
     let rows = points_rows("points", &points)?;
-    let clusters = detached(py, None, || core_euclidean_clusters(rows, tolerance_m, min_size, max_size))?;
+    let clusters = detached(py, threads, || core_euclidean_clusters(rows, tolerance_m, min_size, max_size))?;
     Ok(clusters.iter().map(|c| indices_array(py, c)).collect())
+}
+
+/// The finite rows of `points` in no plane's `inliers` (int64 row arrays), ascending int64.
+/// GIL released.
+#[pyfunction]
+pub fn off_plane_rows<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'_, f64>,
+    inliers: Vec<PyReadonlyArray1<'_, i64>>,
+) -> BindResult<Bound<'py, PyArray1<i64>>> {
+    let rows = points_rows("points", &points)?;
+    let mut planes: Vec<Vec<usize>> = Vec::with_capacity(inliers.len());
+    for (plane, array) in inliers.iter().enumerate() {
+        let values = array.as_slice().map_err(|_| CoreError::Shape {
+            name: "planes".into(),
+            got: format!("plane {plane}: a non-contiguous array"),
+            expected: "C-contiguous int64 inlier rows".into(),
+        })?;
+        let converted: Result<Vec<usize>, _> = values.iter().map(|&r| usize::try_from(r)).collect();
+        planes.push(converted.map_err(|_| {
+            let bad = values.iter().find(|&&r| r < 0).copied().unwrap_or(-1);
+            CoreError::invalid("planes", format!("plane {plane} inlier row {bad}"), "must be a row of the points")
+        })?);
+    }
+    let slices: Vec<&[usize]> = planes.iter().map(Vec::as_slice).collect();
+    let off = detached(py, None, || core_off_plane_rows(rows, &slices))?;
+    Ok(indices_array(py, &off))
 }
 
 /// The defaults of `afford.cloud` (`CLOUD_DEFAULTS`), defined once in afford-core.
@@ -235,15 +264,16 @@ pub fn fpfh<'py>(
 
 /// VFH-308 of one object: `(308,)` float32.
 #[pyfunction]
-#[pyo3(signature = (points, normals, viewpoint))]
+#[pyo3(signature = (points, normals, viewpoint, *, threads = None))]
 pub fn vfh<'py>(
     py: Python<'py>,
     points: PyReadonlyArray2<'_, f64>,
     normals: PyReadonlyArray2<'_, f64>,
     viewpoint: [f64; 3],
+    threads: Option<usize>,
 ) -> BindResult<Bound<'py, PyArray1<f32>>> {
     let (points, normals) = (points_rows("points", &points)?, points_rows("normals", &normals)?);
-    let histogram = detached(py, None, || core_vfh(points, normals, viewpoint))?;
+    let histogram = detached(py, threads, || core_vfh(points, normals, viewpoint))?;
     Ok(PyArray1::from_slice(py, &histogram))
 }
 
@@ -253,6 +283,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(normals, m)?)?;
     m.add_function(wrap_pyfunction!(segment_planes, m)?)?;
     m.add_function(wrap_pyfunction!(euclidean_clusters, m)?)?;
+    m.add_function(wrap_pyfunction!(off_plane_rows, m)?)?;
     m.add("CLOUD_DEFAULTS", cloud_defaults(m.py())?)?;
     m.add_function(wrap_pyfunction!(mean_shift, m)?)?;
     m.add_function(wrap_pyfunction!(supervoxels, m)?)?;

@@ -45,15 +45,16 @@
 //! a count that can matter:
 //!
 //! - **`f32` pre-count.** The points are also kept as a centred `f32` copy. Per sub-block of
-//!   64 points, the `f32` distance counts the points surely inside (`|d32| < t - e`) and those
+//!   128 points, the `f32` distance counts the points surely inside (`|d32| < t - e`) and those
 //!   not surely outside (`|d32| < t + e`), `e` a rigorous bound of `|d32 - d64|` (16 unit
 //!   roundoffs of the terms' magnitudes); when the two agree the sub-block's count is the
 //!   `f64` count, otherwise the sub-block is counted again in `f64`. Eight lanes per vector
 //!   (AVX2, dispatched at run time through `pulp`) instead of four, and half the memory.
 //! - **Early exit.** A hypothesis whose count plus the points left cannot exceed the best
 //!   count of the earlier batches stops counting (it can never be chosen).
-//! - **No re-gather.** The remaining points stay in one set of columns, compacted in order
-//!   when a plane's inliers are removed.
+//! - **No re-gather.** The remaining points stay in one set of columns (built over rayon in
+//!   fixed chunks), compacted in order when a plane's inliers are removed; inlier selection
+//!   runs over rayon in fixed chunks too, gathered in order.
 //!
 //! The hypotheses of a batch are split over rayon; every count is a fixed function of its
 //! hypothesis, so the split changes nothing. [`segment_planes_reference`] and
@@ -164,7 +165,7 @@ const U32: f64 = 1.0 / 16_777_216.0;
 
 /// Points per sub-block of the `f32` pre-count: a sub-block whose every point is surely in or
 /// surely out by the `f32` bound keeps its `f32` count; any other is counted again in `f64`.
-const SUB: usize = 64;
+const SUB: usize = 128;
 
 /// Points per block of the early-exit check: after each block, a hypothesis that can no longer
 /// beat the best count of the previous batches stops counting.
@@ -172,6 +173,23 @@ const BLOCK: usize = 2048;
 
 /// Above this centred extent (m) the `f32` copy could overflow; every count is then `f64`.
 const F32_EXTENT_LIMIT_M: f64 = 1e30;
+
+/// Rows per rayon work item when gathering and selecting (fixed, so the split does not depend
+/// on threads).
+const GATHER_CHUNK: usize = 32_768;
+
+/// The middle of the box of some points (any centre is correct, as the `f32` bound uses the
+/// measured extent; a central one keeps the extent, hence the bound, small).
+fn sample_centre<'p>(sample: impl Iterator<Item = &'p [f64; 3]>) -> [f64; 3] {
+    let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
+    for p in sample {
+        for a in 0..3 {
+            lo[a] = lo[a].min(p[a]);
+            hi[a] = hi[a].max(p[a]);
+        }
+    }
+    std::array::from_fn(|a| if lo[a].is_finite() && hi[a].is_finite() { 0.5 * lo[a] + 0.5 * hi[a] } else { 0.0 })
+}
 
 /// The remaining points: a centred `f32` copy in columns (the fast pre-count) and the input
 /// row of each position; the `f64` values (the definition's arithmetic) are read from the
@@ -194,16 +212,7 @@ struct Columns<'a> {
 impl<'a> Columns<'a> {
     /// The columns of `rows` (each finite) of `points`.
     fn gather(points: &'a [[f64; 3]], rows: Vec<usize>) -> Self {
-        // Any centre is correct (the bound uses the measured extent); the middle of a sample's
-        // box keeps the extent, hence the bound, small.
-        let (mut lo, mut hi) = ([f64::INFINITY; 3], [f64::NEG_INFINITY; 3]);
-        for &r in rows.iter().step_by(61) {
-            for a in 0..3 {
-                lo[a] = lo[a].min(points[r][a]);
-                hi[a] = hi[a].max(points[r][a]);
-            }
-        }
-        let centre: [f64; 3] = std::array::from_fn(|a| if lo[a].is_finite() { 0.5 * lo[a] + 0.5 * hi[a] } else { 0.0 });
+        let centre = sample_centre(rows.iter().step_by(61).map(|&r| &points[r]));
         let mut extent = [0.0f64; 3];
         let (mut x32, mut y32, mut z32) =
             (Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()), Vec::with_capacity(rows.len()));
@@ -217,6 +226,53 @@ impl<'a> Columns<'a> {
             y32.push(d[1] as f32);
             z32.push(d[2] as f32);
         }
+        let exact_only = !extent.iter().all(|&e| e < F32_EXTENT_LIMIT_M);
+        Self { points, x32, y32, z32, rows, centre, extent, exact_only }
+    }
+
+    /// The columns of every finite row of `points`, in row order: counted, then written, in
+    /// fixed chunks over rayon (each chunk into its own slice of the output).
+    fn finite(points: &'a [[f64; 3]]) -> Self {
+        let centre = sample_centre(points.iter().step_by(61).filter(|p| is_finite_point(p)));
+        let counts: Vec<usize> =
+            points.par_chunks(GATHER_CHUNK).map(|c| c.iter().filter(|p| is_finite_point(p)).count()).collect();
+        let total: usize = counts.iter().sum();
+        let (mut x32, mut y32, mut z32) = (vec![0f32; total], vec![0f32; total], vec![0f32; total]);
+        let mut rows = vec![0usize; total];
+        let mut parts = Vec::with_capacity(counts.len());
+        {
+            let (mut xs, mut ys, mut zs, mut rs) = (&mut x32[..], &mut y32[..], &mut z32[..], &mut rows[..]);
+            for &c in &counts {
+                let (x, xr) = std::mem::take(&mut xs).split_at_mut(c);
+                let (y, yr) = std::mem::take(&mut ys).split_at_mut(c);
+                let (z, zr) = std::mem::take(&mut zs).split_at_mut(c);
+                let (r, rr) = std::mem::take(&mut rs).split_at_mut(c);
+                (xs, ys, zs, rs) = (xr, yr, zr, rr);
+                parts.push((x, y, z, r));
+            }
+        }
+        let extents: Vec<[f64; 3]> = parts
+            .into_par_iter()
+            .zip(points.par_chunks(GATHER_CHUNK))
+            .enumerate()
+            .map(|(k, ((xs, ys, zs, rs), chunk))| {
+                let mut extent = [0.0f64; 3];
+                let mut w = 0;
+                for (i, p) in chunk.iter().enumerate() {
+                    if !is_finite_point(p) {
+                        continue;
+                    }
+                    let d = [p[0] - centre[0], p[1] - centre[1], p[2] - centre[2]];
+                    for a in 0..3 {
+                        extent[a] = extent[a].max(d[a].abs());
+                    }
+                    (xs[w], ys[w], zs[w], rs[w]) = (d[0] as f32, d[1] as f32, d[2] as f32, k * GATHER_CHUNK + i);
+                    w += 1;
+                }
+                extent
+            })
+            .collect();
+        let extent = extents.iter().fold([0.0f64; 3], |e, x| std::array::from_fn(|a| e[a].max(x[a])));
         let exact_only = !extent.iter().all(|&e| e < F32_EXTENT_LIMIT_M);
         Self { points, x32, y32, z32, rows, centre, extent, exact_only }
     }
@@ -274,19 +330,29 @@ impl<'a> Columns<'a> {
         (m[0] * p[0] + m[1] * p[1] + m[2] * p[2] + m[3]).abs() < distance_m
     }
 
-    /// Positions within `distance_m` of `m` (the definition's `f64` test), ascending.
+    /// Positions within `distance_m` of `m` (the definition's `f64` test), ascending; fixed
+    /// chunks over rayon, gathered in order.
     fn select(&self, m: &[f64; 4], distance_m: f64) -> Vec<usize> {
         let n = self.len();
-        let mut out = Vec::with_capacity(n);
+        let h = self.hypothesis(m, distance_m);
+        let parts: Vec<Vec<usize>> = (0..n.div_ceil(GATHER_CHUNK))
+            .into_par_iter()
+            .map(|k| self.select_range(&h, distance_m, k * GATHER_CHUNK, ((k + 1) * GATHER_CHUNK).min(n)))
+            .collect();
+        parts.concat()
+    }
+
+    fn select_range(&self, h: &Hypothesis, distance_m: f64, lo: usize, hi: usize) -> Vec<usize> {
+        let m = &h.m;
+        let mut out = Vec::with_capacity(hi - lo);
         if self.exact_only {
-            out.extend((0..n).filter(|&i| self.inside(i, m, distance_m)));
+            out.extend((lo..hi).filter(|&i| self.inside(i, m, distance_m)));
             return out;
         }
-        let h = self.hypothesis(m, distance_m);
-        let mut start = 0;
-        while start < n {
-            let end = (start + SUB).min(n);
-            let (sure, maybe) = count_bracket(&self.x32[start..end], &self.y32[start..end], &self.z32[start..end], &h);
+        let mut start = lo;
+        while start < hi {
+            let end = (start + SUB).min(hi);
+            let (sure, maybe) = count_bracket(&self.x32[start..end], &self.y32[start..end], &self.z32[start..end], h);
             if maybe == 0 {
                 // Every point surely out.
             } else if sure as usize == end - start {
@@ -439,17 +505,18 @@ fn least_squares(columns: &Columns<'_>, positions: &[usize]) -> Option<[f64; 4]>
         return None;
     }
     let n = positions.len() as f64;
+    // Gathered first (in order, in parallel): the sums below are latency-bound chains, and
+    // contiguous points keep their loads off the chain.
+    let inliers: Vec<[f64; 3]> = positions.par_iter().map(|&i| columns.point(i)).collect();
     let (mut mx, mut my, mut mz) = (0.0f64, 0.0f64, 0.0f64);
-    for &i in positions {
-        let p = columns.point(i);
+    for p in &inliers {
         mx += p[0];
         my += p[1];
         mz += p[2];
     }
     let (mx, my, mz) = (mx / n, my / n, mz / n);
     let (mut xx, mut xy, mut xz, mut yy, mut yz, mut zz) = (0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64, 0.0f64);
-    for &i in positions {
-        let p = columns.point(i);
+    for p in &inliers {
         let (a, b, c) = (p[0] - mx, p[1] - my, p[2] - mz);
         xx += a * a;
         xy += a * b;
@@ -577,26 +644,48 @@ fn fit_columns(columns: &Columns<'_>, config: &PlaneConfig, rng: &mut ChaCha8Rng
 /// finite.
 pub fn segment_planes(points: &[[f64; 3]], config: &PlaneConfig) -> Result<Vec<Plane>, CoreError> {
     config.validate()?;
-    let finite: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r])).collect();
-    if finite.is_empty() {
+    let mut columns = Columns::finite(points);
+    if columns.len() == 0 {
         return Err(CoreError::invalid(
             "points",
             format!("{} rows, none finite", points.len()),
             "must have at least one finite row",
         ));
     }
-    let initial = finite.len() as f64;
-    let mut columns = Columns::gather(points, finite);
+    let initial = columns.len() as f64;
     let mut planes = Vec::new();
     while columns.len() as f64 >= config.remaining_fraction * initial && columns.len() >= config.min_inliers {
         let mut rng = ChaCha8Rng::seed_from_u64(config.seed);
         rng.set_stream(planes.len() as u64);
         let Some((coefficients, positions)) = fit_columns(&columns, config, &mut rng) else { break };
-        let inliers = positions.iter().map(|&i| columns.rows[i]).collect();
+        let inliers = positions.par_iter().map(|&i| columns.rows[i]).collect();
         columns.remove(&positions);
         planes.push(Plane { coefficients, inliers });
     }
     Ok(planes)
+}
+
+/// The rows of `points` that are finite and in none of `inliers` (each plane's inlier rows, as
+/// [`segment_planes`] returns them), ascending: the cloud seed 002 clusters once the planes are
+/// removed. One pass over a mask, so the caller need not rebuild it.
+///
+/// # Errors
+/// [`CoreError::InvalidParameter`] naming `planes` if an inlier row is not a row of `points`.
+pub fn off_plane_rows(points: &[[f64; 3]], inliers: &[&[usize]]) -> Result<Vec<usize>, CoreError> {
+    let mut keep: Vec<bool> = points.iter().map(is_finite_point).collect();
+    for (plane, rows) in inliers.iter().enumerate() {
+        for &r in *rows {
+            let Some(slot) = keep.get_mut(r) else {
+                return Err(CoreError::invalid(
+                    "planes",
+                    format!("plane {plane} inlier row {r}"),
+                    format!("must be a row of the {} points", points.len()),
+                ));
+            };
+            *slot = false;
+        }
+    }
+    Ok(keep.iter().enumerate().filter_map(|(r, &k)| k.then_some(r)).collect())
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -1006,12 +1095,33 @@ mod tests {
     }
 
     #[test]
+    fn the_parallel_gather_equals_the_sequential_one() -> Result<(), Box<dyn std::error::Error>> {
+        let (mut points, _) = scene(9, 0.004);
+        for r in (0..points.len()).step_by(7919) {
+            points[r][r % 3] = f64::NAN;
+        }
+        let finite: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r])).collect();
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build()?;
+        let a = pool.install(|| Columns::finite(&points));
+        assert_eq!(a.rows, finite);
+        let mut extent = [0.0f64; 3];
+        for (i, &r) in finite.iter().enumerate() {
+            let d: [f64; 3] = std::array::from_fn(|k| points[r][k] - a.centre[k]);
+            assert_eq!([a.x32[i], a.y32[i], a.z32[i]].map(f32::to_bits), d.map(|v| (v as f32).to_bits()));
+            extent = std::array::from_fn(|k| extent[k].max(d[k].abs()));
+        }
+        assert_eq!(a.extent, extent);
+        Ok(())
+    }
+
+    #[test]
     fn huge_extents_count_in_f64_only() -> Result<(), CoreError> {
         let (mut points, _) = scene(6, 0.004);
         points.push([1e31, 0.0, 0.0]);
         let config = PlaneConfig { remaining_fraction: 0.0, ..PlaneConfig::default() };
         let finite: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r])).collect();
         assert!(Columns::gather(&points, finite).exact_only);
+        assert!(Columns::finite(&points).exact_only);
         assert_same(&segment_planes(&points, &config)?, &segment_planes_reference(&points, &config)?, "huge");
         Ok(())
     }
@@ -1030,6 +1140,26 @@ mod tests {
                 fit_plane(&points, &rows, &config, &mut rng)
             })?;
             assert_eq!(got, want, "{threads} threads");
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn off_plane_rows_are_the_finite_rows_outside_every_plane() -> Result<(), CoreError> {
+        let (points, _) = scene(2, 0.004);
+        let planes = segment_planes(&points, &PlaneConfig::default())?;
+        let inliers: Vec<&[usize]> = planes.iter().map(|p| p.inliers.as_slice()).collect();
+        let got = off_plane_rows(&points, &inliers)?;
+        // Oracle: membership by search in each (ascending) inlier list.
+        let want: Vec<usize> = (0..points.len())
+            .filter(|&r| is_finite_point(&points[r]) && planes.iter().all(|p| p.inliers.binary_search(&r).is_err()))
+            .collect();
+        assert_eq!(got, want);
+        assert!(got.len() < points.len() - 1 && !got.is_empty());
+        assert_eq!(off_plane_rows(&points, &[])?.len(), points.len() - 1);
+        match off_plane_rows(&points, &[&[0, points.len()]]) {
+            Err(CoreError::InvalidParameter { name, .. }) => assert_eq!(name, "planes"),
+            other => panic!("expected an error, got {other:?}"),
         }
         Ok(())
     }
