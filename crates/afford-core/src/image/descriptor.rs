@@ -213,20 +213,23 @@ fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scra
     let mut counts = vec![0u32; bins.len()];
     let (hue, rest) = counts.split_at_mut(bins.hue);
     let (sat, val) = rest.split_at_mut(bins.saturation);
-    s.gray.clear();
-    s.levels.clear();
     let n_levels = config.glcm_levels;
-    for p in rgb.data.chunks_exact(3) {
+    s.gray.resize(n, 0.0);
+    s.levels.resize(n, 0);
+    let (gray, levels) = (&mut s.gray[..n], &mut s.levels[..n]);
+    let nf = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as f64);
+    let last = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as i32 - 1);
+    for ((p, g_out), l_out) in rgb.data.chunks_exact(3).zip(gray.iter_mut()).zip(levels.iter_mut()) {
+        let [hb, sb, vb] = hsv_bins(p[0], p[1], p[2], &nf, &last);
+        hue[hb] += 1;
+        sat[sb] += 1;
+        val[vb] += 1;
         let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
-        let [hh, ss, vv] = hsv_pixel(r, g, b);
-        hue[unit_bin(hh, bins.hue)] += 1;
-        sat[unit_bin(ss, bins.saturation)] += 1;
-        val[unit_bin(vv, bins.value)] += 1;
         let gray = gray_pixel(r, g, b);
-        s.gray.push(gray);
-        // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level;
-        // unit_bin is below n_levels <= 256.
-        s.levels.push(unit_bin(gray, n_levels) as u16);
+        *g_out = gray;
+        // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level
+        // (below n_levels <= 256).
+        *l_out = bin(gray, nf[3], last[3]) as u16;
     }
     let mut out = Vec::with_capacity(config.dim());
     let scale = 1.0 / n as f64;
@@ -243,6 +246,37 @@ fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scra
     let c = &s.canny;
     out.extend(orientation_histogram(&c.edges, &c.isobel, &c.jsobel, config.edge_bins));
     Ok(out)
+}
+
+/// `min(floor(x * n), n - 1)` for `x` in [0, 1] and `n <= 4096`: [`unit_bin`] through an
+/// `i32` conversion (one instruction; `usize`'s needs a fix-up sequence).
+#[inline]
+fn bin(x: f64, n: f64, last: i32) -> usize {
+    ((x * n) as i32).min(last) as usize
+}
+
+/// The hue, saturation and value bins of one 8-bit pixel, equal to
+/// `unit_bin(hsv_pixel(..)[k], bins[k])` (tested on every 8-bit colour): the same arithmetic
+/// without branches (a noisy crop's maximal channel is a coin toss, and a mispredicted branch
+/// costs more than computing all three cases), the maximal channel found on the integers
+/// (the scale to [0, 1] is strictly increasing, so the comparisons agree).
+#[inline]
+fn hsv_bins(r8: u8, g8: u8, b8: u8, n: &[f64; 4], last: &[i32; 4]) -> [usize; 3] {
+    let (r, g, b) = (u8_to_unit(r8), u8_to_unit(g8), u8_to_unit(b8));
+    let max8 = r8.max(g8).max(b8);
+    let v = u8_to_unit(max8);
+    let delta = v - u8_to_unit(r8.min(g8).min(b8));
+    // scikit-image's order: the last maximal channel wins (blue over green over red).
+    let (blue, green) = (b8 == max8, g8 == max8);
+    let num = if blue { r - g } else if green { b - r } else { g - b };
+    let offset = if blue { 4.0 } else if green { 2.0 } else { 0.0 };
+    // Red adds 0.0 where hsv_pixel adds nothing: only the sign of a zero differs, and both
+    // zeros fall in bin 0. A grey (delta 0) divides 0 by 0 here and is replaced below.
+    let h = (offset + num / delta) / 6.0;
+    let h = if h < 0.0 { h + 1.0 } else { h };
+    let sat = delta / v;
+    let (h, sat) = if delta == 0.0 { (0.0, 0.0) } else { (h, sat) };
+    [bin(h, n[0], last[0]), bin(sat, n[1], last[1]), bin(v, n[2], last[2])]
 }
 
 /// [`descriptor_2d`] as first written (separate passes, normalised float GLCMs, the reference
@@ -382,6 +416,20 @@ mod tests {
                         assert_eq!(a.to_bits(), b.to_bits(), "{h} x {w} value {i}");
                     }
                 }
+            }
+        }
+    }
+
+    #[test]
+    fn branch_free_hsv_bins_equal_hsv_pixel_on_every_8_bit_colour() {
+        for bins in [[64, 32, 32], [4096, 3, 255]] {
+            let nf = [bins[0] as f64, bins[1] as f64, bins[2] as f64, 32.0];
+            let last = [bins[0] as i32 - 1, bins[1] as i32 - 1, bins[2] as i32 - 1, 31];
+            for rgb in 0..1u32 << 24 {
+                let [r, g, b] = [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8];
+                let want = hsv_pixel(u8_to_unit(r), u8_to_unit(g), u8_to_unit(b));
+                let want = [0, 1, 2].map(|k| unit_bin(want[k], bins[k]));
+                assert_eq!(hsv_bins(r, g, b, &nf, &last), want, "rgb {r} {g} {b}, bins {bins:?}");
             }
         }
     }
