@@ -249,8 +249,11 @@ fn correlate_axis0_into(
 /// A line extended by `pad` values on each side by `mode`.
 fn extend_line(line: &[f64], pad: usize, mode: BoundaryMode, cval: f64, buf: &mut Vec<f64>) {
     let n = line.len();
+    let outside = |i: isize| mode.source(i, n).map_or(cval, |s| line[s]);
     buf.clear();
-    buf.extend((-(pad as isize)..(n + pad) as isize).map(|i| mode.source(i, n).map_or(cval, |s| line[s])));
+    buf.extend((-(pad as isize)..0).map(outside));
+    buf.extend_from_slice(line); // every mode reads the line itself inside it
+    buf.extend((n as isize..(n + pad) as isize).map(outside));
 }
 
 /// Symmetric correlation along axis 1 (along the rows), same order of operations.
@@ -605,28 +608,27 @@ fn nms_into(isobel: &[f64], jsobel: &[f64], mag: &[f64], h: usize, w: usize, low
         let out = &mut marks[x * w..(x + 1) * w];
         for y in 1..w - 1 {
             let m = here[y];
-            if m < low {
-                continue;
-            }
+            // The reference's four cases as selects: a noisy crop's gradient directions are
+            // random, and a mispredicted branch costs more than the unused division.
             let (gi, gj) = (gis[y], gjs[y]);
-            let (down, left) = (gi <= 0.0, gj <= 0.0);
-            let (up, right) = (!down, !left);
-            let same_sign = (up && right) || (down && left);
+            let same_sign = (gi <= 0.0) == (gj <= 0.0);
             let (ai, aj) = (gi.abs(), gj.abs());
-            let (wgt, n11, n12, n21, n22) = if same_sign {
-                if ai > aj {
-                    (aj / ai, below[y], below[y + 1], above[y], above[y - 1])
+            // Interpolating between the row above / below (reference cases 1 and 4) or the
+            // columns left / right (2 and 3); a tie goes to 2 with equal signs, else to 4.
+            let across_rows = if same_sign { ai > aj } else { ai >= aj };
+            let wgt = if across_rows { aj / ai } else { ai / aj };
+            let (n12, n22) = if same_sign { (below[y + 1], above[y - 1]) } else { (above[y + 1], below[y - 1]) };
+            let (n11, n21) = if across_rows {
+                if same_sign {
+                    (below[y], above[y])
                 } else {
-                    (ai / aj, here[y + 1], below[y + 1], here[y - 1], above[y - 1])
+                    (above[y], below[y])
                 }
-            } else if ai < aj {
-                (ai / aj, here[y + 1], above[y + 1], here[y - 1], below[y - 1])
             } else {
-                (aj / ai, above[y], above[y + 1], below[y], below[y - 1])
+                (here[y + 1], here[y - 1])
             };
-            if n12 * wgt + n11 * (1.0 - wgt) <= m && n22 * wgt + n21 * (1.0 - wgt) <= m {
-                out[y] = if m >= high { 2 } else { 1 };
-            }
+            let keep = m >= low && n12 * wgt + n11 * (1.0 - wgt) <= m && n22 * wgt + n21 * (1.0 - wgt) <= m;
+            out[y] = u8::from(keep) * (1 + u8::from(m >= high));
         }
     }
 }
