@@ -27,9 +27,11 @@ additions, removals, reversals, each by (child, parent) index.
   ``max_indegree`` are rejected (and count as steps);
 * *acceptance*: Metropolis, ``min(1, exp(delta / T))`` for a score change ``delta`` (nats);
 * *temperature schedule*: geometric from ``t0`` to ``t_end`` over the ``sa_steps`` steps,
-  ``T_k = t0 (t_end / t0) ** (k / (sa_steps - 1))``; by default ``t0 = log(N) / 2`` (a
-  move that costs one free parameter's penalty is accepted with probability 1/e at the
-  start) and ``t_end = t0 / 1000``;
+  ``T_k = t0 (t_end / t0) ** (k / (sa_steps - 1))``. By default ``t0`` is White's rule: the
+  median cost of the single-edge additions and removals that lower the hill-climbed graph's
+  score, over ``ln 2``, so that a typical worsening move is accepted with probability 1/2 at
+  the start (a fixed ``t0`` would be too cold for large data and too hot for small: score
+  changes grow with ``N``); ``t_end = t0 / 1000``;
 * *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables); the
   best graph seen is then hill-climbed again (a last greedy polish), so the annealed score is
   never below the hill-climbed one.
@@ -124,50 +126,54 @@ def _encode(data: Any, parameter: str = "data") -> _Encoded:
         raise InvalidParameterError(f"invalid {parameter}: duplicate column names in {names!r}")
     codes = np.empty((data.shape[0], len(names)), dtype=np.int64)
     states: list[list[Any]] = []
-    for i, name in enumerate(names):
-        column = data[name]
+    for i, (name, column) in enumerate(data.items()):
         dtype = column.dtype
-        discrete = (isinstance(dtype, pd.CategoricalDtype) or pd.api.types.is_bool_dtype(dtype)
-                    or pd.api.types.is_integer_dtype(dtype) or pd.api.types.is_string_dtype(dtype)
-                    or pd.api.types.is_object_dtype(dtype))
+        if isinstance(dtype, pd.CategoricalDtype):
+            observed = _encode_categorical(column.array, codes[:, i], parameter, name)
+            states.append(observed)
+            continue
+        discrete = (pd.api.types.is_bool_dtype(dtype) or pd.api.types.is_integer_dtype(dtype)
+                    or pd.api.types.is_string_dtype(dtype) or pd.api.types.is_object_dtype(dtype))
         if not discrete:
             raise InvalidParameterError(
                 f"invalid {parameter}: column {name!r} has dtype {dtype}, not discrete "
                 "(integers, booleans, strings or categories)"
             )
-        # numpy integer and bool columns cannot hold missing values; categories mark them -1.
-        missing = ((column.cat.codes.to_numpy() < 0).any() if isinstance(dtype, pd.CategoricalDtype)
-                   else not isinstance(dtype, np.dtype) or dtype.kind == "O" and column.isna().any())
-        if missing and column.isna().any():
+        # numpy integer and bool columns cannot hold missing values.
+        if (not isinstance(dtype, np.dtype) or dtype.kind == "O") and column.isna().any():
             raise InvalidParameterError(f"invalid {parameter}: column {name!r} has missing values")
-        if isinstance(dtype, pd.CategoricalDtype):
-            # Renumber the categories in use to their sorted order (as pgmpy's state names).
-            category_codes = column.cat.codes.to_numpy()
-            used = np.unique(category_codes)
-            all_labels = column.cat.categories.tolist()
-            labels = [all_labels[u] for u in used.tolist()]
-            try:
-                order = sorted(range(len(labels)), key=labels.__getitem__)
-            except TypeError:
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
-            if any(isinstance(labels[k], (float, np.floating)) for k in order):
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
-            lookup = np.zeros(len(column.cat.categories), dtype=np.int64)
-            lookup[used[order]] = np.arange(len(order))
-            codes[:, i] = lookup[category_codes]
-            observed = [labels[k] for k in order]
-        else:
-            values = column.to_numpy()
-            if values.dtype == object and any(isinstance(v, (float, np.floating)) for v in values):
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
-            try:
-                uniques, inverse = np.unique(values, return_inverse=True)
-            except TypeError:
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
-            codes[:, i] = inverse.reshape(-1)
-            observed = uniques.tolist()
+        values = column.to_numpy()
+        if values.dtype == object and any(isinstance(v, (float, np.floating)) for v in values):
+            raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
+        try:
+            uniques, inverse = np.unique(values, return_inverse=True)
+        except TypeError:
+            raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
+        codes[:, i] = inverse.reshape(-1)
+        observed = uniques.tolist()
         states.append(observed)
     return _Encoded(names, codes, states)
+
+
+def _encode_categorical(values: Any, out: NDArray[np.int64], parameter: str, name: Any) -> list[Any]:
+    """Writes a pandas Categorical's codes into ``out``, renumbered so that the categories in use
+    are in sorted order (pgmpy's state names); returns those categories."""
+    category_codes = np.asarray(values.codes)
+    if (category_codes < 0).any():
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} has missing values")
+    used = np.unique(category_codes)
+    all_labels = values.categories.tolist()
+    labels = [all_labels[u] for u in used.tolist()]
+    if any(isinstance(label, (float, np.floating)) for label in labels):
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
+    try:
+        order = sorted(range(len(labels)), key=labels.__getitem__)
+    except TypeError:
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
+    lookup = np.zeros(len(all_labels), dtype=np.int64)
+    lookup[used[order]] = np.arange(len(order))
+    out[:] = lookup[category_codes]
+    return [labels[k] for k in order]
 
 
 class BicScorer:
@@ -192,7 +198,9 @@ class BicScorer:
         self.n_rows = int(codes.shape[0])
         self.n_vars = int(codes.shape[1])
         self.cardinalities = [int(c) for c in cardinalities]
-        self._columns = [np.ascontiguousarray(codes[:, i]) for i in range(self.n_vars)]
+        # _table[i] is column i (rows contiguous); _columns its rows as separate arrays.
+        self._table = np.ascontiguousarray(codes.T, dtype=np.int64)
+        self._columns = list(self._table)
         counts = np.arange(self.n_rows + 1, dtype=np.float64)
         # n log n for every possible count, 0 log 0 = 0.
         self._nlogn = np.zeros(self.n_rows + 1)
@@ -207,19 +215,53 @@ class BicScorer:
         cached = self._joint.get(mask)
         if cached is not None:
             return cached
-        members = [v for v in range(self.n_vars) if mask >> v & 1]
-        code = self._columns[members[0]]
-        size = self.cardinalities[members[0]]
-        for v in members[1:]:
-            if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
-                uniques, code = np.unique(code, return_inverse=True)
-                size = len(uniques)
-            code = code * self.cardinalities[v] + self._columns[v]
-            size *= self.cardinalities[v]
+        code, _ = self._code(mask)
         value = float(self._nlogn[np.bincount(code, minlength=0)].sum())
         self._joint[mask] = value
         self.n_counted += 1
         return value
+
+    def _code(self, mask: int) -> tuple[NDArray[np.int64], int]:
+        """Each row's joint configuration index of the set ``mask`` and the number of indices."""
+        code = np.zeros(self.n_rows, dtype=np.int64)
+        size = 1
+        for v in range(self.n_vars):
+            if mask >> v & 1:
+                if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
+                    uniques, code = np.unique(code, return_inverse=True)
+                    size = len(uniques)
+                code = code * self.cardinalities[v] + self._columns[v]
+                size *= self.cardinalities[v]
+        return code, size
+
+    def _extend(self, base: int, extras: list[int]) -> None:
+        """Caches ``H(base + {j})`` for every ``j`` in ``extras`` in one counting pass: the
+        configurations of all the sets are numbered into one table, counted by one bincount and
+        summed per set."""
+        code, size = self._code(base)
+        cards = np.asarray([self.cardinalities[j] for j in extras], dtype=np.int64)
+        sizes = size * cards
+        if len(extras) < 2 or int(sizes.sum()) > _MAX_DENSE_CONFIGS:
+            for j in extras:
+                self.joint(base | 1 << j)
+            return
+        starts = np.zeros(len(extras), dtype=np.int64)
+        np.cumsum(sizes[:-1], out=starts[1:])
+        table = self._table[extras] + (cards[:, None] * code[None, :] + starts[:, None])
+        counts = np.bincount(table.ravel(), minlength=int(sizes.sum()))
+        sums = np.add.reduceat(self._nlogn[counts], starts)
+        for j, value in zip(extras, sums.tolist()):
+            self._joint[base | 1 << j] = value
+        self.n_counted += len(extras)
+
+    def prefetch(self, child: int, parents: int) -> None:
+        """Counts, in a few passes, every set that the families (``child``, ``parents`` with one
+        variable added or removed) need: what a hill-climbing step scores next."""
+        extras = [j for j in range(self.n_vars) if j != child and not parents >> j & 1]
+        for base in (parents, parents | 1 << child):
+            missing = [j for j in extras if base | 1 << j not in self._joint]
+            if missing:
+                self._extend(base, missing)
 
     def local(self, child: int, parents: int) -> float:
         """The BIC term of family (``child``, parent set ``parents``): its log-likelihood
@@ -292,6 +334,7 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             edge[i, j] = bool(parents[i] >> j & 1)
 
     def refresh(i: int) -> None:
+        scorer.prefetch(i, parents[i])
         local[i] = scorer.local(i, parents[i])
         for j in range(n):
             if j != i:
@@ -319,10 +362,10 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             np.where(rev_ok, delta + delta.T, -np.inf),
         ])
         flat = int(np.argmax(values))
-        kind, i, j = np.unravel_index(flat, values.shape)
-        if not values[kind, i, j] > epsilon:
+        kind, row, column = (int(k) for k in np.unravel_index(flat, values.shape))
+        if not values[kind, row, column] > epsilon:
             return parents, moves
-        i, j = int(i), int(j)
+        i, j = row, column
         if kind == 0:
             parents[i] |= 1 << j
             edge[i, j] = True
@@ -338,6 +381,22 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             refresh(i)
             refresh(j)
         moves += 1
+
+
+def _start_temperature(scorer: BicScorer, parents: list[int]) -> float:
+    """The median cost (nats) of the single-edge additions and removals that lower the score
+    of the graph ``parents``, over ln 2: a typical worsening move is accepted with probability
+    1/2 at the start (White's rule). ``log(N) / 2`` if no move lowers it."""
+    n = scorer.n_vars
+    costs = []
+    for i in range(n):
+        own = scorer.local(i, parents[i])
+        for j in range(n):
+            if j != i and not parents[j] >> i & 1:
+                change = scorer.local(i, parents[i] ^ 1 << j) - own
+                if change < 0:
+                    costs.append(-change)
+    return float(np.median(costs)) / math.log(2.0) if costs else scorer.penalty
 
 
 @dataclass(frozen=True)
@@ -464,18 +523,18 @@ class StructureResult:
 
 
 def _check_search(search: Any, seed: Any, max_indegree: Any, sa_steps: Any, t0: Any, t_end: Any, epsilon: Any,
-                  n_vars: int, n_rows: int) -> tuple[str, int, int, int, float, float, float]:
+                  n_vars: int, n_rows: int) -> tuple[str, int, int, int, float | None, float | None, float]:
     """Validates the search options (before any work); returns them normalised."""
     if search not in SEARCHES:
         raise InvalidParameterError(f"invalid search = {search!r}: must be one of {', '.join(map(repr, SEARCHES))}")
     seed = _validate.integer("seed", seed)
     indegree = n_vars if max_indegree is None else _validate.integer("max_indegree", max_indegree)
     steps = 200 * n_vars if sa_steps is None else _validate.integer("sa_steps", sa_steps, minimum=1)
-    start = 0.5 * math.log(max(n_rows, 2)) if t0 is None else _validate.real("t0", t0)
-    if not (math.isfinite(start) and start > 0):
+    start = None if t0 is None else _validate.real("t0", t0)
+    if start is not None and not (math.isfinite(start) and start > 0):
         raise InvalidParameterError(f"invalid t0 = {start!r}: must be finite and > 0")
-    end = start / 1000.0 if t_end is None else _validate.real("t_end", t_end)
-    if not (math.isfinite(end) and 0 < end <= start):
+    end = None if t_end is None else _validate.real("t_end", t_end)
+    if end is not None and not (math.isfinite(end) and 0 < end and (start is None or end <= start)):
         raise InvalidParameterError(f"invalid t_end = {end!r}: must be finite, > 0 and <= t0 = {start!r}")
     eps = _validate.real("epsilon", epsilon)
     if not (math.isfinite(eps) and eps >= 0):
@@ -516,14 +575,16 @@ def search_structure(
     stats: dict[str, Any] = {"hc_moves": hc_moves}
     sa_bic = None
     if search == "hc+sa" and n_vars > 1:
-        annealed, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, temp0, temp1, indegree)
+        hot = _start_temperature(scorer, parents) if temp0 is None else temp0
+        cold = hot / 1000.0 if temp1 is None else min(temp1, hot)
+        annealed, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, hot, cold, indegree)
         annealed, polish_moves = _hill_climb(scorer, annealed, indegree, eps)
         sa_bic = scorer.score(annealed)
         if sa_bic >= hc_bic:
             parents = annealed
         else:  # cannot happen (the annealer starts at the hill-climbed graph); kept as a guard
             sa_bic = hc_bic
-        stats.update(sa_steps=steps, sa_accepted=anneal_stats.accepted,
+        stats.update(sa_steps=steps, sa_t0=hot, sa_t_end=cold, sa_accepted=anneal_stats.accepted,
                      sa_rejected_illegal=anneal_stats.rejected_illegal, polish_moves=polish_moves)
     elif search == "hc+sa":
         sa_bic = hc_bic
@@ -582,7 +643,8 @@ def learn_structure(
     sa_steps : int, optional
         Annealing proposals (default 200 x the number of variables).
     t0, t_end : float, optional
-        Start and end temperatures in nats (defaults ``log(N) / 2`` and ``t0 / 1000``).
+        Start and end temperatures in nats (defaults: White's rule from the hill-climbed graph,
+        see the module doc, and ``t0 / 1000``).
     epsilon : float
         Hill climbing stops when no move gains more than this (pgmpy's default, 1e-4).
     fit : bool
@@ -712,8 +774,11 @@ def query(
         if state not in cpds[name].state_names[name]:
             raise InvalidParameterError(f"invalid evidence {name!r} = {state!r}: states are {cpds[name].state_names[name]!r}")
     sampler = BayesianModelSampling(model)
-    samples = sampler.likelihood_weighted_sample(
-        evidence=[State(k, v) for k, v in evidence.items()], size=n_samples, seed=seed, show_progress=False, n_jobs=1)
+    with warnings.catch_warnings():
+        # pgmpy 1.1.2 calls DataFrame.drop(inplace=True), which pandas >= 3.1 deprecates.
+        warnings.filterwarnings("ignore", message="The inplace keyword")
+        samples = sampler.likelihood_weighted_sample(
+            evidence=[State(k, v) for k, v in evidence.items()], size=n_samples, seed=seed, show_progress=False, n_jobs=1)
     weights = samples["_weight"].to_numpy(dtype=np.float64)
     total = math.fsum(weights)
     if not total > 0:
