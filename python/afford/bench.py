@@ -478,9 +478,9 @@ def bench_bn(*, variables: int = 14, rows: int = 400, repeats: int = 20, peers: 
     if peers:
         peer_rows: list[dict[str, Any]] = []
         notes: list[str] = []
-        try:
-            import warnings
+        import warnings
 
+        try:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore", FutureWarning)  # pgmpy's own deprecation notices
                 from pgmpy.causal_discovery import HillClimbSearch
@@ -495,7 +495,11 @@ def bench_bn(*, variables: int = 14, rows: int = 400, repeats: int = 20, peers: 
                               "bic": bn.bic_score(data, graph), "edges": graph.number_of_edges()})
             measured["speedup_pgmpy_hc"] = peer_rows[-1]["median_ms"] / ours_hc
         try:
-            import pyagrum  # type: ignore[import-untyped]
+            with warnings.catch_warnings():
+                # pyAgrum's SWIG types warn while its module initialises; a warning turned into
+                # an error there crashes the interpreter (seen with pyAgrum 3.3.1, -W error).
+                warnings.simplefilter("ignore", DeprecationWarning)
+                import pyagrum  # type: ignore[import-untyped]
         except ImportError as e:
             notes.append(f"pyAgrum is not importable ({e}); {PEERS_HINT} adds it")
         else:

@@ -405,3 +405,21 @@ def test_cross_validate_rejects_bad_options(samples: Any) -> None:
         bn.cross_validate(data, equivalent_sample_size=0.0)
     with pytest.raises(InvalidParameterError, match="search"):
         bn.cross_validate(data, search="nope")
+
+
+def test_bench_bn_peers_time_pgmpy_and_pyagrum_on_the_same_data() -> None:
+    import afford.bench
+
+    result = afford.bench.bench_bn(variables=6, rows=150, repeats=1, peers=True, peer_repeats=1)
+    peers = result["peers"]
+    data = afford.bench.bn_bench_data(6, 150)
+    pgmpy_case = next(c for c in peers["cases"] if c["case"].startswith("pgmpy"))
+    # the reported BIC is the structure's score on the bench data (pgmpy's own BIC agrees)
+    graph = _pgmpy_hc(data)
+    assert pgmpy_case["bic"] == pytest.approx(float(BIC(data).score(graph)), abs=1e-9)
+    measured = {t["metric"]: t["measured"] for t in result["targets"]}
+    assert measured["speedup_pgmpy_hc"] == pytest.approx(pgmpy_case["median_ms"] / result["cases"][0]["median_ms"])
+    if any(c["case"].startswith("pyAgrum") for c in peers["cases"]):
+        assert measured["speedup_pyagrum_hc"] > 0
+    else:  # not installed: the note says how to get it
+        assert any(afford.bench.PEERS_HINT in n for n in peers["notes"])
