@@ -439,6 +439,7 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
     with np.errstate(divide="ignore"):
         thresholds = (temperatures * np.log(rng.random(n_steps))).tolist()
     firsts, seconds = first.tolist(), second.tolist()
+    cached = scorer._local.get  # most proposals revisit a family: skip the method call on a hit
     accepted = illegal = 0
     for k in range(n_steps):
         u, v = firsts[k], seconds[k]
@@ -453,7 +454,7 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
                 illegal += 1
                 continue
             new_v = current[v] | 1 << u
-            change = scorer.local(v, new_v) - local[v]
+            change = (cached((v, new_v)) or scorer.local(v, new_v)) - local[v]
             if change < thresholds[k]:
                 continue
             current[v] = new_v
@@ -462,7 +463,7 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
             local[v] += change
         elif coin[k] < 0.5:  # remove tail -> head
             new_head = current[head] & ~(1 << tail)
-            change = scorer.local(head, new_head) - local[head]
+            change = (cached((head, new_head)) or scorer.local(head, new_head)) - local[head]
             if change < thresholds[k]:
                 continue
             current[head] = new_head
@@ -481,8 +482,8 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
                 continue
             new_head = current[head] & ~(1 << tail)
             new_tail = current[tail] | 1 << head
-            d_head = scorer.local(head, new_head) - local[head]
-            d_tail = scorer.local(tail, new_tail) - local[tail]
+            d_head = (cached((head, new_head)) or scorer.local(head, new_head)) - local[head]
+            d_tail = (cached((tail, new_tail)) or scorer.local(tail, new_tail)) - local[tail]
             change = d_head + d_tail
             if change < thresholds[k]:
                 continue
