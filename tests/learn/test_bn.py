@@ -423,3 +423,35 @@ def test_bench_bn_peers_time_pgmpy_and_pyagrum_on_the_same_data() -> None:
         assert measured["speedup_pyagrum_hc"] > 0
     else:  # not installed: the note says how to get it
         assert any(afford.bench.PEERS_HINT in n for n in peers["notes"])
+
+
+def test_same_network_whatever_the_string_hash_seed() -> None:
+    # Nothing in the search may depend on set or dict order of names (pgmpy's column order
+    # does): a process with another PYTHONHASHSEED finds the same network and bits.
+    import os
+    import subprocess
+    import sys
+
+    script = (
+        "import numpy as np, pandas as pd\n"
+        "from afford.learn import bn\n"
+        "rng = np.random.default_rng(0)\n"
+        "a = rng.integers(0, 3, 300); b = (a + (rng.random(300) < 0.2)) % 3; c = (b * rng.integers(1, 3, 300)) % 4\n"
+        "data = pd.DataFrame({'s_' + str(k): v for k, v in enumerate([a, b, c, rng.integers(0, 2, 300), (a + c) % 2])})\n"
+        "data = data.astype({'s_0': str, 's_3': 'category'})\n"
+        "e = bn._encode(data); scorer = bn.BicScorer(e.codes, [len(s) for s in e.states])\n"
+        "hc, _ = bn._hill_climb(scorer, [0] * 5, 5, 1e-4)\n"
+        "best, last, _ = bn._anneal(scorer, hc, np.random.default_rng(3), 400, 5.0, 0.005, 5)\n"
+        "print(e.states, hc, best, last, repr(scorer.score(best)))\n"
+    )
+    import contextlib
+    import io
+
+    here = io.StringIO()
+    with contextlib.redirect_stdout(here):
+        exec(script, {})  # this process: whatever hash seed it started with
+    hash_seed = "1" if os.environ.get("PYTHONHASHSEED") != "1" else "2"
+    env = {**os.environ, "PYTHONHASHSEED": hash_seed}
+    done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=300)
+    assert done.returncode == 0, done.stderr
+    assert done.stdout == here.getvalue()
