@@ -227,15 +227,21 @@ class BicScorer:
 
     def _code(self, mask: int) -> tuple[NDArray[np.int64], int]:
         """Each row's joint configuration index of the set ``mask`` and the number of indices."""
-        code = np.zeros(self.n_rows, dtype=np.int64)
-        size = 1
-        for v in range(self.n_vars):
-            if mask >> v & 1:
-                if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
-                    uniques, code = np.unique(code, return_inverse=True)
-                    size = len(uniques)
-                code = code * self.cardinalities[v] + self._columns[v]
-                size *= self.cardinalities[v]
+        if mask == 0:
+            return np.zeros(self.n_rows, dtype=np.int64), 1
+        low = mask & -mask
+        first = low.bit_length() - 1
+        code, size = self._columns[first], self.cardinalities[first]
+        rest = mask ^ low
+        while rest:  # the members in increasing index order
+            low = rest & -rest
+            v = low.bit_length() - 1
+            rest ^= low
+            if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
+                uniques, code = np.unique(code, return_inverse=True)
+                size = len(uniques)
+            code = code * self.cardinalities[v] + self._columns[v]
+            size *= self.cardinalities[v]
         return code, size
 
     def _extend(self, base: int, extras: list[int]) -> None:
