@@ -447,6 +447,7 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
     firsts, seconds = first.tolist(), second.tolist()
     cached = scorer._local.get  # most proposals revisit a family: skip the method call on a hit
     accepted = illegal = 0
+    grown = False
     for k in range(n_steps):
         u, v = firsts[k], seconds[k]
         if current[v] >> u & 1:  # u -> v exists
@@ -467,6 +468,12 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
             children[u] |= 1 << v
             indegree[v] += 1
             local[v] += change
+            # An added edge only grows reachability: u and whatever reaches u now reach v's set.
+            gained = 1 << v | descendants[v]
+            for w in range(n):
+                if w == u or descendants[w] >> u & 1:
+                    descendants[w] |= gained
+            grown = True
         elif coin[k] < 0.5:  # remove tail -> head
             new_head = current[head] & ~(1 << tail)
             change = (cached((head, new_head)) or scorer.local(head, new_head)) - local[head]
@@ -502,7 +509,9 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
             local[tail] += d_tail
         accepted += 1
         total += change
-        descendants = _descendants(children)
+        if not grown:  # a removal can shrink reachability anywhere upstream: recount
+            descendants = _descendants(children)
+        grown = False
         if total > best_total:
             # Compare exact sums: the running total drifts by rounding over many steps.
             total = math.fsum(scorer.local(i, current[i]) for i in range(n))
