@@ -455,3 +455,14 @@ def test_same_network_whatever_the_string_hash_seed() -> None:
     done = subprocess.run([sys.executable, "-c", script], capture_output=True, text=True, env=env, timeout=300)
     assert done.returncode == 0, done.stderr
     assert done.stdout == here.getvalue()
+
+
+def test_one_column_and_constant_columns() -> None:
+    one = pd.DataFrame({"a": [0, 1, 1]})
+    result = bn.search_structure(one, "hc+sa")
+    assert result.edges == [] and result.sa_bic == result.hc_bic
+    data = pd.DataFrame({"a": [0, 1, 1, 0, 1], "b": [1, 1, 1, 1, 1], "c": ["x", "y", "y", "x", "y"]})
+    result = bn.search_structure(data, "hc+sa", fit=False)
+    # a constant column has one state: no parameter, no likelihood, no edge worth its penalty
+    assert all("b" not in edge for edge in result.edges)
+    assert result.bic == pytest.approx(float(BIC(data).score(result.model)), abs=1e-9)
