@@ -542,7 +542,8 @@ def _render_bn(r: dict[str, Any]) -> list[str]:
 
 
 def bench_recognition(*, repeats: int = 20, progress: bool = True) -> dict[str, Any]:
-    """Seed 002's per-view costs on turntable views of the object set: the rig render, the
+    """Seed 002's per-view costs on turntable views of the object set: the Kinect render, the HD
+    window around the object (what the collection renders of the HD camera), the
     localisation, describing the object (2D + VFH) and recognising it (:class:`DominanceNN`,
     normalised) against a training matrix the size of ``reproduce recognition``'s default split
     (10 % of 55 instances x 72 views). The description is timed on the set's largest object (the
@@ -569,12 +570,17 @@ def bench_recognition(*, repeats: int = 20, progress: bool = True) -> dict[str, 
         instance = objects.object_set()[k]
         scene = objects.turntable_scene(instance, yaw=float(np.radians(view.turn_deg)))
         position, rotation = objects.view_pose(instance, view.elevation_deg)
-        times = time_calls(lambda: rig.render(scene, position=position, rotation=rotation, seed=1), max(3, repeats // 4), warmup=1)
-        cases.append({**stats_ms(times), "case": f"rig render, Kinect 640 x 480 + HD 1280 x 960 ({name})"})
+        times = time_calls(lambda: rig.kinect.render(scene, position=position, rotation=rotation, seed=1), max(3, repeats // 4), warmup=1)
+        cases.append({**stats_ms(times), "case": f"Kinect render, 640 x 480 ({name})"})
+        window = tabletop.hd_window(rig.color.intrinsics, seen["candidate"].hd_box)
+        times = time_calls(lambda: tabletop.render_hd_window(rig, scene, window, position=position, rotation=rotation),
+                           max(3, repeats // 4), warmup=1)
+        size = f"{window[2] - window[0] + 1} x {window[3] - window[1] + 1}"
+        cases.append({**stats_ms(times), "case": f"HD window render, {size} of 1280 x 960 ({name})"})
         times = time_calls(lambda: tabletop.localise(seen["kinect"], rig), repeats, warmup=1)
         cases.append({**stats_ms(times), "case": f"localise ({name})"})
         candidate = seen["candidate"]
-        times = time_calls(lambda: tabletop.describe(candidate, seen["hd"].rgb), repeats, warmup=1)
+        times = time_calls(lambda: tabletop.describe(candidate, seen["hd"].rgb, hd_origin=seen["hd_origin"]), repeats, warmup=1)
         cases.append({**stats_ms(times), "case": f"describe, 2D + VFH ({name}: {len(candidate.points)} points)"})
         if largest is None or len(candidate.points) > len(largest["candidate"].points):
             largest = {**seen, "describe_ms": cases[-1]["median_ms"]}

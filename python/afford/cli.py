@@ -218,19 +218,25 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     config.validate()
     out = _output_dir(args.out)
     TraversabilityWorld.random(seed=config.seed, n_objects=config.n_objects, kinds=config.kinds, episode_id=0)
+    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers))
+    print(f"{config.episodes} episodes in {out} ({seconds:.1f} s)")
+    return EXIT_OK
+
+
+def _collect_into(out: Path, collect: Callable[[], object]) -> float:
+    """Runs a collection into ``out``; returns its wall time (s). A run that created the
+    directory and committed no shard leaves nothing behind, so that the corrected command does
+    not meet a config.toml of the failed one. Not when another writer holds the directory: it
+    is that writer's (it may have created it)."""
     created = not out.exists()
     start = time.perf_counter()
     try:
-        collect_traversability(out, config, workers=args.workers)
+        collect()
     except BaseException as e:
-        # A run that created the directory and committed no shard leaves nothing behind, so
-        # that the corrected command does not meet a config.toml of the failed one. Not when
-        # another writer holds the directory: it is that writer's (it may have created it).
         if created and not isinstance(e, DatasetLockedError) and out.is_dir() and not (out / "manifest.jsonl").exists():
             shutil.rmtree(out, ignore_errors=True)
         raise
-    print(f"{config.episodes} episodes in {out} ({time.perf_counter() - start:.1f} s)")
-    return EXIT_OK
+    return time.perf_counter() - start
 
 
 def _collect_objects(args: argparse.Namespace) -> int:
@@ -239,16 +245,8 @@ def _collect_objects(args: argparse.Namespace) -> int:
     config = ObjectsCollectConfig(seed=args.seed, instances=args.instances, turn_step_deg=args.turn_step)
     config.validate()
     out = _output_dir(args.out)
-    created = not out.exists()
-    start = time.perf_counter()
-    try:
-        collect_objects(out, config, workers=args.workers)
-    except BaseException as e:
-        # As `collect traversability`: a failed first run leaves no half-made directory.
-        if created and not isinstance(e, DatasetLockedError) and out.is_dir() and not (out / "manifest.jsonl").exists():
-            shutil.rmtree(out, ignore_errors=True)
-        raise
-    print(f"{len(config.views())} views in {out} ({time.perf_counter() - start:.1f} s)")
+    seconds = _collect_into(out, lambda: collect_objects(out, config, workers=args.workers))
+    print(f"{len(config.views())} views in {out} ({seconds:.1f} s)")
     return EXIT_OK
 
 

@@ -252,7 +252,7 @@ def observe_view(view: Any, config: ObjectsCollectConfig, *, rig: Any = None, th
     scene = objects.turntable_scene(instance, yaw=float(np.radians(view.turn_deg)))
     position, rotation = objects.view_pose(instance, view.elevation_deg, distance_m=config.distance_m)
     seed = _view_seed(int(config.seed), view.view_id)
-    kinect, hd = rig.render(scene, position=position, rotation=rotation, seed=seed, threads=threads)
+    kinect = rig.kinect.render(scene, position=position, rotation=rotation, seed=seed, threads=threads)
     candidates = tabletop.localise(kinect, rig, seed=int(config.seed))
     row: dict[str, Any] = {
         "view_id": view.view_id, "object": instance.name, "category": instance.category, "instance": instance.instance,
@@ -263,16 +263,45 @@ def observe_view(view: Any, config: ObjectsCollectConfig, *, rig: Any = None, th
     # The robot knows where its turntable is, not what is on it: the object is the candidate
     # whose centroid is nearest the turntable axis point it looks at (in the Kinect's frame).
     axis_point = np.asarray(rotation).T @ (np.asarray(objects.view_target(instance)) - np.asarray(position))
-    truth = tabletop.hd_box_of(hd.object_index, len(scene.objects) - 1)
-    row["truth_hd_box"] = truth
     chosen = min(candidates, key=lambda c: float(np.linalg.norm(c.centroid - axis_point)), default=None)
+    index = len(scene.objects) - 1
+    full = rig.color.intrinsics
+    whole = (0, 0, full.width - 1, full.height - 1)
+    # The HD camera renders only a window around the object's box (the crop the descriptor
+    # reads, with a margin that also holds the true box for the check); the whole image only
+    # when nothing was found or the truth reaches the window's edge.
+    window = tabletop.hd_window(full, chosen.hd_box) if chosen is not None else whole
+    hd = tabletop.render_hd_window(rig, scene, window, position=position, rotation=rotation, threads=threads)
+    truth = _truth_box(hd.object_index, index, window, whole)
+    if truth is None and window != whole:
+        window = whole
+        hd = tabletop.render_hd_window(rig, scene, window, position=position, rotation=rotation, threads=threads)
+        truth = _truth_box(hd.object_index, index, window, whole)
+    row["truth_hd_box"] = truth
     if chosen is not None:
         row.update(found=True, kinect_box=chosen.kinect_box, depth_m=chosen.depth_m, hd_box=chosen.hd_box,
-                   n_points=len(chosen.points), descriptor=tabletop.describe(chosen, hd.rgb))
+                   n_points=len(chosen.points), descriptor=tabletop.describe(chosen, hd.rgb, hd_origin=window[:2]))
         row["iou_hd"] = None if truth is None else tabletop.box_iou(chosen.hd_box, truth)
     if frames:
-        row.update(kinect=kinect, hd=hd, candidate=chosen)
+        row.update(kinect=kinect, hd=hd, hd_origin=window[:2], candidate=chosen)
     return row
+
+
+def _truth_box(object_index: Any, index: int, window: tuple[int, int, int, int],
+               whole: tuple[int, int, int, int]) -> tuple[float, float, float, float] | None:
+    """The object's true HD box (whole-image pixels) from a window's ``object_index``; None if
+    it is not seen there, or if it touches a window edge that is not the image's (it may go on)."""
+    from afford import tabletop
+
+    box = tabletop.hd_box_of(object_index, index)
+    if box is None:
+        return None
+    x0, y0 = window[0], window[1]
+    box = (box[0] + x0, box[1] + y0, box[2] + x0, box[3] + y0)
+    for k in range(4):
+        if box[k] == window[k] and window[k] != whole[k]:
+            return None
+    return box
 
 
 def collect_objects(

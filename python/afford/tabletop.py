@@ -3,6 +3,8 @@ describing each by the joint 2D + 3D global descriptor (section 4.2).
 
 :func:`localise` follows section 3.2 step by step, on afford's kernels:
 
+0. a pass-through filter keeps the points within ``max_depth_m`` (1.5 m) of the Kinect, the
+   robot's workspace (see below);
 1. RANSAC planes removed from the Kinect's point cloud (camera frame) largest first
    (:func:`afford.cloud.segment_planes`: 2 cm, at most 100 iterations, at least 400 inliers,
    while 40 % of the points remain);
@@ -19,7 +21,10 @@ to :data:`LOCALISE_DEFAULTS` ``["max_size"]`` (the limit exists to drop chairs a
 structures; a table-height view has none). The planes are found on the frame's own points,
 before the voxel grid: a 5 mm grid merges the near table's pixels six to one but not the far
 floor's, so on a voxel cloud the floor is the largest plane and the 40 % rule stops before the
-table is removed.
+table is removed. The pass-through filter (PCL's ``PassThrough`` on z, the usual first step of
+such pipelines) is not in the text, whose scenes end at the table: without it the floor beyond
+the table, quantised by the Kinect's disparity into bands more than 5 cm apart at 3 m, stays
+after the 40 % rule and breaks into dozens of false clusters.
 
 :func:`describe` concatenates the 2D descriptor of the object's HD crop
 (:func:`afford.image.descriptor_2d`, 256 values) and the VFH of its points
@@ -48,10 +53,14 @@ __all__ = [
     "box_iou",
     "describe",
     "hd_box_of",
+    "hd_crop",
+    "hd_window",
     "localise",
+    "render_hd_window",
 ]
 
 LOCALISE_DEFAULTS: dict[str, Any] = {
+    "max_depth_m": 1.5,
     "voxel_m": float(cloud.CLOUD_DEFAULTS["cluster_voxel_m"]),
     "distance_m": float(cloud.CLOUD_DEFAULTS["distance_m"]),
     "tolerance_m": float(cloud.CLOUD_DEFAULTS["tolerance_m"]),
@@ -120,9 +129,10 @@ def localise(kinect_frame: Any, rig: Any, **settings: Any) -> list[LocalisedObje
     """
     config = _settings(LOCALISE_DEFAULTS, settings)
     points = np.asarray(kinect_frame.points(), dtype=np.float64).reshape(-1, 3)
-    points = points[np.isfinite(points).all(axis=1)]
+    # NaN rows (holes) fail the comparison and go with the far points.
+    points = points[points[:, 2] <= config["max_depth_m"]]
     if not len(points):
-        raise InvalidParameterError("invalid kinect_frame: it has no valid depth pixel")
+        raise InvalidParameterError(f"invalid kinect_frame: it has no valid depth pixel within max_depth_m = {config['max_depth_m']}")
     keep = np.ones(len(points), dtype=bool)
     if len(points) >= 3:
         for _coefficients, inliers in cloud.segment_planes(points, distance_m=config["distance_m"], seed=config["seed"]):
@@ -147,7 +157,7 @@ def localise(kinect_frame: Any, rig: Any, **settings: Any) -> list[LocalisedObje
     return found
 
 
-def describe(obj: LocalisedObject, hd_rgb: Any, **settings: Any) -> NDArray[np.float64]:
+def describe(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = (0, 0), **settings: Any) -> NDArray[np.float64]:
     """Section 4.2's joint descriptor ``f`` of a localised object: the 2D descriptor of its
     HD crop, then the VFH of its points (``D = 564``).
 
@@ -155,7 +165,9 @@ def describe(obj: LocalisedObject, hd_rgb: Any, **settings: Any) -> NDArray[np.f
     ----------
     obj : LocalisedObject
     hd_rgb : array_like of uint8, shape (H, W, 3)
-        The HD frame's colour image.
+        The HD frame's colour image, or a window of it (see :func:`render_hd_window`).
+    hd_origin : tuple of 2 int, default (0, 0)
+        The HD pixel ``(x, y)`` of ``hd_rgb``'s first pixel (a window's origin).
     **settings
         Any key of :data:`DESCRIBE_DEFAULTS`.
 
@@ -166,7 +178,9 @@ def describe(obj: LocalisedObject, hd_rgb: Any, **settings: Any) -> NDArray[np.f
     """
     config = _settings(DESCRIBE_DEFAULTS, settings)
     rgb = np.asarray(hd_rgb)
-    crop = hd_crop(rgb, obj.hd_box)
+    ox, oy = hd_origin
+    x0, y0, x1, y1 = obj.hd_box
+    crop = hd_crop(rgb, (x0 - ox, y0 - oy, x1 - ox, y1 - oy))
     k = min(int(config["normals_k"]), len(obj.points))
     if k < 3:
         raise InvalidParameterError(f"invalid obj: {len(obj.points)} points, at least 3 are needed for normals")
@@ -174,6 +188,34 @@ def describe(obj: LocalisedObject, hd_rgb: Any, **settings: Any) -> NDArray[np.f
     usable = np.isfinite(normals).all(axis=1)
     vfh = cloud.vfh(obj.points[usable], normals[usable])
     return np.concatenate([image.descriptor_2d(crop), np.asarray(vfh, dtype=np.float64)])
+
+
+def hd_window(intrinsics: Any, box: tuple[float, float, float, float], margin: float = 0.25) -> tuple[int, int, int, int]:
+    """The HD pixel window ``(x0, y0, x1, y1)`` (inclusive) around ``box``, widened by
+    ``margin`` of its size on every side (at least 8 px) and clipped to the image."""
+    width, height = int(intrinsics.width), int(intrinsics.height)
+    pad_x = max(8.0, margin * (box[2] - box[0]))
+    pad_y = max(8.0, margin * (box[3] - box[1]))
+    x0, y0 = max(int(np.floor(box[0] - pad_x)), 0), max(int(np.floor(box[1] - pad_y)), 0)
+    x1, y1 = min(int(np.ceil(box[2] + pad_x)), width - 1), min(int(np.ceil(box[3] + pad_y)), height - 1)
+    if x1 < x0 or y1 < y0:
+        raise InvalidParameterError(f"invalid box = {tuple(round(b, 1) for b in box)}: outside the {width} x {height} HD image")
+    return (x0, y0, x1, y1)
+
+
+def render_hd_window(rig: Any, scene: Any, window: tuple[int, int, int, int], *, position: Any, rotation: Any,
+                     threads: int | None = None) -> Any:
+    """Only the pixels ``window = (x0, y0, x1, y1)`` of the rig's HD camera, with the Kinect at
+    ``(position, rotation)``: the HD camera's intrinsics with the principal point moved by the
+    window's origin cast the same rays as those pixels of the whole image (a tenth of the work
+    for a typical object; the crop is what the 2D descriptor reads)."""
+    from afford.rgbd import ColorCamera
+
+    x0, y0, x1, y1 = window
+    k = rig.color.intrinsics
+    camera = ColorCamera(intrinsics=(x1 - x0 + 1, y1 - y0 + 1, k.fx, k.fy, k.cx - x0, k.cy - y0))
+    hd_position, hd_rotation = rig.color_pose(position=position, rotation=rotation)
+    return camera.render(scene, position=hd_position, rotation=hd_rotation, threads=threads)
 
 
 def hd_crop(rgb: NDArray[np.uint8], box: tuple[float, float, float, float]) -> NDArray[np.uint8]:

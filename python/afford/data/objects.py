@@ -2,10 +2,13 @@
 of an object of :mod:`afford.objects`, with what the robot's perception made of it.
 
 Item ``i`` is view ``i`` of :func:`plan_views`: instances in :func:`afford.objects.object_set`
-order, then elevations, then turntable angles. Each view is rendered by the rig with the
-Kinect's noise on (seeded per view), localised by :func:`afford.tabletop.localise` (planes,
+order, then elevations, then turntable angles. Each view is rendered by the rig's Kinect with
+its noise on (seeded per view), localised by :func:`afford.tabletop.localise` (planes,
 clusters, boxes; the candidate nearest the turntable axis is the object) and described by
-:func:`afford.tabletop.describe` (2D + VFH, D = 564). The ground-truth columns
+:func:`afford.tabletop.describe` (2D + VFH, D = 564) on the HD camera's window around the
+object's box (:func:`afford.tabletop.render_hd_window`: the same pixels the whole HD image
+would have there; the whole image is rendered only when nothing is found or the true box
+reaches the window's edge). The ground-truth columns
 (``truth_hd_box``, ``iou_hd``) only check the localisation; no learner reads them.
 :data:`COLUMNS` is the schema's one home (the README's "Dataset format" is checked against it).
 """

@@ -281,7 +281,9 @@ def _figures(out: Path, extra: dict[str, Any], views: Any, config: Any) -> None:
     for ax, (row, guess) in zip(axes.ravel(), wrong):
         view = plan[int(views.view_ids[row])]
         seen = observe_view(view, config, frames=True)
-        ax.imshow(hd_crop(np.asarray(seen["hd"].rgb), seen["hd_box"]))
+        ox, oy = seen["hd_origin"]
+        x0, y0, x1, y1 = seen["hd_box"]
+        ax.imshow(hd_crop(np.asarray(seen["hd"].rgb), (x0 - ox, y0 - oy, x1 - ox, y1 - oy)))
         ax.set_title(f"{views.objects[row]} ({view.elevation_deg:.0f} deg, {view.turn_deg:.0f} deg)\ntaken for {guess}", fontsize=8)
     if not wrong:
         axes[0, 0].text(0.5, 0.5, "no misrecognised view in split 0", ha="center", va="center")
