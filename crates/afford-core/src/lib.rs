@@ -18,7 +18,7 @@
 //! | [`cluster`] | [`cluster::OnlineClusterer`] (Algorithm 1), the weighted chi-square distance, the cell vote | 003 |
 //! | [`perception`] | [`perception::Perception`]: one camera frame's perception in one call (re-registration, patch features, local-map queue, elevation and prediction grids, the vote) | 003 |
 //! | [`planning`] | [`planning::plan_grid_path`]: A* on an 8-connected cost grid | 003 |
-//! | [`cloud`] | PCL's point-cloud kernels over `[f64; 3]` rows, NaN rows skipped: [`cloud::neighbors::NeighborIndex`] (k nearest, radius), [`cloud::voxel::voxel_downsample`], [`cloud::normals::normals`], [`cloud::ransac::segment_planes`], [`cloud::euclidean::euclidean_clusters`] | 001, 002 |
+//! | [`cloud`] | PCL's point-cloud kernels over `[f64; 3]` rows, NaN rows skipped: [`cloud::neighbors::NeighborIndex`] (k nearest, radius), [`cloud::voxel::voxel_downsample`], [`cloud::normals::normals`], [`cloud::ransac::segment_planes`] (and [`cloud::ransac::off_plane_rows`], the rows left), [`cloud::euclidean::euclidean_clusters`] | 001, 002 |
 //! | [`image`] | [`image::descriptor_2d`]: the 256-D 2D descriptor (HSV histograms, GLCM properties, Canny edge orientations), each part equal to scikit-image | 002 |
 //! | [`rgbd`] | [`rgbd::KinectCamera`], [`rgbd::ColorCamera`], [`rgbd::CameraRig`] -> [`rgbd::RgbdFrame`]: seed 002's calibrated Kinect + HD rig from any 6-DoF pose, the Kinect's depth effects, eqs. 3.7-3.12's box projection; fast analytic path + parry reference | 002 |
 //! | [`cloud::fpfh`], [`cloud::vfh`] | FPFH-33 per point, VFH-308 per object: PCL 1.13's definitions and bins | 001, 002 |
