@@ -358,10 +358,19 @@ impl<'a> Columns<'a> {
             } else if sure as usize == end - start {
                 out.extend(start..end);
             } else if sure == maybe {
-                // Each point decided in f32: its f32 test is the f64 test.
-                out.extend((start..end).filter(|&i| {
-                    (h.m32[0] * self.x32[i] + h.m32[1] * self.y32[i] + h.m32[2] * self.z32[i] + h.m32[3]).abs() < h.lo
-                }));
+                // Each point decided in f32: its f32 test is the f64 test. Branch-free
+                // compaction (inliers and outliers interleave along image rows).
+                let m32 = h.m32;
+                let base = out.len();
+                out.resize(base + (end - start), 0);
+                let mut k = base;
+                for (i, ((&x, &y), &z)) in
+                    self.x32[start..end].iter().zip(&self.y32[start..end]).zip(&self.z32[start..end]).enumerate()
+                {
+                    out[k] = start + i;
+                    k += usize::from((m32[0] * x + m32[1] * y + m32[2] * z + m32[3]).abs() < h.lo);
+                }
+                out.truncate(k);
             } else {
                 out.extend((start..end).filter(|&i| self.inside(i, m, distance_m)));
             }
