@@ -1,5 +1,6 @@
-"""`afford bench perception`: the command on a tiny frame, and the harness on stand-in kernels
-(threads passed where a kernel takes them, missing kernels reported, targets read)."""
+"""`afford bench perception`: the command on a small frame, and the harness on stand-in kernels
+(threads passed where a kernel takes them, vfh timed alone, a failing case failing the bench,
+targets read)."""
 
 from __future__ import annotations
 
@@ -21,23 +22,25 @@ def _afford(*args: str) -> subprocess.CompletedProcess[str]:
     return subprocess.run([sys.executable, "-m", "afford", *args], capture_output=True, text=True, check=False)
 
 
-def test_bench_perception_runs_on_a_tiny_frame(tmp_path: Path) -> None:
+def test_bench_perception_runs_on_a_small_frame(tmp_path: Path) -> None:
     path = tmp_path / "perception.json"
-    result = _afford("bench", "perception", "--repeats", "1", "--width", "80", "--height", "60", "--json", str(path))
+    result = _afford("bench", "perception", "--repeats", "1", "--width", "160", "--height", "120", "--json", str(path))
     assert result.returncode == 0, result.stderr
     r = json.loads(path.read_text())
-    assert r["bench"] == "perception" and (r["width"], r["height"]) == (80, 60)
+    assert r["bench"] == "perception" and (r["width"], r["height"]) == (160, 120)
     timed = {key.rsplit("_threads_", 1)[0] for key in r["afford"]}
-    for case in PERCEPTION_CASES:
-        # Every case is timed or says why not; a kernel that exists must not fail on the frame.
-        assert (case in timed) != (case in r["missing"]), case
-    assert not [why for why in r["missing"].values() if "failed:" in why], r["missing"]
+    assert timed == set(PERCEPTION_CASES)  # every case runs: the kernels all exist
     for s in r["afford"].values():
         assert s["repeats"] == 1 and s["median_ms"] > 0
+    inputs = r["inputs"]
+    assert 0 < inputs["largest_object_points"] <= inputs["off_plane_points"] < inputs["frame_points"] <= 160 * 120
+    assert 0 < inputs["voxel_points"] <= inputs["frame_points"] and inputs["crop_px"] == 120
+    assert f"frame points {inputs['frame_points']}, off plane points {inputs['off_plane_points']}" in result.stdout
+    assert f"largest object points {inputs['largest_object_points']}" in result.stdout
     assert all(t["measured"] is None for t in r["targets"])  # targets are for 640 x 480 only
     assert [t["target"] for t in r["targets"]] == [t.describe() for t in afford.bench.TARGETS if t.bench == "perception"]
     assert "peers: --peers compares with Open3D" in result.stdout
-    assert "bench perception: standard tabletop, 80 x 60 Kinect frame" in result.stdout
+    assert "bench perception: standard tabletop, 160 x 120 Kinect frame" in result.stdout
 
 
 # --- the harness on stand-ins ----------------------------------------------------------------
@@ -104,11 +107,14 @@ def _fpfh(points: np.ndarray, normals: np.ndarray, *, radius_m: float, threads: 
 
 
 def _vfh(points: np.ndarray, normals: np.ndarray, *, viewpoint: object) -> np.ndarray:
+    assert normals.shape == points.shape
+    _CALLS.append(("vfh", None))
     return np.zeros(308)
 
 
 def _descriptor(crop: np.ndarray) -> np.ndarray:
-    assert crop.shape == (200, 200, 3)
+    side = min(200, crop.shape[0])  # the centre crop: 200 x 200, or the frame's height if smaller
+    assert crop.shape == (side, side, 3) and crop.dtype == np.uint8
     return np.zeros(256)
 
 
@@ -127,22 +133,26 @@ def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.Mon
     _stand_ins(monkeypatch)
     _CALLS.clear()
     r = bench_perception(repeats=2, progress=False)
-    assert r["missing"] == {}
     cores = r["cores"]
     counts = sorted({1, cores})
     for case in ("frame", "ransac", "clusters", "fpfh", "localisation"):
         assert [k for k in r["afford"] if k.startswith(case + "_threads_")] == [f"{case}_threads_{n}" for n in counts]
     for case in ("normals", "vfh", "descriptor_2d"):  # no `threads`: timed once, as they are
         assert [k for k in r["afford"] if k.startswith(case + "_threads_")] == [f"{case}_threads_default"]
-    assert ("segment_planes", 1) in _CALLS and ("fpfh", cores) in _CALLS
+    assert ("segment_planes", 1) in _CALLS and ("fpfh", cores) in _CALLS and ("euclidean_clusters", cores) in _CALLS
+    # vfh is timed alone: normals run twice while the inputs are made (the object's, the
+    # voxels'), then only in the normals case (1 warm-up + 2 repeats), never per vfh call.
+    assert _CALLS.count(("normals", None)) == 2 + 3 and _CALLS.count(("vfh", None)) == 3
     assert r["inputs"] == {"frame_points": 640 * 480, "off_plane_points": 100, "planes": 2, "clusters": 1,
-                           "voxel_points": r["inputs"]["voxel_points"]}
+                           "largest_object_points": 100, "voxel_points": r["inputs"]["voxel_points"], "crop_px": 200}
     by_metric = {t["metric"]: t for t in r["targets"]}
     assert by_metric["frame_threads_1"]["measured"] == r["afford"]["frame_threads_1"]["median_ms"]
     assert by_metric["normals_all_cores"]["measured"] == r["afford"]["normals_threads_default"]["median_ms"]
     assert by_metric["speedup_ransac"]["measured"] is None  # no --peers
     text = render(r)
     assert "| localisation | 1 |" in text and "target: VFH of one object, all cores <= 1 ms: met" in text
+    assert "inputs: frame points 307200, off plane points 100, planes 2, clusters 1, largest object points 100" in text
+    assert f"vfh: {PERCEPTION_CASES['vfh']}" in text
 
 
 def test_open3d_runs_on_the_same_points(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -155,9 +165,19 @@ def test_open3d_runs_on_the_same_points(monkeypatch: pytest.MonkeyPatch) -> None
     assert "open3d" in render(r)
 
 
-def test_a_missing_kernel_is_reported_not_raised(monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.delattr(afford, "KinectCamera", raising=False)
-    r = bench_perception(repeats=1, width=32, height=24, progress=False)
-    assert r["afford"] == {} or "frame_threads_1" not in r["afford"]
-    assert r["missing"]["kinect"] == "not built: afford.KinectCamera"
-    assert "not built: afford.KinectCamera" in render(r)
+def test_a_failing_case_fails_the_bench(monkeypatch: pytest.MonkeyPatch) -> None:
+    _stand_ins(monkeypatch)
+
+    def broken(points: np.ndarray, normals: np.ndarray, *, viewpoint: object) -> np.ndarray:
+        raise ValueError("points: too few")
+
+    monkeypatch.setattr(afford.cloud, "vfh", broken)
+    with pytest.raises(RuntimeError, match=r"case 'vfh' failed \(threads=None\): ValueError: points: too few"):
+        bench_perception(repeats=1, progress=False)
+
+
+def test_a_frame_without_objects_stops_the_bench_naming_why(monkeypatch: pytest.MonkeyPatch) -> None:
+    _stand_ins(monkeypatch)
+    monkeypatch.setattr(afford.cloud, "euclidean_clusters", lambda points, **kwargs: [])
+    with pytest.raises(RuntimeError, match="no off-plane cluster"):
+        bench_perception(repeats=1, progress=False)

@@ -27,7 +27,6 @@ import numpy as np
 import afford
 
 __all__ = [
-    "NotBuilt",
     "PEERS_HINT",
     "PERCEPTION",
     "PERCEPTION_CASES",
@@ -478,7 +477,7 @@ def _render_navigation(r: dict[str, Any]) -> list[str]:
 # ---------------------------------------------------------------------------------------------
 # perception (issue 11: seeds 001 and 002's RGB-D kernels on the standard tabletop frame)
 
-PERCEPTION = {
+PERCEPTION: dict[str, Any] = {
     "normals_k": 16,
     "voxel_m": 0.005,
     "fpfh_normals_radius_m": 0.01,
@@ -501,47 +500,16 @@ PEER_REPEATS = 3
 """Open3D's slow cases (FPFH takes seconds) are timed at most this many times, without warm-up."""
 
 
-class NotBuilt(Exception):
-    """A kernel of the perception bench that this build of afford does not have (yet)."""
-
-
-def _kernel(module: Any, *names: str) -> Callable[..., Any]:
-    """The first of ``names`` that ``module`` has, or :class:`NotBuilt` naming them."""
-    for name in names:
-        fn = getattr(module, name, None)
-        if fn is not None:
-            return fn  # type: ignore[no-any-return]
-    raise NotBuilt(" / ".join(f"{getattr(module, '__name__', module)}.{n}" for n in names))
-
-
 def _takes_threads(fn: Callable[..., Any]) -> bool:
+    """Whether ``fn`` takes ``threads=`` (then the case runs on 1 thread and on all cores)."""
     import inspect
 
-    try:
-        return "threads" in inspect.signature(fn).parameters
-    except (TypeError, ValueError):  # a native callable without a signature
-        return False
+    return "threads" in inspect.signature(fn).parameters
 
 
-def _with_threads(fn: Callable[..., Any], threads: int | None, *args: Any, **kwargs: Any) -> Any:
-    """Calls ``fn`` on ``threads`` threads when it can be told (``threads=``), else as it is."""
-    if threads is not None and _takes_threads(fn):
-        kwargs["threads"] = threads
-    return fn(*args, **kwargs)
-
-
-def _standard_tabletop() -> afford.Scene:
-    for name in ("standard_tabletop",):
-        if hasattr(afford.Scene, name):
-            return getattr(afford.Scene, name)()  # type: ignore[no-any-return]
-    raise NotBuilt("afford.Scene.standard_tabletop")
-
-
-def _normal_vectors(result: Any) -> np.ndarray:
-    """The (N, 3) normals of ``afford.cloud.normals``' result (``(normals, curvature)``, or an
-    (N, 3) / (N, 4) array), contiguous float64."""
-    array = result[0] if isinstance(result, tuple) else result
-    return np.ascontiguousarray(np.asarray(array, dtype=np.float64)[:, :3])
+def _on(fn: Callable[..., Any], threads: int | None) -> dict[str, Any]:
+    """``threads=threads`` for a kernel that takes it, else nothing (it runs as it is)."""
+    return {"threads": threads} if threads is not None and _takes_threads(fn) else {}
 
 
 def _finite_rows(points: np.ndarray) -> np.ndarray:
@@ -556,104 +524,79 @@ def _off_plane_mask(points: np.ndarray, planes: Sequence[tuple[np.ndarray, np.nd
     return keep
 
 
-def _off_plane(points: np.ndarray, planes: Sequence[tuple[np.ndarray, np.ndarray]]) -> np.ndarray:
-    """The rows of ``points`` (finite) not in any plane's inliers."""
-    return np.ascontiguousarray(points[_off_plane_mask(points, planes)], dtype=np.float64)
+def _kinect(width: int, height: int) -> afford.KinectCamera:
+    if (width, height) == (640, 480):
+        return afford.KinectCamera()
+    # A smaller frame: the Kinect's intrinsics scaled to the width (the same field of view).
+    from afford.rgbd import KINECT_INTRINSICS as k
+
+    s = width / k.width
+    return afford.KinectCamera(intrinsics=(width, height, k.fx * s, k.fy * s, k.cx * s, k.cy * height / k.height))
 
 
 class _Perception:
-    """The standard tabletop frame and everything the perception cases read, made once.
-
-    Each attribute is computed by afford's own kernels; a missing kernel leaves the cases that
-    need it "not built" (recorded with what is missing) instead of stopping the bench.
-    """
+    """The standard tabletop frame and every input the perception cases read, made once by
+    afford's own kernels (untimed); an input that cannot be made stops the bench, naming it."""
 
     def __init__(self, width: int, height: int) -> None:
-        self.missing: dict[str, str] = {}
-        self.width, self.height = width, height
-        self.scene = self._try("scene", _standard_tabletop)
-        self.kinect = self._try("kinect", self._make_kinect)
-        self.rig = self._try("rig", self._make_rig, self.kinect)
-        self.pose = self._try("pose", self._make_pose)
-        self.frame = self._try("frame", lambda: self.render(None))
-        self.points = self._try("points", lambda: np.asarray(self.frame.points(), dtype=np.float64).reshape(-1, 3), self.frame)
-        self.planes = self._try("planes", lambda: self.segment_planes(self.points, None), self.points)
-        self.off_plane = self._try("off_plane", lambda: _off_plane(self.points, self.planes), self.points, self.planes)
-        self.clusters = self._try("clusters", lambda: self.clusters_of(self.off_plane, None), self.off_plane)
-        self.voxels = self._try("voxels", lambda: np.asarray(
-            _kernel(afford.cloud, "voxel_downsample")(_finite_rows(self.points), PERCEPTION["voxel_m"]), dtype=np.float64), self.points)
-        self.voxel_normals = self._try("voxel_normals", self._make_voxel_normals, self.voxels)
-        self.crop = self._try("crop", self._make_crop, self.frame)
-
-    def _try(self, what: str, make: Callable[[], Any], *needs: Any) -> Any:
-        try:
-            self.need(*needs)
-            return make()
-        except NotBuilt as e:
-            self.missing[what] = f"not built: {e}"
-        except _Missing as e:  # an input it needs is missing, or (e.what == what) it is itself
-            self.missing[what] = e.why if e.what == what else str(e)
-        except Exception as e:  # a kernel that exists but fails: recorded, the others still run
-            self.missing[what] = f"failed: {type(e).__name__}: {e}"
-        return _Missing(what, self.missing[what])
-
-    def need(self, *attributes: Any) -> None:
-        for a in attributes:
-            if isinstance(a, _Missing):
-                raise a
-
-    def _make_kinect(self) -> Any:
-        cls = _kernel(afford, "KinectCamera")
-        if (self.width, self.height) == (640, 480):
-            return cls()
-        # A smaller frame: the Kinect's intrinsics scaled to the width (the same field of view).
-        from afford.rgbd import KINECT_INTRINSICS as k
-
-        s = self.width / k.width
-        return cls(intrinsics=(self.width, self.height, k.fx * s, k.fy * s, k.cx * s, k.cy * self.height / k.height))
-
-    def _make_voxel_normals(self) -> np.ndarray:
-        normals = _normal_vectors(_kernel(afford.cloud, "normals")(self.voxels, radius_m=PERCEPTION["fpfh_normals_radius_m"]))
-        if not np.isfinite(normals).all(axis=1).any():  # a frame too coarse for 1 cm neighbourhoods
-            raise _Missing("voxel_normals", f"no voxel has 3 neighbours within {PERCEPTION['fpfh_normals_radius_m']} m at this frame size")
-        return normals
-
-    def _make_rig(self) -> Any:
-        return _kernel(afford, "CameraRig")(self.kinect, _kernel(afford, "ColorCamera")())
-
-    def _make_pose(self) -> tuple[Any, Any]:
-        self.need(self.scene)
         from afford.scene import STANDARD_TABLETOP_KINECT as view
 
-        return _kernel(afford, "look_at")(view["eye"], view["target"])  # type: ignore[no-any-return]
+        d = PERCEPTION
+        self.width, self.height = width, height
+        self.scene = afford.Scene.standard_tabletop()
+        self.kinect = _kinect(width, height)
+        self.rig = afford.CameraRig(self.kinect, afford.ColorCamera())
+        self.pose = afford.look_at(view["eye"], view["target"])
+        self.frame = self.render(None)
+        self.points = np.asarray(self.frame.points(), dtype=np.float64).reshape(-1, 3)
+        self.planes = self.segment_planes(self.points, None)
+        self.off_plane = np.ascontiguousarray(self.points[_off_plane_mask(self.points, self.planes)])
+        self.clusters = self.clusters_of(self.off_plane, None)
+        if not self.clusters:
+            raise RuntimeError(f"bench perception: the {width} x {height} frame has no off-plane cluster (the vfh case needs one)")
+        # The vfh case times afford.cloud.vfh alone: the object and its normals are made here.
+        largest = np.asarray(max(self.clusters, key=len), dtype=np.int64)
+        self.object = np.ascontiguousarray(self.off_plane[largest])
+        self.object_normals = np.ascontiguousarray(afford.cloud.normals(self.object, k=d["normals_k"])[0])
+        self.voxels = afford.cloud.voxel_downsample(_finite_rows(self.points), d["voxel_m"])
+        self.voxel_normals = np.ascontiguousarray(afford.cloud.normals(self.voxels, radius_m=d["fpfh_normals_radius_m"])[0])
+        if not np.isfinite(self.voxel_normals).all(axis=1).any():
+            raise RuntimeError(f"bench perception: no voxel has 3 neighbours within {d['fpfh_normals_radius_m']} m "
+                               f"in the {width} x {height} frame (the fpfh case needs normals)")
+        rgb = np.asarray(self.frame.rgb)
+        side = min(d["crop_px"], rgb.shape[0], rgb.shape[1])
+        top, left = (rgb.shape[0] - side) // 2, (rgb.shape[1] - side) // 2
+        self.crop = np.ascontiguousarray(rgb[top:top + side, left:left + side])
+
+    def inputs(self) -> dict[str, int]:
+        """The sizes the cases run on, printed with the figures so they can be read."""
+        return {
+            "frame_points": int(np.isfinite(self.points).all(axis=1).sum()),
+            "off_plane_points": int(self.off_plane.shape[0]),
+            "planes": len(self.planes),
+            "clusters": len(self.clusters),
+            "largest_object_points": int(self.object.shape[0]),
+            "voxel_points": int(self.voxels.shape[0]),
+            "crop_px": int(self.crop.shape[0]),
+        }
 
     def render(self, threads: int | None) -> Any:
-        self.need(self.scene, self.kinect, self.pose)
         position, rotation = self.pose
-        return _with_threads(self.kinect.render, threads, self.scene, position=position, rotation=rotation)
+        render = self.kinect.render
+        return render(self.scene, position=position, rotation=rotation, **_on(render, threads))
 
     def segment_planes(self, points: np.ndarray, threads: int | None) -> Any:
-        self.need(points)
-        fn = _kernel(afford.cloud, "segment_planes")
-        return _with_threads(fn, threads, points, distance_m=PERCEPTION["plane_distance_m"], seed=0)
+        fn = afford.cloud.segment_planes
+        return fn(points, distance_m=PERCEPTION["plane_distance_m"], seed=0, **_on(fn, threads))
 
     def clusters_of(self, points: np.ndarray, threads: int | None) -> Any:
-        self.need(points)
-        fn = _kernel(afford.cloud, "euclidean_clusters")
-        return _with_threads(fn, threads, points, tolerance_m=PERCEPTION["cluster_tolerance_m"],
-                             min_size=PERCEPTION["cluster_min_size"], max_size=max(len(points), PERCEPTION["cluster_min_size"]))
-
-    def _make_crop(self) -> np.ndarray:
-        self.need(self.frame)
-        rgb = np.asarray(self.frame.rgb)
-        side = min(PERCEPTION["crop_px"], rgb.shape[0], rgb.shape[1])
-        top, left = (rgb.shape[0] - side) // 2, (rgb.shape[1] - side) // 2
-        return np.ascontiguousarray(rgb[top:top + side, left:left + side])
+        fn = afford.cloud.euclidean_clusters
+        return fn(points, tolerance_m=PERCEPTION["cluster_tolerance_m"], min_size=PERCEPTION["cluster_min_size"],
+                  max_size=max(len(points), PERCEPTION["cluster_min_size"]), **_on(fn, threads))
 
     def localise(self, threads: int | None) -> list[Any]:
         """Seed 002's localisation (section 3.2): a frame, its planes removed, Euclidean clusters
         of the rest, each cluster's Kinect pixel box projected into the HD image by the rig."""
-        self.need(self.rig)
         frame = self.render(threads)
         points = np.asarray(frame.points(), dtype=np.float64).reshape(-1, 3)
         rows = np.flatnonzero(_off_plane_mask(points, self.segment_planes(points, threads)))
@@ -663,52 +606,38 @@ class _Perception:
             pixels = rows[np.asarray(cluster, dtype=np.int64)]
             v, u = np.divmod(pixels, width)
             depth_m = float(np.median(points[pixels, 2]))
-            boxes.append(_kernel(self.rig, "project_box")(int(u.min()), int(v.min()), int(u.max()), int(v.max()), depth_m))
+            boxes.append(self.rig.project_box(int(u.min()), int(v.min()), int(u.max()), int(v.max()), depth_m))
         return boxes
 
 
-class _Missing(Exception):
-    """A bench input that could not be made (its reason), standing in for the value."""
-
-    def __init__(self, what: str, why: str) -> None:
-        super().__init__(f"needs {what}: {why}")
-        self.what, self.why = what, why
-
-
-def _perception_cases(p: _Perception) -> dict[str, Callable[[int | None], Any]]:
-    """Each timed case as a call on ``threads`` (None: the kernel's default)."""
+def _perception_cases(p: _Perception) -> dict[str, tuple[Callable[[int | None], Any], tuple[Callable[..., Any], ...]]]:
+    """Each timed case as a call on ``threads`` (None: the kernel's default), with the kernels
+    it calls (the case runs on 1 thread and on all cores when one of them takes ``threads``)."""
+    d = PERCEPTION
+    cloud = afford.cloud
 
     def normals(threads: int | None) -> Any:
-        p.need(p.points)
-        return _with_threads(_kernel(afford.cloud, "normals"), threads, p.points, k=PERCEPTION["normals_k"])
+        return cloud.normals(p.points, k=d["normals_k"], **_on(cloud.normals, threads))
 
     def fpfh(threads: int | None) -> Any:
-        p.need(p.voxels, p.voxel_normals)
-        return _with_threads(_kernel(afford.cloud, "fpfh"), threads, p.voxels, p.voxel_normals, radius_m=PERCEPTION["fpfh_radius_m"])
+        return cloud.fpfh(p.voxels, p.voxel_normals, radius_m=d["fpfh_radius_m"], **_on(cloud.fpfh, threads))
 
     def vfh(threads: int | None) -> Any:
-        p.need(p.off_plane, p.clusters)
-        if not len(p.clusters):
-            raise _Missing("clusters", "the frame has no off-plane cluster")
-        largest = np.asarray(max(p.clusters, key=len), dtype=np.int64)
-        obj = np.ascontiguousarray(p.off_plane[largest])
-        normals_fn = _kernel(afford.cloud, "normals")
-        obj_normals = _normal_vectors(normals_fn(obj, k=PERCEPTION["normals_k"]))
-        return _with_threads(_kernel(afford.cloud, "vfh"), threads, obj, obj_normals, viewpoint=(0.0, 0.0, 0.0))
+        return cloud.vfh(p.object, p.object_normals, viewpoint=(0.0, 0.0, 0.0), **_on(cloud.vfh, threads))
 
     def descriptor(threads: int | None) -> Any:
-        p.need(p.crop)
-        return _with_threads(_kernel(afford.image, "descriptor_2d"), threads, p.crop)
+        return afford.image.descriptor_2d(p.crop, **_on(afford.image.descriptor_2d, threads))
 
+    render = p.kinect.render
     return {
-        "frame": p.render,
-        "ransac": lambda n: p.segment_planes(p.points, n),
-        "clusters": lambda n: p.clusters_of(p.off_plane, n),
-        "normals": normals,
-        "fpfh": fpfh,
-        "vfh": vfh,
-        "descriptor_2d": descriptor,
-        "localisation": p.localise,
+        "frame": (p.render, (render,)),
+        "ransac": (lambda n: p.segment_planes(p.points, n), (cloud.segment_planes,)),
+        "clusters": (lambda n: p.clusters_of(p.off_plane, n), (cloud.euclidean_clusters,)),
+        "normals": (normals, (cloud.normals,)),
+        "fpfh": (fpfh, (cloud.fpfh,)),
+        "vfh": (vfh, (cloud.vfh,)),
+        "descriptor_2d": (descriptor, (afford.image.descriptor_2d,)),
+        "localisation": (p.localise, (render, cloud.segment_planes, cloud.euclidean_clusters)),
     }
 
 
@@ -717,8 +646,8 @@ PERCEPTION_CASES = {
     "ransac": "RANSAC planes (cloud.segment_planes) of the frame",
     "clusters": "Euclidean clusters of the off-plane points",
     "normals": "normals of the whole frame (k nearest)",
-    "fpfh": "FPFH on the 5 mm voxel cloud",
-    "vfh": "VFH of the largest object",
+    "fpfh": "FPFH on the 5 mm voxel cloud (its 1 cm normals made once, untimed)",
+    "vfh": "VFH of the largest object (cloud.vfh alone: the object's normals made once, untimed)",
     "descriptor_2d": "2D descriptor of the 200 x 200 centre crop",
     "localisation": "seed 002 localisation: frame -> planes -> clusters -> HD boxes",
 }
@@ -731,36 +660,29 @@ def _perception_peers(p: _Perception, repeats: int) -> dict[str, Any]:
     except ImportError as e:  # not installed, or a system library it links to is missing
         return {"open3d": None, "note": f"open3d is not importable ({e}); {PEERS_HINT} adds it (and apt-get install libusb-1.0-0)"}
     result: dict[str, Any] = {"open3d": o3d.__version__, "threads_note": "Open3D runs on its own (OpenMP) threads: all cores"}
+    d = PERCEPTION
 
     def cloud(points: np.ndarray) -> Any:
         return o3d.geometry.PointCloud(o3d.utility.Vector3dVector(_finite_rows(points)))
 
-    def timed(name: str, fn: Callable[[], object], need: Sequence[Any]) -> None:
-        try:
-            p.need(*need)
-            result[name] = stats_ms(time_calls(fn, repeats, warmup=0))
-        except _Missing as e:
-            result[name] = {"skipped": str(e)}
-
-    frame_pcd = None if isinstance(p.points, _Missing) else cloud(p.points)
-    off_pcd = None if isinstance(p.off_plane, _Missing) else cloud(p.off_plane)
-    d = PERCEPTION
-    timed("ransac", lambda: frame_pcd.segment_plane(d["plane_distance_m"], 3, 100), [p.points])  # type: ignore[union-attr]
-    timed("clusters", lambda: off_pcd.cluster_dbscan(d["cluster_tolerance_m"], d["open3d_dbscan_min_points"]), [p.off_plane])  # type: ignore[union-attr]
+    frame_pcd, off_pcd = cloud(p.points), cloud(p.off_plane)
 
     def normals() -> None:
         pcd = cloud(p.points)  # a fresh cloud: estimate_normals keeps what it computed
         pcd.estimate_normals(o3d.geometry.KDTreeSearchParamKNN(d["normals_k"]))
 
-    timed("normals", normals, [p.points])
-    if not isinstance(p.voxels, _Missing) and not isinstance(p.voxel_normals, _Missing):
-        vox = cloud(p.voxels)
-        vox.normals = o3d.utility.Vector3dVector(np.ascontiguousarray(p.voxel_normals[:, :3]))
-        search = o3d.geometry.KDTreeSearchParamRadius(d["fpfh_radius_m"])
-        registration: Any = o3d.pipelines.registration  # its stubs (0.20) wrongly require `indices`
-        timed("fpfh", lambda: registration.compute_fpfh_feature(vox, search), [])
-    else:
-        timed("fpfh", lambda: None, [p.voxels, p.voxel_normals])
+    vox = cloud(p.voxels)
+    vox.normals = o3d.utility.Vector3dVector(np.ascontiguousarray(p.voxel_normals[:, :3]))
+    search = o3d.geometry.KDTreeSearchParamRadius(d["fpfh_radius_m"])
+    registration: Any = o3d.pipelines.registration  # its stubs (0.20) wrongly require `indices`
+    cases: dict[str, Callable[[], object]] = {
+        "ransac": lambda: frame_pcd.segment_plane(d["plane_distance_m"], 3, 100),
+        "clusters": lambda: off_pcd.cluster_dbscan(d["cluster_tolerance_m"], d["open3d_dbscan_min_points"]),
+        "normals": normals,
+        "fpfh": lambda: registration.compute_fpfh_feature(vox, search),
+    }
+    for name, fn in cases.items():
+        result[name] = stats_ms(time_calls(fn, repeats, warmup=0))
     return result
 
 
@@ -768,36 +690,28 @@ def bench_perception(
     *, repeats: int = 10, peers: bool = False, width: int = 640, height: int = 480, progress: bool = True
 ) -> dict[str, Any]:
     """Seeds 001 / 002's perception kernels on a ``width`` x ``height`` Kinect frame of the
-    standard tabletop scene, each on one thread and on all cores (kernels that take
-    ``threads``; the others run as they are and say so); with ``peers`` Open3D's plane, DBSCAN,
-    normals and FPFH on the same points. Kernels this build lacks are reported "not built"."""
+    standard tabletop scene, each on one thread and on all cores (cases whose kernels take
+    ``threads``; the others run once as they are, as ``<case>_threads_default``); with
+    ``peers`` Open3D's plane, DBSCAN, normals and FPFH on the same points. A case that fails
+    raises (naming the case): a bench never reports a figure for what did not run."""
     from tqdm import tqdm
 
     load_before = os.getloadavg()
     p = _Perception(width, height)
     calls = _perception_cases(p)
     cores = os.cpu_count() or 1
-    jobs = [(name, n) for name in calls for n in _thread_counts()]
+    jobs: list[tuple[str, int | None]] = []
+    for name, (_, kernels) in calls.items():
+        threaded = any(_takes_threads(k) for k in kernels)
+        jobs += [(name, n) for n in _thread_counts()] if threaded else [(name, None)]
     cases: dict[str, Any] = {}
-    status: dict[str, str] = {}
     for name, n in tqdm(jobs, desc="afford bench perception", unit="case", file=sys.stderr, disable=not progress):
-        if name in status:
-            continue
+        call = calls[name][0]
         try:
-            calls[name](n)  # one untimed call: a missing kernel shows here, not in the timer
-        except NotBuilt as e:
-            status[name] = f"not built: {e}"
-            continue
-        except _Missing as e:
-            status[name] = str(e)
-            continue
-        except Exception as e:  # a kernel that exists but fails on this frame
-            status[name] = f"failed: {type(e).__name__}: {e}"
-            continue
-        threads_known = _takes_threads_case(name)
-        key = f"{name}_threads_{n}" if threads_known else f"{name}_threads_default"
-        if key not in cases:
-            cases[key] = stats_ms(time_calls(lambda: calls[name](n), repeats, warmup=1))
+            samples = time_calls(lambda: call(n), repeats, warmup=1)
+        except Exception as e:
+            raise RuntimeError(f"bench perception: case {name!r} failed (threads={n}): {type(e).__name__}: {e}") from e
+        cases[f"{name}_threads_{'default' if n is None else n}"] = stats_ms(samples)
     figures: dict[str, Any] = {
         "scene": "standard_tabletop.json",
         "width": width,
@@ -805,31 +719,24 @@ def bench_perception(
         "repeats": repeats,
         "cores": cores,
         "settings": dict(PERCEPTION),
-        "inputs": {
-            "frame_points": None if isinstance(p.points, _Missing) else int(np.isfinite(p.points).all(axis=1).sum()),
-            "off_plane_points": None if isinstance(p.off_plane, _Missing) else int(p.off_plane.shape[0]),
-            "planes": None if isinstance(p.planes, _Missing) else len(p.planes),
-            "clusters": None if isinstance(p.clusters, _Missing) else len(p.clusters),
-            "voxel_points": None if isinstance(p.voxels, _Missing) else int(p.voxels.shape[0]),
-        },
-        "missing": {**p.missing, **status},
+        "inputs": p.inputs(),
+        "cases": dict(PERCEPTION_CASES),
         "timing_note": "wall time of one Python call after 1 warm-up call; a `_threads_default` case "
-        "could not be told its thread count (the kernel takes no `threads`)",
+        "runs kernels that take no `threads` (rayon's global pool or one thread)",
         "afford": cases,
     }
     measured: dict[str, float | None] = {key: value["median_ms"] for key, value in cases.items()}
+    for name in calls:  # an all-cores target reads the default run of a kernel without `threads`
+        if f"{name}_threads_default" in cases:
+            measured.setdefault(f"{name}_threads_{cores}", cases[f"{name}_threads_default"]["median_ms"])
     if peers:
         result = _perception_peers(p, min(repeats, PEER_REPEATS))
         if result.get("open3d") is not None:
             for name in ("ransac", "clusters", "normals", "fpfh"):
-                ours = cases.get(f"{name}_threads_{cores}") or cases.get(f"{name}_threads_default")
-                if ours is not None and "median_ms" in result.get(name, {}):
-                    result[f"speedup_{name}"] = result[name]["median_ms"] / ours["median_ms"]
-                    measured[f"speedup_{name}"] = result[f"speedup_{name}"]
+                ours = cases.get(f"{name}_threads_{cores}") or cases[f"{name}_threads_default"]
+                result[f"speedup_{name}"] = result[name]["median_ms"] / ours["median_ms"]
+                measured[f"speedup_{name}"] = result[f"speedup_{name}"]
         figures["peers"] = result
-    for name in calls:  # an all-cores target reads the default run of a kernel without `threads`
-        if f"{name}_threads_default" in cases:
-            measured.setdefault(f"{name}_threads_{cores}", cases[f"{name}_threads_default"]["median_ms"])
     measured["frame_all_cores"] = measured.get(f"frame_threads_{cores}")
     for name in ("clusters", "normals", "vfh", "descriptor_2d", "localisation"):
         measured[f"{name}_all_cores"] = measured.get(f"{name}_threads_{cores}")
@@ -839,32 +746,9 @@ def bench_perception(
     return _frame("perception", load_before, measured, **figures)
 
 
-def _takes_threads_case(name: str) -> bool:
-    """Whether the kernel behind a perception case takes ``threads`` (so 1 vs all cores is real)."""
-    if name == "localisation":
-        return any(_takes_threads_case(part) for part in ("frame", "ransac", "clusters"))
-    module, names = {
-        "frame": (None, ()),
-        "ransac": (getattr(afford, "cloud", None), ("segment_planes",)),
-        "clusters": (getattr(afford, "cloud", None), ("euclidean_clusters",)),
-        "normals": (getattr(afford, "cloud", None), ("normals",)),
-        "fpfh": (getattr(afford, "cloud", None), ("fpfh",)),
-        "vfh": (getattr(afford, "cloud", None), ("vfh",)),
-        "descriptor_2d": (getattr(afford, "image", None), ("descriptor_2d",)),
-    }[name]
-    if name == "frame":
-        kinect = getattr(afford, "KinectCamera", None)
-        return kinect is not None and _takes_threads(kinect.render)
-    try:
-        return _takes_threads(_kernel(module, *names))
-    except NotBuilt:
-        return False
-
-
 def _render_perception(r: dict[str, Any]) -> list[str]:
     lines = [f"afford {r['versions']['afford']} bench perception: standard tabletop, {r['width']} x {r['height']} Kinect frame, {r['repeats']} repeats", ""]
-    inputs = r["inputs"]
-    lines.append(", ".join(f"{k.replace('_', ' ')} {'?' if v is None else v}" for k, v in inputs.items()))
+    lines.append("inputs: " + ", ".join(f"{k.replace('_', ' ')} {v}" for k, v in r["inputs"].items()))
     lines += ["", "| case | threads | median ms | min ms | max ms | IQR ms |", "|---|---|---|---|---|---|"]
     peers = r.get("peers", {})
     for key, s in r["afford"].items():
@@ -872,10 +756,9 @@ def _render_perception(r: dict[str, Any]) -> list[str]:
         lines.append(f"| {name} | {n} | {s['median_ms']:.3f} | {s['min_ms']:.3f} | {s['max_ms']:.3f} | {s['iqr_ms']:.3f} |")
     for name in ("ransac", "clusters", "normals", "fpfh"):
         s = peers.get(name)
-        if s and "median_ms" in s:
+        if s:
             lines.append(f"| open3d {name} | all | {s['median_ms']:.3f} | {s['min_ms']:.3f} | {s['max_ms']:.3f} | {s['iqr_ms']:.3f} |")
-    for name, why in r["missing"].items():
-        lines.append(f"{name}: {why}")
+    lines += [""] + [f"{name}: {what}" for name, what in r["cases"].items()]
     lines += ["", f"times: {r['timing_note']}"]
     if "peers" in r:
         lines.append("")
@@ -883,10 +766,7 @@ def _render_perception(r: dict[str, Any]) -> list[str]:
             lines.append(peers["note"])
         else:
             for name in ("ransac", "clusters", "normals", "fpfh"):
-                if f"speedup_{name}" in peers:
-                    lines.append(f"open3d {peers['open3d']} / afford {name}, all cores: {peers[f'speedup_{name}']:.1f}x")
-                elif "skipped" in peers.get(name, {}):
-                    lines.append(f"open3d {name}: skipped ({peers[name]['skipped']})")
+                lines.append(f"open3d {peers['open3d']} / afford {name}, all cores: {peers[f'speedup_{name}']:.1f}x")
     return lines
 
 
