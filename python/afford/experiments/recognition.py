@@ -230,6 +230,8 @@ def _pattern(rows: list[dict[str, Any]]) -> dict[str, bool]:
         "normalisation_raises_2d3d": p[("2d+3d", True)] > p[("2d+3d", False)],
         "vfh_raises_raw": p[("2d+3d", False)] > p[("2d", False)],
         "vfh_raises_normalized": p[("2d+3d", True)] > p[("2d", True)],
+        # "Clearly below": by at least 5 percentage points (Table 4.1's gap is 10.25).
+        "raw_2d_clearly_below_best": p[("2d", False)] <= p[("2d+3d", True)] - 0.05,
     }
 
 
@@ -323,6 +325,8 @@ def render_report(r: dict[str, Any]) -> str:
         f"raises 2D + 3D: **{'yes' if p['normalisation_raises_2d3d'] else 'no'}**",
         f"- adding VFH raises the raw descriptor: **{'yes' if p['vfh_raises_raw'] else 'no'}**; "
         f"the normalised one: **{'yes' if p['vfh_raises_normalized'] else 'no'}**",
+        f"- the raw 2D descriptor at least 5 points below 2D + 3D normalised (the thesis's confusions): "
+        f"**{'yes' if p['raw_2d_clearly_below_best'] else 'no'}**",
         "",
         "## Localisation (chapter 3), checked against the ground truth",
         "",
