@@ -230,6 +230,8 @@ def _pattern(rows: list[dict[str, Any]]) -> dict[str, bool]:
         "normalisation_raises_2d3d": p[("2d+3d", True)] > p[("2d+3d", False)],
         "vfh_raises_raw": p[("2d+3d", False)] > p[("2d", False)],
         "vfh_raises_normalized": p[("2d+3d", True)] > p[("2d", True)],
+        # "Clearly below": by at least 5 percentage points (Table 4.1's gap is 10.25).
+        "raw_2d_clearly_below_best": p[("2d", False)] <= p[("2d+3d", True)] - 0.05,
     }
 
 
@@ -281,7 +283,9 @@ def _figures(out: Path, extra: dict[str, Any], views: Any, config: Any) -> None:
     for ax, (row, guess) in zip(axes.ravel(), wrong):
         view = plan[int(views.view_ids[row])]
         seen = observe_view(view, config, frames=True)
-        ax.imshow(hd_crop(np.asarray(seen["hd"].rgb), seen["hd_box"]))
+        ox, oy = seen["hd_origin"]
+        x0, y0, x1, y1 = seen["hd_box"]
+        ax.imshow(hd_crop(np.asarray(seen["hd"].rgb), (x0 - ox, y0 - oy, x1 - ox, y1 - oy)))
         ax.set_title(f"{views.objects[row]} ({view.elevation_deg:.0f} deg, {view.turn_deg:.0f} deg)\ntaken for {guess}", fontsize=8)
     if not wrong:
         axes[0, 0].text(0.5, 0.5, "no misrecognised view in split 0", ha="center", va="center")
@@ -321,6 +325,8 @@ def render_report(r: dict[str, Any]) -> str:
         f"raises 2D + 3D: **{'yes' if p['normalisation_raises_2d3d'] else 'no'}**",
         f"- adding VFH raises the raw descriptor: **{'yes' if p['vfh_raises_raw'] else 'no'}**; "
         f"the normalised one: **{'yes' if p['vfh_raises_normalized'] else 'no'}**",
+        f"- the raw 2D descriptor at least 5 points below 2D + 3D normalised (the thesis's confusions): "
+        f"**{'yes' if p['raw_2d_clearly_below_best'] else 'no'}**",
         "",
         "## Localisation (chapter 3), checked against the ground truth",
         "",
