@@ -7,6 +7,7 @@
 //! |---|---|---|
 //! | [`traversability`] | [`traversability::TraversabilityWorld`]: a Kurt3D-like robot on flat ground among boxes, spheres and cylinders; seven moves tried from a clone of the whole Rapier state; `calibration` (every constant, with why), random episodes and their rayon collection seeded by (root seed, episode id) | 000 (Ugur & Sahin) |
 //! | [`outdoor`] | [`outdoor::OutdoorWorld`]: a height-field terrain with tall and dense grass, logs and trees; [`outdoor::Scenario`] (`tall_grass`, `obstacles`) from (scenario, seed); `step(v, omega, duration)` reports localized pose, wheel odometry, bumper and drive saturation; `calibration` | 003 (Kim et al.) |
+//! | [`tabletop`] | [`tabletop::TabletopWorld`]: a fixed table, five objects (a sliding blue cube, a green block fixed to the table, a ball, a steel block too heavy to push, an irregular toy) placed per seeded reset, a Baxter-like hand (force-limited Cartesian palm, force-limited fingers); `lean_t`, `poke`, `open_g`, `close_g` towards a poi; contact force, finger gap, hand movement, object poses as truth; `calibration` | 001 (Chavez-Garcia et al.) |
 //! | [`error`] | [`SimError`]: the core's errors plus the worlds' own | all |
 //!
 //! The Rapier sets both worlds step live in one private module (`rapier`): a world clones
@@ -16,6 +17,7 @@
 pub mod error;
 pub mod outdoor;
 mod rapier;
+pub mod tabletop;
 pub mod traversability;
 
 pub use error::SimError;
