@@ -173,7 +173,7 @@ fn box_rect(intr: &Intrinsics, pose: &CameraPose, part: &Part) -> Option<Option<
         let s = [0, 1, 2].map(|k| if corner >> k & 1 == 1 { he[k] } else { -he[k] });
         let q = crate::scanner::rotate(r, s);
         let p = pose.to_camera([c[0] + q[0], c[1] + q[1], c[2] + q[2]]);
-        if !(p[2] > 1e-6) {
+        if p[2].is_nan() || p[2] <= 1e-6 {
             return None;
         }
         let (u, v) = (intr.cx + intr.fx * p[0] / p[2], intr.cy + intr.fy * p[1] / p[2]);
@@ -185,12 +185,10 @@ fn box_rect(intr: &Intrinsics, pose: &CameraPose, part: &Part) -> Option<Option<
         let last = (hi.ceil() + 1.0).min(n as f64 - 1.0);
         (first <= last).then_some((first as usize, last as usize + 1))
     };
-    let rect = (|| {
-        let (c0, c1) = span(u_lo, u_hi, intr.width)?;
-        let (r0, r1) = span(v_lo, v_hi, intr.height)?;
-        Some((c0, c1, r0, r1))
-    })();
-    Some(rect)
+    Some(match (span(u_lo, u_hi, intr.width), span(v_lo, v_hi, intr.height)) {
+        (Some((c0, c1)), Some((r0, r1))) => Some((c0, c1, r0, r1)),
+        _ => None,
+    })
 }
 
 /// The smaller of two rectangles' overlap, `None` when either is empty or they do not meet.
@@ -209,16 +207,16 @@ fn overlap(
 #[inline(always)]
 fn box_entry(lo: &[f64; 3], hi: &[f64; 3], d: [f64; 3]) -> f64 {
     let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
-    for k in 0..3 {
-        if d[k] == 0.0 {
+    for ((&dk, &lo_k), &hi_k) in d.iter().zip(lo).zip(hi) {
+        if dk == 0.0 {
             // Parallel to the slab: inside it or a miss.
-            if lo[k] > 0.0 || hi[k] < 0.0 {
+            if lo_k > 0.0 || hi_k < 0.0 {
                 return f64::INFINITY;
             }
             continue;
         }
-        let inv = 1.0 / d[k];
-        let (a, b) = (lo[k] * inv, hi[k] * inv);
+        let inv = 1.0 / dk;
+        let (a, b) = (lo_k * inv, hi_k * inv);
         let (near, far) = if a < b { (a, b) } else { (b, a) };
         if near > t0 {
             t0 = near;
