@@ -179,8 +179,9 @@ pub(crate) struct NoiseCell {
 #[inline(always)]
 fn floor_fast(x: f64) -> f64 {
     if x.abs() < 9.0e15 {
-        let t = x as i64 as f64; // truncates towards 0
-                                 // Branch-free; floor keeps the sign of x (-0.0 stays -0.0).
+        // Truncation towards 0, then branch-free down by one for negative fractions; floor
+        // keeps the sign of x (-0.0 stays -0.0).
+        let t = x as i64 as f64;
         (t - f64::from(u8::from(t > x))).copysign(x)
     } else {
         x.floor()
