@@ -36,12 +36,59 @@ fn crop() -> Vec<u8> {
     data
 }
 
+/// This thread's CPU time so far, ns (`/proc/thread-self/schedstat`'s first field): on a
+/// loaded machine the wall time measures the other processes, the CPU time much less so.
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat").ok()?.split_whitespace().next()?.parse().ok()
+}
+
+/// With `AFFORD_CPU_TIMES=1`: each case's mean CPU time per call, the cases interleaved call
+/// by call so that a change in the machine's load hits them alike (the kernel updates the
+/// counter at scheduler ticks, so single calls read 0 or a tick: only the mean is meaningful).
+fn cpu_times(cases: &[(&str, &dyn Fn())]) {
+    if std::env::var_os("AFFORD_CPU_TIMES").is_none() {
+        return;
+    }
+    let mut samples = vec![Vec::new(); cases.len()];
+    for round in 0..1000 {
+        for (k, (_, f)) in cases.iter().enumerate() {
+            let start = thread_cpu_ns().expect("schedstat");
+            f();
+            if round >= 50 {
+                samples[k].push(thread_cpu_ns().expect("schedstat") - start);
+            }
+        }
+    }
+    for ((name, _), s) in cases.iter().zip(samples) {
+        let mean_ms = s.iter().sum::<u64>() as f64 / s.len() as f64 / 1e6;
+        println!("cpu {name}: mean {mean_ms:.3} ms over {} calls", s.len());
+    }
+}
+
 fn image(c: &mut Criterion) {
     let data = crop();
     let rgb = RgbImage { height: SIDE, width: SIDE, data: &data };
     let config = Descriptor2dConfig::default();
     let gray = rgb8_to_gray(&data).expect("valid");
     let levels = quantize_gray(&gray, config.glcm_levels).expect("valid");
+    let gray_image = GrayImage { height: SIDE, width: SIDE, data: &gray };
+    let level_image = LevelImage { height: SIDE, width: SIDE, levels: &levels };
+    let (d, a) = (&config.glcm_distances, &config.glcm_angles_rad);
+    cpu_times(&[
+        ("descriptor_2d", &|| drop(black_box(descriptor_2d(&rgb, &config)))),
+        ("descriptor_2d_reference", &|| drop(black_box(descriptor_2d_reference(&rgb, &config)))),
+        ("glcm_16_and_properties", &|| {
+            drop(black_box(graycomatrix(&level_image, d, a, 32, true).and_then(|g| g.properties(&GlcmProperty::ALL))))
+        }),
+        ("glcm_16_and_properties_reference", &|| {
+            drop(black_box(
+                graycomatrix(&level_image, d, a, 32, true)
+                    .and_then(|g| glcm_properties(&g.normalized(), 32, &GlcmProperty::ALL)),
+            ))
+        }),
+        ("canny", &|| drop(black_box(canny(&gray_image, &CannyConfig::default())))),
+        ("canny_reference", &|| drop(black_box(canny_reference(&gray_image, &CannyConfig::default())))),
+    ]);
     // One thread: the descriptor of one crop uses no rayon.
     let mut group = c.benchmark_group("image_200x200");
     {

@@ -608,8 +608,12 @@ fn nms_into(isobel: &[f64], jsobel: &[f64], mag: &[f64], h: usize, w: usize, low
         let out = &mut marks[x * w..(x + 1) * w];
         for y in 1..w - 1 {
             let m = here[y];
-            // The reference's four cases as selects: a noisy crop's gradient directions are
-            // random, and a mispredicted branch costs more than the unused division.
+            // Most pixels are below the low threshold: skipping them is the cheap branch.
+            if m < low {
+                continue;
+            }
+            // The reference's four cases as selects: an edge's gradient direction is a coin
+            // toss between them, and a mispredicted branch costs more than a select.
             let (gi, gj) = (gis[y], gjs[y]);
             let same_sign = (gi <= 0.0) == (gj <= 0.0);
             let (ai, aj) = (gi.abs(), gj.abs());
@@ -627,7 +631,7 @@ fn nms_into(isobel: &[f64], jsobel: &[f64], mag: &[f64], h: usize, w: usize, low
             } else {
                 (here[y + 1], here[y - 1])
             };
-            let keep = m >= low && n12 * wgt + n11 * (1.0 - wgt) <= m && n22 * wgt + n21 * (1.0 - wgt) <= m;
+            let keep = n12 * wgt + n11 * (1.0 - wgt) <= m && n22 * wgt + n21 * (1.0 - wgt) <= m;
             out[y] = u8::from(keep) * (1 + u8::from(m >= high));
         }
     }

@@ -219,17 +219,28 @@ fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scra
     let (gray, levels) = (&mut s.gray[..n], &mut s.levels[..n]);
     let nf = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as f64);
     let last = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as i32 - 1);
-    for ((p, g_out), l_out) in rgb.data.chunks_exact(3).zip(gray.iter_mut()).zip(levels.iter_mut()) {
-        let [hb, sb, vb] = hsv_bins(p[0], p[1], p[2], &nf, &last);
-        hue[hb] += 1;
-        sat[sb] += 1;
-        val[vb] += 1;
-        let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
-        let gray = gray_pixel(r, g, b);
-        *g_out = gray;
-        // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level
-        // (below n_levels <= 256).
-        *l_out = bin(gray, nf[3], last[3]) as u16;
+    // Bins of a block of pixels first, counted after: the arithmetic then has no store to
+    // wait on (a flat region hits one count again and again), and the counting no division.
+    const BLOCK: usize = 256;
+    let mut block_bins = [[0u16; 3]; BLOCK];
+    let pixels = rgb.data.chunks(3 * BLOCK).zip(gray.chunks_mut(BLOCK)).zip(levels.chunks_mut(BLOCK));
+    for ((px, g_block), l_block) in pixels {
+        let m = g_block.len();
+        for (((p, bins_out), g_out), l_out) in px.chunks_exact(3).zip(block_bins.iter_mut()).zip(g_block).zip(l_block) {
+            // Bins are below MAX_BINS = 4096, so u16 keeps them.
+            *bins_out = hsv_bins(p[0], p[1], p[2], &nf, &last).map(|b| b as u16);
+            let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
+            let gray = gray_pixel(r, g, b);
+            *g_out = gray;
+            // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level
+            // (below n_levels <= 256).
+            *l_out = bin(gray, nf[3], last[3]) as u16;
+        }
+        for [hb, sb, vb] in &block_bins[..m] {
+            hue[usize::from(*hb)] += 1;
+            sat[usize::from(*sb)] += 1;
+            val[usize::from(*vb)] += 1;
+        }
     }
     let mut out = Vec::with_capacity(config.dim());
     let scale = 1.0 / n as f64;
