@@ -6,8 +6,8 @@
 use std::hint::black_box;
 
 use afford_core::image::{
-    canny, canny_reference, descriptor_2d, descriptor_2d_reference, glcm_properties, graycomatrix, quantize_gray, rgb8_to_gray, CannyConfig, Descriptor2dConfig, GlcmProperty,
-    GrayImage, LevelImage, RgbImage,
+    canny, canny_reference, descriptor_2d, descriptor_2d_reference, glcm_properties, graycomatrix, quantize_gray,
+    rgb8_to_gray, CannyConfig, Descriptor2dConfig, GlcmProperty, GrayImage, LevelImage, RgbImage,
 };
 use criterion::{criterion_main, Criterion};
 use rand::{Rng, SeedableRng};
@@ -106,8 +106,11 @@ fn image(c: &mut Criterion) {
         });
         group.bench_function("canny_reference", |b| {
             b.iter(|| {
-                canny_reference(&GrayImage { height: SIDE, width: SIDE, data: black_box(&gray) }, &CannyConfig::default())
-                    .expect("valid")
+                canny_reference(
+                    &GrayImage { height: SIDE, width: SIDE, data: black_box(&gray) },
+                    &CannyConfig::default(),
+                )
+                .expect("valid")
             })
         });
         group.bench_function("glcm_16_and_properties", |b| {

@@ -521,7 +521,15 @@ pub(crate) fn canny_into(image: &GrayImage<'_>, config: &CannyConfig, s: &mut Ca
             divide_bleed_over(&mut s.smoothed, h, w, &half, config.cval, &mut s.bleed, &mut s.line);
         }
     }
-    sobel_into(&s.smoothed, h, w, &mut s.row, sized(&mut s.vertical, n), sized(&mut s.isobel, n), sized(&mut s.jsobel, n));
+    sobel_into(
+        &s.smoothed,
+        h,
+        w,
+        &mut s.row,
+        sized(&mut s.vertical, n),
+        sized(&mut s.isobel, n),
+        sized(&mut s.jsobel, n),
+    );
     for ((m, &i), &j) in sized(&mut s.magnitude, n).iter_mut().zip(&s.isobel).zip(&s.jsobel) {
         *m = (i * i + j * j).sqrt();
     }
@@ -573,7 +581,15 @@ fn divide_bleed_over(
 /// scipy's `sobel(x, axis=0)` and `sobel(x, axis=1)` (reflect mode) into `isobel` and
 /// `jsobel`, as the reference `sobel`: the column differences of a row are used by that row
 /// only (one row of scratch, `di`), the row differences by three rows (`dj`, a whole image).
-fn sobel_into(x: &[f64], h: usize, w: usize, di: &mut Vec<f64>, dj: &mut [f64], isobel: &mut [f64], jsobel: &mut [f64]) {
+fn sobel_into(
+    x: &[f64],
+    h: usize,
+    w: usize,
+    di: &mut Vec<f64>,
+    dj: &mut [f64],
+    isobel: &mut [f64],
+    jsobel: &mut [f64],
+) {
     let row = |r: usize| r * w..(r + 1) * w;
     let up = |r: usize| r.saturating_sub(1);
     let down = |r: usize| (r + 1).min(h - 1);
@@ -839,7 +855,13 @@ mod tests {
         for (k, &(h, w)) in sizes.iter().enumerate() {
             let smooth = k % 2 == 0;
             let data: Vec<f64> = (0..h * w)
-                .map(|i| if smooth { ((i % w) as f64 / w as f64 + rng.random_range(0.0..0.05)).min(1.0) } else { rng.random::<f64>() })
+                .map(|i| {
+                    if smooth {
+                        ((i % w) as f64 / w as f64 + rng.random_range(0.0..0.05)).min(1.0)
+                    } else {
+                        rng.random::<f64>()
+                    }
+                })
                 .collect();
             let img = GrayImage { height: h, width: w, data: &data };
             for (mode, _) in BoundaryMode::ALL {

@@ -18,8 +18,8 @@
 //! maximum over the learning set (eq. 4.1), which belongs to the recogniser, not to one crop.
 
 use crate::error::CoreError;
-use crate::image::canny::{canny_into, orientation_histogram, CannyConfig, CannyScratch, GrayImage};
 use crate::image::canny::edge_orientation_histogram;
+use crate::image::canny::{canny_into, orientation_histogram, CannyConfig, CannyScratch, GrayImage};
 use crate::image::color::{gray_pixel, hsv_pixel, u8_to_unit, unit_bin, HsvBins};
 use crate::image::glcm::{check_glcm_args, count_into, properties_from_counts, GlcmProperty, LevelImage};
 
@@ -279,8 +279,20 @@ fn hsv_bins(r8: u8, g8: u8, b8: u8, n: &[f64; 4], last: &[i32; 4]) -> [usize; 3]
     let delta = v - u8_to_unit(r8.min(g8).min(b8));
     // scikit-image's order: the last maximal channel wins (blue over green over red).
     let (blue, green) = (b8 == max8, g8 == max8);
-    let num = if blue { r - g } else if green { b - r } else { g - b };
-    let offset = if blue { 4.0 } else if green { 2.0 } else { 0.0 };
+    let num = if blue {
+        r - g
+    } else if green {
+        b - r
+    } else {
+        g - b
+    };
+    let offset = if blue {
+        4.0
+    } else if green {
+        2.0
+    } else {
+        0.0
+    };
     // Red adds 0.0 where hsv_pixel adds nothing: only the sign of a zero differs, and both
     // zeros fall in bin 0. A grey (delta 0) divides 0 by 0 here and is replaced below.
     let h = (offset + num / delta) / 6.0;
@@ -404,8 +416,13 @@ mod tests {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let c = Descriptor2dConfig::default();
-        let small = Descriptor2dConfig { hsv_bins: HsvBins { hue: 7, saturation: 3, value: 5 }, glcm_levels: 8,
-            glcm_distances: vec![1.0, 30.0], edge_bins: 5, ..c.clone() };
+        let small = Descriptor2dConfig {
+            hsv_bins: HsvBins { hue: 7, saturation: 3, value: 5 },
+            glcm_levels: 8,
+            glcm_distances: vec![1.0, 30.0],
+            edge_bins: 5,
+            ..c.clone()
+        };
         // Sizes up and down on one thread's scratch; noisy and blocky crops.
         for (k, (h, w)) in [(1, 1), (2, 3), (60, 45), (8, 90), (120, 100), (3, 3), (60, 45)].into_iter().enumerate() {
             let block: Vec<[u8; 3]> = (0..4).map(|_| [rng.random(), rng.random(), rng.random()]).collect();

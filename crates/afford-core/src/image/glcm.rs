@@ -202,7 +202,13 @@ pub(crate) fn count_into(
 const LANES: usize = 4;
 
 /// Adds the pairs of one offset into `out` (`levels x levels`).
-fn count_pairs(image: &LevelImage<'_>, (dr, dc): (isize, isize), levels: usize, out: &mut [u32], tables: &mut Vec<u32>) {
+fn count_pairs(
+    image: &LevelImage<'_>,
+    (dr, dc): (isize, isize),
+    levels: usize,
+    out: &mut [u32],
+    tables: &mut Vec<u32>,
+) {
     let (h, w) = (image.height as isize, image.width as isize);
     let (r0, r1) = (0.max(-dr), h.min(h - dr));
     let (c0, c1) = (0.max(-dc), w.min(w - dc));
@@ -524,7 +530,8 @@ mod tests {
                 .map(|_| if flat && rng.random::<f64>() < 0.97 { 1 } else { rng.random_range(0..levels) as u16 })
                 .collect();
             let image = LevelImage { height: h, width: w, levels: &img };
-            let g = graycomatrix(&image, &[1.0, 3.0, 50.0], &[0.0, PI / 4.0, 2.0], levels, case % 3 != 0).expect("valid");
+            let g =
+                graycomatrix(&image, &[1.0, 3.0, 50.0], &[0.0, PI / 4.0, 2.0], levels, case % 3 != 0).expect("valid");
             let fast = g.properties(&GlcmProperty::ALL).expect("valid");
             let reference = glcm_properties(&g.normalized(), levels, &GlcmProperty::ALL).expect("valid");
             for (k, (a, b)) in fast.iter().zip(&reference).enumerate() {

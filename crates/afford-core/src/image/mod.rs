@@ -20,8 +20,6 @@ mod glcm;
 
 #[doc(hidden)]
 pub use self::canny::canny_reference;
-#[doc(hidden)]
-pub use self::descriptor::descriptor_2d_reference;
 pub use self::canny::{
     canny, edge_orientation_histogram, gaussian_filter, gaussian_kernel, BoundaryMode, CannyConfig, CannyEdges,
     GrayImage, MAX_GAUSSIAN_RADIUS,
@@ -30,6 +28,8 @@ pub use self::color::{
     gray_pixel, hsv_histogram, hsv_pixel, rgb8_to_gray, rgb8_to_hsv, rgb_to_gray, rgb_to_hsv, u8_to_unit, HsvBins,
     GRAY_WEIGHTS, MAX_BINS,
 };
+#[doc(hidden)]
+pub use self::descriptor::descriptor_2d_reference;
 pub use self::descriptor::{
     descriptor_2d, descriptors_2d, quantize_gray, Descriptor2dConfig, RgbImage, DESCRIPTOR_2D_DIM,
 };
