@@ -32,9 +32,10 @@ additions, removals, reversals, each by (child, parent) index.
   score, over ``ln 2``, so that a typical worsening move is accepted with probability 1/2 at
   the start (a fixed ``t0`` would be too cold for large data and too hot for small: score
   changes grow with ``N``); ``t_end = t0 / 1000``;
-* *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables); the
-  best graph seen is then hill-climbed again (a last greedy polish), so the annealed score is
-  never below the hill-climbed one.
+* *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables). The
+  best graph seen and the chain's last graph are then each hill-climbed again (a last greedy
+  polish) and the better one is kept, so the annealed score is never below the hill-climbed
+  one.
 
 Randomness is numpy's PCG64 from ``seed``: the same data, parameters and seed give the same
 network.
@@ -75,7 +76,9 @@ __all__ = [
     "SEARCHES",
     "BicScorer",
     "StructureResult",
+    "CrossValidation",
     "bic_score",
+    "cross_validate",
     "learn_structure",
     "query",
     "save_network",
@@ -208,6 +211,7 @@ class BicScorer:
         self.penalty = 0.5 * math.log(self.n_rows)
         self._joint: dict[int, float] = {0: float(self._nlogn[self.n_rows])}
         self._local: dict[tuple[int, int], float] = {}
+        self._configs: dict[int, int] = {}  # parent set -> q, its number of configurations
         self.n_counted = 0
 
     def joint(self, mask: int) -> float:
@@ -223,15 +227,21 @@ class BicScorer:
 
     def _code(self, mask: int) -> tuple[NDArray[np.int64], int]:
         """Each row's joint configuration index of the set ``mask`` and the number of indices."""
-        code = np.zeros(self.n_rows, dtype=np.int64)
-        size = 1
-        for v in range(self.n_vars):
-            if mask >> v & 1:
-                if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
-                    uniques, code = np.unique(code, return_inverse=True)
-                    size = len(uniques)
-                code = code * self.cardinalities[v] + self._columns[v]
-                size *= self.cardinalities[v]
+        if mask == 0:
+            return np.zeros(self.n_rows, dtype=np.int64), 1
+        low = mask & -mask
+        first = low.bit_length() - 1
+        code, size = self._columns[first], self.cardinalities[first]
+        rest = mask ^ low
+        while rest:  # the members in increasing index order
+            low = rest & -rest
+            v = low.bit_length() - 1
+            rest ^= low
+            if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
+                uniques, code = np.unique(code, return_inverse=True)
+                size = len(uniques)
+            code = code * self.cardinalities[v] + self._columns[v]
+            size *= self.cardinalities[v]
         return code, size
 
     def _extend(self, base: int, extras: list[int]) -> None:
@@ -239,16 +249,19 @@ class BicScorer:
         configurations of all the sets are numbered into one table, counted by one bincount and
         summed per set."""
         code, size = self._code(base)
-        cards = np.asarray([self.cardinalities[j] for j in extras], dtype=np.int64)
-        sizes = size * cards
-        if len(extras) < 2 or int(sizes.sum()) > _MAX_DENSE_CONFIGS:
+        card_list = [self.cardinalities[j] for j in extras]
+        total = size * sum(card_list)
+        if len(extras) < 2 or total > _MAX_DENSE_CONFIGS:
             for j in extras:
                 self.joint(base | 1 << j)
             return
-        starts = np.zeros(len(extras), dtype=np.int64)
-        np.cumsum(sizes[:-1], out=starts[1:])
+        start_list = [0]
+        for card in card_list[:-1]:
+            start_list.append(start_list[-1] + size * card)
+        cards = np.array(card_list, dtype=np.int64)
+        starts = np.array(start_list, dtype=np.int64)
         table = self._table[extras] + (cards[:, None] * code[None, :] + starts[:, None])
-        counts = np.bincount(table.ravel(), minlength=int(sizes.sum()))
+        counts = np.bincount(table.reshape(-1), minlength=total)
         sums = np.add.reduceat(self._nlogn[counts], starts)
         for j, value in zip(extras, sums.tolist()):
             self._joint[base | 1 << j] = value
@@ -270,10 +283,10 @@ class BicScorer:
         cached = self._local.get(key)
         if cached is not None:
             return cached
-        q = 1
-        for v in range(self.n_vars):
-            if parents >> v & 1:
-                q *= self.cardinalities[v]
+        q = self._configs.get(parents)
+        if q is None:
+            q = math.prod(self.cardinalities[v] for v in range(self.n_vars) if parents >> v & 1)
+            self._configs[parents] = q
         ll = self.joint(parents | 1 << child) - self.joint(parents)
         value = ll - self.penalty * q * (self.cardinalities[child] - 1)
         self._local[key] = value
@@ -302,21 +315,23 @@ class BicScorer:
 
 
 def _descendants(children: Sequence[int]) -> list[int]:
-    """Bit mask of every node reachable from each node (the node itself excluded)."""
-    n = len(children)
-    out = [0] * n
-    for source in range(n):
-        seen = 0
-        frontier = children[source]
-        while frontier:
-            seen |= frontier
-            step = 0
-            while frontier:
-                low = frontier & -frontier
-                step |= children[low.bit_length() - 1]
-                frontier ^= low
-            frontier = step & ~seen
-        out[source] = seen
+    """Bit mask of every node reachable from each node (the node itself excluded), for a DAG:
+    each node's mask is its children's masks and bits, each node and edge visited once."""
+    out = [-1] * len(children)
+
+    def visit(v: int) -> int:
+        if out[v] < 0:
+            mask = 0
+            rest = children[v]
+            while rest:
+                low = rest & -rest
+                mask |= low | visit(low.bit_length() - 1)
+                rest ^= low
+            out[v] = mask
+        return out[v]
+
+    for v in range(len(children)):
+        visit(v)
     return out
 
 
@@ -406,8 +421,9 @@ class _AnnealStats:
 
 
 def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_steps: int, t0: float,
-            t_end: float, max_indegree: int) -> tuple[list[int], _AnnealStats]:
-    """Simulated annealing from ``parents`` (see the module doc); returns the best graph seen."""
+            t_end: float, max_indegree: int) -> tuple[list[int], list[int], _AnnealStats]:
+    """Simulated annealing from ``parents`` (see the module doc); returns the best graph seen
+    and the chain's last graph."""
     n = scorer.n_vars
     current = list(parents)
     children = [0] * n
@@ -429,7 +445,9 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
     with np.errstate(divide="ignore"):
         thresholds = (temperatures * np.log(rng.random(n_steps))).tolist()
     firsts, seconds = first.tolist(), second.tolist()
+    cached = scorer._local.get  # most proposals revisit a family: skip the method call on a hit
     accepted = illegal = 0
+    grown = False
     for k in range(n_steps):
         u, v = firsts[k], seconds[k]
         if current[v] >> u & 1:  # u -> v exists
@@ -443,16 +461,22 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
                 illegal += 1
                 continue
             new_v = current[v] | 1 << u
-            change = scorer.local(v, new_v) - local[v]
+            change = (cached((v, new_v)) or scorer.local(v, new_v)) - local[v]
             if change < thresholds[k]:
                 continue
             current[v] = new_v
             children[u] |= 1 << v
             indegree[v] += 1
             local[v] += change
+            # An added edge only grows reachability: u and whatever reaches u now reach v's set.
+            gained = 1 << v | descendants[v]
+            for w in range(n):
+                if w == u or descendants[w] >> u & 1:
+                    descendants[w] |= gained
+            grown = True
         elif coin[k] < 0.5:  # remove tail -> head
             new_head = current[head] & ~(1 << tail)
-            change = scorer.local(head, new_head) - local[head]
+            change = (cached((head, new_head)) or scorer.local(head, new_head)) - local[head]
             if change < thresholds[k]:
                 continue
             current[head] = new_head
@@ -471,8 +495,8 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
                 continue
             new_head = current[head] & ~(1 << tail)
             new_tail = current[tail] | 1 << head
-            d_head = scorer.local(head, new_head) - local[head]
-            d_tail = scorer.local(tail, new_tail) - local[tail]
+            d_head = (cached((head, new_head)) or scorer.local(head, new_head)) - local[head]
+            d_tail = (cached((tail, new_tail)) or scorer.local(tail, new_tail)) - local[tail]
             change = d_head + d_tail
             if change < thresholds[k]:
                 continue
@@ -485,13 +509,15 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
             local[tail] += d_tail
         accepted += 1
         total += change
-        descendants = _descendants(children)
+        if not grown:  # a removal can shrink reachability anywhere upstream: recount
+            descendants = _descendants(children)
+        grown = False
         if total > best_total:
             # Compare exact sums: the running total drifts by rounding over many steps.
             total = math.fsum(scorer.local(i, current[i]) for i in range(n))
             if total > best_total:
                 best, best_total = list(current), total
-    return best, _AnnealStats(accepted, illegal)
+    return best, current, _AnnealStats(accepted, illegal)
 
 
 @dataclass(frozen=True)
@@ -577,9 +603,14 @@ def search_structure(
     if search == "hc+sa" and n_vars > 1:
         hot = _start_temperature(scorer, parents) if temp0 is None else temp0
         cold = hot / 1000.0 if temp1 is None else min(temp1, hot)
-        annealed, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, hot, cold, indegree)
-        annealed, polish_moves = _hill_climb(scorer, annealed, indegree, eps)
+        best_seen, last, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, hot, cold, indegree)
+        # Polish both the best graph seen and the cooled chain's last one; keep the better
+        # (the first on a tie).
+        annealed, polish_moves = _hill_climb(scorer, best_seen, indegree, eps)
         sa_bic = scorer.score(annealed)
+        end, end_moves = _hill_climb(scorer, last, indegree, eps)
+        if scorer.score(end) > sa_bic:
+            annealed, polish_moves, sa_bic = end, end_moves, scorer.score(end)
         if sa_bic >= hc_bic:
             parents = annealed
         else:  # cannot happen (the annealer starts at the hill-climbed graph); kept as a guard
@@ -669,8 +700,8 @@ def learn_structure(
     >>> import pandas as pd
     >>> from afford.learn.bn import learn_structure
     >>> data = pd.DataFrame({"a": [0, 1] * 50, "b": [0, 1] * 50, "c": [0, 0, 1, 1] * 25})
-    >>> sorted(learn_structure(data, search="hc", fit=False).edges())
-    [('a', 'b')]
+    >>> sorted(learn_structure(data, search="hc", fit=False).edges())  # a tie: the lower child index wins
+    [('b', 'a')]
     """
     return search_structure(data, search, seed, max_indegree=max_indegree, sa_steps=sa_steps, t0=t0, t_end=t_end,
                             epsilon=epsilon, fit=fit).model
@@ -788,6 +819,155 @@ def query(
         column = samples[name].to_numpy()
         out[name] = {state: math.fsum(weights[column == state]) / total for state in cpds[name].state_names[name]}
     return out
+
+
+def _config_index(codes: NDArray[np.int64], members: Sequence[int], cards: Sequence[int]) -> NDArray[np.int64]:
+    """Each row's parent-configuration index over ``members`` (mixed radix, first member slowest)."""
+    index = np.zeros(codes.shape[0], dtype=np.int64)
+    for v in members:
+        index = index * cards[v] + codes[:, v]
+    return index
+
+
+def _bdeu_log_tables(codes: NDArray[np.int64], cards: Sequence[int], parents: Sequence[Sequence[int]],
+                     ess: float) -> list[NDArray[np.float64]]:
+    """``log P(x_i | pa_i)`` tables ``(q_i, r_i)`` by BDeu (pgmpy's estimate): ``(N_ijk + ess /
+    (q_i r_i)) / (N_ij + ess / q_i)`` from the rows ``codes``."""
+    tables = []
+    for i, members in enumerate(parents):
+        q = math.prod(cards[v] for v in members)
+        r = cards[i]
+        counts = np.bincount(_config_index(codes, members, cards) * r + codes[:, i], minlength=q * r)
+        smoothed = counts.reshape(q, r).astype(np.float64) + ess / (q * r)
+        tables.append(np.log(smoothed) - np.log(smoothed.sum(axis=1, keepdims=True)))
+    return tables
+
+
+@dataclass(frozen=True)
+class CrossValidation:
+    """What :func:`cross_validate` measured.
+
+    Attributes
+    ----------
+    loss_mean, loss_std : float
+        Mean and (population) standard deviation over the folds of each fold's negative
+        log-likelihood per held-out row (natural log).
+    fold_losses : list of float
+        Each fold's loss.
+    prediction_error : dict
+        variable -> fraction of held-out rows (all folds) whose value is not the most probable
+        one given every other variable of the row.
+    fold_edges : list of list of (parent, child)
+        Each fold's learned structure.
+    hc_bic, sa_bic : list
+        Each fold's hill-climbed and annealed BIC on its training rows.
+    """
+
+    loss_mean: float
+    loss_std: float
+    fold_losses: list[float]
+    prediction_error: dict[Any, float]
+    fold_edges: list[list[tuple[Any, Any]]]
+    hc_bic: list[float]
+    sa_bic: list[float | None]
+
+
+def cross_validate(
+    data: pd.DataFrame,
+    *,
+    folds: int = 10,
+    search: str = "hc+sa",
+    seed: int = 0,
+    equivalent_sample_size: float = 1.0,
+    **search_options: Any,
+) -> CrossValidation:
+    """K-fold cross-validation of structure + parameter learning (seed 001's Fig. 5 and
+    Table I): each fold learns a network (:func:`search_structure`, then BDeu parameters) on
+    the other folds' rows only and is scored on its own rows.
+
+    The loss is the negative log-likelihood per held-out row. The prediction error of a
+    variable is the fraction of held-out rows where the most probable value given all the
+    other variables (the posterior that likelihood weighting estimates, here computed exactly
+    from the variable's Markov blanket: ``P(v | pa_v) prod_c P(c | pa_c)`` over its children
+    ``c``; ties go to the first state) is not the row's value.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        Discrete columns (see :func:`learn_structure`). Each variable's states are those seen
+        anywhere in ``data`` (the variable's domain; a state seen only in a test fold gets the
+        prior's probability, not an error).
+    folds : int
+        Number of folds, at least 2 and at most the number of rows; rows are shuffled by
+        ``seed`` and split into nearly equal folds.
+    search, seed, **search_options
+        Passed to :func:`search_structure` (``fit`` excluded); ``seed`` also shuffles the rows.
+    equivalent_sample_size : float
+        BDeu's equivalent sample size (> 0).
+
+    Returns
+    -------
+    CrossValidation
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        Bad ``data``, ``folds`` out of range, a non-positive ``equivalent_sample_size`` or a bad
+        search option.
+    """
+    encoded = _encode(data)
+    n_rows, n_vars = encoded.codes.shape
+    folds = _validate.integer("folds", folds, minimum=2, maximum=max(2, n_rows))
+    if folds > n_rows:
+        raise InvalidParameterError(f"invalid folds = {folds}: data has only {n_rows} rows")
+    seed = _validate.integer("seed", seed)
+    ess = _validate.real("equivalent_sample_size", equivalent_sample_size)
+    if not (math.isfinite(ess) and ess > 0):
+        raise InvalidParameterError(f"invalid equivalent_sample_size = {ess!r}: must be finite and > 0")
+    if "fit" in search_options:
+        raise InvalidParameterError("invalid fit: cross_validate fits the parameters itself")
+    cards = [len(states) for states in encoded.states]
+    index = {name: i for i, name in enumerate(encoded.names)}
+    order = np.random.default_rng(seed).permutation(n_rows)
+    losses: list[float] = []
+    wrong = np.zeros(n_vars, dtype=np.int64)
+    fold_edges, hc_bics, sa_bics = [], [], []
+    for test in np.array_split(order, folds):
+        train = np.setdiff1d(order, test)
+        result = search_structure(data.iloc[train], search, seed, fit=False, **search_options)
+        parents: list[list[int]] = [[] for _ in range(n_vars)]
+        for parent, child in result.edges:
+            parents[index[child]].append(index[parent])
+        for members in parents:
+            members.sort()
+        tables = _bdeu_log_tables(encoded.codes[train], cards, parents, ess)
+        rows = encoded.codes[test]
+        logp = sum(tables[i][_config_index(rows, parents[i], cards), rows[:, i]] for i in range(n_vars))
+        losses.append(-float(np.mean(logp)))
+        for v in range(n_vars):
+            wrong[v] += int(np.count_nonzero(_markov_blanket_argmax(rows, v, parents, tables, cards) != rows[:, v]))
+        fold_edges.append(result.edges)
+        hc_bics.append(result.hc_bic)
+        sa_bics.append(result.sa_bic)
+    return CrossValidation(
+        loss_mean=float(np.mean(losses)), loss_std=float(np.std(losses)), fold_losses=losses,
+        prediction_error={name: float(wrong[i]) / n_rows for i, name in enumerate(encoded.names)},
+        fold_edges=fold_edges, hc_bic=hc_bics, sa_bic=sa_bics)
+
+
+def _markov_blanket_argmax(rows: NDArray[np.int64], v: int, parents: Sequence[Sequence[int]],
+                           tables: Sequence[NDArray[np.float64]], cards: Sequence[int]) -> NDArray[np.int64]:
+    """Each row's most probable state of ``v`` given all its other values (first on ties)."""
+    children = [c for c in range(len(parents)) if v in parents[c]]
+    scores = np.empty((rows.shape[0], cards[v]))
+    trial = rows.copy()
+    for state in range(cards[v]):
+        trial[:, v] = state
+        score = tables[v][_config_index(trial, parents[v], cards), state]
+        for c in children:
+            score = score + tables[c][_config_index(trial, parents[c], cards), trial[:, c]]
+        scores[:, state] = score
+    return np.argmax(scores, axis=1)
 
 
 def _json_state(value: Any, variable: Any) -> Any:
