@@ -521,7 +521,15 @@ pub(crate) fn canny_into(image: &GrayImage<'_>, config: &CannyConfig, s: &mut Ca
             divide_bleed_over(&mut s.smoothed, h, w, &half, config.cval, &mut s.bleed, &mut s.line);
         }
     }
-    sobel_into(&s.smoothed, h, w, &mut s.row, sized(&mut s.vertical, n), sized(&mut s.isobel, n), sized(&mut s.jsobel, n));
+    sobel_into(
+        &s.smoothed,
+        h,
+        w,
+        &mut s.row,
+        sized(&mut s.vertical, n),
+        sized(&mut s.isobel, n),
+        sized(&mut s.jsobel, n),
+    );
     for ((m, &i), &j) in sized(&mut s.magnitude, n).iter_mut().zip(&s.isobel).zip(&s.jsobel) {
         *m = (i * i + j * j).sqrt();
     }
@@ -573,7 +581,15 @@ fn divide_bleed_over(
 /// scipy's `sobel(x, axis=0)` and `sobel(x, axis=1)` (reflect mode) into `isobel` and
 /// `jsobel`, as the reference `sobel`: the column differences of a row are used by that row
 /// only (one row of scratch, `di`), the row differences by three rows (`dj`, a whole image).
-fn sobel_into(x: &[f64], h: usize, w: usize, di: &mut Vec<f64>, dj: &mut [f64], isobel: &mut [f64], jsobel: &mut [f64]) {
+fn sobel_into(
+    x: &[f64],
+    h: usize,
+    w: usize,
+    di: &mut Vec<f64>,
+    dj: &mut [f64],
+    isobel: &mut [f64],
+    jsobel: &mut [f64],
+) {
     let row = |r: usize| r * w..(r + 1) * w;
     let up = |r: usize| r.saturating_sub(1);
     let down = |r: usize| (r + 1).min(h - 1);
@@ -608,8 +624,12 @@ fn nms_into(isobel: &[f64], jsobel: &[f64], mag: &[f64], h: usize, w: usize, low
         let out = &mut marks[x * w..(x + 1) * w];
         for y in 1..w - 1 {
             let m = here[y];
-            // The reference's four cases as selects: a noisy crop's gradient directions are
-            // random, and a mispredicted branch costs more than the unused division.
+            // Most pixels are below the low threshold: skipping them is the cheap branch.
+            if m < low {
+                continue;
+            }
+            // The reference's four cases as selects: an edge's gradient direction is a coin
+            // toss between them, and a mispredicted branch costs more than a select.
             let (gi, gj) = (gis[y], gjs[y]);
             let same_sign = (gi <= 0.0) == (gj <= 0.0);
             let (ai, aj) = (gi.abs(), gj.abs());
@@ -627,7 +647,7 @@ fn nms_into(isobel: &[f64], jsobel: &[f64], mag: &[f64], h: usize, w: usize, low
             } else {
                 (here[y + 1], here[y - 1])
             };
-            let keep = m >= low && n12 * wgt + n11 * (1.0 - wgt) <= m && n22 * wgt + n21 * (1.0 - wgt) <= m;
+            let keep = n12 * wgt + n11 * (1.0 - wgt) <= m && n22 * wgt + n21 * (1.0 - wgt) <= m;
             out[y] = u8::from(keep) * (1 + u8::from(m >= high));
         }
     }
@@ -835,7 +855,13 @@ mod tests {
         for (k, &(h, w)) in sizes.iter().enumerate() {
             let smooth = k % 2 == 0;
             let data: Vec<f64> = (0..h * w)
-                .map(|i| if smooth { ((i % w) as f64 / w as f64 + rng.random_range(0.0..0.05)).min(1.0) } else { rng.random::<f64>() })
+                .map(|i| {
+                    if smooth {
+                        ((i % w) as f64 / w as f64 + rng.random_range(0.0..0.05)).min(1.0)
+                    } else {
+                        rng.random::<f64>()
+                    }
+                })
                 .collect();
             let img = GrayImage { height: h, width: w, data: &data };
             for (mode, _) in BoundaryMode::ALL {

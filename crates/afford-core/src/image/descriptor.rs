@@ -18,8 +18,8 @@
 //! maximum over the learning set (eq. 4.1), which belongs to the recogniser, not to one crop.
 
 use crate::error::CoreError;
-use crate::image::canny::{canny_into, orientation_histogram, CannyConfig, CannyScratch, GrayImage};
 use crate::image::canny::edge_orientation_histogram;
+use crate::image::canny::{canny_into, orientation_histogram, CannyConfig, CannyScratch, GrayImage};
 use crate::image::color::{gray_pixel, hsv_pixel, u8_to_unit, unit_bin, HsvBins};
 use crate::image::glcm::{check_glcm_args, count_into, properties_from_counts, GlcmProperty, LevelImage};
 
@@ -219,17 +219,28 @@ fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scra
     let (gray, levels) = (&mut s.gray[..n], &mut s.levels[..n]);
     let nf = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as f64);
     let last = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as i32 - 1);
-    for ((p, g_out), l_out) in rgb.data.chunks_exact(3).zip(gray.iter_mut()).zip(levels.iter_mut()) {
-        let [hb, sb, vb] = hsv_bins(p[0], p[1], p[2], &nf, &last);
-        hue[hb] += 1;
-        sat[sb] += 1;
-        val[vb] += 1;
-        let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
-        let gray = gray_pixel(r, g, b);
-        *g_out = gray;
-        // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level
-        // (below n_levels <= 256).
-        *l_out = bin(gray, nf[3], last[3]) as u16;
+    // Bins of a block of pixels first, counted after: the arithmetic then has no store to
+    // wait on (a flat region hits one count again and again), and the counting no division.
+    const BLOCK: usize = 256;
+    let mut block_bins = [[0u16; 3]; BLOCK];
+    let pixels = rgb.data.chunks(3 * BLOCK).zip(gray.chunks_mut(BLOCK)).zip(levels.chunks_mut(BLOCK));
+    for ((px, g_block), l_block) in pixels {
+        let m = g_block.len();
+        for (((p, bins_out), g_out), l_out) in px.chunks_exact(3).zip(block_bins.iter_mut()).zip(g_block).zip(l_block) {
+            // Bins are below MAX_BINS = 4096, so u16 keeps them.
+            *bins_out = hsv_bins(p[0], p[1], p[2], &nf, &last).map(|b| b as u16);
+            let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
+            let gray = gray_pixel(r, g, b);
+            *g_out = gray;
+            // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level
+            // (below n_levels <= 256).
+            *l_out = bin(gray, nf[3], last[3]) as u16;
+        }
+        for [hb, sb, vb] in &block_bins[..m] {
+            hue[usize::from(*hb)] += 1;
+            sat[usize::from(*sb)] += 1;
+            val[usize::from(*vb)] += 1;
+        }
     }
     let mut out = Vec::with_capacity(config.dim());
     let scale = 1.0 / n as f64;
@@ -268,8 +279,20 @@ fn hsv_bins(r8: u8, g8: u8, b8: u8, n: &[f64; 4], last: &[i32; 4]) -> [usize; 3]
     let delta = v - u8_to_unit(r8.min(g8).min(b8));
     // scikit-image's order: the last maximal channel wins (blue over green over red).
     let (blue, green) = (b8 == max8, g8 == max8);
-    let num = if blue { r - g } else if green { b - r } else { g - b };
-    let offset = if blue { 4.0 } else if green { 2.0 } else { 0.0 };
+    let num = if blue {
+        r - g
+    } else if green {
+        b - r
+    } else {
+        g - b
+    };
+    let offset = if blue {
+        4.0
+    } else if green {
+        2.0
+    } else {
+        0.0
+    };
     // Red adds 0.0 where hsv_pixel adds nothing: only the sign of a zero differs, and both
     // zeros fall in bin 0. A grey (delta 0) divides 0 by 0 here and is replaced below.
     let h = (offset + num / delta) / 6.0;
@@ -393,8 +416,13 @@ mod tests {
         use rand::{Rng, SeedableRng};
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(5);
         let c = Descriptor2dConfig::default();
-        let small = Descriptor2dConfig { hsv_bins: HsvBins { hue: 7, saturation: 3, value: 5 }, glcm_levels: 8,
-            glcm_distances: vec![1.0, 30.0], edge_bins: 5, ..c.clone() };
+        let small = Descriptor2dConfig {
+            hsv_bins: HsvBins { hue: 7, saturation: 3, value: 5 },
+            glcm_levels: 8,
+            glcm_distances: vec![1.0, 30.0],
+            edge_bins: 5,
+            ..c.clone()
+        };
         // Sizes up and down on one thread's scratch; noisy and blocky crops.
         for (k, (h, w)) in [(1, 1), (2, 3), (60, 45), (8, 90), (120, 100), (3, 3), (60, 45)].into_iter().enumerate() {
             let block: Vec<[u8; 3]> = (0..4).map(|_| [rng.random(), rng.random(), rng.random()]).collect();
