@@ -106,6 +106,16 @@ fn bench_cluster(c: &mut Criterion) {
                     criterion::BatchSize::LargeInput,
                 )
             });
+            if max_clusters == 1000 {
+                // The search before the one-division bound, in the same run (ratios under load).
+                group.bench_function("partial_fit_100k_reference", |b| {
+                    b.iter_batched(
+                        || warm.clone(),
+                        |mut m| m.partial_fit_reference(&x, &y).expect("valid"),
+                        criterion::BatchSize::LargeInput,
+                    )
+                });
+            }
             group.bench_function("predict_100k_1_thread", |b| {
                 b.iter(|| one.install(|| warm.predict(&x).expect("valid")))
             });

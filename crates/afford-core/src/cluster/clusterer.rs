@@ -5,11 +5,11 @@ use std::cell::RefCell;
 
 use rayon::prelude::*;
 
-use super::centres::{Centres, STRIDE};
+use super::centres::Centres;
 use super::distance::{
-    check_matrix, check_row, chunk_distances, distance_with, min_value, BoundPass, BoundQuery, LabelPass, NearestPass,
-    LANES,
+    check_matrix, check_row, distance_with, BoundPass, BoundQuery, LabelPass, NearestPass, PrunedPass, LANES,
 };
+use super::reference::nearest_reference;
 use super::vote::vote_cells;
 use super::{CellVote, ClusterConfig, Prediction, N_DIMS};
 use crate::error::CoreError;
@@ -20,8 +20,8 @@ use crate::error::CoreError;
 const PRUNE_FROM: usize = 512;
 
 std::thread_local! {
-    /// Per-thread scratch of one query: the bound of each centre and the smallest of each chunk.
-    static SCRATCH: RefCell<(Vec<f32>, Vec<f32>)> = const { RefCell::new((Vec::new(), Vec::new())) };
+    /// Per-thread scratch of one query: the bound of each centre.
+    static SCRATCH: RefCell<Vec<f32>> = const { RefCell::new(Vec::new()) };
 }
 
 /// What Algorithm 1 did with one feature.
@@ -181,68 +181,33 @@ impl OnlineClusterer {
         distance_with(f, |j| self.centres.get(i, j), &self.weights)
     }
 
-    /// Runs `search(bounds, chunk_min)` after pass 1 ([`BoundPass`]) has filled this thread's
-    /// scratch with the bound of every centre and the smallest bound of each chunk.
-    #[inline(always)]
-    fn with_bounds<T>(&self, f: &[f32; N_DIMS], search: impl FnOnce(&[f32], &[f32]) -> T) -> T {
-        let k = self.n_clusters();
-        let query = BoundQuery::new(f, &self.weights);
-        SCRATCH.with_borrow_mut(|(bounds, chunk_min)| {
-            let n_chunks = k.div_ceil(LANES);
-            if bounds.len() < n_chunks * LANES {
-                bounds.resize(n_chunks * LANES, 0.0);
-            }
-            if chunk_min.len() < n_chunks {
-                chunk_min.resize(n_chunks, 0.0);
-            }
-            let (bounds, chunk_min) = (&mut bounds[..n_chunks * LANES], &mut chunk_min[..n_chunks]);
-            pulp::Arch::new().dispatch(BoundPass {
-                query: &query,
-                blocks: self.centres.blocks(),
-                len: k,
-                bounds,
-                chunk_min,
-            });
-            search(&bounds[..k], chunk_min)
-        })
-    }
-
     /// Index and distance of the nearest centre over both labels (ties: the lowest index). Below
     /// [`PRUNE_FROM`] centres an exhaustive vector search ([`NearestPass`]); from there on the
-    /// same answer by pruning: pass 1 bounds every centre; the exact distance of the centre with
-    /// the smallest bound is the first best; pass 2, in index order, takes the exact distances of
-    /// the chunks whose smallest bound does not exceed the best so far.
+    /// same answer by pruning: pass 1 ([`BoundPass`]) bounds every centre into this thread's
+    /// scratch; the exact distance of the centre with the smallest bound is the first best;
+    /// pass 2 ([`PrunedPass`]), in index order, takes the exact distances of the chunks holding
+    /// a bound that does not exceed the best so far.
     fn nearest(&self, f: &[f32; N_DIMS]) -> Option<(usize, f32)> {
         let k = self.n_clusters();
         if k == 0 {
             return None;
         }
+        let blocks = self.centres.blocks();
         if k < PRUNE_FROM {
-            let pass = NearestPass { f, w: &self.weights, blocks: self.centres.blocks(), len: k };
+            let pass = NearestPass { f, w: &self.weights, blocks, len: k };
             return Some(pulp::Arch::new().dispatch(pass));
         }
-        self.with_bounds(f, |bounds, chunk_min| {
-            let m = min_value(chunk_min);
-            let chunk = chunk_min.iter().position(|&b| b == m).unwrap_or(0);
-            let seed = (chunk * LANES..bounds.len()).find(|&i| bounds[i] == m).unwrap_or(0);
-            let mut best = (seed, self.exact(f, seed));
-            let k = bounds.len();
-            for (c, &cm) in chunk_min.iter().enumerate() {
-                // One branch per chunk: most chunks hold no candidate; a chunk that does gets its
-                // eight exact distances at once.
-                if cm > best.1 {
-                    continue;
-                }
-                let base = c * LANES;
-                let exact = chunk_distances(f, &self.weights, &self.centres.blocks()[base / LANES * STRIDE..]);
-                for (t, &d) in exact.iter().enumerate().take(k - base) {
-                    let i = base + t;
-                    if d < best.1 || (d == best.1 && i < best.0) {
-                        best = (i, d);
-                    }
-                }
+        let query = BoundQuery::new(f, &self.weights);
+        SCRATCH.with_borrow_mut(|bounds| {
+            let n = k.div_ceil(LANES) * LANES;
+            if bounds.len() < n {
+                bounds.resize(n, 0.0);
             }
-            Some(best)
+            let bounds = &mut bounds[..n];
+            let arch = pulp::Arch::new();
+            let seed = arch.dispatch(BoundPass { query: &query, blocks, len: k, bounds: &mut *bounds });
+            let best = (seed, self.exact(f, seed));
+            Some(arch.dispatch(PrunedPass { f, w: &self.weights, blocks, bounds, len: k, best }))
         })
     }
 
@@ -277,9 +242,20 @@ impl OnlineClusterer {
     }
 
     fn update_unchecked(&mut self, f: &[f32; N_DIMS], traversable: bool) -> Step {
+        self.update_with(f, traversable, Self::nearest)
+    }
+
+    /// Algorithm 1 with the nearest-centre search `nearest`.
+    #[inline(always)]
+    fn update_with(
+        &mut self,
+        f: &[f32; N_DIMS],
+        traversable: bool,
+        nearest: impl Fn(&Self, &[f32; N_DIMS]) -> Option<(usize, f32)>,
+    ) -> Step {
         self.n_seen += 1;
         // Step 1: no cluster yet.
-        let Some((i, d)) = self.nearest(f) else {
+        let Some((i, d)) = nearest(self, f) else {
             return Step { action: self.push(f, traversable), doublings: 0 };
         };
         let mut doublings = 0;
@@ -334,6 +310,32 @@ impl OnlineClusterer {
         }
         for (row, &label) in x.chunks_exact(N_DIMS).zip(traversable) {
             self.update_unchecked(as_feature(row), label);
+        }
+        Ok(n)
+    }
+
+    /// [`partial_fit`](Self::partial_fit) with the search of `cluster/reference.rs` (the
+    /// two-division bound) in place of [`PrunedPass`] from [`PRUNE_FROM`] centres: the
+    /// `_reference` twin for the equality test and the bench. Not a stable API.
+    #[doc(hidden)]
+    pub fn partial_fit_reference(&mut self, x: &[f32], traversable: &[bool]) -> Result<usize, CoreError> {
+        let n = check_matrix("X", x)?;
+        if traversable.len() != n {
+            return Err(CoreError::Shape {
+                name: "y".into(),
+                got: format!("({},)", traversable.len()),
+                expected: format!("({n},) to match X"),
+            });
+        }
+        let search = |m: &Self, f: &[f32; N_DIMS]| {
+            if m.n_clusters() < PRUNE_FROM {
+                m.nearest(f)
+            } else {
+                nearest_reference(&m.centres, m.n_clusters(), f, &m.weights)
+            }
+        };
+        for (row, &label) in x.chunks_exact(N_DIMS).zip(traversable) {
+            self.update_with(as_feature(row), label, search);
         }
         Ok(n)
     }

@@ -21,8 +21,8 @@
 //! ```
 //!
 //! so `L = W_H A_H^2 / S_H + W_T A_T^2 / S_T ≤ D` with `A` the L1 distance of the group and
-//! `S = Σ f_j + Σ c_j` (+ `16 MIN_POSITIVE` for the `max`), where `Σ c_j` is stored per centre,
-//! and `A = S − 2 Σ min(f_j, c_j)`: per centre 13 mins and additions and 2 divisions. In `f32`,
+//! `S = Σ f_j + Σ c_j` (padded by `1e-18`, more than the `16 MIN_POSITIVE` of the `max`), where `Σ c_j` is stored per centre,
+//! and `A = S − 2 Σ min(f_j, c_j)`: per centre 13 mins and additions and 1 division. In `f32`,
 //! `D` and `L` each carry a relative rounding error of at most about 30 ulp (3e-6) and an
 //! absolute one below 1e-17 (terms whose values are below 1e-19 underflow), and `A` an absolute
 //! one below 34 ulp of `S`; the bound takes `1e-5 S` off `A` and returns
@@ -95,17 +95,28 @@ impl<'a> BoundQuery<'a> {
     /// The bound from the group sums of `min(f_j, c_j)` and of the centre's bins. The L1
     /// distance of a group is `Σ f + Σ c − 2 Σ min(f, c)` (one min and one add per bin instead
     /// of a subtraction, an absolute value and an add); its cancellation error, at most about
-    /// 34 ulp of the group sum, is taken off first so the result stays a lower bound.
+    /// 34 ulp of the group sum, is taken off first so the result stays a lower bound. One
+    /// division per centre: `1 / (S_H' S_T')` times `S_T'` is `1 / S_H'` (and the other way
+    /// round), where `S' = S + BOUND_PAD` keeps the product normal; the few ulp this adds are
+    /// far inside the relative margin.
     #[inline(always)]
     fn bound(&self, min_h: f32, min_t: f32, center_h: f32, center_t: f32) -> f32 {
-        let pad = 16.0 * f32::MIN_POSITIVE;
         let (s_h, s_t) = (self.sum_h + center_h, self.sum_t + center_t);
         let a_h = (s_h - 2.0 * min_h - L1_MARGIN * s_h).max(0.0);
         let a_t = (s_t - 2.0 * min_t - L1_MARGIN * s_t).max(0.0);
-        let l = self.w_h * a_h * a_h / (s_h + pad) + self.w_t * a_t * a_t / (s_t + pad);
+        let (den_h, den_t) = (s_h + BOUND_PAD, s_t + BOUND_PAD);
+        let inv = 1.0 / (den_h * den_t);
+        let l = self.w_h * a_h * a_h * (den_t * inv) + self.w_t * a_t * a_t * (den_h * inv);
         l * (1.0 - BOUND_RELATIVE_MARGIN) - BOUND_ABSOLUTE_MARGIN
     }
 }
+
+/// Added to each group sum in the bound's denominators: at least the `16 MIN_POSITIVE` that the
+/// per-term `max(f_j + c_j, MIN_POSITIVE)` can add, and large enough that the product of the
+/// two padded sums (at least `1e-36`) is a normal `f32`. A larger denominator only lowers the
+/// bound; the terms it multiplies are then at most `1e18` times a rounding error of `1e-45`,
+/// far below the absolute margin.
+const BOUND_PAD: f32 = 1.0e-18;
 
 /// Relative error allowance of an L1 distance computed from sums (above 34 ulp = 2e-6).
 const L1_MARGIN: f32 = 1.0e-5;
@@ -113,8 +124,10 @@ const L1_MARGIN: f32 = 1.0e-5;
 /// Centres per chunk of the bound kernel: one 256-bit vector of `f32` (AVX2), two of SSE2.
 pub(crate) const LANES: usize = 8;
 
-/// Pass 1 of the nearest-centre searches: the lower bound of `D(f, c_i)` of every centre into
-/// `bounds` and the smallest bound of each chunk of [`LANES`] centres into `chunk_min`.
+/// Pass 1 of the pruned nearest-centre search: the lower bound of `D(f, c_i)` of every centre
+/// into `bounds` (`+inf` past the last centre), and the index of the smallest bound (ties: the
+/// lowest index), whose exact distance is the search's first best. A per-lane running minimum
+/// replaces a per-chunk horizontal one (pass 2 tests a chunk with one vector comparison).
 ///
 /// Run through [`pulp::Arch::dispatch`], so the same branch-free code is compiled for AVX2 (8
 /// lanes) where the CPU has it and for the x86-64 baseline (SSE2, 4 lanes) otherwise; both give
@@ -125,35 +138,89 @@ pub(crate) struct BoundPass<'a> {
     pub blocks: &'a [f32],
     /// Number of centres.
     pub len: usize,
-    /// One bound per lane of every block (`+inf` past the last centre).
+    /// One bound per lane of every block.
     pub bounds: &'a mut [f32],
-    pub chunk_min: &'a mut [f32],
 }
 
 impl pulp::WithSimd for BoundPass<'_> {
-    type Output = ();
+    type Output = usize;
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
-        let BoundPass { query: q, blocks, len, bounds, chunk_min } = self;
-        for ((block, out), slot) in
-            blocks.chunks_exact(STRIDE).zip(bounds.chunks_exact_mut(LANES)).zip(chunk_min.iter_mut())
-        {
+        let BoundPass { query: q, blocks, len, bounds } = self;
+        for (block, out) in blocks.chunks_exact(STRIDE).zip(bounds.chunks_exact_mut(LANES)) {
             let (Some(block), Some(out)) = (block.first_chunk::<STRIDE>(), out.first_chunk_mut::<LANES>()) else {
                 continue;
             };
             *out = chunk_bounds(q, block);
-            *slot = out.iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
         }
         // Lanes past the last centre never qualify.
-        let n_chunks = chunk_min.len();
-        if len < n_chunks * LANES {
-            let last = n_chunks - 1;
-            for b in &mut bounds[len..] {
-                *b = f32::INFINITY;
-            }
-            chunk_min[last] = bounds[last * LANES..].iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
+        for b in bounds.iter_mut().skip(len) {
+            *b = f32::INFINITY;
         }
+        // Per-lane minima and the chunk they are in (strict: the earlier chunk wins a tie).
+        let mut lane_min = [f32::INFINITY; LANES];
+        let mut lane_chunk = [0u32; LANES];
+        for (c, b) in bounds.chunks_exact(LANES).enumerate() {
+            for t in 0..LANES {
+                let better = b[t] < lane_min[t];
+                lane_min[t] = if better { b[t] } else { lane_min[t] };
+                lane_chunk[t] = if better { c as u32 } else { lane_chunk[t] };
+            }
+        }
+        let mut seed = (0usize, f32::INFINITY);
+        for t in 0..LANES {
+            let i = lane_chunk[t] as usize * LANES + t;
+            if lane_min[t] < seed.1 || (lane_min[t] == seed.1 && i < seed.0) {
+                seed = (i, lane_min[t]);
+            }
+        }
+        seed.0.min(len.saturating_sub(1))
+    }
+}
+
+/// Pass 2 of the pruned nearest-centre search: from `best` (the seed and its exact distance),
+/// in chunk order, the exact distances of every chunk that holds a centre whose bound does not
+/// exceed the best so far; returns the nearest centre (ties: the lowest index). Every centre at
+/// the final best distance has its bound at or below every best on the way, so it is visited:
+/// the answer is the exhaustive search's. Dispatched like [`BoundPass`].
+pub(crate) struct PrunedPass<'a> {
+    pub f: &'a [f32; N_DIMS],
+    pub w: &'a [f32; N_DIMS],
+    pub blocks: &'a [f32],
+    /// Pass 1's bounds, one per lane of every block (`+inf` past the last centre).
+    pub bounds: &'a [f32],
+    /// Number of centres.
+    pub len: usize,
+    pub best: (usize, f32),
+}
+
+impl pulp::WithSimd for PrunedPass<'_> {
+    type Output = (usize, f32);
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Self::Output {
+        let PrunedPass { f, w, blocks, bounds, len, mut best } = self;
+        for (c, (block, b)) in blocks.chunks_exact(STRIDE).zip(bounds.chunks_exact(LANES)).enumerate() {
+            // One vector comparison and one branch per chunk: most chunks hold no candidate; a
+            // chunk that does gets its eight exact distances at once.
+            let mut candidates = 0u32;
+            for &v in b {
+                candidates |= u32::from(v <= best.1);
+            }
+            if candidates == 0 {
+                continue;
+            }
+            let base = c * LANES;
+            let exact = chunk_distances(f, w, block);
+            for (t, &d) in exact.iter().enumerate().take(len.saturating_sub(base)) {
+                let i = base + t;
+                if d < best.1 || (d == best.1 && i < best.0) {
+                    best = (i, d);
+                }
+            }
+        }
+        best
     }
 }
 
@@ -161,13 +228,17 @@ impl pulp::WithSimd for BoundPass<'_> {
 /// loops unroll into one vector operation per dimension (two on SSE2).
 #[inline(always)]
 fn chunk_bounds(q: &BoundQuery<'_>, block: &[f32; STRIDE]) -> [f32; LANES] {
+    // One accumulator per group, each a fixed local (a pointer chosen per dimension would keep
+    // the accumulators in memory and the lanes scalar).
     let mut min_h = [0.0f32; LANES];
-    let mut min_t = [0.0f32; LANES];
-    for j in 0..N_DIMS {
-        let fj = q.f[j];
+    for j in 0..N_HEIGHT_BINS {
         let Some(row) = block[j * LANES..].first_chunk::<LANES>() else { continue };
-        let acc = if j < N_HEIGHT_BINS { &mut min_h } else { &mut min_t };
-        *acc = add_lanes(acc, &min_lanes(fj, row));
+        min_h = add_lanes(&min_h, &min_lanes(q.f[j], row));
+    }
+    let mut min_t = [0.0f32; LANES];
+    for j in N_HEIGHT_BINS..N_DIMS {
+        let Some(row) = block[j * LANES..].first_chunk::<LANES>() else { continue };
+        min_t = add_lanes(&min_t, &min_lanes(q.f[j], row));
     }
     let (Some(sum_h), Some(sum_t)) = (block[SUM_H..].first_chunk::<LANES>(), block[SUM_T..].first_chunk::<LANES>())
     else {
@@ -306,20 +377,6 @@ fn lesser(a: f32, b: f32) -> f32 {
     } else {
         b
     }
-}
-
-/// The smallest value of `v`, with eight independent lanes so that it vectorises.
-#[inline(always)]
-pub(crate) fn min_value(v: &[f32]) -> f32 {
-    let mut lanes = [f32::INFINITY; 8];
-    let mut chunks = v.chunks_exact(8);
-    for chunk in &mut chunks {
-        for (l, &x) in lanes.iter_mut().zip(chunk) {
-            *l = lesser(*l, x);
-        }
-    }
-    let tail = chunks.remainder().iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
-    lanes.iter().fold(tail, |m, &x| lesser(m, x))
 }
 
 /// Checks a row of a feature matrix: finite and in `[0, MAX_VALUE]`.

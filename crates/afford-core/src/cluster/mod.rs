@@ -103,6 +103,7 @@ mod centres;
 mod clusterer;
 mod config;
 pub mod distance;
+mod reference;
 mod vote;
 
 pub use self::clusterer::{Action, Cluster, FeaturePrediction, OnlineClusterer, Step};

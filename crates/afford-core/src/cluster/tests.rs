@@ -507,19 +507,36 @@ fn the_bound_never_exceeds_the_distance() {
             let query = BoundQuery::new(f, &w);
             let k = centres.len();
             let mut bounds = vec![0.0; k.div_ceil(LANES) * LANES];
-            let mut chunk_min = vec![0.0; k.div_ceil(LANES)];
-            pulp::Arch::new().dispatch(BoundPass {
+            let seed = pulp::Arch::new().dispatch(BoundPass {
                 query: &query,
                 blocks: store.blocks(),
                 len: k,
                 bounds: &mut bounds,
-                chunk_min: &mut chunk_min,
             });
+            // The seed is the first smallest bound.
+            let smallest = bounds.iter().copied().fold(f32::INFINITY, f32::min);
+            assert_eq!(seed, bounds.iter().position(|&b| b == smallest).expect("a centre"));
             for (c, &b) in centres.iter().zip(&bounds) {
                 let d = chi_square(f, c, weight);
                 assert!(b <= d, "bound {b} > distance {d}");
             }
             assert!(bounds[k..].iter().all(|b| b.is_infinite()));
         }
+    }
+}
+
+#[test]
+fn the_search_equals_its_reference_twin_bit_for_bit_at_the_cap() {
+    // Uniform histograms fill the cap (pruned search from PRUNE_FROM centres on); the one-division
+    // bound and the per-lane seed must leave every step as the two-division search had it.
+    for (max_clusters, radius, seed) in [(600, 0.02, 11), (1000, 0.01, 12)] {
+        let config = ClusterConfig { max_clusters, radius, ..ClusterConfig::default() };
+        let (x, y) = random_histograms(12_000, seed);
+        let mut fast = OnlineClusterer::new(config).expect("valid");
+        let mut twin = OnlineClusterer::new(config).expect("valid");
+        fast.partial_fit(&x, &y).expect("valid");
+        twin.partial_fit_reference(&x, &y).expect("valid");
+        assert!(fast.n_clusters() >= 512, "cap {max_clusters}: {} clusters", fast.n_clusters());
+        assert_eq!(fast, twin, "cap {max_clusters}");
     }
 }
