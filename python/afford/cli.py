@@ -174,6 +174,21 @@ def _reproduce_apertures(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _reproduce_recognition(args: argparse.Namespace) -> int:
+    from afford.experiments.recognition import run_recognition
+
+    out = _output_dir(args.out)
+    r = run_recognition(out, seed=args.seed, splits=args.splits, turn_step_deg=args.turn_step, instances=args.instances,
+                        workers=args.workers)
+    for row in r["rows"]:
+        print(f"{row['descriptor']:>5} {'normalised' if row['normalized'] else 'raw':>10}: {100 * row['precision_mean']:.1f} % "
+              f"(thesis {100 * row['paper_precision']:.2f} %)")
+    loc = r["localisation"]
+    print(f"found {100 * loc['found_fraction']:.1f} % of the objects, mean HD IoU {loc['mean_iou_hd']:.3f}; "
+          f"wrote {out / 'report.json'}, report.md, confusion.png, misrecognised.png ({r['timings_s']['total']:.0f} s)")
+    return EXIT_OK
+
+
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.online_traversability import run_online_traversability
 
@@ -203,18 +218,35 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     config.validate()
     out = _output_dir(args.out)
     TraversabilityWorld.random(seed=config.seed, n_objects=config.n_objects, kinds=config.kinds, episode_id=0)
+    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers))
+    print(f"{config.episodes} episodes in {out} ({seconds:.1f} s)")
+    return EXIT_OK
+
+
+def _collect_into(out: Path, collect: Callable[[], object]) -> float:
+    """Runs a collection into ``out``; returns its wall time (s). A run that created the
+    directory and committed no shard leaves nothing behind, so that the corrected command does
+    not meet a config.toml of the failed one. Not when another writer holds the directory: it
+    is that writer's (it may have created it)."""
     created = not out.exists()
     start = time.perf_counter()
     try:
-        collect_traversability(out, config, workers=args.workers)
+        collect()
     except BaseException as e:
-        # A run that created the directory and committed no shard leaves nothing behind, so
-        # that the corrected command does not meet a config.toml of the failed one. Not when
-        # another writer holds the directory: it is that writer's (it may have created it).
         if created and not isinstance(e, DatasetLockedError) and out.is_dir() and not (out / "manifest.jsonl").exists():
             shutil.rmtree(out, ignore_errors=True)
         raise
-    print(f"{config.episodes} episodes in {out} ({time.perf_counter() - start:.1f} s)")
+    return time.perf_counter() - start
+
+
+def _collect_objects(args: argparse.Namespace) -> int:
+    from afford.collect import ObjectsCollectConfig, collect_objects
+
+    config = ObjectsCollectConfig(seed=args.seed, instances=args.instances, turn_step_deg=args.turn_step)
+    config.validate()
+    out = _output_dir(args.out)
+    seconds = _collect_into(out, lambda: collect_objects(out, config, workers=args.workers))
+    print(f"{len(config.views())} views in {out} ({seconds:.1f} s)")
     return EXIT_OK
 
 
@@ -270,6 +302,18 @@ def _bench_perception(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_perception
 
     return bench_perception(repeats=args.repeats, peers=args.peers, width=args.width, height=args.height)
+
+
+def _bench_recognition(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_recognition
+
+    return bench_recognition(repeats=args.repeats)
+
+
+def _bench_bn(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_bn
+
+    return bench_bn(repeats=args.repeats, peers=args.peers)
 
 
 def _bench_navigation(args: argparse.Namespace) -> dict[str, Any]:
@@ -339,6 +383,14 @@ def build_parser() -> argparse.ArgumentParser:
                         help="first seed S (default 0); the last 30 %% of the seeds are the held-out ROC seeds")
     online.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run, > 0 (default 240)")
     online.set_defaults(run=_reproduce_online_traversability)
+    rec = sub(experiments, "recognition", "seed 002 section 4.2, Table 4.1: object recognition (2D / 2D + VFH, dominance normalisation)")
+    rec.add_argument("--out", required=True, help="output directory (its views/ dataset is reused and completed)")
+    rec.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and of the splits (default 0)")
+    rec.add_argument("--splits", type=_int_in(2), default=10, help="random 10 %% / 90 %% splits, >= 2 (default 10)")
+    rec.add_argument("--turn-step", type=_positive_float, default=15.0, help="turntable step in degrees, dividing 360 (default 15)")
+    rec.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
+    rec.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
+    rec.set_defaults(run=_reproduce_recognition)
 
     collect = sub(commands, "collect", "collect a dataset of episodes (resumable)")
     datasets = collect.add_subparsers(dest="dataset", required=True, metavar="DATASET", parser_class=_Parser)
@@ -357,6 +409,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard, >= 1 (default 100)")
     trav.set_defaults(run=_collect_traversability)
+    objs = sub(datasets, "objects", "seed 002 turntable views of the household object set: boxes, descriptors (2D + VFH)")
+    objs.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and RANSAC, in [0, 2**64) (default 0)")
+    objs.add_argument("--out", required=True, help="dataset directory (completed if it exists)")
+    objs.add_argument("--turn-step", type=_positive_float, default=15.0, help="turntable step in degrees, dividing 360 (default 15)")
+    objs.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
+    objs.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
+    objs.set_defaults(run=_collect_objects)
 
     # `afford data verify DIR` (issue 17): the logic lives in afford.data.
     data = sub(commands, "data", "inspect dataset directories")
@@ -405,6 +464,15 @@ def build_parser() -> argparse.ArgumentParser:
         "--peers", action="store_true", help="also time Open3D's plane, DBSCAN, normals and FPFH (pip install 'afford[bench]')"
     )
     _bench_output(bench_perception, _bench_perception)
+    bench_rec = sub(kernels, "recognition", "seed 002's per-view costs: render, localise, describe (2D + VFH), recognise")
+    bench_rec.add_argument("--repeats", type=_positive_int, default=20, help="timed repetitions per case (default 20)")
+    _bench_output(bench_rec, _bench_recognition)
+    bench_bn = sub(kernels, "bn", "seed 001's Bayesian-network structure learning, 14 variables x 400 rows")
+    bench_bn.add_argument("--repeats", type=_positive_int, default=20, help="timed repetitions per afford case (default 20)")
+    bench_bn.add_argument(
+        "--peers", action="store_true", help="also time pgmpy's HillClimbSearch and pyAgrum's greedy search (pip install 'afford[bench]')"
+    )
+    _bench_output(bench_bn, _bench_bn)
     return parser
 
 
