@@ -213,6 +213,15 @@ impl pulp::WithSimd for PrunedPass<'_> {
             }
             let base = c * LANES;
             let exact = chunk_distances(f, w, block);
+            // Most candidate chunks hold nothing at or below the best: one more vector
+            // comparison skips the per-lane scalar updates.
+            let mut improves = 0u32;
+            for (t, &d) in exact.iter().enumerate() {
+                improves |= u32::from(d <= best.1 && base + t < len);
+            }
+            if improves == 0 {
+                continue;
+            }
             for (t, &d) in exact.iter().enumerate().take(len.saturating_sub(base)) {
                 let i = base + t;
                 if d < best.1 || (d == best.1 && i < best.0) {
