@@ -1,5 +1,6 @@
 """Simulated worlds. :class:`TraversabilityWorld` is the world of seed 000 (Ugur & Sahin);
-:class:`OutdoorWorld` is the outdoor world of seed 003 (Kim et al.).
+:class:`OutdoorWorld` is the outdoor world of seed 003 (Kim et al.); :class:`TabletopWorld` is
+the tabletop of seed 001 (Chavez-Garcia et al.).
 
 A Kurt3D-like differential-drive robot (0.45 x 0.33 x 0.47 m, 20 kg) stands at the origin
 facing +x among boxes, spheres and cylinders resting on flat ground, simulated by Rapier. It
@@ -49,9 +50,13 @@ __all__ = [
     "OUTDOOR_SCENARIOS",
     "SUCCESS_FRACTION",
     "SURFACE_CLASSES",
+    "TABLETOP_ACTIONS",
+    "TABLETOP_CALIBRATION",
     "ActionOutcome",
     "OutdoorStepReport",
     "OutdoorWorld",
+    "TabletopOutcome",
+    "TabletopWorld",
     "TraversabilityWorld",
     "object_kind",
 ]
@@ -428,6 +433,234 @@ class OutdoorWorld:
 
     def __repr__(self) -> str:
         return f"OutdoorWorld({self.scenario_name!r}, seed={self.seed}, sim_time_s={self.sim_time_s:.3f})"
+
+
+TABLETOP_ACTIONS: tuple[str, ...] = tuple(_core.TABLETOP_ACTIONS)
+"""Seed 001's four innate actions (section IV-A): ``lean_t``, ``poke``, ``open_g``, ``close_g``."""
+
+TABLETOP_CALIBRATION: dict[str, Any] = dict(_core.TABLETOP_CALIBRATION)
+"""The tabletop's fixed action parameters and hand limits (afford-sim's
+``tabletop/calibration.rs``, their one home): table height, ``lean_t``'s speed, ``poke``'s
+acceleration and speed cap, the finger force, the end effector's force cap, the finger gaps and
+the hand's home point."""
+
+Pose7 = tuple[float, float, float, float, float, float, float]
+
+
+@dataclass(frozen=True, kw_only=True)
+class TabletopOutcome:
+    """What one :meth:`TabletopWorld.act` did: the robot's own readings, then the truth.
+
+    Attributes
+    ----------
+    action : str
+        One of :data:`TABLETOP_ACTIONS`.
+    poi : tuple of float or None
+        The point of interest given (m).
+    steps : int
+        Physics steps of 1/240 s the action ran (the 0.5 s of settling after it excluded).
+    end_effector_force_max_n, end_effector_force_mean_n : float
+        Largest and mean magnitude of the net contact force on the hand during the action (N),
+        as a wrist force sensor reads it.
+    finger_gap_before_m, finger_gap_after_m : float
+        Gap between the fingers' inner faces before and after (m).
+    tcp_before_m, tcp_after_m : tuple of float
+        The tool centre point (between the fingertips) before and after (m).
+    end_effector_moved_m : float
+        Distance between those two points (m).
+    reached_poi : bool
+        The tool centre point reached the poi (``False`` for gripper actions and blocked moves).
+    objects_before, objects_after : tuple of tuple of float
+        Truth, for evaluation only: each object's ``(x, y, z, qx, qy, qz, qw)`` before and after,
+        in :attr:`TabletopWorld.object_names` order (``objects_after`` before any put-back).
+    put_back : tuple of int
+        Objects that had left the table and were put back after the action.
+    """
+
+    action: str
+    poi: tuple[float, float, float] | None
+    steps: int
+    end_effector_force_max_n: float
+    end_effector_force_mean_n: float
+    finger_gap_before_m: float
+    finger_gap_after_m: float
+    tcp_before_m: tuple[float, float, float]
+    tcp_after_m: tuple[float, float, float]
+    end_effector_moved_m: float
+    reached_poi: bool
+    objects_before: tuple[Pose7, ...]
+    objects_after: tuple[Pose7, ...]
+    put_back: tuple[int, ...]
+
+    def __repr__(self) -> str:
+        return (
+            f"TabletopOutcome({self.action!r}, force_max_n={self.end_effector_force_max_n:.2f}, "
+            f"gap_m={self.finger_gap_before_m:.3f}->{self.finger_gap_after_m:.3f}, "
+            f"moved_m={self.end_effector_moved_m:.3f}, reached_poi={self.reached_poi}, put_back={self.put_back})"
+        )
+
+    def object_moved_m(self) -> NDArray[np.float64]:
+        """Truth: how far each object's position moved (m), one value per object."""
+        before = np.asarray(self.objects_before, dtype=np.float64)[:, :3]
+        after = np.asarray(self.objects_after, dtype=np.float64)[:, :3]
+        return np.linalg.norm(after - before, axis=1)  # type: ignore[no-any-return]
+
+    @classmethod
+    def _from_native(cls, native: dict[str, Any]) -> TabletopOutcome:
+        def point(v: Any) -> tuple[float, float, float]:
+            x, y, z = (float(c) for c in v)
+            return (x, y, z)
+
+        def pose7(v: Any) -> Pose7:
+            return tuple(float(c) for c in v)  # type: ignore[return-value]
+
+        return cls(
+            action=str(native["action"]),
+            poi=None if native["poi"] is None else point(native["poi"]),
+            steps=int(native["steps"]),
+            end_effector_force_max_n=float(native["end_effector_force_max_n"]),
+            end_effector_force_mean_n=float(native["end_effector_force_mean_n"]),
+            finger_gap_before_m=float(native["finger_gap_before_m"]),
+            finger_gap_after_m=float(native["finger_gap_after_m"]),
+            tcp_before_m=point(native["tcp_before_m"]),
+            tcp_after_m=point(native["tcp_after_m"]),
+            end_effector_moved_m=float(native["end_effector_moved_m"]),
+            reached_poi=bool(native["reached_poi"]),
+            objects_before=tuple(pose7(p) for p in native["objects_before"]),
+            objects_after=tuple(pose7(p) for p in native["objects_after"]),
+            put_back=tuple(int(i) for i in native["put_back"]),
+        )
+
+
+class TabletopWorld:
+    """Seed 001's tabletop (Chavez-Garcia et al., sections IV-A, IV-B, V-A), simulated by Rapier.
+
+    The standard tabletop's fixed table (:meth:`afford.Scene.standard_tabletop`'s top and legs),
+    five objects placed at random clear spots on each reset (seeded): a blue cube that slides, a
+    green block fixed to the table, a ball that rolls, a steel block too heavy to push and an
+    irregular red toy (a bar with a post), and a Baxter-like hand: a palm driven in Cartesian
+    space by a force-limited velocity controller (20 N, never teleported, so a blocked push
+    reads a real contact force) with two force-limited prismatic fingers (15 N, 0-10 cm). The
+    arm's kinematics is left out. Every constant is in
+    ``crates/afford-sim/src/tabletop/calibration.rs`` with its reason; outcomes come from
+    physics alone, never from an object's identity. The same seed and calls give bit-identical
+    results.
+
+    Parameters
+    ----------
+    seed : int, default 0
+        Seed of the placements, in ``[0, 2**64)``.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        A negative or too large ``seed``.
+    TypeError
+        A ``seed`` that is not an int.
+
+    Examples
+    --------
+    >>> from afford.sim import TabletopWorld
+    >>> world = TabletopWorld(seed=0)
+    >>> cube = world.object_names.index("blue_cube")
+    >>> poi = world.object_poses()[cube][:3]         # perception will supply the poi
+    >>> result = world.act("lean_t", poi)
+    >>> bool(result.object_moved_m()[cube] > 0.02)     # the cube slid
+    True
+    """
+
+    def __init__(self, seed: int = 0) -> None:
+        self._native = _core.TabletopWorld(_validate.integer("seed", seed, maximum=2**64 - 1))
+
+    def reset(self) -> None:
+        """New seeded placements (the next stream of the seed), the hand at home, gripper closed."""
+        self._native.reset()
+
+    def act(self, name: str, poi: Any = None) -> TabletopOutcome:
+        """Runs action ``name`` from the current state and reports what it did.
+
+        ``lean_t`` moves the tool centre point straight to ``poi`` at 0.1 m/s, ``poke`` the same
+        from rest at 1 m/s^2 (capped at 0.5 m/s); a blocked move gives up 1 s after its nominal
+        duration. ``open_g`` and ``close_g`` drive the fingers with the fixed force for 1 s (the
+        poi is ignored). The hand then holds still for 0.5 s; objects that left the table are
+        put back (where the last reset placed them if clear, else at a random clear spot).
+
+        Parameters
+        ----------
+        name : str
+            One of :data:`TABLETOP_ACTIONS`.
+        poi : array_like of shape (3,), optional
+            The point of interest (m), required by ``lean_t`` and ``poke``: within 1.25 m of the
+            robot's base (the origin) and from the table's top to 0.5 m above it.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            An unknown ``name``; a missing, non-finite or unreachable ``poi``.
+        TypeError, afford.ShapeError
+            A ``name`` that is not a str; a ``poi`` that is not three real numbers.
+        """
+        _validate.text("name", name)
+        point = None
+        if poi is not None:
+            if isinstance(poi, (str, bytes, int, float)):
+                raise _validate.type_error("poi", poi, "three numbers (x, y, z)")
+            array = _validate.real_array("poi", poi)
+            if array.shape != (3,):
+                from afford.exceptions import ShapeError
+
+                raise ShapeError(f"poi has shape {array.shape}, expected (3,) = (x, y, z)")
+            point = [float(v) for v in array]
+        return TabletopOutcome._from_native(self._native.act(name, point))
+
+    def scene(self, *, include_hand: bool = False) -> Scene:
+        """The table and the objects where they are now (a tilted object as a compound of tilted
+        parts), with ``include_hand`` also the palm and fingers as grey boxes: for
+        :meth:`afford.KinectCamera.render`."""
+        return Scene._wrap(self._native.scene(_validate.boolean("include_hand", include_hand)), "tabletop world")
+
+    @property
+    def tcp_m(self) -> tuple[float, float, float]:
+        """The tool centre point, between the fingertips (m)."""
+        return self._native.tcp_m
+
+    @property
+    def finger_gap_m(self) -> float:
+        """The gap between the fingers' inner faces (m)."""
+        return self._native.finger_gap_m
+
+    def object_poses(self) -> NDArray[np.float64]:
+        """Truth, for evaluation only: ``(n_objects, 7)`` rows ``(x, y, z, qx, qy, qz, qw)``."""
+        return np.asarray(self._native.object_poses(), dtype=np.float64)
+
+    @property
+    def object_names(self) -> tuple[str, ...]:
+        """Truth: the objects' names, in result order."""
+        return tuple(self._native.object_names)
+
+    @property
+    def object_fixed(self) -> tuple[bool, ...]:
+        """Truth: whether each object is fixed to the table."""
+        return tuple(self._native.object_fixed)
+
+    @property
+    def seed(self) -> int:
+        """The seed."""
+        return self._native.seed
+
+    @property
+    def resets(self) -> int:
+        """Resets since construction."""
+        return self._native.resets
+
+    @property
+    def put_back_total(self) -> int:
+        """Objects put back on the table since construction."""
+        return self._native.put_back_total
+
+    def __repr__(self) -> str:
+        x, y, z = self.tcp_m
+        return f"TabletopWorld(seed={self.seed}, resets={self.resets}, tcp_m=({x:.3f}, {y:.3f}, {z:.3f}), put_back_total={self.put_back_total})"
 
 
 def __dir__() -> list[str]:

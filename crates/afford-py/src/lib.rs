@@ -17,6 +17,7 @@ mod rgbd;
 mod scanner;
 mod scene;
 mod sim;
+mod tabletop;
 mod threads;
 
 use pyo3::prelude::*;
@@ -36,6 +37,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     cluster::register(m)?;
     sim::register(m)?;
     outdoor::register(m)?;
+    tabletop::register(m)?;
     learn::register(m)?;
     perception::register(m)?;
     planning::register(m)?;

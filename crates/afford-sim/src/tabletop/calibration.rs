@@ -9,10 +9,11 @@
 //! friction, shape and fixing alone:
 //!
 //! * the end effector pushes with at most [`MAX_END_EFFECTOR_FORCE_N`] = 20 N. Sliding an object
-//!   needs `mu m g`: the blue cube (0.108 kg) needs 0.27 N and slides; the steel block (5.72 kg)
-//!   needs `0.5 * 5.72 * 9.81 = 28 N`, 40 % above the cap, and stays (an impact at the poke's
-//!   top speed moves it by about a millimetre: momentum 1.1 kg x 0.5 m/s shared with 5.7 kg,
-//!   then friction stops it);
+//!   needs `mu m g`: the blue cube (0.108 kg) needs 0.27 N and slides; the steel block (7.85 kg)
+//!   needs `0.5 * 7.85 * 9.81 = 38.5 N`, nearly twice the cap, and stays (an impact at the
+//!   poke's top speed moves it by a millimetre or so: momentum 1.1 kg x 0.5 m/s shared with
+//!   7.85 kg, then friction stops it; with a 9 cm, 5.7 kg block, 40 % above the cap, a poke
+//!   still moved it by 6 mm);
 //! * a ball needs no `mu m g` to roll, so the same push leaves it rolling on after the hand has
 //!   stopped (Rapier has no rolling resistance: [`ANGULAR_DAMPING_PER_S`] stands in for it, the
 //!   same for every object);
@@ -154,7 +155,7 @@ pub struct ObjectSpec {
 /// | `blue_cube` | 6 cm cube | blue | 500 (light wood or hollow plastic, 0.11 kg) | slides when leaned on or poked |
 /// | `green_block` | 10 x 6 x 5 cm box | green | 500 | nothing: fixed to the table |
 /// | `ball` | sphere, r 3.5 cm | yellow-green | 350 (a tennis-like ball, 63 g) | rolls on after a push |
-/// | `steel_block` | 9 cm cube | dark blue | 7850 (steel, 5.7 kg) | too heavy to move (28 N needed, 20 N available) |
+/// | `steel_block` | 10 cm cube | dark blue | 7850 (steel, 7.85 kg) | too heavy to move (38.5 N needed, 20 N available) |
 /// | `toy` | 10 x 4 x 3 cm bar with a 5 cm post, r 2 cm, at one end | red | 600 (wood) | irregular; slides and turns |
 ///
 /// Perception tells them apart only partly: the two blue cubes differ by size only, the green
@@ -187,7 +188,7 @@ pub fn objects() -> Vec<ObjectSpec> {
         },
         ObjectSpec {
             name: "steel_block",
-            shape: Shape::Box { size: [0.09, 0.09, 0.09] },
+            shape: Shape::Box { size: [0.10, 0.10, 0.10] },
             color: [0.12, 0.18, 0.55],
             density_kg_m3: 7850.0,
             friction: 0.5,

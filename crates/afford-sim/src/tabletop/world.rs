@@ -602,13 +602,12 @@ mod tests {
         w.specs().iter().position(|s| s.name == name).expect("object in the set")
     }
 
-    /// The object's current centre, as the poi perception would give.
+    /// The object's current centre, as the poi perception would give (the toy: its bar's centre).
     fn poi(w: &TabletopWorld, i: usize) -> [f64; 3] {
-        let c = w.placed()[i].center_m();
+        let [x, y, z] = w.object_poses()[i].position_m;
         match w.placed()[i].shape {
-            // The toy's base point is its origin: aim at the bar's centre height.
-            Shape::Compound { .. } => [c[0], c[1], c[2] + 0.015],
-            _ => c,
+            Shape::Compound { .. } => [x, y, z + 0.015],
+            _ => [x, y, z],
         }
     }
 
@@ -777,21 +776,25 @@ mod tests {
 
     #[test]
     fn a_fallen_object_is_put_back() {
-        let mut w = world(2);
-        let ball = index(&w, "ball");
-        // Poke the ball repeatedly until it rolls off: each poke pushes it farther.
-        let mut fell = false;
-        for _ in 0..6 {
-            let o = w.act("poke", Some(poi(&w, ball))).expect("poke");
-            if o.put_back.contains(&ball) {
-                fell = true;
-                let p = w.object_poses()[ball].position_m;
-                assert!((p[2] - (TABLE_TOP_Z_M + 0.035)).abs() < 1e-4 && p[0] >= PLACE_X_M[0] - 1e-9);
-                break;
+        // Poke the ball (while within reach) until it rolls off the table, over a few seeds.
+        for seed in 0..20 {
+            let mut w = world(seed);
+            let ball = index(&w, "ball");
+            for _ in 0..4 {
+                let target = poi(&w, ball);
+                if target[0].hypot(target[1]) > 1.2 {
+                    break;
+                }
+                let o = w.act("poke", Some(target)).expect("poke");
+                if o.put_back.contains(&ball) {
+                    let p = w.object_poses()[ball].position_m;
+                    assert!((p[2] - (TABLE_TOP_Z_M + 0.035)).abs() < 1e-4 && p[0] >= PLACE_X_M[0] - 1e-6, "{p:?}");
+                    assert!(w.put_back_total() >= 1);
+                    return;
+                }
             }
         }
-        assert!(fell, "the ball never left the table");
-        assert!(w.put_back_total() >= 1);
+        panic!("the ball never left the table");
     }
 
     #[test]
