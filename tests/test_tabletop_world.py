@@ -62,6 +62,7 @@ def test_the_table_is_the_standard_tabletops() -> None:
     ours = TabletopWorld(seed=0).scene().objects[:5]
     theirs = afford.Scene.standard_tabletop().objects[:5]
     for a, b in zip(ours, theirs):
+        assert isinstance(a, afford.Box) and isinstance(b, afford.Box)
         assert (a.size, a.x, a.y, a.z, a.fixed) == (b.size, b.x, b.y, b.z, b.fixed)
 
 
@@ -130,7 +131,7 @@ def test_close_g_stops_at_the_objects_width_and_closes_fully_on_nothing() -> Non
 def test_same_seed_same_bits_and_reset_changes_placements() -> None:
     def run() -> list[tuple[object, ...]]:
         world = TabletopWorld(seed=21)
-        rows = []
+        rows: list[tuple[object, ...]] = []
         for action in TABLETOP_ACTIONS:
             out = world.act(action, poi(world, "ball"))
             rows.append((out.end_effector_force_max_n, out.objects_after, out.tcp_after_m))
