@@ -354,7 +354,7 @@ impl TabletopWorld {
                 objects.push(
                     SceneObject::new(Shape::Box { size }, f64::from(t.x), f64::from(t.y), 0.0)
                         .at_height(f64::from(t.z) - 0.5 * size[2])
-                        .with_appearance(grey.clone()),
+                        .with_appearance(grey),
                 );
             }
         }
