@@ -27,12 +27,15 @@ additions, removals, reversals, each by (child, parent) index.
   ``max_indegree`` are rejected (and count as steps);
 * *acceptance*: Metropolis, ``min(1, exp(delta / T))`` for a score change ``delta`` (nats);
 * *temperature schedule*: geometric from ``t0`` to ``t_end`` over the ``sa_steps`` steps,
-  ``T_k = t0 (t_end / t0) ** (k / (sa_steps - 1))``; by default ``t0 = log(N) / 2`` (a
-  move that costs one free parameter's penalty is accepted with probability 1/e at the
-  start) and ``t_end = t0 / 1000``;
-* *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables); the
-  best graph seen is then hill-climbed again (a last greedy polish), so the annealed score is
-  never below the hill-climbed one.
+  ``T_k = t0 (t_end / t0) ** (k / (sa_steps - 1))``. By default ``t0`` is White's rule: the
+  median cost of the single-edge additions and removals that lower the hill-climbed graph's
+  score, over ``ln 2``, so that a typical worsening move is accepted with probability 1/2 at
+  the start (a fixed ``t0`` would be too cold for large data and too hot for small: score
+  changes grow with ``N``); ``t_end = t0 / 1000``;
+* *stop rule*: after ``sa_steps`` proposals (default ``200 x`` the number of variables). The
+  best graph seen and the chain's last graph are then each hill-climbed again (a last greedy
+  polish) and the better one is kept, so the annealed score is never below the hill-climbed
+  one.
 
 Randomness is numpy's PCG64 from ``seed``: the same data, parameters and seed give the same
 network.
@@ -73,7 +76,9 @@ __all__ = [
     "SEARCHES",
     "BicScorer",
     "StructureResult",
+    "CrossValidation",
     "bic_score",
+    "cross_validate",
     "learn_structure",
     "query",
     "save_network",
@@ -124,50 +129,54 @@ def _encode(data: Any, parameter: str = "data") -> _Encoded:
         raise InvalidParameterError(f"invalid {parameter}: duplicate column names in {names!r}")
     codes = np.empty((data.shape[0], len(names)), dtype=np.int64)
     states: list[list[Any]] = []
-    for i, name in enumerate(names):
-        column = data[name]
+    for i, (name, column) in enumerate(data.items()):
         dtype = column.dtype
-        discrete = (isinstance(dtype, pd.CategoricalDtype) or pd.api.types.is_bool_dtype(dtype)
-                    or pd.api.types.is_integer_dtype(dtype) or pd.api.types.is_string_dtype(dtype)
-                    or pd.api.types.is_object_dtype(dtype))
+        if isinstance(dtype, pd.CategoricalDtype):
+            observed = _encode_categorical(column.array, codes[:, i], parameter, name)
+            states.append(observed)
+            continue
+        discrete = (pd.api.types.is_bool_dtype(dtype) or pd.api.types.is_integer_dtype(dtype)
+                    or pd.api.types.is_string_dtype(dtype) or pd.api.types.is_object_dtype(dtype))
         if not discrete:
             raise InvalidParameterError(
                 f"invalid {parameter}: column {name!r} has dtype {dtype}, not discrete "
                 "(integers, booleans, strings or categories)"
             )
-        # numpy integer and bool columns cannot hold missing values; categories mark them -1.
-        missing = ((column.cat.codes.to_numpy() < 0).any() if isinstance(dtype, pd.CategoricalDtype)
-                   else not isinstance(dtype, np.dtype) or dtype.kind == "O" and column.isna().any())
-        if missing and column.isna().any():
+        # numpy integer and bool columns cannot hold missing values.
+        if (not isinstance(dtype, np.dtype) or dtype.kind == "O") and column.isna().any():
             raise InvalidParameterError(f"invalid {parameter}: column {name!r} has missing values")
-        if isinstance(dtype, pd.CategoricalDtype):
-            # Renumber the categories in use to their sorted order (as pgmpy's state names).
-            category_codes = column.cat.codes.to_numpy()
-            used = np.unique(category_codes)
-            all_labels = column.cat.categories.tolist()
-            labels = [all_labels[u] for u in used.tolist()]
-            try:
-                order = sorted(range(len(labels)), key=labels.__getitem__)
-            except TypeError:
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
-            if any(isinstance(labels[k], (float, np.floating)) for k in order):
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
-            lookup = np.zeros(len(column.cat.categories), dtype=np.int64)
-            lookup[used[order]] = np.arange(len(order))
-            codes[:, i] = lookup[category_codes]
-            observed = [labels[k] for k in order]
-        else:
-            values = column.to_numpy()
-            if values.dtype == object and any(isinstance(v, (float, np.floating)) for v in values):
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
-            try:
-                uniques, inverse = np.unique(values, return_inverse=True)
-            except TypeError:
-                raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
-            codes[:, i] = inverse.reshape(-1)
-            observed = uniques.tolist()
+        values = column.to_numpy()
+        if values.dtype == object and any(isinstance(v, (float, np.floating)) for v in values):
+            raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
+        try:
+            uniques, inverse = np.unique(values, return_inverse=True)
+        except TypeError:
+            raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
+        codes[:, i] = inverse.reshape(-1)
+        observed = uniques.tolist()
         states.append(observed)
     return _Encoded(names, codes, states)
+
+
+def _encode_categorical(values: Any, out: NDArray[np.int64], parameter: str, name: Any) -> list[Any]:
+    """Writes a pandas Categorical's codes into ``out``, renumbered so that the categories in use
+    are in sorted order (pgmpy's state names); returns those categories."""
+    category_codes = np.asarray(values.codes)
+    if (category_codes < 0).any():
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} has missing values")
+    used = np.unique(category_codes)
+    all_labels = values.categories.tolist()
+    labels = [all_labels[u] for u in used.tolist()]
+    if any(isinstance(label, (float, np.floating)) for label in labels):
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} holds floats, which are not discrete")
+    try:
+        order = sorted(range(len(labels)), key=labels.__getitem__)
+    except TypeError:
+        raise InvalidParameterError(f"invalid {parameter}: column {name!r} mixes values that cannot be ordered") from None
+    lookup = np.zeros(len(all_labels), dtype=np.int64)
+    lookup[used[order]] = np.arange(len(order))
+    out[:] = lookup[category_codes]
+    return [labels[k] for k in order]
 
 
 class BicScorer:
@@ -192,7 +201,9 @@ class BicScorer:
         self.n_rows = int(codes.shape[0])
         self.n_vars = int(codes.shape[1])
         self.cardinalities = [int(c) for c in cardinalities]
-        self._columns = [np.ascontiguousarray(codes[:, i]) for i in range(self.n_vars)]
+        # _table[i] is column i (rows contiguous); _columns its rows as separate arrays.
+        self._table = np.ascontiguousarray(codes.T, dtype=np.int64)
+        self._columns = list(self._table)
         counts = np.arange(self.n_rows + 1, dtype=np.float64)
         # n log n for every possible count, 0 log 0 = 0.
         self._nlogn = np.zeros(self.n_rows + 1)
@@ -200,6 +211,7 @@ class BicScorer:
         self.penalty = 0.5 * math.log(self.n_rows)
         self._joint: dict[int, float] = {0: float(self._nlogn[self.n_rows])}
         self._local: dict[tuple[int, int], float] = {}
+        self._configs: dict[int, int] = {}  # parent set -> q, its number of configurations
         self.n_counted = 0
 
     def joint(self, mask: int) -> float:
@@ -207,19 +219,62 @@ class BicScorer:
         cached = self._joint.get(mask)
         if cached is not None:
             return cached
-        members = [v for v in range(self.n_vars) if mask >> v & 1]
-        code = self._columns[members[0]]
-        size = self.cardinalities[members[0]]
-        for v in members[1:]:
+        code, _ = self._code(mask)
+        value = float(self._nlogn[np.bincount(code, minlength=0)].sum())
+        self._joint[mask] = value
+        self.n_counted += 1
+        return value
+
+    def _code(self, mask: int) -> tuple[NDArray[np.int64], int]:
+        """Each row's joint configuration index of the set ``mask`` and the number of indices."""
+        if mask == 0:
+            return np.zeros(self.n_rows, dtype=np.int64), 1
+        low = mask & -mask
+        first = low.bit_length() - 1
+        code, size = self._columns[first], self.cardinalities[first]
+        rest = mask ^ low
+        while rest:  # the members in increasing index order
+            low = rest & -rest
+            v = low.bit_length() - 1
+            rest ^= low
             if size * self.cardinalities[v] > _MAX_DENSE_CONFIGS:
                 uniques, code = np.unique(code, return_inverse=True)
                 size = len(uniques)
             code = code * self.cardinalities[v] + self._columns[v]
             size *= self.cardinalities[v]
-        value = float(self._nlogn[np.bincount(code, minlength=0)].sum())
-        self._joint[mask] = value
-        self.n_counted += 1
-        return value
+        return code, size
+
+    def _extend(self, base: int, extras: list[int]) -> None:
+        """Caches ``H(base + {j})`` for every ``j`` in ``extras`` in one counting pass: the
+        configurations of all the sets are numbered into one table, counted by one bincount and
+        summed per set."""
+        code, size = self._code(base)
+        card_list = [self.cardinalities[j] for j in extras]
+        total = size * sum(card_list)
+        if len(extras) < 2 or total > _MAX_DENSE_CONFIGS:
+            for j in extras:
+                self.joint(base | 1 << j)
+            return
+        start_list = [0]
+        for card in card_list[:-1]:
+            start_list.append(start_list[-1] + size * card)
+        cards = np.array(card_list, dtype=np.int64)
+        starts = np.array(start_list, dtype=np.int64)
+        table = self._table[extras] + (cards[:, None] * code[None, :] + starts[:, None])
+        counts = np.bincount(table.reshape(-1), minlength=total)
+        sums = np.add.reduceat(self._nlogn[counts], starts)
+        for j, value in zip(extras, sums.tolist()):
+            self._joint[base | 1 << j] = value
+        self.n_counted += len(extras)
+
+    def prefetch(self, child: int, parents: int) -> None:
+        """Counts, in a few passes, every set that the families (``child``, ``parents`` with one
+        variable added or removed) need: what a hill-climbing step scores next."""
+        extras = [j for j in range(self.n_vars) if j != child and not parents >> j & 1]
+        for base in (parents, parents | 1 << child):
+            missing = [j for j in extras if base | 1 << j not in self._joint]
+            if missing:
+                self._extend(base, missing)
 
     def local(self, child: int, parents: int) -> float:
         """The BIC term of family (``child``, parent set ``parents``): its log-likelihood
@@ -228,10 +283,10 @@ class BicScorer:
         cached = self._local.get(key)
         if cached is not None:
             return cached
-        q = 1
-        for v in range(self.n_vars):
-            if parents >> v & 1:
-                q *= self.cardinalities[v]
+        q = self._configs.get(parents)
+        if q is None:
+            q = math.prod(self.cardinalities[v] for v in range(self.n_vars) if parents >> v & 1)
+            self._configs[parents] = q
         ll = self.joint(parents | 1 << child) - self.joint(parents)
         value = ll - self.penalty * q * (self.cardinalities[child] - 1)
         self._local[key] = value
@@ -260,21 +315,23 @@ class BicScorer:
 
 
 def _descendants(children: Sequence[int]) -> list[int]:
-    """Bit mask of every node reachable from each node (the node itself excluded)."""
-    n = len(children)
-    out = [0] * n
-    for source in range(n):
-        seen = 0
-        frontier = children[source]
-        while frontier:
-            seen |= frontier
-            step = 0
-            while frontier:
-                low = frontier & -frontier
-                step |= children[low.bit_length() - 1]
-                frontier ^= low
-            frontier = step & ~seen
-        out[source] = seen
+    """Bit mask of every node reachable from each node (the node itself excluded), for a DAG:
+    each node's mask is its children's masks and bits, each node and edge visited once."""
+    out = [-1] * len(children)
+
+    def visit(v: int) -> int:
+        if out[v] < 0:
+            mask = 0
+            rest = children[v]
+            while rest:
+                low = rest & -rest
+                mask |= low | visit(low.bit_length() - 1)
+                rest ^= low
+            out[v] = mask
+        return out[v]
+
+    for v in range(len(children)):
+        visit(v)
     return out
 
 
@@ -292,6 +349,7 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             edge[i, j] = bool(parents[i] >> j & 1)
 
     def refresh(i: int) -> None:
+        scorer.prefetch(i, parents[i])
         local[i] = scorer.local(i, parents[i])
         for j in range(n):
             if j != i:
@@ -319,10 +377,10 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
             np.where(rev_ok, delta + delta.T, -np.inf),
         ])
         flat = int(np.argmax(values))
-        kind, i, j = np.unravel_index(flat, values.shape)
-        if not values[kind, i, j] > epsilon:
+        kind, row, column = (int(k) for k in np.unravel_index(flat, values.shape))
+        if not values[kind, row, column] > epsilon:
             return parents, moves
-        i, j = int(i), int(j)
+        i, j = row, column
         if kind == 0:
             parents[i] |= 1 << j
             edge[i, j] = True
@@ -340,6 +398,22 @@ def _hill_climb(scorer: BicScorer, parents: list[int], max_indegree: int, epsilo
         moves += 1
 
 
+def _start_temperature(scorer: BicScorer, parents: list[int]) -> float:
+    """The median cost (nats) of the single-edge additions and removals that lower the score
+    of the graph ``parents``, over ln 2: a typical worsening move is accepted with probability
+    1/2 at the start (White's rule). ``log(N) / 2`` if no move lowers it."""
+    n = scorer.n_vars
+    costs = []
+    for i in range(n):
+        own = scorer.local(i, parents[i])
+        for j in range(n):
+            if j != i and not parents[j] >> i & 1:
+                change = scorer.local(i, parents[i] ^ 1 << j) - own
+                if change < 0:
+                    costs.append(-change)
+    return float(np.median(costs)) / math.log(2.0) if costs else scorer.penalty
+
+
 @dataclass(frozen=True)
 class _AnnealStats:
     accepted: int
@@ -347,8 +421,9 @@ class _AnnealStats:
 
 
 def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_steps: int, t0: float,
-            t_end: float, max_indegree: int) -> tuple[list[int], _AnnealStats]:
-    """Simulated annealing from ``parents`` (see the module doc); returns the best graph seen."""
+            t_end: float, max_indegree: int) -> tuple[list[int], list[int], _AnnealStats]:
+    """Simulated annealing from ``parents`` (see the module doc); returns the best graph seen
+    and the chain's last graph."""
     n = scorer.n_vars
     current = list(parents)
     children = [0] * n
@@ -370,7 +445,9 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
     with np.errstate(divide="ignore"):
         thresholds = (temperatures * np.log(rng.random(n_steps))).tolist()
     firsts, seconds = first.tolist(), second.tolist()
+    cached = scorer._local.get  # most proposals revisit a family: skip the method call on a hit
     accepted = illegal = 0
+    grown = False
     for k in range(n_steps):
         u, v = firsts[k], seconds[k]
         if current[v] >> u & 1:  # u -> v exists
@@ -384,16 +461,22 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
                 illegal += 1
                 continue
             new_v = current[v] | 1 << u
-            change = scorer.local(v, new_v) - local[v]
+            change = (cached((v, new_v)) or scorer.local(v, new_v)) - local[v]
             if change < thresholds[k]:
                 continue
             current[v] = new_v
             children[u] |= 1 << v
             indegree[v] += 1
             local[v] += change
+            # An added edge only grows reachability: u and whatever reaches u now reach v's set.
+            gained = 1 << v | descendants[v]
+            for w in range(n):
+                if w == u or descendants[w] >> u & 1:
+                    descendants[w] |= gained
+            grown = True
         elif coin[k] < 0.5:  # remove tail -> head
             new_head = current[head] & ~(1 << tail)
-            change = scorer.local(head, new_head) - local[head]
+            change = (cached((head, new_head)) or scorer.local(head, new_head)) - local[head]
             if change < thresholds[k]:
                 continue
             current[head] = new_head
@@ -412,8 +495,8 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
                 continue
             new_head = current[head] & ~(1 << tail)
             new_tail = current[tail] | 1 << head
-            d_head = scorer.local(head, new_head) - local[head]
-            d_tail = scorer.local(tail, new_tail) - local[tail]
+            d_head = (cached((head, new_head)) or scorer.local(head, new_head)) - local[head]
+            d_tail = (cached((tail, new_tail)) or scorer.local(tail, new_tail)) - local[tail]
             change = d_head + d_tail
             if change < thresholds[k]:
                 continue
@@ -426,13 +509,15 @@ def _anneal(scorer: BicScorer, parents: list[int], rng: np.random.Generator, n_s
             local[tail] += d_tail
         accepted += 1
         total += change
-        descendants = _descendants(children)
+        if not grown:  # a removal can shrink reachability anywhere upstream: recount
+            descendants = _descendants(children)
+        grown = False
         if total > best_total:
             # Compare exact sums: the running total drifts by rounding over many steps.
             total = math.fsum(scorer.local(i, current[i]) for i in range(n))
             if total > best_total:
                 best, best_total = list(current), total
-    return best, _AnnealStats(accepted, illegal)
+    return best, current, _AnnealStats(accepted, illegal)
 
 
 @dataclass(frozen=True)
@@ -464,18 +549,18 @@ class StructureResult:
 
 
 def _check_search(search: Any, seed: Any, max_indegree: Any, sa_steps: Any, t0: Any, t_end: Any, epsilon: Any,
-                  n_vars: int, n_rows: int) -> tuple[str, int, int, int, float, float, float]:
+                  n_vars: int, n_rows: int) -> tuple[str, int, int, int, float | None, float | None, float]:
     """Validates the search options (before any work); returns them normalised."""
     if search not in SEARCHES:
         raise InvalidParameterError(f"invalid search = {search!r}: must be one of {', '.join(map(repr, SEARCHES))}")
     seed = _validate.integer("seed", seed)
     indegree = n_vars if max_indegree is None else _validate.integer("max_indegree", max_indegree)
     steps = 200 * n_vars if sa_steps is None else _validate.integer("sa_steps", sa_steps, minimum=1)
-    start = 0.5 * math.log(max(n_rows, 2)) if t0 is None else _validate.real("t0", t0)
-    if not (math.isfinite(start) and start > 0):
+    start = None if t0 is None else _validate.real("t0", t0)
+    if start is not None and not (math.isfinite(start) and start > 0):
         raise InvalidParameterError(f"invalid t0 = {start!r}: must be finite and > 0")
-    end = start / 1000.0 if t_end is None else _validate.real("t_end", t_end)
-    if not (math.isfinite(end) and 0 < end <= start):
+    end = None if t_end is None else _validate.real("t_end", t_end)
+    if end is not None and not (math.isfinite(end) and 0 < end and (start is None or end <= start)):
         raise InvalidParameterError(f"invalid t_end = {end!r}: must be finite, > 0 and <= t0 = {start!r}")
     eps = _validate.real("epsilon", epsilon)
     if not (math.isfinite(eps) and eps >= 0):
@@ -516,14 +601,21 @@ def search_structure(
     stats: dict[str, Any] = {"hc_moves": hc_moves}
     sa_bic = None
     if search == "hc+sa" and n_vars > 1:
-        annealed, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, temp0, temp1, indegree)
-        annealed, polish_moves = _hill_climb(scorer, annealed, indegree, eps)
+        hot = _start_temperature(scorer, parents) if temp0 is None else temp0
+        cold = hot / 1000.0 if temp1 is None else min(temp1, hot)
+        best_seen, last, anneal_stats = _anneal(scorer, parents, np.random.default_rng(seed), steps, hot, cold, indegree)
+        # Polish both the best graph seen and the cooled chain's last one; keep the better
+        # (the first on a tie).
+        annealed, polish_moves = _hill_climb(scorer, best_seen, indegree, eps)
         sa_bic = scorer.score(annealed)
+        end, end_moves = _hill_climb(scorer, last, indegree, eps)
+        if scorer.score(end) > sa_bic:
+            annealed, polish_moves, sa_bic = end, end_moves, scorer.score(end)
         if sa_bic >= hc_bic:
             parents = annealed
         else:  # cannot happen (the annealer starts at the hill-climbed graph); kept as a guard
             sa_bic = hc_bic
-        stats.update(sa_steps=steps, sa_accepted=anneal_stats.accepted,
+        stats.update(sa_steps=steps, sa_t0=hot, sa_t_end=cold, sa_accepted=anneal_stats.accepted,
                      sa_rejected_illegal=anneal_stats.rejected_illegal, polish_moves=polish_moves)
     elif search == "hc+sa":
         sa_bic = hc_bic
@@ -582,7 +674,8 @@ def learn_structure(
     sa_steps : int, optional
         Annealing proposals (default 200 x the number of variables).
     t0, t_end : float, optional
-        Start and end temperatures in nats (defaults ``log(N) / 2`` and ``t0 / 1000``).
+        Start and end temperatures in nats (defaults: White's rule from the hill-climbed graph,
+        see the module doc, and ``t0 / 1000``).
     epsilon : float
         Hill climbing stops when no move gains more than this (pgmpy's default, 1e-4).
     fit : bool
@@ -607,8 +700,8 @@ def learn_structure(
     >>> import pandas as pd
     >>> from afford.learn.bn import learn_structure
     >>> data = pd.DataFrame({"a": [0, 1] * 50, "b": [0, 1] * 50, "c": [0, 0, 1, 1] * 25})
-    >>> sorted(learn_structure(data, search="hc", fit=False).edges())
-    [('a', 'b')]
+    >>> sorted(learn_structure(data, search="hc", fit=False).edges())  # a tie: the lower child index wins
+    [('b', 'a')]
     """
     return search_structure(data, search, seed, max_indegree=max_indegree, sa_steps=sa_steps, t0=t0, t_end=t_end,
                             epsilon=epsilon, fit=fit).model
@@ -712,8 +805,11 @@ def query(
         if state not in cpds[name].state_names[name]:
             raise InvalidParameterError(f"invalid evidence {name!r} = {state!r}: states are {cpds[name].state_names[name]!r}")
     sampler = BayesianModelSampling(model)
-    samples = sampler.likelihood_weighted_sample(
-        evidence=[State(k, v) for k, v in evidence.items()], size=n_samples, seed=seed, show_progress=False, n_jobs=1)
+    with warnings.catch_warnings():
+        # pgmpy 1.1.2 calls DataFrame.drop(inplace=True), which pandas >= 3.1 deprecates.
+        warnings.filterwarnings("ignore", message="The inplace keyword")
+        samples = sampler.likelihood_weighted_sample(
+            evidence=[State(k, v) for k, v in evidence.items()], size=n_samples, seed=seed, show_progress=False, n_jobs=1)
     weights = samples["_weight"].to_numpy(dtype=np.float64)
     total = math.fsum(weights)
     if not total > 0:
@@ -723,6 +819,155 @@ def query(
         column = samples[name].to_numpy()
         out[name] = {state: math.fsum(weights[column == state]) / total for state in cpds[name].state_names[name]}
     return out
+
+
+def _config_index(codes: NDArray[np.int64], members: Sequence[int], cards: Sequence[int]) -> NDArray[np.int64]:
+    """Each row's parent-configuration index over ``members`` (mixed radix, first member slowest)."""
+    index = np.zeros(codes.shape[0], dtype=np.int64)
+    for v in members:
+        index = index * cards[v] + codes[:, v]
+    return index
+
+
+def _bdeu_log_tables(codes: NDArray[np.int64], cards: Sequence[int], parents: Sequence[Sequence[int]],
+                     ess: float) -> list[NDArray[np.float64]]:
+    """``log P(x_i | pa_i)`` tables ``(q_i, r_i)`` by BDeu (pgmpy's estimate): ``(N_ijk + ess /
+    (q_i r_i)) / (N_ij + ess / q_i)`` from the rows ``codes``."""
+    tables = []
+    for i, members in enumerate(parents):
+        q = math.prod(cards[v] for v in members)
+        r = cards[i]
+        counts = np.bincount(_config_index(codes, members, cards) * r + codes[:, i], minlength=q * r)
+        smoothed = counts.reshape(q, r).astype(np.float64) + ess / (q * r)
+        tables.append(np.log(smoothed) - np.log(smoothed.sum(axis=1, keepdims=True)))
+    return tables
+
+
+@dataclass(frozen=True)
+class CrossValidation:
+    """What :func:`cross_validate` measured.
+
+    Attributes
+    ----------
+    loss_mean, loss_std : float
+        Mean and (population) standard deviation over the folds of each fold's negative
+        log-likelihood per held-out row (natural log).
+    fold_losses : list of float
+        Each fold's loss.
+    prediction_error : dict
+        variable -> fraction of held-out rows (all folds) whose value is not the most probable
+        one given every other variable of the row.
+    fold_edges : list of list of (parent, child)
+        Each fold's learned structure.
+    hc_bic, sa_bic : list
+        Each fold's hill-climbed and annealed BIC on its training rows.
+    """
+
+    loss_mean: float
+    loss_std: float
+    fold_losses: list[float]
+    prediction_error: dict[Any, float]
+    fold_edges: list[list[tuple[Any, Any]]]
+    hc_bic: list[float]
+    sa_bic: list[float | None]
+
+
+def cross_validate(
+    data: pd.DataFrame,
+    *,
+    folds: int = 10,
+    search: str = "hc+sa",
+    seed: int = 0,
+    equivalent_sample_size: float = 1.0,
+    **search_options: Any,
+) -> CrossValidation:
+    """K-fold cross-validation of structure + parameter learning (seed 001's Fig. 5 and
+    Table I): each fold learns a network (:func:`search_structure`, then BDeu parameters) on
+    the other folds' rows only and is scored on its own rows.
+
+    The loss is the negative log-likelihood per held-out row. The prediction error of a
+    variable is the fraction of held-out rows where the most probable value given all the
+    other variables (the posterior that likelihood weighting estimates, here computed exactly
+    from the variable's Markov blanket: ``P(v | pa_v) prod_c P(c | pa_c)`` over its children
+    ``c``; ties go to the first state) is not the row's value.
+
+    Parameters
+    ----------
+    data : pandas.DataFrame
+        Discrete columns (see :func:`learn_structure`). Each variable's states are those seen
+        anywhere in ``data`` (the variable's domain; a state seen only in a test fold gets the
+        prior's probability, not an error).
+    folds : int
+        Number of folds, at least 2 and at most the number of rows; rows are shuffled by
+        ``seed`` and split into nearly equal folds.
+    search, seed, **search_options
+        Passed to :func:`search_structure` (``fit`` excluded); ``seed`` also shuffles the rows.
+    equivalent_sample_size : float
+        BDeu's equivalent sample size (> 0).
+
+    Returns
+    -------
+    CrossValidation
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        Bad ``data``, ``folds`` out of range, a non-positive ``equivalent_sample_size`` or a bad
+        search option.
+    """
+    encoded = _encode(data)
+    n_rows, n_vars = encoded.codes.shape
+    folds = _validate.integer("folds", folds, minimum=2, maximum=max(2, n_rows))
+    if folds > n_rows:
+        raise InvalidParameterError(f"invalid folds = {folds}: data has only {n_rows} rows")
+    seed = _validate.integer("seed", seed)
+    ess = _validate.real("equivalent_sample_size", equivalent_sample_size)
+    if not (math.isfinite(ess) and ess > 0):
+        raise InvalidParameterError(f"invalid equivalent_sample_size = {ess!r}: must be finite and > 0")
+    if "fit" in search_options:
+        raise InvalidParameterError("invalid fit: cross_validate fits the parameters itself")
+    cards = [len(states) for states in encoded.states]
+    index = {name: i for i, name in enumerate(encoded.names)}
+    order = np.random.default_rng(seed).permutation(n_rows)
+    losses: list[float] = []
+    wrong = np.zeros(n_vars, dtype=np.int64)
+    fold_edges, hc_bics, sa_bics = [], [], []
+    for test in np.array_split(order, folds):
+        train = np.setdiff1d(order, test)
+        result = search_structure(data.iloc[train], search, seed, fit=False, **search_options)
+        parents: list[list[int]] = [[] for _ in range(n_vars)]
+        for parent, child in result.edges:
+            parents[index[child]].append(index[parent])
+        for members in parents:
+            members.sort()
+        tables = _bdeu_log_tables(encoded.codes[train], cards, parents, ess)
+        rows = encoded.codes[test]
+        logp = sum(tables[i][_config_index(rows, parents[i], cards), rows[:, i]] for i in range(n_vars))
+        losses.append(-float(np.mean(logp)))
+        for v in range(n_vars):
+            wrong[v] += int(np.count_nonzero(_markov_blanket_argmax(rows, v, parents, tables, cards) != rows[:, v]))
+        fold_edges.append(result.edges)
+        hc_bics.append(result.hc_bic)
+        sa_bics.append(result.sa_bic)
+    return CrossValidation(
+        loss_mean=float(np.mean(losses)), loss_std=float(np.std(losses)), fold_losses=losses,
+        prediction_error={name: float(wrong[i]) / n_rows for i, name in enumerate(encoded.names)},
+        fold_edges=fold_edges, hc_bic=hc_bics, sa_bic=sa_bics)
+
+
+def _markov_blanket_argmax(rows: NDArray[np.int64], v: int, parents: Sequence[Sequence[int]],
+                           tables: Sequence[NDArray[np.float64]], cards: Sequence[int]) -> NDArray[np.int64]:
+    """Each row's most probable state of ``v`` given all its other values (first on ties)."""
+    children = [c for c in range(len(parents)) if v in parents[c]]
+    scores = np.empty((rows.shape[0], cards[v]))
+    trial = rows.copy()
+    for state in range(cards[v]):
+        trial[:, v] = state
+        score = tables[v][_config_index(trial, parents[v], cards), state]
+        for c in children:
+            score = score + tables[c][_config_index(trial, parents[c], cards), trial[:, c]]
+        scores[:, state] = score
+    return np.argmax(scores, axis=1)
 
 
 def _json_state(value: Any, variable: Any) -> Any:
