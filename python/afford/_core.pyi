@@ -40,12 +40,15 @@ __all__ = [
     "Scene",
     "SceneObject",
     "StereoCamera",
+    "TABLETOP_ACTIONS",
+    "TABLETOP_CALIBRATION",
     "TRAVERSABILITY_ACTIONS",
     "TRAVERSABILITY_EPISODE_DEFAULTS",
     "TRAVERSABILITY_MAX_OBJECTS",
     "TRAVERSABILITY_OBJECT_KINDS",
     "TRAVERSABILITY_ROBOT_SIZE_M",
     "TRAVERSABILITY_SUCCESS_FRACTION",
+    "TabletopWorld",
     "Terrain",
     "TraversabilityWorld",
     "VFH_LEN",
@@ -57,6 +60,7 @@ __all__ = [
     "laws_masks",
     "laws_responses",
     "normals",
+    "off_plane_rows",
     "mean_shift",
     "patch_features",
     "patch_grid",
@@ -308,6 +312,31 @@ class TraversabilityWorld:
     def try_all_actions(self) -> list[dict[str, Any]]: ...
     def place_robot(self, x: float, y: float, yaw: float) -> None: ...
     def step_action(self, name: str) -> dict[str, Any]: ...
+
+TABLETOP_ACTIONS: Final[list[str]]
+TABLETOP_CALIBRATION: Final[dict[str, Any]]
+
+@final
+class TabletopWorld:
+    def __new__(cls, seed: int = 0) -> TabletopWorld: ...
+    def reset(self) -> None: ...
+    def act(self, name: str, poi: list[float] | tuple[float, float, float] | None = None) -> dict[str, Any]: ...
+    def scene(self, include_hand: bool = False) -> Scene: ...
+    @property
+    def tcp_m(self) -> tuple[float, float, float]: ...
+    @property
+    def finger_gap_m(self) -> float: ...
+    def object_poses(self) -> list[list[float]]: ...
+    @property
+    def object_names(self) -> list[str]: ...
+    @property
+    def object_fixed(self) -> list[bool]: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def resets(self) -> int: ...
+    @property
+    def put_back_total(self) -> int: ...
 
 OUTDOOR_SCENARIOS: Final[list[str]]
 OUTDOOR_ROBOT_SIZE_M: Final[list[float]]
@@ -658,7 +687,11 @@ def fpfh(
     points: NDArray[np.float64], normals: NDArray[np.float64], radius_m: float, *, threads: int | None = None
 ) -> NDArray[np.float32]: ...
 def vfh(
-    points: NDArray[np.float64], normals: NDArray[np.float64], viewpoint: tuple[float, float, float]
+    points: NDArray[np.float64],
+    normals: NDArray[np.float64],
+    viewpoint: tuple[float, float, float],
+    *,
+    threads: int | None = None,
 ) -> NDArray[np.float32]: ...
 # --- 2D image descriptors (afford.image) -------------------------------------------------------
 
@@ -749,8 +782,9 @@ def segment_planes(
     threads: int | None = None,
 ) -> list[tuple[NDArray[np.float64], NDArray[np.int64]]]: ...
 def euclidean_clusters(
-    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int
+    points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int, *, threads: int | None = None
 ) -> list[NDArray[np.int64]]: ...
+def off_plane_rows(points: NDArray[np.float64], inliers: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
 
 # cloud: segmentation (afford.cloud.supervoxels / mean_shift)
 SUPERVOXEL_DEFAULTS: Final[dict[str, float]]
