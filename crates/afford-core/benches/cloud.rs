@@ -148,7 +148,9 @@ fn bench_cloud(c: &mut Criterion) {
             b.iter(|| pool.install(|| segment_planes(black_box(&frame), &PlaneConfig::default()).expect("valid")))
         });
         group.bench_function(format!("segment_planes_reference_{n}_threads"), |b| {
-            b.iter(|| pool.install(|| segment_planes_reference(black_box(&frame), &PlaneConfig::default()).expect("valid")))
+            b.iter(|| {
+                pool.install(|| segment_planes_reference(black_box(&frame), &PlaneConfig::default()).expect("valid"))
+            })
         });
         group.bench_function(format!("ransac_plane_adaptive_reference_{n}_threads"), |b| {
             let config = PlaneConfig::default();

@@ -8,7 +8,9 @@ use afford_core::cloud::fpfh::{fpfh as core_fpfh, FPFH_LEN};
 use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftParams};
 use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals as core_normals;
-use afford_core::cloud::ransac::{off_plane_rows as core_off_plane_rows, segment_planes as core_segment_planes, PlaneConfig};
+use afford_core::cloud::ransac::{
+    off_plane_rows as core_off_plane_rows, segment_planes as core_segment_planes, PlaneConfig,
+};
 use afford_core::cloud::supervoxels::{
     supervoxel_features, supervoxels as core_supervoxels, SupervoxelParams, SUPERVOXEL_FEATURE_LEN,
     SUPERVOXEL_IMPORTANCE_DEFAULTS,

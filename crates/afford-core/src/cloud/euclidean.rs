@@ -561,7 +561,11 @@ mod tests {
             for s in 0..3 {
                 let x0 = 2.0 + 0.0501 * f64::from(s);
                 for _ in 0..1500 {
-                    points.push([x0 + 0.0005 * rng.random_range(-1.0..1.0), rng.random_range(0.0..0.3), rng.random_range(0.0..0.3)]);
+                    points.push([
+                        x0 + 0.0005 * rng.random_range(-1.0..1.0),
+                        rng.random_range(0.0..0.3),
+                        rng.random_range(0.0..0.3),
+                    ]);
                 }
             }
             for (tol, min, max) in [(0.05, 1, usize::MAX), (0.02, 10, 400), (0.0499, 3, 5000)] {

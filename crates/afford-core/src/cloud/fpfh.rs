@@ -643,7 +643,8 @@ mod tests {
         normals[33] = [f64::NAN; 3];
         points.push(points[100]); // a duplicate point
         normals.push(normals[100]);
-        let valid: Vec<bool> = points.iter().zip(&normals).map(|(p, n)| is_finite_point(p) && is_finite_point(n)).collect();
+        let valid: Vec<bool> =
+            points.iter().zip(&normals).map(|(p, n)| is_finite_point(p) && is_finite_point(n)).collect();
         let p32 = to_f32(&points);
         for radius_m in [0.005, 0.0125, 0.025, 0.06] {
             let want = neighborhoods_reference(&p32, &valid, radius_m)?;

@@ -593,11 +593,14 @@ impl GridIndex {
         T: Send,
         F: Fn(usize, &[std::ops::Range<usize>]) -> T + Sync,
     {
-        self.map_cells(|| (), |(), cell, block, out: &mut Vec<T>| {
-            for slot in self.cells[cell].start as usize..self.cells[cell + 1].start as usize {
-                out.push(f(slot, block));
-            }
-        })
+        self.map_cells(
+            || (),
+            |(), cell, block, out: &mut Vec<T>| {
+                for slot in self.cells[cell].start as usize..self.cells[cell + 1].start as usize {
+                    out.push(f(slot, block));
+                }
+            },
+        )
     }
 
     /// Runs `body(scratch, cell, block, out)` for every non-empty cell in parallel chunks, the
@@ -697,8 +700,7 @@ impl GridIndex {
         }
         for ring in ring + 1..=MAX_RING {
             self.block(cell, ring, wide);
-            if self.nearest_in(&q, k, wide, out)
-                && out[k - 1].distance_sq_m2 < sq(self.block_clearance(&q, cell, ring))
+            if self.nearest_in(&q, k, wide, out) && out[k - 1].distance_sq_m2 < sq(self.block_clearance(&q, cell, ring))
             {
                 return;
             }

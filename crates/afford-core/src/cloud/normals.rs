@@ -487,7 +487,9 @@ mod tests {
     fn grid_normals_equal_the_kd_tree_reference_bit_for_bit() -> Result<(), Box<dyn std::error::Error>> {
         let clouds = [frame_like(160, 120, 3), noisy_sphere_and_plane(5000, 4)];
         for (c, points) in clouds.iter().enumerate() {
-            for search in [Search::Knn(3), Search::Knn(16), Search::Knn(40), Search::RadiusM(0.01), Search::RadiusM(0.05)] {
+            for search in
+                [Search::Knn(3), Search::Knn(16), Search::Knn(40), Search::RadiusM(0.01), Search::RadiusM(0.05)]
+            {
                 let want = normals_reference(points, search, [0.0, 0.0, 0.0])?;
                 for threads in [1, 2] {
                     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;

@@ -734,7 +734,8 @@ impl ReferenceColumns {
                 let (lo, hi) = (c * CHUNK, ((c + 1) * CHUNK).min(n));
                 let mut counts = [0usize; BATCH];
                 for (slot, m) in planes.iter().enumerate() {
-                    counts[slot] = count_within_reference(&self.x[lo..hi], &self.y[lo..hi], &self.z[lo..hi], m, distance_m);
+                    counts[slot] =
+                        count_within_reference(&self.x[lo..hi], &self.y[lo..hi], &self.z[lo..hi], m, distance_m);
                 }
                 counts
             })
@@ -759,7 +760,6 @@ fn count_within_reference(x: &[f64], y: &[f64], z: &[f64], m: &[f64; 4], distanc
         .map(|((&x, &y), &z)| usize::from((m[0] * x + m[1] * y + m[2] * z + m[3]).abs() < distance_m))
         .sum()
 }
-
 
 /// The least-squares plane of the points at `positions` (PCL's `optimizeModelCoefficients`).
 fn least_squares_reference(columns: &ReferenceColumns, positions: &[usize]) -> Option<[f64; 4]> {
@@ -786,7 +786,6 @@ fn least_squares_reference(columns: &ReferenceColumns, positions: &[usize]) -> O
     Some([normal[0], normal[1], normal[2], -normal.dot(&mean)])
 }
 
-
 /// The previous [`fit_plane`], kept as the reference the equality tests and benches compare
 /// against: the same definition, scored with full `f64` counts in batches over point chunks.
 /// One RANSAC plane over `rows` of `points` (each finite), drawing from `rng`; see the
@@ -812,7 +811,11 @@ pub fn fit_plane_reference(
     }))
 }
 
-fn fit_columns_reference(columns: &ReferenceColumns, config: &PlaneConfig, rng: &mut ChaCha8Rng) -> Option<([f64; 4], Vec<usize>)> {
+fn fit_columns_reference(
+    columns: &ReferenceColumns,
+    config: &PlaneConfig,
+    rng: &mut ChaCha8Rng,
+) -> Option<([f64; 4], Vec<usize>)> {
     let n = columns.len();
     let log_probability = (1.0 - config.probability).ln();
     let max_skip = config.max_iterations.saturating_mul(10);
@@ -1022,7 +1025,11 @@ mod tests {
             Ok(pool.install(|| segment_planes(&points, &PlaneConfig { seed: 9, ..PlaneConfig::default() }))?)
         };
         let (one, two) = (run(1)?, run(2)?);
-        assert_same(&one, &segment_planes_reference(&points, &PlaneConfig { seed: 9, ..PlaneConfig::default() })?, "1 thread");
+        assert_same(
+            &one,
+            &segment_planes_reference(&points, &PlaneConfig { seed: 9, ..PlaneConfig::default() })?,
+            "1 thread",
+        );
         assert_eq!(one.len(), two.len());
         for (a, b) in one.iter().zip(&two) {
             assert_eq!(a.coefficients.map(f64::to_bits), b.coefficients.map(f64::to_bits));

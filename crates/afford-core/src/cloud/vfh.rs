@@ -164,7 +164,11 @@ pub fn vfh(points: &[[f64; 3]], normals: &[[f64; 3]], viewpoint: [f64; 3]) -> Re
 /// [`CoreError::InvalidParameter`] for empty `points`, fewer than two valid rows (finite point
 /// and normal), or a non-finite `viewpoint`; [`CoreError::Shape`] if `normals` and `points`
 /// differ in length.
-pub fn vfh_reference(points: &[[f64; 3]], normals: &[[f64; 3]], viewpoint: [f64; 3]) -> Result<[f32; VFH_LEN], CoreError> {
+pub fn vfh_reference(
+    points: &[[f64; 3]],
+    normals: &[[f64; 3]],
+    viewpoint: [f64; 3],
+) -> Result<[f32; VFH_LEN], CoreError> {
     check_pairs(points, normals)?;
     if !is_finite_point(&viewpoint) {
         return Err(CoreError::invalid("viewpoint", format!("{viewpoint:?}"), "must be finite"));
