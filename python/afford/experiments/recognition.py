@@ -181,6 +181,7 @@ def run_recognition(
     t_eval = time.perf_counter() - t1
 
     best = next(r for r in rows["instance"] if r["descriptor"] == "2d+3d" and r["normalized"])
+    by_category = _by_category(extra)
     report: dict[str, Any] = {
         "experiment": "recognition",
         "rows": rows["instance"],
@@ -206,6 +207,7 @@ def run_recognition(
                             "met": localisation["mean_iou_hd"] >= TARGETS["mean_iou_hd"]},
         },
         "pattern": _pattern(rows["instance"]),
+        "instance_precision_by_category": by_category,
         "paper": {f"{d}{' normalized' if n else ''}": v for (d, n), v in PAPER_TABLE_4_1.items()},
         "config": {"seed": seed, "splits": splits, "turn_step_deg": turn_step_deg, "instances": instances,
                    "views": views.config.get("views", {}), "localise": views.config.get("localise", {}),
@@ -220,6 +222,22 @@ def run_recognition(
     write_json(out / "report.json", report)
     _fs.atomic_write_text(out / "report.md", render_report(report))
     return report
+
+
+def _by_category(extra: dict[str, Any]) -> dict[str, dict[str, float]]:
+    """Instance-level precision of the two normalised rows per category, pooled over the
+    splits: where adding VFH helps and where it hurts (the measured reason behind the pattern)."""
+    out: dict[str, dict[str, float]] = {}
+    for descriptor in ("2d", "2d+3d"):
+        pair = extra["confusion"].get(f"instance:{descriptor}")
+        if pair is None:
+            continue
+        truth, predicted = (np.asarray(v) for v in pair)
+        categories = np.array([t.rsplit("_", 1)[0] for t in truth])
+        for c in sorted(set(categories)):
+            rows = categories == c
+            out.setdefault(str(c), {})[descriptor] = float(np.mean(truth[rows] == predicted[rows]))
+    return out
 
 
 def _pattern(rows: list[dict[str, Any]]) -> dict[str, bool]:
@@ -327,6 +345,13 @@ def render_report(r: dict[str, Any]) -> str:
         f"the normalised one: **{'yes' if p['vfh_raises_normalized'] else 'no'}**",
         f"- the raw 2D descriptor at least 5 points below 2D + 3D normalised (the thesis's confusions): "
         f"**{'yes' if p['raw_2d_clearly_below_best'] else 'no'}**",
+        "",
+        "Instance-level precision per category, normalised rows, pooled over the splits (where VFH helps and hurts):",
+        "",
+        "| category | 2D | 2D + 3D | change |",
+        "|---|---|---|---|",
+        *[f"| {c} | {pct(v['2d'])} | {pct(v['2d+3d'])} | {100 * (v['2d+3d'] - v['2d']):+.1f} |"
+          for c, v in r.get("instance_precision_by_category", {}).items() if "2d" in v and "2d+3d" in v],
         "",
         "## Localisation (chapter 3), checked against the ground truth",
         "",
