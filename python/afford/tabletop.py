@@ -193,13 +193,19 @@ def describe(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = 
 def hd_window(intrinsics: Any, box: tuple[float, float, float, float], margin: float = 0.25) -> tuple[int, int, int, int]:
     """The HD pixel window ``(x0, y0, x1, y1)`` (inclusive) around ``box``, widened by
     ``margin`` of its size on every side (at least 8 px) and clipped to the image."""
-    width, height = int(intrinsics.width), int(intrinsics.height)
     pad_x = max(8.0, margin * (box[2] - box[0]))
     pad_y = max(8.0, margin * (box[3] - box[1]))
-    x0, y0 = max(int(np.floor(box[0] - pad_x)), 0), max(int(np.floor(box[1] - pad_y)), 0)
-    x1, y1 = min(int(np.ceil(box[2] + pad_x)), width - 1), min(int(np.ceil(box[3] + pad_y)), height - 1)
+    wide = (box[0] - pad_x, box[1] - pad_y, box[2] + pad_x, box[3] + pad_y)
+    return _clipped("box", box, wide, int(intrinsics.width), int(intrinsics.height))
+
+
+def _clipped(name: str, box: tuple[float, ...], area: tuple[float, ...], width: int, height: int) -> tuple[int, int, int, int]:
+    """``area`` rounded outwards to whole pixels and clipped to a ``width`` x ``height`` image;
+    an error naming ``name = box`` when nothing of it is inside."""
+    x0, y0 = max(int(np.floor(area[0])), 0), max(int(np.floor(area[1])), 0)
+    x1, y1 = min(int(np.ceil(area[2])), width - 1), min(int(np.ceil(area[3])), height - 1)
     if x1 < x0 or y1 < y0:
-        raise InvalidParameterError(f"invalid box = {tuple(round(b, 1) for b in box)}: outside the {width} x {height} HD image")
+        raise InvalidParameterError(f"invalid {name} = {tuple(round(b, 1) for b in box)}: outside the {width} x {height} HD image")
     return (x0, y0, x1, y1)
 
 
@@ -221,10 +227,7 @@ def render_hd_window(rig: Any, scene: Any, window: tuple[int, int, int, int], *,
 def hd_crop(rgb: NDArray[np.uint8], box: tuple[float, float, float, float]) -> NDArray[np.uint8]:
     """The pixels of ``rgb`` inside ``box = (x0, y0, x1, y1)`` (clipped to the image)."""
     height, width = rgb.shape[:2]
-    x0, y0 = max(int(np.floor(box[0])), 0), max(int(np.floor(box[1])), 0)
-    x1, y1 = min(int(np.ceil(box[2])), width - 1), min(int(np.ceil(box[3])), height - 1)
-    if x1 < x0 or y1 < y0:
-        raise InvalidParameterError(f"invalid hd_box = {tuple(round(b, 1) for b in box)}: outside the {width} x {height} HD image")
+    x0, y0, x1, y1 = _clipped("hd_box", box, box, width, height)
     return np.ascontiguousarray(rgb[y0:y1 + 1, x0:x1 + 1])
 
 

@@ -94,7 +94,7 @@ def _evaluate(X: NDArray[np.float64], labels: dict[str, NDArray[np.str_]], objec
                 model = DominanceNN(normalize=normalized).fit(F[train], y[train])
                 predicted = model.predict(F[test])
                 precision.setdefault((level, descriptor, normalized), []).append(float(np.mean(predicted == y[test])))
-                if (descriptor, normalized) == ("2d+3d", True) or (descriptor, normalized) == ("2d", True):
+                if normalized:  # the figures and the per-category table read the normalised rows
                     key = f"{level}:{descriptor}"
                     pair = extra["confusion"].setdefault(key, ([], []))
                     pair[0].extend(y[test].tolist())
