@@ -67,6 +67,19 @@ def test_describe_reads_the_same_crop_from_a_window_as_from_the_whole_image(rig)
     np.testing.assert_array_equal(whole, windowed)
 
 
+def test_describe_in_one_native_call_equals_the_kernels_one_after_another(rig) -> None:
+    # The joint call runs the 2D and 3D halves side by side; the values must be the public
+    # kernels' bit for bit (seed 002's recognition report is computed from them).
+    for name, elevation, distance in (("food_box_2", 45.0, 0.7), ("soda_can_1", 30.0, 0.8)):
+        _obj, scene, position, rotation = _view(name, elevation, distance)
+        kinect, hd = rig.render(scene, position=position, rotation=rotation, seed=3)
+        obj = T.localise(kinect, rig)[0]
+        got = T.describe(obj, hd.rgb)
+        want = T._describe_reference(obj, hd.rgb)
+        assert got.dtype == want.dtype == np.float64
+        np.testing.assert_array_equal(got.view(np.uint64), want.view(np.uint64))
+
+
 def test_box_iou_equals_the_pixel_count_iou() -> None:
     rng = np.random.default_rng(1)
     def box():

@@ -759,6 +759,15 @@ def descriptors_2d(
     crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
 ) -> NDArray[np.float64]: ...
 def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...
+def object_descriptor(
+    crop: NDArray[np.uint8],
+    points: NDArray[np.float64],
+    normals_k: int,
+    viewpoint: tuple[float, float, float],
+    config: dict[str, Any],
+    *,
+    threads: int | None = None,
+) -> NDArray[np.float64]: ...
 # Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
 CLOUD_DEFAULTS: Final[dict[str, Any]]
 

@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from afford import cloud, image
+from afford import _core, cloud, image
 from afford.exceptions import InvalidParameterError
 
 __all__ = [
@@ -73,6 +73,9 @@ maximum cluster size (see the module docstring)."""
 
 DESCRIBE_DEFAULTS: dict[str, Any] = {"normals_k": 16}
 """:func:`describe`'s settings: normals over the 16 nearest points of the object's cloud."""
+
+_DESCRIPTOR_2D_CONFIG: dict[str, Any] = image._config({}, "describe")
+"""The 2D descriptor's default settings, checked once (what ``image.descriptor_2d(crop)`` uses)."""
 
 DESCRIPTOR_DIMS: dict[str, int] = {"2d": 256, "vfh": 308}
 """The parts of the joint descriptor: 2D (D1 = 256) then VFH (D2 = 308)."""
@@ -184,7 +187,19 @@ def describe(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = 
     k = min(int(config["normals_k"]), len(obj.points))
     if k < 3:
         raise InvalidParameterError(f"invalid obj: {len(obj.points)} points, at least 3 are needed for normals")
-    normals, _curvature = cloud.normals(obj.points, k=k)
+    # The 2D and 3D halves side by side in one native call (afford-core image::object_descriptor):
+    # image.descriptor_2d(crop), then cloud.vfh of the rows whose cloud.normals(k=k) is finite.
+    points = np.ascontiguousarray(obj.points, dtype=np.float64)
+    return _core.object_descriptor(crop, points, k, (0.0, 0.0, 0.0), _DESCRIPTOR_2D_CONFIG)
+
+
+def _describe_reference(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = (0, 0), normals_k: int = 16) -> NDArray[np.float64]:
+    """:func:`describe` as first written, one public kernel after another (the oracle of its
+    equality test)."""
+    ox, oy = hd_origin
+    x0, y0, x1, y1 = obj.hd_box
+    crop = hd_crop(np.asarray(hd_rgb), (x0 - ox, y0 - oy, x1 - ox, y1 - oy))
+    normals, _curvature = cloud.normals(obj.points, k=min(normals_k, len(obj.points)))
     usable = np.isfinite(normals).all(axis=1)
     vfh = cloud.vfh(obj.points[usable], normals[usable])
     return np.concatenate([image.descriptor_2d(crop), np.asarray(vfh, dtype=np.float64)])

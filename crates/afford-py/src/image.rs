@@ -3,6 +3,7 @@
 
 use afford_core::image::{
     canny as core_canny, descriptor_2d as core_descriptor, descriptors_2d as core_descriptors,
+    object_descriptor as core_object_descriptor,
     edge_orientation_histogram as core_edge_histogram, gaussian_filter as core_gaussian, glcm_properties,
     graycomatrix as core_graycomatrix, hsv_histogram as core_hsv_histogram, quantize_gray as core_quantize,
     rgb8_to_gray, rgb8_to_hsv, rgb_to_gray, rgb_to_hsv, BoundaryMode, CannyConfig, Descriptor2dConfig, GlcmProperty,
@@ -290,6 +291,27 @@ pub fn descriptors_2d<'py>(
     Ok(PyArray1::from_iter(py, out.into_iter().flatten()).reshape([images.len(), dim])?)
 }
 
+/// Seed 002's joint descriptor of one object `(dim + 308,)` float64: the 2D descriptor of the
+/// `(H, W, 3)` uint8 `crop`, then the VFH of the `(N, 3)` `points` (normals over the `normals_k`
+/// nearest), the two halves side by side on a pool of `threads` (default: rayon's global pool).
+#[pyfunction]
+#[pyo3(signature = (crop, points, normals_k, viewpoint, config, *, threads = None))]
+pub fn object_descriptor<'py>(
+    py: Python<'py>,
+    crop: PyReadonlyArray3<'_, u8>,
+    points: PyReadonlyArray2<'_, f64>,
+    normals_k: usize,
+    viewpoint: [f64; 3],
+    config: PyDescriptorConfig,
+    threads: Option<usize>,
+) -> BindResult<Bound<'py, PyArray1<f64>>> {
+    let img = rgb_image("crop", &crop)?;
+    let rows = crate::cloud::points_rows("points", &points)?;
+    let config = Descriptor2dConfig::from(config);
+    let out = detached(py, threads, || core_object_descriptor(&img, &config, rows, normals_k, viewpoint))?;
+    Ok(PyArray1::from_vec(py, out))
+}
+
 /// The names of the descriptor's values for `config` (e.g. `glcm_contrast_d1_a45`).
 #[pyfunction]
 pub fn descriptor_2d_names(config: PyDescriptorConfig) -> BindResult<Vec<String>> {
@@ -330,6 +352,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(descriptor_2d, m)?)?;
     m.add_function(wrap_pyfunction!(descriptors_2d, m)?)?;
     m.add_function(wrap_pyfunction!(descriptor_2d_names, m)?)?;
+    m.add_function(wrap_pyfunction!(object_descriptor, m)?)?;
     m.add("DESCRIPTOR_2D_DEFAULTS", defaults(m.py())?)?;
     m.add("DESCRIPTOR_2D_DIM", DESCRIPTOR_2D_DIM)?;
     m.add("GLCM_PROPERTIES", GlcmProperty::ALL.map(GlcmProperty::name).to_vec())?;

@@ -170,19 +170,23 @@ fn rename(e: CoreError, pairs: &[(&str, &str)]) -> CoreError {
 /// Seed 002's 2D descriptor of an RGB crop: HSV histograms, GLCM properties and the Canny
 /// edge-orientation histogram, `config.dim()` values (256 by default) laid out as the module doc.
 ///
+/// After one pass over the pixels (HSV bins, grey, GLCM level), the GLCM counts and the Canny
+/// edges run side by side on rayon's pool (integer counts and per-pixel float operations in a
+/// fixed order: the values are the same for any thread count).
+///
 /// # Errors
 /// An empty or mis-sized image, or a bad configuration.
 pub fn descriptor_2d(rgb: &RgbImage<'_>, config: &Descriptor2dConfig) -> Result<Vec<f64>, CoreError> {
     rgb.validate("rgb")?;
     config.validate()?;
-    SCRATCH.with(|cell| {
-        let mut scratch = cell.borrow_mut();
-        let out = descriptor_into(rgb, config, &mut scratch);
-        if rgb.height * rgb.width > KEEP_SCRATCH_PIXELS {
-            *scratch = Scratch::default(); // a huge crop's buffers are not kept for the next
-        }
-        out
-    })
+    // The buffers leave the cell while in use: inside rayon's join this thread may run another
+    // crop's descriptor, which then finds an empty cell and allocates its own.
+    let mut scratch = SCRATCH.with(std::cell::RefCell::take);
+    let out = descriptor_into(rgb, config, &mut scratch);
+    if rgb.height * rgb.width <= KEEP_SCRATCH_PIXELS {
+        SCRATCH.with(|cell| cell.replace(scratch)); // a huge crop's buffers are not kept
+    }
+    out
 }
 
 /// The reused buffers of one thread's descriptors: grey, GLCM levels and counts, Canny's.
@@ -191,7 +195,6 @@ struct Scratch {
     gray: Vec<f64>,
     levels: Vec<u16>,
     counts: Vec<u32>,
-    tables: Vec<u32>,
     canny: CannyScratch,
 }
 
@@ -199,13 +202,106 @@ struct Scratch {
 const KEEP_SCRATCH_PIXELS: usize = 1 << 21;
 
 thread_local! {
-    /// Each thread's buffers: descriptor_2d calls no rayon inside, so a borrow never nests.
+    /// Each thread's buffers, taken out of the cell while a descriptor uses them.
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
+/// The tables of the pixel pass for one configuration: the grey's three weighted channel
+/// terms, the value bin of each maximal channel, and the reciprocals that turn the hue and
+/// saturation bins into exact integer floors (see [`PixelTables::bins`]).
+struct PixelTables {
+    /// `u8_to_unit(x) * GRAY_WEIGHTS[k]` for channel `k`: [`gray_pixel`]'s products.
+    gray: [[f64; 256]; 3],
+    /// `bin(u8_to_unit(x), value bins)`.
+    value: [u16; 256],
+    /// `1 / x` and `1 / (6 x)` (0 for x = 0, never used).
+    inv: [f64; 256],
+    inv6: [f64; 256],
+    /// Hue and saturation bins; the float path's `n` and `last` for the fallback.
+    n_hue: i32,
+    n_sat: i32,
+    nf: [f64; 4],
+    last: [i32; 4],
+}
+
+impl PixelTables {
+    fn new(bins: HsvBins, n_levels: usize) -> Self {
+        use crate::image::color::GRAY_WEIGHTS;
+        let nf = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as f64);
+        let last = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as i32 - 1);
+        let x = |i: usize| u8_to_unit(i as u8);
+        let recip = |d: f64| if d == 0.0 { 0.0 } else { 1.0 / d };
+        PixelTables {
+            gray: std::array::from_fn(|k| std::array::from_fn(|i| x(i) * GRAY_WEIGHTS[k])),
+            // Bins are below MAX_BINS = 4096, so u16 keeps them.
+            value: std::array::from_fn(|i| bin(x(i), nf[2], last[2]) as u16),
+            inv: std::array::from_fn(|i| recip(i as f64)),
+            inv6: std::array::from_fn(|i| recip(6.0 * i as f64)),
+            n_hue: last[0] + 1,
+            n_sat: last[1] + 1,
+            nf,
+            last,
+        }
+    }
+
+    /// The HSV bins of one 8-bit pixel, equal to [`hsv_bins`]' (tested on every 8-bit
+    /// colour). Hue and saturation are rationals of the 8-bit channels, `h = (offset d + hi -
+    /// lo) / (6 d)` (plus 1 where negative) and `s = d / max` with `d = max - min`; a rational
+    /// that is not an integer after scaling by the bin count lies at least `1 / (6 d)` from
+    /// the next integer, far beyond the float path's rounding, so both floor it alike. Only
+    /// where the scaled rational is an integer (a bin edge, where rounding decides) does the
+    /// pixel take the float path itself.
+    #[inline]
+    fn bins(&self, r8: u8, g8: u8, b8: u8) -> [u16; 3] {
+        let max8 = r8.max(g8).max(b8);
+        let min8 = r8.min(g8).min(b8);
+        let d = i32::from(max8 - min8);
+        let value = self.value[usize::from(max8)];
+        if d == 0 {
+            return [0, 0, value]; // a grey: hue and saturation 0, as hsv_pixel
+        }
+        // scikit-image's order: the last maximal channel wins (blue over green over red).
+        let (hi, lo, offset) = if b8 == max8 {
+            (r8, g8, 4)
+        } else if g8 == max8 {
+            (b8, r8, 2)
+        } else {
+            (g8, b8, 0)
+        };
+        let num = offset * d + i32::from(hi) - i32::from(lo);
+        let num = if num < 0 { num + 6 * d } else { num };
+        let floor = |x: i32, den: i32, inv: f64| -> (i32, bool) {
+            // x * inv is within 1e-9 of x / den (x < 2^23): one correction step makes it exact.
+            let mut q = (f64::from(x) * inv) as i32;
+            let mut rem = x - q * den;
+            if rem < 0 {
+                q -= 1;
+                rem += den;
+            } else if rem >= den {
+                q += 1;
+                rem -= den;
+            }
+            (q, rem == 0)
+        };
+        let (hq, h_edge) = floor(self.n_hue * num, 6 * d, self.inv6[d as usize]);
+        let (sq, s_edge) = floor(self.n_sat * d, i32::from(max8), self.inv[usize::from(max8)]);
+        if h_edge || s_edge {
+            let [h, s, v] = hsv_bins(r8, g8, b8, &self.nf, &self.last);
+            return [h as u16, s as u16, v as u16];
+        }
+        [hq.min(self.n_hue - 1) as u16, sq.min(self.n_sat - 1) as u16, value]
+    }
+
+    /// [`gray_pixel`] of one 8-bit pixel: the same products, added left to right.
+    #[inline]
+    fn gray(&self, r8: u8, g8: u8, b8: u8) -> f64 {
+        self.gray[0][usize::from(r8)] + self.gray[1][usize::from(g8)] + self.gray[2][usize::from(b8)]
+    }
+}
+
 /// [`descriptor_2d`] of a checked crop and configuration on `s`'s buffers. One pass over the
-/// pixels gives the HSV bins, the grey and the GLCM level; the GLCM properties come from the
-/// integer counts; Canny runs on reused buffers.
+/// pixels gives the HSV bins, the grey and the GLCM level (from [`PixelTables`]); then the GLCM
+/// properties (from the integer counts) and Canny (on reused buffers) run in a rayon join.
 fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scratch) -> Result<Vec<f64>, CoreError> {
     let (h, w) = (rgb.height, rgb.width);
     let n = h * w;
@@ -217,8 +313,8 @@ fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scra
     s.gray.resize(n, 0.0);
     s.levels.resize(n, 0);
     let (gray, levels) = (&mut s.gray[..n], &mut s.levels[..n]);
-    let nf = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as f64);
-    let last = [bins.hue, bins.saturation, bins.value, n_levels].map(|b| b as i32 - 1);
+    let tables = PixelTables::new(bins, n_levels);
+    let (level_n, level_last) = (tables.nf[3], tables.last[3]);
     // Bins of a block of pixels first, counted after: the arithmetic then has no store to
     // wait on (a flat region hits one count again and again), and the counting no division.
     const BLOCK: usize = 256;
@@ -227,14 +323,12 @@ fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scra
     for ((px, g_block), l_block) in pixels {
         let m = g_block.len();
         for (((p, bins_out), g_out), l_out) in px.chunks_exact(3).zip(block_bins.iter_mut()).zip(g_block).zip(l_block) {
-            // Bins are below MAX_BINS = 4096, so u16 keeps them.
-            *bins_out = hsv_bins(p[0], p[1], p[2], &nf, &last).map(|b| b as u16);
-            let (r, g, b) = (u8_to_unit(p[0]), u8_to_unit(p[1]), u8_to_unit(p[2]));
-            let gray = gray_pixel(r, g, b);
+            *bins_out = tables.bins(p[0], p[1], p[2]);
+            let gray = tables.gray(p[0], p[1], p[2]);
             *g_out = gray;
             // 8-bit grey is in [0, 1] (the weights sum to 1), so this is quantize_gray's level
             // (below n_levels <= 256).
-            *l_out = bin(gray, nf[3], last[3]) as u16;
+            *l_out = bin(gray, level_n, level_last) as u16;
         }
         for [hb, sb, vb] in &block_bins[..m] {
             hue[usize::from(*hb)] += 1;
@@ -246,16 +340,22 @@ fn descriptor_into(rgb: &RgbImage<'_>, config: &Descriptor2dConfig, s: &mut Scra
     let scale = 1.0 / n as f64;
     out.extend(counts.into_iter().map(|c| f64::from(c) * scale));
 
-    let level_image = LevelImage { height: h, width: w, levels: &s.levels };
+    let Scratch { gray, levels, counts, canny } = s;
+    let level_image = LevelImage { height: h, width: w, levels };
     let (distances, angles) = (&config.glcm_distances, &config.glcm_angles_rad);
-    count_into(&level_image, distances, angles, n_levels, true, &mut s.counts, &mut s.tables);
-    let start = out.len();
-    out.resize(start + config.n_glcm(), 0.0);
-    properties_from_counts(&s.counts, n_levels, &GlcmProperty::ALL, &mut out[start..]);
-
-    canny_into(&GrayImage { height: h, width: w, data: &s.gray }, &config.canny, &mut s.canny)?;
-    let c = &s.canny;
-    out.extend(orientation_histogram(&c.edges, &c.isobel, &c.jsobel, config.edge_bins));
+    let mut glcm = vec![0.0; config.n_glcm()];
+    let (_, edges) = rayon::join(
+        || {
+            count_into(&level_image, distances, angles, n_levels, true, counts);
+            properties_from_counts(counts, n_levels, &GlcmProperty::ALL, &mut glcm);
+        },
+        || -> Result<Vec<f64>, CoreError> {
+            canny_into(&GrayImage { height: h, width: w, data: gray }, &config.canny, canny)?;
+            Ok(orientation_histogram(&canny.edges, &canny.isobel, &canny.jsobel, config.edge_bins))
+        },
+    );
+    out.extend(glcm);
+    out.extend(edges?);
     Ok(out)
 }
 
@@ -460,6 +560,37 @@ mod tests {
                 assert_eq!(hsv_bins(r, g, b, &nf, &last), want, "rgb {r} {g} {b}, bins {bins:?}");
             }
         }
+    }
+
+    #[test]
+    fn table_bins_and_grey_equal_hsv_pixel_and_gray_pixel_on_every_8_bit_colour() {
+        for bins in [[64, 32, 32], [4096, 3, 255], [7, 5, 1], [1, 4096, 64]] {
+            let t = PixelTables::new(HsvBins { hue: bins[0], saturation: bins[1], value: bins[2] }, 32);
+            for rgb in 0..1u32 << 24 {
+                let [r, g, b] = [(rgb >> 16) as u8, (rgb >> 8) as u8, rgb as u8];
+                let (rf, gf, bf) = (u8_to_unit(r), u8_to_unit(g), u8_to_unit(b));
+                let want = hsv_pixel(rf, gf, bf);
+                let want = [0, 1, 2].map(|k| unit_bin(want[k], bins[k]) as u16);
+                assert_eq!(t.bins(r, g, b), want, "rgb {r} {g} {b}, bins {bins:?}");
+                if bins[0] == 64 {
+                    assert_eq!(t.gray(r, g, b).to_bits(), gray_pixel(rf, gf, bf).to_bits(), "rgb {r} {g} {b}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn one_crop_is_bit_identical_on_one_and_two_threads() {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(13);
+        let data: Vec<u8> = (0..70 * 90 * 3).map(|_| rng.random::<u8>()).collect();
+        let img = RgbImage { height: 70, width: 90, data: &data };
+        let c = Descriptor2dConfig::default();
+        let run = |n: usize| {
+            rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("a pool").install(|| descriptor_2d(&img, &c))
+        };
+        let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        assert_eq!(bits(run(1).expect("valid")), bits(run(2).expect("valid")));
     }
 
     #[test]

@@ -166,12 +166,15 @@ pub fn graycomatrix(
         }
     }
     let mut counts = Vec::new();
-    count_into(image, distances, angles_rad, levels, symmetric, &mut counts, &mut Vec::new());
+    count_into(image, distances, angles_rad, levels, symmetric, &mut counts);
     Ok(Glcm { levels, n_distances: distances.len(), n_angles: angles_rad.len(), counts })
 }
 
-/// The counts of [`graycomatrix`] (arguments already checked) into `counts`, with `tables` as
-/// the counting loop's scratch: both are reused buffers, resized here.
+/// The counts of [`graycomatrix`] (arguments already checked) into `counts` (a reused buffer,
+/// resized here). Each distinct `(row, column)` offset is counted once (seed 002's distances 2
+/// and 1 round to the same offset at 45 and 135 degrees) and copied to the matrices that share
+/// it; the offsets run on rayon's pool, each into its own matrix with its own scratch, so the
+/// counts are the same for any thread count.
 pub(crate) fn count_into(
     image: &LevelImage<'_>,
     distances: &[f64],
@@ -179,19 +182,24 @@ pub(crate) fn count_into(
     levels: usize,
     symmetric: bool,
     counts: &mut Vec<u32>,
-    tables: &mut Vec<u32>,
 ) {
+    use rayon::prelude::*;
     let l2 = levels * levels;
+    let offsets: Vec<(isize, isize)> =
+        distances.iter().flat_map(|&d| angles_rad.iter().map(move |&a| glcm_offset(d, a))).collect();
+    // The first matrix of each offset counts; the others copy it.
+    let first: Vec<usize> = offsets.iter().map(|o| offsets.iter().position(|p| p == o).unwrap_or(0)).collect();
     counts.clear();
-    counts.resize(l2 * distances.len() * angles_rad.len(), 0);
-    for (d_idx, &d) in distances.iter().enumerate() {
-        for (a_idx, &a) in angles_rad.iter().enumerate() {
-            let m = (d_idx * angles_rad.len() + a_idx) * l2;
-            let out = &mut counts[m..m + l2];
-            count_pairs(image, glcm_offset(d, a), levels, out, tables);
-            if symmetric {
-                symmetrize(out, levels);
-            }
+    counts.resize(l2 * offsets.len(), 0);
+    counts.par_chunks_mut(l2).enumerate().filter(|(m, _)| first[*m] == *m).for_each_init(Vec::new, |tables, (m, out)| {
+        count_pairs(image, offsets[m], levels, out, tables);
+        if symmetric {
+            symmetrize(out, levels);
+        }
+    });
+    for (m, &f) in first.iter().enumerate() {
+        if f != m {
+            counts.copy_within(f * l2..(f + 1) * l2, m * l2);
         }
     }
 }
@@ -536,6 +544,45 @@ mod tests {
             let reference = glcm_properties(&g.normalized(), levels, &GlcmProperty::ALL).expect("valid");
             for (k, (a, b)) in fast.iter().zip(&reference).enumerate() {
                 assert!((a - b).abs() <= 1e-12 * b.abs().max(1.0), "case {case} value {k}: {a} vs {b}");
+            }
+        }
+    }
+
+    #[test]
+    fn shared_and_parallel_counts_equal_a_brute_force_count() {
+        // Seed 002's offsets (two pairs round alike) and others, on 1 and 2 threads, against
+        // a direct count of every pixel pair.
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(17);
+        let (h, w, levels) = (23, 31, 32);
+        let img: Vec<u16> = (0..h * w).map(|_| rng.random_range(0..levels) as u16).collect();
+        let image = LevelImage { height: h, width: w, levels: &img };
+        let (distances, angles) = ([1.0, 2.0, 4.0, 8.0, 40.0], [0.0, PI / 4.0, PI / 2.0, 3.0 * PI / 4.0, -1.0]);
+        for symmetric in [false, true] {
+            let mut want = Vec::new();
+            for &d in &distances {
+                for &a in &angles {
+                    let (dr, dc) = glcm_offset(d, a);
+                    let mut m = vec![0u32; levels * levels];
+                    for r in 0..h as isize {
+                        for c in 0..w as isize {
+                            let (r2, c2) = (r + dr, c + dc);
+                            if (0..h as isize).contains(&r2) && (0..w as isize).contains(&c2) {
+                                let (i, j) = (img[(r * w as isize + c) as usize], img[(r2 * w as isize + c2) as usize]);
+                                m[usize::from(i) * levels + usize::from(j)] += 1;
+                                if symmetric {
+                                    m[usize::from(j) * levels + usize::from(i)] += 1;
+                                }
+                            }
+                        }
+                    }
+                    want.extend(m);
+                }
+            }
+            for threads in [1, 2] {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("a pool");
+                let g = pool.install(|| graycomatrix(&image, &distances, &angles, levels, symmetric)).expect("valid");
+                assert_eq!(g.counts, want, "symmetric {symmetric}, {threads} threads");
             }
         }
     }

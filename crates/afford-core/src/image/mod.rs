@@ -12,11 +12,13 @@
 //! | `glcm.rs`       | co-occurrence matrices and six texture properties            | `feature.graycomatrix`, `feature.graycoprops` |
 //! | `canny.rs`      | Gaussian (scipy.ndimage's), Sobel, NMS, hysteresis; edge-orientation histogram | `feature.canny`, `ndimage.gaussian_filter` |
 //! | `descriptor.rs` | the 256-D descriptor (exact split in its doc)                 | the parts above, concatenated |
+//! | `joint.rs`      | seed 002's 564-D object descriptor: 2D + VFH-308, in a rayon join | the two halves apart |
 
 mod canny;
 mod color;
 mod descriptor;
 mod glcm;
+mod joint;
 
 #[doc(hidden)]
 pub use self::canny::canny_reference;
@@ -33,6 +35,7 @@ pub use self::descriptor::descriptor_2d_reference;
 pub use self::descriptor::{
     descriptor_2d, descriptors_2d, quantize_gray, Descriptor2dConfig, RgbImage, DESCRIPTOR_2D_DIM,
 };
+pub use self::joint::object_descriptor;
 pub use self::glcm::{
     glcm_offset, glcm_properties, graycomatrix, Glcm, GlcmProperty, LevelImage, MAX_GLCM_ENTRIES, MAX_LEVELS,
 };
