@@ -80,6 +80,19 @@ def test_describe_in_one_native_call_equals_the_kernels_one_after_another(rig) -
         np.testing.assert_array_equal(got.view(np.uint64), want.view(np.uint64))
 
 
+def test_localise_in_one_native_call_equals_the_kernels_one_after_another(rig) -> None:
+    # Same candidates bit for bit: points, Kinect boxes, depths and HD boxes.
+    for name, elevation, distance, seed in (("cereal_box_1", 30.0, 0.8, 4), ("coffee_mug_2", 60.0, 0.7, 5)):
+        _obj, scene, position, rotation = _view(name, elevation, distance)
+        kinect = rig.kinect.render(scene, position=position, rotation=rotation, seed=seed)
+        got, want = T.localise(kinect, rig), T._localise_reference(kinect, rig)
+        assert len(got) == len(want) >= 1
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g.points.view(np.uint64), w.points.view(np.uint64))
+            assert (g.kinect_box, g.hd_box) == (w.kinect_box, w.hd_box)
+            assert g.depth_m == w.depth_m
+
+
 def test_box_iou_equals_the_pixel_count_iou() -> None:
     rng = np.random.default_rng(1)
     def box():

@@ -59,6 +59,7 @@ __all__ = [
     "fpfh",
     "laws_masks",
     "laws_responses",
+    "localise_frame",
     "normals",
     "off_plane_rows",
     "mean_shift",
@@ -703,6 +704,7 @@ __all__ += [
     "canny",
     "descriptor_2d",
     "descriptor_2d_names",
+    "object_descriptor",
     "descriptors_2d",
     "edge_orientation_histogram",
     "gaussian_filter",
@@ -794,6 +796,22 @@ def euclidean_clusters(
     points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int, *, threads: int | None = None
 ) -> list[NDArray[np.int64]]: ...
 def off_plane_rows(points: NDArray[np.float64], inliers: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
+def localise_frame(
+    points: NDArray[np.float32],
+    intrinsics: tuple[float, float, float, float],
+    *,
+    max_depth_m: float,
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    voxel_m: float,
+    tolerance_m: float,
+    min_size: int,
+    max_size: int,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], tuple[int, int, int, int], float]]: ...
 
 # cloud: segmentation (afford.cloud.supervoxels / mean_shift)
 SUPERVOXEL_DEFAULTS: Final[dict[str, float]]

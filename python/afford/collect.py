@@ -241,6 +241,9 @@ def observe_view(view: Any, config: ObjectsCollectConfig, *, rig: Any = None, th
                  frames: bool = False) -> dict[str, Any]:
     """Renders, localises and describes one planned view (a row of the objects dataset).
 
+    The object is the candidate nearest the turntable axis among those whose HD box keeps a
+    pixel of the HD image; a view whose candidates all fall off it is recorded as not found.
+
     With ``frames=True`` the row also holds the rendered ``"kinect"`` and ``"hd"`` frames and the
     chosen ``"candidate"`` (for figures); they are not stored.
     """
@@ -261,11 +264,15 @@ def observe_view(view: Any, config: ObjectsCollectConfig, *, rig: Any = None, th
         "descriptor": None,
     }
     # The robot knows where its turntable is, not what is on it: the object is the candidate
-    # whose centroid is nearest the turntable axis point it looks at (in the Kinect's frame).
+    # whose centroid is nearest the turntable axis point it looks at (in the Kinect's frame),
+    # among those the HD camera sees: a candidate whose HD box is wholly off the HD image (the
+    # two cameras' fields of view differ) has no crop to describe, so the next nearest is taken,
+    # and a view with none left is "not found".
     axis_point = np.asarray(rotation).T @ (np.asarray(objects.view_target(instance)) - np.asarray(position))
-    chosen = min(candidates, key=lambda c: float(np.linalg.norm(c.centroid - axis_point)), default=None)
-    index = len(scene.objects) - 1
     full = rig.color.intrinsics
+    seen = [c for c in candidates if _on_image(c.hd_box, int(full.width), int(full.height))]
+    chosen = min(seen, key=lambda c: float(np.linalg.norm(c.centroid - axis_point)), default=None)
+    index = len(scene.objects) - 1
     whole = (0, 0, full.width - 1, full.height - 1)
     # The HD camera renders only a window around the object's box (the crop the descriptor
     # reads, with a margin that also holds the true box for the check); the whole image only
@@ -285,6 +292,14 @@ def observe_view(view: Any, config: ObjectsCollectConfig, *, rig: Any = None, th
     if frames:
         row.update(kinect=kinect, hd=hd, hd_origin=window[:2], candidate=chosen)
     return row
+
+
+def _on_image(box: tuple[float, float, float, float], width: int, height: int) -> bool:
+    """Whether the HD box ``(x0, y0, x1, y1)`` keeps a pixel of a ``width`` x ``height`` image
+    (the test of ``tabletop.hd_window``'s clip, which raises where this is False)."""
+    x0, y0 = max(int(np.floor(box[0])), 0), max(int(np.floor(box[1])), 0)
+    x1, y1 = min(int(np.ceil(box[2])), width - 1), min(int(np.ceil(box[3])), height - 1)
+    return x1 >= x0 and y1 >= y0
 
 
 def _truth_box(object_index: Any, index: int, window: tuple[int, int, int, int],

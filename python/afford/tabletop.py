@@ -43,7 +43,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from afford import _core, cloud, image
+from afford import _core, _validate, cloud, image
 from afford.exceptions import InvalidParameterError
 
 __all__ = [
@@ -108,7 +108,7 @@ class LocalisedObject:
         return np.asarray(self.points.mean(axis=0), dtype=np.float64)
 
 
-def localise(kinect_frame: Any, rig: Any, **settings: Any) -> list[LocalisedObject]:
+def localise(kinect_frame: Any, rig: Any, *, threads: int | None = None, **settings: Any) -> list[LocalisedObject]:
     """The object candidates of a Kinect frame, largest first (section 3.2).
 
     Parameters
@@ -117,6 +117,9 @@ def localise(kinect_frame: Any, rig: Any, **settings: Any) -> list[LocalisedObje
         A frame of ``rig.kinect`` (its depth; NaN pixels are holes).
     rig : afford.CameraRig
         Its intrinsics carry the clusters into the Kinect image, its calibration into the HD image.
+    threads : int, optional
+        Run the kernels on a pool of this many threads (default: all cores). Results do not
+        depend on it.
     **settings
         Any key of :data:`LOCALISE_DEFAULTS`.
 
@@ -130,6 +133,27 @@ def localise(kinect_frame: Any, rig: Any, **settings: Any) -> list[LocalisedObje
     afford.InvalidParameterError
         An unknown setting, or a frame with no valid depth pixel.
     """
+    config = _settings(LOCALISE_DEFAULTS, settings)
+    fx, fy, cx, cy = (float(getattr(kinect_frame.intrinsics, n)) for n in ("fx", "fy", "cx", "cy"))
+    # Steps 0-4 up to the Kinect boxes in one native call (afford-core cloud::localise): the
+    # kernels of _localise_reference in its order, without the float64 copy of the frame.
+    found = _core.localise_frame(
+        np.ascontiguousarray(kinect_frame.points(), dtype=np.float32), (fx, fy, cx, cy),
+        max_depth_m=float(config["max_depth_m"]), distance_m=float(config["distance_m"]),
+        max_iterations=int(cloud.CLOUD_DEFAULTS["max_iterations"]), min_inliers=int(cloud.CLOUD_DEFAULTS["min_inliers"]),
+        remaining_fraction=float(cloud.CLOUD_DEFAULTS["remaining_fraction"]), seed=int(config["seed"]),
+        voxel_m=float(config["voxel_m"]), tolerance_m=float(config["tolerance_m"]), min_size=int(config["min_size"]),
+        max_size=int(config["max_size"]), threads=_validate.threads(threads))
+    objects = []
+    for obj, box, depth in found:
+        hd_box = rig.project_box(*box, depth)
+        objects.append(LocalisedObject(obj, tuple(box), depth, tuple(float(b) for b in hd_box)))  # type: ignore[arg-type]
+    return objects
+
+
+def _localise_reference(kinect_frame: Any, rig: Any, **settings: Any) -> list[LocalisedObject]:
+    """:func:`localise` as first written, one public kernel after another (the oracle of its
+    equality test)."""
     config = _settings(LOCALISE_DEFAULTS, settings)
     points = np.asarray(kinect_frame.points(), dtype=np.float64).reshape(-1, 3)
     # NaN rows (holes) fail the comparison and go with the far points.
@@ -160,7 +184,8 @@ def localise(kinect_frame: Any, rig: Any, **settings: Any) -> list[LocalisedObje
     return found
 
 
-def describe(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = (0, 0), **settings: Any) -> NDArray[np.float64]:
+def describe(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = (0, 0), threads: int | None = None,
+             **settings: Any) -> NDArray[np.float64]:
     """Section 4.2's joint descriptor ``f`` of a localised object: the 2D descriptor of its
     HD crop, then the VFH of its points (``D = 564``).
 
@@ -171,6 +196,9 @@ def describe(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = 
         The HD frame's colour image, or a window of it (see :func:`render_hd_window`).
     hd_origin : tuple of 2 int, default (0, 0)
         The HD pixel ``(x, y)`` of ``hd_rgb``'s first pixel (a window's origin).
+    threads : int, optional
+        Run the two halves on a pool of this many threads (default: all cores). Results do not
+        depend on it.
     **settings
         Any key of :data:`DESCRIBE_DEFAULTS`.
 
@@ -190,7 +218,7 @@ def describe(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = 
     # The 2D and 3D halves side by side in one native call (afford-core image::object_descriptor):
     # image.descriptor_2d(crop), then cloud.vfh of the rows whose cloud.normals(k=k) is finite.
     points = np.ascontiguousarray(obj.points, dtype=np.float64)
-    return _core.object_descriptor(crop, points, k, (0.0, 0.0, 0.0), _DESCRIPTOR_2D_CONFIG)
+    return _core.object_descriptor(crop, points, k, (0.0, 0.0, 0.0), _DESCRIPTOR_2D_CONFIG, threads=_validate.threads(threads))
 
 
 def _describe_reference(obj: LocalisedObject, hd_rgb: Any, *, hd_origin: tuple[int, int] = (0, 0), normals_k: int = 16) -> NDArray[np.float64]:

@@ -67,6 +67,33 @@ def test_a_view_is_the_same_on_one_or_two_threads() -> None:
     assert (one["kinect_box"], one["hd_box"], one["n_points"]) == (two["kinect_box"], two["hd_box"], two["n_points"])
 
 
+def test_a_candidate_wholly_off_the_hd_image_is_passed_over(monkeypatch: pytest.MonkeyPatch) -> None:
+    # The Kinect sees wider than the HD camera: a candidate whose HD box misses the HD image has
+    # no crop, so the view takes the next nearest candidate, or is "not found" with none left
+    # (it used to raise from hd_window).
+    from dataclasses import replace
+
+    from afford import tabletop
+
+    view = TINY.views()[4]
+    real = tabletop.localise
+    want = observe_view(view, TINY, threads=1)
+    off = (5000.0, 5000.0, 5100.0, 5100.0)
+
+    def with_an_off_image_twin(*args, **kwargs):
+        found = real(*args, **kwargs)
+        # A copy of the object nearer the turntable axis than it, but off the HD image.
+        return [replace(found[0], hd_box=off)] + found
+
+    monkeypatch.setattr(tabletop, "localise", with_an_off_image_twin)
+    got = observe_view(view, TINY, threads=1)
+    assert got["candidates"] == want["candidates"] + 1
+    assert got["descriptor"].tobytes() == want["descriptor"].tobytes() and got["hd_box"] == want["hd_box"]
+    monkeypatch.setattr(tabletop, "localise", lambda *a, **k: [replace(o, hd_box=off) for o in real(*a, **k)])
+    none = observe_view(view, TINY, threads=1)
+    assert none["found"] is False and none["descriptor"] is None and none["candidates"] == want["candidates"]
+
+
 def test_a_deleted_shard_is_regenerated_byte_for_byte(dataset: Path, tmp_path: Path) -> None:
     import shutil
 

@@ -5,6 +5,7 @@ use afford_core::cloud::euclidean::{
     SEED_002_VOXEL_M,
 };
 use afford_core::cloud::fpfh::{fpfh as core_fpfh, FPFH_LEN};
+use afford_core::cloud::localise::{localise_frame as core_localise_frame, LocaliseConfig};
 use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftParams};
 use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals as core_normals;
@@ -279,6 +280,50 @@ pub fn vfh<'py>(
     Ok(PyArray1::from_slice(py, &histogram))
 }
 
+/// Seed 002's localisation of a frame's `(H * W, 3)` float32 camera-frame points: a list of
+/// `(points (n, 3) float64, (u0, v0, u1, v1), depth_m)`, largest first. GIL released.
+#[pyfunction]
+#[pyo3(signature = (points, intrinsics, *, max_depth_m, distance_m, max_iterations, min_inliers, remaining_fraction,
+    seed, voxel_m, tolerance_m, min_size, max_size, threads = None))]
+#[allow(clippy::too_many_arguments, clippy::type_complexity)] // the Python keywords, one to one
+pub fn localise_frame<'py>(
+    py: Python<'py>,
+    points: PyReadonlyArray2<'_, f32>,
+    intrinsics: [f64; 4],
+    max_depth_m: f64,
+    distance_m: f64,
+    max_iterations: usize,
+    min_inliers: usize,
+    remaining_fraction: f64,
+    seed: u64,
+    voxel_m: f64,
+    tolerance_m: f64,
+    min_size: usize,
+    max_size: usize,
+    threads: Option<usize>,
+) -> BindResult<Vec<(Bound<'py, PyArray2<f64>>, (i64, i64, i64, i64), f64)>> {
+    let shape = points.shape();
+    if shape[1] != 3 {
+        return Err(shape_error("points", shape, "(N, 3)").into());
+    }
+    let flat = points.as_slice().map_err(|_| CoreError::Shape {
+        name: "points".into(),
+        got: "a non-contiguous array".into(),
+        expected: "a C-contiguous (N, 3) float32 array".into(),
+    })?;
+    let rows = flat.as_chunks::<3>().0; // shape (N, 3): no remainder
+    let planes = PlaneConfig { distance_m, max_iterations, min_inliers, remaining_fraction, seed, ..PlaneConfig::default() };
+    let config = LocaliseConfig { max_depth_m, planes, voxel_m, tolerance_m, min_size, max_size };
+    let found = detached(py, threads, || core_localise_frame(rows, &config, intrinsics))?;
+    found
+        .into_iter()
+        .map(|c| {
+            let [u0, v0, u1, v1] = c.kinect_box;
+            Ok((rows_to_array(py, &c.points)?, (u0, v0, u1, v1), c.depth_m))
+        })
+        .collect()
+}
+
 /// Adds this area's classes and functions to `afford._core`.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(voxel_downsample, m)?)?;
@@ -286,6 +331,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(segment_planes, m)?)?;
     m.add_function(wrap_pyfunction!(euclidean_clusters, m)?)?;
     m.add_function(wrap_pyfunction!(off_plane_rows, m)?)?;
+    m.add_function(wrap_pyfunction!(localise_frame, m)?)?;
     m.add("CLOUD_DEFAULTS", cloud_defaults(m.py())?)?;
     m.add_function(wrap_pyfunction!(mean_shift, m)?)?;
     m.add_function(wrap_pyfunction!(supervoxels, m)?)?;

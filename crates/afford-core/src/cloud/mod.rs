@@ -3,6 +3,7 @@
 
 pub mod euclidean;
 pub mod fpfh;
+pub mod localise;
 pub mod mean_shift;
 pub mod neighbors;
 pub mod normals;
