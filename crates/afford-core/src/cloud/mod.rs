@@ -6,6 +6,7 @@ pub mod fpfh;
 pub mod mean_shift;
 pub mod neighbors;
 pub mod normals;
+pub mod organised;
 pub mod ransac;
 pub mod supervoxels;
 pub mod vfh;

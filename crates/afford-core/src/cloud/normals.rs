@@ -42,6 +42,7 @@
 use rayon::prelude::*;
 
 use super::neighbors::{is_finite_point, GridIndex, Neighbor, NeighborIndex, Search};
+use super::organised::OrganisedIndex;
 use crate::error::{finite, CoreError};
 
 /// Normals and curvature of every row of a cloud (NaN rows where PCL gives NaN).
@@ -92,6 +93,37 @@ pub fn normals(points: &[[f64; 3]], search: Search, viewpoint: [f64; 3]) -> Resu
     for (&row, (n, c)) in grid.rows().iter().zip(per_slot) {
         out.normals[row as usize] = n.map(f64::from);
         out.curvature[row as usize] = f64::from(c);
+    }
+    Ok(out)
+}
+
+/// As [`normals`], for an organised cloud: `points` holds one row per pixel of a
+/// `height x width` image, row `v * width + u` (as `RgbdFrame::points_camera` gives them).
+/// The neighbourhoods come from an [`OrganisedIndex`] (a pixel rectangle around each point,
+/// the same sets and order as the k-d tree of [`normals_reference`], whose results these
+/// equal bit for bit), the rows in parallel. Fast when the cloud is in its camera's frame.
+///
+/// # Errors
+/// As [`normals`]; [`CoreError::InvalidParameter`] naming `organised` if `height * width` is
+/// not the number of rows (or either is 0).
+pub fn normals_organised(
+    points: &[[f64; 3]],
+    width: usize,
+    height: usize,
+    search: Search,
+    viewpoint: [f64; 3],
+) -> Result<Normals, CoreError> {
+    let index = OrganisedIndex::new(points, width, height)?;
+    search.validate(3, index.len())?;
+    let vp = checked_viewpoint(viewpoint)?;
+    let per_row = index.map_rows(search, |row, nb| match point_normal(points, nb) {
+        Some((n, curvature)) => (flip_towards_viewpoint(&points[row], vp, n), curvature),
+        None => ([f32::NAN; 3], f32::NAN),
+    });
+    let mut out = Normals { normals: vec![[f64::NAN; 3]; points.len()], curvature: vec![f64::NAN; points.len()] };
+    for (row, (n, c)) in per_row {
+        out.normals[row] = n.map(f64::from);
+        out.curvature[row] = f64::from(c);
     }
     Ok(out)
 }
@@ -481,6 +513,32 @@ mod tests {
 
     fn bits(n: &Normals) -> Vec<u64> {
         n.normals.iter().flatten().chain(&n.curvature).map(|v| v.to_bits()).collect()
+    }
+
+    #[test]
+    fn organised_normals_equal_the_kd_tree_reference_bit_for_bit() -> Result<(), Box<dyn std::error::Error>> {
+        // The frame-like cloud is in world-like coordinates (slow rectangles, still exact); the
+        // random scenes are in their camera's frame.
+        let clouds = [
+            (frame_like(160, 120, 3), 160, 120),
+            (crate::cloud::organised::tests::organised_scene(96, 72, 5), 96, 72),
+            (crate::cloud::organised::tests::organised_scene(80, 60, 6), 80, 60),
+        ];
+        for (c, (points, w, h)) in clouds.iter().enumerate() {
+            for search in [Search::Knn(3), Search::Knn(16), Search::RadiusM(0.01), Search::RadiusM(0.03)] {
+                let want = normals_reference(points, search, [0.0, 0.0, 0.0])?;
+                for threads in [1, 2] {
+                    let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+                    let got = pool.install(|| normals_organised(points, *w, *h, search, [0.0, 0.0, 0.0]))?;
+                    assert_eq!(bits(&got), bits(&want), "cloud {c} {search:?} {threads} threads");
+                }
+            }
+        }
+        match normals_organised(&clouds[1].0, 95, 72, Search::Knn(16), [0.0; 3]) {
+            Err(CoreError::InvalidParameter { name, .. }) => assert_eq!(name, "organised"),
+            other => panic!("expected an error naming organised, got {other:?}"),
+        }
+        Ok(())
     }
 
     #[test]

@@ -1,0 +1,523 @@
+//! Exact k nearest and radius neighbours of an *organised* cloud (one row per pixel of a
+//! `height x width` image, row `v * width + u`), found by scanning a small pixel rectangle.
+//!
+//! # Why a pixel rectangle is exact
+//!
+//! A ball of centre `c` and radius `r` entirely in front of the camera (`c.z > r`) is seen
+//! from the origin inside a cone: over the ball, `x / z` lies between the slopes of the two
+//! tangents from the origin to the disc `(c.x, c.z), r` (and `y / z` likewise), the silhouette
+//! that `rgbd::render`'s `screen_rect` bounds for a sphere. Which pixels hold such slopes is
+//! read from the cloud itself, not from intrinsics: per image column `u` the range
+//! `[min, max]` of `x / z` over its finite points with `z > 0`, per image row the range of
+//! `y / z`. A point inside the ball lies in a column whose range meets the ball's `x / z`
+//! interval, so in the columns from the first whose running maximum reaches the interval to
+//! the last whose running minimum (from the right) does; rows likewise. Those columns and rows
+//! make the rectangle. Nothing assumes the points lie on their pixel's ray: any organised
+//! cloud gets its exact neighbours; one in its camera's frame (as
+//! `RgbdFrame::points_camera` gives) gets a rectangle about the ball's image, a few pixels.
+//!
+//! # K nearest
+//!
+//! The `k` nearest of a small window around the query's pixel give an upper bound `r` on the
+//! k-th distance; the rectangle of the ball of radius `r` holds every point at least as near
+//! as the true k-th, ties included. The window grows (doubling, clipped to the rectangle) until
+//! it covers the rectangle of its own current k-th distance. The result is
+//! [`NeighborIndex::knn`]'s: the `min(k, len)` smallest `(d2, row)`, the same `d2` formula, the
+//! same total order, so the same neighbours in the same order. Rectangles are widened by a
+//! relative 1e-8 for rounding. A query whose ball reaches `z <= 2 r` (a cloud not in front of
+//! its camera) goes to a k-d tree built on first need.
+//!
+//! # Example
+//! ```
+//! use afford_core::cloud::neighbors::{NeighborIndex, Search};
+//! use afford_core::cloud::organised::OrganisedIndex;
+//! // A 4 x 3 image of a slanted plane seen from the origin.
+//! let points: Vec<[f64; 3]> = (0..12)
+//!     .map(|i| {
+//!         let (u, v) = (f64::from(i % 4) - 1.5, f64::from(i / 4) - 1.0);
+//!         let z = 1.0 + 0.1 * u;
+//!         [0.01 * u * z, 0.01 * v * z, z]
+//!     })
+//!     .collect();
+//! let index = OrganisedIndex::new(&points, 4, 3)?;
+//! let tree = NeighborIndex::new(&points)?;
+//! let (mut got, mut want) = (Vec::new(), Vec::new());
+//! index.search(5, Search::Knn(4), &mut got);
+//! tree.knn(&points[5], 4, &mut want);
+//! assert_eq!(got, want);
+//! # Ok::<(), afford_core::CoreError>(())
+//! ```
+
+use std::sync::OnceLock;
+
+use rayon::prelude::*;
+
+use super::neighbors::{distance_sq, is_finite_point, Neighbor, NeighborIndex, Search};
+use crate::error::CoreError;
+
+/// Relative widening of the ball's radius and slope intervals: far above the rounding of the
+/// formulas (a few ulps), far below a pixel's slope step (about 2e-3 for a Kinect).
+const MARGIN: f64 = 1e-8;
+
+/// Rows per parallel chunk of [`OrganisedIndex::map_rows`] (fixed: results do not depend on
+/// the thread count).
+const CHUNK_ROWS: usize = 4096;
+
+/// An inclusive pixel rectangle `[u0, u1] x [v0, v1]`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+struct Rect {
+    u0: usize,
+    u1: usize,
+    v0: usize,
+    v1: usize,
+}
+
+impl Rect {
+    fn contains(&self, o: &Rect) -> bool {
+        self.u0 <= o.u0 && o.u1 <= self.u1 && self.v0 <= o.v0 && o.v1 <= self.v1
+    }
+
+    fn hull(&self, o: &Rect) -> Rect {
+        Rect { u0: self.u0.min(o.u0), u1: self.u1.max(o.u1), v0: self.v0.min(o.v0), v1: self.v1.max(o.v1) }
+    }
+
+    fn intersect(&self, o: &Rect) -> Option<Rect> {
+        let r = Rect { u0: self.u0.max(o.u0), u1: self.u1.min(o.u1), v0: self.v0.max(o.v0), v1: self.v1.min(o.v1) };
+        (r.u0 <= r.u1 && r.v0 <= r.v1).then_some(r)
+    }
+}
+
+/// The slope ranges of an image axis: `reach[i]` the running maximum of the slope over lines
+/// `0..=i`, `from[i]` the running minimum over lines `i..` (both monotone, so searchable).
+#[derive(Debug, Clone)]
+struct Axis {
+    reach: Vec<f64>,
+    from: Vec<f64>,
+}
+
+impl Axis {
+    fn new(lo: &[f64], hi: &[f64]) -> Self {
+        let mut reach = hi.to_vec();
+        for i in 1..reach.len() {
+            reach[i] = reach[i].max(reach[i - 1]);
+        }
+        let mut from = lo.to_vec();
+        for i in (0..from.len().saturating_sub(1)).rev() {
+            from[i] = from[i].min(from[i + 1]);
+        }
+        Self { reach, from }
+    }
+
+    /// The lines that may hold a slope in `[a, b]`: from the first whose running maximum is
+    /// `>= a` to the last whose running minimum is `<= b`; `None` if none can.
+    fn span(&self, a: f64, b: f64) -> Option<(usize, usize)> {
+        let first = self.reach.partition_point(|&m| m < a);
+        let end = self.from.partition_point(|&m| m <= b);
+        (first < end).then(|| (first, end - 1))
+    }
+}
+
+/// The slope interval `[m_lo, m_hi]` of `s / z` over the disc of centre `(s, z)`, radius `r`
+/// (the two tangents from the origin), widened for rounding. Needs `z > 2 r`.
+#[inline]
+fn slope_interval(s: f64, z: f64, r: f64) -> (f64, f64) {
+    let den = z * z - r * r;
+    let half = r * (s * s + den).sqrt();
+    let (lo, hi) = ((s * z - half) / den, (s * z + half) / den);
+    // The terms are of size (|s| + z)^2 over den >= 0.75 z^2: an absolute error of a few ulps
+    // of (1 + |s| / z)^2.
+    let pad = MARGIN * (1.0 + s.abs() / z).powi(2);
+    (lo - pad, hi + pad)
+}
+
+/// An organised cloud ready for exact neighbour queries; see the [module docs](self).
+///
+/// Borrows the points; built in one pass over them. Queries are by row (a pixel of the
+/// cloud), from any number of threads.
+pub struct OrganisedIndex<'a> {
+    points: &'a [[f64; 3]],
+    width: usize,
+    height: usize,
+    finite: usize,
+    columns: Axis,
+    rows: Axis,
+    tree: OnceLock<Result<NeighborIndex, CoreError>>,
+}
+
+impl std::fmt::Debug for OrganisedIndex<'_> {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("OrganisedIndex")
+            .field("width", &self.width)
+            .field("height", &self.height)
+            .field("finite", &self.finite)
+            .finish()
+    }
+}
+
+impl<'a> OrganisedIndex<'a> {
+    /// Indexes `points`, row `v * width + u` being pixel `(u, v)`.
+    ///
+    /// # Errors
+    /// [`CoreError::InvalidParameter`] naming `organised` if `width` or `height` is 0 or
+    /// `width * height` is not the number of rows, or `points` if no row is finite.
+    pub fn new(points: &'a [[f64; 3]], width: usize, height: usize) -> Result<Self, CoreError> {
+        if width == 0 || height == 0 || width.checked_mul(height) != Some(points.len()) {
+            return Err(CoreError::invalid(
+                "organised",
+                format!("(height {height}, width {width})"),
+                format!("must be positive with height * width the cloud's {} rows", points.len()),
+            ));
+        }
+        let (mut col_lo, mut col_hi) = (vec![f64::INFINITY; width], vec![f64::NEG_INFINITY; width]);
+        let (mut row_lo, mut row_hi) = (vec![f64::INFINITY; height], vec![f64::NEG_INFINITY; height]);
+        let mut finite = 0;
+        for (i, p) in points.iter().enumerate() {
+            if !is_finite_point(p) {
+                continue;
+            }
+            finite += 1;
+            // Only points in front of the camera can be in a ball the rectangle serves.
+            if p[2] > 0.0 {
+                let (u, v) = (i % width, i / width);
+                let (a, b) = (p[0] / p[2], p[1] / p[2]);
+                col_lo[u] = col_lo[u].min(a);
+                col_hi[u] = col_hi[u].max(a);
+                row_lo[v] = row_lo[v].min(b);
+                row_hi[v] = row_hi[v].max(b);
+            }
+        }
+        if finite == 0 {
+            return Err(CoreError::invalid(
+                "points",
+                format!("{} rows, none finite", points.len()),
+                "must have at least one finite row",
+            ));
+        }
+        Ok(Self {
+            points,
+            width,
+            height,
+            finite,
+            columns: Axis::new(&col_lo, &col_hi),
+            rows: Axis::new(&row_lo, &row_hi),
+            tree: OnceLock::new(),
+        })
+    }
+
+    /// Number of finite points (the ones searched).
+    pub fn len(&self) -> usize {
+        self.finite
+    }
+
+    /// Always false: an index holds at least one finite point.
+    pub fn is_empty(&self) -> bool {
+        self.finite == 0
+    }
+
+    /// Image width (pixels).
+    pub fn width(&self) -> usize {
+        self.width
+    }
+
+    /// Image height (pixels).
+    pub fn height(&self) -> usize {
+        self.height
+    }
+
+    /// The pixel rectangle holding every point within `radius_m` of `q` (widened), or `None`
+    /// when the ball is not well in front of the camera.
+    fn ball_rect(&self, q: &[f64; 3], radius_m: f64) -> Option<Rect> {
+        let r = radius_m * (1.0 + MARGIN);
+        if !(q[2] > 2.0 * r) {
+            return None;
+        }
+        let (a0, a1) = slope_interval(q[0], q[2], r);
+        let (b0, b1) = slope_interval(q[1], q[2], r);
+        let (u0, u1) = self.columns.span(a0, a1)?;
+        let (v0, v1) = self.rows.span(b0, b1)?;
+        Some(Rect { u0, u1, v0, v1 })
+    }
+
+    fn tree(&self) -> Result<&NeighborIndex, CoreError> {
+        self.tree.get_or_init(|| NeighborIndex::new(self.points)).as_ref().map_err(Clone::clone)
+    }
+
+    /// Runs `search` for the point of `row` ([`NeighborIndex::search`]'s neighbours, the same
+    /// order); a non-finite row has none.
+    pub fn search(&self, row: usize, search: Search, out: &mut Vec<Neighbor>) {
+        out.clear();
+        let Some(q) = self.points.get(row).copied() else { return };
+        if !is_finite_point(&q) {
+            return;
+        }
+        match search {
+            Search::Knn(k) => self.knn(row, &q, k, out),
+            Search::RadiusM(r) => self.radius(&q, r, out),
+        }
+    }
+
+    fn radius(&self, q: &[f64; 3], radius_m: f64, out: &mut Vec<Neighbor>) {
+        if !(radius_m.is_finite() && radius_m > 0.0) {
+            return;
+        }
+        let Some(rect) = self.ball_rect(q, radius_m) else {
+            if let Ok(tree) = self.tree() {
+                tree.radius(q, radius_m, out);
+            }
+            return;
+        };
+        let r2 = radius_m * radius_m;
+        for v in rect.v0..=rect.v1 {
+            let line = &self.points[v * self.width..(v + 1) * self.width];
+            for (u, p) in line.iter().enumerate().take(rect.u1 + 1).skip(rect.u0) {
+                let d2 = distance_sq(p, q);
+                // NaN rows give a NaN d2, which `<` rejects.
+                if d2 < r2 {
+                    out.push(Neighbor { index: v * self.width + u, distance_sq_m2: d2 });
+                }
+            }
+        }
+        out.sort_unstable_by(|a, b| a.distance_sq_m2.total_cmp(&b.distance_sq_m2).then(a.index.cmp(&b.index)));
+    }
+
+    fn knn(&self, row: usize, q: &[f64; 3], k: usize, out: &mut Vec<Neighbor>) {
+        let k = k.min(self.finite);
+        if k == 0 {
+            return;
+        }
+        let (u, v) = (row % self.width, row / self.width);
+        let full = Rect { u0: 0, u1: self.width - 1, v0: 0, v1: self.height - 1 };
+        let square = |h: usize| Rect {
+            u0: u.saturating_sub(h),
+            u1: (u + h).min(self.width - 1),
+            v0: v.saturating_sub(h),
+            v1: (v + h).min(self.height - 1),
+        };
+        // The smallest square window of about k pixels.
+        let mut h = 1;
+        while (2 * h + 1) * (2 * h + 1) < k {
+            h += 1;
+        }
+        let mut scanned = square(h);
+        self.scan(q, k, &scanned, None, out);
+        loop {
+            let bound = if out.len() == k {
+                match self.ball_rect(q, out[k - 1].distance_sq_m2.sqrt()) {
+                    Some(rect) => Some(rect),
+                    None => break,
+                }
+            } else {
+                None
+            };
+            if let Some(rect) = bound {
+                if scanned.contains(&rect) {
+                    return;
+                }
+            }
+            if scanned == full {
+                // Everything is scanned (only reachable when the bound is the whole image).
+                return;
+            }
+            h *= 2;
+            let mut next = square(h);
+            if let Some(rect) = bound {
+                next = next.intersect(&rect).unwrap_or(next);
+            }
+            let next = next.hull(&scanned);
+            self.scan(q, k, &next, Some(&scanned), out);
+            scanned = next;
+        }
+        // The ball reaches behind the camera: the k-d tree answers.
+        if let Ok(tree) = self.tree() {
+            tree.knn(q, k, out);
+        }
+    }
+
+    /// Inserts the finite points of `rect` (minus `skip`, already scanned) into the sorted
+    /// top-k `out` (by `(d2, row)`, the total order of [`NeighborIndex::knn`]).
+    fn scan(&self, q: &[f64; 3], k: usize, rect: &Rect, skip: Option<&Rect>, out: &mut Vec<Neighbor>) {
+        // `d2` is a sum of squares, never -0; NaN rows are skipped before.
+        let less = |a: &Neighbor, b: &Neighbor| {
+            a.distance_sq_m2 < b.distance_sq_m2 || (a.distance_sq_m2 == b.distance_sq_m2 && a.index < b.index)
+        };
+        let mut insert = |cand: Neighbor| {
+            let mut i = out.len();
+            if i == k {
+                if !less(&cand, &out[k - 1]) {
+                    return;
+                }
+                i -= 1;
+            } else {
+                out.push(cand);
+            }
+            while i > 0 && less(&cand, &out[i - 1]) {
+                out[i] = out[i - 1];
+                i -= 1;
+            }
+            out[i] = cand;
+        };
+        for v in rect.v0..=rect.v1 {
+            let base = v * self.width;
+            let mut visit = |u0: usize, u1: usize| {
+                for u in u0..=u1 {
+                    let p = &self.points[base + u];
+                    if is_finite_point(p) {
+                        insert(Neighbor { index: base + u, distance_sq_m2: distance_sq(p, q) });
+                    }
+                }
+            };
+            match skip {
+                Some(s) if (s.v0..=s.v1).contains(&v) => {
+                    if rect.u0 < s.u0 {
+                        visit(rect.u0, s.u0 - 1);
+                    }
+                    if s.u1 < rect.u1 {
+                        visit(s.u1 + 1, rect.u1);
+                    }
+                }
+                _ => visit(rect.u0, rect.u1),
+            }
+        }
+    }
+
+    /// `f(row, neighbours)` for every finite row, in row order (rows in parallel chunks,
+    /// bit-identical for any thread count); `neighbours` as [`Self::search`] gives them.
+    pub fn map_rows<T, F>(&self, search: Search, f: F) -> Vec<(usize, T)>
+    where
+        T: Send,
+        F: Fn(usize, &[Neighbor]) -> T + Sync,
+    {
+        let n = self.points.len();
+        let parts: Vec<Vec<(usize, T)>> = (0..n.div_ceil(CHUNK_ROWS))
+            .into_par_iter()
+            .map(|c| {
+                let mut scratch = Vec::new();
+                let mut out = Vec::new();
+                for row in c * CHUNK_ROWS..((c + 1) * CHUNK_ROWS).min(n) {
+                    if is_finite_point(&self.points[row]) {
+                        self.search(row, search, &mut scratch);
+                        out.push((row, f(row, &scratch)));
+                    }
+                }
+                out
+            })
+            .collect();
+        parts.into_iter().flatten().collect()
+    }
+}
+
+#[cfg(test)]
+pub(crate) mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+    use rand_chacha::ChaCha8Rng;
+
+    /// A random organised scene in its camera's frame: Kinect-like intrinsics scaled to the
+    /// size, planes and boxes at random depths, depth noise along the ray, holes, f32 points.
+    pub(crate) fn organised_scene(w: usize, h: usize, seed: u64) -> Vec<[f64; 3]> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let f = 521.0 * w as f64 / 640.0;
+        let (cx, cy) = (w as f64 / 2.0 - 0.5, h as f64 / 2.0 + 0.3);
+        let tilt: f64 = rng.random_range(0.2..0.9);
+        let floor = rng.random_range(0.8..1.5);
+        let boxes: Vec<(f64, f64, f64, f64, f64)> = (0..6)
+            .map(|_| {
+                let (a, b) = (rng.random_range(-0.5..0.5), rng.random_range(-0.4..0.4));
+                (a, b, rng.random_range(0.03..0.15), rng.random_range(0.6..1.4), rng.random_range(-0.5..0.5))
+            })
+            .collect();
+        let mut points = Vec::with_capacity(w * h);
+        for v in 0..h {
+            for u in 0..w {
+                let (a, b) = ((u as f64 - cx) / f, (v as f64 - cy) / f);
+                // A floor seen obliquely (far at the top), a back wall.
+                let mut z = if b + tilt * 0.3 > 0.0 { (floor / (b + tilt * 0.3)).min(4.0) } else { 4.0 };
+                for &(ba, bb, size, depth, slope) in &boxes {
+                    if (a - ba).abs() < size && (b - bb).abs() < size && depth < z {
+                        z = depth + slope * (a - ba);
+                    }
+                }
+                if rng.random_range(0.0..1.0) < 0.03 {
+                    points.push([f64::NAN; 3]);
+                    continue;
+                }
+                let z = z * (1.0 + 0.003 * rng.random_range(-1.0..1.0));
+                let p = [(u as f64 - cx) / f * z, (v as f64 - cy) / f * z, z];
+                points.push(p.map(|c| f64::from(c as f32)));
+            }
+        }
+        points
+    }
+
+    fn check(points: &[[f64; 3]], w: usize, h: usize, searches: &[Search], what: &str) -> Result<(), CoreError> {
+        let index = OrganisedIndex::new(points, w, h)?;
+        let tree = NeighborIndex::new(points)?;
+        let (mut got, mut want) = (Vec::new(), Vec::new());
+        for &search in searches {
+            for row in 0..points.len() {
+                index.search(row, search, &mut got);
+                if is_finite_point(&points[row]) {
+                    tree.search(&points[row], search, &mut want);
+                } else {
+                    want.clear();
+                }
+                assert_eq!(got, want, "{what}: {search:?} row {row}");
+            }
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn organised_neighbours_equal_the_kd_tree_on_random_scenes() -> Result<(), CoreError> {
+        for seed in 0..4 {
+            let (w, h) = (64 + 8 * seed as usize, 48);
+            let points = organised_scene(w, h, seed);
+            check(
+                &points,
+                w,
+                h,
+                &[Search::Knn(3), Search::Knn(16), Search::Knn(40), Search::RadiusM(0.01), Search::RadiusM(0.05)],
+                &format!("scene {seed}"),
+            )?;
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn any_organised_cloud_gets_its_exact_neighbours() -> Result<(), CoreError> {
+        // Not a camera's cloud: shuffled rows, points behind the camera, a lattice of ties.
+        let mut rng = ChaCha8Rng::seed_from_u64(7);
+        let random: Vec<[f64; 3]> = (0..300)
+            .map(|i| {
+                if i % 13 == 0 {
+                    [f64::NAN; 3]
+                } else {
+                    [rng.random_range(-1.0..1.0), rng.random_range(-1.0..1.0), rng.random_range(-0.5..2.0)]
+                }
+            })
+            .collect();
+        check(&random, 20, 15, &[Search::Knn(3), Search::Knn(16), Search::RadiusM(0.3)], "random")?;
+        let lattice: Vec<[f64; 3]> =
+            (0..144).rev().map(|i| [f64::from(i % 12) * 0.25, f64::from(i / 12) * 0.25, 3.0]).collect();
+        check(&lattice, 12, 12, &[Search::Knn(2), Search::Knn(5), Search::Knn(9), Search::Knn(13)], "lattice")?;
+        check(&lattice, 12, 12, &[Search::RadiusM(0.5), Search::Knn(144)], "lattice wide")?;
+        let same = [[0.1, 0.2, 1.0]; 12];
+        check(&same, 4, 3, &[Search::Knn(5), Search::RadiusM(0.1)], "coincident")?;
+        Ok(())
+    }
+
+    #[test]
+    fn bad_shapes_are_named() {
+        let points = [[0.0, 0.0, 1.0]; 6];
+        for (w, h) in [(0, 6), (6, 0), (4, 2), (7, 1)] {
+            match OrganisedIndex::new(&points, w, h) {
+                Err(CoreError::InvalidParameter { name, .. }) => assert_eq!(name, "organised"),
+                other => panic!("expected an error naming organised, got {other:?}"),
+            }
+        }
+        match OrganisedIndex::new(&[[f64::NAN; 3]; 4], 2, 2) {
+            Err(CoreError::InvalidParameter { name, .. }) => assert_eq!(name, "points"),
+            other => panic!("expected an error naming points, got {other:?}"),
+        }
+    }
+}
