@@ -250,6 +250,17 @@ def _collect_objects(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _collect_affordances(args: argparse.Namespace) -> int:
+    from afford.data.affordances import AffordancesCollectConfig, collect_affordances
+
+    config = AffordancesCollectConfig(interactions=args.interactions, seed=args.seed)
+    config.validate()
+    out = _output_dir(args.out)
+    seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers))
+    print(f"{config.interactions} interactions in {out} ({seconds:.1f} s)")
+    return EXIT_OK
+
+
 def _bench_output(parser: argparse.ArgumentParser, run: Callable[[argparse.Namespace], dict[str, Any]]) -> None:
     """Gives a bench kernel's parser the ``--json`` option every kernel shares and its command."""
     parser.add_argument("--json", default=None, help="also write the results to this JSON file")
@@ -416,6 +427,12 @@ def build_parser() -> argparse.ArgumentParser:
     objs.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
     objs.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
     objs.set_defaults(run=_collect_objects)
+    aff = sub(datasets, "affordances", "seed 001 tabletop interactions: perceived object, action, detected effects")
+    aff.add_argument("--interactions", type=_positive_int, default=400, help="interactions, >= 1 (default 400)")
+    aff.add_argument("--seed", type=_seed, default=0, help="root seed in [0, 2**64) (default 0)")
+    aff.add_argument("--out", required=True, help="dataset directory (completed if it exists)")
+    aff.add_argument("--workers", type=_positive_int, default=None, help="processes, >= 1 (default: all cores)")
+    aff.set_defaults(run=_collect_affordances)
 
     # `afford data verify DIR` (issue 17): the logic lives in afford.data.
     data = sub(commands, "data", "inspect dataset directories")

@@ -8,6 +8,9 @@ time, and a named error for every filesystem fault. The kinds:
 * :mod:`afford.data.traversability` (seed 000, ``afford collect traversability``): one row
   per episode; its columns are in :data:`afford.data.traversability.COLUMNS` and the README's
   "Dataset format".
+* :mod:`afford.data.affordances` (seed 001, ``afford collect affordances``): one row per
+  tabletop interaction (perceived object, action, detected effects, truth beside); columns in
+  :data:`afford.data.affordances.COLUMNS`.
 * :mod:`afford.data.online_runs` (seed 003, ``afford reproduce online-traversability``, in
   ``OUT/runs``): one row per navigation run; columns in
   :data:`afford.data.online_runs.COLUMNS` and the README's "Dataset format".
@@ -21,9 +24,11 @@ from __future__ import annotations
 
 import os as _os
 import sys as _sys
+from pathlib import Path as _Path
+from typing import Any as _Any
 from typing import TextIO as _TextIO
 
-from afford.data import objects, online_runs, store, traversability
+from afford.data import affordances, objects, online_runs, store, traversability
 from afford.data.store import (
     FORMAT_VERSION,
     ShardProblem,
@@ -34,13 +39,14 @@ from afford.data.store import (
     repair_hint,
     verify,
 )
-from afford.data.traversability import TraversabilityDataset, open
+from afford.data.traversability import TraversabilityDataset
 
 __all__ = [
     "FORMAT_VERSION",
     "ShardProblem",
     "ShardRecord",
     "TraversabilityDataset",
+    "affordances",
     "committed_shards",
     "config_hash",
     "dump_toml",
@@ -53,6 +59,33 @@ __all__ = [
     "traversability",
     "verify",
 ]
+
+
+def open(directory: str | _os.PathLike[str], *, verify: bool = True) -> _Any:  # noqa: A001 - the documented name
+    """Opens a dataset directory of the kinds that have a reader here: ``affordances``
+    (:func:`afford.data.affordances.open`) or ``traversability``
+    (:func:`afford.data.traversability.open`, also for a config without a kind), chosen by
+    ``config.toml``'s ``[dataset] kind``.
+
+    Raises
+    ------
+    afford.DatasetError, afford.CorruptShardError
+        As the kind's reader.
+    """
+    import tomllib
+
+    from afford.data.store import CONFIG
+
+    path = _Path(directory) / CONFIG
+    kind = ""
+    if path.is_file():
+        try:
+            kind = str(tomllib.loads(path.read_text(encoding="utf-8")).get("dataset", {}).get("kind", ""))
+        except (OSError, tomllib.TOMLDecodeError):
+            kind = ""  # the kind's reader names the problem
+    if kind == affordances.KIND:
+        return affordances.open(directory, verify=verify)
+    return traversability.open(directory, verify=verify)
 
 
 def report_verification(directory: str | _os.PathLike[str], *, out: _TextIO | None = None, err: _TextIO | None = None) -> int:
