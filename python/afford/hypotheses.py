@@ -57,6 +57,7 @@ poi or track uses it.
 
 from __future__ import annotations
 
+import time
 from collections.abc import Sequence
 from dataclasses import dataclass, field
 from typing import Any
@@ -350,7 +351,13 @@ class _Segmentation:
 
 
 def perceive(
-    frame: RgbdFrame, tcp_m: Sequence[float], finger_gap_m: float, *, seed: int = 0, stats: _Segmentation | None = None
+    frame: RgbdFrame,
+    tcp_m: Sequence[float],
+    finger_gap_m: float,
+    *,
+    seed: int = 0,
+    stats: _Segmentation | None = None,
+    timings: dict[str, float] | None = None,
 ) -> list[Hypothesis]:
     """The object hypotheses of one Kinect frame (steps 2-5 of the module docstring).
 
@@ -362,12 +369,16 @@ def perceive(
         The hand's tool centre point and finger gap, for self-filtering (proprioception).
     seed : int
         Seed of the table plane's RANSAC.
+    timings : dict, optional
+        Adds each step's CPU time (s, this process: on an idle core, its wall time) under ``"table"``, ``"normals"``, ``"supervoxels"``,
+        ``"mean_shift"`` and ``"features"``.
 
     Returns
     -------
     list of Hypothesis
         Largest first; empty if no table or nothing on it is seen.
     """
+    clock = _Clock(timings)
     h, w = frame.shape
     organised = np.asarray(frame.points_world()).reshape(h, w, 3)
     # The plane is searched on every 4th pixel of every 4th row (4,800 of 76,800 points: ample
@@ -396,15 +407,18 @@ def perceive(
     pts, rgb, truth = pts[keep], rgb[keep], truth[keep]
     if stats is not None:
         stats.table_z_m = table_z
+    clock.lap("table")
     if len(pts) < PERCEPTION["normals_k"] + 1:
         return []
     normals, _ = cloud.normals(pts, k=PERCEPTION["normals_k"], viewpoint=frame.position, threads=1)
     good = np.isfinite(normals).all(axis=1)
     pts, rgb, truth, normals = pts[good], rgb[good], truth[good], normals[good]
+    clock.lap("normals")
     sv = cloud.supervoxels(
         pts, rgb.astype(np.float64), normals, PERCEPTION["voxel_m"], PERCEPTION["seed_m"],
         fpfh_radius_m=PERCEPTION["fpfh_radius_m"], threads=1,
     )
+    clock.lap("supervoxels")
     features = sv.features
     assert features is not None
     scaled = np.hstack([
@@ -414,6 +428,7 @@ def perceive(
     ])
     labels, _ = cloud.mean_shift(scaled, PERCEPTION["bandwidth"], threads=1)
     components = _split_by_adjacency(sv, labels)
+    clock.lap("mean_shift")
     if stats is not None:
         stats.n_points, stats.n_supervoxels, stats.n_clusters = len(pts), len(sv.labels), int(labels.max()) + 1
     # Per point: its supervoxel's row, then its component.
@@ -441,7 +456,22 @@ def perceive(
             truth_counts={int(v): int(k) for v, k in zip(values, counts)},
         ))
     out.sort(key=lambda h: (-len(h.points), tuple(h.centroid)))
+    clock.lap("features")
     return out
+
+
+class _Clock:
+    """Adds the CPU time since the last lap to ``timings[name]`` (nothing without a dict)."""
+
+    def __init__(self, timings: dict[str, float] | None) -> None:
+        self.timings = timings
+        self.last = time.process_time()
+
+    def lap(self, name: str) -> None:
+        if self.timings is not None:
+            now = time.process_time()
+            self.timings[name] = self.timings.get(name, 0.0) + now - self.last
+            self.last = now
 
 
 def _split_by_adjacency(sv: cloud.Supervoxels, labels: NDArray[np.int64]) -> NDArray[np.int64]:
@@ -566,11 +596,11 @@ class Tracker:
         return [t for t in self.tracks if t.confirmed and t.active]
 
 
-def _register(moving: NDArray[np.float64], fixed: NDArray[np.float64], start: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
-    """Translation-only ICP of ``moving`` onto ``fixed`` from ``start``: each step moves by the
-    mean residual of the pairs closer than ``_ICP_PAIR_M``; returns the translation and the
-    fraction of ``moving`` then within ``_ICP_INLIER_M`` of ``fixed``."""
-    tree = cKDTree(fixed)
+def _register(moving: NDArray[np.float64], tree: cKDTree, start: NDArray[np.float64]) -> tuple[NDArray[np.float64], float]:
+    """Translation-only ICP of ``moving`` onto the points of ``tree`` from ``start``: each step
+    moves by the mean residual of the pairs closer than ``_ICP_PAIR_M``; returns the translation
+    and the fraction of ``moving`` then within ``_ICP_INLIER_M`` of the fixed points."""
+    fixed = tree.data
     t = np.asarray(start, dtype=np.float64).copy()
     for _ in range(_ICP_ITERATIONS):
         distances, nearest = tree.query(moving - t)
@@ -590,6 +620,9 @@ _ICP_ITERATIONS = 20
 # 1 cm (a voxel plus depth noise).
 _ICP_PAIR_M = 0.025
 _ICP_INLIER_M = 0.01
+# Explained this well where it was, in either direction, the object has not moved (the
+# registrations that follow could only find the same).
+_ICP_STILL_EXPLAINED = 0.9
 
 
 def displacement_m(before: Hypothesis, after: Hypothesis) -> float:
@@ -597,7 +630,8 @@ def displacement_m(before: Hypothesis, after: Hypothesis) -> float:
     registers its voxels after onto its voxels before (translation-only ICP), started from no
     motion and from the centroids' difference, in both directions (after onto before and
     before onto after); the fit explaining the largest fraction of its points is kept (ties
-    within 5 %: the smaller translation).
+    within 5 %: the smaller translation). When at least 90 % of either set lies within 1 cm of
+    the other as it is, the object has not moved (0).
 
     This is the poi's movement made robust to what the centroid alone is not: the hand parked
     against an object after a push hides part of it, which moves the centroid of what is seen
@@ -606,11 +640,16 @@ def displacement_m(before: Hypothesis, after: Hypothesis) -> float:
     a, b = after.voxels, before.voxels
     if len(a) < 3 or len(b) < 3:
         return float(np.linalg.norm(after.centroid - before.centroid))
+    trees = (cKDTree(b), cKDTree(a))
+    for moving, tree in ((a, trees[0]), (b, trees[1])):
+        distances, _ = tree.query(moving)
+        if float(np.mean(distances < _ICP_INLIER_M)) >= _ICP_STILL_EXPLAINED:
+            return 0.0
     shift = after.centroid - before.centroid
     fits = []
-    for moving, fixed, sign in ((a, b, 1.0), (b, a, -1.0)):
+    for moving, tree, sign in ((a, trees[0], 1.0), (b, trees[1], -1.0)):
         for start in (np.zeros(3), sign * shift):
-            t, explained = _register(moving, fixed, start)
+            t, explained = _register(moving, tree, start)
             fits.append((explained, float(np.linalg.norm(t))))
     top = max(f[0] for f in fits)
     return min(f[1] for f in fits if f[0] >= top - 0.05)

@@ -388,8 +388,18 @@ def _reachable(point: Any) -> bool:
     return bool(np.hypot(point[0], point[1]) <= REACH_M)
 
 
-def _run_episode(config: AffordancesCollectConfig, episode: int, count: int) -> list[dict[str, Any]]:
-    """The first ``count`` interactions of ``episode``."""
+def _run_episode(
+    config: AffordancesCollectConfig, episode: int, count: int, timings: dict[str, float] | None = None
+) -> list[dict[str, Any]]:
+    """The first ``count`` interactions of ``episode`` (``timings``: CPU time per stage, s)."""
+    import time
+
+    def lap(name: str, since: float) -> float:
+        now = time.process_time()
+        if timings is not None:
+            timings[name] = timings.get(name, 0.0) + now - since
+        return now
+
     from afford import hypotheses as hyp
     from afford.sim import TabletopWorld
 
@@ -404,10 +414,15 @@ def _run_episode(config: AffordancesCollectConfig, episode: int, count: int) -> 
 
     def look(after_action: bool = False) -> Any:
         nonlocal frames, latest
+        start = time.process_time()
         frame = camera.look(world, _seed(int(config.seed), episode, _FRAME, frames))
-        latest = hyp.perceive(frame, world.tcp_m, world.finger_gap_m, seed=frames)
+        start = lap("render", start)
+        latest = hyp.perceive(frame, world.tcp_m, world.finger_gap_m, seed=frames, timings=timings)
+        start = time.process_time()
         latest_visible[:] = [int((np.asarray(frame.object_index) == 5 + i).sum()) for i in range(len(names))]
+        start = lap("truth", start)
         tracker.update(latest, after_action=after_action)
+        lap("tracking", start)
         frames += 1
         return frame
 
@@ -467,7 +482,9 @@ def _run_episode(config: AffordancesCollectConfig, episode: int, count: int) -> 
                 "raw_sphere_rms_fraction", "raw_top_fill")}
             target_object = ""
         objects_before = world.object_poses()
+        start = time.process_time()
         outcome = world.act(action, poi)
+        lap("act", start)
         first_after = frames
         seen_after: list[Any] = []
         frames_after: list[Any] = []
@@ -475,10 +492,15 @@ def _run_episode(config: AffordancesCollectConfig, episode: int, count: int) -> 
             frames_after.append(look(after_action=(f == 0)))
             seen_after.extend(latest)
 
-        def moved(track_id: int) -> float:
-            now = next((t.hypothesis for t in tracker.tracks if t.track_id == track_id and t.last_frame >= first_after), None)
-            return track_movement_m(before[track_id], now, seen_after, frames_after)
+        movements: dict[int, float] = {}
 
+        def moved(track_id: int) -> float:
+            if track_id not in movements:
+                now = next((t.hypothesis for t in tracker.tracks if t.track_id == track_id and t.last_frame >= first_after), None)
+                movements[track_id] = track_movement_m(before[track_id], now, seen_after, frames_after)
+            return movements[track_id]
+
+        start = time.process_time()
         target_moved = moved(target.track_id) if target is not None else float("nan")
         row: dict[str, Any] = {"interaction": interaction, "episode": episode, **features}
         for a in ACTIONS:
@@ -493,6 +515,7 @@ def _run_episode(config: AffordancesCollectConfig, episode: int, count: int) -> 
             else:
                 slot_moves[s] = moved(track.track_id)
                 row[f"poi{s}_mov"] = _moved_state(slot_moves[s])
+        start = lap("effects", start)
         row.update(raw_features)
         row.update(raw_target_x_m=float(poi[0]), raw_target_y_m=float(poi[1]), raw_target_z_m=float(poi[2]))
         row.update(
@@ -551,16 +574,20 @@ def _perception_truth(confirmed: Sequence[Any], visible: Sequence[int]) -> dict[
     return {"truth_merged": merged, "truth_split": split, "truth_missed": missed, "truth_false": false}
 
 
-def run_interactions(config: AffordancesCollectConfig, start: int, stop: int) -> list[dict[str, Any]]:
+def run_interactions(
+    config: AffordancesCollectConfig, start: int, stop: int, *, timings: dict[str, float] | None = None
+) -> list[dict[str, Any]]:
     """Interactions ``start .. stop`` (``start`` at an episode's beginning): each episode
-    simulated from its start, the last one cut at ``stop``."""
+    simulated from its start, the last one cut at ``stop``. ``timings`` receives the CPU time
+    (s, this process; on an idle core its wall time) of each stage: ``render``, the perception steps of :func:`afford.hypotheses.perceive`,
+    ``tracking``, ``act``, ``effects`` and ``truth`` (the evaluation columns)."""
     per = config.interactions_per_episode
     if start % per:
         raise InvalidParameterError(f"invalid start = {start!r}: must begin an episode (a multiple of {per})")
     rows: list[dict[str, Any]] = []
     for episode in range(start // per, (stop + per - 1) // per):
         count = min(per, stop - episode * per)
-        rows.extend(_run_episode(config, episode, count))
+        rows.extend(_run_episode(config, episode, count, timings))
     return rows
 
 
