@@ -189,6 +189,20 @@ def _reproduce_recognition(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _reproduce_affordances(args: argparse.Namespace) -> int:
+    from afford.experiments.affordances import run_affordances
+
+    out = _output_dir(args.out)
+    r = run_affordances(out, interactions=args.interactions, seed=args.seed, workers=args.workers)
+    cv = r["cv"]
+    print(f"CV loss {cv['loss_mean'][0]:.3f} at {cv['n_interactions'][0]} interactions -> {cv['loss_mean'][-1]:.3f} at "
+          f"{cv['n_interactions'][-1]}; {len(r['structure']['edges'])} edges; relations first kept at {r['relations_first_seen']}")
+    met = sum(bool(t["met"]) for t in r["targets"].values())
+    print(f"targets met {met}/{len(r['targets'])}; wrote {out / 'report.json'}, report.md, cv_loglik.png, structure.png, "
+          f"relations.png, scene.png ({r['timings_s']['total']:.0f} s)")
+    return EXIT_OK
+
+
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.online_traversability import run_online_traversability
 
@@ -391,6 +405,12 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
     rec.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
     rec.set_defaults(run=_reproduce_recognition)
+    aff = sub(experiments, "affordances", "seed 001 section V, Figs. 5-7 and Table I: affordances as a Bayesian network")
+    aff.add_argument("--out", required=True, help="output directory (its dataset/ is reused and completed)")
+    aff.add_argument("--interactions", type=_int_in(10), default=400, help="interactions, >= 10 (default 400)")
+    aff.add_argument("--seed", type=_int_in(0, 2**32 - 1), default=0, help="seed of the collection and the analysis (default 0)")
+    aff.add_argument("--workers", type=_positive_int, default=None, help="collection threads, >= 1 (default: all cores)")
+    aff.set_defaults(run=_reproduce_affordances)
 
     collect = sub(commands, "collect", "collect a dataset of episodes (resumable)")
     datasets = collect.add_subparsers(dest="dataset", required=True, metavar="DATASET", parser_class=_Parser)

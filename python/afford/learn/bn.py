@@ -76,11 +76,14 @@ __all__ = [
     "SEARCHES",
     "BicScorer",
     "StructureResult",
+    "WeightedQuery",
     "CrossValidation",
     "bic_score",
     "cross_validate",
+    "fold_indices",
     "learn_structure",
     "query",
+    "query_weighted",
     "save_network",
     "search_structure",
 ]
@@ -743,6 +746,26 @@ def bic_score(data: pd.DataFrame, model: Any) -> float:
     return math.fsum(scorer.local(index[node], parents[index[node]]) for node in model.nodes())
 
 
+@dataclass(frozen=True)
+class WeightedQuery:
+    """What :func:`query_weighted` estimated.
+
+    Attributes
+    ----------
+    posterior : dict
+        variable -> {state: probability}, as :func:`query` returns it.
+    effective_samples : float
+        Kish's effective sample size of the weights, ``(sum w)^2 / sum w^2`` (``n_samples``
+        when every weight is equal).
+    n_samples : int
+        Samples drawn.
+    """
+
+    posterior: dict[Any, dict[Any, float]]
+    effective_samples: float
+    n_samples: int
+
+
 def query(
     model: DiscreteBayesianNetwork,
     variables: Sequence[Any],
@@ -771,6 +794,33 @@ def query(
     -------
     dict
         variable -> {state: probability} over every state of the variable (summing to 1).
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        Unknown variables or states, a query variable in the evidence, an unfitted model, or
+        evidence of probability zero under the model (every sample weighs 0).
+    """
+    return query_weighted(model, variables, evidence, n_samples=n_samples, seed=seed).posterior
+
+
+def query_weighted(
+    model: DiscreteBayesianNetwork,
+    variables: Sequence[Any],
+    evidence: Mapping[Any, Any] | None = None,
+    *,
+    n_samples: int = 10_000,
+    seed: int = 0,
+) -> WeightedQuery:
+    """:func:`query` with the sample weights' effective size (Kish's ``(sum w)^2 / sum w^2``):
+    evidence downstream of sampled variables makes the weights uneven and the estimate noisier
+    than ``n_samples`` suggests (its standard error is about ``sqrt(p (1 - p) / effective)``).
+
+    Parameters are :func:`query`'s.
+
+    Returns
+    -------
+    WeightedQuery
 
     Raises
     ------
@@ -818,7 +868,7 @@ def query(
     for name in variables:
         column = samples[name].to_numpy()
         out[name] = {state: math.fsum(weights[column == state]) / total for state in cpds[name].state_names[name]}
-    return out
+    return WeightedQuery(out, total * total / math.fsum(weights * weights), n_samples)
 
 
 def _config_index(codes: NDArray[np.int64], members: Sequence[int], cards: Sequence[int]) -> NDArray[np.int64]:
@@ -872,6 +922,51 @@ class CrossValidation:
     sa_bic: list[float | None]
 
 
+def fold_indices(n_rows: int, folds: int, seed: int) -> list[tuple[NDArray[np.int64], NDArray[np.int64]]]:
+    """The ``(train, test)`` row indices of each fold of :func:`cross_validate`: the rows are
+    shuffled by numpy's PCG64 from ``seed`` and split into ``folds`` nearly equal test sets
+    (``numpy.array_split``); each fold trains on every other row (sorted). The test sets are
+    disjoint and cover every row once.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        ``n_rows`` < 1, ``folds`` < 2 or above ``n_rows``, a negative ``seed``.
+    """
+    n_rows = _validate.integer("n_rows", n_rows, minimum=1)
+    folds = _validate.integer("folds", folds, minimum=2)
+    if folds > n_rows:
+        raise InvalidParameterError(f"invalid folds = {folds}: data has only {n_rows} rows")
+    seed = _validate.integer("seed", seed)
+    order = np.random.default_rng(seed).permutation(n_rows)
+    return [(np.setdiff1d(order, test), test) for test in np.array_split(order, folds)]
+
+
+def _with_domain(encoded: _Encoded, states: Mapping[Any, Sequence[Any]]) -> _Encoded:
+    """``encoded`` with each named variable's states widened to its observed ones plus
+    ``states[name]`` (sorted, as pgmpy orders them), the codes renumbered to match."""
+    names = list(encoded.names)
+    unknown = [name for name in states if name not in names]
+    if unknown:
+        raise InvalidParameterError(f"invalid states: {unknown!r} are not columns of data")
+    codes = encoded.codes.copy()
+    out_states = []
+    for i, name in enumerate(names):
+        observed = encoded.states[i]
+        if name not in states:
+            out_states.append(observed)
+            continue
+        try:
+            domain = sorted(set(observed) | set(states[name]))
+        except TypeError:
+            raise InvalidParameterError(f"invalid states[{name!r}] = {list(states[name])!r}: cannot be ordered with "
+                                        f"the observed states {observed!r}") from None
+        position = {state: k for k, state in enumerate(domain)}
+        codes[:, i] = np.array([position[s] for s in observed], dtype=np.int64)[encoded.codes[:, i]]
+        out_states.append(domain)
+    return _Encoded(names, codes, out_states)
+
+
 def cross_validate(
     data: pd.DataFrame,
     *,
@@ -879,6 +974,7 @@ def cross_validate(
     search: str = "hc+sa",
     seed: int = 0,
     equivalent_sample_size: float = 1.0,
+    states: Mapping[Any, Sequence[Any]] | None = None,
     **search_options: Any,
 ) -> CrossValidation:
     """K-fold cross-validation of structure + parameter learning (seed 001's Fig. 5 and
@@ -904,6 +1000,10 @@ def cross_validate(
         Passed to :func:`search_structure` (``fit`` excluded); ``seed`` also shuffles the rows.
     equivalent_sample_size : float
         BDeu's equivalent sample size (> 0).
+    states : mapping, optional
+        variable -> states of its domain beyond those seen in ``data`` (e.g. a prefix of a
+        longer run, where a state not seen yet still has its prior's share): the parameters and
+        the loss use the widened domain; each fold's structure search sees only its rows.
 
     Returns
     -------
@@ -912,28 +1012,29 @@ def cross_validate(
     Raises
     ------
     afford.InvalidParameterError
-        Bad ``data``, ``folds`` out of range, a non-positive ``equivalent_sample_size`` or a bad
-        search option.
+        Bad ``data``, ``folds`` out of range, a non-positive ``equivalent_sample_size``, a bad
+        search option, or ``states`` naming a variable that is not a column.
+    afford.InvalidTypeError
+        ``states`` is not a mapping.
     """
     encoded = _encode(data)
     n_rows, n_vars = encoded.codes.shape
-    folds = _validate.integer("folds", folds, minimum=2, maximum=max(2, n_rows))
-    if folds > n_rows:
-        raise InvalidParameterError(f"invalid folds = {folds}: data has only {n_rows} rows")
-    seed = _validate.integer("seed", seed)
+    splits = fold_indices(n_rows, folds, seed)
+    if states is not None:
+        if not isinstance(states, Mapping):
+            raise _validate.type_error("states", states, "a mapping of variable -> states")
+        encoded = _with_domain(encoded, states)
     ess = _validate.real("equivalent_sample_size", equivalent_sample_size)
     if not (math.isfinite(ess) and ess > 0):
         raise InvalidParameterError(f"invalid equivalent_sample_size = {ess!r}: must be finite and > 0")
     if "fit" in search_options:
         raise InvalidParameterError("invalid fit: cross_validate fits the parameters itself")
-    cards = [len(states) for states in encoded.states]
+    cards = [len(domain) for domain in encoded.states]
     index = {name: i for i, name in enumerate(encoded.names)}
-    order = np.random.default_rng(seed).permutation(n_rows)
     losses: list[float] = []
     wrong = np.zeros(n_vars, dtype=np.int64)
     fold_edges, hc_bics, sa_bics = [], [], []
-    for test in np.array_split(order, folds):
-        train = np.setdiff1d(order, test)
+    for train, test in splits:
         result = search_structure(data.iloc[train], search, seed, fit=False, **search_options)
         parents: list[list[int]] = [[] for _ in range(n_vars)]
         for parent, child in result.edges:
