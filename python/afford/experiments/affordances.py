@@ -16,8 +16,9 @@ What is measured, all seeded (the same config gives the same report bit for bit,
   structure *and* parameters, is learned on the other folds' rows only and scored on its own:
   the negative log-likelihood per held-out interaction (natural log). ``loss_mean`` and
   ``loss_std`` are the mean and the population standard deviation over the folds. Each
-  variable's domain is the states seen anywhere in the run (the robot's discretisation is
-  innate), so a state not seen yet in a prefix keeps its prior's share.
+  variable's domain is its documented states (:data:`afford.data.affordances.STATES`: the
+  robot's discretisation is innate) and any other seen in the run, so a state not seen yet in
+  a prefix keeps its prior's share.
 * **Fig. 7, ``structure``.** The network learned on every interaction.
 * **Fig. 6, ``relations_first_seen``.** A network is learned on the first ``n`` interactions
   for ``n`` every ``relation_step`` interactions; a relation's first-seen count is the smallest
@@ -361,6 +362,8 @@ def analyse(
     variables: Sequence[str],
     variable_kind: Mapping[str, str],
     config: AnalysisConfig = AnalysisConfig(),
+    *,
+    states: Mapping[str, Sequence[str]] | None = None,
 ) -> tuple[dict[str, Any], dict[str, Any]]:
     """Figures 5-7, Table I, the queries and the search of the interactions ``data``.
 
@@ -374,6 +377,9 @@ def analyse(
     variable_kind : mapping
         variable -> "object" | "action" | "effect".
     config : AnalysisConfig
+    states : mapping, optional
+        variable -> its documented states (the robot's innate discretisation): with the states
+        seen in ``data``, each variable's domain in the cross-validation.
 
     Returns
     -------
@@ -395,7 +401,8 @@ def analyse(
     n_rows = len(data)
     config.validate(n_rows)
     table = data[variables].reset_index(drop=True)
-    domain = {v: sorted(set(table[v].tolist())) for v in variables}
+    states = states or {}
+    domain = {v: sorted(set(table[v].tolist()) | set(states.get(v, ()))) for v in variables}
     timings: dict[str, float] = {}
     search_sets: list[dict[str, Any]] = []
 
@@ -510,8 +517,8 @@ def _targets(r: dict[str, Any]) -> dict[str, Any]:
 # the dataset
 
 
-def _collector() -> tuple[Any, Any]:
-    """The ``affordances`` kind's module and its collect function (a clear error if missing)."""
+def _kind() -> Any:
+    """The ``affordances`` dataset kind's module (a clear error if this build lacks it)."""
     import importlib
 
     try:
@@ -520,15 +527,11 @@ def _collector() -> tuple[Any, Any]:
         raise DatasetError(
             "the `affordances` dataset kind (afford.data.affordances, `afford collect affordances`) is not in this "
             f"build ({error}); `afford reproduce affordances` collects its interactions through it") from None
-    collect = getattr(kind, "collect_affordances", None) or getattr(kind, "collect", None)
-    if collect is None:
-        import afford.collect
-
-        collect = getattr(afford.collect, "collect_affordances", None)
-    if collect is None:
-        raise DatasetError("afford.data.affordances has no collect function (collect_affordances): "
-                           "`afford reproduce affordances` cannot collect its interactions")
-    return kind, collect
+    missing = [name for name in ("AffordancesCollectConfig", "collect_affordances", "open", "VARIABLES", "VARIABLE_KIND")
+               if not hasattr(kind, name)]
+    if missing:
+        raise DatasetError(f"afford.data.affordances lacks {missing}: `afford reproduce affordances` cannot collect with it")
+    return kind
 
 
 def run_affordances(
@@ -570,21 +573,23 @@ def run_affordances(
     seed = _validate.integer("seed", seed, maximum=2**32 - 1)
     analysis = AnalysisConfig(seed=seed) if analysis is None else analysis
     analysis.validate(interactions)
-    kind, collect = _collector()
+    kind = _kind()
+    collect_config = kind.AffordancesCollectConfig(interactions=interactions, seed=seed)
+    collect_config.validate()
     out = _fs.ensure_directory(out)
     t0 = time.perf_counter()
     dataset_dir = out / "dataset"
-    collect(dataset_dir, interactions=interactions, seed=seed, workers=workers, progress=progress)
+    # Resumes and verifies a dataset already there; refuses one of another config.
+    kind.collect_affordances(dataset_dir, collect_config, workers=workers, progress=progress)
     t_collect = time.perf_counter() - t0
-    from afford.data import store
-
-    dataset_config, table, _ = store.read(dataset_dir)
-    data = table.to_pandas().sort_values("interaction").reset_index(drop=True)
+    dataset = kind.open(dataset_dir)
+    data = dataset.to_pandas().sort_values("interaction").reset_index(drop=True)
     if len(data) != interactions:
         raise DatasetError(f"{dataset_dir} holds {len(data)} interactions, expected {interactions}")
-    config = {"interactions": interactions, "seed": seed, "dataset": dataset_config}
+    config = {"interactions": interactions, "seed": seed, "dataset": dataset.config}
+    states = {v: list(s) for v, s in getattr(kind, "STATES", {}).items()}
     return write_report(out, data, list(kind.VARIABLES), dict(kind.VARIABLE_KIND), config=config, analysis=analysis,
-                        collect_s=t_collect)
+                        collect_s=t_collect, states=states)
 
 
 def write_report(
@@ -596,13 +601,15 @@ def write_report(
     config: Mapping[str, Any],
     analysis: AnalysisConfig,
     collect_s: float = 0.0,
+    states: Mapping[str, Sequence[str]] | None = None,
 ) -> dict[str, Any]:
-    """Analyses the interactions ``data`` (:func:`analyse`) and writes ``report.json``,
-    ``report.md`` and the figures into ``out``; ``config`` (the run's settings, with ``seed``)
-    goes into the report beside ``analysis``. Returns the report."""
+    """Analyses the interactions ``data`` (:func:`analyse`, with the variables' documented
+    ``states``) and writes ``report.json``, ``report.md`` and the figures into ``out``;
+    ``config`` (the run's settings, with ``seed``) goes into the report beside ``analysis``.
+    Returns the report."""
     out = _fs.ensure_directory(out)
     t0 = time.perf_counter()
-    report, extra = analyse(data, variables, variable_kind, analysis)
+    report, extra = analyse(data, variables, variable_kind, analysis, states=states)
     timings = {"collect": collect_s, **extra["timings_s"]}
     document: dict[str, Any] = {"experiment": "affordances", **report}
     document["config"] = {**config, "analysis": asdict(analysis)}
@@ -724,25 +731,74 @@ def _draw_structure(path: Path, report: dict[str, Any]) -> None:
     plt.close(fig)
 
 
+_PALETTE = {"red": "#d33", "yellow": "#db3", "green": "#3a3", "cyan": "#3bb", "blue": "#33d", "magenta": "#c3c"}
+
+
+def _scene_frame(data: pd.DataFrame) -> tuple[Any, list[Any]] | None:
+    """A head-Kinect frame of the first episode's world before its first action and the object
+    hypotheses perception finds in it (``None`` if this build's perception cannot give them)."""
+    import importlib
+
+    from afford.sim import TabletopWorld
+
+    try:
+        hyp = importlib.import_module("afford.hypotheses")
+    except ImportError:
+        return None
+    if "meta_world_seed" not in data.columns or not all(hasattr(hyp, n) for n in ("HeadCamera", "perceive")):
+        return None
+    world = TabletopWorld(seed=int(data["meta_world_seed"].iloc[0]))
+    frame = hyp.HeadCamera().look(world, 0)
+    return frame, hyp.perceive(frame, world.tcp_m, world.finger_gap_m, seed=0)
+
+
 def _draw_scene(path: Path, data: pd.DataFrame, report: dict[str, Any]) -> None:
-    """The first episode's acted-on points of interest (the confirmed hypotheses' centroids)
-    from above, coloured and labelled by what perception said of them."""
+    """The first episode's scene through the head Kinect with perception's hypotheses (each one's
+    pixels tinted, its centroid, the poi, marked and labelled with its features); without the
+    perception module, the first episode's acted-on pois from above."""
     import matplotlib.pyplot as plt
 
+    seen = _scene_frame(data)
+    if seen is not None:
+        frame, hypotheses = seen
+        rgb = np.asarray(frame.rgb, dtype=np.float64) / 255.0
+        h, w = rgb.shape[:2]
+        world = np.asarray(frame.points_world(), dtype=np.float64).reshape(h * w, 3)
+        finite = np.isfinite(world).all(axis=1)
+        fig, ax = plt.subplots(figsize=(8, 6.2))
+        overlay = rgb.copy().reshape(h * w, 3)
+        index = {tuple(p): k for k, p in enumerate(world[finite].tolist())}
+        pixel_of = np.flatnonzero(finite)
+        for hyp in hypotheses:
+            pixels = [pixel_of[index[p]] for p in map(tuple, np.asarray(hyp.points).tolist()) if p in index]
+            tint = np.array(_rgb(_PALETTE.get(hyp.color, "#888")))
+            overlay[pixels] = 0.45 * overlay[pixels] + 0.55 * tint
+            centre = pixel_of[int(np.argmin(np.linalg.norm(world[finite] - np.asarray(hyp.centroid), axis=1)))]
+            y, x = divmod(int(centre), w)
+            ax.plot(x, y, marker="+", color="white", markersize=12, mew=2)
+            ax.annotate(f"{hyp.color}/{hyp.size}/{hyp.shape}", (x, y), color="white", fontsize=8, xytext=(6, -6),
+                        textcoords="offset points", bbox={"fc": "black", "alpha": 0.5, "pad": 1})
+        ax.imshow(overlay.reshape(h, w, 3))
+        ax.set_axis_off()
+        ax.set_title(f"Head Kinect, first episode before its first action: {len(hypotheses)} object hypotheses "
+                     "(tinted by perceived colour; +: centroid = poi)", fontsize=9)
+        fig.tight_layout()
+        _fs.save_figure(fig, path, dpi=110)
+        plt.close(fig)
+        return
     fig, ax = plt.subplots(figsize=(6, 5))
     columns = ("raw_target_x_m", "raw_target_y_m")
     if all(c in data.columns for c in columns):
         rows = data[data["episode"] == data["episode"].iloc[0]] if "episode" in data.columns else data
-        palette = {"red": "#d33", "yellow": "#db3", "green": "#3a3", "cyan": "#3bb", "blue": "#33d", "magenta": "#c3c"}
         x, y = rows[columns[0]].to_numpy(), rows[columns[1]].to_numpy()
-        colours = [palette.get(str(c), "#888") for c in rows.get("color", ["?"] * len(rows))]
+        colours = [_PALETTE.get(str(c), "#888") for c in rows.get("color", ["?"] * len(rows))]
         ax.scatter(x, y, c=colours, s=40, edgecolors="k")
-        seen = set()
+        labelled = set()
         for xi, yi, (_, row) in zip(x, y, rows.iterrows()):
             label = "/".join(str(row.get(f, "?")) for f in PERCEPTUAL)
             key = (round(float(xi), 2), round(float(yi), 2), label)
-            if key not in seen:
-                seen.add(key)
+            if key not in labelled:
+                labelled.add(key)
                 ax.annotate(label, (xi, yi), fontsize=6, xytext=(3, 3), textcoords="offset points")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
@@ -753,6 +809,12 @@ def _draw_scene(path: Path, data: pd.DataFrame, report: dict[str, Any]) -> None:
     fig.tight_layout()
     _fs.save_figure(fig, path, dpi=110)
     plt.close(fig)
+
+
+def _rgb(name: str) -> tuple[float, float, float]:
+    from matplotlib.colors import to_rgb
+
+    return to_rgb(name)
 
 
 # ---------------------------------------------------------------------------------------------
