@@ -6,18 +6,22 @@
 //! The frame is synthesised here (the checked-in standard tabletop scene renders it once the
 //! camera lands): the Kinect intrinsics of seed 002 (fx 521.1204, fy 520.5478, cx 313.4031, cy
 //! 256.1400) ray-cast from 1.2 m above a floor at a table top 0.75 m high with eight boxes on it,
-//! every pixel a point (307,200), 2 mm of Gaussian-like depth jitter.
+//! every pixel a point (307,200), 2 mm of Gaussian-like depth jitter. The real frame of the
+//! standard tabletop (rendered here by the Kinect camera) times the normals paths side by side:
+//! `cargo bench -p afford-core --bench cloud -- standard_tabletop`.
 
 use std::hint::black_box;
 
 use afford_core::cloud::euclidean::{euclidean_clusters, euclidean_clusters_reference};
 use afford_core::cloud::neighbors::Search;
-use afford_core::cloud::normals::{normals, normals_reference};
+use afford_core::cloud::normals::{normals, normals_organised, normals_reference, Normals};
+use afford_core::cloud::organised::OrganisedIndex;
 use afford_core::cloud::ransac::{
     fit_plane, fit_plane_reference, off_plane_rows, segment_planes, segment_planes_reference, PlaneConfig,
 };
 use afford_core::cloud::vfh::{vfh, vfh_reference};
 use afford_core::cloud::voxel::voxel_downsample;
+use afford_core::rgbd::{look_at, KinectCamera, RenderOptions};
 use criterion::{criterion_main, Criterion};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -178,8 +182,100 @@ fn bench_cloud(c: &mut Criterion) {
     group.finish();
 }
 
+/// The real frame `afford bench perception` times: the standard tabletop (the checked-in scene
+/// file) seen by the default Kinect (every effect on) from `afford.scene.STANDARD_TABLETOP_KINECT`,
+/// camera-frame points, one row per pixel (NaN where not valid), with its width and height.
+fn standard_tabletop_frame() -> (Vec<[f64; 3]>, usize, usize) {
+    let text = include_str!("../../../python/afford/data/standard_tabletop.json");
+    let scene = afford_core::scene::scene_from_json(text).expect("the standard tabletop loads");
+    let pose = look_at([0.0, 0.0, 1.4], [0.85, 0.0, 0.75], [0.0, 0.0, 1.0]).expect("valid pose");
+    let frame = KinectCamera::default().render(&scene, &pose, &RenderOptions::default()).expect("render");
+    let points = frame.points_camera().iter().map(|p| p.map(f64::from)).collect();
+    (points, frame.width(), frame.height())
+}
+
+fn thread_cpu_ns() -> Option<u64> {
+    std::fs::read_to_string("/proc/thread-self/schedstat").ok()?.split_whitespace().next()?.parse().ok()
+}
+
+fn bits(n: &Normals) -> Vec<u64> {
+    n.normals.iter().flatten().chain(&n.curvature).map(|v| v.to_bits()).collect()
+}
+
+/// Normals of the real frame, k = 16 (issue 11: <= 60 ms on all cores): the k-d tree
+/// reference, the voxel-grid path and the organised (pixel rectangle) path in the same run.
+fn bench_real_frame(c: &mut Criterion) {
+    let (frame, width, height) = standard_tabletop_frame();
+    let valid = frame.iter().filter(|p| p.iter().all(|v| v.is_finite())).count();
+    let origin = [0.0; 3];
+    for search in [Search::Knn(16), Search::RadiusM(0.01)] {
+        // The paths agree bit for bit on this frame (the unit tests check it on small ones).
+        let want = bits(&normals_reference(&frame, search, origin).expect("valid"));
+        assert!(bits(&normals(&frame, search, origin).expect("valid")) == want, "grid {search:?}");
+        let organised = normals_organised(&frame, width, height, search, origin).expect("valid");
+        assert!(bits(&organised) == want, "organised {search:?}");
+    }
+    // CPU time on one thread (the machine is shared: wall time counts the waits for a core),
+    // the search alone against the whole kernel.
+    let one = rayon::ThreadPoolBuilder::new().num_threads(1).build().expect("thread pool");
+    let index = OrganisedIndex::new(&frame, width, height).expect("valid");
+    let cases: [(&str, &(dyn Fn() -> usize + Sync)); 4] = [
+        ("organised k16 search only", &|| index.map_rows(Search::Knn(16), |_, nb| nb.len()).len()),
+        ("organised k16 normals", &|| {
+            normals_organised(&frame, width, height, Search::Knn(16), origin).expect("valid").curvature.len()
+        }),
+        ("grid k16 normals", &|| normals(&frame, Search::Knn(16), origin).expect("valid").curvature.len()),
+        ("reference k16 normals", &|| normals_reference(&frame, Search::Knn(16), origin).expect("valid").curvature.len()),
+    ];
+    for (what, run) in cases {
+        let reps = 3;
+        // `install` runs on the pool's one worker, which does all the work: its CPU time.
+        let (cpu_ns, wall) = one.install(|| {
+            let (cpu0, wall0) = (thread_cpu_ns(), std::time::Instant::now());
+            (0..reps).for_each(|_| {
+                black_box(run());
+            });
+            (thread_cpu_ns().zip(cpu0).map(|(b, a)| b - a), wall0.elapsed())
+        });
+        let per = |ns: f64| ns / f64::from(reps);
+        eprintln!(
+            "standard tabletop, {what}, 1 thread: {:.1} ms CPU ({:.0} ns per valid point), {:.1} ms wall",
+            cpu_ns.map_or(f64::NAN, |ns| per(ns as f64) / 1e6),
+            cpu_ns.map_or(f64::NAN, |ns| per(ns as f64) / valid as f64),
+            per(wall.as_secs_f64() * 1e3)
+        );
+    }
+    let mut group = c.benchmark_group(format!("cloud/standard_tabletop_{width}x{height}_{valid}_points"));
+    group.sample_size(10);
+    for n in [1, 2] {
+        let pool = rayon::ThreadPoolBuilder::new().num_threads(n).build().expect("thread pool");
+        group.bench_function(format!("normals_k16_organised_{n}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| normals_organised(black_box(&frame), width, height, Search::Knn(16), origin))
+                    .expect("valid")
+            })
+        });
+        group.bench_function(format!("normals_k16_grid_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals(black_box(&frame), Search::Knn(16), origin)).expect("valid"))
+        });
+        group.bench_function(format!("normals_k16_reference_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals_reference(black_box(&frame), Search::Knn(16), origin)).expect("valid"))
+        });
+        group.bench_function(format!("normals_radius_1cm_organised_{n}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| normals_organised(black_box(&frame), width, height, Search::RadiusM(0.01), origin))
+                    .expect("valid")
+            })
+        });
+        group.bench_function(format!("normals_radius_1cm_grid_{n}_threads"), |b| {
+            b.iter(|| pool.install(|| normals(black_box(&frame), Search::RadiusM(0.01), origin)).expect("valid"))
+        });
+    }
+    group.finish();
+}
+
 mod group {
     // Inside a private module the generated `benches` function needs no documentation.
-    criterion::criterion_group!(benches, super::bench_cloud);
+    criterion::criterion_group!(benches, super::bench_cloud, super::bench_real_frame);
 }
 criterion_main!(group::benches);

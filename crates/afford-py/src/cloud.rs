@@ -8,6 +8,7 @@ use afford_core::cloud::fpfh::{fpfh as core_fpfh, FPFH_LEN};
 use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftParams};
 use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals as core_normals;
+use afford_core::cloud::normals::normals_organised as core_normals_organised;
 use afford_core::cloud::ransac::{
     off_plane_rows as core_off_plane_rows, segment_planes as core_segment_planes, PlaneConfig,
 };
@@ -63,9 +64,10 @@ pub fn voxel_downsample<'py>(
 }
 
 /// `(normals (N, 3), curvature (N,))` (PCL NormalEstimation) with exactly one of `k` and
-/// `radius_m`. GIL released.
+/// `radius_m`; `organised = (height, width)` for one row per pixel (the pixel-rectangle
+/// search, the same results). GIL released.
 #[pyfunction]
-#[pyo3(signature = (points, k, radius_m, viewpoint, *, threads = None))]
+#[pyo3(signature = (points, k, radius_m, viewpoint, *, organised = None, threads = None))]
 #[allow(clippy::type_complexity)] // a pair of arrays, documented above
 pub fn normals<'py>(
     py: Python<'py>,
@@ -73,6 +75,7 @@ pub fn normals<'py>(
     k: Option<usize>,
     radius_m: Option<f64>,
     viewpoint: (f64, f64, f64),
+    organised: Option<(usize, usize)>,
     threads: Option<usize>,
 ) -> BindResult<(Bound<'py, PyArray2<f64>>, Bound<'py, PyArray1<f64>>)> {
     let rows = points_rows("points", &points)?;
@@ -85,7 +88,10 @@ pub fn normals<'py>(
         }
     };
     let vp = [viewpoint.0, viewpoint.1, viewpoint.2];
-    let out = detached(py, threads, || core_normals(rows, search, vp))?;
+    let out = match organised {
+        Some((height, width)) => detached(py, threads, || core_normals_organised(rows, width, height, search, vp))?,
+        None => detached(py, threads, || core_normals(rows, search, vp))?,
+    };
     Ok((rows_to_array(py, &out.normals)?, PyArray1::from_vec(py, out.curvature)))
 }
 

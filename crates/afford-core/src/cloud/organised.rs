@@ -63,6 +63,16 @@ const MARGIN: f64 = 1e-8;
 /// the thread count).
 const CHUNK_ROWS: usize = 4096;
 
+/// A k-nearest window may grow to this many pixels while its k-th distance still gives no
+/// rectangle (a ball reaching behind the camera: depth edges whose window first holds far
+/// points); past it the query goes to the k-d tree (built once, on first need).
+const MAX_UNBOUNDED_PIXELS: usize = 4096;
+
+/// The first radius a k-nearest query of [`OrganisedIndex::map_rows`] tries, as a multiple of
+/// the previous pixel's k-th distance: wide enough that the neighbouring pixel's ball usually
+/// holds k points, narrow enough that it holds few more.
+const GUESS_WIDENING: f64 = 1.15;
+
 /// An inclusive pixel rectangle `[u0, u1] x [v0, v1]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 struct Rect {
@@ -73,6 +83,10 @@ struct Rect {
 }
 
 impl Rect {
+    fn area(&self) -> usize {
+        (self.u1 - self.u0 + 1) * (self.v1 - self.v0 + 1)
+    }
+
     fn contains(&self, o: &Rect) -> bool {
         self.u0 <= o.u0 && o.u1 <= self.u1 && self.v0 <= o.v0 && o.v1 <= self.v1
     }
@@ -109,11 +123,21 @@ impl Axis {
     }
 
     /// The lines that may hold a slope in `[a, b]`: from the first whose running maximum is
-    /// `>= a` to the last whose running minimum is `<= b`; `None` if none can.
-    fn span(&self, a: f64, b: f64) -> Option<(usize, usize)> {
-        let first = self.reach.partition_point(|&m| m < a);
-        let end = self.from.partition_point(|&m| m <= b);
-        (first < end).then(|| (first, end - 1))
+    /// `>= a` to the last whose running minimum is `<= b`, given a line `at` inside both
+    /// (the query's own: `reach[at] >= a` and `from[at] <= b`). A walk outwards from `at`, a
+    /// few steps for a ball a few pixels wide (the arrays are monotone, so it stops at the
+    /// same lines a binary search would).
+    #[inline]
+    fn span_from(&self, at: usize, a: f64, b: f64) -> (usize, usize) {
+        let mut first = at;
+        while first > 0 && self.reach[first - 1] >= a {
+            first -= 1;
+        }
+        let mut last = at;
+        while last + 1 < self.from.len() && self.from[last + 1] <= b {
+            last += 1;
+        }
+        (first, last)
     }
 }
 
@@ -224,17 +248,19 @@ impl<'a> OrganisedIndex<'a> {
         self.height
     }
 
-    /// The pixel rectangle holding every point within `radius_m` of `q` (widened), or `None`
-    /// when the ball is not well in front of the camera.
-    fn ball_rect(&self, q: &[f64; 3], radius_m: f64) -> Option<Rect> {
+    /// The pixel rectangle holding every point within `radius_m` of the point `q` of `row`
+    /// (widened), or `None` when the ball is not well in front of the camera.
+    fn ball_rect(&self, row: usize, q: &[f64; 3], radius_m: f64) -> Option<Rect> {
         let r = radius_m * (1.0 + MARGIN);
         if !(q[2] > 2.0 * r) {
             return None;
         }
         let (a0, a1) = slope_interval(q[0], q[2], r);
         let (b0, b1) = slope_interval(q[1], q[2], r);
-        let (u0, u1) = self.columns.span(a0, a1)?;
-        let (v0, v1) = self.rows.span(b0, b1)?;
+        // `q` is in front of the camera and its slopes are inside the intervals, so its own
+        // column and row are in the spans: the walks start there.
+        let (u0, u1) = self.columns.span_from(row % self.width, a0, a1);
+        let (v0, v1) = self.rows.span_from(row / self.width, b0, b1);
         Some(Rect { u0, u1, v0, v1 })
     }
 
@@ -251,16 +277,16 @@ impl<'a> OrganisedIndex<'a> {
             return;
         }
         match search {
-            Search::Knn(k) => self.knn(row, &q, k, out),
-            Search::RadiusM(r) => self.radius(&q, r, out),
+            Search::Knn(k) => self.knn(row, &q, k, &mut None, out),
+            Search::RadiusM(r) => self.radius(row, &q, r, out),
         }
     }
 
-    fn radius(&self, q: &[f64; 3], radius_m: f64, out: &mut Vec<Neighbor>) {
+    fn radius(&self, row: usize, q: &[f64; 3], radius_m: f64, out: &mut Vec<Neighbor>) {
         if !(radius_m.is_finite() && radius_m > 0.0) {
             return;
         }
-        let Some(rect) = self.ball_rect(q, radius_m) else {
+        let Some(rect) = self.ball_rect(row, q, radius_m) else {
             if let Ok(tree) = self.tree() {
                 tree.radius(q, radius_m, out);
             }
@@ -280,7 +306,12 @@ impl<'a> OrganisedIndex<'a> {
         out.sort_unstable_by(|a, b| a.distance_sq_m2.total_cmp(&b.distance_sq_m2).then(a.index.cmp(&b.index)));
     }
 
-    fn knn(&self, row: usize, q: &[f64; 3], k: usize, out: &mut Vec<Neighbor>) {
+    /// The k nearest of the point `q` of `row`. `hint` carries the last query's rectangle as
+    /// extents around its pixel `(left, right, up, down)`: a neighbouring pixel's ball is
+    /// about as wide, so the first window takes them (capped) and usually settles at once.
+    /// Any first window gives the same result; the hint only saves passes.
+    fn knn(&self, row: usize, q: &[f64; 3], k: usize, hint: &mut Option<[usize; 4]>, out: &mut Vec<Neighbor>) {
+        out.clear();
         let k = k.min(self.finite);
         if k == 0 {
             return;
@@ -299,18 +330,26 @@ impl<'a> OrganisedIndex<'a> {
             h += 1;
         }
         let mut scanned = square(h);
+        if let Some([l, r, t, b]) = *hint {
+            const CAP: usize = 8;
+            let guess = Rect {
+                u0: u.saturating_sub(l.min(CAP)),
+                u1: (u + r.min(CAP)).min(self.width - 1),
+                v0: v.saturating_sub(t.min(CAP)),
+                v1: (v + b.min(CAP)).min(self.height - 1),
+            };
+            scanned = scanned.hull(&guess);
+        }
         self.scan(q, k, &scanned, None, out);
         loop {
-            let bound = if out.len() == k {
-                match self.ball_rect(q, out[k - 1].distance_sq_m2.sqrt()) {
-                    Some(rect) => Some(rect),
-                    None => break,
-                }
-            } else {
-                None
-            };
+            let bound = if out.len() == k { self.ball_rect(row, q, out[k - 1].distance_sq_m2.sqrt()) } else { None };
+            if bound.is_none() && out.len() == k && scanned.area() > MAX_UNBOUNDED_PIXELS {
+                // The ball still reaches behind the camera after a wide window: the k-d tree.
+                break;
+            }
             if let Some(rect) = bound {
                 if scanned.contains(&rect) {
+                    *hint = Some([u - rect.u0, rect.u1 - u, v - rect.v0, rect.v1 - v]);
                     return;
                 }
             }
@@ -327,10 +366,46 @@ impl<'a> OrganisedIndex<'a> {
             self.scan(q, k, &next, Some(&scanned), out);
             scanned = next;
         }
-        // The ball reaches behind the camera: the k-d tree answers.
         if let Ok(tree) = self.tree() {
             tree.knn(q, k, out);
         }
+    }
+
+    /// The k nearest of the point `q` of `row` when at least `k` points lie within `radius_m`
+    /// (doubled up to three times until they do): every point with `d2 <= radius_m^2` is in
+    /// the ball's rectangle, and any other point ranks after all of them, so their `k`
+    /// smallest `(d2, row)` are the k nearest. False (and `out` unspecified) if no radius
+    /// tried holds `k` points or the ball reaches behind the camera.
+    fn knn_within(&self, row: usize, q: &[f64; 3], k: usize, radius_m: f64, out: &mut Vec<Neighbor>) -> bool {
+        let order = |a: &Neighbor, b: &Neighbor| {
+            a.distance_sq_m2.total_cmp(&b.distance_sq_m2).then(a.index.cmp(&b.index))
+        };
+        let mut r = radius_m;
+        for _ in 0..4 {
+            let Some(rect) = self.ball_rect(row, q, r) else { return false };
+            out.clear();
+            let r2 = r * r;
+            for v in rect.v0..=rect.v1 {
+                let base = v * self.width;
+                for (i, p) in self.points[base + rect.u0..=base + rect.u1].iter().enumerate() {
+                    let d2 = distance_sq(p, q);
+                    // NaN rows give a NaN d2, which `<=` rejects.
+                    if d2 <= r2 {
+                        out.push(Neighbor { index: base + rect.u0 + i, distance_sq_m2: d2 });
+                    }
+                }
+            }
+            if out.len() >= k {
+                if out.len() > k {
+                    out.select_nth_unstable_by(k - 1, order);
+                    out.truncate(k);
+                }
+                out.sort_unstable_by(order);
+                return true;
+            }
+            r *= 2.0;
+        }
+        false
     }
 
     /// Inserts the finite points of `rect` (minus `skip`, already scanned) into the sorted
@@ -393,9 +468,29 @@ impl<'a> OrganisedIndex<'a> {
             .map(|c| {
                 let mut scratch = Vec::new();
                 let mut out = Vec::new();
+                // The hint restarts with each chunk: a chunk's results depend on its rows only.
+                let mut hint = None;
+                let mut last_kth_m = 0.0f64;
                 for row in c * CHUNK_ROWS..((c + 1) * CHUNK_ROWS).min(n) {
-                    if is_finite_point(&self.points[row]) {
-                        self.search(row, search, &mut scratch);
+                    let q = self.points[row];
+                    if is_finite_point(&q) {
+                        scratch.clear();
+                        match search {
+                            Search::Knn(k) => {
+                                let k = k.min(self.finite);
+                                // The previous pixel's k-th distance, a little wider, is
+                                // usually enough: one pass over one rectangle.
+                                let settled = k > 0
+                                    && last_kth_m > 0.0
+                                    && self.knn_within(row, &q, k, GUESS_WIDENING * last_kth_m, &mut scratch);
+                                if !settled {
+                                    scratch.clear();
+                                    self.knn(row, &q, k, &mut hint, &mut scratch);
+                                }
+                                last_kth_m = scratch.last().map_or(0.0, |nb| nb.distance_sq_m2.sqrt());
+                            }
+                            Search::RadiusM(r) => self.radius(row, &q, r, &mut scratch),
+                        }
                         out.push((row, f(row, &scratch)));
                     }
                 }
@@ -463,6 +558,14 @@ pub(crate) mod tests {
                 }
                 assert_eq!(got, want, "{what}: {search:?} row {row}");
             }
+            // The batch path (previous-pixel radius first) gives the same, in row order.
+            let batch = index.map_rows(search, |row, nb| (row, nb.to_vec()));
+            let finite: Vec<usize> = (0..points.len()).filter(|&r| is_finite_point(&points[r])).collect();
+            assert_eq!(batch.iter().map(|(r, _)| *r).collect::<Vec<_>>(), finite, "{what}: rows");
+            for (row, (_, nb)) in batch {
+                tree.search(&points[row], search, &mut want);
+                assert_eq!(nb, want, "{what}: {search:?} batch row {row}");
+            }
         }
         Ok(())
     }
@@ -487,7 +590,8 @@ pub(crate) mod tests {
     fn any_organised_cloud_gets_its_exact_neighbours() -> Result<(), CoreError> {
         // Not a camera's cloud: shuffled rows, points behind the camera, a lattice of ties.
         let mut rng = ChaCha8Rng::seed_from_u64(7);
-        let random: Vec<[f64; 3]> = (0..300)
+        // 80 x 60: wider than MAX_UNBOUNDED_PIXELS, so the queries behind the camera reach the tree.
+        let random: Vec<[f64; 3]> = (0..4800)
             .map(|i| {
                 if i % 13 == 0 {
                     [f64::NAN; 3]
@@ -496,7 +600,7 @@ pub(crate) mod tests {
                 }
             })
             .collect();
-        check(&random, 20, 15, &[Search::Knn(3), Search::Knn(16), Search::RadiusM(0.3)], "random")?;
+        check(&random, 80, 60, &[Search::Knn(3), Search::Knn(16), Search::RadiusM(0.3)], "random")?;
         let lattice: Vec<[f64; 3]> =
             (0..144).rev().map(|i| [f64::from(i % 12) * 0.25, f64::from(i / 12) * 0.25, 3.0]).collect();
         check(&lattice, 12, 12, &[Search::Knn(2), Search::Knn(5), Search::Knn(9), Search::Knn(13)], "lattice")?;
