@@ -30,8 +30,9 @@ One frame (:func:`perceive`):
    and edges of one object stay within the window). A cluster is then split into the
    connected parts of the supervoxel adjacency graph (section III-D's "continuity of
    segments": VCCS supervoxels never flow across disjoint surfaces), so two same-coloured
-   objects apart on the table are two hypotheses. Hypotheses with fewer than 20 points
-   (slivers of depth noise) are dropped.
+   objects apart on the table are two hypotheses. Hypotheses with fewer than 50 points are
+   dropped: slivers of depth noise, and the edges of an object the hand hides, too small to
+   say where it is (the smallest object, the ball, shows 150 or more).
 5. **Features** (section III-D) of each hypothesis: the dominant hue (histogram mode of the
    points' HSV hue, saturated points only) -> ``color`` in 60-degree sectors centred on red,
    yellow, green, cyan, blue and magenta; ``size_m``, the hypothesis' largest extent (the
@@ -47,8 +48,9 @@ object shrinks; the blue cube never grows into the steel block of the same blue,
 its size);
 an unmatched hypothesis opens a track; a track unmatched for more than ``max_missed`` frames
 ends. A track is **confirmed** once it has been matched in ``tau`` = 3 frames (a noise
-fragment rarely appears at the same place in three independently seeded frames); its
-centroid is the point of interest (poi) of the actions.
+fragment rarely appears at the same place in three independently seeded frames); its latest
+centroid is the point of interest (poi) of the actions, and its largest hypothesis so far
+(:attr:`Track.best`) the view its features are read from.
 
 Ground truth is read only for evaluation: :attr:`Hypothesis.truth_counts` counts, from the
 renderer's per-pixel ``object_index``, which simulator object each point hit. No feature,
@@ -83,6 +85,7 @@ __all__ = [
     "Track",
     "Tracker",
     "color_of",
+    "context_voxels",
     "displacement_m",
     "vacated_fraction",
     "perceive",
@@ -118,7 +121,7 @@ PERCEPTION: dict[str, Any] = {
     "scale_lab": 20.0,
     "scale_fpfh": 400.0,
     "bandwidth": 1.0,
-    "min_points": 20,
+    "min_points": 50,
     "min_saturation": 0.25,
     "size_small_below_m": 0.1,
     "size_large_above_m": 0.14,
@@ -340,23 +343,12 @@ def _hand_mask(points: NDArray[np.float64], tcp_m: Sequence[float], finger_gap_m
     )
 
 
-@dataclass
-class _Segmentation:
-    """What :func:`perceive` computed on the way (for timings, figures and tests)."""
-
-    n_points: int = 0
-    n_supervoxels: int = 0
-    n_clusters: int = 0
-    table_z_m: float = float("nan")
-
-
 def perceive(
     frame: RgbdFrame,
     tcp_m: Sequence[float],
     finger_gap_m: float,
     *,
     seed: int = 0,
-    stats: _Segmentation | None = None,
     timings: dict[str, float] | None = None,
 ) -> list[Hypothesis]:
     """The object hypotheses of one Kinect frame (steps 2-5 of the module docstring).
@@ -405,8 +397,6 @@ def perceive(
     )
     keep &= ~_hand_mask(pts, tcp_m, finger_gap_m)
     pts, rgb, truth = pts[keep], rgb[keep], truth[keep]
-    if stats is not None:
-        stats.table_z_m = table_z
     clock.lap("table")
     if len(pts) < PERCEPTION["normals_k"] + 1:
         return []
@@ -429,8 +419,6 @@ def perceive(
     labels, _ = cloud.mean_shift(scaled, PERCEPTION["bandwidth"], threads=1)
     components = _split_by_adjacency(sv, labels)
     clock.lap("mean_shift")
-    if stats is not None:
-        stats.n_points, stats.n_supervoxels, stats.n_clusters = len(pts), len(sv.labels), int(labels.max()) + 1
     # Per point: its supervoxel's row, then its component.
     row_of_label = np.full(int(sv.labels.max()) + 1, -1, dtype=np.int64)
     row_of_label[sv.labels.astype(np.int64)] = np.arange(len(sv.labels))
@@ -514,10 +502,14 @@ class Track:
         The tracker's frame number of the last match.
     slot : int or None
         The poi slot (1-based) it holds once confirmed.
+    best : Hypothesis
+        Its largest hypothesis so far (most points): the most complete view of the object,
+        whose features describe it (a hand parked against it later cuts what is seen).
     """
 
     track_id: int
     hypothesis: Hypothesis
+    best: Hypothesis
     matched: int = 1
     missed: int = 0
     last_frame: int = 0
@@ -574,13 +566,15 @@ class Tracker:
             used_h.add(j)
             track = self.tracks[i]
             track.hypothesis, track.matched, track.missed, track.last_frame = hypotheses[j], track.matched + 1, 0, self.frame
+            if len(hypotheses[j].points) > len(track.best.points):
+                track.best = hypotheses[j]
         for i, track in enumerate(self.tracks):
             if i not in used_t:
                 track.missed += 1
         self.tracks = [t for t in self.tracks if t.missed <= TRACKING["max_missed"]]
         for j, h in enumerate(hypotheses):
             if j not in used_h:
-                self.tracks.append(Track(self._next_id, h, last_frame=self.frame))
+                self.tracks.append(Track(self._next_id, h, h, last_frame=self.frame))
                 self._next_id += 1
         taken = {t.slot for t in self.tracks if t.slot is not None}
         for track in self.tracks:
@@ -625,13 +619,23 @@ _ICP_INLIER_M = 0.01
 _ICP_STILL_EXPLAINED = 0.9
 
 
-def displacement_m(before: Hypothesis, after: Hypothesis) -> float:
+def displacement_m(
+    before: Hypothesis,
+    after: Hypothesis,
+    *,
+    before_context: NDArray[np.float64] | None = None,
+    after_context: NDArray[np.float64] | None = None,
+) -> float:
     """How far a tracked object moved between two of its hypotheses (m): the translation that
     registers its voxels after onto its voxels before (translation-only ICP), started from no
     motion and from the centroids' difference, in both directions (after onto before and
     before onto after); the fit explaining the largest fraction of its points is kept (ties
-    within 5 %: the smaller translation). When at least 90 % of either set lies within 1 cm of
-    the other as it is, the object has not moved (0).
+    within 5 %: the smaller translation).
+
+    It has not moved (0) when at least 90 % of its voxels before lie within 1 cm of
+    ``after_context`` as they are, or 90 % of those after within 1 cm of ``before_context``: the
+    voxels of every similar hypothesis near it in the frames after and before (default: its
+    own), so that a fragment the hand cut differently in each frame still finds its surface.
 
     This is the poi's movement made robust to what the centroid alone is not: the hand parked
     against an object after a push hides part of it, which moves the centroid of what is seen
@@ -641,7 +645,8 @@ def displacement_m(before: Hypothesis, after: Hypothesis) -> float:
     if len(a) < 3 or len(b) < 3:
         return float(np.linalg.norm(after.centroid - before.centroid))
     trees = (cKDTree(b), cKDTree(a))
-    for moving, tree in ((a, trees[0]), (b, trees[1])):
+    for moving, context in ((a, before_context), (b, after_context)):
+        tree = cKDTree(context) if context is not None and len(context) else trees[0] if moving is a else trees[1]
         distances, _ = tree.query(moving)
         if float(np.mean(distances < _ICP_INLIER_M)) >= _ICP_STILL_EXPLAINED:
             return 0.0
@@ -673,6 +678,18 @@ def vacated_fraction(before: Hypothesis, frame: RgbdFrame, *, tolerance_m: float
     if not known.any():
         return float("nan")
     return float(np.mean(depth[known] > z[inside][known] + tolerance_m))
+
+
+def context_voxels(of: Hypothesis, hypotheses: Sequence[Hypothesis], radius_m: float = 0.15) -> NDArray[np.float64]:
+    """The voxels of every hypothesis :func:`similar` to ``of`` (by hue only: a fragment is
+    smaller than its object) whose centroid lies within ``radius_m`` of ``of``'s (15 cm: the
+    largest object's seen extent), ``of``'s own included."""
+    parts = [of.voxels]
+    for h in hypotheses:
+        hue = abs((of.hue_deg - h.hue_deg + 180.0) % 360.0 - 180.0)
+        if h is not of and hue < TRACKING["max_hue_diff_deg"] and float(np.linalg.norm(h.centroid - of.centroid)) < radius_m:
+            parts.append(h.voxels)
+    return np.vstack(parts)
 
 
 def similar(before: Hypothesis, after: Hypothesis) -> bool:

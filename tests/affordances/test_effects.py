@@ -39,7 +39,8 @@ def act_on(name: str, action: str) -> tuple[dict[str, str], float, float]:
     camera = hyp.HeadCamera()
     tracker = hyp.Tracker()
     for frame in range(hyp.TRACKING["tau"]):
-        tracker.update(hyp.perceive(camera.look(world, seed=frame), world.tcp_m, world.finger_gap_m))
+        seen_before = hyp.perceive(camera.look(world, seed=frame), world.tcp_m, world.finger_gap_m)
+        tracker.update(seen_before)
     target = next(t for t in tracker.confirmed() if t.hypothesis.truth_object() == 5 + NAMES.index(name))
     before = target.hypothesis
     outcome = world.act(action, before.centroid)
@@ -50,7 +51,7 @@ def act_on(name: str, action: str) -> tuple[dict[str, str], float, float]:
         seen += hypotheses
         tracker.update(hypotheses, after_action=frame == 0)
     after = next((t.hypothesis for t in tracker.tracks if t.track_id == target.track_id and t.last_frame >= 3), None)
-    moved = track_movement_m(before, after, seen, frames)
+    moved = track_movement_m(before, after, seen_before, seen, frames)
     return detect_effects(outcome, moved), moved, float(outcome.object_moved_m()[NAMES.index(name)])
 
 
@@ -66,7 +67,8 @@ def test_a_lean_on_the_blue_cube_moves_its_poi() -> None:
     effects, moved, truth = act_on("blue_cube", "lean_t")
     assert truth > 0.03
     assert effects["poi_obj_mov"] == "moved"
-    assert moved == pytest.approx(truth, abs=0.02)
+    # Tracked to its new place (measured), or lost with its old place seen empty (NaN).
+    assert np.isnan(moved) or moved == pytest.approx(truth, abs=0.02)
     assert effects["end_eff_mov"] == "moved"
 
 

@@ -145,6 +145,34 @@ def test_displacement_sees_through_partial_occlusion_and_finds_real_moves() -> N
         assert hyp.displacement_m(before, moved) == pytest.approx(shift, abs=0.006)
 
 
+def test_a_fragment_cut_differently_after_the_action_has_not_moved() -> None:
+    rng = np.random.default_rng(4)
+    grid = np.array([[x, y, 0.78] for x in np.arange(0.8, 0.9, 0.008) for y in np.arange(0, 0.06, 0.008)])
+    grid += rng.normal(0, 0.0005, grid.shape)
+    # Before: the hand cut the block into two fragments; after, at another place.
+    x = grid[:, 0]
+    before_a, before_b = synthetic(grid[x < 0.84]), synthetic(grid[x >= 0.84])
+    after_a, after_b = synthetic(grid[(x >= 0.82) & (x < 0.87)]), synthetic(grid[(x < 0.82) | (x >= 0.87)])
+    assert hyp.displacement_m(before_a, after_a) > 0.01  # the fragments alone disagree
+    moved = hyp.displacement_m(
+        before_a, after_a,
+        before_context=hyp.context_voxels(before_a, [before_a, before_b]),
+        after_context=hyp.context_voxels(after_a, [after_a, after_b]),
+    )
+    assert moved == 0.0
+    # A block (top and two sides seen) really pushed 5 cm: the context does not hide it (a
+    # flat patch slid along itself would be ambiguous; the block's front face is not).
+    block = box_surface((0.10, 0.06, 0.05), 0.0, rng, n=300)
+    parts = [synthetic(block[block[:, 0] < 0.0]), synthetic(block[block[:, 0] >= 0.0])]
+    shifted = [synthetic(h.voxels + (0.05, 0.0, 0.0)) for h in parts]
+    moved = hyp.displacement_m(
+        parts[0], shifted[0],
+        before_context=hyp.context_voxels(parts[0], parts),
+        after_context=hyp.context_voxels(shifted[0], shifted),
+    )
+    assert moved == pytest.approx(0.05, abs=0.006)
+
+
 def test_tracks_confirm_after_tau_frames_and_a_one_frame_fragment_never_does() -> None:
     rng = np.random.default_rng(3)
     grid = np.array([[x, y, 0.78] for x in np.arange(0.8, 0.86, 0.008) for y in np.arange(0, 0.06, 0.008)])

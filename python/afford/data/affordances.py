@@ -12,16 +12,18 @@ independent and byte-identical whatever ``--workers`` is.
 
 1. *Perceive.* The head Kinect (:class:`afford.hypotheses.HeadCamera`) gives a frame,
    :func:`afford.hypotheses.perceive` its object hypotheses, the
-   :class:`afford.hypotheses.Tracker` associates them (tau = 3). An episode starts with
+   :class:`afford.hypotheses.Tracker` associates them (tau = 3). The target's ``color``,
+   ``size`` and ``shape`` are those of its track's most complete view
+   (:attr:`afford.hypotheses.Track.best`), its poi the latest centroid. An episode starts with
    ``frames_before`` = 3 frames so that its tracks can confirm; if no confirmed object is in
    reach, up to 3 more frames are taken.
 2. *Choose* (the motivation of section V): the first ``explore_interactions`` (100) of the
    dataset explore: the target is a confirmed object in reach drawn uniformly; after them the
    target is the confirmed object nearest the end effector. Reach is the arm's 1.25 m from the
-   base in the plane (``afford.sim.TABLETOP_CALIBRATION``). The action is drawn uniformly from
-   the four (the paper fixes no preference). Draws come from a ChaCha-like numpy PCG64 stream
-   seeded from (seed, episode). If no confirmed object is in reach after the extra frames, the
-   largest hypothesis in reach of the latest frame stands in (``meta_target_confirmed``
+   base in the plane (:data:`REACH_M`). The action is drawn uniformly from the four (the paper
+   fixes no preference). Draws come from numpy's PCG64 generator seeded from (seed, episode),
+   two per interaction whatever is used. If no confirmed object is in reach after the extra
+   frames, the largest hypothesis in reach of the latest frame stands in (``meta_target_confirmed``
    false); if there is none at all, the object variables are ``"none"`` and the action acts
    on the table's centre.
 3. *Act*: ``world.act(action, poi)`` with the target's centroid as the poi.
@@ -340,7 +342,9 @@ def detect_effects(outcome: Any, target_moved_m: float) -> dict[str, str]:
     }
 
 
-def track_movement_m(before: Any, after: Any, seen_after: Sequence[Any], frames_after: Sequence[Any]) -> float:
+def track_movement_m(
+    before: Any, after: Any, seen_before: Sequence[Any], seen_after: Sequence[Any], frames_after: Sequence[Any]
+) -> float:
     """The poi movement of one track across an action (m; NaN: moved, lost, its place seen
     empty), step 4 of the module docstring.
 
@@ -350,6 +354,8 @@ def track_movement_m(before: Any, after: Any, seen_after: Sequence[Any], frames_
         The track's hypothesis before the action.
     after : afford.hypotheses.Hypothesis or None
         Its hypothesis after the action, ``None`` if the track matched none.
+    seen_before : sequence of Hypothesis
+        The hypotheses of the last frame before the action.
     seen_after : sequence of Hypothesis
         Every hypothesis of the frames after the action.
     frames_after : sequence of afford.RgbdFrame
@@ -357,14 +363,19 @@ def track_movement_m(before: Any, after: Any, seen_after: Sequence[Any], frames_
     """
     from afford import hypotheses as hyp
 
+    def measured(now: Any) -> float:
+        return hyp.displacement_m(
+            before, now, before_context=hyp.context_voxels(before, seen_before), after_context=hyp.context_voxels(now, seen_after)
+        )
+
     if after is not None:
-        return hyp.displacement_m(before, after)
+        return measured(after)
     # Lost (e.g. an object the hand now half hides, or a fragment of one): the nearest similar
     # hypothesis after the action, within the after-action gate, if any.
     gate = hyp.TRACKING["gate_after_action_m"]
     near = [h for h in seen_after if float(np.linalg.norm(h.centroid - before.centroid)) < gate and hyp.similar(before, h)]
     if near:
-        return hyp.displacement_m(before, min(near, key=lambda h: float(np.linalg.norm(h.centroid - before.centroid))))
+        return measured(min(near, key=lambda h: float(np.linalg.norm(h.centroid - before.centroid))))
     # Nothing like it near: moved only if a frame sees through its old place (the place is
     # empty), not if something (the hand) now hides it.
     vacated = [v for f in frames_after if np.isfinite(v := hyp.vacated_fraction(before, f))]
@@ -401,7 +412,7 @@ def _run_episode(
         return now
 
     from afford import hypotheses as hyp
-    from afford.sim import TabletopWorld
+    from afford.sim import TABLETOP_CALIBRATION, TabletopWorld
 
     world_seed = _seed(int(config.seed), episode, _WORLD)
     world = TabletopWorld(seed=world_seed)
@@ -462,19 +473,18 @@ def _run_episode(
         confirmed_now = tracker.confirmed()
         truth = _perception_truth(confirmed_now, latest_visible)
         if target is not None:
-            h = target.hypothesis
-            poi = h.centroid.copy()
+            # The poi is where the object is now; its description the track's most complete view.
+            poi = target.hypothesis.centroid.copy()
+            h = target.best
             features = {"color": h.color, "size": h.size, "shape": h.shape}
             raw_features = {
                 "raw_hue_deg": h.hue_deg, "raw_size_m": h.size_m, "raw_extent_a_m": h.shape_raw["extent_a_m"],
                 "raw_extent_b_m": h.shape_raw["extent_b_m"], "raw_extent_height_m": h.shape_raw["extent_height_m"],
                 "raw_sphere_rms_fraction": h.shape_raw["sphere_rms_fraction"], "raw_top_fill": h.shape_raw["top_fill"],
             }
-            target_object = _truth_name(h.truth_object(), names)
-            before.setdefault(target.track_id, h)
+            target_object = _truth_name(target.hypothesis.truth_object(), names)
+            before.setdefault(target.track_id, target.hypothesis)
         else:
-            from afford.sim import TABLETOP_CALIBRATION
-
             poi = np.array([0.85, 0.0, float(TABLETOP_CALIBRATION["table_top_z_m"]) + 0.03])
             features = {"color": "none", "size": "none", "shape": "none"}
             raw_features = {k: float("nan") for k in (
@@ -482,6 +492,7 @@ def _run_episode(
                 "raw_sphere_rms_fraction", "raw_top_fill")}
             target_object = ""
         objects_before = world.object_poses()
+        seen_before = list(latest)
         start = time.process_time()
         outcome = world.act(action, poi)
         lap("act", start)
@@ -497,7 +508,7 @@ def _run_episode(
         def moved(track_id: int) -> float:
             if track_id not in movements:
                 now = next((t.hypothesis for t in tracker.tracks if t.track_id == track_id and t.last_frame >= first_after), None)
-                movements[track_id] = track_movement_m(before[track_id], now, seen_after, frames_after)
+                movements[track_id] = track_movement_m(before[track_id], now, seen_before, seen_after, frames_after)
             return movements[track_id]
 
         start = time.process_time()
@@ -529,11 +540,12 @@ def _run_episode(
             row[f"raw_poi{s}_mov_m"] = slot_moves[s]
         true_moved = outcome.object_moved_m()
         target_index = names.index(target_object) if target_object else None
-        table_top = objects_before[:, 2].min() - 0.06  # every object's centre stands above the top
+        # An object whose centre is 5 cm below the top has left the table (calibration.rs's FALLEN_Z_M).
+        on_table = objects_before[:, 2] > float(TABLETOP_CALIBRATION["table_top_z_m"]) - 0.05
         row.update(
             truth_target_object=target_object,
             truth_target_moved_m=float(true_moved[target_index]) if target_index is not None else float("nan"),
-            truth_n_objects_on_table=int((objects_before[:, 2] > table_top).sum()),
+            truth_n_objects_on_table=int(on_table.sum()),
             truth_n_hypotheses=n_hypotheses,
             truth_n_confirmed=len(confirmed_now),
             truth_put_back=len(outcome.put_back),
