@@ -285,3 +285,27 @@ def test_likelihood_weighting_reports_its_effective_sample_size() -> None:
     # Evidence below sampled variables (g_state under the sampled actions): uneven weights.
     below = bn.query_weighted(model, ["color"], {"g_state": "open", "poi_obj_mov": "moved"}, n_samples=400, seed=1)
     assert 1 <= below.effective_samples < 0.9 * 400 and below.n_samples == 400
+
+
+@pytest.mark.skipif(not HAVE_KIND, reason="needs the affordances dataset kind (afford.data.affordances)")
+def test_a_tiny_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "aff"
+    code = cli.main(["reproduce", "affordances", "--out", str(out), "--interactions", "10", "--workers", "1"])
+    assert code == cli.EXIT_OK, capsys.readouterr().err
+    report = json.loads((out / "report.json").read_text())
+    kind = importlib.import_module("afford.data.affordances")
+    assert report["variables"] == list(kind.VARIABLES) and report["n_interactions"] == 10
+    assert report["cv"]["n_interactions"] == [10] and len(report["cv"]["fold_losses"][0]) == 10
+    assert set(report["prediction_error"]) == set(kind.VARIABLES)
+    assert report["perception"]["interactions"] == 10 and "truth_target_object" in report["perception"]["truth_columns"]
+    assert report["config"]["dataset"]["dataset"]["kind"] == "affordances"
+    for name in ("report.md", "cv_loglik.png", "structure.png", "relations.png", "scene.png"):
+        assert (out / name).stat().st_size > 1000, name
+    # A second run reuses the dataset (same config) and gives the same report, timings aside.
+    first = {k: v for k, v in report.items() if k != "timings_s"}
+    assert cli.main(["reproduce", "affordances", "--out", str(out), "--interactions", "10", "--workers", "1"]) == cli.EXIT_OK
+    again = json.loads((out / "report.json").read_text())
+    for r in (first, again):
+        r.pop("timings_s", None)
+        r["targets"].pop("end_to_end")
+    assert again == first
