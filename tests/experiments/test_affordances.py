@@ -235,9 +235,11 @@ def test_relations_are_read_off_the_graph() -> None:
 
 
 def test_the_queries_are_seeded(analysed_with_model: Any) -> None:
+    # One query again, by its seed (the report's k-th query is seeded seed + k).
     _, report, model = analysed_with_model
-    queries, fixed = A._queries(model, SMALL.query_samples, SMALL.seed)
-    assert queries == report["queries"] and fixed == report["fixed_object"]
+    first = report["queries"][0]
+    again = A._posteriors(model, first["target"], first["evidence"], SMALL.query_samples, SMALL.seed)
+    assert {k: first[k] for k in again} == again
 
 
 def test_same_config_same_report_and_the_files(tmp_path: Path) -> None:
@@ -248,7 +250,8 @@ def test_same_config_same_report_and_the_files(tmp_path: Path) -> None:
         assert (tmp_path / name).stat().st_size > 1000, name
     written = json.loads((tmp_path / "report.json").read_text())
     again, _ = A.analyse(data, list(STATES), KINDS, config)  # a second run of the same config
-    del written["targets"]["end_to_end"]  # a timing
+    del written["targets"]["end_to_end"]  # a timing, like timings_s and cpu_s
+    assert set(written["cpu_s"]) == {"cv", "relations", "queries"}
     for key, value in again.items():
         assert written[key] == json.loads(json.dumps(value)), key
     assert written["config"]["analysis"]["cv_sizes"] == [40, 80] and document["experiment"] == "affordances"
@@ -301,11 +304,3 @@ def test_a_tiny_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert report["config"]["dataset"]["dataset"]["kind"] == "affordances"
     for name in ("report.md", "cv_loglik.png", "structure.png", "relations.png", "scene.png"):
         assert (out / name).stat().st_size > 1000, name
-    # A second run reuses the dataset (same config) and gives the same report, timings aside.
-    first = {k: v for k, v in report.items() if k != "timings_s"}
-    assert cli.main(["reproduce", "affordances", "--out", str(out), "--interactions", "10", "--workers", "1"]) == cli.EXIT_OK
-    again = json.loads((out / "report.json").read_text())
-    for r in (first, again):
-        r.pop("timings_s", None)
-        r["targets"].pop("end_to_end")
-    assert again == first

@@ -445,7 +445,8 @@ def analyse(
     timings: dict[str, float] = {}
     search_sets: list[dict[str, Any]] = []
 
-    t = time.perf_counter()
+    cpu: dict[str, float] = {}  # this process's CPU seconds per stage: the figure a loaded machine keeps
+    t, c = time.perf_counter(), time.process_time()
     sizes = list(config.cv_sizes) if config.cv_sizes is not None else _sizes(n_rows, config.cv_step, config.folds)
     cv: dict[str, Any] = {"n_interactions": sizes, "loss_mean": [], "loss_std": [], "fold_losses": [], "folds": config.folds}
     final_cv = None
@@ -460,8 +461,9 @@ def analyse(
         final_cv = result
     assert final_cv is not None  # sizes always holds n_rows
     timings["cv"] = time.perf_counter() - t
+    cpu["cv"] = time.process_time() - c
 
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     prefixes = _sizes(n_rows, config.relation_step, 2)
     present: dict[str, dict[str, list[bool]]] = {mode: {name: [] for name in RELATIONS} for mode in RELATION_MODES}
     final = None
@@ -474,13 +476,15 @@ def analyse(
         final = result_n
     assert final is not None
     timings["relations"] = time.perf_counter() - t
+    cpu["relations"] = time.process_time() - c
 
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     if config.queries:
         queries, fixed = _queries(final.model, config.query_samples, config.seed)
     else:
         queries, fixed = [], {"object": FIXED_OBJECT, "p_moved": {}, "p_moved_exact": {}, "effective_samples": {}, "unavailable": {}}
     timings["queries"] = time.perf_counter() - t
+    cpu["queries"] = time.process_time() - c
 
     edges = [list(e) for e in final.edges]
     blankets = markov_blankets(final.edges)
@@ -511,7 +515,7 @@ def analyse(
         "observed": _observed_rates(data),
     }
     report["targets"] = _targets(report)
-    return report, {"model": final.model, "timings_s": timings}
+    return report, {"model": final.model, "timings_s": timings, "cpu_s": cpu}
 
 
 def _targets(r: dict[str, Any]) -> dict[str, Any]:
@@ -657,6 +661,7 @@ def write_report(
     document: dict[str, Any] = {"experiment": "affordances", **report}
     document["config"] = {**config, "analysis": asdict(analysis)}
     document["timings_s"] = timings
+    document["cpu_s"] = extra["cpu_s"]  # a timing too
     document["versions"] = _versions()
     t = time.perf_counter()
     _figures(out, document, extra, data)
@@ -694,7 +699,11 @@ def _figures(out: Path, report: dict[str, Any], extra: dict[str, Any], data: pd.
 
     cv = report["cv"]
     fig, ax = plt.subplots(figsize=(6.5, 4))
-    ax.errorbar(cv["n_interactions"], cv["loss_mean"], yerr=cv["loss_std"], marker="o", capsize=3)
+    ax.errorbar(cv["n_interactions"], cv["loss_mean"], yerr=cv["loss_std"], marker="o", capsize=3, label="mean +- fold sd")
+    explore = report.get("config", {}).get("dataset", {}).get("interactions", {}).get("explore_interactions")
+    if isinstance(explore, int) and 0 < explore < report["n_interactions"]:
+        ax.axvline(explore, color="#999", ls=":", label=f"random exploration ends ({explore})")
+    ax.legend(fontsize=8)
     ax.set_xlabel("interactions")
     ax.set_ylabel("log-likelihood loss per held-out interaction (nats)")
     ax.set_title(f"{cv['folds']}-fold cross-validation of the learned network (Fig. 5)")
@@ -721,8 +730,9 @@ def _figures(out: Path, report: dict[str, Any], extra: dict[str, Any], data: pd.
             ax.scatter([paper], [k], marker="x", color="#c33", zorder=3)
     ax.set_yticks(range(len(names)), [f"{n}\n(first kept: {report['relations_first_seen'][n]})" for n in names], fontsize=8)
     ax.set_ylim(-0.5, len(names) - 0.5)
-    ax.set_xlabel("interactions learned from (green: Markov-blanket reading, blue: an edge; x: the paper's count)")
-    ax.set_title("Fig. 6's relations in the network learned on the first n interactions", fontsize=9)
+    ax.set_xlabel("interactions learned from")
+    ax.set_title("Fig. 6's relations in the network learned on the first n interactions\n"
+                 "(green: Markov-blanket reading, blue: an edge; |: first kept; x: the paper's count)", fontsize=9)
     fig.tight_layout()
     _fs.save_figure(fig, out / "relations.png", dpi=110)
     plt.close(fig)
@@ -968,9 +978,11 @@ def render_report(r: dict[str, Any]) -> str:
         lines.append(f"- {name} ({t['target']}): **{'met' if t['met'] else 'MISSED'}**")
         lines.extend(_miss_reason(name, t, r))
     timings = r.get("timings_s", {})
+    cpu = r.get("cpu_s", {})
     lines += ["", "Figures: `cv_loglik.png` (Fig. 5), `structure.png` (Fig. 7; object / action / effect nodes coloured), "
               "`relations.png` (Fig. 6), `scene.png` (the hypotheses acted on).", "",
-              "Timings: " + ", ".join(f"{k} {v:.1f} s" for k, v in timings.items()) + ".", ""]
+              "Timings (wall): " + ", ".join(f"{k} {v:.1f} s" for k, v in timings.items()) + "; this process's CPU: "
+              + ", ".join(f"{k} {v:.1f} s" for k, v in cpu.items()) + ".", ""]
     return "\n".join(lines)
 
 
