@@ -626,6 +626,9 @@ def run_affordances(
     out = _fs.ensure_directory(out)
     t0 = time.perf_counter()
     dataset_dir = out / "dataset"
+    from afford.data import store
+
+    before = sum(r.rows for r in store.committed_shards(dataset_dir).values()) if (dataset_dir / "manifest.jsonl").exists() else 0
     # Resumes and verifies a dataset already there; refuses one of another config.
     kind.collect_affordances(dataset_dir, collect_config, workers=workers, progress=progress)
     t_collect = time.perf_counter() - t0
@@ -633,7 +636,8 @@ def run_affordances(
     data = dataset.to_pandas().sort_values("interaction").reset_index(drop=True)
     if len(data) != interactions:
         raise DatasetError(f"{dataset_dir} holds {len(data)} interactions, expected {interactions}")
-    config = {"interactions": interactions, "seed": seed, "dataset": dataset.config}
+    config = {"interactions": interactions, "seed": seed, "dataset": dataset.config,
+              "interactions_collected_now": interactions - min(before, interactions)}
     states = {v: list(s) for v, s in getattr(kind, "STATES", {}).items()}
     return write_report(out, data, list(kind.VARIABLES), dict(kind.VARIABLE_KIND), config=config, analysis=analysis,
                         collect_s=t_collect, states=states)
@@ -667,9 +671,12 @@ def write_report(
     _figures(out, document, extra, data)
     timings["figures"] = time.perf_counter() - t
     timings["total"] = collect_s + time.perf_counter() - t0
-    # A timing, like timings_s: the one target that differs between two runs of one config.
-    document["targets"]["end_to_end"] = {"target": f"end to end within {TARGETS['end_to_end_s']:.0f} s",
-                                         "value": timings["total"], "met": timings["total"] <= TARGETS["end_to_end_s"]}
+    # A timing, like timings_s: the one target that differs between two runs of one config. Only
+    # a run that collected every interaction measures it (``None``: the dataset was reused).
+    fresh = config.get("interactions_collected_now", config.get("interactions")) == config.get("interactions")
+    document["targets"]["end_to_end"] = {
+        "target": f"end to end within {TARGETS['end_to_end_s']:.0f} s, collection included",
+        "value": timings["total"], "met": (timings["total"] <= TARGETS["end_to_end_s"]) if fresh else None}
     write_json(out / "report.json", document)
     _fs.atomic_write_text(out / "report.md", render_report(document))
     return document
@@ -975,7 +982,8 @@ def render_report(r: dict[str, Any]) -> str:
         lines.append(f"- {column}: mean {stat['mean']:.3f}, total {stat['sum']:.0f}")
     lines += ["", "## Targets", ""]
     for name, t in r["targets"].items():
-        lines.append(f"- {name} ({t['target']}): **{'met' if t['met'] else 'MISSED'}**")
+        verdict = "not measured (the dataset was reused)" if t["met"] is None else ("met" if t["met"] else "MISSED")
+        lines.append(f"- {name} ({t['target']}): **{verdict}**")
         lines.extend(_miss_reason(name, t, r))
     timings = r.get("timings_s", {})
     cpu = r.get("cpu_s", {})
@@ -989,6 +997,8 @@ def render_report(r: dict[str, Any]) -> str:
 def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
     """The measured reason under a missed target."""
     v = t["value"]
+    if t["met"] is None:
+        return []
     if name == "loss_falls":  # both readings, met or not
         return [f"  - loss {v['first']:.4f} at {r['cv']['n_interactions'][0]} interactions (fold sd {v['first_sd']:.4f}), "
                 f"{v['last']:.4f} at {r['cv']['n_interactions'][-1]} (fold sd {v['last_sd']:.4f}): a drop of {v['drop']:.4f}; "
