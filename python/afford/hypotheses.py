@@ -617,6 +617,9 @@ _ICP_INLIER_M = 0.01
 # Explained this well where it was, in either direction, the object has not moved (the
 # registrations that follow could only find the same).
 _ICP_STILL_EXPLAINED = 0.9
+# A registration explaining less than half of the points says nothing (e.g. two disjoint parts
+# of one object, each seen beside the hand in one frame).
+_ICP_MIN_EXPLAINED = 0.5
 
 
 def displacement_m(
@@ -630,7 +633,8 @@ def displacement_m(
     registers its voxels after onto its voxels before (translation-only ICP), started from no
     motion and from the centroids' difference, in both directions (after onto before and
     before onto after); the fit explaining the largest fraction of its points is kept (ties
-    within 5 %: the smaller translation).
+    within 5 %: the smaller translation); NaN if no fit explains half of the points (the two
+    views share too little to tell, e.g. two disjoint parts of an object the hand hides).
 
     It has not moved (0) when at least 90 % of its voxels before lie within 1 cm of
     ``after_context`` as they are, or 90 % of those after within 1 cm of ``before_context``: the
@@ -657,15 +661,18 @@ def displacement_m(
             t, explained = _register(moving, tree, start)
             fits.append((explained, float(np.linalg.norm(t))))
     top = max(f[0] for f in fits)
+    if top < _ICP_MIN_EXPLAINED:
+        return float("nan")
     return min(f[1] for f in fits if f[0] >= top - 0.05)
 
 
 def vacated_fraction(before: Hypothesis, frame: RgbdFrame, *, tolerance_m: float = 0.02) -> float:
-    """Of the voxels of a hypothesis seen before, the fraction that a later frame sees through:
-    where the voxel projects, the measured depth lies more than ``tolerance_m`` beyond it (the
-    place is empty now) rather than in front of it (something, e.g. the hand, hides it) or at
-    it (it is still there). Pixels without depth and voxels outside the image do not count;
-    NaN if none counts. The evidence a lost track leaves of its object having moved."""
+    """Of the voxels of a hypothesis seen before that a later frame can still see, the fraction
+    it sees through. Where a voxel projects, the measured depth lies more than ``tolerance_m``
+    beyond it (the place is empty now: seen through), within ``tolerance_m`` of it (it is still
+    there), or in front of it (something, e.g. the hand, hides it: not counted). Pixels without
+    depth and voxels outside the image do not count either; NaN if none counts. The evidence a
+    lost track leaves of its object having moved."""
     i = frame.intrinsics
     camera = (before.voxels - frame.position) @ frame.rotation  # rows: R^T (p - position)
     z = camera[:, 2]
@@ -673,11 +680,12 @@ def vacated_fraction(before: Hypothesis, frame: RgbdFrame, *, tolerance_m: float
     u = np.rint(i.fx * camera[:, 0] / np.where(ahead, z, 1.0) + i.cx).astype(np.int64)
     v = np.rint(i.fy * camera[:, 1] / np.where(ahead, z, 1.0) + i.cy).astype(np.int64)
     inside = ahead & (u >= 0) & (u < i.width) & (v >= 0) & (v < i.height)
-    depth = np.asarray(frame.depth)[v[inside], u[inside]]
-    known = np.isfinite(depth)
-    if not known.any():
+    depth = np.asarray(frame.depth)[v[inside], u[inside]] - z[inside]
+    through = int(np.sum(depth > tolerance_m))
+    there = int(np.sum(np.abs(depth) <= tolerance_m))
+    if through + there == 0:
         return float("nan")
-    return float(np.mean(depth[known] > z[inside][known] + tolerance_m))
+    return through / (through + there)
 
 
 def context_voxels(of: Hypothesis, hypotheses: Sequence[Hypothesis], radius_m: float = 0.15) -> NDArray[np.float64]:

@@ -192,3 +192,16 @@ def test_tracks_confirm_after_tau_frames_and_a_one_frame_fragment_never_does() -
     assert [t.track_id for t in tracker.confirmed()] == [0]
     tracker.update([synthetic(grid + (0.3, 0.0, 0.0))])
     assert not tracker.confirmed()  # 15 cm between still frames opens a new track
+
+
+def test_vacated_fraction_sees_an_empty_place_and_an_occupied_one() -> None:
+    camera = hyp.HeadCamera()
+    world = TabletopWorld(seed=100)
+    frame = camera.look(world, seed=1)
+    ball = next(h for h in hyp.perceive(frame, world.tcp_m, world.finger_gap_m) if truth_name(h) == "ball")
+    assert hyp.vacated_fraction(ball, camera.look(world, seed=2)) < 0.1  # still there
+    # Another reset: is the ball's old place empty there (truth decides what to expect)?
+    other = TabletopWorld(seed=101)
+    empty = all(np.linalg.norm(p[:2] - ball.centroid[:2]) > 0.12 for p in other.object_poses())
+    assert empty
+    assert hyp.vacated_fraction(ball, camera.look(other, seed=3)) > 0.9

@@ -32,10 +32,11 @@ independent and byte-identical whatever ``--workers`` is.
    :func:`afford.hypotheses.displacement_m` between its hypothesis before and after (the
    centroid's movement made robust to the hand hiding part of the object). A track that found
    no hypothesis after the action is compared with the nearest similar hypothesis
-   (:func:`afford.hypotheses.similar`) within the after-action gate; with none, it counts as
-   ``moved`` (raw value NaN) if an after frame sees through more than half of its old voxels
-   (:data:`VACATED_MOVED`: the place is empty), else as not moved (raw 0: something, the
-   hand, hides the place). Then the wrist force, the finger gap and the end effector's
+   (:func:`afford.hypotheses.similar`) within the after-action gate. With none, or with views
+   too different to register, it counts as
+   ``moved`` (raw value NaN) if an after frame sees through more than half of the old voxels
+   it can see (:data:`VACATED_MOVED`: the place is empty), else as not moved (raw 0: the
+   object is still there, or something, the hand, hides all of its place). Then the wrist force, the finger gap and the end effector's
    movement; all discretised by :data:`EFFECT_THRESHOLDS`.
 
 **Columns** (:data:`COLUMNS`; the README's "Dataset format" lists them): ``interaction``,
@@ -319,7 +320,7 @@ _MAX_EXTRA_FRAMES = 3
 
 VACATED_MOVED = 0.5
 """A lost track's object counts as moved when an after-action frame sees through more than
-half of its old voxels (:func:`afford.hypotheses.vacated_fraction`)."""
+half of the old voxels it can see (:func:`afford.hypotheses.vacated_fraction`)."""
 
 
 def _truth_name(index: int | None, names: Sequence[str]) -> str:
@@ -368,16 +369,19 @@ def track_movement_m(
             before, now, before_context=hyp.context_voxels(before, seen_before), after_context=hyp.context_voxels(now, seen_after)
         )
 
+    if after is None:
+        # Lost (e.g. an object the hand now half hides, or a fragment of one): the nearest
+        # similar hypothesis after the action, within the after-action gate, if any.
+        gate = hyp.TRACKING["gate_after_action_m"]
+        near = [h for h in seen_after if float(np.linalg.norm(h.centroid - before.centroid)) < gate and hyp.similar(before, h)]
+        if near:
+            after = min(near, key=lambda h: float(np.linalg.norm(h.centroid - before.centroid)))
     if after is not None:
-        return measured(after)
-    # Lost (e.g. an object the hand now half hides, or a fragment of one): the nearest similar
-    # hypothesis after the action, within the after-action gate, if any.
-    gate = hyp.TRACKING["gate_after_action_m"]
-    near = [h for h in seen_after if float(np.linalg.norm(h.centroid - before.centroid)) < gate and hyp.similar(before, h)]
-    if near:
-        return measured(min(near, key=lambda h: float(np.linalg.norm(h.centroid - before.centroid))))
-    # Nothing like it near: moved only if a frame sees through its old place (the place is
-    # empty), not if something (the hand) now hides it.
+        moved = measured(after)
+        if np.isfinite(moved):
+            return moved
+    # Nothing like it near, or views too different to register: moved only if a frame sees
+    # through its old place (the place is empty), not if it is still there or hidden.
     vacated = [v for f in frames_after if np.isfinite(v := hyp.vacated_fraction(before, f))]
     return float("nan") if vacated and max(vacated) > VACATED_MOVED else 0.0
 
