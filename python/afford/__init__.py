@@ -10,7 +10,8 @@ rooted at :class:`AffordError` (every bad value is also a ValueError, every bad 
 :mod:`afford.sim` (the traversability and outdoor worlds), :mod:`afford.camera` (seed 003's
 stereo-like camera), :mod:`afford.objects` (seed 002's household object set),
 :mod:`afford.data` (datasets), and, imported on use, :mod:`afford.learn`,
-:mod:`afford.online`, :mod:`afford.experiments`, :mod:`afford.bench` and :mod:`afford.viz`.
+:mod:`afford.online`, :mod:`afford.experiments`, :mod:`afford.bench`, :mod:`afford.viz` and
+:mod:`afford.hypotheses` (seed 001's tabletop perception).
 The native code lives in ``afford._core`` (Rust, PyO3); use this package rather than that module.
 """
 

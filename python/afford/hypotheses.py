@@ -11,12 +11,11 @@ One frame (:func:`perceive`):
 2. **Table removed** (the robot's innate segmentation, section III-D: "minimal innate
    perceptual capabilities ... related to segmentation"): RANSAC planes
    (:func:`afford.cloud.segment_planes`, 2 cm inlier distance) on every 4th pixel of every
-   4th row; the work surface is the highest
-   horizontal plane (normal within 5 degrees of up), taken level at its inliers' median
-   height. Kept: points between
-   :data:`PERCEPTION` ``above_table_m`` (1.2 cm: the depth noise plus the Kinect's disparity
-   step at 1.3 m, about 9 mm at this resolution, keep table points below it) and 0.4 m above it,
-   inside the plane inliers' x-y bounding box. The robot's own hand is removed by
+   4th row; the work surface is the highest horizontal plane (normal within 5 degrees of up),
+   taken level at its inliers' median height. Kept: points between :data:`PERCEPTION`
+   ``above_table_m`` (1.2 cm: the depth noise plus the Kinect's disparity step at 1.3 m, about
+   9 mm at this resolution, keep table points below it) and 0.4 m above it, inside the plane
+   inliers' x-y bounding box. The robot's own hand is removed by
    self-filtering: a box around the palm and fingers computed from the hand's known tool
    centre point and finger gap (``afford-sim``'s ``tabletop/calibration.rs`` geometry) plus a
    1 cm margin.
@@ -45,12 +44,15 @@ a gate (4 cm between frames of a still scene, :data:`TRACKING` ``gate_m``; 25 cm
 frame after an action, which may have moved things), a hue difference below 30 degrees and
 a largest extent at most 1.6 times and at least a third of the track's (a partly hidden
 object shrinks; the blue cube never grows into the steel block of the same blue, 1.8 times
-its size);
-an unmatched hypothesis opens a track; a track unmatched for more than ``max_missed`` frames
+its size) (:func:`similar`); an unmatched hypothesis opens a track; a track unmatched for more than ``max_missed`` frames
 ends. A track is **confirmed** once it has been matched in ``tau`` = 3 frames (a noise
 fragment rarely appears at the same place in three independently seeded frames); its latest
 centroid is the point of interest (poi) of the actions, and its largest hypothesis so far
 (:attr:`Track.best`) the view its features are read from.
+
+Effects (section IV-B) use :func:`displacement_m` (an object's movement between two views,
+robust to the hand hiding part of it) and :func:`vacated_fraction` (whether a lost object's old
+place is now empty); :mod:`afford.data.affordances` applies them.
 
 Ground truth is read only for evaluation: :attr:`Hypothesis.truth_counts` counts, from the
 renderer's per-pixel ``object_index``, which simulator object each point hit. No feature,
@@ -129,13 +131,22 @@ PERCEPTION: dict[str, Any] = {
     "box_top_fill": 0.85,
     "cube_extent_ratio": 0.75,
 }
-"""Every perception parameter (module docstring for the reasons). Sizes: the longest segment
-of a hypothesis is under 10 cm for the 6 cm cube (9-9.6 cm: its seen faces' diagonal) and
-the 7 cm ball (``small``), 10 to 14 cm for the 10 x 6 x 5 cm block and the 10 cm toy (``medium``), above
-14 cm for the 10 cm steel cube, whose seen faces span its 17 cm diagonal (``large``)."""
+"""Every perception parameter (module docstring for the reasons). Sizes, measured on 30
+resets: the longest segment of a hypothesis is under 10 cm for the 6 cm cube (8.6-9.6 cm: its
+seen faces' diagonal) and the 7 cm ball (``small``), 10 to 14 cm for the 10 x 6 x 5 cm block
+and the toy (11-12.6 cm, ``medium``), above 14 cm for the 10 cm steel cube, whose seen faces
+span its 17 cm diagonal (``large``). Colour: saturation below 0.25 (greys, the hand) does not
+vote. Shape templates: :func:`shape_of`."""
 
-TRACKING: dict[str, Any] = {"tau": 3, "gate_m": 0.04, "gate_after_action_m": 0.25, "max_hue_diff_deg": 30.0, "max_growth": 1.6,
-            "max_shrink": 3.0, "max_missed": 1}
+TRACKING: dict[str, Any] = {
+    "tau": 3,
+    "gate_m": 0.04,
+    "gate_after_action_m": 0.25,
+    "max_hue_diff_deg": 30.0,
+    "max_growth": 1.6,
+    "max_shrink": 3.0,
+    "max_missed": 1,
+}
 """Tracking by detection (section III-C): a track is confirmed after ``tau`` matched frames;
 the gates are the largest centroid jump followed between frames (4 cm: segmentation jitter of
 a still object is below 1 cm; 25 cm after an action: a pushed cube slides 5-20 cm), and a track
