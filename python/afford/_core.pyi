@@ -48,6 +48,7 @@ __all__ = [
     "TRAVERSABILITY_OBJECT_KINDS",
     "TRAVERSABILITY_ROBOT_SIZE_M",
     "TRAVERSABILITY_SUCCESS_FRACTION",
+    "TRAVERSABILITY_WHEEL_SPEEDS_M_S",
     "TabletopWorld",
     "Terrain",
     "TraversabilityWorld",
@@ -299,6 +300,7 @@ TRAVERSABILITY_ACTIONS: Final[list[str]]
 TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
 TRAVERSABILITY_SUCCESS_FRACTION: Final[float]
 TRAVERSABILITY_ROBOT_SIZE_M: Final[list[float]]
+TRAVERSABILITY_WHEEL_SPEEDS_M_S: Final[list[tuple[float, float]]]
 TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
 TRAVERSABILITY_MAX_OBJECTS: Final[int]
 
@@ -759,6 +761,15 @@ def descriptors_2d(
     crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
 ) -> NDArray[np.float64]: ...
 def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...
+def object_descriptor(
+    crop: NDArray[np.uint8],
+    points: NDArray[np.float64],
+    normals_k: int,
+    viewpoint: tuple[float, float, float],
+    config: dict[str, Any],
+    *,
+    threads: int | None = None,
+) -> NDArray[np.float64]: ...
 # Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
 CLOUD_DEFAULTS: Final[dict[str, Any]]
 
