@@ -21,6 +21,12 @@ Seed 003, Kim et al. (a robot learns outdoors, on line, that tall grass is passa
   (:mod:`~afford.experiments.online_traversability_roc`), the report
   (:mod:`~afford.experiments.online_traversability_report`), Figs. 4-8.
 
+Seed 001, Chavez-Garcia et al. (a robot learns affordances as a Bayesian network):
+
+* :mod:`~afford.experiments.affordances` -- ``reproduce affordances`` (section V): the
+  interactions of ``collect affordances``, 10-fold CV loss by data size (Fig. 5), when Fig. 6's
+  relations appear, the final network (Fig. 7), Table I's prediction errors and the queries.
+
 :mod:`~afford.experiments.scan` -- ``reproduce scan``: one scan of a scene file (range image,
 pixels per object, fast against reference path, timings). :mod:`afford.experiments._common` holds what they share (JSON, percentages).
 """

@@ -762,30 +762,49 @@ def _layered_positions(variables: Sequence[str], kinds: Mapping[str, str]) -> di
 
 
 def _draw_structure(path: Path, report: dict[str, Any]) -> None:
+    """Fig. 7: objects on top, actions in the middle, effects below (two staggered rows), each
+    node coloured by its kind; drawn by networkx when the venv has it, else by hand."""
     import matplotlib.pyplot as plt
-    from matplotlib.patches import FancyArrowPatch
 
     kinds = report["variable_kind"]
     pos = _layered_positions(report["variables"], kinds)
-    # Effects in two staggered rows so the long row of poi slots stays legible.
     effects = [v for v in report["variables"] if kinds.get(v) == "effect"]
     for k, v in enumerate(effects):
         x, _ = pos[v]
         pos[v] = (x, -0.35 * (k % 2))
+    edges = [tuple(e) for e in report["structure"]["edges"]]
     fig, ax = plt.subplots(figsize=(11, 6))
-    for parent, child in report["structure"]["edges"]:
-        ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
-                                     shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
-    for v, (x, y) in pos.items():
-        ax.text(x, y, v, ha="center", va="center", fontsize=8,
-                bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
+    import importlib
+
+    try:
+        nx: Any = importlib.import_module("networkx")  # no type stubs; pgmpy depends on it
+    except ImportError:  # pragma: no cover
+        nx = None
+    if nx is not None:
+        graph = nx.DiGraph()
+        graph.add_nodes_from(report["variables"])
+        graph.add_edges_from(edges)
+        nx.draw_networkx_edges(graph, pos, ax=ax, edge_color="#555", arrowstyle="-|>", arrowsize=12, node_size=1800,
+                               connectionstyle="arc3,rad=0.08", width=1.0)
+        for kind, colour in _KIND_COLOURS.items():
+            nx.draw_networkx_labels(graph.subgraph([v for v in graph if kinds.get(v) == kind]), pos, ax=ax, font_size=8,
+                                    bbox={"boxstyle": "round,pad=0.35", "fc": colour, "ec": "#333"})
+    else:  # pragma: no cover
+        from matplotlib.patches import FancyArrowPatch
+
+        for parent, child in edges:
+            ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
+                                         shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
+        for v, (x, y) in pos.items():
+            ax.text(x, y, v, ha="center", va="center", fontsize=8,
+                    bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
     for k, (kind, colour) in enumerate(_KIND_COLOURS.items()):
         ax.text(0.01, 2.45 - 0.15 * k, kind, fontsize=8, bbox={"boxstyle": "round", "fc": colour}, transform=ax.transData)
     ax.set_xlim(-0.05, 1.05)
     ax.set_ylim(-0.7, 2.6)
     ax.set_axis_off()
     ax.set_title(f"Learned network after {report['n_interactions']} interactions (Fig. 7): "
-                 f"{len(report['structure']['edges'])} edges, BIC {report['structure']['bic']:.1f}")
+                 f"{len(edges)} edges, BIC {report['structure']['bic']:.1f}")
     fig.tight_layout()
     _fs.save_figure(fig, path, dpi=110)
     plt.close(fig)
