@@ -393,7 +393,20 @@ def _observed_rates(data: pd.DataFrame) -> dict[str, Any]:
             per[action] = {"interactions": int(len(acted)),
                            "moved": int(np.sum(acted["poi_obj_mov"].astype(str).to_numpy() == "moved"))}
         out[colour] = per
-    return {"poi_obj_mov_moved_by_color_and_action": out}
+    effects: dict[str, Any] = {}
+    for effect in ("g_state", "end_eff_force", "end_eff_mov", "poi_obj_mov"):
+        if effect in data.columns:
+            effects[effect] = {}
+            for action in ACTIONS:
+                values = data.loc[data[action].astype(str) == "1", effect].astype(str).value_counts()
+                effects[effect][action] = {str(k): int(v) for k, v in sorted(values.items())}
+    result: dict[str, Any] = {"poi_obj_mov_moved_by_color_and_action": out, "effects_by_action": effects}
+    if "end_eff_mov" in data.columns and "meta_reached_poi" in data.columns:
+        push = (data["lean_t"].astype(str) == "1") | (data["poke"].astype(str) == "1")
+        still = push & (data["end_eff_mov"].astype(str) == "still")
+        result["pushes_hand_still"] = {"pushes": int(push.sum()), "hand_still": int(still.sum()),
+                                       "hand_still_poi_reached": int((still & data["meta_reached_poi"].astype(bool)).sum())}
+    return result
 
 
 def analyse(
@@ -978,6 +991,12 @@ def render_report(r: dict[str, Any]) -> str:
                   "", "| color | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
         for colour, per in rates.items():
             lines.append(f"| {colour} | " + " | ".join(f"{per[a]['moved']}/{per[a]['interactions']}" for a in ACTIONS) + " |")
+    by_action = r.get("observed", {}).get("effects_by_action", {})
+    if by_action:
+        lines += ["", "Observed effect states per action (counts in the data):", "",
+                  "| effect | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
+        for effect, per in by_action.items():
+            lines.append(f"| {effect} | " + " | ".join(", ".join(f"{k} {v}" for k, v in per[a].items()) for a in ACTIONS) + " |")
     p = r["perception"]
     lines += ["", "## Perception against the truth", ""]
     det = p.get("poi_obj_mov_detector")
@@ -1034,7 +1053,16 @@ def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
                 f"blanket of g_state is {mb.get('g_state')}, of poi_obj_mov {mb.get('poi_obj_mov')}, of color {mb.get('color')}",
                 f"  - the target's poi detected moving under lean_t and poke, per perceived colour: {pushes}"]
     if name == "table_1":
-        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + [
+        by_action = r.get("observed", {}).get("effects_by_action", {})
+        extra = []
+        if "end_eff_mov" in by_action and v.get("end_eff_mov", {}).get("met") is False:
+            e = by_action["end_eff_mov"]
+            extra.append("  - end_eff_mov per action: " + "; ".join(f"{a} {e[a]}" for a in ACTIONS))
+            still = r.get("observed", {}).get("pushes_hand_still")
+            if still:
+                extra.append(f"  - of {still['pushes']} leans and pokes, {still['hand_still']} left the hand still, "
+                             f"{still['hand_still_poi_reached']} of them with the poi reached (meta_reached_poi): blocked moves")
+        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + extra + [
             "  - the perceived features' spread per true object is under \"Perception against the truth\": a variable "
             "cannot be predicted better than the objects' perceived descriptions tell them apart"]
     if name == "fixed_object_still":
