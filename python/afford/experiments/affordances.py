@@ -393,7 +393,20 @@ def _observed_rates(data: pd.DataFrame) -> dict[str, Any]:
             per[action] = {"interactions": int(len(acted)),
                            "moved": int(np.sum(acted["poi_obj_mov"].astype(str).to_numpy() == "moved"))}
         out[colour] = per
-    return {"poi_obj_mov_moved_by_color_and_action": out}
+    effects: dict[str, Any] = {}
+    for effect in ("g_state", "end_eff_force", "end_eff_mov", "poi_obj_mov"):
+        if effect in data.columns:
+            effects[effect] = {}
+            for action in ACTIONS:
+                values = data.loc[data[action].astype(str) == "1", effect].astype(str).value_counts()
+                effects[effect][action] = {str(k): int(v) for k, v in sorted(values.items())}
+    result: dict[str, Any] = {"poi_obj_mov_moved_by_color_and_action": out, "effects_by_action": effects}
+    if "end_eff_mov" in data.columns and "meta_reached_poi" in data.columns:
+        push = (data["lean_t"].astype(str) == "1") | (data["poke"].astype(str) == "1")
+        still = push & (data["end_eff_mov"].astype(str) == "still")
+        result["pushes_hand_still"] = {"pushes": int(push.sum()), "hand_still": int(still.sum()),
+                                       "hand_still_poi_reached": int((still & data["meta_reached_poi"].astype(bool)).sum())}
+    return result
 
 
 def analyse(
@@ -762,30 +775,49 @@ def _layered_positions(variables: Sequence[str], kinds: Mapping[str, str]) -> di
 
 
 def _draw_structure(path: Path, report: dict[str, Any]) -> None:
+    """Fig. 7: objects on top, actions in the middle, effects below (two staggered rows), each
+    node coloured by its kind; drawn by networkx when the venv has it, else by hand."""
     import matplotlib.pyplot as plt
-    from matplotlib.patches import FancyArrowPatch
 
     kinds = report["variable_kind"]
     pos = _layered_positions(report["variables"], kinds)
-    # Effects in two staggered rows so the long row of poi slots stays legible.
     effects = [v for v in report["variables"] if kinds.get(v) == "effect"]
     for k, v in enumerate(effects):
         x, _ = pos[v]
         pos[v] = (x, -0.35 * (k % 2))
+    edges = [tuple(e) for e in report["structure"]["edges"]]
     fig, ax = plt.subplots(figsize=(11, 6))
-    for parent, child in report["structure"]["edges"]:
-        ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
-                                     shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
-    for v, (x, y) in pos.items():
-        ax.text(x, y, v, ha="center", va="center", fontsize=8,
-                bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
+    import importlib
+
+    try:
+        nx: Any = importlib.import_module("networkx")  # no type stubs; pgmpy depends on it
+    except ImportError:  # pragma: no cover
+        nx = None
+    if nx is not None:
+        graph = nx.DiGraph()
+        graph.add_nodes_from(report["variables"])
+        graph.add_edges_from(edges)
+        nx.draw_networkx_edges(graph, pos, ax=ax, edge_color="#555", arrowstyle="-|>", arrowsize=12, node_size=1800,
+                               connectionstyle="arc3,rad=0.08", width=1.0)
+        for kind, colour in _KIND_COLOURS.items():
+            nx.draw_networkx_labels(graph.subgraph([v for v in graph if kinds.get(v) == kind]), pos, ax=ax, font_size=8,
+                                    bbox={"boxstyle": "round,pad=0.35", "fc": colour, "ec": "#333"})
+    else:  # pragma: no cover
+        from matplotlib.patches import FancyArrowPatch
+
+        for parent, child in edges:
+            ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
+                                         shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
+        for v, (x, y) in pos.items():
+            ax.text(x, y, v, ha="center", va="center", fontsize=8,
+                    bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
     for k, (kind, colour) in enumerate(_KIND_COLOURS.items()):
         ax.text(0.01, 2.45 - 0.15 * k, kind, fontsize=8, bbox={"boxstyle": "round", "fc": colour}, transform=ax.transData)
     ax.set_xlim(-0.05, 1.05)
     ax.set_ylim(-0.7, 2.6)
     ax.set_axis_off()
     ax.set_title(f"Learned network after {report['n_interactions']} interactions (Fig. 7): "
-                 f"{len(report['structure']['edges'])} edges, BIC {report['structure']['bic']:.1f}")
+                 f"{len(edges)} edges, BIC {report['structure']['bic']:.1f}")
     fig.tight_layout()
     _fs.save_figure(fig, path, dpi=110)
     plt.close(fig)
@@ -959,6 +991,12 @@ def render_report(r: dict[str, Any]) -> str:
                   "", "| color | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
         for colour, per in rates.items():
             lines.append(f"| {colour} | " + " | ".join(f"{per[a]['moved']}/{per[a]['interactions']}" for a in ACTIONS) + " |")
+    by_action = r.get("observed", {}).get("effects_by_action", {})
+    if by_action:
+        lines += ["", "Observed effect states per action (counts in the data):", "",
+                  "| effect | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
+        for effect, per in by_action.items():
+            lines.append(f"| {effect} | " + " | ".join(", ".join(f"{k} {v}" for k, v in per[a].items()) for a in ACTIONS) + " |")
     p = r["perception"]
     lines += ["", "## Perception against the truth", ""]
     det = p.get("poi_obj_mov_detector")
@@ -1015,7 +1053,16 @@ def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
                 f"blanket of g_state is {mb.get('g_state')}, of poi_obj_mov {mb.get('poi_obj_mov')}, of color {mb.get('color')}",
                 f"  - the target's poi detected moving under lean_t and poke, per perceived colour: {pushes}"]
     if name == "table_1":
-        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + [
+        by_action = r.get("observed", {}).get("effects_by_action", {})
+        extra = []
+        if "end_eff_mov" in by_action and v.get("end_eff_mov", {}).get("met") is False:
+            e = by_action["end_eff_mov"]
+            extra.append("  - end_eff_mov per action: " + "; ".join(f"{a} {e[a]}" for a in ACTIONS))
+            still = r.get("observed", {}).get("pushes_hand_still")
+            if still:
+                extra.append(f"  - of {still['pushes']} leans and pokes, {still['hand_still']} left the hand still, "
+                             f"{still['hand_still_poi_reached']} of them with the poi reached (meta_reached_poi): blocked moves")
+        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + extra + [
             "  - the perceived features' spread per true object is under \"Perception against the truth\": a variable "
             "cannot be predicted better than the objects' perceived descriptions tell them apart"]
     if name == "fixed_object_still":
