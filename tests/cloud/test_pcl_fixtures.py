@@ -48,6 +48,27 @@ def test_voxel_grid_is_the_centroid_per_voxel_in_index_order(case: str) -> None:
 
 
 def _pca_normals(pts: np.ndarray, neighbourhoods: list[np.ndarray], viewpoint: np.ndarray) -> np.ndarray:
+    """Per point: the covariance (bias=True, centred on the neighbourhood mean, float64) of its
+    neighbourhood, its smallest eigenvector turned to the viewpoint and the curvature
+    w[0] / sum(w). All neighbourhoods at once (one batched eigh), not a Python loop per point."""
+    sizes = np.array([len(nb) for nb in neighbourhoods])
+    flat = np.concatenate(neighbourhoods).astype(np.int64)
+    starts = np.concatenate([[0], np.cumsum(sizes)[:-1]])
+    q = pts[flat]
+    mean = np.add.reduceat(q, starts, axis=0) / sizes[:, None]
+    d = q - np.repeat(mean, sizes, axis=0)
+    cov = np.add.reduceat(d[:, :, None] * d[:, None, :], starts, axis=0) / sizes[:, None, None]
+    w, v = np.linalg.eigh(cov)
+    n = v[:, :, 0]
+    n[np.einsum("ij,ij->i", viewpoint - pts, n) < 0] *= -1.0
+    out = np.empty((pts.shape[0], 4))
+    out[:, :3] = n
+    out[:, 3] = w[:, 0] / w.sum(axis=1)
+    return out
+
+
+def _pca_normals_loop(pts: np.ndarray, neighbourhoods: list[np.ndarray], viewpoint: np.ndarray) -> np.ndarray:
+    """The per-point definition (np.cov + eigh), kept to check the batched one on a sample."""
     out = np.full((pts.shape[0], 4), np.nan)
     for i, nb in enumerate(neighbourhoods):
         q = pts[nb]
@@ -83,6 +104,19 @@ def test_normals_are_pca_of_the_same_neighbourhoods(case: str) -> None:
     radius = [np.asarray(nb) for nb in tree.query_ball_point(pts, f["params"]["radius_m"])]
     _assert_normals_equal(f["normals_radius"][fin], _pca_normals(pts, radius, vp))
     assert np.isnan(f["normals_k"][~fin]).all() and np.isnan(f["normals_radius"][~fin]).all()
+
+
+@pytest.mark.parametrize("case", CASES)
+def test_batched_pca_normals_equal_the_per_point_definition(case: str) -> None:
+    # The batched oracle above against np.cov + eigh point by point, on the first 400 points.
+    f = load(case)
+    pts = f["points"][f["finite"]].astype(np.float64)[:400]
+    vp = np.asarray(f["params"]["viewpoint"], dtype=np.float64)
+    tree = cKDTree(pts)
+    _, knn = tree.query(pts, k=f["params"]["k"])
+    radius = [np.asarray(nb) for nb in tree.query_ball_point(pts, f["params"]["radius_m"])]
+    for hoods in (list(knn), radius):
+        np.testing.assert_allclose(_pca_normals(pts, hoods, vp), _pca_normals_loop(pts, hoods, vp), rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize("case", CASES)
