@@ -38,6 +38,9 @@ from afford.data import store
 
 CONFIG = TraversabilityCollectConfig(episodes=40, seed=11, n_objects=2, shard_size=10)
 SIGKILL_RUNS = 20
+# The SIGKILL test's collection: the same four shards as CONFIG at half the episodes per shard,
+# so its 20 kills, 5 resumes and two timed runs cost half as much (it was the suite's slowest test).
+KILL_CONFIG = TraversabilityCollectConfig(episodes=20, seed=11, n_objects=2, shard_size=5)
 README = Path(__file__).resolve().parents[2] / "README.md"
 
 FAULTS: tuple[str, ...] = (
@@ -80,10 +83,17 @@ def copy(clean: Path, tmp_path: Path) -> Path:
     return out
 
 
-def resume(directory: Path) -> list[str]:
+@pytest.fixture(scope="module")
+def clean_kill(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    root = tmp_path_factory.mktemp("clean-kill") / "dataset"
+    collect_traversability(root, KILL_CONFIG, progress=False)
+    return root
+
+
+def resume(directory: Path, config: TraversabilityCollectConfig = CONFIG) -> list[str]:
     """The user's recovery: the same collect command again. Returns its notes."""
     notes: list[str] = []
-    collect_traversability(directory, CONFIG, progress=False, note=notes.append)
+    collect_traversability(directory, config, progress=False, note=notes.append)
     return notes
 
 
@@ -224,7 +234,7 @@ def test_a_lock_left_by_a_killed_writer_does_not_block(copy: Path, clean: Path) 
     assert digests(copy) == digests(clean)
 
 
-def test_sigkill_at_random_points_then_rerun_is_byte_identical(tmp_path: Path, clean: Path) -> None:
+def test_sigkill_at_random_points_then_rerun_is_byte_identical(tmp_path: Path, clean_kill: Path) -> None:
     """:data:`SIGKILL_RUNS` SIGKILLs of a collection at seeded random times over a whole run
     (directory creation, lock, config, shards, manifest appends); after each, or after
     several, the same collection completes byte-identically."""
@@ -235,7 +245,7 @@ def test_sigkill_at_random_points_then_rerun_is_byte_identical(tmp_path: Path, c
     rng = random.Random(17)
 
     def uninterrupted_run_s(directory: Path) -> float:
-        writer = context.Process(target=collect_traversability, args=(directory, CONFIG), kwargs={"workers": 1, "progress": False})
+        writer = context.Process(target=collect_traversability, args=(directory, KILL_CONFIG), kwargs={"workers": 1, "progress": False})
         started = time.perf_counter()
         writer.start()
         writer.join()
@@ -253,15 +263,15 @@ def test_sigkill_at_random_points_then_rerun_is_byte_identical(tmp_path: Path, c
             # Every fourth kill starts from nothing again, so that kills also land in the
             # first moments of a dataset's life; the others resume the killed one.
             shutil.rmtree(out)
-        writer = context.Process(target=collect_traversability, args=(out, CONFIG), kwargs={"workers": 1, "progress": False})
+        writer = context.Process(target=collect_traversability, args=(out, KILL_CONFIG), kwargs={"workers": 1, "progress": False})
         writer.start()
         time.sleep(rng.uniform(0.0, run_s))
         writer.kill()
         writer.join()
         stages.append(len(store.committed_shards(out)) if (out / store.CONFIG).exists() else -1)
         if i % 4 == 3:
-            resume(out)
-            assert digests(out) == digests(clean), f"kill {i}: {stages}"
+            resume(out, KILL_CONFIG)
+            assert digests(out) == digests(clean_kill), f"kill {i}: {stages}"
     # The kills landed at different stages of a run, not all before the first or after the last shard.
     assert len(set(stages)) >= 3, stages
 
