@@ -71,7 +71,13 @@ const MAX_UNBOUNDED_PIXELS: usize = 4096;
 /// The first radius a k-nearest query of [`OrganisedIndex::map_rows`] tries, as a multiple of
 /// the previous pixel's k-th distance: wide enough that the neighbouring pixel's ball usually
 /// holds k points, narrow enough that it holds few more.
-const GUESS_WIDENING: f64 = 1.15;
+const GUESS_WIDENING: f64 = 1.2;
+
+/// The radius of a k-nearest guess that holds fewer than k points grows by this factor ...
+const GUESS_GROWTH: f64 = 1.4;
+
+/// ... at most this many times before the windowed search takes over.
+const GUESS_TRIES: usize = 5;
 
 /// An inclusive pixel rectangle `[u0, u1] x [v0, v1]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -372,7 +378,7 @@ impl<'a> OrganisedIndex<'a> {
     }
 
     /// The k nearest of the point `q` of `row` when at least `k` points lie within `radius_m`
-    /// (doubled up to three times until they do): every point with `d2 <= radius_m^2` is in
+    /// (widened by [`GUESS_GROWTH`] up to [`GUESS_TRIES`] times until they do): every point with `d2 <= radius_m^2` is in
     /// the ball's rectangle, and any other point ranks after all of them, so their `k`
     /// smallest `(d2, row)` are the k nearest. False (and `out` unspecified) if no radius
     /// tried holds `k` points or the ball reaches behind the camera.
@@ -381,20 +387,24 @@ impl<'a> OrganisedIndex<'a> {
             a.distance_sq_m2.total_cmp(&b.distance_sq_m2).then(a.index.cmp(&b.index))
         };
         let mut r = radius_m;
-        for _ in 0..4 {
+        for _ in 0..GUESS_TRIES {
             let Some(rect) = self.ball_rect(row, q, r) else { return false };
-            out.clear();
             let r2 = r * r;
+            // Every pixel written, the count advanced only for the ones inside: no branch on
+            // the (unpredictable) comparison.
+            out.clear();
+            out.resize(rect.area(), Neighbor { index: 0, distance_sq_m2: 0.0 });
+            let mut len = 0;
             for v in rect.v0..=rect.v1 {
                 let base = v * self.width;
                 for (i, p) in self.points[base + rect.u0..=base + rect.u1].iter().enumerate() {
                     let d2 = distance_sq(p, q);
+                    out[len] = Neighbor { index: base + rect.u0 + i, distance_sq_m2: d2 };
                     // NaN rows give a NaN d2, which `<=` rejects.
-                    if d2 <= r2 {
-                        out.push(Neighbor { index: base + rect.u0 + i, distance_sq_m2: d2 });
-                    }
+                    len += usize::from(d2 <= r2);
                 }
             }
+            out.truncate(len);
             if out.len() >= k {
                 if out.len() > k {
                     out.select_nth_unstable_by(k - 1, order);
@@ -403,7 +413,7 @@ impl<'a> OrganisedIndex<'a> {
                 out.sort_unstable_by(order);
                 return true;
             }
-            r *= 2.0;
+            r *= GUESS_GROWTH;
         }
         false
     }
