@@ -501,6 +501,12 @@ def analyse(
 
     edges = [list(e) for e in final.edges]
     blankets = markov_blankets(final.edges)
+    # What BIC says of the fixed object's colour informing its movement, when the final network
+    # leaves it out: the score change of adding that one edge.
+    colour_edge = None
+    colour = next(iter(FIXED_OBJECT))
+    if colour in variables and "poi_obj_mov" in variables and colour not in blankets.get("poi_obj_mov", set()):
+        colour_edge = _edge_bic_change(table, final.edges, colour, "poi_obj_mov")
     neighbours = {v: sorted({b for a, b in final.edges if a == v} | {a for a, b in final.edges if b == v}) for v in variables}
     report: dict[str, Any] = {
         "n_interactions": n_rows,
@@ -509,6 +515,7 @@ def analyse(
         "domain": domain,
         "cv": cv,
         "structure": {"edges": edges, "bic": final.bic, "hc_bic": final.hc_bic, "sa_bic": final.sa_bic,
+                      "bic_change_adding_color_to_poi_obj_mov": colour_edge,
                       "neighbours": neighbours, "markov_blankets": {v: sorted(blankets.get(v, set())) for v in variables},
                       "search_stats": {k: v for k, v in final.stats.items() if not k.endswith("_s")}},
         "relations": {"definitions": {name: d for name, (d, _) in RELATIONS.items()},
@@ -529,6 +536,24 @@ def analyse(
     }
     report["targets"] = _targets(report)
     return report, {"model": final.model, "timings_s": timings, "cpu_s": cpu}
+
+
+def _edge_bic_change(table: pd.DataFrame, edges: Sequence[tuple[str, str]], parent: str, child: str) -> float | None:
+    """BIC (eq. 5) of the network ``edges`` with ``parent -> child`` added, minus its own
+    (``None`` if the edge would close a cycle)."""
+    import importlib
+
+    from afford.learn import bn
+
+    nx: Any = importlib.import_module("networkx")
+    graph = nx.DiGraph()
+    graph.add_nodes_from(table.columns)
+    graph.add_edges_from(edges)
+    base = bn.bic_score(table, graph)
+    graph.add_edge(parent, child)
+    if not nx.is_directed_acyclic_graph(graph):
+        return None
+    return float(bn.bic_score(table, graph) - base)
 
 
 def _targets(r: dict[str, Any]) -> dict[str, Any]:
@@ -1074,7 +1099,16 @@ def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
                f"{det['perceived_fixed_said_moved']} while {det['perceived_fixed_truly_moved']} truly moved") if "perceived_fixed" in det else ""
         counts = rates.get(FIXED_OBJECT["color"], {})
         data_note = ("; in the data: " + ", ".join(f"{a} {c['moved']}/{c['interactions']}" for a, c in counts.items())) if counts else ""
-        return [f"  - P(moved) per action {v}{who}{why}{data_note}; unavailable: {r['fixed_object']['unavailable']}"]
+        lines = [f"  - P(moved) per action {v}{who}{why}{data_note}; unavailable: {r['fixed_object']['unavailable']}"]
+        mb = r["structure"]["markov_blankets"].get("poi_obj_mov", [])
+        change = r["structure"].get("bic_change_adding_color_to_poi_obj_mov")
+        if "color" not in mb:
+            lines.append(f"  - color is not in poi_obj_mov's Markov blanket ({mb}): the network predicts the movement from "
+                         "those variables, pooling the fixed object with objects perceived alike"
+                         + (f"; adding color -> poi_obj_mov changes BIC by {change:+.2f} (the penalty of its parameters "
+                            "outweighs the likelihood it adds)" if change is not None and change < 0 else
+                            f"; adding color -> poi_obj_mov would change BIC by {change}" if change is not None else ""))
+        return lines
     if name == "sa_at_least_hc":
         return [f"  - smallest annealed - hill-climbed BIC: {v['min_gain']}"]
     if name == "end_to_end":
