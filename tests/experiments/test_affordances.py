@@ -304,3 +304,39 @@ def test_a_tiny_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str
     assert report["config"]["dataset"]["dataset"]["kind"] == "affordances"
     for name in ("report.md", "cv_loglik.png", "structure.png", "relations.png", "scene.png"):
         assert (out / name).stat().st_size > 1000, name
+
+
+def test_exact_posteriors_are_variable_elimination_and_the_same_whatever_the_hash_seed(analysed_with_model: Any) -> None:
+    # pgmpy's variable elimination is the oracle of the values; its last bits follow the
+    # process's string hashing, so the report computes them itself (one einsum path).
+    import os
+    import subprocess
+    import sys
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        from pgmpy.inference import VariableElimination
+
+    _, report, model = analysed_with_model
+    for q in report["queries"]:
+        ve = VariableElimination(model).query([q["target"]], evidence=q["evidence"], show_progress=False)
+        for state, p in zip(ve.state_names[q["target"]], ve.values):
+            assert q["exact"][str(state)] == pytest.approx(float(p), abs=1e-12)
+    script = (
+        "import json, sys\n"
+        f"sys.path.insert(0, {str(Path(__file__).parent)!r})\n"
+        "import test_affordances as T\n"
+        "from afford.experiments import affordances as A\n"
+        "from afford.learn import bn\n"
+        "model = bn.learn_structure(T.sample(400, seed=5)[list(T.STATES)], seed=T.SMALL.seed)\n"
+        "qs = json.loads(sys.stdin.read())\n"
+        "print(json.dumps([A._posteriors(model, q['target'], q['evidence'], T.SMALL.query_samples, T.SMALL.seed + k)\n"
+        "                  for k, q in enumerate(qs)]))\n"
+    )
+    hash_seed = "1" if os.environ.get("PYTHONHASHSEED") != "1" else "2"
+    queries = report["queries"][:3]
+    done = subprocess.run([sys.executable, "-c", script], input=json.dumps(queries), capture_output=True, text=True,
+                          env={**os.environ, "PYTHONHASHSEED": hash_seed}, timeout=300)
+    assert done.returncode == 0, done.stderr
+    again = json.loads(done.stdout)
+    assert again == [{k: q[k] for k in a} for q, a in zip(queries, again)]

@@ -274,10 +274,6 @@ def _posteriors(model: Any, target: str, evidence: dict[str, str], samples: int,
     """Likelihood weighting and exact posteriors of ``target`` (or why they cannot be had)."""
     from afford.learn import bn
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        from pgmpy.inference import VariableElimination
-
     nodes = set(model.nodes())
     cpds = {cpd.variable: cpd for cpd in model.get_cpds()}
     missing = [v for v in (target, *evidence) if v not in nodes]
@@ -290,11 +286,31 @@ def _posteriors(model: Any, target: str, evidence: dict[str, str], samples: int,
         weighted = bn.query_weighted(model, [target], evidence, n_samples=samples, seed=seed)
     except InvalidParameterError as error:  # evidence of probability zero
         return {"unavailable": str(error)}
-    exact = VariableElimination(model).query([target], evidence=evidence, show_progress=False)
-    names = exact.state_names[target]
+    exact = _exact_posterior(model, target, evidence)
     return {"likelihood_weighting": {str(k): float(v) for k, v in weighted.posterior[target].items()},
             "effective_samples": weighted.effective_samples,
-            "exact": {str(names[i]): float(p) for i, p in enumerate(exact.values)}}
+            "exact": exact}
+
+
+def _exact_posterior(model: Any, target: str, evidence: Mapping[str, str]) -> dict[str, float]:
+    """``P(target | evidence)`` by summing the product of the CPDs (numpy ``einsum``, one
+    contraction path from the network alone). pgmpy's variable elimination orders its factor
+    products by sets, i.e. by the process's string hashing, so its last bits vary from run to run;
+    this does not."""
+    nodes = list(model.nodes())
+    operands: list[Any] = []
+    for cpd in sorted(model.get_cpds(), key=lambda c: nodes.index(c.variable)):
+        table = np.asarray(cpd.values, dtype=np.float64)
+        axes = list(cpd.variables)
+        for v in [a for a in axes if a in evidence]:
+            k = axes.index(v)
+            table = np.take(table, cpd.state_names[v].index(evidence[v]), axis=k)
+            axes.pop(k)
+        operands += [table, [nodes.index(a) for a in axes]]
+    joint = np.einsum(*operands, [nodes.index(target)], optimize="greedy")
+    states = {cpd.variable: cpd for cpd in model.get_cpds()}[target].state_names[target]
+    total = math.fsum(joint.tolist())
+    return {str(s): float(p) / total for s, p in zip(states, joint.tolist())}
 
 
 def _queries(model: Any, samples: int, seed: int) -> tuple[list[dict[str, Any]], dict[str, Any]]:
