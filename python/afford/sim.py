@@ -1,6 +1,7 @@
 """Simulated worlds. :class:`TraversabilityWorld` is the world of seed 000 (Ugur & Sahin);
 :class:`OutdoorWorld` is the outdoor world of seed 003 (Kim et al.); :class:`TabletopWorld` is
-the tabletop of seed 001 (Chavez-Garcia et al.).
+the tabletop of seed 001 (Chavez-Garcia et al.); :class:`HouseholdWorld` is seed 002's household
+world with its mobile manipulator (chapter 5).
 
 A Kurt3D-like differential-drive robot (0.45 x 0.33 x 0.47 m, 20 kg) stands at the origin
 facing +x among boxes, spheres and cylinders resting on flat ground, simulated by Rapier. It
@@ -52,7 +53,12 @@ __all__ = [
     "SURFACE_CLASSES",
     "TABLETOP_ACTIONS",
     "TABLETOP_CALIBRATION",
+    "HOUSEHOLD_CALIBRATION",
+    "HOUSEHOLD_LOCATIONS",
+    "HOUSEHOLD_OBJECTS",
     "ActionOutcome",
+    "HouseholdObservation",
+    "HouseholdWorld",
     "OutdoorStepReport",
     "OutdoorWorld",
     "TabletopOutcome",
@@ -661,6 +667,279 @@ class TabletopWorld:
     def __repr__(self) -> str:
         x, y, z = self.tcp_m
         return f"TabletopWorld(seed={self.seed}, resets={self.resets}, tcp_m=({x:.3f}, {y:.3f}, {z:.3f}), put_back_total={self.put_back_total})"
+
+
+HOUSEHOLD_CALIBRATION: dict[str, Any] = dict(_core.HOUSEHOLD_CALIBRATION)
+"""The household world's robot limits and geometry (afford-sim's ``household/calibration.rs``,
+their one home): control and physics periods, command limits, hip limits and geometry, the
+neck's offset from the tool centre point (eq. 5.4) and tilt limits, the proximity range, the
+finger gaps and force, the wheel model."""
+
+HOUSEHOLD_LOCATIONS: tuple[str, ...] = tuple(_core.HOUSEHOLD_LOCATIONS)
+"""Where a target can stand: ``table`` (0.75 m), ``fridge`` (its shelf, 1.30 m), ``floor``."""
+
+HOUSEHOLD_OBJECTS: dict[str, dict[str, Any]] = {k: dict(v) for k, v in _core.HOUSEHOLD_OBJECTS.items()}
+"""The ten objects by name: ``class`` (``simple`` or ``complex``), ``mass_kg``, ``friction``."""
+
+
+@dataclass(frozen=True, kw_only=True)
+class HouseholdObservation:
+    """What the robot of :class:`HouseholdWorld` senses after a step: its own sensors, no truth.
+
+    Attributes
+    ----------
+    time_s : float
+        Simulated time since the world was handed over (s).
+    odometry : tuple of float
+        Wheel odometry ``(x, y, yaw)`` (m, m, rad) in the frame of the robot's start pose: the
+        encoders' ticks integrated with the nominal wheel radius (a spinning wheel counts too).
+    odometry_forward_m : float
+        The forward distance integrated since the start (m): eq. 5.7's ``S_forward``.
+    hip_rad, hip_setpoint_rad : float
+        The hip encoder's angle and the servo's setpoint (rad, positive raises the arm).
+    neck_tilt_rad : float
+        The neck's tilt (rad from the horizontal, positive up).
+    finger_gap_m : float
+        Gap between the fingers' inner faces (m).
+    finger_force_n : tuple of float
+        Contact force on each finger from anything not the robot's (N), the +y finger first.
+    gripper : str
+        The last gripper command, ``"open"`` or ``"close"``.
+    closed_on_nothing : bool
+        Commanded closed and the fingers met: the gripper holds nothing.
+    proximity_m : float or None
+        The palm's proximity sensor: distance to the nearest surface ahead (m), ``None`` beyond
+        its 0.3 m range.
+    """
+
+    time_s: float
+    odometry: tuple[float, float, float]
+    odometry_forward_m: float
+    hip_rad: float
+    hip_setpoint_rad: float
+    neck_tilt_rad: float
+    finger_gap_m: float
+    finger_force_n: tuple[float, float]
+    gripper: str
+    closed_on_nothing: bool
+    proximity_m: float | None
+
+    @classmethod
+    def _from_native(cls, native: dict[str, Any]) -> HouseholdObservation:
+        x, y, yaw = (float(v) for v in native["odometry"])
+        f0, f1 = (float(v) for v in native["finger_force_n"])
+        proximity = native["proximity_m"]
+        return cls(
+            time_s=float(native["time_s"]),
+            odometry=(x, y, yaw),
+            odometry_forward_m=float(native["odometry_forward_m"]),
+            hip_rad=float(native["hip_rad"]),
+            hip_setpoint_rad=float(native["hip_setpoint_rad"]),
+            neck_tilt_rad=float(native["neck_tilt_rad"]),
+            finger_gap_m=float(native["finger_gap_m"]),
+            finger_force_n=(f0, f1),
+            gripper=str(native["gripper"]),
+            closed_on_nothing=bool(native["closed_on_nothing"]),
+            proximity_m=None if proximity is None else float(proximity),
+        )
+
+
+class HouseholdWorld:
+    """Seed 002's household world and mobile manipulator (chapter 5), simulated by Rapier.
+
+    **The world.** A floor, a table (top 0.75 m) and an open fridge (no door; a shelf at
+    1.30 m, object tops up to about 1.5 m) stand side by side, fronts facing -x. Ten household
+    objects (:data:`HOUSEHOLD_OBJECTS`), five simple (``tea_box``, ``cracker_box``,
+    ``soda_can``, ``food_can``, ``water_bottle``) and five complex (``mug`` with a handle,
+    ``bowl``, a tapered ``tumbler``, ``spray_bottle``, an L-shaped ``toy``), built from the scene
+    shapes with real masses and friction. One ``target`` is placed by ``seed`` at ``location``
+    with up to two ``clutter`` objects beside it; the robot starts 1.55-1.75 m in front of it,
+    facing it within 0.15 rad.
+
+    **The robot.** A differential base (40 kg, wheels 0.40 m apart) whose wheels follow the
+    commanded forward speed and turn rate under a 1 m/s^2 limit and push the chassis through a
+    traction force capped at mu m g; wheel odometry integrates the encoder ticks (2048 per
+    revolution) with the nominal radius, 0.5 % under the loaded tyre's, so it reads 0.5 % short
+    and drifts only by that wheel model (and slip). A revolute hip (0.68 m high at the base's
+    front; a position servo, 90 N m, the command a rate) raises a 0.8 m arm whose end carries a
+    level carriage (a parallelogram linkage's effect: pitch and roll locked) with the palm, the
+    gripper, the palm's proximity sensor (a ray from the palm's face between the fingers, range
+    0.3 m) and the neck. The gripper stands in for the Delft hand: two rubber-padded fingers on
+    prismatic joints across the palm (0.4-14 cm), each on its own 20 N motor, so each stops
+    where it touches and the pair closes around an off-centre or irregular object without
+    shoving it (the three curling phalanges are not built). The Kinect + HD rig sits on the
+    neck 0.15 m above and 0.05 m behind the tool centre point (eq. 5.4's offsets), tilted by
+    :meth:`set_neck_tilt`; :meth:`render_rgbd` renders both frames from the robot's pose.
+
+    **Control** is at 10 Hz (:meth:`step`: 24 physics steps of 1/240 s). A grasp is physical:
+    the fingers close on the object through contacts, and :meth:`held` checks seed 002's
+    success (the object off its support and in the hand for 2 s while the base stands).
+    Everything named ``truth_*`` (and :meth:`held`) is simulator truth, for evaluation only;
+    control code must use the observations and the rendered frames.
+
+    **Left out.** The arm beam's and the head's collisions (only the base, its column, the palm
+    and the fingers touch the world); the fridge's door; the neck's pan and its dynamics;
+    tipping of the base. Every constant is in ``crates/afford-sim/src/household/calibration.rs``
+    with its reason. The same arguments and commands give bit-identical states.
+
+    Parameters
+    ----------
+    seed : int, default 0
+        Seed of the placements and the start pose, in ``[0, 2**64)``.
+    location : str, default "table"
+        One of :data:`HOUSEHOLD_LOCATIONS`.
+    target : str, default "tea_box"
+        One of :data:`HOUSEHOLD_OBJECTS`.
+    clutter : int, default 0
+        Other objects placed beside the target, at most 2.
+
+    Raises
+    ------
+    afford.InvalidParameterError
+        An unknown ``location`` or ``target``, ``clutter`` above 2, a bad ``seed``.
+    TypeError
+        Arguments of the wrong type.
+
+    Examples
+    --------
+    >>> from afford.sim import HouseholdWorld
+    >>> world = HouseholdWorld(seed=0, location="table", target="mug")
+    >>> obs = world.step(0.2, 0.0, 0.0, "open")
+    >>> obs.time_s, obs.gripper
+    (0.1, 'open')
+    """
+
+    def __init__(self, seed: int = 0, location: str = "table", target: str = "tea_box", clutter: int = 0) -> None:
+        self._native = _core.HouseholdWorld(
+            _validate.integer("seed", seed, maximum=2**64 - 1),
+            _validate.text("location", location),
+            _validate.text("target", target),
+            _validate.integer("clutter", clutter, maximum=2**32),
+        )
+
+    def step(self, forward_m_s: float, turn_rad_s: float, hip_rad_s: float, gripper: str) -> HouseholdObservation:
+        """One 10 Hz control step (0.1 s of physics) and what the robot senses after it.
+
+        Parameters
+        ----------
+        forward_m_s : float
+            Forward speed command (m/s), within +-0.5.
+        turn_rad_s : float
+            Turn rate command (rad/s, positive to the left), within +-1.0.
+        hip_rad_s : float
+            Rate of the hip's setpoint (rad/s, positive raises the arm), within +-0.5; the
+            setpoint stops at the hip's limits.
+        gripper : str
+            ``"open"`` or ``"close"``: the fingers' motors, kept until changed.
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            A non-finite or out-of-range command, an unknown ``gripper``.
+        """
+        native = self._native.step(
+            _validate.real("forward_m_s", forward_m_s),
+            _validate.real("turn_rad_s", turn_rad_s),
+            _validate.real("hip_rad_s", hip_rad_s),
+            _validate.text("gripper", gripper),
+        )
+        return HouseholdObservation._from_native(native)
+
+    def observe(self) -> HouseholdObservation:
+        """What the robot senses now (no physics step)."""
+        return HouseholdObservation._from_native(self._native.observe())
+
+    def set_neck_tilt(self, tilt_rad: float) -> None:
+        """Points the neck ``tilt_rad`` from the horizontal (positive up), within
+        ``HOUSEHOLD_CALIBRATION["neck_tilt_limits_rad"]``; a servo, set exactly."""
+        self._native.set_neck_tilt(_validate.real("tilt_rad", tilt_rad))
+
+    def kinect_pose(self) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
+        """The Kinect's ``(position, rotation)`` as :meth:`afford.KinectCamera.render` takes them:
+        its optical centre (at the neck's pivot) and the world-from-camera rotation (columns
+        right, down, forward), from the carriage's pose and the neck's tilt."""
+        position, rotation = self._native.kinect_pose()
+        return np.array(position, dtype=np.float64), np.array(rotation, dtype=np.float64)
+
+    def scene(self) -> Scene:
+        """The furniture, the objects where they are now (a tilted one as a compound of tilted
+        parts) and the robot as grey boxes (base, column, arm, palm, fingers)."""
+        return Scene._wrap(self._native.scene(), "household world")
+
+    def render_rgbd(self, rig: Any = None, *, seed: int = 0, path: str = "fast", threads: int | None = None) -> Any:
+        """The rig's Kinect and HD frames (:class:`afford.rgbd.RigFrames`) from the robot's current
+        pose: :meth:`scene` rendered with the Kinect at :meth:`kinect_pose` (its depth effects,
+        the 0.45 m blind zone included). ``rig`` defaults to ``afford.CameraRig()``; ``seed``
+        seeds the Kinect's noise."""
+        from afford.rgbd import CameraRig
+
+        rig = CameraRig() if rig is None else rig
+        if not isinstance(rig, CameraRig):
+            raise _validate.type_error("rig", rig, "an afford.CameraRig")
+        position, rotation = self.kinect_pose()
+        return rig.render(self.scene(), position=position, rotation=rotation, seed=seed, path=path, threads=threads)  # type: ignore[arg-type]
+
+    def held(self, duration_s: float = 2.0) -> int | None:
+        """Evaluation (truth): the base stands, the hip holds and the gripper keeps its command
+        for ``duration_s``; the placed object's index (into :attr:`object_names`) that stayed in
+        the hand, off its support, after every step, else ``None``. Seed 002's success is
+        ``held(2.0) is not None``."""
+        held = self._native.held(_validate.real("duration_s", duration_s))
+        return None if held is None else int(held)
+
+    def truth_base_pose(self) -> tuple[float, float, float]:
+        """Truth, for evaluation only: the base's ``(x, y, yaw)`` in the world."""
+        x, y, yaw = self._native.truth_base_pose()
+        return (x, y, yaw)
+
+    def truth_start_pose(self) -> tuple[float, float, float]:
+        """Truth, for evaluation only: the start pose ``(x, y, yaw)``, odometry's origin."""
+        x, y, yaw = self._native.truth_start_pose()
+        return (x, y, yaw)
+
+    def truth_tcp_m(self) -> tuple[float, float, float]:
+        """Truth, for evaluation only: the tool centre point (mid-finger) in the world (m)."""
+        x, y, z = self._native.truth_tcp_m()
+        return (x, y, z)
+
+    def truth_object_poses(self) -> NDArray[np.float64]:
+        """Truth, for evaluation only: ``(n_objects, 7)`` rows ``(x, y, z, qx, qy, qz, qw)`` of each
+        placed object's base point (target first)."""
+        return np.asarray(self._native.truth_object_poses(), dtype=np.float64)
+
+    def truth_held_object(self) -> int | None:
+        """Truth, for evaluation only: the placed object touching both fingers and nothing but the
+        robot, or ``None``."""
+        held = self._native.truth_held_object()
+        return None if held is None else int(held)
+
+    @property
+    def object_names(self) -> tuple[str, ...]:
+        """Truth: the placed objects' names (target first, then the clutter)."""
+        return tuple(self._native.object_names)
+
+    @property
+    def object_classes(self) -> tuple[str, ...]:
+        """Truth: the placed objects' classes, ``"simple"`` or ``"complex"``."""
+        return tuple(self._native.object_classes)
+
+    @property
+    def seed(self) -> int:
+        """The seed."""
+        return self._native.seed
+
+    @property
+    def location(self) -> str:
+        """The target's location."""
+        return self._native.location
+
+    @property
+    def steps_taken(self) -> int:
+        """Physics steps since construction (0.5 s of settling included)."""
+        return self._native.steps_taken
+
+    def __repr__(self) -> str:
+        return f"HouseholdWorld(seed={self.seed}, location={self.location!r}, objects={self.object_names})"
 
 
 def __dir__() -> list[str]:

@@ -8,6 +8,7 @@ mod cloud;
 mod cluster;
 mod errors;
 mod features;
+mod household;
 mod image;
 mod learn;
 mod outdoor;
@@ -38,6 +39,7 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     sim::register(m)?;
     outdoor::register(m)?;
     tabletop::register(m)?;
+    household::register(m)?;
     learn::register(m)?;
     perception::register(m)?;
     planning::register(m)?;

@@ -11,7 +11,7 @@
 //! `reset` is the way home); the hand's orientation (level, fingers across the robot's y).
 
 pub mod calibration;
-mod physics;
+pub(crate) mod physics;
 mod world;
 
 pub use self::world::{ObjectPose, TabletopAction, TabletopOutcome, TabletopWorld, TABLETOP_ACTIONS};

@@ -46,14 +46,14 @@ fn f32v(v: parry3d_f64::math::Vector) -> Vector {
     Vector::new(v.x as f32, v.y as f32, v.z as f32)
 }
 
-fn f32pose(pose: parry3d_f64::math::Pose) -> Pose {
+pub(crate) fn f32pose(pose: parry3d_f64::math::Pose) -> Pose {
     let r = pose.rotation;
     Pose::from_parts(f32v(pose.translation), Rotation::from_xyzw(r.x as f32, r.y as f32, r.z as f32, r.w as f32))
 }
 
 /// The colliders of one object in the frame of its [`SceneObject::parry_pose`]: native shapes
 /// for box, sphere and cylinder, and for a compound its parts' pieces.
-fn object_colliders(object: &SceneObject) -> Vec<ColliderBuilder> {
+pub(crate) fn object_colliders(object: &SceneObject) -> Vec<ColliderBuilder> {
     match object.shape {
         Shape::Box { size } => {
             vec![ColliderBuilder::cuboid(0.5 * size[0] as f32, 0.5 * size[1] as f32, 0.5 * size[2] as f32)]
