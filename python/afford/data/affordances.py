@@ -53,6 +53,7 @@ from __future__ import annotations
 import json
 import os
 import shlex
+import time
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -407,7 +408,6 @@ def _run_episode(
     config: AffordancesCollectConfig, episode: int, count: int, timings: dict[str, float] | None = None
 ) -> list[dict[str, Any]]:
     """The first ``count`` interactions of ``episode`` (``timings``: CPU time per stage, s)."""
-    import time
 
     def lap(name: str, since: float) -> float:
         now = time.process_time()
