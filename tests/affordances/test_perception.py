@@ -36,8 +36,8 @@ def confirmed_per_reset() -> list[list[hyp.Track]]:
 
 
 def test_the_five_objects_are_confirmed_in_most_resets(confirmed_per_reset: list[list[hyp.Track]]) -> None:
-    # Measured: all five objects, each one confirmed track, in every reset tried (30 of 30
-    # single frames); the bar leaves room for one reset with a split or hidden object.
+    # Measured: exactly the five objects, one confirmed track each, in 40 of 40 resets (seeds
+    # 1000-1039, tau frames each); the bar leaves room for one reset with a split or hidden object.
     whole = 0
     for tracks in confirmed_per_reset:
         names = [truth_name(t.hypothesis) for t in tracks]
@@ -47,14 +47,15 @@ def test_the_five_objects_are_confirmed_in_most_resets(confirmed_per_reset: list
 
 
 def test_the_blue_cube_is_blue_and_the_ball_a_sphere(confirmed_per_reset: list[list[hyp.Track]]) -> None:
-    # Measured: the cube "blue" and the ball "sphere" in every reset here (30 of 30 single frames).
-    cube = [t.hypothesis for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "blue_cube"]
-    ball = [t.hypothesis for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "ball"]
+    # Measured: the cube "blue" and the ball "sphere" in 40 of 40 resets (seeds 1000-1039).
+    # The features the dataset reads: each track's most complete view.
+    cube = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "blue_cube"]
+    ball = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "ball"]
     assert len(cube) >= RESETS - 1 and len(ball) >= RESETS - 1
     assert sum(h.color == "blue" for h in cube) >= len(cube) - 1
     assert sum(h.shape == "sphere" for h in ball) >= len(ball) - 1
     assert sum(h.size == "small" for h in cube) >= len(cube) - 1
-    steel = [t.hypothesis for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "steel_block"]
+    steel = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "steel_block"]
     assert sum(h.size == "large" for h in steel) >= len(steel) - 1
 
 
