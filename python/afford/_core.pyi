@@ -769,6 +769,7 @@ def normals(
     radius_m: float | None,
     viewpoint: tuple[float, float, float],
     *,
+    organised: tuple[int, int] | None = None,
     threads: int | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 def segment_planes(

@@ -812,7 +812,8 @@ def _perception_cases(p: _Perception) -> dict[str, tuple[Callable[[int | None], 
     cloud = afford.cloud
 
     def normals(threads: int | None) -> Any:
-        return cloud.normals(p.points, k=d["normals_k"], **_on(cloud.normals, threads))
+        # The frame's rows are its pixels: the organised search (the same normals).
+        return cloud.normals(p.points, k=d["normals_k"], organised=(p.height, p.width), **_on(cloud.normals, threads))
 
     def fpfh(threads: int | None) -> Any:
         return cloud.fpfh(p.voxels, p.voxel_normals, radius_m=d["fpfh_radius_m"], **_on(cloud.fpfh, threads))
@@ -840,7 +841,7 @@ PERCEPTION_CASES = {
     "frame": "RGB-D frame render (KinectCamera.render)",
     "ransac": "RANSAC planes (cloud.segment_planes) of the frame",
     "clusters": "Euclidean clusters of the off-plane points",
-    "normals": "normals of the whole frame (k nearest)",
+    "normals": "normals of the whole frame (k nearest, organised: one row per pixel)",
     "fpfh": "FPFH on the 5 mm voxel cloud (its 1 cm normals made once, untimed)",
     "vfh": "VFH of the largest object (cloud.vfh alone: the object's normals made once, untimed)",
     "descriptor_2d": "2D descriptor of the 200 x 200 centre crop",

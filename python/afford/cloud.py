@@ -128,6 +128,7 @@ def normals(
     radius_m: float | None = None,
     viewpoint: ArrayLike = (0.0, 0.0, 0.0),
     *,
+    organised: tuple[int, int] | None = None,
     threads: int | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]:
     """Surface normals and curvature of every row (``pcl::NormalEstimation``).
@@ -148,6 +149,14 @@ def normals(
         Neighbourhood radius (m), > 0.
     viewpoint : array_like, shape (3,), default (0, 0, 0)
         Normals point towards it (the sensor: the origin of a camera-frame cloud).
+    organised : (int, int), optional
+        ``(height, width)`` of the image the rows come from, one row per pixel (row
+        ``v * width + u``), as :meth:`afford.RgbdFrame.points` gives a frame. The neighbours
+        are then found in a small pixel rectangle around each point (the image of the ball
+        that holds them, bounded from the cloud's own per-column and per-row ``x / z``,
+        ``y / z`` ranges): exactly the same neighbours, so the same results bit for bit, about
+        ten times faster on a camera-frame Kinect cloud. A cloud in another frame (world
+        coordinates) is still exact but gains nothing.
     threads : int, optional
         Run on a pool of this many threads (default: all cores). Results do not depend on it.
 
@@ -161,7 +170,8 @@ def normals(
     ------
     afford.InvalidParameterError
         Neither or both of ``k`` / ``radius_m``; ``k`` below 3 or above the finite points;
-        ``radius_m`` not positive; a non-finite viewpoint; no finite point.
+        ``radius_m`` not positive; a non-finite viewpoint; no finite point; ``organised``
+        whose ``height * width`` is not the number of rows.
     afford.ShapeError, afford.DTypeError, afford.InvalidTypeError
         Wrong shapes, dtypes or types.
 
@@ -172,13 +182,24 @@ def normals(
     >>> n, c = afford.cloud.normals(grid, k=8)
     >>> n[12], c[12]
     (array([ 0.,  0., -1.]), np.float64(0.0))
+    >>> n2, c2 = afford.cloud.normals(grid, k=8, organised=(5, 5))  # the grid as a 5 x 5 image
+    >>> bool((n2 == n).all() and (c2 == c).all())
+    True
     """
     cloud = _points_array("points", points)
     k_value = None if k is None else _validate.integer("k", k)
     radius = None if radius_m is None else _validate.real("radius_m", radius_m)
     vp = _triple("viewpoint", viewpoint)
     threads_value = None if threads is None else _validate.integer("threads", threads, minimum=1)
-    return _core.normals(cloud, k_value, radius, vp, threads=threads_value)
+    shape = None if organised is None else _image_shape("organised", organised)
+    return _core.normals(cloud, k_value, radius, vp, organised=shape, threads=threads_value)
+
+
+def _image_shape(name: str, value: Any) -> tuple[int, int]:
+    """``(height, width)`` as two ints (their values are checked by the core)."""
+    if isinstance(value, (str, bytes)) or not isinstance(value, Sequence) or len(value) != 2:
+        raise _validate.type_error(name, value, "a (height, width) pair of ints")
+    return (_validate.integer(f"{name}[0]", value[0]), _validate.integer(f"{name}[1]", value[1]))
 
 
 def segment_planes(
