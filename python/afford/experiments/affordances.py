@@ -32,8 +32,10 @@ What is measured, all seeded (the same config gives the same report bit for bit,
   variable's Markov blanket), counted wrong when it is not the interaction's state.
 * **``queries``.** ``P(E | O, A)``, ``P(A | O, E)`` and ``P(O | A, E)`` on the final network by
   pgmpy's likelihood weighting (:func:`afford.learn.bn.query_weighted`, seeded; with the
-  weights' effective sample size), each beside the exact posterior (variable elimination). An action as evidence is one-hot (the chosen action ``"1"``,
-  the other three ``"0"``: the robot does one action at a time). Objects are named by what the
+  weights' effective sample size), each beside the exact posterior (the CPDs' product summed
+  by one numpy ``einsum``, equal to pgmpy's variable elimination but the same bits in every
+  process). An action as evidence is one-hot (the chosen action ``"1"``, the other three
+  ``"0"``: the robot does one action at a time). Objects are named by what the
   robot PERCEIVES (:data:`BLUE_OBJECT`, :data:`FIXED_OBJECT`: ``color`` only), never by truth.
 * **``search``.** The hill-climbed and the annealed BIC of every training set (each fold of each
   ``cv`` size and each ``relations`` prefix).
