@@ -67,6 +67,32 @@ def test_describe_reads_the_same_crop_from_a_window_as_from_the_whole_image(rig)
     np.testing.assert_array_equal(whole, windowed)
 
 
+def test_describe_in_one_native_call_equals_the_kernels_one_after_another(rig) -> None:
+    # The joint call runs the 2D and 3D halves side by side; the values must be the public
+    # kernels' bit for bit (seed 002's recognition report is computed from them).
+    for name, elevation, distance in (("food_box_2", 45.0, 0.7), ("soda_can_1", 30.0, 0.8)):
+        _obj, scene, position, rotation = _view(name, elevation, distance)
+        kinect, hd = rig.render(scene, position=position, rotation=rotation, seed=3)
+        obj = T.localise(kinect, rig)[0]
+        got = T.describe(obj, hd.rgb)
+        want = T._describe_reference(obj, hd.rgb)
+        assert got.dtype == want.dtype == np.float64
+        np.testing.assert_array_equal(got.view(np.uint64), want.view(np.uint64))
+
+
+def test_localise_in_one_native_call_equals_the_kernels_one_after_another(rig) -> None:
+    # Same candidates bit for bit: points, Kinect boxes, depths and HD boxes.
+    for name, elevation, distance, seed in (("cereal_box_1", 30.0, 0.8, 4), ("coffee_mug_2", 60.0, 0.7, 5)):
+        _obj, scene, position, rotation = _view(name, elevation, distance)
+        kinect = rig.kinect.render(scene, position=position, rotation=rotation, seed=seed)
+        got, want = T.localise(kinect, rig), T._localise_reference(kinect, rig)
+        assert len(got) == len(want) >= 1
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g.points.view(np.uint64), w.points.view(np.uint64))
+            assert (g.kinect_box, g.hd_box) == (w.kinect_box, w.hd_box)
+            assert g.depth_m == w.depth_m
+
+
 def test_box_iou_equals_the_pixel_count_iou() -> None:
     rng = np.random.default_rng(1)
     def box():

@@ -52,6 +52,7 @@ __all__ = [
     "TRAVERSABILITY_OBJECT_KINDS",
     "TRAVERSABILITY_ROBOT_SIZE_M",
     "TRAVERSABILITY_SUCCESS_FRACTION",
+    "TRAVERSABILITY_WHEEL_SPEEDS_M_S",
     "TabletopWorld",
     "Terrain",
     "TraversabilityWorld",
@@ -63,6 +64,7 @@ __all__ = [
     "fpfh",
     "laws_masks",
     "laws_responses",
+    "localise_frame",
     "normals",
     "off_plane_rows",
     "mean_shift",
@@ -303,6 +305,7 @@ TRAVERSABILITY_ACTIONS: Final[list[str]]
 TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
 TRAVERSABILITY_SUCCESS_FRACTION: Final[float]
 TRAVERSABILITY_ROBOT_SIZE_M: Final[list[float]]
+TRAVERSABILITY_WHEEL_SPEEDS_M_S: Final[list[tuple[float, float]]]
 TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
 TRAVERSABILITY_MAX_OBJECTS: Final[int]
 
@@ -736,6 +739,7 @@ __all__ += [
     "canny",
     "descriptor_2d",
     "descriptor_2d_names",
+    "object_descriptor",
     "descriptors_2d",
     "edge_orientation_histogram",
     "gaussian_filter",
@@ -792,6 +796,15 @@ def descriptors_2d(
     crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
 ) -> NDArray[np.float64]: ...
 def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...
+def object_descriptor(
+    crop: NDArray[np.uint8],
+    points: NDArray[np.float64],
+    normals_k: int,
+    viewpoint: tuple[float, float, float],
+    config: dict[str, Any],
+    *,
+    threads: int | None = None,
+) -> NDArray[np.float64]: ...
 # Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
 CLOUD_DEFAULTS: Final[dict[str, Any]]
 
@@ -818,6 +831,22 @@ def euclidean_clusters(
     points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int, *, threads: int | None = None
 ) -> list[NDArray[np.int64]]: ...
 def off_plane_rows(points: NDArray[np.float64], inliers: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
+def localise_frame(
+    points: NDArray[np.float32],
+    intrinsics: tuple[float, float, float, float],
+    *,
+    max_depth_m: float,
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    voxel_m: float,
+    tolerance_m: float,
+    min_size: int,
+    max_size: int,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], tuple[int, int, int, int], float]]: ...
 
 # cloud: segmentation (afford.cloud.supervoxels / mean_shift)
 SUPERVOXEL_DEFAULTS: Final[dict[str, float]]
