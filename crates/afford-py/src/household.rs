@@ -37,8 +37,12 @@ impl PyHouseholdWorld {
     #[new]
     #[pyo3(signature = (seed = 0, location = "table", target = "tea_box", clutter = 0))]
     fn new(py: Python<'_>, seed: u64, location: &str, target: &str, clutter: usize) -> BindResult<Self> {
-        let config =
-            HouseholdConfig { seed, location: Location::by_name(location)?, target: cal::object_index(target)?, clutter };
+        let config = HouseholdConfig {
+            seed,
+            location: Location::by_name(location)?,
+            target: cal::object_index(target)?,
+            clutter,
+        };
         let inner = detached(py, None, move || HouseholdWorld::new(config))?;
         Ok(PyHouseholdWorld { inner })
     }

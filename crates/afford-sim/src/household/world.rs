@@ -35,7 +35,11 @@ impl Location {
             "table" => Ok(Location::Table),
             "fridge" => Ok(Location::Fridge),
             "floor" => Ok(Location::Floor),
-            _ => Err(CoreError::invalid("location", format!("{name:?}"), format!("expected one of {}", LOCATIONS.join(", ")))),
+            _ => Err(CoreError::invalid(
+                "location",
+                format!("{name:?}"),
+                format!("expected one of {}", LOCATIONS.join(", ")),
+            )),
         }
     }
 
@@ -310,7 +314,13 @@ impl HouseholdWorld {
             ccd: CCDSolver::new(),
             objects,
             robot,
-            drive: Drive { wheel_m_s: [0.0; 2], wheel_angle_rad: [0.0; 2], ticks: [0; 2], odometry: [0.0; 3], forward_m: 0.0 },
+            drive: Drive {
+                wheel_m_s: [0.0; 2],
+                wheel_angle_rad: [0.0; 2],
+                ticks: [0; 2],
+                odometry: [0.0; 3],
+                forward_m: 0.0,
+            },
             start_pose,
             hip_setpoint_rad: HIP_HOME_RAD,
             neck_tilt_rad: NECK_HOME_RAD,
@@ -357,7 +367,9 @@ impl HouseholdWorld {
     pub fn set_neck_tilt(&mut self, tilt_rad: f64) -> Result<(), SimError> {
         let [lo, hi] = NECK_TILT_LIMITS_RAD;
         if !tilt_rad.is_finite() || !(lo..=hi).contains(&tilt_rad) {
-            return Err(CoreError::invalid("neck_tilt_rad", tilt_rad, format!("must be finite, in [{lo}, {hi}]")).into());
+            return Err(
+                CoreError::invalid("neck_tilt_rad", tilt_rad, format!("must be finite, in [{lo}, {hi}]")).into()
+            );
         }
         self.neck_tilt_rad = tilt_rad;
         Ok(())
@@ -463,13 +475,14 @@ impl HouseholdWorld {
         // Encoders count the wheels' own rotation (a spinning wheel counts too); odometry
         // integrates the ticks with the nominal radius.
         let metres_per_tick = std::f64::consts::TAU * WHEEL_RADIUS_NOMINAL_M / ENCODER_TICKS_PER_REV;
-        let mut moved = [0.0; 2];
-        for i in 0..2 {
-            self.drive.wheel_angle_rad[i] += self.drive.wheel_m_s[i] * dt / WHEEL_RADIUS_TRUE_M;
-            let ticks = (self.drive.wheel_angle_rad[i] / std::f64::consts::TAU * ENCODER_TICKS_PER_REV).floor() as i64;
-            moved[i] = (ticks - self.drive.ticks[i]) as f64 * metres_per_tick;
-            self.drive.ticks[i] = ticks;
-        }
+        let drive = &mut self.drive;
+        let moved: [f64; 2] = std::array::from_fn(|i| {
+            drive.wheel_angle_rad[i] += drive.wheel_m_s[i] * dt / WHEEL_RADIUS_TRUE_M;
+            let ticks = (drive.wheel_angle_rad[i] / std::f64::consts::TAU * ENCODER_TICKS_PER_REV).floor() as i64;
+            let counted = (ticks - drive.ticks[i]) as f64 * metres_per_tick;
+            drive.ticks[i] = ticks;
+            counted
+        });
         let d = 0.5 * (moved[0] + moved[1]);
         let turn = (moved[1] - moved[0]) / WHEEL_TRACK_M;
         let [x, y, th] = self.drive.odometry;
@@ -518,8 +531,11 @@ impl HouseholdWorld {
     }
 
     fn proximity_m(&self) -> Option<f64> {
-        let filter = QueryFilter::new()
-            .groups(InteractionGroups::new(Group::ALL, Group::ALL.difference(ROBOT_GROUP), InteractionTestMode::And));
+        let filter = QueryFilter::new().groups(InteractionGroups::new(
+            Group::ALL,
+            Group::ALL.difference(ROBOT_GROUP),
+            InteractionTestMode::And,
+        ));
         let query = self.sets.broad_phase.as_query_pipeline(
             self.sets.narrow_phase.query_dispatcher(),
             &self.sets.bodies,
@@ -542,8 +558,7 @@ impl HouseholdWorld {
             finger_gap_m: gap,
             finger_force_n: self.robot.finger_colliders.map(|c| self.contact_force_n(c)),
             gripper: self.gripper,
-            closed_on_nothing: self.gripper == GripperCommand::Close
-                && gap <= MIN_FINGER_GAP_M + EMPTY_GAP_TOLERANCE_M,
+            closed_on_nothing: self.gripper == GripperCommand::Close && gap <= MIN_FINGER_GAP_M + EMPTY_GAP_TOLERANCE_M,
             proximity_m: self.proximity_m(),
         }
     }
@@ -663,8 +678,8 @@ impl HouseholdWorld {
             let body = self.sets.bodies[handle].position();
             let centre = v3(body.transform_point(Vector::from(local)));
             let q = body.rotation;
-            let (yaw, pitch, roll) =
-                DQuat::from_xyzw(f64::from(q.x), f64::from(q.y), f64::from(q.z), f64::from(q.w)).to_euler(EulerRot::ZYX);
+            let (yaw, pitch, roll) = DQuat::from_xyzw(f64::from(q.x), f64::from(q.y), f64::from(q.z), f64::from(q.w))
+                .to_euler(EulerRot::ZYX);
             let size = half.map(|h| 2.0 * f64::from(h));
             let part = SceneObject::new(Shape::Box { size }, 0.0, 0.0, yaw)
                 .at_height(-0.5 * size[2])
@@ -704,7 +719,8 @@ fn posed(object: &SceneObject, pose: &BodyPose) -> SceneObject {
         .map(|part| {
             let rest = part.shape.rest_height_m();
             let c = q.mul_vec3(parry3d_f64::math::Vector::new(part.x, part.y, part.z + rest));
-            let (py, pp, pr) = (q * DQuat::from_euler(EulerRot::ZYX, part.yaw, part.pitch, part.roll)).to_euler(EulerRot::ZYX);
+            let (py, pp, pr) =
+                (q * DQuat::from_euler(EulerRot::ZYX, part.yaw, part.pitch, part.roll)).to_euler(EulerRot::ZYX);
             SceneObject { x: c.x, y: c.y, z: c.z - rest, yaw: py, pitch: pp, roll: pr, ..part.clone() }
         })
         .collect();
@@ -719,7 +735,9 @@ fn build_robot(sets: &mut RapierSets, start: [f64; 3]) -> Robot {
     let base = sets.bodies.insert(
         RigidBodyBuilder::dynamic()
             .pose(base_pose)
-            .locked_axes(LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y)
+            .locked_axes(
+                LockedAxes::TRANSLATION_LOCKED_Z | LockedAxes::ROTATION_LOCKED_X | LockedAxes::ROTATION_LOCKED_Y,
+            )
             .gravity_scale(0.0)
             .can_sleep(false),
     );
@@ -734,14 +752,16 @@ fn build_robot(sets: &mut RapierSets, start: [f64; 3]) -> Robot {
         &mut sets.bodies,
     )];
     let [cx, cy, cz] = COLUMN_HALF_M;
-    colliders.push(sets.colliders.insert_with_parent(
-        ColliderBuilder::cuboid(cx, cy, cz)
-            .translation(Vector::new(HIP_M[0], 0.0, BASE_CLEARANCE_M + 2.0 * bz + cz))
-            .mass(2.0)
-            .collision_groups(groups),
-        base,
-        &mut sets.bodies,
-    ));
+    colliders.push(
+        sets.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(cx, cy, cz)
+                .translation(Vector::new(HIP_M[0], 0.0, BASE_CLEARANCE_M + 2.0 * bz + cz))
+                .mass(2.0)
+                .collision_groups(groups),
+            base,
+            &mut sets.bodies,
+        ),
+    );
 
     let hip = base_pose * Vector::from(HIP_M);
     // The arm: a beam whose collisions are left out (only the carriage and fingers touch the
@@ -776,16 +796,18 @@ fn build_robot(sets: &mut RapierSets, start: [f64; 3]) -> Robot {
             .can_sleep(false),
     );
     let [px, py, pz] = PALM_HALF_M;
-    colliders.push(sets.colliders.insert_with_parent(
-        ColliderBuilder::cuboid(px, py, pz)
-            .translation(Vector::new(PALM_X_M, 0.0, 0.0))
-            .mass(CARRIAGE_MASS_KG)
-            .friction(FINGER_FRICTION)
-            .restitution(0.0)
-            .collision_groups(groups),
-        carriage,
-        &mut sets.bodies,
-    ));
+    colliders.push(
+        sets.colliders.insert_with_parent(
+            ColliderBuilder::cuboid(px, py, pz)
+                .translation(Vector::new(PALM_X_M, 0.0, 0.0))
+                .mass(CARRIAGE_MASS_KG)
+                .friction(FINGER_FRICTION)
+                .restitution(0.0)
+                .collision_groups(groups),
+            carriage,
+            &mut sets.bodies,
+        ),
+    );
     let wrist_joint = RevoluteJointBuilder::new(-Vector::Y)
         .local_anchor1(Vector::new(ARM_LENGTH_M, 0.0, 0.0))
         .local_anchor2(Vector::ZERO)
@@ -877,7 +899,12 @@ fn place(
     while ids.len() <= config.clutter {
         let side = if ids.len() % 2 == 1 { 1.0 } else { -1.0 };
         let Some(k) = candidates.next() else {
-            return Err(CoreError::invalid("clutter", config.clutter, format!("no room beside the target at the {}", config.location.name())).into());
+            return Err(CoreError::invalid(
+                "clutter",
+                config.clutter,
+                format!("no room beside the target at the {}", config.location.name()),
+            )
+            .into());
         };
         let reach = planar_radius_m(&target_spec.shape) + planar_radius_m(&specs[k].shape) + CLUTTER_GAP_M;
         for _ in 0..CLUTTER_TRIES {
@@ -907,7 +934,8 @@ mod tests {
 
     fn world(seed: u64, location: Location, target: &str, clutter: usize) -> HouseholdWorld {
         let target = objects().iter().position(|s| s.name == target).expect("object in the set");
-        HouseholdWorld::new(HouseholdConfig { seed, location, target, clutter }).expect("the shipped calibration builds")
+        HouseholdWorld::new(HouseholdConfig { seed, location, target, clutter })
+            .expect("the shipped calibration builds")
     }
 
     #[test]
