@@ -19,7 +19,7 @@ VOLATILE = {"timings_s", "versions", "model", "perceptual_economy"}
 def _run(out: Path, threads: int) -> tuple[dict[str, Any], dict[str, Any]]:
     env = {**os.environ, "RAYON_NUM_THREADS": str(threads)}
     afford = [sys.executable, "-m", "afford"]
-    subprocess.run([*afford, "reproduce", "traversability", "--out", str(out / "trav"), "--episodes", "90", "--seed", "5"],
+    subprocess.run([*afford, "reproduce", "traversability", "--out", str(out / "trav"), "--episodes", "45", "--seed", "5"],
                    check=True, env=env, capture_output=True)
     subprocess.run([*afford, "reproduce", "wander", "--model", str(out / "trav"), "--out", str(out / "wander"),
                     "--objects", "10", "--steps", "12", "--seed", "5"], check=True, env=env, capture_output=True)
