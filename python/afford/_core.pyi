@@ -15,6 +15,10 @@ __all__ = [
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
     "FPFH_LEN",
+    "HOUSEHOLD_CALIBRATION",
+    "HOUSEHOLD_LOCATIONS",
+    "HOUSEHOLD_OBJECTS",
+    "HouseholdWorld",
     "GRID_COLS",
     "GRID_ROWS",
     "LAWS_MASK_NAMES",
@@ -48,6 +52,7 @@ __all__ = [
     "TRAVERSABILITY_OBJECT_KINDS",
     "TRAVERSABILITY_ROBOT_SIZE_M",
     "TRAVERSABILITY_SUCCESS_FRACTION",
+    "TRAVERSABILITY_WHEEL_SPEEDS_M_S",
     "TabletopWorld",
     "Terrain",
     "TraversabilityWorld",
@@ -59,6 +64,7 @@ __all__ = [
     "fpfh",
     "laws_masks",
     "laws_responses",
+    "localise_frame",
     "normals",
     "off_plane_rows",
     "mean_shift",
@@ -299,6 +305,7 @@ TRAVERSABILITY_ACTIONS: Final[list[str]]
 TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
 TRAVERSABILITY_SUCCESS_FRACTION: Final[float]
 TRAVERSABILITY_ROBOT_SIZE_M: Final[list[float]]
+TRAVERSABILITY_WHEEL_SPEEDS_M_S: Final[list[tuple[float, float]]]
 TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
 TRAVERSABILITY_MAX_OBJECTS: Final[int]
 
@@ -337,6 +344,35 @@ class TabletopWorld:
     def resets(self) -> int: ...
     @property
     def put_back_total(self) -> int: ...
+
+HOUSEHOLD_CALIBRATION: Final[dict[str, Any]]
+HOUSEHOLD_LOCATIONS: Final[list[str]]
+HOUSEHOLD_OBJECTS: Final[dict[str, dict[str, Any]]]
+
+@final
+class HouseholdWorld:
+    def __new__(cls, seed: int = 0, location: str = "table", target: str = "tea_box", clutter: int = 0) -> HouseholdWorld: ...
+    def step(self, forward_m_s: float, turn_rad_s: float, hip_rad_s: float, gripper: str) -> dict[str, Any]: ...
+    def observe(self) -> dict[str, Any]: ...
+    def set_neck_tilt(self, tilt_rad: float) -> None: ...
+    def kinect_pose(self) -> tuple[list[float], list[list[float]]]: ...
+    def held(self, duration_s: float) -> int | None: ...
+    def scene(self) -> Scene: ...
+    def truth_base_pose(self) -> list[float]: ...
+    def truth_start_pose(self) -> list[float]: ...
+    def truth_tcp_m(self) -> list[float]: ...
+    def truth_object_poses(self) -> list[list[float]]: ...
+    def truth_held_object(self) -> int | None: ...
+    @property
+    def object_names(self) -> list[str]: ...
+    @property
+    def object_classes(self) -> list[str]: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def location(self) -> str: ...
+    @property
+    def steps_taken(self) -> int: ...
 
 OUTDOOR_SCENARIOS: Final[list[str]]
 OUTDOOR_ROBOT_SIZE_M: Final[list[float]]
@@ -703,6 +739,7 @@ __all__ += [
     "canny",
     "descriptor_2d",
     "descriptor_2d_names",
+    "object_descriptor",
     "descriptors_2d",
     "edge_orientation_histogram",
     "gaussian_filter",
@@ -759,6 +796,15 @@ def descriptors_2d(
     crops: list[NDArray[np.uint8]], config: dict[str, Any], *, threads: int | None = None
 ) -> NDArray[np.float64]: ...
 def descriptor_2d_names(config: dict[str, Any]) -> list[str]: ...
+def object_descriptor(
+    crop: NDArray[np.uint8],
+    points: NDArray[np.float64],
+    normals_k: int,
+    viewpoint: tuple[float, float, float],
+    config: dict[str, Any],
+    *,
+    threads: int | None = None,
+) -> NDArray[np.float64]: ...
 # Seeds 001 / 002: point-cloud kernels (crates/afford-py/src/cloud.rs).
 CLOUD_DEFAULTS: Final[dict[str, Any]]
 
@@ -785,6 +831,22 @@ def euclidean_clusters(
     points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int, *, threads: int | None = None
 ) -> list[NDArray[np.int64]]: ...
 def off_plane_rows(points: NDArray[np.float64], inliers: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
+def localise_frame(
+    points: NDArray[np.float32],
+    intrinsics: tuple[float, float, float, float],
+    *,
+    max_depth_m: float,
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    voxel_m: float,
+    tolerance_m: float,
+    min_size: int,
+    max_size: int,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], tuple[int, int, int, int], float]]: ...
 
 # cloud: segmentation (afford.cloud.supervoxels / mean_shift)
 SUPERVOXEL_DEFAULTS: Final[dict[str, float]]

@@ -3,9 +3,11 @@
 
 pub mod euclidean;
 pub mod fpfh;
+pub mod localise;
 pub mod mean_shift;
 pub mod neighbors;
 pub mod normals;
+pub mod organised;
 pub mod ransac;
 pub mod supervoxels;
 pub mod vfh;
