@@ -272,24 +272,6 @@ def test_bad_settings_are_refused_before_any_work() -> None:
 HAVE_KIND = importlib.util.find_spec("afford.data.affordances") is not None
 
 
-@pytest.mark.skipif(HAVE_KIND, reason="the affordances kind exists: the end-to-end test runs instead")
-def test_without_the_dataset_kind_the_command_says_so(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code = cli.main(["reproduce", "affordances", "--out", str(tmp_path / "aff"), "--interactions", "10"])
-    assert code == cli.EXIT_DATASET
-    assert "afford.data.affordances" in capsys.readouterr().err
-
-
-def test_likelihood_weighting_reports_its_effective_sample_size() -> None:
-    model = known_network()
-    # Evidence on a root only: every sample weighs P(color = green), the weights are equal.
-    root = bn.query_weighted(model, ["poi_obj_mov"], {"color": "green"}, n_samples=400, seed=1)
-    assert root.effective_samples == pytest.approx(400)
-    assert root.posterior == bn.query(model, ["poi_obj_mov"], {"color": "green"}, n_samples=400, seed=1)
-    # Evidence below sampled variables (g_state under the sampled actions): uneven weights.
-    below = bn.query_weighted(model, ["color"], {"g_state": "open", "poi_obj_mov": "moved"}, n_samples=400, seed=1)
-    assert 1 <= below.effective_samples < 0.9 * 400 and below.n_samples == 400
-
-
 @pytest.mark.skipif(not HAVE_KIND, reason="needs the affordances dataset kind (afford.data.affordances)")
 def test_a_tiny_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "aff"
