@@ -32,8 +32,10 @@ What is measured, all seeded (the same config gives the same report bit for bit,
   variable's Markov blanket), counted wrong when it is not the interaction's state.
 * **``queries``.** ``P(E | O, A)``, ``P(A | O, E)`` and ``P(O | A, E)`` on the final network by
   pgmpy's likelihood weighting (:func:`afford.learn.bn.query_weighted`, seeded; with the
-  weights' effective sample size), each beside the exact posterior (variable elimination). An action as evidence is one-hot (the chosen action ``"1"``,
-  the other three ``"0"``: the robot does one action at a time). Objects are named by what the
+  weights' effective sample size), each beside the exact posterior (the CPDs' product summed
+  by one numpy ``einsum``, equal to pgmpy's variable elimination but the same bits in every
+  process). An action as evidence is one-hot (the chosen action ``"1"``, the other three
+  ``"0"``: the robot does one action at a time). Objects are named by what the
   robot PERCEIVES (:data:`BLUE_OBJECT`, :data:`FIXED_OBJECT`: ``color`` only), never by truth.
 * **``search``.** The hill-climbed and the annealed BIC of every training set (each fold of each
   ``cv`` size and each ``relations`` prefix).
@@ -274,10 +276,6 @@ def _posteriors(model: Any, target: str, evidence: dict[str, str], samples: int,
     """Likelihood weighting and exact posteriors of ``target`` (or why they cannot be had)."""
     from afford.learn import bn
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        from pgmpy.inference import VariableElimination
-
     nodes = set(model.nodes())
     cpds = {cpd.variable: cpd for cpd in model.get_cpds()}
     missing = [v for v in (target, *evidence) if v not in nodes]
@@ -290,11 +288,31 @@ def _posteriors(model: Any, target: str, evidence: dict[str, str], samples: int,
         weighted = bn.query_weighted(model, [target], evidence, n_samples=samples, seed=seed)
     except InvalidParameterError as error:  # evidence of probability zero
         return {"unavailable": str(error)}
-    exact = VariableElimination(model).query([target], evidence=evidence, show_progress=False)
-    names = exact.state_names[target]
+    exact = _exact_posterior(model, target, evidence)
     return {"likelihood_weighting": {str(k): float(v) for k, v in weighted.posterior[target].items()},
             "effective_samples": weighted.effective_samples,
-            "exact": {str(names[i]): float(p) for i, p in enumerate(exact.values)}}
+            "exact": exact}
+
+
+def _exact_posterior(model: Any, target: str, evidence: Mapping[str, str]) -> dict[str, float]:
+    """``P(target | evidence)`` by summing the product of the CPDs (numpy ``einsum``, one
+    contraction path from the network alone). pgmpy's variable elimination orders its factor
+    products by sets, i.e. by the process's string hashing, so its last bits vary from run to run;
+    this does not."""
+    nodes = list(model.nodes())
+    operands: list[Any] = []
+    for cpd in sorted(model.get_cpds(), key=lambda c: nodes.index(c.variable)):
+        table = np.asarray(cpd.values, dtype=np.float64)
+        axes = list(cpd.variables)
+        for v in [a for a in axes if a in evidence]:
+            k = axes.index(v)
+            table = np.take(table, cpd.state_names[v].index(evidence[v]), axis=k)
+            axes.pop(k)
+        operands += [table, [nodes.index(a) for a in axes]]
+    joint = np.einsum(*operands, [nodes.index(target)], optimize="greedy")
+    states = {cpd.variable: cpd for cpd in model.get_cpds()}[target].state_names[target]
+    total = math.fsum(joint.tolist())
+    return {str(s): float(p) / total for s, p in zip(states, joint.tolist())}
 
 
 def _queries(model: Any, samples: int, seed: int) -> tuple[list[dict[str, Any]], dict[str, Any]]:
@@ -393,7 +411,20 @@ def _observed_rates(data: pd.DataFrame) -> dict[str, Any]:
             per[action] = {"interactions": int(len(acted)),
                            "moved": int(np.sum(acted["poi_obj_mov"].astype(str).to_numpy() == "moved"))}
         out[colour] = per
-    return {"poi_obj_mov_moved_by_color_and_action": out}
+    effects: dict[str, Any] = {}
+    for effect in ("g_state", "end_eff_force", "end_eff_mov", "poi_obj_mov"):
+        if effect in data.columns:
+            effects[effect] = {}
+            for action in ACTIONS:
+                values = data.loc[data[action].astype(str) == "1", effect].astype(str).value_counts()
+                effects[effect][action] = {str(k): int(v) for k, v in sorted(values.items())}
+    result: dict[str, Any] = {"poi_obj_mov_moved_by_color_and_action": out, "effects_by_action": effects}
+    if "end_eff_mov" in data.columns and "meta_reached_poi" in data.columns:
+        push = (data["lean_t"].astype(str) == "1") | (data["poke"].astype(str) == "1")
+        still = push & (data["end_eff_mov"].astype(str) == "still")
+        result["pushes_hand_still"] = {"pushes": int(push.sum()), "hand_still": int(still.sum()),
+                                       "hand_still_poi_reached": int((still & data["meta_reached_poi"].astype(bool)).sum())}
+    return result
 
 
 def analyse(
@@ -488,6 +519,12 @@ def analyse(
 
     edges = [list(e) for e in final.edges]
     blankets = markov_blankets(final.edges)
+    # What BIC says of the fixed object's colour informing its movement, when the final network
+    # leaves it out: the score change of adding that one edge.
+    colour_edge = None
+    colour = next(iter(FIXED_OBJECT))
+    if colour in variables and "poi_obj_mov" in variables and colour not in blankets.get("poi_obj_mov", set()):
+        colour_edge = _edge_bic_change(table, final.edges, colour, "poi_obj_mov")
     neighbours = {v: sorted({b for a, b in final.edges if a == v} | {a for a, b in final.edges if b == v}) for v in variables}
     report: dict[str, Any] = {
         "n_interactions": n_rows,
@@ -496,6 +533,7 @@ def analyse(
         "domain": domain,
         "cv": cv,
         "structure": {"edges": edges, "bic": final.bic, "hc_bic": final.hc_bic, "sa_bic": final.sa_bic,
+                      "bic_change_adding_color_to_poi_obj_mov": colour_edge,
                       "neighbours": neighbours, "markov_blankets": {v: sorted(blankets.get(v, set())) for v in variables},
                       "search_stats": {k: v for k, v in final.stats.items() if not k.endswith("_s")}},
         "relations": {"definitions": {name: d for name, (d, _) in RELATIONS.items()},
@@ -516,6 +554,24 @@ def analyse(
     }
     report["targets"] = _targets(report)
     return report, {"model": final.model, "timings_s": timings, "cpu_s": cpu}
+
+
+def _edge_bic_change(table: pd.DataFrame, edges: Sequence[tuple[str, str]], parent: str, child: str) -> float | None:
+    """BIC (eq. 5) of the network ``edges`` with ``parent -> child`` added, minus its own
+    (``None`` if the edge would close a cycle)."""
+    import importlib
+
+    from afford.learn import bn
+
+    nx: Any = importlib.import_module("networkx")
+    graph = nx.DiGraph()
+    graph.add_nodes_from(table.columns)
+    graph.add_edges_from(edges)
+    base = bn.bic_score(table, graph)
+    graph.add_edge(parent, child)
+    if not nx.is_directed_acyclic_graph(graph):
+        return None
+    return float(bn.bic_score(table, graph) - base)
 
 
 def _targets(r: dict[str, Any]) -> dict[str, Any]:
@@ -762,30 +818,49 @@ def _layered_positions(variables: Sequence[str], kinds: Mapping[str, str]) -> di
 
 
 def _draw_structure(path: Path, report: dict[str, Any]) -> None:
+    """Fig. 7: objects on top, actions in the middle, effects below (two staggered rows), each
+    node coloured by its kind; drawn by networkx when the venv has it, else by hand."""
     import matplotlib.pyplot as plt
-    from matplotlib.patches import FancyArrowPatch
 
     kinds = report["variable_kind"]
     pos = _layered_positions(report["variables"], kinds)
-    # Effects in two staggered rows so the long row of poi slots stays legible.
     effects = [v for v in report["variables"] if kinds.get(v) == "effect"]
     for k, v in enumerate(effects):
         x, _ = pos[v]
         pos[v] = (x, -0.35 * (k % 2))
+    edges = [tuple(e) for e in report["structure"]["edges"]]
     fig, ax = plt.subplots(figsize=(11, 6))
-    for parent, child in report["structure"]["edges"]:
-        ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
-                                     shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
-    for v, (x, y) in pos.items():
-        ax.text(x, y, v, ha="center", va="center", fontsize=8,
-                bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
+    import importlib
+
+    try:
+        nx: Any = importlib.import_module("networkx")  # no type stubs; pgmpy depends on it
+    except ImportError:  # pragma: no cover
+        nx = None
+    if nx is not None:
+        graph = nx.DiGraph()
+        graph.add_nodes_from(report["variables"])
+        graph.add_edges_from(edges)
+        nx.draw_networkx_edges(graph, pos, ax=ax, edge_color="#555", arrowstyle="-|>", arrowsize=12, node_size=1800,
+                               connectionstyle="arc3,rad=0.08", width=1.0)
+        for kind, colour in _KIND_COLOURS.items():
+            nx.draw_networkx_labels(graph.subgraph([v for v in graph if kinds.get(v) == kind]), pos, ax=ax, font_size=8,
+                                    bbox={"boxstyle": "round,pad=0.35", "fc": colour, "ec": "#333"})
+    else:  # pragma: no cover
+        from matplotlib.patches import FancyArrowPatch
+
+        for parent, child in edges:
+            ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
+                                         shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
+        for v, (x, y) in pos.items():
+            ax.text(x, y, v, ha="center", va="center", fontsize=8,
+                    bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
     for k, (kind, colour) in enumerate(_KIND_COLOURS.items()):
         ax.text(0.01, 2.45 - 0.15 * k, kind, fontsize=8, bbox={"boxstyle": "round", "fc": colour}, transform=ax.transData)
     ax.set_xlim(-0.05, 1.05)
     ax.set_ylim(-0.7, 2.6)
     ax.set_axis_off()
     ax.set_title(f"Learned network after {report['n_interactions']} interactions (Fig. 7): "
-                 f"{len(report['structure']['edges'])} edges, BIC {report['structure']['bic']:.1f}")
+                 f"{len(edges)} edges, BIC {report['structure']['bic']:.1f}")
     fig.tight_layout()
     _fs.save_figure(fig, path, dpi=110)
     plt.close(fig)
@@ -959,6 +1034,12 @@ def render_report(r: dict[str, Any]) -> str:
                   "", "| color | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
         for colour, per in rates.items():
             lines.append(f"| {colour} | " + " | ".join(f"{per[a]['moved']}/{per[a]['interactions']}" for a in ACTIONS) + " |")
+    by_action = r.get("observed", {}).get("effects_by_action", {})
+    if by_action:
+        lines += ["", "Observed effect states per action (counts in the data):", "",
+                  "| effect | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
+        for effect, per in by_action.items():
+            lines.append(f"| {effect} | " + " | ".join(", ".join(f"{k} {v}" for k, v in per[a].items()) for a in ACTIONS) + " |")
     p = r["perception"]
     lines += ["", "## Perception against the truth", ""]
     det = p.get("poi_obj_mov_detector")
@@ -1015,7 +1096,16 @@ def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
                 f"blanket of g_state is {mb.get('g_state')}, of poi_obj_mov {mb.get('poi_obj_mov')}, of color {mb.get('color')}",
                 f"  - the target's poi detected moving under lean_t and poke, per perceived colour: {pushes}"]
     if name == "table_1":
-        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + [
+        by_action = r.get("observed", {}).get("effects_by_action", {})
+        extra = []
+        if "end_eff_mov" in by_action and v.get("end_eff_mov", {}).get("met") is False:
+            e = by_action["end_eff_mov"]
+            extra.append("  - end_eff_mov per action: " + "; ".join(f"{a} {e[a]}" for a in ACTIONS))
+            still = r.get("observed", {}).get("pushes_hand_still")
+            if still:
+                extra.append(f"  - of {still['pushes']} leans and pokes, {still['hand_still']} left the hand still, "
+                             f"{still['hand_still_poi_reached']} of them with the poi reached (meta_reached_poi): blocked moves")
+        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + extra + [
             "  - the perceived features' spread per true object is under \"Perception against the truth\": a variable "
             "cannot be predicted better than the objects' perceived descriptions tell them apart"]
     if name == "fixed_object_still":
@@ -1027,7 +1117,16 @@ def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
                f"{det['perceived_fixed_said_moved']} while {det['perceived_fixed_truly_moved']} truly moved") if "perceived_fixed" in det else ""
         counts = rates.get(FIXED_OBJECT["color"], {})
         data_note = ("; in the data: " + ", ".join(f"{a} {c['moved']}/{c['interactions']}" for a, c in counts.items())) if counts else ""
-        return [f"  - P(moved) per action {v}{who}{why}{data_note}; unavailable: {r['fixed_object']['unavailable']}"]
+        lines = [f"  - P(moved) per action {v}{who}{why}{data_note}; unavailable: {r['fixed_object']['unavailable']}"]
+        mb = r["structure"]["markov_blankets"].get("poi_obj_mov", [])
+        change = r["structure"].get("bic_change_adding_color_to_poi_obj_mov")
+        if "color" not in mb:
+            lines.append(f"  - color is not in poi_obj_mov's Markov blanket ({mb}): the network predicts the movement from "
+                         "those variables, pooling the fixed object with objects perceived alike"
+                         + (f"; adding color -> poi_obj_mov changes BIC by {change:+.2f} (the penalty of its parameters "
+                            "outweighs the likelihood it adds)" if change is not None and change < 0 else
+                            f"; adding color -> poi_obj_mov would change BIC by {change}" if change is not None else ""))
+        return lines
     if name == "sa_at_least_hc":
         return [f"  - smallest annealed - hill-climbed BIC: {v['min_gain']}"]
     if name == "end_to_end":
