@@ -15,6 +15,10 @@ __all__ = [
     "FEATURES_PER_CELL",
     "FEATURE_GROUPS",
     "FPFH_LEN",
+    "HOUSEHOLD_CALIBRATION",
+    "HOUSEHOLD_LOCATIONS",
+    "HOUSEHOLD_OBJECTS",
+    "HouseholdWorld",
     "GRID_COLS",
     "GRID_ROWS",
     "LAWS_MASK_NAMES",
@@ -60,6 +64,7 @@ __all__ = [
     "fpfh",
     "laws_masks",
     "laws_responses",
+    "localise_frame",
     "normals",
     "off_plane_rows",
     "mean_shift",
@@ -339,6 +344,35 @@ class TabletopWorld:
     def resets(self) -> int: ...
     @property
     def put_back_total(self) -> int: ...
+
+HOUSEHOLD_CALIBRATION: Final[dict[str, Any]]
+HOUSEHOLD_LOCATIONS: Final[list[str]]
+HOUSEHOLD_OBJECTS: Final[dict[str, dict[str, Any]]]
+
+@final
+class HouseholdWorld:
+    def __new__(cls, seed: int = 0, location: str = "table", target: str = "tea_box", clutter: int = 0) -> HouseholdWorld: ...
+    def step(self, forward_m_s: float, turn_rad_s: float, hip_rad_s: float, gripper: str) -> dict[str, Any]: ...
+    def observe(self) -> dict[str, Any]: ...
+    def set_neck_tilt(self, tilt_rad: float) -> None: ...
+    def kinect_pose(self) -> tuple[list[float], list[list[float]]]: ...
+    def held(self, duration_s: float) -> int | None: ...
+    def scene(self) -> Scene: ...
+    def truth_base_pose(self) -> list[float]: ...
+    def truth_start_pose(self) -> list[float]: ...
+    def truth_tcp_m(self) -> list[float]: ...
+    def truth_object_poses(self) -> list[list[float]]: ...
+    def truth_held_object(self) -> int | None: ...
+    @property
+    def object_names(self) -> list[str]: ...
+    @property
+    def object_classes(self) -> list[str]: ...
+    @property
+    def seed(self) -> int: ...
+    @property
+    def location(self) -> str: ...
+    @property
+    def steps_taken(self) -> int: ...
 
 OUTDOOR_SCENARIOS: Final[list[str]]
 OUTDOOR_ROBOT_SIZE_M: Final[list[float]]
@@ -705,6 +739,7 @@ __all__ += [
     "canny",
     "descriptor_2d",
     "descriptor_2d_names",
+    "object_descriptor",
     "descriptors_2d",
     "edge_orientation_histogram",
     "gaussian_filter",
@@ -780,6 +815,7 @@ def normals(
     radius_m: float | None,
     viewpoint: tuple[float, float, float],
     *,
+    organised: tuple[int, int] | None = None,
     threads: int | None = None,
 ) -> tuple[NDArray[np.float64], NDArray[np.float64]]: ...
 def segment_planes(
@@ -796,6 +832,22 @@ def euclidean_clusters(
     points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int, *, threads: int | None = None
 ) -> list[NDArray[np.int64]]: ...
 def off_plane_rows(points: NDArray[np.float64], inliers: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
+def localise_frame(
+    points: NDArray[np.float32],
+    intrinsics: tuple[float, float, float, float],
+    *,
+    max_depth_m: float,
+    distance_m: float,
+    max_iterations: int,
+    min_inliers: int,
+    remaining_fraction: float,
+    seed: int,
+    voxel_m: float,
+    tolerance_m: float,
+    min_size: int,
+    max_size: int,
+    threads: int | None = None,
+) -> list[tuple[NDArray[np.float64], tuple[int, int, int, int], float]]: ...
 
 # cloud: segmentation (afford.cloud.supervoxels / mean_shift)
 SUPERVOXEL_DEFAULTS: Final[dict[str, float]]

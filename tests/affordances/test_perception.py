@@ -36,8 +36,8 @@ def confirmed_per_reset() -> list[list[hyp.Track]]:
 
 
 def test_the_five_objects_are_confirmed_in_most_resets(confirmed_per_reset: list[list[hyp.Track]]) -> None:
-    # Measured: all five objects, each one confirmed track, in every reset tried (30 of 30
-    # single frames); the bar leaves room for one reset with a split or hidden object.
+    # Measured: exactly the five objects, one confirmed track each, in 40 of 40 resets (seeds
+    # 1000-1039, tau frames each); the bar leaves room for one reset with a split or hidden object.
     whole = 0
     for tracks in confirmed_per_reset:
         names = [truth_name(t.hypothesis) for t in tracks]
@@ -47,14 +47,15 @@ def test_the_five_objects_are_confirmed_in_most_resets(confirmed_per_reset: list
 
 
 def test_the_blue_cube_is_blue_and_the_ball_a_sphere(confirmed_per_reset: list[list[hyp.Track]]) -> None:
-    # Measured: the cube "blue" and the ball "sphere" in every reset here (30 of 30 single frames).
-    cube = [t.hypothesis for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "blue_cube"]
-    ball = [t.hypothesis for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "ball"]
+    # Measured: the cube "blue" and the ball "sphere" in 40 of 40 resets (seeds 1000-1039).
+    # The features the dataset reads: each track's most complete view.
+    cube = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "blue_cube"]
+    ball = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "ball"]
     assert len(cube) >= RESETS - 1 and len(ball) >= RESETS - 1
     assert sum(h.color == "blue" for h in cube) >= len(cube) - 1
     assert sum(h.shape == "sphere" for h in ball) >= len(ball) - 1
     assert sum(h.size == "small" for h in cube) >= len(cube) - 1
-    steel = [t.hypothesis for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "steel_block"]
+    steel = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "steel_block"]
     assert sum(h.size == "large" for h in steel) >= len(steel) - 1
 
 
@@ -145,6 +146,34 @@ def test_displacement_sees_through_partial_occlusion_and_finds_real_moves() -> N
         assert hyp.displacement_m(before, moved) == pytest.approx(shift, abs=0.006)
 
 
+def test_a_fragment_cut_differently_after_the_action_has_not_moved() -> None:
+    rng = np.random.default_rng(4)
+    grid = np.array([[x, y, 0.78] for x in np.arange(0.8, 0.9, 0.008) for y in np.arange(0, 0.06, 0.008)])
+    grid += rng.normal(0, 0.0005, grid.shape)
+    # Before: the hand cut the block into two fragments; after, at another place.
+    x = grid[:, 0]
+    before_a, before_b = synthetic(grid[x < 0.84]), synthetic(grid[x >= 0.84])
+    after_a, after_b = synthetic(grid[(x >= 0.82) & (x < 0.87)]), synthetic(grid[(x < 0.82) | (x >= 0.87)])
+    assert hyp.displacement_m(before_a, after_a) > 0.01  # the fragments alone disagree
+    moved = hyp.displacement_m(
+        before_a, after_a,
+        before_context=hyp.context_voxels(before_a, [before_a, before_b]),
+        after_context=hyp.context_voxels(after_a, [after_a, after_b]),
+    )
+    assert moved == 0.0
+    # A block (top and two sides seen) really pushed 5 cm: the context does not hide it (a
+    # flat patch slid along itself would be ambiguous; the block's front face is not).
+    block = box_surface((0.10, 0.06, 0.05), 0.0, rng, n=300)
+    parts = [synthetic(block[block[:, 0] < 0.0]), synthetic(block[block[:, 0] >= 0.0])]
+    shifted = [synthetic(h.voxels + (0.05, 0.0, 0.0)) for h in parts]
+    moved = hyp.displacement_m(
+        parts[0], shifted[0],
+        before_context=hyp.context_voxels(parts[0], parts),
+        after_context=hyp.context_voxels(shifted[0], shifted),
+    )
+    assert moved == pytest.approx(0.05, abs=0.006)
+
+
 def test_tracks_confirm_after_tau_frames_and_a_one_frame_fragment_never_does() -> None:
     rng = np.random.default_rng(3)
     grid = np.array([[x, y, 0.78] for x in np.arange(0.8, 0.86, 0.008) for y in np.arange(0, 0.06, 0.008)])
@@ -164,3 +193,16 @@ def test_tracks_confirm_after_tau_frames_and_a_one_frame_fragment_never_does() -
     assert [t.track_id for t in tracker.confirmed()] == [0]
     tracker.update([synthetic(grid + (0.3, 0.0, 0.0))])
     assert not tracker.confirmed()  # 15 cm between still frames opens a new track
+
+
+def test_vacated_fraction_sees_an_empty_place_and_an_occupied_one() -> None:
+    camera = hyp.HeadCamera()
+    world = TabletopWorld(seed=100)
+    frame = camera.look(world, seed=1)
+    ball = next(h for h in hyp.perceive(frame, world.tcp_m, world.finger_gap_m) if truth_name(h) == "ball")
+    assert hyp.vacated_fraction(ball, camera.look(world, seed=2)) < 0.1  # still there
+    # Another reset: is the ball's old place empty there (truth decides what to expect)?
+    other = TabletopWorld(seed=101)
+    empty = all(np.linalg.norm(p[:2] - ball.centroid[:2]) > 0.12 for p in other.object_poses())
+    assert empty
+    assert hyp.vacated_fraction(ball, camera.look(other, seed=3)) > 0.9

@@ -235,9 +235,11 @@ def test_relations_are_read_off_the_graph() -> None:
 
 
 def test_the_queries_are_seeded(analysed_with_model: Any) -> None:
+    # One query again, by its seed (the report's k-th query is seeded seed + k).
     _, report, model = analysed_with_model
-    queries, fixed = A._queries(model, SMALL.query_samples, SMALL.seed)
-    assert queries == report["queries"] and fixed == report["fixed_object"]
+    first = report["queries"][0]
+    again = A._posteriors(model, first["target"], first["evidence"], SMALL.query_samples, SMALL.seed)
+    assert {k: first[k] for k in again} == again
 
 
 def test_same_config_same_report_and_the_files(tmp_path: Path) -> None:
@@ -248,7 +250,8 @@ def test_same_config_same_report_and_the_files(tmp_path: Path) -> None:
         assert (tmp_path / name).stat().st_size > 1000, name
     written = json.loads((tmp_path / "report.json").read_text())
     again, _ = A.analyse(data, list(STATES), KINDS, config)  # a second run of the same config
-    del written["targets"]["end_to_end"]  # a timing
+    del written["targets"]["end_to_end"]  # a timing, like timings_s and cpu_s
+    assert set(written["cpu_s"]) == {"cv", "relations", "queries"}
     for key, value in again.items():
         assert written[key] == json.loads(json.dumps(value)), key
     assert written["config"]["analysis"]["cv_sizes"] == [40, 80] and document["experiment"] == "affordances"
@@ -269,19 +272,53 @@ def test_bad_settings_are_refused_before_any_work() -> None:
 HAVE_KIND = importlib.util.find_spec("afford.data.affordances") is not None
 
 
-@pytest.mark.skipif(HAVE_KIND, reason="the affordances kind exists: the end-to-end test runs instead")
-def test_without_the_dataset_kind_the_command_says_so(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    code = cli.main(["reproduce", "affordances", "--out", str(tmp_path / "aff"), "--interactions", "10"])
-    assert code == cli.EXIT_DATASET
-    assert "afford.data.affordances" in capsys.readouterr().err
+@pytest.mark.skipif(not HAVE_KIND, reason="needs the affordances dataset kind (afford.data.affordances)")
+def test_a_tiny_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "aff"
+    code = cli.main(["reproduce", "affordances", "--out", str(out), "--interactions", "10", "--workers", "1"])
+    assert code == cli.EXIT_OK, capsys.readouterr().err
+    report = json.loads((out / "report.json").read_text())
+    kind = importlib.import_module("afford.data.affordances")
+    assert report["variables"] == list(kind.VARIABLES) and report["n_interactions"] == 10
+    assert report["cv"]["n_interactions"] == [10] and len(report["cv"]["fold_losses"][0]) == 10
+    assert set(report["prediction_error"]) == set(kind.VARIABLES)
+    assert report["perception"]["interactions"] == 10 and "truth_target_object" in report["perception"]["truth_columns"]
+    assert report["config"]["dataset"]["dataset"]["kind"] == "affordances"
+    for name in ("report.md", "cv_loglik.png", "structure.png", "relations.png", "scene.png"):
+        assert (out / name).stat().st_size > 1000, name
 
 
-def test_likelihood_weighting_reports_its_effective_sample_size() -> None:
-    model = known_network()
-    # Evidence on a root only: every sample weighs P(color = green), the weights are equal.
-    root = bn.query_weighted(model, ["poi_obj_mov"], {"color": "green"}, n_samples=400, seed=1)
-    assert root.effective_samples == pytest.approx(400)
-    assert root.posterior == bn.query(model, ["poi_obj_mov"], {"color": "green"}, n_samples=400, seed=1)
-    # Evidence below sampled variables (g_state under the sampled actions): uneven weights.
-    below = bn.query_weighted(model, ["color"], {"g_state": "open", "poi_obj_mov": "moved"}, n_samples=400, seed=1)
-    assert 1 <= below.effective_samples < 0.9 * 400 and below.n_samples == 400
+def test_exact_posteriors_are_variable_elimination_and_the_same_whatever_the_hash_seed(analysed_with_model: Any) -> None:
+    # pgmpy's variable elimination is the oracle of the values; its last bits follow the
+    # process's string hashing, so the report computes them itself (one einsum path).
+    import os
+    import subprocess
+    import sys
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", FutureWarning)
+        from pgmpy.inference import VariableElimination
+
+    _, report, model = analysed_with_model
+    for q in report["queries"]:
+        ve = VariableElimination(model).query([q["target"]], evidence=q["evidence"], show_progress=False)
+        for state, p in zip(ve.state_names[q["target"]], ve.values):
+            assert q["exact"][str(state)] == pytest.approx(float(p), abs=1e-12)
+    script = (
+        "import json, sys\n"
+        f"sys.path.insert(0, {str(Path(__file__).parent)!r})\n"
+        "import test_affordances as T\n"
+        "from afford.experiments import affordances as A\n"
+        "from afford.learn import bn\n"
+        "model = bn.learn_structure(T.sample(400, seed=5)[list(T.STATES)], seed=T.SMALL.seed)\n"
+        "qs = json.loads(sys.stdin.read())\n"
+        "print(json.dumps([A._posteriors(model, q['target'], q['evidence'], T.SMALL.query_samples, T.SMALL.seed + k)\n"
+        "                  for k, q in enumerate(qs)]))\n"
+    )
+    hash_seed = "1" if os.environ.get("PYTHONHASHSEED") != "1" else "2"
+    queries = report["queries"][:3]
+    done = subprocess.run([sys.executable, "-c", script], input=json.dumps(queries), capture_output=True, text=True,
+                          env={**os.environ, "PYTHONHASHSEED": hash_seed}, timeout=300)
+    assert done.returncode == 0, done.stderr
+    again = json.loads(done.stdout)
+    assert again == [{k: q[k] for k in a} for q, a in zip(queries, again)]

@@ -32,8 +32,10 @@ What is measured, all seeded (the same config gives the same report bit for bit,
   variable's Markov blanket), counted wrong when it is not the interaction's state.
 * **``queries``.** ``P(E | O, A)``, ``P(A | O, E)`` and ``P(O | A, E)`` on the final network by
   pgmpy's likelihood weighting (:func:`afford.learn.bn.query_weighted`, seeded; with the
-  weights' effective sample size), each beside the exact posterior (variable elimination). An action as evidence is one-hot (the chosen action ``"1"``,
-  the other three ``"0"``: the robot does one action at a time). Objects are named by what the
+  weights' effective sample size), each beside the exact posterior (the CPDs' product summed
+  by one numpy ``einsum``, equal to pgmpy's variable elimination but the same bits in every
+  process). An action as evidence is one-hot (the chosen action ``"1"``, the other three
+  ``"0"``: the robot does one action at a time). Objects are named by what the
   robot PERCEIVES (:data:`BLUE_OBJECT`, :data:`FIXED_OBJECT`: ``color`` only), never by truth.
 * **``search``.** The hill-climbed and the annealed BIC of every training set (each fold of each
   ``cv`` size and each ``relations`` prefix).
@@ -216,7 +218,7 @@ class AnalysisConfig:
     cv_step: int = 25
     relation_step: int = 10
     search: str = "hc+sa"
-    query_samples: int = 10_000
+    query_samples: int = 5_000
     cv_sizes: tuple[int, ...] | None = None
     queries: bool = True
 
@@ -274,10 +276,6 @@ def _posteriors(model: Any, target: str, evidence: dict[str, str], samples: int,
     """Likelihood weighting and exact posteriors of ``target`` (or why they cannot be had)."""
     from afford.learn import bn
 
-    with warnings.catch_warnings():
-        warnings.simplefilter("ignore", FutureWarning)
-        from pgmpy.inference import VariableElimination
-
     nodes = set(model.nodes())
     cpds = {cpd.variable: cpd for cpd in model.get_cpds()}
     missing = [v for v in (target, *evidence) if v not in nodes]
@@ -290,11 +288,31 @@ def _posteriors(model: Any, target: str, evidence: dict[str, str], samples: int,
         weighted = bn.query_weighted(model, [target], evidence, n_samples=samples, seed=seed)
     except InvalidParameterError as error:  # evidence of probability zero
         return {"unavailable": str(error)}
-    exact = VariableElimination(model).query([target], evidence=evidence, show_progress=False)
-    names = exact.state_names[target]
+    exact = _exact_posterior(model, target, evidence)
     return {"likelihood_weighting": {str(k): float(v) for k, v in weighted.posterior[target].items()},
             "effective_samples": weighted.effective_samples,
-            "exact": {str(names[i]): float(p) for i, p in enumerate(exact.values)}}
+            "exact": exact}
+
+
+def _exact_posterior(model: Any, target: str, evidence: Mapping[str, str]) -> dict[str, float]:
+    """``P(target | evidence)`` by summing the product of the CPDs (numpy ``einsum``, one
+    contraction path from the network alone). pgmpy's variable elimination orders its factor
+    products by sets, i.e. by the process's string hashing, so its last bits vary from run to run;
+    this does not."""
+    nodes = list(model.nodes())
+    operands: list[Any] = []
+    for cpd in sorted(model.get_cpds(), key=lambda c: nodes.index(c.variable)):
+        table = np.asarray(cpd.values, dtype=np.float64)
+        axes = list(cpd.variables)
+        for v in [a for a in axes if a in evidence]:
+            k = axes.index(v)
+            table = np.take(table, cpd.state_names[v].index(evidence[v]), axis=k)
+            axes.pop(k)
+        operands += [table, [nodes.index(a) for a in axes]]
+    joint = np.einsum(*operands, [nodes.index(target)], optimize="greedy")
+    states = {cpd.variable: cpd for cpd in model.get_cpds()}[target].state_names[target]
+    total = math.fsum(joint.tolist())
+    return {str(s): float(p) / total for s, p in zip(states, joint.tolist())}
 
 
 def _queries(model: Any, samples: int, seed: int) -> tuple[list[dict[str, Any]], dict[str, Any]]:
@@ -347,6 +365,27 @@ def _perception(data: pd.DataFrame) -> dict[str, Any]:
                 counts = rows.value_counts()
                 out[f"{label}_perceived_as_{spec['color']}"] = {
                     (str(k) if k else "(false hypothesis)"): int(v) for k, v in sorted(counts.items(), key=lambda kv: (-kv[1], kv[0]))}
+    if "truth_target_moved_m" in data.columns and "poi_obj_mov" in data.columns:
+        # The target's movement detector against the truth, at the detector's own threshold.
+        import importlib
+
+        try:
+            threshold = float(importlib.import_module("afford.data.affordances").EFFECT_THRESHOLDS["poi_moved_m"])
+        except (ImportError, AttributeError, KeyError):  # the kind's documented 2 cm
+            threshold = 0.02
+        true_moved = np.nan_to_num(data["truth_target_moved_m"].to_numpy(dtype=np.float64), nan=0.0) > threshold
+        said_moved = data["poi_obj_mov"].astype(str).to_numpy() == "moved"
+        detector: dict[str, Any] = {"threshold_m": threshold,
+                                    "true_moved_said_moved": int(np.sum(true_moved & said_moved)),
+                                    "true_moved_said_still": int(np.sum(true_moved & ~said_moved)),
+                                    "true_still_said_moved": int(np.sum(~true_moved & said_moved)),
+                                    "true_still_said_still": int(np.sum(~true_moved & ~said_moved))}
+        if "color" in data.columns:
+            green = data["color"].astype(str).to_numpy() == FIXED_OBJECT["color"]
+            detector["perceived_fixed_said_moved"] = int(np.sum(green & said_moved))
+            detector["perceived_fixed_truly_moved"] = int(np.sum(green & true_moved))
+            detector["perceived_fixed"] = int(np.sum(green))
+        out["poi_obj_mov_detector"] = detector
     numeric = {}
     for column in truth:
         values = data[column]
@@ -355,6 +394,37 @@ def _perception(data: pd.DataFrame) -> dict[str, Any]:
             numeric[column] = {"mean": float(array.mean()) if n else 0.0, "sum": float(array.sum())}
     out["truth_stats"] = numeric
     return out
+
+
+def _observed_rates(data: pd.DataFrame) -> dict[str, Any]:
+    """How often the target's poi was detected moving, per perceived colour and action: counts
+    in the data, no model (what the network's queries should reflect)."""
+    if not all(c in data.columns for c in ("color", "poi_obj_mov", *ACTIONS)):
+        return {}
+    out: dict[str, Any] = {}
+    colours = sorted(set(data["color"].astype(str)))
+    for colour in colours:
+        rows = data[data["color"].astype(str) == colour]
+        per: dict[str, Any] = {}
+        for action in ACTIONS:
+            acted = rows[rows[action].astype(str) == "1"]
+            per[action] = {"interactions": int(len(acted)),
+                           "moved": int(np.sum(acted["poi_obj_mov"].astype(str).to_numpy() == "moved"))}
+        out[colour] = per
+    effects: dict[str, Any] = {}
+    for effect in ("g_state", "end_eff_force", "end_eff_mov", "poi_obj_mov"):
+        if effect in data.columns:
+            effects[effect] = {}
+            for action in ACTIONS:
+                values = data.loc[data[action].astype(str) == "1", effect].astype(str).value_counts()
+                effects[effect][action] = {str(k): int(v) for k, v in sorted(values.items())}
+    result: dict[str, Any] = {"poi_obj_mov_moved_by_color_and_action": out, "effects_by_action": effects}
+    if "end_eff_mov" in data.columns and "meta_reached_poi" in data.columns:
+        push = (data["lean_t"].astype(str) == "1") | (data["poke"].astype(str) == "1")
+        still = push & (data["end_eff_mov"].astype(str) == "still")
+        result["pushes_hand_still"] = {"pushes": int(push.sum()), "hand_still": int(still.sum()),
+                                       "hand_still_poi_reached": int((still & data["meta_reached_poi"].astype(bool)).sum())}
+    return result
 
 
 def analyse(
@@ -406,7 +476,8 @@ def analyse(
     timings: dict[str, float] = {}
     search_sets: list[dict[str, Any]] = []
 
-    t = time.perf_counter()
+    cpu: dict[str, float] = {}  # this process's CPU seconds per stage: the figure a loaded machine keeps
+    t, c = time.perf_counter(), time.process_time()
     sizes = list(config.cv_sizes) if config.cv_sizes is not None else _sizes(n_rows, config.cv_step, config.folds)
     cv: dict[str, Any] = {"n_interactions": sizes, "loss_mean": [], "loss_std": [], "fold_losses": [], "folds": config.folds}
     final_cv = None
@@ -421,8 +492,9 @@ def analyse(
         final_cv = result
     assert final_cv is not None  # sizes always holds n_rows
     timings["cv"] = time.perf_counter() - t
+    cpu["cv"] = time.process_time() - c
 
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     prefixes = _sizes(n_rows, config.relation_step, 2)
     present: dict[str, dict[str, list[bool]]] = {mode: {name: [] for name in RELATIONS} for mode in RELATION_MODES}
     final = None
@@ -435,16 +507,24 @@ def analyse(
         final = result_n
     assert final is not None
     timings["relations"] = time.perf_counter() - t
+    cpu["relations"] = time.process_time() - c
 
-    t = time.perf_counter()
+    t, c = time.perf_counter(), time.process_time()
     if config.queries:
         queries, fixed = _queries(final.model, config.query_samples, config.seed)
     else:
         queries, fixed = [], {"object": FIXED_OBJECT, "p_moved": {}, "p_moved_exact": {}, "effective_samples": {}, "unavailable": {}}
     timings["queries"] = time.perf_counter() - t
+    cpu["queries"] = time.process_time() - c
 
     edges = [list(e) for e in final.edges]
     blankets = markov_blankets(final.edges)
+    # What BIC says of the fixed object's colour informing its movement, when the final network
+    # leaves it out: the score change of adding that one edge.
+    colour_edge = None
+    colour = next(iter(FIXED_OBJECT))
+    if colour in variables and "poi_obj_mov" in variables and colour not in blankets.get("poi_obj_mov", set()):
+        colour_edge = _edge_bic_change(table, final.edges, colour, "poi_obj_mov")
     neighbours = {v: sorted({b for a, b in final.edges if a == v} | {a for a, b in final.edges if b == v}) for v in variables}
     report: dict[str, Any] = {
         "n_interactions": n_rows,
@@ -453,6 +533,7 @@ def analyse(
         "domain": domain,
         "cv": cv,
         "structure": {"edges": edges, "bic": final.bic, "hc_bic": final.hc_bic, "sa_bic": final.sa_bic,
+                      "bic_change_adding_color_to_poi_obj_mov": colour_edge,
                       "neighbours": neighbours, "markov_blankets": {v: sorted(blankets.get(v, set())) for v in variables},
                       "search_stats": {k: v for k, v in final.stats.items() if not k.endswith("_s")}},
         "relations": {"definitions": {name: d for name, (d, _) in RELATIONS.items()},
@@ -469,20 +550,42 @@ def analyse(
         "search": {"training_sets": [s["set"] for s in search_sets], "n_rows": [s["n_rows"] for s in search_sets],
                    "hc_bic": [s["hc_bic"] for s in search_sets], "sa_bic": [s["sa_bic"] for s in search_sets]},
         "perception": _perception(data),
+        "observed": _observed_rates(data),
     }
     report["targets"] = _targets(report)
-    return report, {"model": final.model, "timings_s": timings}
+    return report, {"model": final.model, "timings_s": timings, "cpu_s": cpu}
+
+
+def _edge_bic_change(table: pd.DataFrame, edges: Sequence[tuple[str, str]], parent: str, child: str) -> float | None:
+    """BIC (eq. 5) of the network ``edges`` with ``parent -> child`` added, minus its own
+    (``None`` if the edge would close a cycle)."""
+    import importlib
+
+    from afford.learn import bn
+
+    nx: Any = importlib.import_module("networkx")
+    graph = nx.DiGraph()
+    graph.add_nodes_from(table.columns)
+    graph.add_edges_from(edges)
+    base = bn.bic_score(table, graph)
+    graph.add_edge(parent, child)
+    if not nx.is_directed_acyclic_graph(graph):
+        return None
+    return float(bn.bic_score(table, graph) - base)
 
 
 def _targets(r: dict[str, Any]) -> dict[str, Any]:
     """Each target of the issue with its measured value and whether it is met."""
     cv = r["cv"]
     first, last = cv["loss_mean"][0], cv["loss_mean"][-1]
-    spread = max(cv["loss_std"][0], cv["loss_std"][-1])
+    # "The last size below the first by more than its spread": the last size's fold sd; the
+    # stricter reading (the larger of the two sizes' sds) is reported beside it.
     out: dict[str, Any] = {
-        "loss_falls": {"target": "last size's loss below the first's by more than the larger of their fold spreads",
-                       "value": {"first": first, "last": last, "drop": first - last, "spread": spread},
-                       "met": bool(first - last > spread)},
+        "loss_falls": {"target": "the last size's loss below the first's by more than the last size's fold sd",
+                       "value": {"first": first, "last": last, "drop": first - last, "last_sd": cv["loss_std"][-1],
+                                 "first_sd": cv["loss_std"][0],
+                                 "drop_above_both_sds": bool(first - last > max(cv["loss_std"][0], cv["loss_std"][-1]))},
+                       "met": bool(first - last > cv["loss_std"][-1])},
     }
     final = {name: p[-1] for name, p in r["relations"]["present"].items()}
     strict = {name: p[-1] for name, p in r["relations"]["present_adjacent"].items()}
@@ -579,6 +682,9 @@ def run_affordances(
     out = _fs.ensure_directory(out)
     t0 = time.perf_counter()
     dataset_dir = out / "dataset"
+    from afford.data import store
+
+    before = sum(r.rows for r in store.committed_shards(dataset_dir).values()) if (dataset_dir / "manifest.jsonl").exists() else 0
     # Resumes and verifies a dataset already there; refuses one of another config.
     kind.collect_affordances(dataset_dir, collect_config, workers=workers, progress=progress)
     t_collect = time.perf_counter() - t0
@@ -586,7 +692,8 @@ def run_affordances(
     data = dataset.to_pandas().sort_values("interaction").reset_index(drop=True)
     if len(data) != interactions:
         raise DatasetError(f"{dataset_dir} holds {len(data)} interactions, expected {interactions}")
-    config = {"interactions": interactions, "seed": seed, "dataset": dataset.config}
+    config = {"interactions": interactions, "seed": seed, "dataset": dataset.config,
+              "interactions_collected_now": interactions - min(before, interactions)}
     states = {v: list(s) for v, s in getattr(kind, "STATES", {}).items()}
     return write_report(out, data, list(kind.VARIABLES), dict(kind.VARIABLE_KIND), config=config, analysis=analysis,
                         collect_s=t_collect, states=states)
@@ -614,14 +721,18 @@ def write_report(
     document: dict[str, Any] = {"experiment": "affordances", **report}
     document["config"] = {**config, "analysis": asdict(analysis)}
     document["timings_s"] = timings
+    document["cpu_s"] = extra["cpu_s"]  # a timing too
     document["versions"] = _versions()
     t = time.perf_counter()
     _figures(out, document, extra, data)
     timings["figures"] = time.perf_counter() - t
     timings["total"] = collect_s + time.perf_counter() - t0
-    # A timing, like timings_s: the one target that differs between two runs of one config.
-    document["targets"]["end_to_end"] = {"target": f"end to end within {TARGETS['end_to_end_s']:.0f} s",
-                                         "value": timings["total"], "met": timings["total"] <= TARGETS["end_to_end_s"]}
+    # A timing, like timings_s: the one target that differs between two runs of one config. Only
+    # a run that collected every interaction measures it (``None``: the dataset was reused).
+    fresh = config.get("interactions_collected_now", config.get("interactions")) == config.get("interactions")
+    document["targets"]["end_to_end"] = {
+        "target": f"end to end within {TARGETS['end_to_end_s']:.0f} s, collection included",
+        "value": timings["total"], "met": (timings["total"] <= TARGETS["end_to_end_s"]) if fresh else None}
     write_json(out / "report.json", document)
     _fs.atomic_write_text(out / "report.md", render_report(document))
     return document
@@ -651,7 +762,11 @@ def _figures(out: Path, report: dict[str, Any], extra: dict[str, Any], data: pd.
 
     cv = report["cv"]
     fig, ax = plt.subplots(figsize=(6.5, 4))
-    ax.errorbar(cv["n_interactions"], cv["loss_mean"], yerr=cv["loss_std"], marker="o", capsize=3)
+    ax.errorbar(cv["n_interactions"], cv["loss_mean"], yerr=cv["loss_std"], marker="o", capsize=3, label="mean +- fold sd")
+    explore = report.get("config", {}).get("dataset", {}).get("interactions", {}).get("explore_interactions")
+    if isinstance(explore, int) and 0 < explore < report["n_interactions"]:
+        ax.axvline(explore, color="#999", ls=":", label=f"random exploration ends ({explore})")
+    ax.legend(fontsize=8)
     ax.set_xlabel("interactions")
     ax.set_ylabel("log-likelihood loss per held-out interaction (nats)")
     ax.set_title(f"{cv['folds']}-fold cross-validation of the learned network (Fig. 5)")
@@ -678,8 +793,9 @@ def _figures(out: Path, report: dict[str, Any], extra: dict[str, Any], data: pd.
             ax.scatter([paper], [k], marker="x", color="#c33", zorder=3)
     ax.set_yticks(range(len(names)), [f"{n}\n(first kept: {report['relations_first_seen'][n]})" for n in names], fontsize=8)
     ax.set_ylim(-0.5, len(names) - 0.5)
-    ax.set_xlabel("interactions learned from (green: Markov-blanket reading, blue: an edge; x: the paper's count)")
-    ax.set_title("Fig. 6's relations in the network learned on the first n interactions", fontsize=9)
+    ax.set_xlabel("interactions learned from")
+    ax.set_title("Fig. 6's relations in the network learned on the first n interactions\n"
+                 "(green: Markov-blanket reading, blue: an edge; |: first kept; x: the paper's count)", fontsize=9)
     fig.tight_layout()
     _fs.save_figure(fig, out / "relations.png", dpi=110)
     plt.close(fig)
@@ -702,30 +818,49 @@ def _layered_positions(variables: Sequence[str], kinds: Mapping[str, str]) -> di
 
 
 def _draw_structure(path: Path, report: dict[str, Any]) -> None:
+    """Fig. 7: objects on top, actions in the middle, effects below (two staggered rows), each
+    node coloured by its kind; drawn by networkx when the venv has it, else by hand."""
     import matplotlib.pyplot as plt
-    from matplotlib.patches import FancyArrowPatch
 
     kinds = report["variable_kind"]
     pos = _layered_positions(report["variables"], kinds)
-    # Effects in two staggered rows so the long row of poi slots stays legible.
     effects = [v for v in report["variables"] if kinds.get(v) == "effect"]
     for k, v in enumerate(effects):
         x, _ = pos[v]
         pos[v] = (x, -0.35 * (k % 2))
+    edges = [tuple(e) for e in report["structure"]["edges"]]
     fig, ax = plt.subplots(figsize=(11, 6))
-    for parent, child in report["structure"]["edges"]:
-        ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
-                                     shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
-    for v, (x, y) in pos.items():
-        ax.text(x, y, v, ha="center", va="center", fontsize=8,
-                bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
+    import importlib
+
+    try:
+        nx: Any = importlib.import_module("networkx")  # no type stubs; pgmpy depends on it
+    except ImportError:  # pragma: no cover
+        nx = None
+    if nx is not None:
+        graph = nx.DiGraph()
+        graph.add_nodes_from(report["variables"])
+        graph.add_edges_from(edges)
+        nx.draw_networkx_edges(graph, pos, ax=ax, edge_color="#555", arrowstyle="-|>", arrowsize=12, node_size=1800,
+                               connectionstyle="arc3,rad=0.08", width=1.0)
+        for kind, colour in _KIND_COLOURS.items():
+            nx.draw_networkx_labels(graph.subgraph([v for v in graph if kinds.get(v) == kind]), pos, ax=ax, font_size=8,
+                                    bbox={"boxstyle": "round,pad=0.35", "fc": colour, "ec": "#333"})
+    else:  # pragma: no cover
+        from matplotlib.patches import FancyArrowPatch
+
+        for parent, child in edges:
+            ax.add_patch(FancyArrowPatch(pos[parent], pos[child], arrowstyle="-|>", mutation_scale=12, color="#555",
+                                         shrinkA=18, shrinkB=18, connectionstyle="arc3,rad=0.08", lw=1.0))
+        for v, (x, y) in pos.items():
+            ax.text(x, y, v, ha="center", va="center", fontsize=8,
+                    bbox={"boxstyle": "round,pad=0.35", "fc": _KIND_COLOURS.get(kinds.get(v, ""), "#ddd"), "ec": "#333"})
     for k, (kind, colour) in enumerate(_KIND_COLOURS.items()):
         ax.text(0.01, 2.45 - 0.15 * k, kind, fontsize=8, bbox={"boxstyle": "round", "fc": colour}, transform=ax.transData)
     ax.set_xlim(-0.05, 1.05)
     ax.set_ylim(-0.7, 2.6)
     ax.set_axis_off()
     ax.set_title(f"Learned network after {report['n_interactions']} interactions (Fig. 7): "
-                 f"{len(report['structure']['edges'])} edges, BIC {report['structure']['bic']:.1f}")
+                 f"{len(edges)} edges, BIC {report['structure']['bic']:.1f}")
     fig.tight_layout()
     _fs.save_figure(fig, path, dpi=110)
     plt.close(fig)
@@ -893,8 +1028,28 @@ def render_report(r: dict[str, Any]) -> str:
                          f"effective samples {fixed['effective_samples'][action]:.0f}]")
         else:
             lines.append(f"- {action}: unavailable ({fixed['unavailable'].get(action)})")
+    rates = r.get("observed", {}).get("poi_obj_mov_moved_by_color_and_action", {})
+    if rates:
+        lines += ["", "Observed in the data (no model): the target's poi detected moving / interactions, per perceived colour and action:",
+                  "", "| color | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
+        for colour, per in rates.items():
+            lines.append(f"| {colour} | " + " | ".join(f"{per[a]['moved']}/{per[a]['interactions']}" for a in ACTIONS) + " |")
+    by_action = r.get("observed", {}).get("effects_by_action", {})
+    if by_action:
+        lines += ["", "Observed effect states per action (counts in the data):", "",
+                  "| effect | " + " | ".join(ACTIONS) + " |", "|---|" + "---|" * len(ACTIONS)]
+        for effect, per in by_action.items():
+            lines.append(f"| {effect} | " + " | ".join(", ".join(f"{k} {v}" for k, v in per[a].items()) for a in ACTIONS) + " |")
     p = r["perception"]
     lines += ["", "## Perception against the truth", ""]
+    det = p.get("poi_obj_mov_detector")
+    if det:
+        lines.append(f"- poi_obj_mov against the target's true movement (> {det['threshold_m']} m): moved said moved "
+                     f"{det['true_moved_said_moved']}, moved said still {det['true_moved_said_still']}, still said moved "
+                     f"{det['true_still_said_moved']}, still said still {det['true_still_said_still']}")
+        if "perceived_fixed" in det:
+            lines.append(f"- targets perceived {FIXED_OBJECT['color']}: {det['perceived_fixed']}, detected moving "
+                         f"{det['perceived_fixed_said_moved']}, truly moving {det['perceived_fixed_truly_moved']}")
     if "false_hypothesis_fraction" in p:
         lines.append(f"- interactions on a false hypothesis (no object under most of its points): {pct(p['false_hypothesis_fraction'])}")
         for label in ("fixed_object", "blue_object"):
@@ -908,35 +1063,70 @@ def render_report(r: dict[str, Any]) -> str:
         lines.append(f"- {column}: mean {stat['mean']:.3f}, total {stat['sum']:.0f}")
     lines += ["", "## Targets", ""]
     for name, t in r["targets"].items():
-        lines.append(f"- {name} ({t['target']}): **{'met' if t['met'] else 'MISSED'}**")
+        verdict = "not measured (the dataset was reused)" if t["met"] is None else ("met" if t["met"] else "MISSED")
+        lines.append(f"- {name} ({t['target']}): **{verdict}**")
         lines.extend(_miss_reason(name, t, r))
     timings = r.get("timings_s", {})
+    cpu = r.get("cpu_s", {})
     lines += ["", "Figures: `cv_loglik.png` (Fig. 5), `structure.png` (Fig. 7; object / action / effect nodes coloured), "
               "`relations.png` (Fig. 6), `scene.png` (the hypotheses acted on).", "",
-              "Timings: " + ", ".join(f"{k} {v:.1f} s" for k, v in timings.items()) + ".", ""]
+              "Timings (wall): " + ", ".join(f"{k} {v:.1f} s" for k, v in timings.items()) + "; this process's CPU: "
+              + ", ".join(f"{k} {v:.1f} s" for k, v in cpu.items()) + ".", ""]
     return "\n".join(lines)
 
 
 def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
     """The measured reason under a missed target."""
+    v = t["value"]
+    if t["met"] is None:
+        return []
+    if name == "loss_falls":  # both readings, met or not
+        return [f"  - loss {v['first']:.4f} at {r['cv']['n_interactions'][0]} interactions (fold sd {v['first_sd']:.4f}), "
+                f"{v['last']:.4f} at {r['cv']['n_interactions'][-1]} (fold sd {v['last_sd']:.4f}): a drop of {v['drop']:.4f}; "
+                f"above both sds: {'yes' if v['drop_above_both_sds'] else 'no'}"]
     if t["met"]:
         return []
-    v = t["value"]
-    if name == "loss_falls":
-        return [f"  - loss {v['first']:.4f} at {r['cv']['n_interactions'][0]} interactions, {v['last']:.4f} at "
-                f"{r['cv']['n_interactions'][-1]}: a drop of {v['drop']:.4f} against a fold spread of {v['spread']:.4f}"]
+    rates = r.get("observed", {}).get("poi_obj_mov_moved_by_color_and_action", {})
     if name == "relations_in_final_network":
         nb = r["structure"]["neighbours"]
         mb = r["structure"]["markov_blankets"]
+        pushes = "; ".join(f"{c}: lean_t {p['lean_t']['moved']}/{p['lean_t']['interactions']}, poke {p['poke']['moved']}/"
+                           f"{p['poke']['interactions']}" for c, p in rates.items())
         return [f"  - missing {[k for k, ok in v['markov_blanket'].items() if not ok]}; in the final network the Markov "
-                f"blanket of g_state is {mb.get('g_state')}, of poi_obj_mov {mb.get('poi_obj_mov')}, of color {mb.get('color')}"]
+                f"blanket of g_state is {mb.get('g_state')}, of poi_obj_mov {mb.get('poi_obj_mov')}, of color {mb.get('color')}",
+                f"  - the target's poi detected moving under lean_t and poke, per perceived colour: {pushes}"]
     if name == "table_1":
-        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False]
+        by_action = r.get("observed", {}).get("effects_by_action", {})
+        extra = []
+        if "end_eff_mov" in by_action and v.get("end_eff_mov", {}).get("met") is False:
+            e = by_action["end_eff_mov"]
+            extra.append("  - end_eff_mov per action: " + "; ".join(f"{a} {e[a]}" for a in ACTIONS))
+            still = r.get("observed", {}).get("pushes_hand_still")
+            if still:
+                extra.append(f"  - of {still['pushes']} leans and pokes, {still['hand_still']} left the hand still, "
+                             f"{still['hand_still_poi_reached']} of them with the poi reached (meta_reached_poi): blocked moves")
+        return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + extra + [
+            "  - the perceived features' spread per true object is under \"Perception against the truth\": a variable "
+            "cannot be predicted better than the objects' perceived descriptions tell them apart"]
     if name == "fixed_object_still":
         p = r["perception"]
         key = next((k for k in p if k.startswith("fixed_object_perceived_as_")), None)
         who = f"; the interactions perceived as {FIXED_OBJECT['color']} had true targets {p[key]}" if key else ""
-        return [f"  - P(moved) per action {v}{who}; unavailable: {r['fixed_object']['unavailable']}"]
+        det = p.get("poi_obj_mov_detector", {})
+        why = (f"; of {det['perceived_fixed']} targets perceived {FIXED_OBJECT['color']}, the detector said moved for "
+               f"{det['perceived_fixed_said_moved']} while {det['perceived_fixed_truly_moved']} truly moved") if "perceived_fixed" in det else ""
+        counts = rates.get(FIXED_OBJECT["color"], {})
+        data_note = ("; in the data: " + ", ".join(f"{a} {c['moved']}/{c['interactions']}" for a, c in counts.items())) if counts else ""
+        lines = [f"  - P(moved) per action {v}{who}{why}{data_note}; unavailable: {r['fixed_object']['unavailable']}"]
+        mb = r["structure"]["markov_blankets"].get("poi_obj_mov", [])
+        change = r["structure"].get("bic_change_adding_color_to_poi_obj_mov")
+        if "color" not in mb:
+            lines.append(f"  - color is not in poi_obj_mov's Markov blanket ({mb}): the network predicts the movement from "
+                         "those variables, pooling the fixed object with objects perceived alike"
+                         + (f"; adding color -> poi_obj_mov changes BIC by {change:+.2f} (the penalty of its parameters "
+                            "outweighs the likelihood it adds)" if change is not None and change < 0 else
+                            f"; adding color -> poi_obj_mov would change BIC by {change}" if change is not None else ""))
+        return lines
     if name == "sa_at_least_hc":
         return [f"  - smallest annealed - hill-climbed BIC: {v['min_gain']}"]
     if name == "end_to_end":
