@@ -453,7 +453,7 @@ fn all_bits(f: &RgbdFrame) -> (Vec<u32>, Vec<[u8; 3]>, Vec<i32>, Vec<bool>) {
 
 #[test]
 fn the_renderer_equals_its_previous_twin_bit_for_bit() {
-    let mut rng = ChaCha8Rng::seed_from_u64(11_2026_12_22);
+    let mut rng = ChaCha8Rng::seed_from_u64(20_261_222_011);
     let mut textured_pixels = 0usize;
     let mut valid_pixels = 0usize;
     for case in 0..300 {

@@ -239,12 +239,11 @@ pub(crate) struct NoiseBatch {
 #[inline(always)]
 pub(crate) fn value_noise_batch(seed: u64, scale_m: f64, p: [&[f64]; 3], cell: &mut NoiseCell, batch: &mut NoiseBatch) {
     let n = p[0].len();
-    for k in 0..3 {
-        let (corner, weight) = (&mut batch.corner[k], &mut batch.weight[k]);
+    for ((corner, weight), pk) in batch.corner.iter_mut().zip(&mut batch.weight).zip(p) {
         corner.clear();
         weight.clear();
-        corner.extend(p[k].iter().map(|&x| (x / scale_m).floor()));
-        weight.extend(p[k].iter().zip(corner.iter()).map(|(&x, &c)| {
+        corner.extend(pk.iter().map(|&x| (x / scale_m).floor()));
+        weight.extend(pk.iter().zip(corner.iter()).map(|(&x, &c)| {
             let t = x / scale_m - c;
             t * t * (3.0 - 2.0 * t)
         }));
