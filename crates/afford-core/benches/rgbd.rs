@@ -85,23 +85,10 @@ fn standard(c: &mut Criterion) {
     // CPU time per frame as well as criterion's wall time: on a machine shared with other work
     // the wall time counts the waits for a core.
     let exact = KinectCamera::new(*kinect.intrinsics(), KinectEffects::off()).expect("valid camera");
-    // The Kinect's effects one at a time on top of the exact frame: the split of the frame's time.
-    let off = KinectEffects::off();
-    let with = |e: KinectEffects| KinectCamera::new(*kinect.intrinsics(), e).expect("valid camera");
-    let d = KinectEffects::default();
-    let noise = with(KinectEffects { depth_noise: d.depth_noise, ..off });
-    let quantised = with(KinectEffects { depth_noise: d.depth_noise, disparity_step_px: d.disparity_step_px, ..off });
-    let ranged = with(KinectEffects { edge_dropout: 0.0, black_dropout: 0.0, ..d });
-    let renders: [(&str, &(dyn Fn() -> RgbdFrame + Sync)); 9] = [
+    let renders: [(&str, &(dyn Fn() -> RgbdFrame + Sync)); 3] = [
         ("kinect", &|| kinect.render(&scene, &pose, &options).expect("render")),
-        ("kinect, previous renderer", &|| kinect.render_previous(&scene, &pose, &options).expect("render")),
-        ("kinect, effects off, previous renderer", &|| exact.render_previous(&scene, &pose, &options).expect("render")),
         ("kinect, effects off", &|| exact.render(&scene, &pose, &options).expect("render")),
-        ("kinect, depth noise only", &|| noise.render(&scene, &pose, &options).expect("render")),
-        ("kinect, noise + quantisation", &|| quantised.render(&scene, &pose, &options).expect("render")),
-        ("kinect, all but dropouts", &|| ranged.render(&scene, &pose, &options).expect("render")),
         ("hd", &|| color.render(&scene, &pose, &options).expect("render")),
-        ("hd, previous renderer", &|| color.render_previous(&scene, &pose, &options).expect("render")),
     ];
     for (what, render) in renders {
         let frames = 20;
@@ -112,7 +99,7 @@ fn standard(c: &mut Criterion) {
             }
             (thread_cpu_ns().zip(cpu0).map(|(b, a)| b - a), wall0.elapsed())
         });
-        let n = if what.starts_with("hd") { 1280.0 * 960.0 } else { 640.0 * 480.0 };
+        let n = if what == "hd" { 1280.0 * 960.0 } else { 640.0 * 480.0 };
         match cpu_ns {
             Some(ns) => eprintln!(
                 "standard tabletop, {what}: {:.2} ms CPU per frame ({:.1} ns per pixel), {:.2} ms wall",
@@ -128,23 +115,12 @@ fn standard(c: &mut Criterion) {
     group.bench_function("kinect_640x480_1_threads", |b| {
         pool.install(|| b.iter(|| kinect.render(black_box(&scene), black_box(&pose), &options).expect("render")))
     });
-    // The renderer before its per-row kernels (`render_previous`, the same bits), in the same run.
-    group.bench_function("kinect_640x480_1_threads_previous", |b| {
-        pool.install(|| {
-            b.iter(|| kinect.render_previous(black_box(&scene), black_box(&pose), &options).expect("render"))
-        })
-    });
     // The stages apart: casting and shading alone (no effects), and the HD camera.
     group.bench_function("kinect_effects_off_640x480_1_threads", |b| {
         pool.install(|| b.iter(|| exact.render(black_box(&scene), black_box(&pose), &options).expect("render")))
     });
     group.bench_function("hd_1280x960_1_threads", |b| {
         pool.install(|| b.iter(|| color.render(black_box(&scene), black_box(&pose), &options).expect("render")))
-    });
-    group.bench_function("hd_1280x960_1_threads_previous", |b| {
-        pool.install(|| {
-            b.iter(|| color.render_previous(black_box(&scene), black_box(&pose), &options).expect("render"))
-        })
     });
     group.finish();
 }

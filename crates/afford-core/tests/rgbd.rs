@@ -5,10 +5,9 @@ mod common;
 
 use afford_core::prelude::*;
 use afford_core::rgbd::{
-    look_at, CameraPose, CameraRig, ColorCamera, DepthNoise, Intrinsics, KinectCamera, KinectEffects, Light,
-    RenderOptions, RenderPath, RgbdFrame, HIT_FLOOR, HIT_NOTHING,
+    look_at, CameraPose, CameraRig, ColorCamera, DepthNoise, Intrinsics, KinectCamera, KinectEffects, RenderOptions,
+    RenderPath, RgbdFrame, HIT_FLOOR, HIT_NOTHING,
 };
-use afford_core::scene::{Appearance, Axis, Texture};
 use common::random_scene;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -398,120 +397,4 @@ fn bad_intrinsics_and_effects_are_refused_by_name() {
     let e = KinectCamera::new(Intrinsics::KINECT, KinectEffects { max_depth_m: 0.1, ..KinectEffects::default() })
         .expect_err("bad");
     assert!(e.to_string().contains("max_depth_m"), "{e}");
-}
-
-/// A random appearance: every texture kind, the noise texture at scales from a few pixels to
-/// many per lattice cell, black surfaces (below the Kinect's black-dropout albedo) now and then.
-fn random_appearance(rng: &mut ChaCha8Rng) -> Appearance {
-    let mut color = || -> [f64; 3] {
-        if rng.random_bool(0.1) {
-            [0.02, 0.03, 0.01]
-        } else {
-            std::array::from_fn(|_| rng.random_range(0.0..=1.0))
-        }
-    };
-    let (base, other) = (color(), color());
-    let axis = [Axis::X, Axis::Y, Axis::Z][rng.random_range(0..3)];
-    let texture = match rng.random_range(0..6) {
-        0 => Texture::Uniform,
-        1 => Texture::Stripes { period_m: rng.random_range(0.005..0.3), color: other, axis },
-        2 => Texture::Checker { cell_m: rng.random_range(0.005..0.3), color: other },
-        3 => {
-            let z_min_m = rng.random_range(-0.3..0.3);
-            Texture::LabelBand { z_min_m, z_max_m: z_min_m + rng.random_range(0.01..0.3), color: other }
-        }
-        _ => Texture::Noise { scale_m: rng.random_range(0.003..0.5), amplitude: rng.random_range(0.0..=1.0) },
-    };
-    Appearance { color: base, texture, seed: rng.random() }
-}
-
-/// Random effects: the defaults, all off, the angle-dependent noise model (which needs
-/// normals), and random ranges, quantisation steps and dropout probabilities (tiny ones too).
-fn random_effects(rng: &mut ChaCha8Rng) -> KinectEffects {
-    match rng.random_range(0..4) {
-        0 => KinectEffects::default(),
-        1 => KinectEffects::off(),
-        2 => KinectEffects { depth_noise: DepthNoise::Nguyen, ..KinectEffects::default() },
-        _ => KinectEffects {
-            min_depth_m: rng.random_range(0.0..1.0),
-            max_depth_m: rng.random_range(1.5..12.0),
-            depth_noise: DepthNoise::Khoshelham { coefficient_per_m: rng.random_range(0.0..0.02) },
-            disparity_step_px: [0.0, 0.125, 0.1, 0.5][rng.random_range(0..4)],
-            edge_jump_fraction: rng.random_range(0.005..0.2),
-            edge_dropout: [0.0, 1e-20, 0.3, 1.0][rng.random_range(0..4)],
-            black_albedo: rng.random_range(0.0..0.3),
-            black_dropout: [0.0, 1e-20, 0.7, 1.0][rng.random_range(0..4)],
-            ..KinectEffects::default()
-        },
-    }
-}
-
-/// Every pixel and channel of a frame as bits (NaN depths keep their bit pattern too).
-fn all_bits(f: &RgbdFrame) -> (Vec<u32>, Vec<[u8; 3]>, Vec<i32>, Vec<bool>) {
-    frame_bits(f)
-}
-
-#[test]
-fn the_renderer_equals_its_previous_twin_bit_for_bit() {
-    let mut rng = ChaCha8Rng::seed_from_u64(20_261_222_011);
-    let mut textured_pixels = 0usize;
-    let mut valid_pixels = 0usize;
-    for case in 0..300 {
-        let n = rng.random_range(0..10);
-        let base = if case % 2 == 0 { random_scene(&mut rng, n) } else { household_scene(&mut rng, n) };
-        let objects: Vec<SceneObject> =
-            base.objects().iter().map(|o| o.clone().with_appearance(random_appearance(&mut rng))).collect();
-        let scene = Scene::new(objects).expect("the same objects");
-        let pose = random_pose(&mut rng);
-        let light = if rng.random_bool(0.3) {
-            Light {
-                direction: std::array::from_fn(|_| rng.random_range(-1.0..1.0)),
-                diffuse: rng.random_range(0.0..1.5),
-                ambient: rng.random_range(0.0..1.0),
-            }
-        } else {
-            Light { ambient: rng.random_range(0.2..1.5), ..Light::default() }
-        };
-        let options = RenderOptions {
-            light,
-            floor_albedo: std::array::from_fn(|_| rng.random_range(0.0..=1.0)),
-            seed: rng.random(),
-            path: RenderPath::Fast,
-        };
-        let intr = Intrinsics::KINECT.scaled(rng.random_range(0.05..0.25));
-        let kinect = KinectCamera::new(intr, random_effects(&mut rng)).expect("valid camera");
-        let what = format!("case {case} ({n} objects, {pose:?}, {options:?}, {:?})", kinect.effects());
-        let new = kinect.render(&scene, &pose, &options).expect("render");
-        let old = kinect.render_previous(&scene, &pose, &options).expect("render");
-        assert!(all_bits(&new) == all_bits(&old), "Kinect frame differs: {what}");
-        let color = ColorCamera::new(intr).expect("valid camera");
-        let (new, old) = (color.render(&scene, &pose, &options), color.render_previous(&scene, &pose, &options));
-        assert!(all_bits(&new.expect("render")) == all_bits(&old.expect("render")), "colour frame differs: {what}");
-        valid_pixels += new_valid(&kinect, &scene, &pose, &options);
-        textured_pixels += scene.objects().iter().filter(|o| !matches!(o.appearance.texture, Texture::Uniform)).count();
-    }
-    // The property means something only if surfaces, textures among them, are actually seen.
-    assert!(valid_pixels > 100_000 && textured_pixels > 300, "{valid_pixels} valid pixels, {textured_pixels} textured");
-}
-
-fn new_valid(kinect: &KinectCamera, scene: &Scene, pose: &CameraPose, options: &RenderOptions) -> usize {
-    kinect.render(scene, pose, options).expect("render").valid.iter().filter(|&&v| v).count()
-}
-
-#[test]
-fn the_standard_tabletop_frame_equals_its_previous_twin_bit_for_bit() {
-    let text = include_str!("../../../python/afford/data/standard_tabletop.json");
-    let scene = afford_core::scene::scene_from_json(text).expect("the standard tabletop loads");
-    let pose = look_at([0.0, 0.0, 1.4], [0.85, 0.0, 0.75], [0.0, 0.0, 1.0]).expect("valid pose");
-    for seed in [0, 5] {
-        let options = RenderOptions { seed, ..RenderOptions::default() };
-        let kinect = KinectCamera::default();
-        let new = kinect.render(&scene, &pose, &options).expect("render");
-        assert!(all_bits(&new) == all_bits(&kinect.render_previous(&scene, &pose, &options).expect("render")));
-        assert!(new.valid.iter().filter(|&&v| v).count() > 150_000);
-    }
-    let color = ColorCamera::default();
-    let options = RenderOptions::default();
-    let new = color.render(&scene, &pose, &options).expect("render");
-    assert!(all_bits(&new) == all_bits(&color.render_previous(&scene, &pose, &options).expect("render")));
 }

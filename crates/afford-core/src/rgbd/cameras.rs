@@ -5,7 +5,6 @@ use super::effects::KinectEffects;
 use super::frame::RgbdFrame;
 use super::intrinsics::Intrinsics;
 use super::pose::CameraPose;
-use super::previous::{kinect_frame_previous, render_exact_previous};
 use super::render::{exact_frame, kinect_frame, render_exact, RenderOptions};
 use crate::error::CoreError;
 use crate::scene::Scene;
@@ -50,21 +49,6 @@ impl KinectCamera {
         let exact = render_exact(&self.intrinsics, pose, scene, options, e.needs_normals(), e.black_dropout > 0.0)?;
         Ok(kinect_frame(&self.intrinsics, pose, exact, &self.effects, options.seed))
     }
-
-    /// [`KinectCamera::render`] through the renderer as it was before its per-row kernels
-    /// (`rgbd/previous.rs`): the same bits, slower. For the equality test and the bench only.
-    #[doc(hidden)]
-    pub fn render_previous(
-        &self,
-        scene: &Scene,
-        pose: &CameraPose,
-        options: &RenderOptions,
-    ) -> Result<RgbdFrame, CoreError> {
-        let e = &self.effects;
-        let exact =
-            render_exact_previous(&self.intrinsics, pose, scene, options, e.needs_normals(), e.black_dropout > 0.0)?;
-        Ok(kinect_frame_previous(&self.intrinsics, pose, exact, &self.effects, options.seed))
-    }
 }
 
 /// The HD colour camera of seed 002 ([`Intrinsics::COLOR`], 1280 x 960). Its frame has exact
@@ -96,19 +80,6 @@ impl ColorCamera {
     /// Renders `scene` (and the floor) from `pose`.
     pub fn render(&self, scene: &Scene, pose: &CameraPose, options: &RenderOptions) -> Result<RgbdFrame, CoreError> {
         let exact = render_exact(&self.intrinsics, pose, scene, options, false, false)?;
-        Ok(exact_frame(&self.intrinsics, pose, exact))
-    }
-
-    /// [`ColorCamera::render`] through the renderer before its per-row kernels (see
-    /// [`KinectCamera::render_previous`]). For the equality test and the bench only.
-    #[doc(hidden)]
-    pub fn render_previous(
-        &self,
-        scene: &Scene,
-        pose: &CameraPose,
-        options: &RenderOptions,
-    ) -> Result<RgbdFrame, CoreError> {
-        let exact = render_exact_previous(&self.intrinsics, pose, scene, options, false, false)?;
         Ok(exact_frame(&self.intrinsics, pose, exact))
     }
 }

@@ -53,7 +53,6 @@ mod frame;
 mod intrinsics;
 mod light;
 mod pose;
-mod previous;
 mod render;
 mod rig;
 

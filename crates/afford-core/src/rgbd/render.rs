@@ -14,7 +14,7 @@ use super::pose::CameraPose;
 use crate::error::CoreError;
 use crate::geometry::CastScene;
 use crate::scanner::noise::row_rng;
-use crate::scene::{value_noise_batch, NoiseBatch, NoiseCell, Scene};
+use crate::scene::{NoiseCell, Scene};
 
 /// `object_index` of a pixel that sees the floor (the ground plane z = 0, part of every render).
 pub const HIT_FLOOR: i32 = -1;
@@ -22,7 +22,7 @@ pub const HIT_FLOOR: i32 = -1;
 pub const HIT_NOTHING: i32 = -2;
 
 /// Rows per parallel work item (as the scanner's bands).
-pub(super) const ROWS_PER_BAND: usize = 16;
+const ROWS_PER_BAND: usize = 16;
 
 /// Which ray caster renders a frame.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -73,7 +73,7 @@ pub(crate) struct ExactImage {
 /// is behind the camera. The sphere's silhouette spans the slopes `x / z` of the planes through
 /// the camera's y axis tangent to it: `s = (c_x c_z +- r sqrt(c_x^2 + c_z^2 - r^2)) / (c_z^2 - r^2)`
 /// (and likewise in y), widened by a pixel against rounding.
-pub(super) fn screen_rect(intr: &Intrinsics, c: [f64; 3], r: f64) -> Option<(usize, usize, usize, usize)> {
+fn screen_rect(intr: &Intrinsics, c: [f64; 3], r: f64) -> Option<(usize, usize, usize, usize)> {
     let (w, h) = (intr.width, intr.height);
     let r = r * (1.0 + 1e-9) + 1e-9;
     if c[2] + r <= 0.0 {
@@ -99,22 +99,22 @@ pub(super) fn screen_rect(intr: &Intrinsics, c: [f64; 3], r: f64) -> Option<(usi
 /// A part ready for one frame: its rectangle, the camera origin in its frame and its local
 /// ray basis (`d_local = e0 a_u + e1 b_v + e2` for pixel `(u, v)`, `a_u = (u - cx) / fx`,
 /// `b_v = (v - cy) / fy`; `t` along it is the depth along the optical axis).
-pub(super) struct FramePart {
+struct FramePart {
     /// `None`: the part is behind the camera.
-    pub(super) rect: Option<(usize, usize, usize, usize)>,
-    pub(super) origin: [f64; 3],
-    pub(super) e: [[f64; 3]; 3],
+    rect: Option<(usize, usize, usize, usize)>,
+    origin: [f64; 3],
+    e: [[f64; 3]; 3],
     /// A box's slab numerators `(-h - o, h - o)` (per axis, local frame): its fast cast.
-    pub(super) slabs: Option<([f64; 3], [f64; 3])>,
+    slabs: Option<([f64; 3], [f64; 3])>,
     /// The part's bytes and albedo luminance when they are the same all over it (no texture,
     /// no directional light).
-    pub(super) flat: Option<([u8; 3], f32)>,
+    flat: Option<([u8; 3], f32)>,
 }
 
 impl FramePart {
     /// The local ray of the pixel with `a_u`, `b_v`.
     #[inline]
-    pub(super) fn direction(&self, a_u: f64, b_v: f64) -> [f64; 3] {
+    fn direction(&self, a_u: f64, b_v: f64) -> [f64; 3] {
         let e = &self.e;
         [
             e[0][0] * a_u + e[1][0] * b_v + e[2][0],
@@ -125,7 +125,7 @@ impl FramePart {
 }
 
 #[allow(clippy::too_many_arguments)]
-pub(super) fn shade_pixel(
+fn shade_pixel(
     light: &Light,
     floor_albedo: [f64; 3],
     parts: &[Part],
@@ -165,11 +165,7 @@ pub(super) fn shade_pixel(
 /// of its eight projected corners bounds every pixel whose ray can meet the part, far tighter
 /// than the sphere for flat or long parts (a table top, its legs). `None` when a corner is not
 /// in front of the camera (the projection does not bound then; the caller keeps the sphere's).
-pub(super) fn box_rect(
-    intr: &Intrinsics,
-    pose: &CameraPose,
-    part: &Part,
-) -> Option<Option<(usize, usize, usize, usize)>> {
+fn box_rect(intr: &Intrinsics, pose: &CameraPose, part: &Part) -> Option<Option<(usize, usize, usize, usize)>> {
     let he = part.inner.primitive.half_extents_m();
     let (c, r) = (part.inner.center_m, &part.inner.rotation);
     let (mut u_lo, mut u_hi, mut v_lo, mut v_hi) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
@@ -196,7 +192,7 @@ pub(super) fn box_rect(
 }
 
 /// The smaller of two rectangles' overlap, `None` when either is empty or they do not meet.
-pub(super) fn overlap(
+fn overlap(
     a: Option<(usize, usize, usize, usize)>,
     b: Option<(usize, usize, usize, usize)>,
 ) -> Option<(usize, usize, usize, usize)> {
@@ -205,228 +201,42 @@ pub(super) fn overlap(
     (r.0 < r.1 && r.2 < r.3).then_some(r)
 }
 
-/// [`previous`]'s `box_entry` without branches (the same comparisons as selects, hence the same value for
-/// every input), so that a row of pixels runs on the vector units.
+/// Entry `t` (in units of `d`, any length) of the ray `o + t d` into the box `|p_k| <= h_k`,
+/// from the slab numerators `lo = -h - o` and `hi = h - o`: infinity on a miss, 0 from inside.
+/// The slab test of the core's box span without normalising `d` first (no square root).
 #[inline(always)]
-fn box_entry_select(lo: &[f64; 3], hi: &[f64; 3], d: [f64; 3]) -> f64 {
+fn box_entry(lo: &[f64; 3], hi: &[f64; 3], d: [f64; 3]) -> f64 {
     let (mut t0, mut t1) = (f64::NEG_INFINITY, f64::INFINITY);
-    let mut miss = false;
-    for k in 0..3 {
-        let (dk, lo_k, hi_k) = (d[k], lo[k], hi[k]);
-        // Parallel to the slab: inside it or a miss, and no bound from it.
-        let parallel = dk == 0.0;
-        miss |= parallel & ((lo_k > 0.0) | (hi_k < 0.0));
+    for ((&dk, &lo_k), &hi_k) in d.iter().zip(lo).zip(hi) {
+        if dk == 0.0 {
+            // Parallel to the slab: inside it or a miss.
+            if lo_k > 0.0 || hi_k < 0.0 {
+                return f64::INFINITY;
+            }
+            continue;
+        }
         let inv = 1.0 / dk;
         let (a, b) = (lo_k * inv, hi_k * inv);
-        let near = if a < b { a } else { b };
-        let far = if a < b { b } else { a };
-        t0 = if !parallel & (near > t0) { near } else { t0 };
-        t1 = if !parallel & (far < t1) { far } else { t1 };
+        let (near, far) = if a < b { (a, b) } else { (b, a) };
+        if near > t0 {
+            t0 = near;
+        }
+        if far < t1 {
+            t1 = far;
+        }
     }
-    let out = if t0 >= 0.0 { t0 } else { 0.0 };
-    if miss | (t0 > t1) | (t1 < 0.0) {
+    if t0 > t1 || t1 < 0.0 {
         f64::INFINITY
+    } else if t0 >= 0.0 {
+        t0
     } else {
-        out
-    }
-}
-
-/// The fast cast of one band into `t_buf` / `code` (the floor, then every part over its
-/// rectangle), run through [`pulp::Arch::dispatch`] so that the branch-free row loops use the
-/// CPU's widest vector unit; the same operations as [`super::previous::render_exact_previous`]'s
-/// loops, hence the same bits.
-struct FastCast<'a> {
-    rows: usize,
-    row0: usize,
-    a: &'a [f64],
-    b: &'a [f64],
-    columns: &'a [[f64; 3]; 3],
-    origin: [f64; 3],
-    parts: &'a [Part],
-    frame_parts: &'a [FramePart],
-    t_buf: &'a mut [f64],
-    code: &'a mut [i32],
-}
-
-impl pulp::WithSimd for FastCast<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) {
-        let FastCast { rows, row0, a, b, columns, origin, parts, frame_parts, t_buf, code } = self;
-        let w = a.len();
-        // The floor: solid half-space z <= 0, as parry's (0 from inside).
-        for k in 0..rows {
-            let (row_t, row_code) = (&mut t_buf[k * w..(k + 1) * w], &mut code[k * w..(k + 1) * w]);
-            if origin[2] <= 0.0 {
-                row_t.fill(0.0);
-                row_code.fill(HIT_FLOOR);
-                continue;
-            }
-            let bz = columns[1][2] * b[row0 + k];
-            for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(a) {
-                let dz = columns[0][2] * au + bz + columns[2][2];
-                let t = -origin[2] / dz;
-                let hit = (dz < 0.0) & t.is_finite();
-                *t_out = if hit { t } else { *t_out };
-                *code_out = if hit { HIT_FLOOR } else { *code_out };
-            }
-        }
-        for (i, (part, fp)) in parts.iter().zip(frame_parts).enumerate() {
-            let Some((c0, c1, r0, r1)) = fp.rect else { continue };
-            let (r0, r1) = (r0.max(row0), r1.min(row0 + rows));
-            for (v, &bv) in b.iter().enumerate().take(r1).skip(r0) {
-                let base = [fp.e[1][0] * bv + fp.e[2][0], fp.e[1][1] * bv + fp.e[2][1], fp.e[1][2] * bv + fp.e[2][2]];
-                let k = (v - row0) * w;
-                let (row_t, row_code) = (&mut t_buf[k + c0..k + c1], &mut code[k + c0..k + c1]);
-                let cols = &a[c0..c1];
-                let e0 = fp.e[0];
-                match &fp.slabs {
-                    Some((lo, hi)) => {
-                        for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(cols) {
-                            let d = [e0[0] * au + base[0], e0[1] * au + base[1], e0[2] * au + base[2]];
-                            let t = box_entry_select(lo, hi, d);
-                            let nearer = t < *t_out;
-                            *t_out = if nearer { t } else { *t_out };
-                            *code_out = if nearer { i as i32 } else { *code_out };
-                        }
-                    }
-                    None => {
-                        for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(cols) {
-                            let d = [e0[0] * au + base[0], e0[1] * au + base[1], e0[2] * au + base[2]];
-                            let t = part.cast_local(fp.origin, d);
-                            if t < *t_out {
-                                *t_out = t;
-                                *code_out = i as i32;
-                            }
-                        }
-                    }
-                }
-            }
-        }
-    }
-}
-
-/// Per hit code (`code + 2`: nothing, the floor, then each part) the bytes, albedo luminance and
-/// object index of a surface whose look is one colour, and whether the part needs per-pixel
-/// shading (a texture) instead.
-struct ShadeTable {
-    rgb: Vec<[u8; 3]>,
-    luminance: Vec<f32>,
-    object: Vec<i32>,
-    textured: Vec<bool>,
-}
-
-impl ShadeTable {
-    fn new(parts: &[Part], frame_parts: &[FramePart], floor_flat: ([u8; 3], f32)) -> Self {
-        let mut t = ShadeTable {
-            rgb: vec![[0; 3], floor_flat.0],
-            luminance: vec![f32::NAN, floor_flat.1],
-            object: vec![HIT_NOTHING, HIT_FLOOR],
-            textured: vec![false, false],
-        };
-        for (part, fp) in parts.iter().zip(frame_parts) {
-            let (rgb, l) = fp.flat.unwrap_or(([0; 3], f32::NAN));
-            t.rgb.push(rgb);
-            t.luminance.push(l);
-            t.object.push(part.object() as i32);
-            t.textured.push(fp.flat.is_none());
-        }
-        t
-    }
-}
-
-/// Shading of one band without a normal (no directional light, no surface angle wanted): the
-/// table's bytes for every pixel, then each textured part's pixels in one batch (the noise
-/// texture through [`value_noise_batch`]), then part index to object index. The same
-/// operations per pixel as [`super::previous::render_exact_previous`], hence the same bits.
-struct FlatShade<'a> {
-    w: usize,
-    row0: usize,
-    a: &'a [f64],
-    b: &'a [f64],
-    ambient: f64,
-    parts: &'a [Part],
-    frame_parts: &'a [FramePart],
-    table: &'a ShadeTable,
-    t_buf: &'a [f64],
-    code: &'a mut [i32],
-    rgb: &'a mut [[u8; 3]],
-    lum: Option<&'a mut [f32]>,
-}
-
-impl pulp::WithSimd for FlatShade<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) {
-        let FlatShade { w, row0, a, b, ambient, parts, frame_parts, table, t_buf, code, rgb, mut lum } = self;
-        // Band-local pixel indices of each textured part, in pixel order.
-        let mut lists: Vec<Vec<u32>> = vec![Vec::new(); parts.len()];
-        let mut lum_none: [f32; 0] = [];
-        let with_lum = lum.is_some();
-        let lum_out: &mut [f32] = lum.as_deref_mut().unwrap_or(&mut lum_none);
-        for (i, (c, out)) in code.iter_mut().zip(rgb.iter_mut()).enumerate() {
-            let k = (*c + 2) as usize;
-            *out = table.rgb[k];
-            if with_lum {
-                lum_out[i] = table.luminance[k];
-            }
-            if table.textured[k] {
-                lists[k - 2].push(i as u32);
-            }
-            *c = table.object[k];
-        }
-        let mut batch = NoiseBatch::default();
-        let mut points: [Vec<f64>; 3] = Default::default();
-        for (part_index, list) in lists.iter().enumerate() {
-            if list.is_empty() {
-                continue;
-            }
-            let (part, fp) = (&parts[part_index], &frame_parts[part_index]);
-            for p in &mut points {
-                p.clear();
-            }
-            for &i in list {
-                let i = i as usize;
-                let (u, v) = (i % w, row0 + i / w);
-                let (o, d, t) = (fp.origin, fp.direction(a[u], b[v]), t_buf[i]);
-                for (k, p) in points.iter_mut().enumerate() {
-                    p.push(o[k] + t * d[k]);
-                }
-            }
-            let appearance = &part.inner.appearance;
-            let mut cell = NoiseCell::default();
-            match appearance.noise() {
-                Some((scale_m, amplitude)) => {
-                    let [px, py, pz] = &points;
-                    value_noise_batch(appearance.seed, scale_m, [px, py, pz], &mut cell, &mut batch);
-                    let color = appearance.color;
-                    for (&i, &n) in list.iter().zip(&batch.noise) {
-                        let albedo = color.map(|c| (c * (1.0 + amplitude * n)).clamp(0.0, 1.0));
-                        rgb[i as usize] = to_bytes(albedo, ambient);
-                        if let Some(lum) = lum.as_deref_mut() {
-                            lum[i as usize] = luminance(albedo) as f32;
-                        }
-                    }
-                }
-                None => {
-                    for (j, &i) in list.iter().enumerate() {
-                        let albedo = appearance.albedo_rgb([points[0][j], points[1][j], points[2][j]]);
-                        rgb[i as usize] = to_bytes(albedo, ambient);
-                        if let Some(lum) = lum.as_deref_mut() {
-                            lum[i as usize] = luminance(albedo) as f32;
-                        }
-                    }
-                }
-            }
-        }
+        0.0
     }
 }
 
 /// Albedo times shade as 0-255 bytes.
 #[inline(always)]
-pub(super) fn to_bytes(albedo: [f64; 3], shade: f64) -> [u8; 3] {
+fn to_bytes(albedo: [f64; 3], shade: f64) -> [u8; 3] {
     albedo.map(|a| round_byte((a * shade).clamp(0.0, 1.0) * 255.0))
 }
 
@@ -484,7 +294,6 @@ pub(crate) fn render_exact(
     // The floor's colour is one colour: its normal is the same everywhere.
     let floor_flat = (to_bytes(floor_albedo, light.shade([0.0, 0.0, 1.0])), luminance(floor_albedo) as f32);
 
-    let table = ShadeTable::new(&parts, &frame_parts, floor_flat);
     // Unwanted outputs stay empty; their bands get a one-element stand-in (never read).
     let band_len = ROWS_PER_BAND * w;
     let bands = n.div_ceil(band_len);
@@ -517,18 +326,59 @@ pub(crate) fn render_exact(
                 ]
             };
             if !reference {
-                pulp::Arch::new().dispatch(FastCast {
-                    rows,
-                    row0,
-                    a: &a,
-                    b: &b,
-                    columns: &columns,
-                    origin,
-                    parts: &parts,
-                    frame_parts: &frame_parts,
-                    t_buf: &mut t_buf,
-                    code,
-                });
+                // The floor: solid half-space z <= 0, as parry's (0 from inside).
+                for k in 0..rows {
+                    let (row_t, row_code) = (&mut t_buf[k * w..(k + 1) * w], &mut code[k * w..(k + 1) * w]);
+                    if origin[2] <= 0.0 {
+                        row_t.fill(0.0);
+                        row_code.fill(HIT_FLOOR);
+                        continue;
+                    }
+                    let bz = columns[1][2] * b[row0 + k];
+                    for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(&a) {
+                        let dz = columns[0][2] * au + bz + columns[2][2];
+                        if dz < 0.0 {
+                            let t = -origin[2] / dz;
+                            if t.is_finite() {
+                                *t_out = t;
+                                *code_out = HIT_FLOOR;
+                            }
+                        }
+                    }
+                }
+                for (i, (part, fp)) in parts.iter().zip(&frame_parts).enumerate() {
+                    let Some((c0, c1, r0, r1)) = fp.rect else { continue };
+                    let (r0, r1) = (r0.max(row0), r1.min(row0 + rows));
+                    for (v, &bv) in b.iter().enumerate().take(r1).skip(r0) {
+                        let base =
+                            [fp.e[1][0] * bv + fp.e[2][0], fp.e[1][1] * bv + fp.e[2][1], fp.e[1][2] * bv + fp.e[2][2]];
+                        let k = (v - row0) * w;
+                        let (row_t, row_code) = (&mut t_buf[k + c0..k + c1], &mut code[k + c0..k + c1]);
+                        let cols = &a[c0..c1];
+                        let ray =
+                            |au: f64| [fp.e[0][0] * au + base[0], fp.e[0][1] * au + base[1], fp.e[0][2] * au + base[2]];
+                        match &fp.slabs {
+                            Some((lo, hi)) => {
+                                for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(cols) {
+                                    let t = box_entry(lo, hi, ray(au));
+                                    if t < *t_out {
+                                        *t_out = t;
+                                        *code_out = i as i32;
+                                    }
+                                }
+                            }
+                            None => {
+                                for ((t_out, code_out), &au) in row_t.iter_mut().zip(row_code.iter_mut()).zip(cols) {
+                                    let t = part.cast_local(fp.origin, ray(au));
+                                    if t < *t_out {
+                                        *t_out = t;
+                                        *code_out = i as i32;
+                                    }
+                                }
+                            }
+                        }
+                    }
+                }
             } else {
                 for k in 0..rows {
                     for u in 0..w {
@@ -546,23 +396,6 @@ pub(crate) fn render_exact(
                 *out = t as f32;
             }
             let (want_lum, want_inc) = (lum.len() == depth.len(), incidence.len() == depth.len());
-            if !want_normal {
-                pulp::Arch::new().dispatch(FlatShade {
-                    w,
-                    row0,
-                    a: &a,
-                    b: &b,
-                    ambient: light.ambient,
-                    parts: &parts,
-                    frame_parts: &frame_parts,
-                    table: &table,
-                    t_buf: &t_buf,
-                    code,
-                    rgb,
-                    lum: if want_lum { Some(lum) } else { None },
-                });
-                return;
-            }
             // One noise-lattice cell per part: consecutive pixels of a surface share it.
             let mut cells = vec![NoiseCell::default(); parts.len()];
             for k in 0..rows {
@@ -654,8 +487,6 @@ pub(crate) fn kinect_frame(
     let fraction = effects.edge_jump_fraction;
     let quantiser = effects.quantiser(intr.fx);
     let exact_depth = &exact.depth_m;
-    let (edge_dropout, black_dropout, black_albedo) =
-        (effects.edge_dropout, effects.black_dropout, effects.black_albedo);
     depth_m.par_chunks_mut(w).zip(valid.par_chunks_mut(w)).enumerate().for_each(|(v, (depth_row, valid_row))| {
         let mut rng = row_rng(seed, v as u64);
         let row = &exact_depth[v * w..(v + 1) * w];
@@ -664,20 +495,6 @@ pub(crate) fn kinect_frame(
         let down = if v + 1 < h { &exact_depth[(v + 1) * w..(v + 2) * w] } else { row };
         let luminance = exact.albedo_luminance.get(v * w..(v + 1) * w);
         let incidence = exact.incidence_rad.get(v * w..(v + 1) * w);
-        // Each pixel's keep probability under the edge and black dropouts first, in one
-        // branch-free pass (it depends on the exact image only; NaN where nothing is hit).
-        let mut keep = vec![NO_DROPOUT; w];
-        pulp::Arch::new().dispatch(DropoutPass {
-            row,
-            up,
-            down,
-            luminance,
-            fraction,
-            edge_dropout,
-            black_dropout,
-            black_albedo,
-            keep: &mut keep,
-        });
         for u in 0..w {
             let z = f64::from(row[u]);
             if !(z.is_finite() && z > 0.0) {
@@ -693,10 +510,27 @@ pub(crate) fn kinect_frame(
             if !(measured > 0.0 && measured >= effects.min_depth_m && measured <= effects.max_depth_m) {
                 continue;
             }
-            // A draw only where a dropout can happen, as before.
-            if keep[u] != NO_DROPOUT {
+            // A depth edge: a 4-neighbour's exact depth jumps (or it sees nothing).
+            let jumps = |zn: f32| {
+                let zn = f64::from(zn);
+                !zn.is_finite() || (z - zn).abs() > fraction * z.min(zn)
+            };
+            let p_edge = if effects.edge_dropout > 0.0
+                && ((u > 0 && jumps(row[u - 1])) || (u + 1 < w && jumps(row[u + 1])) || jumps(up[u]) || jumps(down[u]))
+            {
+                effects.edge_dropout
+            } else {
+                0.0
+            };
+            let p_black =
+                if effects.black_dropout > 0.0 && luminance.is_some_and(|l| f64::from(l[u]) < effects.black_albedo) {
+                    effects.black_dropout
+                } else {
+                    0.0
+                };
+            if p_edge > 0.0 || p_black > 0.0 {
                 let x: f64 = rng.random();
-                if x >= keep[u] {
+                if x >= (1.0 - p_edge) * (1.0 - p_black) {
                     continue;
                 }
             }
@@ -705,58 +539,4 @@ pub(crate) fn kinect_frame(
         }
     });
     RgbdFrame { intrinsics: *intr, pose: *pose, depth_m, rgb: exact.rgb, object_index: exact.code, valid }
-}
-
-/// [`DropoutPass`]'s mark of a pixel no dropout applies to (it draws nothing): not a probability.
-const NO_DROPOUT: f64 = 2.0;
-
-/// The keep probability `(1 - p_edge) (1 - p_black)` of each pixel of one row under the
-/// Kinect's dropouts (see [`kinect_frame`]), [`NO_DROPOUT`] where neither applies.
-/// Dispatched through `pulp` so that the neighbour tests run on the vector units.
-struct DropoutPass<'a> {
-    row: &'a [f32],
-    up: &'a [f32],
-    down: &'a [f32],
-    luminance: Option<&'a [f32]>,
-    fraction: f64,
-    edge_dropout: f64,
-    black_dropout: f64,
-    black_albedo: f64,
-    keep: &'a mut [f64],
-}
-
-impl pulp::WithSimd for DropoutPass<'_> {
-    type Output = ();
-
-    #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) {
-        let DropoutPass { row, up, down, luminance, fraction, edge_dropout, black_dropout, black_albedo, keep } = self;
-        let w = row.len();
-        if w == 0 {
-            return;
-        }
-        // A neighbour's exact depth jumps (or it sees nothing); at the image's border the pixel
-        // itself stands in, which never jumps from a valid depth.
-        #[inline(always)]
-        fn jumps(z: f64, zn: f32, fraction: f64) -> bool {
-            let zn = f64::from(zn);
-            !zn.is_finite() | ((z - zn).abs() > fraction * z.min(zn))
-        }
-        let edge = edge_dropout > 0.0;
-        for u in 0..w {
-            let z = f64::from(row[u]);
-            let left = row[if u > 0 { u - 1 } else { u }];
-            let right = row[if u + 1 < w { u + 1 } else { u }];
-            let is_edge = edge
-                & (jumps(z, left, fraction)
-                    | jumps(z, right, fraction)
-                    | jumps(z, up[u], fraction)
-                    | jumps(z, down[u], fraction));
-            let p_edge = if is_edge { edge_dropout } else { 0.0 };
-            let is_black = black_dropout > 0.0 && luminance.is_some_and(|l| f64::from(l[u]) < black_albedo);
-            let p_black = if is_black { black_dropout } else { 0.0 };
-            let draw = (p_edge > 0.0) | (p_black > 0.0);
-            keep[u] = if draw { (1.0 - p_edge) * (1.0 - p_black) } else { NO_DROPOUT };
-        }
-    }
 }

@@ -218,76 +218,6 @@ fn value_noise_cached(seed: u64, p: [f64; 3], cell: &mut NoiseCell) -> f64 {
     acc
 }
 
-/// Scratch arrays of [`value_noise_batch`], kept between calls (one per render band).
-#[derive(Debug, Default)]
-pub(crate) struct NoiseBatch {
-    /// Lattice cell corner (floored coordinate) per axis and point.
-    corner: [Vec<f64>; 3],
-    /// Smoothstep weights per axis and point.
-    weight: [Vec<f64>; 3],
-    /// The cell's eight lattice values per point, one array per corner.
-    values: [Vec<f64>; 8],
-    /// The noise value per point.
-    pub(crate) noise: Vec<f64>,
-}
-
-/// [`value_noise_cached`] at each point `(p[0][j], p[1][j], p[2][j]) / scale_m` into
-/// `batch.noise`: the same operations in the same order per point, hence the same bits, laid out
-/// as arrays so that the division, floor, smoothstep and the eight-term sum run on the vector
-/// units (call it inside a `pulp` dispatch); only the lattice look-up is per point, through
-/// `cell` (the floor here is `f64::floor`, equal to [`floor_fast`] for every input).
-#[inline(always)]
-pub(crate) fn value_noise_batch(seed: u64, scale_m: f64, p: [&[f64]; 3], cell: &mut NoiseCell, batch: &mut NoiseBatch) {
-    let n = p[0].len();
-    for ((corner, weight), pk) in batch.corner.iter_mut().zip(&mut batch.weight).zip(p) {
-        corner.clear();
-        weight.clear();
-        corner.extend(pk.iter().map(|&x| (x / scale_m).floor()));
-        weight.extend(pk.iter().zip(corner.iter()).map(|(&x, &c)| {
-            let t = x / scale_m - c;
-            t * t * (3.0 - 2.0 * t)
-        }));
-    }
-    for values in &mut batch.values {
-        values.resize(n, 0.0);
-    }
-    for j in 0..n {
-        let (i, jj, kk) = (batch.corner[0][j] as i64, batch.corner[1][j] as i64, batch.corner[2][j] as i64);
-        if cell.key != Some((seed, i, jj, kk)) {
-            for dk in 0..2 {
-                for dj in 0..2 {
-                    for di in 0..2 {
-                        cell.values[(dk * 2 + dj) * 2 + di] =
-                            lattice(seed, i + di as i64, jj + dj as i64, kk + dk as i64);
-                    }
-                }
-            }
-            cell.key = Some((seed, i, jj, kk));
-        }
-        for (values, &v) in batch.values.iter_mut().zip(&cell.values) {
-            values[j] = v;
-        }
-    }
-    let [f0, f1, f2] = &batch.weight;
-    let v = &batch.values;
-    batch.noise.clear();
-    batch.noise.extend((0..n).map(|j| {
-        let f = [f0[j], f1[j], f2[j]];
-        let mut acc = 0.0;
-        for dk in 0..2 {
-            for dj in 0..2 {
-                for di in 0..2 {
-                    let w = (if di == 1 { f[0] } else { 1.0 - f[0] })
-                        * (if dj == 1 { f[1] } else { 1.0 - f[1] })
-                        * (if dk == 1 { f[2] } else { 1.0 - f[2] });
-                    acc += w * v[(dk * 2 + dj) * 2 + di][j];
-                }
-            }
-        }
-        acc
-    }));
-}
-
 impl Appearance {
     /// A uniform colour.
     pub fn uniform(color: [f64; 3]) -> Self {
@@ -376,14 +306,6 @@ impl Appearance {
                 self.color.map(|c| (c * (1.0 + amplitude * n)).clamp(0.0, 1.0))
             }
             _ => self.albedo_rgb(local_point_m),
-        }
-    }
-
-    /// `(scale_m, amplitude)` of a noise texture (see [`value_noise_batch`]), `None` otherwise.
-    pub(crate) fn noise(&self) -> Option<(f64, f64)> {
-        match self.texture {
-            Texture::Noise { scale_m, amplitude } => Some((scale_m, amplitude)),
-            _ => None,
         }
     }
 

@@ -18,7 +18,7 @@ mod object;
 mod scene;
 mod shape;
 
-pub(crate) use self::appearance::{value_noise_batch, NoiseBatch, NoiseCell};
+pub(crate) use self::appearance::NoiseCell;
 pub use self::appearance::{Appearance, Axis, Texture, DEFAULT_COLOR, MAX_TEXTURE_SCALE_M};
 pub use self::json::{scene_from_json, scene_to_json, SceneDocument, SCENE_SCHEMA};
 pub use self::object::{SceneObject, MAX_BASE_HEIGHT_M, MAX_COORDINATE_M, MAX_SIZE_M};
