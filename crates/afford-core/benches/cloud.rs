@@ -225,7 +225,9 @@ fn bench_real_frame(c: &mut Criterion) {
             normals_organised(&frame, width, height, Search::Knn(16), origin).expect("valid").curvature.len()
         }),
         ("grid k16 normals", &|| normals(&frame, Search::Knn(16), origin).expect("valid").curvature.len()),
-        ("reference k16 normals", &|| normals_reference(&frame, Search::Knn(16), origin).expect("valid").curvature.len()),
+        ("reference k16 normals", &|| {
+            normals_reference(&frame, Search::Knn(16), origin).expect("valid").curvature.len()
+        }),
     ];
     for (what, run) in cases {
         let reps = 3;

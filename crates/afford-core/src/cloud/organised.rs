@@ -258,7 +258,8 @@ impl<'a> OrganisedIndex<'a> {
     /// (widened), or `None` when the ball is not well in front of the camera.
     fn ball_rect(&self, row: usize, q: &[f64; 3], radius_m: f64) -> Option<Rect> {
         let r = radius_m * (1.0 + MARGIN);
-        if !(q[2] > 2.0 * r) {
+        // Written so that a NaN radius gives None too.
+        if q[2].partial_cmp(&(2.0 * r)) != Some(std::cmp::Ordering::Greater) {
             return None;
         }
         let (a0, a1) = slope_interval(q[0], q[2], r);
@@ -383,9 +384,8 @@ impl<'a> OrganisedIndex<'a> {
     /// smallest `(d2, row)` are the k nearest. False (and `out` unspecified) if no radius
     /// tried holds `k` points or the ball reaches behind the camera.
     fn knn_within(&self, row: usize, q: &[f64; 3], k: usize, radius_m: f64, out: &mut Vec<Neighbor>) -> bool {
-        let order = |a: &Neighbor, b: &Neighbor| {
-            a.distance_sq_m2.total_cmp(&b.distance_sq_m2).then(a.index.cmp(&b.index))
-        };
+        let order =
+            |a: &Neighbor, b: &Neighbor| a.distance_sq_m2.total_cmp(&b.distance_sq_m2).then(a.index.cmp(&b.index));
         let mut r = radius_m;
         for _ in 0..GUESS_TRIES {
             let Some(rect) = self.ball_rect(row, q, r) else { return false };
@@ -559,10 +559,10 @@ pub(crate) mod tests {
         let tree = NeighborIndex::new(points)?;
         let (mut got, mut want) = (Vec::new(), Vec::new());
         for &search in searches {
-            for row in 0..points.len() {
+            for (row, p) in points.iter().enumerate() {
                 index.search(row, search, &mut got);
-                if is_finite_point(&points[row]) {
-                    tree.search(&points[row], search, &mut want);
+                if is_finite_point(p) {
+                    tree.search(p, search, &mut want);
                 } else {
                     want.clear();
                 }
