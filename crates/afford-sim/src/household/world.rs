@@ -951,12 +951,17 @@ mod tests {
         for _ in 0..10 {
             o = w.step(0.3, 0.0, 0.0, GripperCommand::Open).expect("drive");
         }
+        // Stop: the chassis lags its wheels by the tyres' slip while accelerating and gets that
+        // back while braking.
+        for _ in 0..10 {
+            o = w.step(0.0, 0.0, 0.0, GripperCommand::Open).expect("stop");
+        }
         let end = w.truth_base_pose();
         let moved = (end[0] - start[0]).hypot(end[1] - start[1]);
         // The encoders see the true wheel turns; odometry reads them with the nominal radius.
         let expected = moved * WHEEL_RADIUS_NOMINAL_M / WHEEL_RADIUS_TRUE_M;
         assert!((o.odometry_forward_m - expected).abs() < 0.003, "{} vs {expected}", o.odometry_forward_m);
-        assert!((o.time_s - 2.0).abs() < 1e-12);
+        assert!((o.time_s - 3.0).abs() < 1e-12);
     }
 
     #[test]
