@@ -91,7 +91,10 @@ def _euclidean_clusters(points: np.ndarray, *, tolerance_m: float, min_size: int
     return [np.arange(points.shape[0])]
 
 
-def _normals(points: np.ndarray, k: int | None = None, radius_m: float | None = None) -> tuple[np.ndarray, np.ndarray]:
+def _normals(points: np.ndarray, k: int | None = None, radius_m: float | None = None,
+             organised: tuple[int, int] | None = None) -> tuple[np.ndarray, np.ndarray]:
+    # an organised call's rows must be the frame's pixels, one per row
+    assert organised is None or organised[0] * organised[1] == points.shape[0]
     _CALLS.append(("normals", None))  # no `threads`
     return np.tile([0.0, 0.0, -1.0], (points.shape[0], 1)), np.zeros(points.shape[0])
 
