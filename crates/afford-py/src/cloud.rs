@@ -318,7 +318,8 @@ pub fn localise_frame<'py>(
         expected: "a C-contiguous (N, 3) float32 array".into(),
     })?;
     let rows = flat.as_chunks::<3>().0; // shape (N, 3): no remainder
-    let planes = PlaneConfig { distance_m, max_iterations, min_inliers, remaining_fraction, seed, ..PlaneConfig::default() };
+    let planes =
+        PlaneConfig { distance_m, max_iterations, min_inliers, remaining_fraction, seed, ..PlaneConfig::default() };
     let config = LocaliseConfig { max_depth_m, planes, voxel_m, tolerance_m, min_size, max_size };
     let found = detached(py, threads, || core_localise_frame(rows, &config, intrinsics))?;
     found

@@ -3,11 +3,11 @@
 
 use afford_core::image::{
     canny as core_canny, descriptor_2d as core_descriptor, descriptors_2d as core_descriptors,
-    object_descriptor as core_object_descriptor,
     edge_orientation_histogram as core_edge_histogram, gaussian_filter as core_gaussian, glcm_properties,
-    graycomatrix as core_graycomatrix, hsv_histogram as core_hsv_histogram, quantize_gray as core_quantize,
-    rgb8_to_gray, rgb8_to_hsv, rgb_to_gray, rgb_to_hsv, BoundaryMode, CannyConfig, Descriptor2dConfig, GlcmProperty,
-    GrayImage, HsvBins, LevelImage, RgbImage, DESCRIPTOR_2D_DIM,
+    graycomatrix as core_graycomatrix, hsv_histogram as core_hsv_histogram,
+    object_descriptor as core_object_descriptor, quantize_gray as core_quantize, rgb8_to_gray, rgb8_to_hsv,
+    rgb_to_gray, rgb_to_hsv, BoundaryMode, CannyConfig, Descriptor2dConfig, GlcmProperty, GrayImage, HsvBins,
+    LevelImage, RgbImage, DESCRIPTOR_2D_DIM,
 };
 use afford_core::CoreError;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray2, PyReadonlyArray3, PyUntypedArrayMethods};

@@ -127,7 +127,8 @@ mod tests {
         let mut cube = Vec::new();
         for i in 0..13 {
             for j in 0..13 {
-                cube.push([0.1025 + i as f32 * 0.005, 0.0525 + j as f32 * 0.005, 0.8]); // voxel centres
+                cube.push([0.1025 + i as f32 * 0.005, 0.0525 + j as f32 * 0.005, 0.8]);
+                // voxel centres
             }
         }
         points.extend(&cube);

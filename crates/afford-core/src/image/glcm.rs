@@ -191,12 +191,15 @@ pub(crate) fn count_into(
     let first: Vec<usize> = offsets.iter().map(|o| offsets.iter().position(|p| p == o).unwrap_or(0)).collect();
     counts.clear();
     counts.resize(l2 * offsets.len(), 0);
-    counts.par_chunks_mut(l2).enumerate().filter(|(m, _)| first[*m] == *m).for_each_init(Vec::new, |tables, (m, out)| {
-        count_pairs(image, offsets[m], levels, out, tables);
-        if symmetric {
-            symmetrize(out, levels);
-        }
-    });
+    counts.par_chunks_mut(l2).enumerate().filter(|(m, _)| first[*m] == *m).for_each_init(
+        Vec::new,
+        |tables, (m, out)| {
+            count_pairs(image, offsets[m], levels, out, tables);
+            if symmetric {
+                symmetrize(out, levels);
+            }
+        },
+    );
     for (m, &f) in first.iter().enumerate() {
         if f != m {
             counts.copy_within(f * l2..(f + 1) * l2, m * l2);

@@ -35,7 +35,7 @@ pub use self::descriptor::descriptor_2d_reference;
 pub use self::descriptor::{
     descriptor_2d, descriptors_2d, quantize_gray, Descriptor2dConfig, RgbImage, DESCRIPTOR_2D_DIM,
 };
-pub use self::joint::object_descriptor;
 pub use self::glcm::{
     glcm_offset, glcm_properties, graycomatrix, Glcm, GlcmProperty, LevelImage, MAX_GLCM_ENTRIES, MAX_LEVELS,
 };
+pub use self::joint::object_descriptor;
