@@ -116,7 +116,13 @@ def test_batched_pca_normals_equal_the_per_point_definition(case: str) -> None:
     _, knn = tree.query(pts, k=f["params"]["k"])
     radius = [np.asarray(nb) for nb in tree.query_ball_point(pts, f["params"]["radius_m"])]
     for hoods in (list(knn), radius):
-        np.testing.assert_allclose(_pca_normals(pts, hoods, vp), _pca_normals_loop(pts, hoods, vp), rtol=0, atol=1e-9)
+        # The 400-point sample leaves some radius neighbourhoods with the point alone: a zero
+        # covariance, whose curvature 0 / 0 both definitions give as NaN. Only there.
+        with np.errstate(invalid="ignore"):
+            batched, loop = _pca_normals(pts, hoods, vp), _pca_normals_loop(pts, hoods, vp)
+        alone = np.array([len(np.unique(pts[nb], axis=0)) == 1 for nb in hoods])
+        np.testing.assert_array_equal(np.isnan(loop[:, 3]), alone)
+        np.testing.assert_allclose(batched, loop, rtol=0, atol=1e-9)
 
 
 @pytest.mark.parametrize("case", CASES)
