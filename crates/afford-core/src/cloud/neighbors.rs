@@ -58,6 +58,30 @@ pub struct Neighbor {
     pub distance_sq_m2: f64,
 }
 
+/// Inserts `cand` into `out`, the `k` nearest so far sorted by (d2, row): once `k` are held, a
+/// candidate costs one comparison with the k-th unless it is nearer (the order is total, so the
+/// set is the sort's). `d2` is a sum of squares, never -0 or NaN: `<` is `total_cmp`'s order.
+#[inline(always)]
+pub(crate) fn insert_nearest(out: &mut Vec<Neighbor>, k: usize, cand: Neighbor) {
+    let less = |a: &Neighbor, b: &Neighbor| {
+        a.distance_sq_m2 < b.distance_sq_m2 || (a.distance_sq_m2 == b.distance_sq_m2 && a.index < b.index)
+    };
+    let mut i = out.len();
+    if i == k {
+        if !less(&cand, &out[k - 1]) {
+            return;
+        }
+        i -= 1;
+    } else {
+        out.push(cand);
+    }
+    while i > 0 && less(&cand, &out[i - 1]) {
+        out[i] = out[i - 1];
+        i -= 1;
+    }
+    out[i] = cand;
+}
+
 /// Which neighbourhood a kernel uses: PCL's `setKSearch(k)` or `setRadiusSearch(r)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Search {
@@ -721,28 +745,10 @@ impl GridIndex {
     /// the k-th unless it is nearer (the order is total, so the set is the sort's).
     fn nearest_in(&self, q: &[f64; 3], k: usize, ranges: &[std::ops::Range<usize>], out: &mut Vec<Neighbor>) -> bool {
         out.clear();
-        // `d2` is a sum of squares, never -0 or NaN here: `<` is `total_cmp`'s order.
-        let less = |a: &Neighbor, b: &Neighbor| {
-            a.distance_sq_m2 < b.distance_sq_m2 || (a.distance_sq_m2 == b.distance_sq_m2 && a.index < b.index)
-        };
         for r in ranges {
             for slot in r.clone() {
                 let d2 = distance_sq(&self.points[slot], q);
-                let cand = Neighbor { index: self.rows[slot] as usize, distance_sq_m2: d2 };
-                let mut i = out.len();
-                if i == k {
-                    if !less(&cand, &out[k - 1]) {
-                        continue;
-                    }
-                    i -= 1;
-                } else {
-                    out.push(cand);
-                }
-                while i > 0 && less(&cand, &out[i - 1]) {
-                    out[i] = out[i - 1];
-                    i -= 1;
-                }
-                out[i] = cand;
+                insert_nearest(out, k, Neighbor { index: self.rows[slot] as usize, distance_sq_m2: d2 });
             }
         }
         out.len() == k

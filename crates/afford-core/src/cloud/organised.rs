@@ -52,7 +52,7 @@ use std::sync::OnceLock;
 
 use rayon::prelude::*;
 
-use super::neighbors::{distance_sq, is_finite_point, Neighbor, NeighborIndex, Search};
+use super::neighbors::{distance_sq, insert_nearest, is_finite_point, Neighbor, NeighborIndex, Search};
 use crate::error::CoreError;
 
 /// Relative widening of the ball's radius and slope intervals: far above the rounding of the
@@ -421,33 +421,14 @@ impl<'a> OrganisedIndex<'a> {
     /// Inserts the finite points of `rect` (minus `skip`, already scanned) into the sorted
     /// top-k `out` (by `(d2, row)`, the total order of [`NeighborIndex::knn`]).
     fn scan(&self, q: &[f64; 3], k: usize, rect: &Rect, skip: Option<&Rect>, out: &mut Vec<Neighbor>) {
-        // `d2` is a sum of squares, never -0; NaN rows are skipped before.
-        let less = |a: &Neighbor, b: &Neighbor| {
-            a.distance_sq_m2 < b.distance_sq_m2 || (a.distance_sq_m2 == b.distance_sq_m2 && a.index < b.index)
-        };
-        let mut insert = |cand: Neighbor| {
-            let mut i = out.len();
-            if i == k {
-                if !less(&cand, &out[k - 1]) {
-                    return;
-                }
-                i -= 1;
-            } else {
-                out.push(cand);
-            }
-            while i > 0 && less(&cand, &out[i - 1]) {
-                out[i] = out[i - 1];
-                i -= 1;
-            }
-            out[i] = cand;
-        };
+        // NaN rows are skipped before; `insert_nearest` keeps the k-d tree's (d2, row) order.
         for v in rect.v0..=rect.v1 {
             let base = v * self.width;
             let mut visit = |u0: usize, u1: usize| {
                 for u in u0..=u1 {
                     let p = &self.points[base + u];
                     if is_finite_point(p) {
-                        insert(Neighbor { index: base + u, distance_sq_m2: distance_sq(p, q) });
+                        insert_nearest(out, k, Neighbor { index: base + u, distance_sq_m2: distance_sq(p, q) });
                     }
                 }
             };
