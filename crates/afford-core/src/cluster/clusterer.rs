@@ -300,14 +300,7 @@ impl OnlineClusterer {
     /// `traversable[i]` the label of row `i`. All rows are validated first, so on error the
     /// model is unchanged. Returns the number of rows.
     pub fn partial_fit(&mut self, x: &[f32], traversable: &[bool]) -> Result<usize, CoreError> {
-        let n = check_matrix("X", x)?;
-        if traversable.len() != n {
-            return Err(CoreError::Shape {
-                name: "y".into(),
-                got: format!("({},)", traversable.len()),
-                expected: format!("({n},) to match X"),
-            });
-        }
+        let n = check_labelled_rows(x, traversable)?;
         for (row, &label) in x.chunks_exact(N_DIMS).zip(traversable) {
             self.update_unchecked(as_feature(row), label);
         }
@@ -319,14 +312,7 @@ impl OnlineClusterer {
     /// `_reference` twin for the equality test and the bench. Not a stable API.
     #[doc(hidden)]
     pub fn partial_fit_reference(&mut self, x: &[f32], traversable: &[bool]) -> Result<usize, CoreError> {
-        let n = check_matrix("X", x)?;
-        if traversable.len() != n {
-            return Err(CoreError::Shape {
-                name: "y".into(),
-                got: format!("({},)", traversable.len()),
-                expected: format!("({n},) to match X"),
-            });
-        }
+        let n = check_labelled_rows(x, traversable)?;
         let search = |m: &Self, f: &[f32; N_DIMS]| {
             if m.n_clusters() < PRUNE_FROM {
                 m.nearest(f)
@@ -408,4 +394,17 @@ impl OnlineClusterer {
 fn as_feature(row: &[f32]) -> &[f32; N_DIMS] {
     // chunks_exact(N_DIMS) guarantees the length.
     row.try_into().unwrap_or(&[0.0; N_DIMS])
+}
+
+/// Checks `partial_fit`'s input: whole rows of 13 in `x` and one label a row; returns the rows.
+fn check_labelled_rows(x: &[f32], traversable: &[bool]) -> Result<usize, CoreError> {
+    let n = check_matrix("X", x)?;
+    if traversable.len() != n {
+        return Err(CoreError::Shape {
+            name: "y".into(),
+            got: format!("({},)", traversable.len()),
+            expected: format!("({n},) to match X"),
+        });
+    }
+    Ok(n)
 }

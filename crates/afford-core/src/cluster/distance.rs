@@ -368,19 +368,19 @@ impl pulp::WithSimd for NearestPass<'_> {
 }
 
 #[inline(always)]
-fn min_lanes(a: f32, row: &[f32; LANES]) -> [f32; LANES] {
+pub(super) fn min_lanes(a: f32, row: &[f32; LANES]) -> [f32; LANES] {
     std::array::from_fn(|t| lesser(a, row[t]))
 }
 
 #[inline(always)]
-fn add_lanes(a: &[f32; LANES], b: &[f32; LANES]) -> [f32; LANES] {
+pub(super) fn add_lanes(a: &[f32; LANES], b: &[f32; LANES]) -> [f32; LANES] {
     std::array::from_fn(|t| a[t] + b[t])
 }
 
 /// `min(a, b)` for values that are never NaN (validated input): one `minps`, where `f32::min`
 /// adds a NaN check.
 #[inline(always)]
-fn lesser(a: f32, b: f32) -> f32 {
+pub(super) fn lesser(a: f32, b: f32) -> f32 {
     if a < b {
         a
     } else {

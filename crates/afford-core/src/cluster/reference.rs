@@ -3,7 +3,7 @@
 //! and the cluster bench run against the current search in the same process. Not a stable API.
 
 use super::centres::{Centres, STRIDE, SUM_H, SUM_T};
-use super::distance::{chunk_distances, distance_with, BoundQuery, LANES};
+use super::distance::{add_lanes, chunk_distances, distance_with, lesser, min_lanes, BoundQuery, LANES};
 use super::N_DIMS;
 use crate::features::patches::N_HEIGHT_BINS;
 
@@ -104,25 +104,6 @@ fn min_value(v: &[f32]) -> f32 {
     }
     let tail = chunks.remainder().iter().fold(f32::INFINITY, |m, &x| lesser(m, x));
     lanes.iter().fold(tail, |m, &x| lesser(m, x))
-}
-
-#[inline(always)]
-fn min_lanes(a: f32, row: &[f32; LANES]) -> [f32; LANES] {
-    std::array::from_fn(|t| lesser(a, row[t]))
-}
-
-#[inline(always)]
-fn add_lanes(a: &[f32; LANES], b: &[f32; LANES]) -> [f32; LANES] {
-    std::array::from_fn(|t| a[t] + b[t])
-}
-
-#[inline(always)]
-fn lesser(a: f32, b: f32) -> f32 {
-    if a < b {
-        a
-    } else {
-        b
-    }
 }
 
 /// The old pruned search: index and distance of the nearest of `len` centres (ties: the lowest
