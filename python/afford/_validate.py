@@ -95,6 +95,14 @@ def integer(name: str, value: Any, *, minimum: int = 0, maximum: int = 2**63 - 1
     return number
 
 
+def workers(value: Any) -> int | None:
+    """A collection's ``workers``: ``None`` (all cores) or a positive int; anything else is an
+    :class:`InvalidParameterError` naming it (a collect's documented error, not a TypeError)."""
+    if value is not None and (not isinstance(value, int) or isinstance(value, bool) or value < 1):
+        raise InvalidParameterError(f"invalid workers = {value!r}: must be a positive integer")
+    return value
+
+
 def real_array(name: str, value: Any) -> NDArray[np.float64]:
     """``value`` as a float64 array; ints convert, bools, complex, strings and objects do not."""
     try:

@@ -18,7 +18,7 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
-from afford import _core
+from afford import _core, _validate
 from afford.data import store, traversability
 from afford.exceptions import InvalidParameterError
 from afford.scanner import Scanner
@@ -149,8 +149,7 @@ def collect_traversability(
     from tqdm import tqdm
 
     config.validate()
-    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
-        raise InvalidParameterError(f"invalid workers = {workers!r}: must be a positive integer")
+    _validate.workers(workers)
     say = note if note is not None else print
     with store.DatasetWriter(out, config.to_toml(), metadata=traversability.shard_metadata()) as writer:
         for line in writer.report.notes():
@@ -344,8 +343,7 @@ def collect_objects(
     from afford.rgbd import CameraRig
 
     config.validate()
-    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
-        raise InvalidParameterError(f"invalid workers = {workers!r}: must be a positive integer")
+    _validate.workers(workers)
     say = note if note is not None else print
     views = config.views()
     rig = CameraRig()

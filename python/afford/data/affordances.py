@@ -62,6 +62,7 @@ from typing import Any
 import numpy as np
 import pyarrow as pa
 
+from afford import _validate
 from afford.data import store
 from afford.data.traversability import Column
 from afford.exceptions import InvalidParameterError
@@ -649,8 +650,7 @@ def collect_affordances(
     from tqdm import tqdm
 
     config.validate()
-    if workers is not None and (not isinstance(workers, int) or isinstance(workers, bool) or workers < 1):
-        raise InvalidParameterError(f"invalid workers = {workers!r}: must be a positive integer")
+    _validate.workers(workers)
     say = note if note is not None else print
     with store.DatasetWriter(out, config.to_toml(), metadata=shard_metadata()) as writer:
         for line in writer.report.notes():
