@@ -121,7 +121,16 @@ def _descriptor(crop: np.ndarray) -> np.ndarray:
     return np.zeros(256)
 
 
+def _localise(kinect_frame: _Frame, rig: _Rig, *, threads: int | None = None) -> list[Any]:
+    assert isinstance(kinect_frame, _Frame) and isinstance(rig, _Rig)  # the bench's frame and rig
+    _CALLS.append(("localise", threads))
+    return []
+
+
 def _stand_ins(monkeypatch: pytest.MonkeyPatch) -> None:
+    import afford.tabletop
+
+    monkeypatch.setattr(afford.tabletop, "localise", _localise)
     for name, value in [("KinectCamera", _Kinect), ("ColorCamera", lambda: None), ("CameraRig", _Rig),
                         ("look_at", lambda eye, target: (eye, np.eye(3)))]:
         monkeypatch.setattr(afford, name, value, raising=False)
@@ -143,6 +152,11 @@ def test_the_harness_times_every_case_and_passes_threads(monkeypatch: pytest.Mon
     for case in ("normals", "vfh", "descriptor_2d"):  # no `threads`: timed once, as they are
         assert [k for k in r["afford"] if k.startswith(case + "_threads_")] == [f"{case}_threads_default"]
     assert ("segment_planes", 1) in _CALLS and ("fpfh", cores) in _CALLS and ("euclidean_clusters", cores) in _CALLS
+    # The localisation case is the user's call on the bench's one frame: no render of its own
+    # (the frame is rendered once for the inputs, then in the frame case: 1 warm-up + 2 repeats
+    # per thread count).
+    assert _CALLS.count(("localise", 1)) == 3 and _CALLS.count(("localise", cores)) == 3
+    assert sum(1 for name, _ in _CALLS if name == "render") == 1 + 3 * len(counts)
     # vfh is timed alone: normals run twice while the inputs are made (the object's, the
     # voxels'), then only in the normals case (1 warm-up + 2 repeats), never per vfh call.
     assert _CALLS.count(("normals", None)) == 2 + 3 and _CALLS.count(("vfh", None)) == 3

@@ -93,6 +93,23 @@ def test_localise_in_one_native_call_equals_the_kernels_one_after_another(rig) -
             assert g.depth_m == w.depth_m
 
 
+def test_localise_on_the_standard_tabletop_equals_the_kernels_on_1_and_2_threads(rig) -> None:
+    # The frame `afford bench perception` times (several objects, a table, the floor beyond):
+    # the native call from the depth image equals the public kernels one after another.
+    from afford.scene import STANDARD_TABLETOP_KINECT as view
+
+    position, rotation = afford.look_at(view["eye"], view["target"])
+    kinect = rig.kinect.render(afford.Scene.standard_tabletop(), position=position, rotation=rotation)
+    want = T._localise_reference(kinect, rig)
+    assert len(want) >= 5
+    for threads in (1, 2):
+        got = T.localise(kinect, rig, threads=threads)
+        assert len(got) == len(want)
+        for g, w in zip(got, want):
+            np.testing.assert_array_equal(g.points.view(np.uint64), w.points.view(np.uint64))
+            assert (g.kinect_box, g.hd_box, g.depth_m) == (w.kinect_box, w.hd_box, w.depth_m)
+
+
 def test_box_iou_equals_the_pixel_count_iou() -> None:
     rng = np.random.default_rng(1)
     def box():

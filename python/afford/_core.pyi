@@ -63,7 +63,7 @@ __all__ = [
     "fpfh",
     "laws_masks",
     "laws_responses",
-    "localise_frame",
+    "localise_depth",
     "normals",
     "off_plane_rows",
     "mean_shift",
@@ -830,8 +830,8 @@ def euclidean_clusters(
     points: NDArray[np.float64], tolerance_m: float, min_size: int, max_size: int, *, threads: int | None = None
 ) -> list[NDArray[np.int64]]: ...
 def off_plane_rows(points: NDArray[np.float64], inliers: list[NDArray[np.int64]]) -> NDArray[np.int64]: ...
-def localise_frame(
-    points: NDArray[np.float32],
+def localise_depth(
+    depth: NDArray[np.float32],
     intrinsics: tuple[float, float, float, float],
     *,
     max_depth_m: float,

@@ -790,19 +790,14 @@ class _Perception:
                   max_size=max(len(points), PERCEPTION["cluster_min_size"]), **_on(fn, threads))
 
     def localise(self, threads: int | None) -> list[Any]:
-        """Seed 002's localisation (section 3.2): a frame, its planes removed, Euclidean clusters
-        of the rest, each cluster's Kinect pixel box projected into the HD image by the rig."""
-        frame = self.render(threads)
-        points = np.asarray(frame.points(), dtype=np.float64).reshape(-1, 3)
-        rows = np.flatnonzero(_off_plane_mask(points, self.segment_planes(points, threads)))
-        boxes = []
-        width = np.asarray(frame.depth).shape[1]
-        for cluster in self.clusters_of(np.ascontiguousarray(points[rows]), threads):
-            pixels = rows[np.asarray(cluster, dtype=np.int64)]
-            v, u = np.divmod(pixels, width)
-            depth_m = float(np.median(points[pixels, 2]))
-            boxes.append(self.rig.project_box(int(u.min()), int(v.min()), int(u.max()), int(v.max()), depth_m))
-        return boxes
+        """Seed 002's localisation (section 3.2) as a user calls it, ``afford.tabletop.localise``
+        on the frame (rendered once, untimed: the render is the ``frame`` case): the pass-through,
+        the planes removed, the voxel grid, Euclidean clusters, each cluster's Kinect box carried
+        into the HD image by the rig."""
+        from afford import tabletop
+
+        fn = tabletop.localise
+        return fn(self.frame, self.rig, **_on(fn, threads))
 
 
 def _perception_cases(p: _Perception) -> dict[str, tuple[Callable[[int | None], Any], tuple[Callable[..., Any], ...]]]:
@@ -824,6 +819,8 @@ def _perception_cases(p: _Perception) -> dict[str, tuple[Callable[[int | None], 
     def descriptor(threads: int | None) -> Any:
         return afford.image.descriptor_2d(p.crop, **_on(afford.image.descriptor_2d, threads))
 
+    from afford import tabletop
+
     render = p.kinect.render
     return {
         "frame": (p.render, (render,)),
@@ -833,7 +830,7 @@ def _perception_cases(p: _Perception) -> dict[str, tuple[Callable[[int | None], 
         "fpfh": (fpfh, (cloud.fpfh,)),
         "vfh": (vfh, (cloud.vfh,)),
         "descriptor_2d": (descriptor, (afford.image.descriptor_2d,)),
-        "localisation": (p.localise, (render, cloud.segment_planes, cloud.euclidean_clusters)),
+        "localisation": (p.localise, (tabletop.localise,)),
     }
 
 
@@ -845,7 +842,8 @@ PERCEPTION_CASES = {
     "fpfh": "FPFH on the 5 mm voxel cloud (its 1 cm normals made once, untimed)",
     "vfh": "VFH of the largest object (cloud.vfh alone: the object's normals made once, untimed)",
     "descriptor_2d": "2D descriptor of the 200 x 200 centre crop",
-    "localisation": "seed 002 localisation: frame -> planes -> clusters -> HD boxes",
+    "localisation": "seed 002 localisation as users call it (tabletop.localise): frame -> planes -> clusters -> HD boxes "
+                    "(the frame rendered once, untimed: its render is the frame case)",
 }
 """The perception bench's cases and what each times."""
 

@@ -136,9 +136,10 @@ def localise(kinect_frame: Any, rig: Any, *, threads: int | None = None, **setti
     config = _settings(LOCALISE_DEFAULTS, settings)
     fx, fy, cx, cy = (float(getattr(kinect_frame.intrinsics, n)) for n in ("fx", "fy", "cx", "cy"))
     # Steps 0-4 up to the Kinect boxes in one native call (afford-core cloud::localise): the
-    # kernels of _localise_reference in its order, without the float64 copy of the frame.
-    found = _core.localise_frame(
-        np.ascontiguousarray(kinect_frame.points(), dtype=np.float32), (fx, fy, cx, cy),
+    # kernels of _localise_reference in its order, from the depth image itself (the points of
+    # the pixels within max_depth_m only, the same bits as kinect_frame.points()' rows).
+    found = _core.localise_depth(
+        np.ascontiguousarray(kinect_frame.depth, dtype=np.float32), (fx, fy, cx, cy),
         max_depth_m=float(config["max_depth_m"]), distance_m=float(config["distance_m"]),
         max_iterations=int(cloud.CLOUD_DEFAULTS["max_iterations"]), min_inliers=int(cloud.CLOUD_DEFAULTS["min_inliers"]),
         remaining_fraction=float(cloud.CLOUD_DEFAULTS["remaining_fraction"]), seed=int(config["seed"]),

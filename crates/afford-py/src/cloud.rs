@@ -5,7 +5,7 @@ use afford_core::cloud::euclidean::{
     SEED_002_VOXEL_M,
 };
 use afford_core::cloud::fpfh::{fpfh as core_fpfh, FPFH_LEN};
-use afford_core::cloud::localise::{localise_frame as core_localise_frame, LocaliseConfig};
+use afford_core::cloud::localise::{localise_depth as core_localise_depth, LocaliseConfig};
 use afford_core::cloud::mean_shift::{mean_shift as core_mean_shift, MeanShiftParams};
 use afford_core::cloud::neighbors::Search;
 use afford_core::cloud::normals::normals as core_normals;
@@ -19,6 +19,7 @@ use afford_core::cloud::supervoxels::{
 };
 use afford_core::cloud::vfh::{vfh as core_vfh, VFH_LEN};
 use afford_core::cloud::voxel::voxel_downsample as core_voxel_downsample;
+use afford_core::rgbd::Intrinsics;
 use afford_core::CoreError;
 use numpy::{PyArray1, PyArray2, PyArrayMethods, PyReadonlyArray1, PyReadonlyArray2, PyUntypedArrayMethods};
 use pyo3::prelude::*;
@@ -286,15 +287,16 @@ pub fn vfh<'py>(
     Ok(PyArray1::from_slice(py, &histogram))
 }
 
-/// Seed 002's localisation of a frame's `(H * W, 3)` float32 camera-frame points: a list of
-/// `(points (n, 3) float64, (u0, v0, u1, v1), depth_m)`, largest first. GIL released.
+/// Seed 002's localisation of a frame's `(H, W)` float32 depth image (NaN holes) with the
+/// Kinect's `(fx, fy, cx, cy)`: a list of `(points (n, 3) float64, (u0, v0, u1, v1), depth_m)`,
+/// largest first (the same bits as from the frame's points, without making them). GIL released.
 #[pyfunction]
-#[pyo3(signature = (points, intrinsics, *, max_depth_m, distance_m, max_iterations, min_inliers, remaining_fraction,
+#[pyo3(signature = (depth, intrinsics, *, max_depth_m, distance_m, max_iterations, min_inliers, remaining_fraction,
     seed, voxel_m, tolerance_m, min_size, max_size, threads = None))]
 #[allow(clippy::too_many_arguments, clippy::type_complexity)] // the Python keywords, one to one
-pub fn localise_frame<'py>(
+pub fn localise_depth<'py>(
     py: Python<'py>,
-    points: PyReadonlyArray2<'_, f32>,
+    depth: PyReadonlyArray2<'_, f32>,
     intrinsics: [f64; 4],
     max_depth_m: f64,
     distance_m: f64,
@@ -308,20 +310,18 @@ pub fn localise_frame<'py>(
     max_size: usize,
     threads: Option<usize>,
 ) -> BindResult<Vec<(Bound<'py, PyArray2<f64>>, (i64, i64, i64, i64), f64)>> {
-    let shape = points.shape();
-    if shape[1] != 3 {
-        return Err(shape_error("points", shape, "(N, 3)").into());
-    }
-    let flat = points.as_slice().map_err(|_| CoreError::Shape {
-        name: "points".into(),
+    let (height, width) = (depth.shape()[0], depth.shape()[1]);
+    let pixels = depth.as_slice().map_err(|_| CoreError::Shape {
+        name: "depth".into(),
         got: "a non-contiguous array".into(),
-        expected: "a C-contiguous (N, 3) float32 array".into(),
+        expected: "a C-contiguous (H, W) float32 array".into(),
     })?;
-    let rows = flat.as_chunks::<3>().0; // shape (N, 3): no remainder
+    let [fx, fy, cx, cy] = intrinsics;
+    let camera = Intrinsics { width, height, fx, fy, cx, cy };
     let planes =
         PlaneConfig { distance_m, max_iterations, min_inliers, remaining_fraction, seed, ..PlaneConfig::default() };
     let config = LocaliseConfig { max_depth_m, planes, voxel_m, tolerance_m, min_size, max_size };
-    let found = detached(py, threads, || core_localise_frame(rows, &config, intrinsics))?;
+    let found = detached(py, threads, || core_localise_depth(pixels, &camera, &config))?;
     found
         .into_iter()
         .map(|c| {
@@ -338,7 +338,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(segment_planes, m)?)?;
     m.add_function(wrap_pyfunction!(euclidean_clusters, m)?)?;
     m.add_function(wrap_pyfunction!(off_plane_rows, m)?)?;
-    m.add_function(wrap_pyfunction!(localise_frame, m)?)?;
+    m.add_function(wrap_pyfunction!(localise_depth, m)?)?;
     m.add("CLOUD_DEFAULTS", cloud_defaults(m.py())?)?;
     m.add_function(wrap_pyfunction!(mean_shift, m)?)?;
     m.add_function(wrap_pyfunction!(supervoxels, m)?)?;

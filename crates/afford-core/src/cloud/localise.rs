@@ -7,10 +7,13 @@
 //! whole frame, the boolean masks and gathers, and the inlier arrays' round trip through Python.
 //! Carrying the boxes into the HD image (eqs. 3.8-3.12) stays with the rig, in Python.
 
+use rayon::prelude::*;
+
 use crate::cloud::euclidean::euclidean_clusters;
 use crate::cloud::ransac::{segment_planes, PlaneConfig};
 use crate::cloud::voxel::voxel_downsample;
 use crate::error::CoreError;
+use crate::rgbd::Intrinsics;
 
 /// The settings of [`localise_frame`] (`afford.tabletop.LOCALISE_DEFAULTS`).
 #[derive(Clone, Debug, PartialEq)]
@@ -58,10 +61,60 @@ pub fn localise_frame(
     // NaN rows (holes) fail the comparison and go with the far points.
     let near: Vec<[f64; 3]> =
         points.iter().filter(|p| f64::from(p[2]) <= config.max_depth_m).map(|p| p.map(f64::from)).collect();
+    localise_near(near, points.len(), config, intrinsics)
+}
+
+/// [`localise_frame`] from the frame's depth image itself (`depth_m`, row-major `height x
+/// width` with `intrinsics`' size, NaN where not valid): the same candidates bit for bit as
+/// `localise_frame(&frame.points_camera(), ..)`, without making the points of the pixels the
+/// pass-through drops (about 40 % of the standard tabletop's): a kept pixel's point is
+/// [`RgbdFrame::points_camera`](crate::rgbd::RgbdFrame::points_camera)'s, unprojected in `f64`
+/// and rounded to `f32`. Image rows over rayon, gathered in order.
+///
+/// # Errors
+/// As [`localise_frame`]; [`Intrinsics::validate`]'s; `depth_m` (named) when its length is
+/// not `width x height`.
+pub fn localise_depth(
+    depth_m: &[f32],
+    intrinsics: &Intrinsics,
+    config: &LocaliseConfig,
+) -> Result<Vec<Candidate>, CoreError> {
+    intrinsics.validate()?;
+    let (width, height) = (intrinsics.width, intrinsics.height);
+    if depth_m.len() != width * height {
+        return Err(CoreError::invalid(
+            "depth_m",
+            format!("{} pixels", depth_m.len()),
+            format!("must hold width x height = {width} x {height} pixels"),
+        ));
+    }
+    let max_depth_m = config.max_depth_m;
+    let near: Vec<[f64; 3]> = depth_m
+        .par_chunks(width)
+        .enumerate()
+        .flat_map_iter(|(v, row)| {
+            // NaN (holes) fails the comparison, as in `localise_frame`.
+            row.iter()
+                .enumerate()
+                .filter(move |(_, &z)| f64::from(z) <= max_depth_m)
+                .map(move |(u, &z)| intrinsics.unproject(u as f64, v as f64, f64::from(z)).map(|c| f64::from(c as f32)))
+        })
+        .collect();
+    localise_near(near, depth_m.len(), config, [intrinsics.fx, intrinsics.fy, intrinsics.cx, intrinsics.cy])
+}
+
+/// The pipeline after the pass-through: `near` holds the kept rows in frame order, `pixels`
+/// is the frame's size (for the error message).
+fn localise_near(
+    near: Vec<[f64; 3]>,
+    pixels: usize,
+    config: &LocaliseConfig,
+    intrinsics: [f64; 4],
+) -> Result<Vec<Candidate>, CoreError> {
     if near.is_empty() {
         return Err(CoreError::invalid(
             "kinect_frame",
-            format!("{} pixels", points.len()),
+            format!("{pixels} pixels"),
             format!("has no valid depth pixel within max_depth_m = {}", config.max_depth_m),
         ));
     }
@@ -165,6 +218,48 @@ mod tests {
             .expect_err("voxel")
             .to_string()
             .contains("voxel_m"));
+    }
+
+    #[test]
+    fn from_the_depth_image_equals_from_the_points_on_the_standard_tabletop() -> Result<(), Box<dyn std::error::Error>>
+    {
+        // The standard tabletop (`afford bench perception`'s frame) at half size, every Kinect
+        // effect on: the same candidates bit for bit from the depth image as from the frame's
+        // points, on 1 and 2 threads.
+        use crate::rgbd::{look_at, KinectCamera, KinectEffects, RenderOptions};
+        let text = include_str!("../../../../python/afford/data/standard_tabletop.json");
+        let scene = crate::scene::scene_from_json(text)?;
+        let pose = look_at([0.0, 0.0, 1.4], [0.85, 0.0, 0.75], [0.0, 0.0, 1.0])?;
+        let camera = KinectCamera::new(Intrinsics::KINECT.scaled(0.5), KinectEffects::default())?;
+        let frame = camera.render(&scene, &pose, &RenderOptions::default())?;
+        let k = frame.intrinsics;
+        let config = LocaliseConfig {
+            max_depth_m: 1.5,
+            planes: PlaneConfig::default(),
+            voxel_m: 0.005,
+            tolerance_m: 0.05,
+            min_size: 30,
+            max_size: 20_000,
+        };
+        let bits = |found: &[Candidate]| -> Vec<(Vec<u64>, [i64; 4], u64)> {
+            found
+                .iter()
+                .map(|c| (c.points.iter().flatten().map(|v| v.to_bits()).collect(), c.kinect_box, c.depth_m.to_bits()))
+                .collect()
+        };
+        let want = bits(&localise_frame(&frame.points_camera(), &config, [k.fx, k.fy, k.cx, k.cy])?);
+        assert!(want.len() >= 3, "{} candidates", want.len());
+        for threads in [1, 2] {
+            let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
+            let got = pool.install(|| localise_depth(&frame.depth_m, &k, &config))?;
+            assert!(bits(&got) == want, "{threads} threads");
+        }
+        // A depth image of the wrong size, bad intrinsics: named.
+        let err = localise_depth(&frame.depth_m[1..], &k, &config).expect_err("size").to_string();
+        assert!(err.contains("depth_m"), "{err}");
+        let err = localise_depth(&frame.depth_m, &Intrinsics { fx: f64::NAN, ..k }, &config).expect_err("fx");
+        assert!(err.to_string().contains("fx"), "{err}");
+        Ok(())
     }
 
     #[test]

@@ -54,6 +54,75 @@ pub fn voxel_downsample(points: &[[f64; 3]], voxel_m: f64) -> Result<VoxelGrid, 
         return Err(CoreError::invalid("voxel_m", voxel_m, "must be finite and > 0 (and representable as a float)"));
     }
     let inverse = 1.0f32 / leaf;
+    let (mut min_p, mut max_p) = ([f32::INFINITY; 3], [f32::NEG_INFINITY; 3]);
+    let mut finite = 0usize;
+    for p in points.iter().filter(|p| is_finite_point(p)) {
+        finite += 1;
+        for a in 0..3 {
+            min_p[a] = min_p[a].min(p[a] as f32);
+            max_p[a] = max_p[a].max(p[a] as f32);
+        }
+    }
+    if finite == 0 {
+        return Err(CoreError::invalid(
+            "points",
+            format!("{} rows, none finite", points.len()),
+            "must have at least one finite row",
+        ));
+    }
+    let min_b = min_p.map(|m| (m * inverse).floor());
+    // `floor(x * inverse)` is monotone in x, so the largest index per axis is the largest
+    // coordinate's. PCL's order is ascending `i + j nx + k nx ny`; with the row in the low bits
+    // one `u64` per point sorts to (voxel, row), the order of the reference's tuples.
+    let extent: [f64; 3] = std::array::from_fn(|a| f64::from((max_p[a] * inverse).floor() - min_b[a]) + 1.0);
+    let row_bits = usize::BITS - points.len().leading_zeros();
+    let voxels = extent[0] * extent[1] * extent[2];
+    if voxels.is_nan() || voxels >= 2f64.powi(63 - row_bits as i32) {
+        return voxel_downsample_reference(points, voxel_m); // a grid too large to pack
+    }
+    let (nx, ny) = (extent[0] as u64, extent[1] as u64);
+    let mut keyed: Vec<u64> = Vec::with_capacity(finite);
+    keyed.extend(points.iter().enumerate().filter(|(_, p)| is_finite_point(p)).map(|(row, p)| {
+        let ijk: [u64; 3] = std::array::from_fn(|a| ((p[a] as f32 * inverse).floor() - min_b[a]) as u64);
+        ((ijk[0] + nx * (ijk[1] + ny * ijk[2])) << row_bits) | row as u64
+    }));
+    keyed.par_sort_unstable();
+    let row_mask = (1u64 << row_bits) - 1;
+    let mut centroids = Vec::new();
+    let mut counts = Vec::new();
+    let mut voxel_of_row = vec![None; points.len()];
+    let mut start = 0;
+    while start < keyed.len() {
+        let voxel = keyed[start] >> row_bits;
+        let mut end = start;
+        let mut sum = [0.0f64; 3];
+        while end < keyed.len() && keyed[end] >> row_bits == voxel {
+            let row = (keyed[end] & row_mask) as usize;
+            for a in 0..3 {
+                sum[a] += points[row][a];
+            }
+            voxel_of_row[row] = Some(centroids.len());
+            end += 1;
+        }
+        let n = (end - start) as f64;
+        centroids.push(sum.map(|s| s / n));
+        counts.push(end - start);
+        start = end;
+    }
+    Ok(VoxelGrid { centroids, counts, voxel_of_row })
+}
+
+/// The previous [`voxel_downsample`] (a sort of `(k, j, i, row)` tuples), kept as the
+/// equality tests' and benches' reference.
+///
+/// # Errors
+/// As [`voxel_downsample`].
+pub fn voxel_downsample_reference(points: &[[f64; 3]], voxel_m: f64) -> Result<VoxelGrid, CoreError> {
+    let leaf = voxel_m as f32;
+    if !(voxel_m.is_finite() && voxel_m > 0.0 && leaf > 0.0 && (1.0 / leaf).is_finite()) {
+        return Err(CoreError::invalid("voxel_m", voxel_m, "must be finite and > 0 (and representable as a float)"));
+    }
+    let inverse = 1.0f32 / leaf;
     let mut min_p = [f32::INFINITY; 3];
     let mut any = false;
     for p in points.iter().filter(|p| is_finite_point(p)) {
@@ -142,6 +211,37 @@ mod tests {
                 assert!((got - mean).abs() < 1e-12);
             }
             assert!(rows.iter().all(|&r| grid.voxel_of_row[r] == Some(v)));
+        }
+        Ok(())
+    }
+
+    #[test]
+    fn equals_the_reference_bit_for_bit_packed_or_not() -> Result<(), CoreError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(8);
+        // A Kinect-like cloud (f32 coordinates, many points per voxel, holes) on 1 and 2
+        // threads, and one spread so wide that the packed key does not fit (the tuple path).
+        let dense: Vec<[f64; 3]> = (0..30_000)
+            .map(|i| {
+                if i % 53 == 0 {
+                    [f64::NAN; 3]
+                } else {
+                    [rng.random_range(-0.4..0.4), rng.random_range(-0.3..0.1), rng.random_range(0.6..1.4)]
+                        .map(|v: f64| f64::from(v as f32))
+                }
+            })
+            .collect();
+        let mut wide = dense.clone();
+        wide.push([1e9, -1e9, 1e9]);
+        for (points, voxel_m) in [(&dense, 0.005), (&dense, 0.02), (&wide, 0.005)] {
+            let want = voxel_downsample_reference(points, voxel_m)?;
+            for threads in [1, 2] {
+                let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build().expect("pool");
+                let got = pool.install(|| voxel_downsample(points, voxel_m))?;
+                assert_eq!(got.counts, want.counts);
+                assert_eq!(got.voxel_of_row, want.voxel_of_row);
+                let bits = |g: &VoxelGrid| g.centroids.iter().flatten().map(|v| v.to_bits()).collect::<Vec<_>>();
+                assert!(bits(&got) == bits(&want));
+            }
         }
         Ok(())
     }
