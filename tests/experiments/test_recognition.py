@@ -43,6 +43,31 @@ def test_the_rows_are_dominance_nn_precision_on_the_held_out_views() -> None:
     assert [(r["descriptor"], r["normalized"]) for r in rows["category"]] == list(R.ROWS)
 
 
+def test_the_vfh_diagnostics_equal_brute_force_sums() -> None:
+    rng = np.random.default_rng(2)
+    Q, T = rng.gamma(1.5, 1.0, size=(37, 9)), rng.gamma(1.5, 1.0, size=(11, 9))
+    T[3, 2] = Q[5, 2]  # a tie between a query and a training value
+    assert R._pairwise_l1_sum(Q, T) == pytest.approx(np.abs(Q[:, None, :] - T[None, :, :]).sum(), rel=1e-12)
+    # On a small set: VFH's share and the own-instance-nearer shares of split 0, recomputed by
+    # brute force over the whole test x training matrix.
+    objects = np.repeat(np.array([f"c{c}_{i}" for c in range(3) for i in range(2)]), 20)
+    categories = np.array([o.split("_")[0] for o in objects])
+    X = rng.gamma(2.0, 1.0, size=(120, 564)) + np.repeat(rng.gamma(2.0, 1.0, size=(6, 564)), 20, axis=0)
+    d = R._diagnose(X, objects, categories, seed=1, splits=2)
+    train = R.split_views(objects, 1, 0)
+    model = DominanceNN(normalize=True).fit(X[train], objects[train])
+    Q, T = X[~train] * model.scale_, model.train_
+    parts = np.abs(Q[:, None, :] - T[None, :, :])
+    assert d["split0"]["normalized"]["l1_share_vfh"] == pytest.approx(parts[:, :, 256:].sum() / parts.sum(), rel=1e-12)
+    same = objects[~train][:, None] == objects[train][None, :]
+    rival = (categories[~train][:, None] == categories[train][None, :]) & ~same
+    for name, cols in (("2d", slice(0, 256)), ("vfh", slice(256, None))):
+        dist = parts[:, :, cols].sum(axis=2)
+        want = np.mean(np.where(same, dist, np.inf).min(axis=1) < np.where(rival, dist, np.inf).min(axis=1))
+        assert d["split0"]["normalized"]["own_instance_nearer_than_category_rivals"][name] == pytest.approx(want, abs=1e-12)
+    assert d["splits"] == 2 and 0.0 <= d["vfh_alone"]["instance"]["raw"] <= 1.0
+
+
 def test_a_small_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     out = tmp_path / "rec"
     code = cli.main(["reproduce", "recognition", "--out", str(out), "--instances", "1", "--turn-step", "180", "--splits", "2"])
@@ -56,3 +81,5 @@ def test_a_small_run_end_to_end(tmp_path: Path, capsys: pytest.CaptureFixture[st
     for name in ("report.md", "confusion.png", "misrecognised.png"):
         assert (out / name).stat().st_size > 1000, name
     assert "| 2D+3D | yes |" in (out / "report.md").read_text() and "| 91.55 % |" in (out / "report.md").read_text()
+    assert set(report["vfh_diagnostics"]) == {"splits", "vfh_alone", "split0"}
+    assert "| VFH alone, instance level |" in (out / "report.md").read_text()

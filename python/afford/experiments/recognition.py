@@ -116,6 +116,71 @@ def _evaluate(X: NDArray[np.float64], labels: dict[str, NDArray[np.str_]], objec
     return out, extra
 
 
+DIAGNOSTIC_SPLITS = 3
+"""Splits the VFH diagnostics use (the first ones of the run's; they are cheaper than the rows)."""
+
+
+def _pairwise_l1_sum(Q: NDArray[np.float64], T: NDArray[np.float64]) -> float:
+    """``sum |q_j - t_j|`` over every query row, training row and column, exactly, by sorting
+    each column of ``T`` (no query x training matrix)."""
+    total = 0.0
+    for j in range(Q.shape[1]):
+        t = np.sort(T[:, j])
+        prefix = np.concatenate([[0.0], np.cumsum(t)])
+        q = Q[:, j]
+        k = np.searchsorted(t, q, side="right")
+        below = q * k - prefix[k]
+        above = (prefix[-1] - prefix[k]) - q * (len(t) - k)
+        total += float(np.sum(below + above))
+    return total
+
+
+def _diagnose(X: NDArray[np.float64], objects: NDArray[np.str_], categories: NDArray[np.str_], seed: int,
+              splits: int) -> dict[str, Any]:
+    """What VFH brings at the instance level, measured (the reason behind Table 4.1's pattern or
+    its miss): VFH alone as a descriptor (the first :data:`DIAGNOSTIC_SPLITS` splits, both
+    levels), and on split 0, raw and in the normalised 2D + 3D space, VFH's share of the L1
+    distance between test and training views, and how often each part alone puts a test view
+    nearer to a training view of its own instance than to every training view of the other
+    instances of its category."""
+    from afford.learn import DominanceNN
+    from afford.tabletop import DESCRIPTOR_DIMS
+
+    d2 = DESCRIPTOR_DIMS["2d"]
+    vfh = X[:, d2:]
+    alone: dict[str, dict[str, float]] = {}
+    for level, y in (("instance", objects), ("category", categories)):
+        for normalized in (False, True):
+            p = []
+            for s in range(min(splits, DIAGNOSTIC_SPLITS)):
+                train = split_views(objects, seed, s)
+                model = DominanceNN(normalize=normalized).fit(vfh[train], y[train])
+                p.append(float(np.mean(model.predict(vfh[~train]) == y[~train])))
+            alone.setdefault(level, {})["normalized" if normalized else "raw"] = float(np.mean(p))
+    train = split_views(objects, seed, 0)
+    test = ~train
+    parts: dict[str, Any] = {}
+    for normalized in (False, True):
+        model = DominanceNN(normalize=normalized).fit(X[train], objects[train])
+        Q = X[test] * model.scale_ if normalized else X[test]
+        T = model.train_
+        sums = {"2d": _pairwise_l1_sum(Q[:, :d2], T[:, :d2]), "vfh": _pairwise_l1_sum(Q[:, d2:], T[:, d2:])}
+        nearer = {"2d": 0, "vfh": 0}
+        for c in np.unique(categories[test]):
+            q_rows, t_rows = categories[test] == c, categories[train] == c
+            same = objects[test][q_rows][:, None] == objects[train][t_rows][None, :]
+            for name, cols in (("2d", slice(0, d2)), ("vfh", slice(d2, None))):
+                d = np.abs(Q[q_rows][:, None, cols] - T[t_rows][None, :, cols]).sum(axis=2)
+                own = np.where(same, d, np.inf).min(axis=1)
+                rival = np.where(~same, d, np.inf).min(axis=1)
+                nearer[name] += int(np.sum(own < rival))
+        parts["normalized" if normalized else "raw"] = {
+            "l1_share_vfh": sums["vfh"] / (sums["2d"] + sums["vfh"]),
+            "own_instance_nearer_than_category_rivals": {k: v / int(test.sum()) for k, v in nearer.items()},
+        }
+    return {"splits": min(splits, DIAGNOSTIC_SPLITS), "vfh_alone": alone, "split0": parts}
+
+
 def run_recognition(
     out: str | Path,
     *,
@@ -178,6 +243,7 @@ def run_recognition(
     t1 = time.perf_counter()
     labels = {"instance": views.objects, "category": views.categories}
     rows, extra = _evaluate(views.descriptors, labels, views.objects, seed, splits)
+    diagnostics = _diagnose(views.descriptors, views.objects, views.categories, seed, splits)
     t_eval = time.perf_counter() - t1
 
     best = next(r for r in rows["instance"] if r["descriptor"] == "2d+3d" and r["normalized"])
@@ -207,6 +273,7 @@ def run_recognition(
                             "met": localisation["mean_iou_hd"] >= TARGETS["mean_iou_hd"]},
         },
         "pattern": _pattern(rows["instance"]),
+        "vfh_diagnostics": diagnostics,
         "instance_precision_by_category": by_category,
         "paper": {f"{d}{' normalized' if n else ''}": v for (d, n), v in PAPER_TABLE_4_1.items()},
         "config": {"seed": seed, "splits": splits, "turn_step_deg": turn_step_deg, "instances": instances,
@@ -345,6 +412,7 @@ def render_report(r: dict[str, Any]) -> str:
         f"the normalised one: **{'yes' if p['vfh_raises_normalized'] else 'no'}**",
         f"- the raw 2D descriptor at least 5 points below 2D + 3D normalised (the thesis's confusions): "
         f"**{'yes' if p['raw_2d_clearly_below_best'] else 'no'}**",
+        *_vfh_text(r),
         "",
         "Instance-level precision per category, normalised rows, pooled over the splits (where VFH helps and hurts):",
         "",
@@ -374,6 +442,46 @@ def render_report(r: dict[str, Any]) -> str:
         "",
     ]
     return "\n".join(lines)
+
+
+def _vfh_text(r: dict[str, Any]) -> list[str]:
+    """The measured VFH diagnostics and, where adding VFH does not raise the instance level as in
+    Table 4.1, the reason they show (the experiment's miss text)."""
+    d = r.get("vfh_diagnostics")
+    if not d:
+        return []
+    alone, raw, norm = d["vfh_alone"], d["split0"]["raw"], d["split0"]["normalized"]
+    lines = [
+        "",
+        f"What VFH brings (measured; VFH alone over the first {d['splits']} splits, the rest on split 0):",
+        "",
+        "| | raw | normalised |",
+        "|---|---|---|",
+        f"| VFH alone, instance level | {pct(alone['instance']['raw'])} | {pct(alone['instance']['normalized'])} |",
+        f"| VFH alone, category level | {pct(alone['category']['raw'])} | {pct(alone['category']['normalized'])} |",
+        f"| VFH's share of the 2D + 3D L1 distance, test to training views | {pct(raw['l1_share_vfh'])} | {pct(norm['l1_share_vfh'])} |",
+        "| test views nearer their own instance than the category's other instances, 2D part alone | "
+        f"{pct(raw['own_instance_nearer_than_category_rivals']['2d'])} | {pct(norm['own_instance_nearer_than_category_rivals']['2d'])} |",
+        "| the same, VFH part alone | "
+        f"{pct(raw['own_instance_nearer_than_category_rivals']['vfh'])} | {pct(norm['own_instance_nearer_than_category_rivals']['vfh'])} |",
+    ]
+    p = r["pattern"]
+    if not (p["vfh_raises_raw"] and p["vfh_raises_normalized"]):
+        lines += [
+            "",
+            "**Why adding VFH does not raise the instance level here (Table 4.1's pattern missed):** VFH tells the "
+            f"categories apart ({pct(alone['category']['raw'])} alone) but not the instances of one category "
+            f"({pct(alone['instance']['raw'])} alone, raw): its nearest training view of a test view's own instance is "
+            "nearer than every training view of the category's other instances for only "
+            f"{pct(norm['own_instance_nearer_than_category_rivals']['vfh'])} of the test views (normalised; the 2D part: "
+            f"{pct(norm['own_instance_nearer_than_category_rivals']['2d'])}), while it makes {pct(raw['l1_share_vfh'])} "
+            f"of the raw L1 distance and {pct(norm['l1_share_vfh'])} of the normalised one. The instances of a category "
+            "here share one shape up to per-axis sizes within +-20 %, which VFH's angle histograms barely see, so at the "
+            "instance level the VFH half of the distance is noise added to a 2D part that already separates them; the "
+            "category level, where shapes differ, rises with VFH. The thesis's method is the same as afford's in what "
+            "its text states (the 564-D concatenation, eqs. 4.1-4.7); the Washington instances differ in shape.",
+        ]
+    return lines
 
 
 def __dir__() -> list[str]:
