@@ -86,7 +86,44 @@ pub use self::render::{Camera, CameraFrame, PixelClass};
 pub mod testing {
     use super::heightfield::{FieldHit, FieldTracer};
     use super::obstacles::PreparedObstacle;
-    use crate::terrain::Terrain;
+    use crate::terrain::{Obstacle, ObstacleKind, SurfaceClass, Terrain};
+
+    /// The `camera` bench's terrain (also its equality test's and `examples/camera_rate.rs`'s):
+    /// 240 x 160 cells of 0.1 m with sinusoidal relief (+-0.3 m), a checkerboard of bare
+    /// ground, tall and dense grass patches, and 30 logs and trees (none when `!obstacles`).
+    pub fn bench_terrain(obstacles: bool) -> Terrain {
+        let (nx, ny, cell) = (241, 161, 0.1);
+        let heights_m = (0..nx * ny)
+            .map(|k| {
+                let (x, y) = ((k % nx) as f64 * cell, (k / nx) as f64 * cell);
+                (0.25 * (0.7 * x).sin() * (0.9 * y + 1.0).cos() + 0.05 * (3.1 * x + 2.3 * y).sin()) as f32
+            })
+            .collect();
+        let surface = (0..(nx - 1) * (ny - 1))
+            .map(|k| {
+                let (ix, iy) = (k % (nx - 1), k / (nx - 1));
+                match ((ix / 30) + 2 * (iy / 40)) % 4 {
+                    1 => SurfaceClass::TallGrass,
+                    3 => SurfaceClass::DenseGrass,
+                    _ => SurfaceClass::Ground,
+                }
+            })
+            .collect();
+        let obstacles = (0..if obstacles { 30 } else { 0 })
+            .map(|k| {
+                let f = k as f64;
+                Obstacle {
+                    kind: if k % 3 == 0 { ObstacleKind::Log } else { ObstacleKind::Tree },
+                    x_m: 3.0 + (f * 7.3) % 18.0,
+                    y_m: 1.0 + (f * 5.1) % 14.0,
+                    yaw_rad: f * 0.7,
+                    radius_m: 0.1 + 0.02 * (k % 5) as f64,
+                    length_m: if k % 3 == 0 { 2.0 } else { 3.0 },
+                }
+            })
+            .collect();
+        Terrain { origin_m: [0.0, 0.0], cell_m: cell, nx, ny, heights_m, surface, obstacles, texture_seed: 7 }
+    }
 
     /// The custom height-field caster's first ground-or-grass hit `t` of `o + t d`
     /// (`d` unit) within `t_max`, and whether it is a ground hit.
