@@ -1,13 +1,16 @@
 //! Renders the `camera` bench's frame N times on T threads and prints the median and minimum
 //! wall time: a plain loop to profile (`perf record`, `perf stat -e task-clock`) without
-//! criterion's analysis in the samples. `bare`: the terrain without its logs and trees.
+//! criterion's analysis in the samples. Variants, each removing one part of the scene to
+//! price it: `bare` (no logs and trees), `ground` (bare, and no grass either), `flat` (ground,
+//! and no relief either).
 //!
-//! `cargo run --release -p afford-core --example camera_rate -- N T [bare]`
+//! `cargo run --release -p afford-core --example camera_rate -- N T [full|bare|ground|flat]`
 
 use std::time::Instant;
 
 use afford_core::camera::testing::bench_terrain;
 use afford_core::camera::{Camera, CameraConfig};
+use afford_core::terrain::SurfaceClass;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let args: Vec<String> = std::env::args().collect();
@@ -16,7 +19,18 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     if n == 0 {
         return Err("N must be at least 1".into());
     }
-    let terrain = bench_terrain(args.get(3).is_none_or(|s| s != "bare"));
+    let variant = args.get(3).map_or("full", String::as_str);
+    let mut terrain = bench_terrain(variant == "full");
+    match variant {
+        "full" | "bare" => {}
+        "ground" | "flat" => {
+            terrain.surface.fill(SurfaceClass::Ground);
+            if variant == "flat" {
+                terrain.heights_m.fill(0.0);
+            }
+        }
+        other => return Err(format!("unknown variant {other:?}: full, bare, ground or flat").into()),
+    }
     let camera = Camera::new(CameraConfig::default())?;
     let pose = [1.0, 8.0, terrain.surface_height_at(1.0, 8.0) + 0.2, 0.1, 0.0, 0.0];
     let pool = rayon::ThreadPoolBuilder::new().num_threads(threads).build()?;
@@ -31,6 +45,6 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         Ok(())
     })?;
     times.sort_by(f64::total_cmp);
-    println!("{n} frames on {threads} threads: median {:.2} ms, min {:.2} ms", times[n / 2], times[0]);
+    println!("{variant}: {n} frames on {threads} threads: median {:.2} ms, min {:.2} ms", times[n / 2], times[0]);
     Ok(())
 }
