@@ -14,7 +14,9 @@ use std::hint::black_box;
 
 use afford_core::cloud::euclidean::{euclidean_clusters, euclidean_clusters_reference};
 use afford_core::cloud::neighbors::Search;
-use afford_core::cloud::normals::{normals, normals_organised, normals_reference, Normals};
+use afford_core::cloud::normals::{
+    normals, normals_organised, normals_organised_reference, normals_reference, Normals,
+};
 use afford_core::cloud::organised::OrganisedIndex;
 use afford_core::cloud::ransac::{
     fit_plane, fit_plane_reference, off_plane_rows, segment_planes, segment_planes_reference, PlaneConfig,
@@ -214,6 +216,8 @@ fn bench_real_frame(c: &mut Criterion) {
         assert!(bits(&normals(&frame, search, origin).expect("valid")) == want, "grid {search:?}");
         let organised = normals_organised(&frame, width, height, search, origin).expect("valid");
         assert!(bits(&organised) == want, "organised {search:?}");
+        let before = normals_organised_reference(&frame, width, height, search, origin).expect("valid");
+        assert!(bits(&before) == want, "organised reference {search:?}");
     }
     // CPU time on one thread (the machine is shared: wall time counts the waits for a core),
     // the search alone against the whole kernel.
@@ -221,12 +225,12 @@ fn bench_real_frame(c: &mut Criterion) {
     let index = OrganisedIndex::new(&frame, width, height).expect("valid");
     let cases: [(&str, &(dyn Fn() -> usize + Sync)); 4] = [
         ("organised k16 search only", &|| index.map_rows(Search::Knn(16), |_, nb| nb.len()).len()),
+        ("organised k16 search only, before", &|| index.map_rows_reference(Search::Knn(16), |_, nb| nb.len()).len()),
         ("organised k16 normals", &|| {
             normals_organised(&frame, width, height, Search::Knn(16), origin).expect("valid").curvature.len()
         }),
-        ("grid k16 normals", &|| normals(&frame, Search::Knn(16), origin).expect("valid").curvature.len()),
-        ("reference k16 normals", &|| {
-            normals_reference(&frame, Search::Knn(16), origin).expect("valid").curvature.len()
+        ("organised k16 normals, before", &|| {
+            normals_organised_reference(&frame, width, height, Search::Knn(16), origin).expect("valid").curvature.len()
         }),
     ];
     for (what, run) in cases {
@@ -254,6 +258,12 @@ fn bench_real_frame(c: &mut Criterion) {
         group.bench_function(format!("normals_k16_organised_{n}_threads"), |b| {
             b.iter(|| {
                 pool.install(|| normals_organised(black_box(&frame), width, height, Search::Knn(16), origin))
+                    .expect("valid")
+            })
+        });
+        group.bench_function(format!("normals_k16_organised_before_{n}_threads"), |b| {
+            b.iter(|| {
+                pool.install(|| normals_organised_reference(black_box(&frame), width, height, Search::Knn(16), origin))
                     .expect("valid")
             })
         });

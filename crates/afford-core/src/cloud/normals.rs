@@ -128,6 +128,33 @@ pub fn normals_organised(
     Ok(out)
 }
 
+/// [`normals_organised`] over [`OrganisedIndex::map_rows_reference`], the organised search
+/// as first written: the same results, kept as the twin the benches time the new one against.
+///
+/// # Errors
+/// As [`normals_organised`].
+pub fn normals_organised_reference(
+    points: &[[f64; 3]],
+    width: usize,
+    height: usize,
+    search: Search,
+    viewpoint: [f64; 3],
+) -> Result<Normals, CoreError> {
+    let index = OrganisedIndex::new(points, width, height)?;
+    search.validate(3, index.len())?;
+    let vp = checked_viewpoint(viewpoint)?;
+    let per_row = index.map_rows_reference(search, |row, nb| match point_normal(points, nb) {
+        Some((n, curvature)) => (flip_towards_viewpoint(&points[row], vp, n), curvature),
+        None => ([f32::NAN; 3], f32::NAN),
+    });
+    let mut out = Normals { normals: vec![[f64::NAN; 3]; points.len()], curvature: vec![f64::NAN; points.len()] };
+    for (row, (n, c)) in per_row {
+        out.normals[row] = n.map(f64::from);
+        out.curvature[row] = f64::from(c);
+    }
+    Ok(out)
+}
+
 /// The k-d tree path [`normals`] replaced, kept as its reference: the same definition
 /// through [`NeighborIndex`], one query per row.
 ///

@@ -71,13 +71,23 @@ const MAX_UNBOUNDED_PIXELS: usize = 4096;
 /// The first radius a k-nearest query of [`OrganisedIndex::map_rows`] tries, as a multiple of
 /// the previous pixel's k-th distance: wide enough that the neighbouring pixel's ball usually
 /// holds k points, narrow enough that it holds few more.
-const GUESS_WIDENING: f64 = 1.2;
+const GUESS_WIDENING_REFERENCE: f64 = 1.2;
+
+/// The first radius a k-nearest query of [`OrganisedIndex::map_rows`] tries, as a multiple of
+/// the mean k-th distance of the pixels to the left and above (measured on the standard
+/// tabletop, k = 16: 1.15 needs a second radius for 9 % of the points and its balls hold 22
+/// points; 1.2 times the left pixel's alone, 7 % and 23).
+const GUESS_WIDENING: f64 = 1.15;
 
 /// The radius of a k-nearest guess that holds fewer than k points grows by this factor ...
 const GUESS_GROWTH: f64 = 1.4;
 
 /// ... at most this many times before the windowed search takes over.
 const GUESS_TRIES: usize = 5;
+
+/// A guessed ball whose rectangle has more pixels than this goes to the windowed search at
+/// once (a radius from a neighbouring pixel across a depth edge).
+const GUESS_MAX_PIXELS: usize = 2048;
 
 /// An inclusive pixel rectangle `[u0, u1] x [v0, v1]`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -104,6 +114,33 @@ impl Rect {
     fn intersect(&self, o: &Rect) -> Option<Rect> {
         let r = Rect { u0: self.u0.max(o.u0), u1: self.u1.min(o.u1), v0: self.v0.max(o.v0), v1: self.v1.min(o.v1) };
         (r.u0 <= r.u1 && r.v0 <= r.v1).then_some(r)
+    }
+}
+
+/// One thread's buffers for [`OrganisedIndex::knn_guess`], reused from row to row.
+#[derive(Debug, Default)]
+struct KnnScratch {
+    /// The squared distances of one pixel row of the rectangle.
+    d2: Vec<f64>,
+    /// The squared distances of the points inside the ball (then leftovers) ...
+    inside_d2: Vec<f64>,
+    /// ... and their rows.
+    inside_row: Vec<usize>,
+    /// `(d2 bits) << 64 | row` of the points inside.
+    keys: Vec<u128>,
+}
+
+impl KnnScratch {
+    /// Room for a rectangle of `area` pixels, `span` wide.
+    fn fit(&mut self, area: usize, span: usize) {
+        if self.d2.len() < span {
+            self.d2.resize(span, 0.0);
+        }
+        if self.inside_d2.len() < area {
+            self.inside_d2.resize(area, 0.0);
+            self.inside_row.resize(area, 0);
+            self.keys.resize(area, 0);
+        }
     }
 }
 
@@ -171,6 +208,11 @@ pub struct OrganisedIndex<'a> {
     finite: usize,
     columns: Axis,
     rows: Axis,
+    /// The coordinates again as three arrays (structure of arrays, NaN rows kept): a pixel
+    /// row's squared distances are then a loop the compiler vectorises.
+    xs: Vec<f64>,
+    ys: Vec<f64>,
+    zs: Vec<f64>,
     tree: OnceLock<Result<NeighborIndex, CoreError>>,
 }
 
@@ -230,6 +272,9 @@ impl<'a> OrganisedIndex<'a> {
             finite,
             columns: Axis::new(&col_lo, &col_hi),
             rows: Axis::new(&row_lo, &row_hi),
+            xs: points.iter().map(|p| p[0]).collect(),
+            ys: points.iter().map(|p| p[1]).collect(),
+            zs: points.iter().map(|p| p[2]).collect(),
             tree: OnceLock::new(),
         })
     }
@@ -379,11 +424,86 @@ impl<'a> OrganisedIndex<'a> {
     }
 
     /// The k nearest of the point `q` of `row` when at least `k` points lie within `radius_m`
+    /// (widened by [`GUESS_GROWTH`] up to [`GUESS_TRIES`] times until they do): every point
+    /// with `d2 <= radius_m^2` is in the ball's rectangle, and any other point ranks after all
+    /// of them, so their `k` smallest `(d2, row)` are the k nearest. False (and `out`
+    /// unspecified) if no radius tried holds `k` points or the ball reaches behind the camera.
+    ///
+    /// Each pixel row of the rectangle is two loops: the squared distances from the
+    /// structure-of-arrays copy (vectorised; the same operations as [`distance_sq`], so the
+    /// same bits), then a branch-free compaction of the ones inside; their `k` smallest are
+    /// selected and sorted as `(d2 bits, row)` integer keys, with no comparison closure.
+    fn knn_guess(
+        &self,
+        row: usize,
+        q: &[f64; 3],
+        k: usize,
+        radius_m: f64,
+        scratch: &mut KnnScratch,
+        out: &mut Vec<Neighbor>,
+    ) -> bool {
+        let mut r = radius_m;
+        for _ in 0..GUESS_TRIES {
+            let Some(rect) = self.ball_rect(row, q, r) else { return false };
+            let r2 = r * r;
+            let area = rect.area();
+            if area > GUESS_MAX_PIXELS {
+                // A guess from a pixel across a depth edge: the windowed search is cheaper.
+                return false;
+            }
+            let span = rect.u1 - rect.u0 + 1;
+            scratch.fit(area, span);
+            let mut len = 0;
+            for v in rect.v0..=rect.v1 {
+                let a = v * self.width + rect.u0;
+                let (xs, ys, zs) = (&self.xs[a..a + span], &self.ys[a..a + span], &self.zs[a..a + span]);
+                let d2 = &mut scratch.d2[..span];
+                for (((d, x), y), z) in d2.iter_mut().zip(xs).zip(ys).zip(zs) {
+                    let (dx, dy, dz) = (x - q[0], y - q[1], z - q[2]);
+                    *d = dx * dx + dy * dy + dz * dz;
+                }
+                for (i, &d) in d2.iter().enumerate() {
+                    // Every pixel written, the count advanced only for the ones inside (NaN
+                    // rows give a NaN d2, which `<=` rejects); `len < area` here.
+                    scratch.inside_d2[len] = d;
+                    scratch.inside_row[len] = a + i;
+                    len += usize::from(d <= r2);
+                }
+            }
+            if len >= k {
+                let keys = &mut scratch.keys[..len];
+                // `d2` is a finite sum of squares here (never -0): its bits order as the value,
+                // and the keys' integer order is the (d2, row) order.
+                for ((key, &d), &row) in keys.iter_mut().zip(&scratch.inside_d2[..len]).zip(&scratch.inside_row[..len])
+                {
+                    *key = (u128::from(d.to_bits()) << 64) | row as u128;
+                }
+                if len > k {
+                    keys.select_nth_unstable(k - 1);
+                }
+                let top = &mut keys[..k];
+                top.sort_unstable();
+                out.clear();
+                out.extend(top.iter().map(|&key| Neighbor {
+                    index: key as u64 as usize,
+                    distance_sq_m2: f64::from_bits((key >> 64) as u64),
+                }));
+                return true;
+            }
+            r *= GUESS_GROWTH;
+        }
+        false
+    }
+
+    /// [`Self::knn_guess`] as first written (array-of-points rows, `Neighbor` candidates,
+    /// closure comparisons), kept for [`Self::map_rows_reference`].
+    ///
+    /// The k nearest of the point `q` of `row` when at least `k` points lie within `radius_m`
     /// (widened by [`GUESS_GROWTH`] up to [`GUESS_TRIES`] times until they do): every point with `d2 <= radius_m^2` is in
     /// the ball's rectangle, and any other point ranks after all of them, so their `k`
     /// smallest `(d2, row)` are the k nearest. False (and `out` unspecified) if no radius
     /// tried holds `k` points or the ball reaches behind the camera.
-    fn knn_within(&self, row: usize, q: &[f64; 3], k: usize, radius_m: f64, out: &mut Vec<Neighbor>) -> bool {
+    fn knn_within_reference(&self, row: usize, q: &[f64; 3], k: usize, radius_m: f64, out: &mut Vec<Neighbor>) -> bool {
         let order =
             |a: &Neighbor, b: &Neighbor| a.distance_sq_m2.total_cmp(&b.distance_sq_m2).then(a.index.cmp(&b.index));
         let mut r = radius_m;
@@ -448,7 +568,68 @@ impl<'a> OrganisedIndex<'a> {
 
     /// `f(row, neighbours)` for every finite row, in row order (rows in parallel chunks,
     /// bit-identical for any thread count); `neighbours` as [`Self::search`] gives them.
+    ///
+    /// A k-nearest query first tries [`Self::knn_guess`] with a radius from the settled
+    /// k-th distances of the pixel to its left and the one above (the previous image row of
+    /// the chunk): the larger of the two, widened by [`GUESS_WIDENING`]. Which radius is
+    /// tried changes only the work, never the neighbours.
     pub fn map_rows<T, F>(&self, search: Search, f: F) -> Vec<(usize, T)>
+    where
+        T: Send,
+        F: Fn(usize, &[Neighbor]) -> T + Sync,
+    {
+        let n = self.points.len();
+        let parts: Vec<Vec<(usize, T)>> = (0..n.div_ceil(CHUNK_ROWS))
+            .into_par_iter()
+            .map(|c| {
+                let mut scratch = KnnScratch::default();
+                let mut nb = Vec::new();
+                let mut out = Vec::new();
+                // The hints restart with each chunk: a chunk's results depend on its rows only.
+                let mut hint = None;
+                let mut last_kth_m = 0.0f64;
+                // The k-th distance settled at each column of the previous image row (0: none).
+                let mut above_kth_m = vec![0.0f64; self.width];
+                for row in c * CHUNK_ROWS..((c + 1) * CHUNK_ROWS).min(n) {
+                    let q = self.points[row];
+                    let u = row % self.width;
+                    if u == 0 {
+                        last_kth_m = 0.0;
+                    }
+                    if !is_finite_point(&q) {
+                        above_kth_m[u] = 0.0;
+                        continue;
+                    }
+                    nb.clear();
+                    match search {
+                        Search::Knn(k) => {
+                            let k = k.min(self.finite);
+                            let (left, above) = (last_kth_m, above_kth_m[u]);
+                            let near_m = if left > 0.0 && above > 0.0 { 0.5 * (left + above) } else { left.max(above) };
+                            let guess_m = GUESS_WIDENING * near_m;
+                            let settled =
+                                k > 0 && guess_m > 0.0 && self.knn_guess(row, &q, k, guess_m, &mut scratch, &mut nb);
+                            if !settled {
+                                nb.clear();
+                                self.knn(row, &q, k, &mut hint, &mut nb);
+                            }
+                            last_kth_m = nb.last().map_or(0.0, |x| x.distance_sq_m2.sqrt());
+                            above_kth_m[u] = last_kth_m;
+                        }
+                        Search::RadiusM(r) => self.radius(row, &q, r, &mut nb),
+                    }
+                    out.push((row, f(row, &nb)));
+                }
+                out
+            })
+            .collect();
+        parts.into_iter().flatten().collect()
+    }
+
+    /// [`Self::map_rows`] as first written (the previous pixel's k-th distance as the only
+    /// guess, [`Self::knn_within_reference`]): the same results, kept as the twin the benches
+    /// time the new path against.
+    pub fn map_rows_reference<T, F>(&self, search: Search, f: F) -> Vec<(usize, T)>
     where
         T: Send,
         F: Fn(usize, &[Neighbor]) -> T + Sync,
@@ -473,7 +654,13 @@ impl<'a> OrganisedIndex<'a> {
                                 // usually enough: one pass over one rectangle.
                                 let settled = k > 0
                                     && last_kth_m > 0.0
-                                    && self.knn_within(row, &q, k, GUESS_WIDENING * last_kth_m, &mut scratch);
+                                    && self.knn_within_reference(
+                                        row,
+                                        &q,
+                                        k,
+                                        GUESS_WIDENING_REFERENCE * last_kth_m,
+                                        &mut scratch,
+                                    );
                                 if !settled {
                                     scratch.clear();
                                     self.knn(row, &q, k, &mut hint, &mut scratch);
@@ -556,6 +743,11 @@ pub(crate) mod tests {
             for (row, (_, nb)) in batch {
                 tree.search(&points[row], search, &mut want);
                 assert_eq!(nb, want, "{what}: {search:?} batch row {row}");
+            }
+            // The first batch path, kept as the benches' twin, too.
+            for (row, nb) in index.map_rows_reference(search, |_, nb| nb.to_vec()) {
+                tree.search(&points[row], search, &mut want);
+                assert_eq!(nb, want, "{what}: {search:?} reference batch row {row}");
             }
         }
         Ok(())
