@@ -105,27 +105,34 @@ def test_a_blocked_push_reads_a_larger_force_than_a_free_move() -> None:
     world = TabletopWorld(seed=seed)
     x, y, z = world.tcp_m
     free = world.act("lean_t", (x, y, z + 0.15))
-    assert free.reached_poi and free.end_effector_moved_m == pytest.approx(0.15, abs=0.01)
+    # The action proper runs from its run-up pose, 12 cm before the poi: that is its movement.
+    standoff = TABLETOP_CALIBRATION["approach_standoff_m"]
+    assert free.reached_poi and free.end_effector_moved_m == pytest.approx(standoff, abs=0.01)
+    # A blocked push still moved the hand, from its run-up to the block's face.
+    assert blocked.end_effector_moved_m > 0.02
     assert free.end_effector_force_max_n < 1.0
     cap = TABLETOP_CALIBRATION["max_end_effector_force_n"]
     assert blocked.end_effector_force_max_n > 0.75 * cap
     assert blocked.end_effector_force_mean_n > 5 * max(free.end_effector_force_mean_n, 0.1)
 
 
-def test_close_g_stops_at_the_objects_width_and_closes_fully_on_nothing() -> None:
+def test_the_gripper_opens_and_closes_fully_and_a_push_starts_at_its_run_up_and_returns_home() -> None:
     world = TabletopWorld(seed=clear_seed("blue_cube"))
     opened = world.act("open_g")
     assert opened.finger_gap_after_m == pytest.approx(TABLETOP_CALIBRATION["max_finger_gap_m"], abs=0.003)
+    assert opened.end_effector_moved_m < 0.002
     closed = world.act("close_g")
     assert closed.finger_gap_after_m < 0.004
     target = poi(world, "blue_cube")
-    # Line up in front of the cube first, so that the open fingers straddle it on the way in.
-    world.act("lean_t", target - (0.12, 0.0, 0.0))
-    world.act("open_g")
-    assert world.act("lean_t", target).reached_poi
-    grasp = world.act("close_g")
-    # The 6 cm cube's width across the fingers: between its side and its diagonal.
-    assert 0.055 < grasp.finger_gap_after_m < 0.09
+    lean = world.act("lean_t", target)
+    start = np.asarray(lean.tcp_before_m)
+    standoff = TABLETOP_CALIBRATION["approach_standoff_m"]
+    # 12 cm before the poi, at its height, on the line from the robot's base through it.
+    assert start[2] == pytest.approx(target[2], abs=0.01)
+    assert np.hypot(*(target[:2] - start[:2])) == pytest.approx(standoff, abs=0.01)
+    assert np.hypot(*start[:2]) < np.hypot(*target[:2])
+    # Then home again (nothing hides the objects from the head camera).
+    assert np.linalg.norm(np.asarray(world.tcp_m) - TABLETOP_CALIBRATION["home_tcp_m"]) < 0.01
 
 
 def test_same_seed_same_bits_and_reset_changes_placements() -> None:

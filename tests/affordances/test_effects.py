@@ -79,3 +79,31 @@ def test_the_gripper_actions_set_g_state() -> None:
     assert (opened["g_state"], closed["g_state"]) == ("open", "closed")
     assert opened["end_eff_mov"] == closed["end_eff_mov"] == "still"
     assert detect_effects(world.act("open_g"), float("nan"))["poi_obj_mov"] == "moved"
+
+
+@pytest.mark.parametrize("action", ["lean_t", "poke"])
+def test_a_push_on_the_steel_block_moves_the_hand_and_leaves_the_block_seen_whole(action: str) -> None:
+    # The push starts at its run-up pose (12 cm before the poi), so even an immovable target
+    # moves the hand; the arm returns home after it, so the frames after the action see the
+    # block whole: its perceived size stays the 10 cm cube's "large" (calibration.rs: the only
+    # object whose seen faces span more than 14 cm), whichever push came before.
+    world = TabletopWorld(seed=clear_seed("steel_block"))
+    camera = hyp.HeadCamera()
+    tracker = hyp.Tracker()
+    steel = 5 + NAMES.index("steel_block")
+    frame = 0
+    for _ in range(hyp.TRACKING["tau"]):
+        tracker.update(hyp.perceive(camera.look(world, seed=frame), world.tcp_m, world.finger_gap_m))
+        frame += 1
+    for _ in range(2):
+        target = next(t for t in tracker.confirmed() if t.hypothesis.truth_object() == steel)
+        outcome = world.act(action, target.hypothesis.centroid)
+        effects = detect_effects(outcome, 0.0)
+        assert effects["end_eff_mov"] == "moved", outcome.end_effector_moved_m
+        assert effects["end_eff_force"] == "high", outcome.end_effector_force_max_n
+        for k in range(2):
+            seen = hyp.perceive(camera.look(world, seed=frame), world.tcp_m, world.finger_gap_m)
+            tracker.update(seen, after_action=k == 0)
+            frame += 1
+        views = [h for h in seen if h.truth_object() == steel]
+        assert len(views) == 1 and views[0].size == "large", [(h.size_m, h.truth_counts) for h in views]

@@ -62,9 +62,8 @@ def test_the_blue_cube_is_blue_and_the_ball_a_sphere(confirmed_per_reset: list[l
 def test_the_self_filter_box_holds_every_pixel_of_the_hand() -> None:
     camera = hyp.HeadCamera()
     world = TabletopWorld(seed=3)
-    x, y, z = world.tcp_m
-    # Bring the hand over the table (where the camera sees it whole), closed, then open.
-    world.act("lean_t", (x + 0.25, y + 0.05, z + 0.1))
+    # The hand at home, where every frame sees it (the arm returns there after each push; the
+    # camera sees it whole there), closed, then open.
     for action in ("close_g", "open_g"):
         world.act(action)
         frame = camera.look(world, seed=7)

@@ -136,6 +136,9 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     d.set_item("max_finger_gap_m", cal::MAX_FINGER_GAP_M)?;
     d.set_item("min_finger_gap_m", cal::MIN_FINGER_GAP_M)?;
     d.set_item("home_tcp_m", cal::HOME_TCP_M.to_vec())?;
+    d.set_item("approach_standoff_m", cal::APPROACH_STANDOFF_M)?;
+    d.set_item("transit_z_m", cal::TRANSIT_Z_M)?;
+    d.set_item("transit_speed_m_s", cal::TRANSIT_SPEED_M_S)?;
     m.add("TABLETOP_CALIBRATION", d)?;
     Ok(())
 }

@@ -26,7 +26,11 @@ independent and byte-identical whatever ``--workers`` is.
    frames, the largest hypothesis in reach of the latest frame stands in (``meta_target_confirmed``
    false); if there is none at all, the object variables are ``"none"`` and the action acts
    on the table's centre.
-3. *Act*: ``world.act(action, poi)`` with the target's centroid as the poi.
+3. *Act*: ``world.act(action, poi)`` with the target's centroid as the poi. A lean or poke
+   runs from its run-up pose, 12 cm before the poi on the line from the robot's base
+   (``afford-sim`` ``tabletop/calibration.rs`` ``APPROACH_STANDOFF_M``; the arm gets there
+   over the objects), and the arm returns home after it, so the frames after the action see
+   the objects without the hand in front of them and the next push starts in free space.
 4. *Detect effects* (section IV-B) from ``frames_after`` = 2 frames after the action (the
    first associated with the wide after-action gate): each confirmed track's poi movement,
    :func:`afford.hypotheses.displacement_m` between its hypothesis before and after (the

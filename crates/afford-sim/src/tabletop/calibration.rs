@@ -106,8 +106,12 @@ pub const FINGER_FORCE_N: f32 = 15.0;
 pub const FINGER_MOTOR_DAMPING_N_S_M: f32 = 1000.0;
 /// Speed of the fingers' motors (m/s per finger): a full stroke in half a second.
 pub const FINGER_SPEED_M_S: f32 = 0.1;
-/// The tool centre point at reset (m): above the table's near edge, at the height of the objects'
-/// centres, gripper closed.
+/// The tool centre point at reset, and where the arm returns after every lean and poke (m):
+/// above the table's near edge, at the height of the objects' centres, gripper closed. From
+/// there the hand hides nothing on the table from the head Kinect (eye at (0, 0, 1.4 m): its
+/// rays to the objects pass above the palm's top, 8 cm above the tool centre point, but for the
+/// lowest centimetre of an object at the near edge of the placement area), so the frames after
+/// an action see the objects without the hand in front of them.
 pub const HOME_TCP_M: [f64; 3] = [0.45, 0.0, 0.79];
 
 /// `lean_t`'s fixed parameter: its constant speed (m/s), slow as a lean.
@@ -116,6 +120,21 @@ pub const LEAN_SPEED_M_S: f64 = 0.10;
 pub const POKE_ACCELERATION_M_S2: f64 = 1.0;
 /// `poke`'s speed cap (m/s): about a third of Baxter's top end-effector speed.
 pub const POKE_MAX_SPEED_M_S: f64 = 0.5;
+/// `lean_t`'s and `poke`'s fixed run-up (m): each starts with its tool centre point this far
+/// from the poi, at the poi's height, on the horizontal line from the robot's base through the
+/// poi (the arm reaches out from its base), and moves to the poi. 12 cm: the largest object's
+/// half diagonal (the steel block's 7.1 cm) plus the hand's half depth (2 cm) plus 3 cm, so
+/// that every lean or poke starts in free space and travels at least 3 cm before any contact
+/// (without it a push started from wherever the last one ended, often already against its
+/// target, and an immovable target left the hand still: 41 of 187 leans and pokes of the
+/// 400-interaction run).
+pub const APPROACH_STANDOFF_M: f64 = 0.12;
+/// Height of the tool centre point while the arm moves between its home pose and a lean's or
+/// poke's start (m): the fingertips (1 cm below the tool centre point) pass 4 cm above the
+/// tallest object (the steel block's 10 cm), so that the positioning moves touch nothing.
+pub const TRANSIT_Z_M: f64 = TABLE_TOP_Z_M + 0.15;
+/// Speed of those positioning moves (m/s): the poke's cap, a third of Baxter's top speed.
+pub const TRANSIT_SPEED_M_S: f64 = 0.5;
 /// Time allowed beyond a move's nominal duration before it gives up (s): a blocked move ends.
 pub const MOVE_EXTRA_S: f64 = 1.0;
 /// Duration of `open_g` and `close_g` (s): twice the full stroke's time.

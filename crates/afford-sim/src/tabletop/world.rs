@@ -8,10 +8,11 @@ use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{CCDSolver, PhysicsPipeline};
 
 use super::calibration::{
-    objects as object_specs, steps, table_objects, ObjectSpec, ARRIVED_M, FALLEN_Z_M, FINGER_HALF_M,
+    objects as object_specs, steps, table_objects, ObjectSpec, APPROACH_STANDOFF_M, ARRIVED_M, FALLEN_Z_M, FINGER_HALF_M,
     GRIPPER_DURATION_S, HOME_TCP_M, LEAN_SPEED_M_S, MAX_REACH_M, MIN_FINGER_GAP_M, MOVE_EXTRA_S, PALM_HALF_M,
     PLACE_GAP_M, PLACE_TRIES, PLACE_X_M, PLACE_Y_M, POI_Z_M, POKE_ACCELERATION_M_S2, POKE_MAX_SPEED_M_S,
-    POSITION_GAIN_PER_S, SETTLE_S, TABLE_CENTER_XY_M, TABLE_TOP_SIZE_M, TABLE_TOP_Z_M,
+    POSITION_GAIN_PER_S, SETTLE_S, TABLE_CENTER_XY_M, TABLE_TOP_SIZE_M, TABLE_TOP_Z_M, TRANSIT_SPEED_M_S,
+    TRANSIT_Z_M,
 };
 use super::physics::TablePhysics;
 use crate::SimError;
@@ -22,7 +23,8 @@ pub const TABLETOP_ACTIONS: [&str; 4] = ["lean_t", "poke", "open_g", "close_g"];
 /// One of [`TABLETOP_ACTIONS`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum TabletopAction {
-    /// Move the tool centre point straight to the poi at [`LEAN_SPEED_M_S`].
+    /// From its run-up pose ([`APPROACH_STANDOFF_M`] before the poi), move the tool centre
+    /// point straight to the poi at [`LEAN_SPEED_M_S`]; then back home.
     LeanT,
     /// The same from rest at [`POKE_ACCELERATION_M_S2`], capped at [`POKE_MAX_SPEED_M_S`].
     Poke,
@@ -106,9 +108,10 @@ pub struct TabletopOutcome {
     pub finger_gap_before_m: f64,
     /// The gap after the action and its settling (m).
     pub finger_gap_after_m: f64,
-    /// The tool centre point before the action (m).
+    /// The tool centre point when the action proper starts (m): a lean's or poke's run-up
+    /// pose, where the gripper actions' hand stands.
     pub tcp_before_m: [f64; 3],
-    /// The tool centre point after the action and its settling (m).
+    /// The tool centre point after the action and its settling, before the arm returns home (m).
     pub tcp_after_m: [f64; 3],
     /// Distance between those two points (m): the end effector's own movement.
     pub end_effector_moved_m: f64,
@@ -116,7 +119,8 @@ pub struct TabletopOutcome {
     pub reached_poi: bool,
     /// Truth: every object's pose before the action.
     pub objects_before: Vec<ObjectPose>,
-    /// Truth: every object's pose after the action and its settling, before any was put back.
+    /// Truth: every object's pose after the action, its settling and the arm's return home,
+    /// before any was put back.
     pub objects_after: Vec<ObjectPose>,
     /// Objects that had left the table and were put back after this action (indices).
     pub put_back: Vec<usize>,
@@ -363,7 +367,10 @@ impl TabletopWorld {
 
     /// Runs action `name` from the current state; `poi_m` is the point of interest the hand
     /// moves its tool centre point to (required by `lean_t` and `poke`, ignored by the gripper
-    /// actions). Objects that left the table are put back afterwards.
+    /// actions). A lean or poke first positions the hand at its run-up pose over the objects
+    /// ([`approach_m`], `transit`), runs from there, settles, and returns the arm home; the
+    /// readings (forces, the hand's movement) are the action proper's. Objects that left the
+    /// table are put back afterwards.
     ///
     /// # Errors
     /// An unknown action; a missing, non-finite or unreachable poi (beyond [`MAX_REACH_M`] from
@@ -379,39 +386,18 @@ impl TabletopWorld {
         }
         let (mut pipeline, mut ccd) = (PhysicsPipeline::new(), CCDSolver::new());
         let objects_before = self.object_poses();
-        let tcp_before_m = self.tcp_m();
+        let mut tcp_before_m = self.tcp_m();
         let finger_gap_before_m = self.finger_gap_m();
         let mut forces = Vec::new();
         let mut reached_poi = false;
         let mut hold = tcp_before_m;
         match (action, poi_m) {
             (TabletopAction::LeanT | TabletopAction::Poke, Some(poi)) => {
-                let distance = dist(poi, tcp_before_m);
-                let direction =
-                    if distance > 0.0 { [0, 1, 2].map(|i| (poi[i] - tcp_before_m[i]) / distance) } else { [0.0; 3] };
-                let nominal_s = match action {
-                    TabletopAction::LeanT => distance / LEAN_SPEED_M_S,
-                    _ => poke_duration_s(distance),
-                };
-                for k in 0..steps(nominal_s + MOVE_EXTRA_S) {
-                    let tcp = self.tcp_m();
-                    let along: f64 = (0..3).map(|i| (tcp[i] - tcp_before_m[i]) * direction[i]).sum();
-                    if along >= distance - ARRIVED_M {
-                        reached_poi = true;
-                        break;
-                    }
-                    let t_s = (k as f64 + 1.0) * f64::from(super::calibration::DT_S);
-                    let speed = match action {
-                        TabletopAction::LeanT => LEAN_SPEED_M_S,
-                        _ => (POKE_ACCELERATION_M_S2 * t_s).min(POKE_MAX_SPEED_M_S),
-                    };
-                    // Along the line at the action's speed, pulled back onto the line across it.
-                    let v_des = [0, 1, 2].map(|i| {
-                        let on_line = tcp_before_m[i] + along * direction[i];
-                        speed * direction[i] + POSITION_GAIN_PER_S * (on_line - tcp[i])
-                    });
-                    forces.push(self.physics.step(&mut pipeline, &mut ccd, v_des));
-                }
+                // Position the hand for the run-up (not part of the action: its forces and
+                // movement are not the action's effects), then the action proper from there.
+                self.transit(&mut pipeline, &mut ccd, approach_m(poi));
+                tcp_before_m = self.tcp_m();
+                reached_poi = self.drive_line(&mut pipeline, &mut ccd, poi, action, Some(&mut forces));
                 hold = self.tcp_m();
             }
             (TabletopAction::OpenG | TabletopAction::CloseG, _) => {
@@ -427,12 +413,21 @@ impl TabletopWorld {
             let v_des = self.hold_velocity(hold);
             self.physics.step(&mut pipeline, &mut ccd, v_des);
         }
+        let tcp_after_m = self.tcp_m();
+        if action.moves() {
+            // Back home over the objects: the frames after the action see them unhidden, and
+            // the next lean or poke starts from the same free pose.
+            self.transit(&mut pipeline, &mut ccd, HOME_TCP_M);
+            for _ in 0..steps(SETTLE_S) {
+                let v_des = self.hold_velocity(HOME_TCP_M);
+                self.physics.step(&mut pipeline, &mut ccd, v_des);
+            }
+        }
         let magnitudes: Vec<f64> = forces.iter().map(|f| f64::from(f.length())).collect();
         let end_effector_force_max_n = magnitudes.iter().copied().fold(0.0, f64::max);
         let end_effector_force_mean_n =
             if magnitudes.is_empty() { 0.0 } else { magnitudes.iter().sum::<f64>() / magnitudes.len() as f64 };
         let objects_after = self.object_poses();
-        let tcp_after_m = self.tcp_m();
         let put_back = self.put_back_fallen()?;
         Ok(TabletopOutcome {
             action: action.name(),
@@ -450,6 +445,70 @@ impl TabletopWorld {
             objects_after,
             put_back,
         })
+    }
+
+    /// Drives the tool centre point along the straight line from where it is to `to`: at the
+    /// action's speed profile (`lean_t`: constant speed; `poke`: constant acceleration up to
+    /// its cap; a gripper action stands for a positioning move at [`TRANSIT_SPEED_M_S`]),
+    /// pulled back onto the line across it, until it arrives or the nominal duration plus
+    /// [`MOVE_EXTRA_S`] has passed (a blocked move ends). Pushes each step's hand force onto
+    /// `forces` if given; returns whether it arrived.
+    fn drive_line(
+        &mut self,
+        pipeline: &mut PhysicsPipeline,
+        ccd: &mut CCDSolver,
+        to: [f64; 3],
+        profile: TabletopAction,
+        mut forces: Option<&mut Vec<rapier3d::prelude::Vector>>,
+    ) -> bool {
+        let from = self.tcp_m();
+        let distance = dist(to, from);
+        if distance <= ARRIVED_M {
+            return true;
+        }
+        let direction = [0, 1, 2].map(|i| (to[i] - from[i]) / distance);
+        let nominal_s = match profile {
+            TabletopAction::LeanT => distance / LEAN_SPEED_M_S,
+            TabletopAction::Poke => poke_duration_s(distance),
+            _ => distance / TRANSIT_SPEED_M_S,
+        };
+        for k in 0..steps(nominal_s + MOVE_EXTRA_S) {
+            let tcp = self.tcp_m();
+            let along: f64 = (0..3).map(|i| (tcp[i] - from[i]) * direction[i]).sum();
+            if along >= distance - ARRIVED_M {
+                return true;
+            }
+            let t_s = (k as f64 + 1.0) * f64::from(super::calibration::DT_S);
+            let speed = match profile {
+                TabletopAction::LeanT => LEAN_SPEED_M_S,
+                TabletopAction::Poke => (POKE_ACCELERATION_M_S2 * t_s).min(POKE_MAX_SPEED_M_S),
+                _ => TRANSIT_SPEED_M_S,
+            };
+            // Along the line at the profile's speed, pulled back onto the line across it.
+            let v_des = [0, 1, 2].map(|i| {
+                let on_line = from[i] + along * direction[i];
+                speed * direction[i] + POSITION_GAIN_PER_S * (on_line - tcp[i])
+            });
+            let force = self.physics.step(pipeline, ccd, v_des);
+            if let Some(f) = forces.as_deref_mut() {
+                f.push(force);
+            }
+        }
+        false
+    }
+
+    /// A positioning move of the arm to `to` over the objects: up to [`TRANSIT_Z_M`] (or the
+    /// higher of the two ends), across, down, each leg a straight line at
+    /// [`TRANSIT_SPEED_M_S`]; the forces are not recorded.
+    fn transit(&mut self, pipeline: &mut PhysicsPipeline, ccd: &mut CCDSolver, to: [f64; 3]) {
+        let from = self.tcp_m();
+        if dist(from, to) <= ARRIVED_M {
+            return;
+        }
+        let z = TRANSIT_Z_M.max(from[2]).max(to[2]);
+        for waypoint in [[from[0], from[1], z], [to[0], to[1], z], to] {
+            self.drive_line(pipeline, ccd, waypoint, TabletopAction::OpenG, None);
+        }
     }
 
     fn hold_velocity(&self, hold: [f64; 3]) -> [f64; 3] {
@@ -511,6 +570,14 @@ impl TabletopWorld {
         self.put_back_total += fallen.len() as u64;
         Ok(fallen)
     }
+}
+
+/// Where a lean or poke at `poi` starts (m): [`APPROACH_STANDOFF_M`] before the poi on the
+/// horizontal line from the robot's base (the origin) through it, at its height.
+fn approach_m(poi: [f64; 3]) -> [f64; 3] {
+    let r = poi[0].hypot(poi[1]);
+    let (ux, uy) = if r > 0.0 { (poi[0] / r, poi[1] / r) } else { (1.0, 0.0) };
+    [poi[0] - APPROACH_STANDOFF_M * ux, poi[1] - APPROACH_STANDOFF_M * uy, poi[2]]
 }
 
 /// Duration of a poke over `distance_m` (s): constant acceleration, then the speed cap.
@@ -698,6 +765,14 @@ mod tests {
             assert!(!o.reached_poi);
             assert!(o.end_effector_force_max_n > 15.0, "blocked force {}", o.end_effector_force_max_n);
             let blocked = o.end_effector_force_mean_n;
+            let o_moved = o.end_effector_moved_m;
+            // A second lean on the same block starts again from the run-up, not against it.
+            let again = w.act("lean_t", Some(poi(&w, steel))).expect("lean_t again");
+            assert!(
+                (again.end_effector_moved_m - o_moved).abs() < 0.01 && again.end_effector_force_max_n > 15.0,
+                "seed {seed}: second lean moved {} (first {o_moved})",
+                again.end_effector_moved_m
+            );
             let mut w = world(seed);
             let o = w.act("poke", Some(poi(&w, steel))).expect("poke");
             assert!(planar_move(&o, steel) < 0.005, "seed {seed}: poked steel moved {}", planar_move(&o, steel));
@@ -711,7 +786,10 @@ mod tests {
                 free.end_effector_force_max_n
             );
             assert!(blocked > 5.0 * free.end_effector_force_mean_n.max(0.1));
-            assert!((free.end_effector_moved_m - 0.15).abs() < 0.01);
+            // The action proper runs from its run-up pose: the hand's own movement is the run-up.
+            assert!((free.end_effector_moved_m - APPROACH_STANDOFF_M).abs() < 0.01, "{}", free.end_effector_moved_m);
+            // The blocked push also moved the hand, from its run-up to the block's face.
+            assert!(o_moved > 0.02, "seed {seed}: blocked lean moved the hand {o_moved}");
         }
     }
 
@@ -735,27 +813,25 @@ mod tests {
     }
 
     #[test]
-    fn close_g_stops_at_the_objects_width_and_closes_fully_on_nothing() {
+    fn the_gripper_opens_and_closes_fully_on_nothing_and_every_push_returns_home() {
         let mut w = world(clear_seeds("blue_cube", 1)[0]);
         let open = w.act("open_g", None).expect("open");
         assert!((open.finger_gap_after_m - 0.10).abs() < 0.003, "open gap {}", open.finger_gap_after_m);
+        assert!(open.end_effector_moved_m < 0.002, "open_g moved the hand {}", open.end_effector_moved_m);
         let closed = w.act("close_g", None).expect("close");
         assert!(closed.finger_gap_after_m < 0.004, "closed gap {}", closed.finger_gap_after_m);
 
         let blue = index(&w, "blue_cube");
         let target = poi(&w, blue);
-        // Line up in front of the cube first, so that the open fingers straddle it on the way in.
-        w.act("lean_t", Some([target[0] - 0.12, target[1], target[2]])).expect("line up");
-        w.act("open_g", None).expect("open");
         let lean = w.act("lean_t", Some(target)).expect("lean onto the cube");
-        assert!(lean.reached_poi, "open fingers pass around the cube");
-        let grasp = w.act("close_g", None).expect("close on the cube");
-        // The cube's width across the fingers lies between its side and its diagonal.
-        assert!(
-            grasp.finger_gap_after_m > 0.055 && grasp.finger_gap_after_m < 0.09,
-            "gap {}",
-            grasp.finger_gap_after_m
-        );
+        // It started at its run-up pose, at the poi's height, 12 cm before it towards the base.
+        let start = lean.tcp_before_m;
+        assert!((start[2] - target[2]).abs() < 0.01, "run-up height {start:?} for {target:?}");
+        let back = (target[0] - start[0]).hypot(target[1] - start[1]);
+        assert!((back - APPROACH_STANDOFF_M).abs() < 0.01, "run-up {back} m before the poi");
+        assert!(start[0].hypot(start[1]) < target[0].hypot(target[1]), "the run-up is on the base's side");
+        // And the arm is home again, so the head camera sees the table without it.
+        assert!(dist(w.tcp_m(), HOME_TCP_M) < 0.01, "tcp {:?} after the lean", w.tcp_m());
     }
 
     #[test]
