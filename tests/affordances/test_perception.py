@@ -57,6 +57,12 @@ def test_the_blue_cube_is_blue_and_the_ball_a_sphere(confirmed_per_reset: list[l
     assert sum(h.size == "small" for h in cube) >= len(cube) - 1
     steel = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "steel_block"]
     assert sum(h.size == "large" for h in steel) >= len(steel) - 1
+    # Every documented size class (PERCEPTION's thresholds, set from the objects' seen extents),
+    # the toy's aside (a view along its bar hides the bar behind its post: "small").
+    expected = {"ball": "small", "green_block": "medium"}
+    for name, size in expected.items():
+        views = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == name]
+        assert len(views) >= RESETS - 1 and sum(h.size == size for h in views) >= len(views) - 1, (name, [h.size_m for h in views])
 
 
 def test_the_self_filter_box_holds_every_pixel_of_the_hand() -> None:

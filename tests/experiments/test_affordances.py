@@ -7,6 +7,7 @@ documented types and the same config gives the same report; a tiny end-to-end ru
 from __future__ import annotations
 
 import importlib.util
+import itertools
 import json
 import math
 import warnings
@@ -322,3 +323,24 @@ def test_exact_posteriors_are_variable_elimination_and_the_same_whatever_the_has
     assert done.returncode == 0, done.stderr
     again = json.loads(done.stdout)
     assert again == [{k: q[k] for k in a} for q, a in zip(queries, again)]
+
+
+def test_majority_error_is_the_best_classifier_of_the_rows_by_brute_force() -> None:
+    rng = np.random.default_rng(3)
+    frame = pd.DataFrame({"a": rng.choice(["x", "y"], 300), "b": rng.choice(["p", "q", "r"], 300)})
+    # size follows a and b but for some noise; colour is a copy of a.
+    frame["size"] = np.where((frame["a"] == "x") ^ (rng.random(300) < 0.2), "small", "large")
+    frame["color"] = frame["a"]
+    # Oracle: every mapping from each configuration to a state, the best one's error (brute force).
+    configs = sorted(set(zip(frame["a"], frame["b"])))
+    states = sorted(set(frame["size"]))
+    best = 1.0
+    for choice in itertools.product(states, repeat=len(configs)):
+        rule = dict(zip(configs, choice))
+        predicted = [rule[(a, b)] for a, b in zip(frame["a"], frame["b"])]
+        best = min(best, float(np.mean(np.asarray(predicted) != frame["size"].to_numpy())))
+    assert A.majority_error(frame, "size", ["a", "b"]) == pytest.approx(best, abs=1e-12)
+    assert A.majority_error(frame, "color", ["a"]) == 0.0
+    assert A.majority_error(frame, "color", []) == pytest.approx(1.0 - frame["a"].value_counts().max() / 300)
+    with pytest.raises(InvalidParameterError, match="target"):
+        A.majority_error(frame, "nope", ["a"])

@@ -75,6 +75,7 @@ __all__ = [
     "analyse",
     "RELATION_MODES",
     "first_seen_and_kept",
+    "majority_error",
     "markov_blankets",
     "relations_present",
     "render_report",
@@ -396,6 +397,38 @@ def _perception(data: pd.DataFrame) -> dict[str, Any]:
     return out
 
 
+def majority_error(data: pd.DataFrame, target: str, given: Sequence[str]) -> float:
+    """The in-sample error of predicting ``target`` by the most frequent state among the rows
+    that share ``given``'s states (ties: the first state in sorted order): the least error any
+    classifier of ``target`` from ``given`` makes on these rows (optimistic for a held-out row,
+    since each configuration's majority is read from the rows it is scored on). A measured
+    floor under a Table I miss: no network can predict a variable better from variables that
+    do not tell its states apart."""
+    if target not in data.columns or any(g not in data.columns for g in given):
+        raise InvalidParameterError(f"invalid target/given = {target!r}/{list(given)!r}: must be columns of the data")
+    if len(data) == 0:
+        raise InvalidParameterError("invalid data: no rows")
+    frame = data[[*given, target]].astype(str)
+    if not given:
+        return float(1.0 - frame[target].value_counts().max() / len(frame))
+    counts = frame.groupby([*given, target], sort=True).size()
+    best = counts.groupby(level=list(range(len(given)))).max()
+    return float(1.0 - best.sum() / len(frame))
+
+
+def _majority_floors(table: pd.DataFrame) -> dict[str, dict[str, float]]:
+    """:func:`majority_error` of each object variable given every other variable, and given
+    the other object variables only."""
+    out: dict[str, dict[str, float]] = {}
+    for v in PERCEPTUAL:
+        if v in table.columns:
+            others = [c for c in table.columns if c != v]
+            objects = [c for c in PERCEPTUAL if c != v and c in table.columns]
+            out[v] = {"given_all_others": majority_error(table, v, others),
+                      "given_other_object_variables": majority_error(table, v, objects)}
+    return out
+
+
 def _observed_rates(data: pd.DataFrame) -> dict[str, Any]:
     """How often the target's poi was detected moving, per perceived colour and action: counts
     in the data, no model (what the network's queries should reflect)."""
@@ -550,7 +583,7 @@ def analyse(
         "search": {"training_sets": [s["set"] for s in search_sets], "n_rows": [s["n_rows"] for s in search_sets],
                    "hc_bic": [s["hc_bic"] for s in search_sets], "sa_bic": [s["sa_bic"] for s in search_sets]},
         "perception": _perception(data),
-        "observed": _observed_rates(data),
+        "observed": {**_observed_rates(data), "majority_error": _majority_floors(table)},
     }
     report["targets"] = _targets(report)
     return report, {"model": final.model, "timings_s": timings, "cpu_s": cpu}
@@ -1105,6 +1138,12 @@ def _miss_reason(name: str, t: dict[str, Any], r: dict[str, Any]) -> list[str]:
             if still:
                 extra.append(f"  - of {still['pushes']} leans and pokes, {still['hand_still']} left the hand still, "
                              f"{still['hand_still_poi_reached']} of them with the poi reached (meta_reached_poi): blocked moves")
+        floors = r.get("observed", {}).get("majority_error", {})
+        for k, f in floors.items():
+            if v.get(k, {}).get("met") is False:
+                extra.append(f"  - {k}: the best in-sample prediction by majority (afford.experiments.affordances.majority_error) "
+                             f"errs on {f['given_all_others']:.4f} given every other variable, {f['given_other_object_variables']:.4f} "
+                             "given the other object variables (optimistic: each configuration's majority is read from the rows it scores)")
         return [f"  - {k}: {e['value']:.4f} against {e['paper']} + 0.05" for k, e in v.items() if e["met"] is False] + extra + [
             "  - the perceived features' spread per true object is under \"Perception against the truth\": a variable "
             "cannot be predicted better than the objects' perceived descriptions tell them apart"]

@@ -397,7 +397,8 @@ impl TabletopWorld {
                 // movement are not the action's effects), then the action proper from there.
                 self.transit(&mut pipeline, &mut ccd, approach_m(poi));
                 tcp_before_m = self.tcp_m();
-                reached_poi = self.drive_line(&mut pipeline, &mut ccd, poi, action, Some(&mut forces));
+                let profile = if action == TabletopAction::LeanT { Profile::Lean } else { Profile::Poke };
+                reached_poi = self.drive_line(&mut pipeline, &mut ccd, poi, profile, Some(&mut forces));
                 hold = self.tcp_m();
             }
             (TabletopAction::OpenG | TabletopAction::CloseG, _) => {
@@ -448,8 +449,8 @@ impl TabletopWorld {
     }
 
     /// Drives the tool centre point along the straight line from where it is to `to`: at the
-    /// action's speed profile (`lean_t`: constant speed; `poke`: constant acceleration up to
-    /// its cap; a gripper action stands for a positioning move at [`TRANSIT_SPEED_M_S`]),
+    /// `profile`'s speed (`lean_t`: constant speed; `poke`: constant acceleration up to its cap;
+    /// a positioning move: [`TRANSIT_SPEED_M_S`]),
     /// pulled back onto the line across it, until it arrives or the nominal duration plus
     /// [`MOVE_EXTRA_S`] has passed (a blocked move ends). Pushes each step's hand force onto
     /// `forces` if given; returns whether it arrived.
@@ -458,7 +459,7 @@ impl TabletopWorld {
         pipeline: &mut PhysicsPipeline,
         ccd: &mut CCDSolver,
         to: [f64; 3],
-        profile: TabletopAction,
+        profile: Profile,
         mut forces: Option<&mut Vec<rapier3d::prelude::Vector>>,
     ) -> bool {
         let from = self.tcp_m();
@@ -468,9 +469,9 @@ impl TabletopWorld {
         }
         let direction = [0, 1, 2].map(|i| (to[i] - from[i]) / distance);
         let nominal_s = match profile {
-            TabletopAction::LeanT => distance / LEAN_SPEED_M_S,
-            TabletopAction::Poke => poke_duration_s(distance),
-            _ => distance / TRANSIT_SPEED_M_S,
+            Profile::Lean => distance / LEAN_SPEED_M_S,
+            Profile::Poke => poke_duration_s(distance),
+            Profile::Transit => distance / TRANSIT_SPEED_M_S,
         };
         for k in 0..steps(nominal_s + MOVE_EXTRA_S) {
             let tcp = self.tcp_m();
@@ -480,9 +481,9 @@ impl TabletopWorld {
             }
             let t_s = (k as f64 + 1.0) * f64::from(super::calibration::DT_S);
             let speed = match profile {
-                TabletopAction::LeanT => LEAN_SPEED_M_S,
-                TabletopAction::Poke => (POKE_ACCELERATION_M_S2 * t_s).min(POKE_MAX_SPEED_M_S),
-                _ => TRANSIT_SPEED_M_S,
+                Profile::Lean => LEAN_SPEED_M_S,
+                Profile::Poke => (POKE_ACCELERATION_M_S2 * t_s).min(POKE_MAX_SPEED_M_S),
+                Profile::Transit => TRANSIT_SPEED_M_S,
             };
             // Along the line at the profile's speed, pulled back onto the line across it.
             let v_des = [0, 1, 2].map(|i| {
@@ -507,7 +508,7 @@ impl TabletopWorld {
         }
         let z = TRANSIT_Z_M.max(from[2]).max(to[2]);
         for waypoint in [[from[0], from[1], z], [to[0], to[1], z], to] {
-            self.drive_line(pipeline, ccd, waypoint, TabletopAction::OpenG, None);
+            self.drive_line(pipeline, ccd, waypoint, Profile::Transit, None);
         }
     }
 
@@ -570,6 +571,17 @@ impl TabletopWorld {
         self.put_back_total += fallen.len() as u64;
         Ok(fallen)
     }
+}
+
+/// The speed profile of a straight move of the hand.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Profile {
+    /// `lean_t`'s constant speed.
+    Lean,
+    /// `poke`'s constant acceleration up to its cap.
+    Poke,
+    /// A positioning move of the arm (not an action) at [`TRANSIT_SPEED_M_S`].
+    Transit,
 }
 
 /// Where a lean or poke at `poi` starts (m): [`APPROACH_STANDOFF_M`] before the poi on the
