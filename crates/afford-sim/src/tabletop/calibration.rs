@@ -25,6 +25,9 @@
 //! whose motors are limited to [`FINGER_FORCE_N`]. The arm's kinematics (seven joints, their
 //! limits and torque sensors) is left out: the palm is what a Cartesian impedance controller at
 //! the wrist would make of it, supported against gravity (gravity scale 0) and unable to turn.
+//! Between actions the arm rests at [`HOME_TCP_M`]; a lean or poke is preceded by a positioning
+//! move over the objects to its run-up pose ([`APPROACH_STANDOFF_M`]) and followed by one back
+//! home, neither of them part of the action's readings.
 
 use afford_core::scene::{Appearance, SceneObject, Shape};
 

@@ -690,8 +690,9 @@ mod tests {
         }
     }
 
-    /// Whether the straight path of the hand from home to object `i` passes clear of every other
-    /// object (what the unobstructed-push tests need; a blocked path is physics too).
+    /// Whether the straight line from home to object `i` passes clear of every other object: a
+    /// conservative filter for the unobstructed-push tests (the run-up's last 12 cm lie near that
+    /// line; a blocked path is physics too).
     fn clear_path(w: &TabletopWorld, i: usize) -> bool {
         let [hx, hy, _] = HOME_TCP_M;
         let target = w.placed()[i].center_m();
