@@ -447,8 +447,11 @@ TABLETOP_ACTIONS: tuple[str, ...] = tuple(_core.TABLETOP_ACTIONS)
 TABLETOP_CALIBRATION: dict[str, Any] = dict(_core.TABLETOP_CALIBRATION)
 """The tabletop's fixed action parameters and hand limits (afford-sim's
 ``tabletop/calibration.rs``, their one home): table height, ``lean_t``'s speed, ``poke``'s
-acceleration and speed cap, the finger force, the end effector's force cap, the finger gaps and
-the hand's home point."""
+acceleration and speed cap, the finger force, the end effector's force cap, the finger gaps,
+the hand's home point (where the arm rests between actions), and the pushes' run-up
+(``approach_standoff_m``: a lean or poke starts that far before its poi, on the line from the
+robot's base) with the positioning moves' height and speed (``transit_z_m``,
+``transit_speed_m_s``)."""
 
 Pose7 = tuple[float, float, float, float, float, float, float]
 
@@ -464,14 +467,16 @@ class TabletopOutcome:
     poi : tuple of float or None
         The point of interest given (m).
     steps : int
-        Physics steps of 1/240 s the action ran (the 0.5 s of settling after it excluded).
+        Physics steps of 1/240 s the action proper ran (the positioning moves of a lean or poke
+        to its run-up and back home, and the 0.5 s of settling, excluded).
     end_effector_force_max_n, end_effector_force_mean_n : float
         Largest and mean magnitude of the net contact force on the hand during the action (N),
         as a wrist force sensor reads it.
     finger_gap_before_m, finger_gap_after_m : float
         Gap between the fingers' inner faces before and after (m).
     tcp_before_m, tcp_after_m : tuple of float
-        The tool centre point (between the fingertips) before and after (m).
+        The tool centre point (between the fingertips) when the action proper starts (a lean's
+        or poke's run-up pose) and after it and its settling, before the arm returns home (m).
     end_effector_moved_m : float
         Distance between those two points (m).
     reached_poi : bool
@@ -586,10 +591,13 @@ class TabletopWorld:
         """Runs action ``name`` from the current state and reports what it did.
 
         ``lean_t`` moves the tool centre point straight to ``poi`` at 0.1 m/s, ``poke`` the same
-        from rest at 1 m/s^2 (capped at 0.5 m/s); a blocked move gives up 1 s after its nominal
-        duration. ``open_g`` and ``close_g`` drive the fingers with the fixed force for 1 s (the
-        poi is ignored). The hand then holds still for 0.5 s; objects that left the table are
-        put back (where the last reset placed them if clear, else at a random clear spot).
+        from rest at 1 m/s^2 (capped at 0.5 m/s), each from its run-up pose 12 cm before the poi
+        on the line from the robot's base (the arm gets there over the objects first); a
+        blocked move gives up 1 s after its nominal duration; the hand holds still for 0.5 s,
+        then the arm returns home over the objects and settles. ``open_g`` and ``close_g`` drive
+        the fingers with the fixed force for 1 s where the hand is (the poi is ignored), then
+        hold still for 0.5 s. Objects that left the table are put back (where the last reset
+        placed them if clear, else at a random clear spot).
 
         Parameters
         ----------
