@@ -851,10 +851,13 @@ mod tests {
     fn the_same_seed_and_calls_give_the_same_bits() {
         let run = || {
             let mut w = world(7);
-            let ball = index(&w, "ball");
+            let (ball, steel) = (index(&w, "ball"), index(&w, "steel_block"));
             let mut bits = Vec::new();
             for action in TABLETOP_ACTIONS {
-                let o = w.act(action, Some(poi(&w, ball))).expect("action");
+                // The ball while in reach (a push from the run-up may roll it beyond), else the
+                // steel block, which stays where it was placed.
+                let target = if poi(&w, ball)[0].hypot(poi(&w, ball)[1]) < MAX_REACH_M - 0.05 { ball } else { steel };
+                let o = w.act(action, Some(poi(&w, target))).expect("action");
                 bits.push(o.end_effector_force_max_n.to_bits());
                 bits.extend(o.objects_after.iter().flat_map(ObjectPose::to_bits));
             }
