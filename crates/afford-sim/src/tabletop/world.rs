@@ -8,11 +8,10 @@ use rand_chacha::ChaCha8Rng;
 use rapier3d::prelude::{CCDSolver, PhysicsPipeline};
 
 use super::calibration::{
-    objects as object_specs, steps, table_objects, ObjectSpec, APPROACH_STANDOFF_M, ARRIVED_M, FALLEN_Z_M, FINGER_HALF_M,
-    GRIPPER_DURATION_S, HOME_TCP_M, LEAN_SPEED_M_S, MAX_REACH_M, MIN_FINGER_GAP_M, MOVE_EXTRA_S, PALM_HALF_M,
-    PLACE_GAP_M, PLACE_TRIES, PLACE_X_M, PLACE_Y_M, POI_Z_M, POKE_ACCELERATION_M_S2, POKE_MAX_SPEED_M_S,
-    POSITION_GAIN_PER_S, SETTLE_S, TABLE_CENTER_XY_M, TABLE_TOP_SIZE_M, TABLE_TOP_Z_M, TRANSIT_SPEED_M_S,
-    TRANSIT_Z_M,
+    objects as object_specs, steps, table_objects, ObjectSpec, APPROACH_STANDOFF_M, ARRIVED_M, FALLEN_Z_M,
+    FINGER_HALF_M, GRIPPER_DURATION_S, HOME_TCP_M, LEAN_SPEED_M_S, MAX_REACH_M, MIN_FINGER_GAP_M, MOVE_EXTRA_S,
+    PALM_HALF_M, PLACE_GAP_M, PLACE_TRIES, PLACE_X_M, PLACE_Y_M, POI_Z_M, POKE_ACCELERATION_M_S2, POKE_MAX_SPEED_M_S,
+    POSITION_GAIN_PER_S, SETTLE_S, TABLE_CENTER_XY_M, TABLE_TOP_SIZE_M, TABLE_TOP_Z_M, TRANSIT_SPEED_M_S, TRANSIT_Z_M,
 };
 use super::physics::TablePhysics;
 use crate::SimError;
@@ -368,7 +367,7 @@ impl TabletopWorld {
     /// Runs action `name` from the current state; `poi_m` is the point of interest the hand
     /// moves its tool centre point to (required by `lean_t` and `poke`, ignored by the gripper
     /// actions). A lean or poke first positions the hand at its run-up pose over the objects
-    /// ([`approach_m`], `transit`), runs from there, settles, and returns the arm home; the
+    /// (`approach_m`, `transit`), runs from there, settles, and returns the arm home; the
     /// readings (forces, the hand's movement) are the action proper's. Objects that left the
     /// table are put back afterwards.
     ///
