@@ -75,6 +75,7 @@ __all__ = [
     "segment_planes",
     "relieff",
     "supervoxels",
+    "step_traversability_worlds",
     "traversability_features",
     "vfh",
     "voxel_downsample",
@@ -412,6 +413,15 @@ def collect_traversability(
     max_distance_m: float | None = None,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+def step_traversability_worlds(
+    worlds: list[TraversabilityWorld],
+    actions: list[int],
+    scanner: Scanner,
+    out: NDArray[np.float32],
+    *,
+    observation: str = "features",
+    threads: int | None = None,
+) -> list[dict[str, Any] | None]: ...
 
 def relieff(
     x: NDArray[np.float32],

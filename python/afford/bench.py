@@ -34,6 +34,7 @@ __all__ = [
     "Target",
     "bench_bn",
     "bn_bench_data",
+    "bench_env",
     "bench_episodes",
     "bench_navigation",
     "bench_perception",
@@ -96,6 +97,8 @@ TARGETS: tuple[Target, ...] = (
     Target("recognition", "recognise_ms", "<=", 1.0, "ms", "recognising one view against the default training matrix"),
     Target("bn", "speedup_pgmpy_hc", ">=", 10.0, "x", "BN structure, 14 x 400, hill climbing over pgmpy HillClimbSearch (--peers)"),
     Target("bn", "speedup_pyagrum_hc", ">=", 1.0, "x", "BN structure, 14 x 400, hill climbing over pyAgrum greedy search (--peers)"),
+    Target("env", "vector_steps_per_s", ">=", 500.0, "steps/s", "vectorised Traversability-v0, features of full 720 x 720 scans, all cores"),
+    Target("env", "vector_over_direct", ">=", 0.8, "x", "vectorised Traversability-v0 against TraversabilityWorld in a loop (within 20 %)"),
 )
 """Every speed target, defined once (issues 2-5, 10 and 11); read by the benches and BENCHMARKS.md."""
 
@@ -334,6 +337,81 @@ def _render_episode(r: dict[str, Any]) -> list[str]:
             f"(min {row['episodes_per_s_min']:.1f}, max {row['episodes_per_s_max']:.1f}); "
             f"3,000 episodes in {row['projected_3000_s']:.1f} s"
         )
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
+# env (issue 16)
+
+
+def bench_env(*, num_envs: int = 8, steps: int = 10, repeats: int = 3, seed: int = 0) -> dict[str, Any]:
+    """Steps per second of ``afford/Traversability-v0`` with feature observations (each step:
+    one action's 2 s of physics, a full 720 x 720 scan and its 35,100 features), three ways on
+    the same rooms and actions: :class:`afford.envs.TraversabilityVectorEnv` (one Rust call per
+    batch step, all cores), ``num_envs`` :class:`afford.sim.TraversabilityWorld` stepped,
+    scanned and featurised in a Python loop (the direct baseline), and ``gymnasium.make``'s
+    single environment in a loop. Each repetition resets the rooms (untimed) and times
+    ``steps`` steps of every environment."""
+    import gymnasium
+
+    import afford.envs
+    from afford.features import traversability
+    from afford.sim import ACTIONS
+
+    load_before = os.getloadavg()
+    rng = np.random.default_rng(seed)
+    actions = rng.integers(len(ACTIONS), size=(steps, num_envs))
+    vector = afford.envs.TraversabilityVectorEnv(num_envs, max_steps=steps + 1)
+    singles = [gymnasium.make("afford/Traversability-v0", max_steps=steps + 1) for _ in range(num_envs)]
+
+    def run_vector() -> float:
+        vector.reset(seed=seed)
+        start = time.perf_counter()
+        for row in actions:
+            vector.step(row)
+        return time.perf_counter() - start
+
+    def run_direct() -> float:
+        vector.reset(seed=seed)  # the same rooms, as TraversabilityWorld objects to drive directly
+        worlds = list(vector.worlds)
+        start = time.perf_counter()
+        for row in actions:
+            for world, a in zip(worlds, row):
+                world.step_action(ACTIONS[a])
+                traversability(world.scan())
+        return time.perf_counter() - start
+
+    def run_single() -> float:
+        for i, env in enumerate(singles):
+            env.reset(seed=seed + i)
+        start = time.perf_counter()
+        for row in actions:
+            for env, a in zip(singles, row):
+                env.step(int(a))
+        return time.perf_counter() - start
+
+    cases = []
+    total = steps * num_envs
+    for name, run in (("vector", run_vector), ("direct", run_direct), ("single", run_single)):
+        rates = [total / run() for _ in range(repeats)]
+        cases.append({"case": name, "steps_per_s_median": statistics.median(rates), "steps_per_s_min": min(rates),
+                      "steps_per_s_max": max(rates), "rates": rates})
+    by_name: dict[str, float] = {str(c["case"]): float(c["steps_per_s_median"]) for c in cases}  # type: ignore[arg-type]
+    measured: dict[str, float | None] = {
+        "vector_steps_per_s": by_name["vector"],
+        "vector_over_direct": by_name["vector"] / by_name["direct"],
+    }
+    return _frame("env", load_before, measured, num_envs=num_envs, steps=steps, repeats=repeats, cores=os.cpu_count() or 1,
+                  cases=cases, vector_over_direct=measured["vector_over_direct"])
+
+
+def _render_env(r: dict[str, Any]) -> list[str]:
+    lines = [f"afford {r['versions']['afford']} bench env: Traversability-v0, {r['num_envs']} environments x {r['steps']} steps "
+             f"x {r['repeats']} repeats, features of full scans", ""]
+    for row in r["cases"]:
+        lines.append(f"{row['case']}: {row['steps_per_s_median']:.1f} steps/s median "
+                     f"(min {row['steps_per_s_min']:.1f}, max {row['steps_per_s_max']:.1f})")
+    lines.append(f"vector / direct: {r['vector_over_direct']:.2f}")
     return lines
 
 
@@ -971,6 +1049,7 @@ def _render_perception(r: dict[str, Any]) -> list[str]:
 _RENDERERS: dict[str, Callable[[dict[str, Any]], list[str]]] = {
     "scan": _render_scan,
     "episode": _render_episode,
+    "env": _render_env,
     "relief": _render_relief,
     "navigation": _render_navigation,
     "perception": _render_perception,

@@ -317,6 +317,12 @@ def _bench_episode(args: argparse.Namespace) -> dict[str, Any]:
     return bench_episodes(episodes=args.episodes, repeats=args.repeats)
 
 
+def _bench_env(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_env
+
+    return bench_env(num_envs=args.envs, steps=args.steps, repeats=args.repeats)
+
+
 def _bench_relief(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_relief
 
@@ -479,6 +485,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench_episode.add_argument("--episodes", type=_positive_int, default=300, help="episodes per repetition (default 300)")
     bench_episode.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per thread count (default 3)")
     _bench_output(bench_episode, _bench_episode)
+    bench_env = sub(kernels, "env", "Gymnasium Traversability-v0 steps per second, vectorised and looped (pip install 'afford[rl]')")
+    bench_env.add_argument("--envs", type=_positive_int, default=8, help="environments stepped together (default 8)")
+    bench_env.add_argument("--steps", type=_positive_int, default=10, help="steps of each environment per repetition (default 10)")
+    bench_env.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per case (default 3)")
+    _bench_output(bench_env, _bench_env)
     bench_relief = sub(kernels, "relief", "ReliefF weights (1,000 x 35,100), optionally against skrebate")
     bench_relief.add_argument("--samples", type=_positive_int, default=1000, help="rows (default 1000)")
     bench_relief.add_argument("--features", type=_positive_int, default=35100, help="columns (default 35100)")

@@ -37,7 +37,7 @@ fn scan_path(path: &str) -> Result<ScanPath, CoreError> {
 /// The ray-cast laser scanner; see `afford.Scanner` for the documented wrapper.
 #[pyclass(frozen, module = "afford._core", name = "Scanner")]
 pub struct PyScanner {
-    inner: Scanner,
+    pub(crate) inner: Scanner,
 }
 
 #[pymethods]

@@ -3,17 +3,18 @@
 use afford_core::scanner::{RobotPose, Scanner, ScannerConfig};
 use afford_core::scene::Scene;
 use afford_sim::traversability::{
-    collect_episodes_cancellable, episode_rng, random_objects, ActionOutcome, EpisodeConfig, ObjectKind,
-    TraversabilityWorld, ACTIONS,
+    collect_episodes_cancellable, episode_rng, random_objects, step_worlds, ActionOutcome, EpisodeConfig, ObjectKind,
+    Observation, TraversabilityWorld, ACTIONS,
 };
 use afford_sim::SimError;
-use numpy::{IntoPyArray, PyArray1, PyArrayMethods};
+use numpy::{IntoPyArray, PyArray1, PyArrayMethods, PyReadwriteArray2};
 use pyo3::prelude::*;
 use pyo3::types::{PyDict, PyList};
 
 use crate::errors::BindResult;
+use crate::scanner::PyScanner;
 use crate::scene::{PyScene, PySceneObject};
-use crate::threads::detached_interruptible;
+use crate::threads::{detached, detached_interruptible};
 
 fn outcome_dict<'py>(py: Python<'py>, outcome: &ActionOutcome) -> PyResult<Bound<'py, PyDict>> {
     let d = PyDict::new(py);
@@ -79,6 +80,32 @@ impl PyTraversabilityWorld {
         let outcome = py.detach(|| world.step_action(name))?;
         Ok(outcome_dict(py, &outcome)?)
     }
+}
+
+/// Steps `worlds[i]` by action index `actions[i]` (negative: no action) and writes each
+/// world's observation after it into row `i` of `out` (C-contiguous float32, one row per
+/// world), in parallel with the GIL released; returns each outcome as a dict (or `None`).
+/// See `afford.envs.TraversabilityVectorEnv`.
+#[pyfunction]
+#[pyo3(signature = (worlds, actions, scanner, out, *, observation = "features", threads = None))]
+fn step_traversability_worlds<'py>(
+    py: Python<'py>,
+    mut worlds: Vec<PyRefMut<'py, PyTraversabilityWorld>>,
+    actions: Vec<i64>,
+    scanner: PyRef<'py, PyScanner>,
+    mut out: PyReadwriteArray2<'py, f32>,
+    observation: &str,
+    threads: Option<usize>,
+) -> BindResult<Vec<Option<Bound<'py, PyDict>>>> {
+    let observation = Observation::from_name(observation)?;
+    let actions: Vec<Option<usize>> = actions.iter().map(|&a| usize::try_from(a).ok()).collect();
+    let scanner = &scanner.inner;
+    let out = out.as_slice_mut().map_err(|_| {
+        SimError::from(afford_core::CoreError::invalid("out", "a non-contiguous array", "must be C-contiguous"))
+    })?;
+    let mut inners: Vec<&mut TraversabilityWorld> = worlds.iter_mut().map(|w| &mut w.inner).collect();
+    let outcomes = detached(py, threads, || step_worlds(&mut inners, &actions, scanner, observation, out))?;
+    Ok(outcomes.iter().map(|o| o.as_ref().map(|o| outcome_dict(py, o)).transpose()).collect::<PyResult<_>>()?)
 }
 
 /// An episode config; `None` fields take afford-sim's defaults (their one home).
@@ -183,6 +210,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<PyTraversabilityWorld>()?;
     m.add_function(wrap_pyfunction!(random_traversability_objects, m)?)?;
     m.add_function(wrap_pyfunction!(collect_traversability, m)?)?;
+    m.add_function(wrap_pyfunction!(step_traversability_worlds, m)?)?;
     m.add("TRAVERSABILITY_ACTIONS", ACTIONS.iter().map(|a| a.name).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_OBJECT_KINDS", ObjectKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_SUCCESS_FRACTION", afford_sim::traversability::calibration::SUCCESS_FRACTION)?;

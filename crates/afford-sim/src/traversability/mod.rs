@@ -1,6 +1,7 @@
 //! The traversability world of seed 000 (sections 3.2, 4 and 5.1).
 
 mod actions;
+mod batch;
 pub mod calibration;
 mod episode;
 mod physics;
@@ -12,5 +13,7 @@ pub use self::episode::{
 };
 
 pub use self::actions::{Action, ACTIONS};
+
+pub use self::batch::{step_worlds, Observation};
 
 pub use self::world::{ActionOutcome, BodyState, TraversabilityWorld};
