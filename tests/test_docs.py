@@ -7,6 +7,7 @@ from __future__ import annotations
 import contextlib
 import doctest
 import importlib
+import importlib.util
 import io
 import json
 import pkgutil
@@ -49,10 +50,13 @@ def _run(code: str) -> str:
 
 
 def test_readme_python_examples_print_what_the_readme_says() -> None:
-    pairs = re.findall(r"```python\n(.*?)```\n\nprints\n\n```text\n(.*?)```", README.read_text(), re.S)
+    # A block's code never spans a fence: python blocks without a "prints" stay out.
+    pairs = re.findall(r"```python\n((?:(?!```).)*?)```\n\nprints\n\n```text\n(.*?)```", README.read_text(), re.S)
     # The "Python" section's scan example and the "Scene files" example at least.
     assert len(pairs) >= 2
     for code, printed in pairs:
+        if "afford.envs" in code and importlib.util.find_spec("gymnasium") is None:
+            continue  # the Gymnasium example needs the 'rl' extra (tests/envs skip without it too)
         assert _run(code) == printed
 
 

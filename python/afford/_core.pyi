@@ -27,6 +27,8 @@ __all__ = [
     "N_HEIGHT_BINS",
     "N_PATCH_DIMS",
     "N_TEXTURE_BINS",
+    "OUTDOOR_MAX_SPEED_M_S",
+    "OUTDOOR_MAX_YAW_RATE_RAD_S",
     "OUTDOOR_ROBOT_SIZE_M",
     "OUTDOOR_SCENARIOS",
     "OnlineClusterer",
@@ -375,6 +377,8 @@ class HouseholdWorld:
 
 OUTDOOR_SCENARIOS: Final[list[str]]
 OUTDOOR_ROBOT_SIZE_M: Final[list[float]]
+OUTDOOR_MAX_SPEED_M_S: Final[float]
+OUTDOOR_MAX_YAW_RATE_RAD_S: Final[float]
 
 @final
 class OutdoorWorld:

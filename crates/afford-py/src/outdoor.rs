@@ -122,5 +122,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("OUTDOOR_SCENARIOS", ScenarioKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
     // The seed-003 robot's body (length, width, height), read by the planner and the labeller.
     m.add("OUTDOOR_ROBOT_SIZE_M", afford_sim::outdoor::calibration::ROBOT_SIZE_M.to_vec())?;
+    // The command limits `step` accepts, read by the Gymnasium env's action space.
+    m.add("OUTDOOR_MAX_SPEED_M_S", afford_sim::outdoor::calibration::MAX_SPEED_M_S)?;
+    m.add("OUTDOOR_MAX_YAW_RATE_RAD_S", afford_sim::outdoor::calibration::MAX_YAW_RATE_RAD_S)?;
     Ok(())
 }

@@ -7,7 +7,16 @@ without the import: ``gymnasium.make("afford.envs:afford/Traversability-v0")``):
 ``afford/Traversability-v0``  seed 000's room (:class:`TraversabilityEnv`): ``Discrete(7)``
                               actions, the 35,100 features or the 720 x 720 range image,
                               reward 1 for an action that physically succeeded.
+``afford/Outdoor-v0``         seed 003's outdoor world (:class:`OutdoorEnv`): continuous
+                              ``(v, omega)`` commands held 0.5 s, the robot's own senses
+                              or its stereo camera, reward the progress to the goal.
+``afford/Tabletop-v0``        seed 001's tabletop (:class:`TabletopEnv`): an action of
+                              ``TABLETOP_ACTIONS`` on the point seen at a pixel of the
+                              head Kinect's RGB-D frame, reward 1 when an object moved.
 ============================  ==========================================================
+
+``afford/Household-v0`` (seed 002's grasping) is not here yet: it waits for the grasping state
+machine's world API to settle.
 
 :class:`TraversabilityVectorEnv` is its vectorised form: one Rust call per batch step acts,
 scans and computes features in every sub-environment in parallel
@@ -24,11 +33,13 @@ try:
 except ImportError as e:  # pragma: no cover - exercised only without the extra
     raise ImportError("afford.envs needs gymnasium: pip install 'afford[rl]'") from e
 
+from afford.envs.outdoor import OutdoorEnv
+from afford.envs.tabletop import TabletopEnv
 from afford.envs.traversability import TraversabilityEnv, TraversabilityVectorEnv
 
-__all__ = ["ENV_IDS", "TraversabilityEnv", "TraversabilityVectorEnv", "register_envs"]
+__all__ = ["ENV_IDS", "OutdoorEnv", "TabletopEnv", "TraversabilityEnv", "TraversabilityVectorEnv", "register_envs"]
 
-ENV_IDS: tuple[str, ...] = ("afford/Traversability-v0",)
+ENV_IDS: tuple[str, ...] = ("afford/Traversability-v0", "afford/Outdoor-v0", "afford/Tabletop-v0")
 """The ids :func:`register_envs` registers."""
 
 
@@ -40,6 +51,10 @@ def register_envs() -> None:
             entry_point="afford.envs.traversability:TraversabilityEnv",
             vector_entry_point="afford.envs.traversability:TraversabilityVectorEnv",
         )
+    if "afford/Outdoor-v0" not in gymnasium.registry:
+        gymnasium.register(id="afford/Outdoor-v0", entry_point="afford.envs.outdoor:OutdoorEnv")
+    if "afford/Tabletop-v0" not in gymnasium.registry:
+        gymnasium.register(id="afford/Tabletop-v0", entry_point="afford.envs.tabletop:TabletopEnv")
 
 
 register_envs()
