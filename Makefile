@@ -17,15 +17,15 @@ $(VENV)/.created:
 	$(PYTHON) -m venv $(VENV)
 	touch $@
 
-# Build and runtime dependencies plus the test and rl extras (the tests of the optional
-# extras run in CI), read from pyproject.toml.
+# Build and runtime dependencies plus the test, rl and ray extras (the tests of the optional
+# extras run in CI; without an extra they skip), read from pyproject.toml.
 $(VENV)/.deps: pyproject.toml tools/pydeps.py $(VENV)/.created
-	$(VPY) -m pip install --quiet --disable-pip-version-check $$($(PYTHON) tools/pydeps.py test rl)
+	$(VPY) -m pip install --quiet --disable-pip-version-check $$($(PYTHON) tools/pydeps.py test rl ray)
 	touch $@
 
 # The extension in release mode, installed into the venv (editable: python/ is on the path).
 $(VENV)/.built: $(RUST_SOURCES) pyproject.toml $(VENV)/.deps
-	$(VENV)/bin/maturin develop --release --extras test,rl
+	$(VENV)/bin/maturin develop --release --extras test,rl,ray
 	$(VPY) -c "import afford; print('afford', afford.__version__, 'built')"
 	touch $@
 

@@ -216,6 +216,7 @@ def _reproduce_online_traversability(args: argparse.Namespace) -> int:
 
 
 def _collect_traversability(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.collect import TraversabilityCollectConfig, collect_traversability
     from afford.sim import OBJECT_KINDS, TraversabilityWorld
 
@@ -230,11 +231,25 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     # config, the output path, and that episode 0's objects can be placed (too many objects for
     # the distance range fail there, in every episode alike).
     config.validate()
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     TraversabilityWorld.random(seed=config.seed, n_objects=config.n_objects, kinds=config.kinds, episode_id=0)
-    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers))
+    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{config.episodes} episodes in {out} ({seconds:.1f} s)")
     return EXIT_OK
+
+
+def _backend_options(parser: argparse.ArgumentParser) -> None:
+    from afford.backends import BACKENDS
+
+    parser.add_argument(
+        "--backend", choices=BACKENDS, default="local",
+        help="where shards are computed: this process, or Ray tasks (pip install 'afford[ray]'; same bytes) (default local)",
+    )
+    parser.add_argument(
+        "--address", default=None,
+        help="Ray cluster address (with --backend ray; default: start a local cluster of --workers CPUs and stop it after)",
+    )
 
 
 def _collect_into(out: Path, collect: Callable[[], object]) -> float:
@@ -265,12 +280,14 @@ def _collect_objects(args: argparse.Namespace) -> int:
 
 
 def _collect_affordances(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.data.affordances import AffordancesCollectConfig, collect_affordances
 
     config = AffordancesCollectConfig(interactions=args.interactions, seed=args.seed)
     config.validate()
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers))
+    seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{config.interactions} interactions in {out} ({seconds:.1f} s)")
     return EXIT_OK
 
@@ -445,6 +462,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="object kinds, one or more of: %(choices)s (default: all four)",
     )
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard, >= 1 (default 100)")
+    _backend_options(trav)
     trav.set_defaults(run=_collect_traversability)
     objs = sub(datasets, "objects", "seed 002 turntable views of the household object set: boxes, descriptors (2D + VFH)")
     objs.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and RANSAC, in [0, 2**64) (default 0)")
@@ -458,6 +476,7 @@ def build_parser() -> argparse.ArgumentParser:
     aff.add_argument("--seed", type=_seed, default=0, help="root seed in [0, 2**64) (default 0)")
     aff.add_argument("--out", required=True, help="dataset directory (completed if it exists)")
     aff.add_argument("--workers", type=_positive_int, default=None, help="processes, >= 1 (default: all cores)")
+    _backend_options(aff)
     aff.set_defaults(run=_collect_affordances)
 
     # `afford data verify DIR` (issue 17): the logic lives in afford.data.

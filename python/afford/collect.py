@@ -10,7 +10,7 @@ whatever ``workers`` is, and a run killed at any point resumes where it stopped.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -103,6 +103,12 @@ def _collect_batch(config: TraversabilityCollectConfig, episode_ids: list[int], 
     )
 
 
+def _collect_shard(args: tuple[TraversabilityCollectConfig, int, int]) -> dict[str, Any]:
+    """One shard's episodes on one thread: a Ray task of :func:`collect_traversability`."""
+    config, start, stop = args
+    return _collect_batch(config, list(range(start, stop)), 1)
+
+
 def collect_traversability(
     out: str | os.PathLike[str],
     config: TraversabilityCollectConfig = TraversabilityCollectConfig(),
@@ -110,6 +116,8 @@ def collect_traversability(
     workers: int | None = None,
     progress: bool = True,
     note: Callable[[str], object] | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> Path:
     """Collects (or completes) the traversability dataset in ``out``.
 
@@ -120,12 +128,19 @@ def collect_traversability(
         config, they are verified and only the missing or bad ones are (re)collected.
     config : TraversabilityCollectConfig
     workers : int, optional
-        Threads to simulate on (default: all cores). The result does not depend on it.
+        Threads to simulate on (default: all cores); with ``backend="ray"`` and no
+        ``address``, the CPUs of the local cluster started. The result does not depend on it.
     progress : bool, default True
         Show a tqdm progress bar (in episodes).
     note : callable, optional
         Receives one line per repair (a corrupt, truncated or missing shard regenerated, a
         torn manifest line dropped, temporary files removed); default: print to stdout.
+    backend : {"local", "ray"}, default "local"
+        ``"ray"`` computes each shard as a single-threaded Ray task (:mod:`afford.backends`);
+        this process still writes every shard, so the bytes are the local backend's.
+    address : str, optional
+        The Ray cluster to use (``ray.init(address=...)``); default: a local cluster started
+        and shut down by the call.
 
     Returns
     -------
@@ -148,8 +163,11 @@ def collect_traversability(
     """
     from tqdm import tqdm
 
+    from afford import backends
+
     config.validate()
     _validate.workers(workers)
+    backends.check_backend(backend, address)
     say = note if note is not None else print
     with store.DatasetWriter(out, config.to_toml(), metadata=traversability.shard_metadata()) as writer:
         for line in writer.report.notes():
@@ -157,8 +175,15 @@ def collect_traversability(
         todo = writer.missing(store.plan_shards(config.episodes, config.shard_size))
         done_episodes = config.episodes - sum(shard.rows for shard in todo)
         with tqdm(total=config.episodes, initial=done_episodes, unit="episode", disable=not progress, desc="collect") as bar:
-            for shard in todo:
-                batch = _collect_batch(config, list(range(shard.start, shard.stop)), workers)
+            if backend == "local":
+                batches: Iterable[dict[str, Any]] = (
+                    _collect_batch(config, list(range(shard.start, shard.stop)), workers) for shard in todo
+                )
+            else:
+                batches = backends.map_in_order(
+                    _collect_shard, [(config, s.start, s.stop) for s in todo], backend=backend, address=address, cpus=workers
+                )
+            for shard, batch in zip(todo, batches):
                 writer.write(shard, episode_table(batch, int(config.seed)))
                 bar.update(shard.rows)
     return Path(out)

@@ -623,6 +623,8 @@ def collect_affordances(
     workers: int | None = None,
     progress: bool = True,
     note: Callable[[str], object] | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> Path:
     """Collects (or completes) the affordances dataset in ``out``.
 
@@ -639,18 +641,26 @@ def collect_affordances(
         A tqdm progress bar (in interactions).
     note : callable, optional
         Receives one line per repair; default: print.
+    backend : {"local", "ray"}, default "local"
+        ``"ray"``: each shard a Ray task (:mod:`afford.backends`; ``workers`` is then the local
+        cluster's CPUs); this process writes the shards, so the bytes are the local backend's.
+    address : str, optional
+        The Ray cluster to use; default: a local one started and shut down by the call.
 
     Raises
     ------
     afford.InvalidParameterError
-        A bad count, seed, shard size or ``workers``.
+        A bad count, seed, shard size, ``workers`` or ``backend``.
     afford.DatasetError, afford.DatasetLockedError, afford.StorageError
         As :func:`afford.collect.collect_traversability`.
     """
     from tqdm import tqdm
 
+    from afford import backends
+
     config.validate()
     _validate.workers(workers)
+    backends.check_backend(backend, address)
     say = note if note is not None else print
     with store.DatasetWriter(out, config.to_toml(), metadata=shard_metadata()) as writer:
         for line in writer.report.notes():
@@ -659,7 +669,12 @@ def collect_affordances(
         done = config.interactions - sum(shard.rows for shard in todo)
         processes = min(workers if workers is not None else (os.cpu_count() or 1), len(todo))
         with tqdm(total=config.interactions, initial=done, unit="interaction", disable=not progress, desc="collect affordances") as bar:
-            if processes <= 1:
+            if backend == "ray":
+                tasks = [(config, s.start, s.stop) for s in todo]
+                for shard, table in zip(todo, backends.map_in_order(_shard_table, tasks, backend=backend, address=address, cpus=workers)):
+                    writer.write(shard, table)
+                    bar.update(shard.rows)
+            elif processes <= 1:
                 for shard in todo:
                     writer.write(shard, _shard_table((config, shard.start, shard.stop)))
                     bar.update(shard.rows)

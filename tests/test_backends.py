@@ -1,0 +1,98 @@
+"""The Ray backend of the collections (issue 16), on a local 2-CPU cluster started here: the
+same shard bytes as the local backend, a worker killed mid-task, and a killed driver resumed."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+from typing import Any
+
+import pytest
+
+ray = pytest.importorskip("ray", reason="the 'ray' extra is not installed")
+
+import afford  # noqa: E402
+from afford import backends  # noqa: E402
+from afford.collect import TraversabilityCollectConfig, _collect_batch, _collect_shard, collect_traversability  # noqa: E402
+
+CONFIG = TraversabilityCollectConfig(episodes=12, seed=3, shard_size=3)
+
+
+@pytest.fixture(scope="module")
+def cluster() -> Any:
+    info = ray.init(num_cpus=2, include_dashboard=False, log_to_driver=False)
+    # The workers cannot import this test module: send its task function by value.
+    ray.cloudpickle.register_pickle_by_value(sys.modules[__name__])
+    yield info
+    ray.shutdown()
+
+
+def _hashes(directory: Path) -> list[tuple[int, str]]:
+    lines = [json.loads(line) for line in (directory / "manifest.jsonl").read_text().splitlines()]
+    return [(line["shard_id"], line["sha256"]) for line in lines]
+
+
+@pytest.fixture(scope="module")
+def local_dataset(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    out = tmp_path_factory.mktemp("local") / "d"
+    collect_traversability(out, CONFIG, progress=False)
+    return out
+
+
+def test_ray_shards_are_the_local_bytes(cluster: Any, local_dataset: Path, tmp_path: Path) -> None:
+    collect_traversability(tmp_path / "d", CONFIG, progress=False, backend="ray")
+    assert _hashes(tmp_path / "d") == _hashes(local_dataset) and len(_hashes(local_dataset)) == 4
+
+
+def _die_once_then_collect(args: tuple[Any, int, int, str]) -> dict[str, Any]:
+    """A task whose worker process is killed (SIGKILL) the first time it runs each shard."""
+    config, start, stop, marker_dir = args
+    marker = Path(marker_dir) / f"{start}.died"
+    if not marker.exists():
+        marker.write_text(str(os.getpid()))
+        os.kill(os.getpid(), signal.SIGKILL)
+    return _collect_shard((config, start, stop))
+
+
+def test_a_worker_killed_mid_task_is_retried_with_the_same_result(cluster: Any, tmp_path: Path) -> None:
+    shards = [(CONFIG, 0, 3, str(tmp_path)), (CONFIG, 3, 6, str(tmp_path))]
+    results = list(backends.map_in_order(_die_once_then_collect, shards, backend="ray"))
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["0.died", "3.died"]  # each worker died once
+    for (_, start, stop, _), result in zip(shards, results):
+        expected = _collect_batch(CONFIG, list(range(start, stop)), None)
+        assert result["features"].tobytes() == expected["features"].tobytes()
+        assert result["success"].tolist() == expected["success"].tolist()
+
+
+def test_a_killed_driver_resumes_to_the_same_bytes(cluster: Any, tmp_path: Path) -> None:
+    config = TraversabilityCollectConfig(episodes=30, seed=3, shard_size=3)  # 10 shards: killed part-way
+    collect_traversability(tmp_path / "local", config, progress=False)
+    out = tmp_path / "d"
+    command = [
+        str(Path(sys.executable).parent / "afford"), "collect", "traversability", "--episodes", "30", "--seed", "3",
+        "--shard-size", "3", "--out", str(out), "--backend", "ray", "--address", cluster.address_info["address"],
+    ]
+    driver = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    deadline = time.monotonic() + 120
+    manifest = out / "manifest.jsonl"
+    while time.monotonic() < deadline and not (manifest.exists() and manifest.read_text().count("\n") >= 1):
+        time.sleep(0.05)
+    driver.send_signal(signal.SIGKILL)
+    driver.wait()
+    committed = len(_hashes(out))
+    assert 1 <= committed < 10
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=300)
+    assert _hashes(out) == _hashes(tmp_path / "local")
+
+
+def test_bad_backends_are_refused_before_anything_is_created(tmp_path: Path) -> None:
+    with pytest.raises(afford.InvalidParameterError, match="backend"):
+        collect_traversability(tmp_path / "d", CONFIG, backend="spark")
+    with pytest.raises(afford.InvalidParameterError, match="address"):
+        collect_traversability(tmp_path / "d", CONFIG, address="127.0.0.1:6379")
+    assert not (tmp_path / "d").exists()
