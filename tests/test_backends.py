@@ -96,3 +96,15 @@ def test_bad_backends_are_refused_before_anything_is_created(tmp_path: Path) -> 
     with pytest.raises(afford.InvalidParameterError, match="address"):
         collect_traversability(tmp_path / "d", CONFIG, address="127.0.0.1:6379")
     assert not (tmp_path / "d").exists()
+
+
+def test_online_traversability_on_ray_is_the_local_experiment(cluster: Any, tmp_path: Path) -> None:
+    from afford.experiments.online_traversability import run_online_traversability
+
+    def run(out: Path, backend: str) -> dict[str, Any]:
+        report = run_online_traversability(out, seeds=2, max_sim_time_s=2.0, progress=False, backend=backend)
+        report.pop("timings_s")
+        return report
+
+    assert run(tmp_path / "ray", "ray") == run(tmp_path / "local", "local")
+    assert _hashes(tmp_path / "ray" / "runs") == _hashes(tmp_path / "local" / "runs")

@@ -204,10 +204,13 @@ def _reproduce_affordances(args: argparse.Namespace) -> int:
 
 
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.experiments.online_traversability import run_online_traversability
 
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time)
+    r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time,
+                                  backend=args.backend, address=args.address, workers=args.workers)
     for scenario, modes in r["summary"].items():
         print(", ".join(f"{scenario} {mode}: reached {m['reached']}/{m['runs']}" for mode, m in modes.items()))
     print(f"TPR at 10 % FPR {r['roc']['tpr_at_fpr_0.10']}, AUC {r['roc']['auc']}")
@@ -430,6 +433,8 @@ def build_parser() -> argparse.ArgumentParser:
     online.add_argument("--seed", type=_int_in(0), default=0,
                         help="first seed S (default 0); the last 30 %% of the seeds are the held-out ROC seeds")
     online.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run, > 0 (default 240)")
+    online.add_argument("--workers", type=_positive_int, default=None, help="with --backend ray: CPUs of the local cluster (default: all cores)")
+    _backend_options(online)
     online.set_defaults(run=_reproduce_online_traversability)
     rec = sub(experiments, "recognition", "seed 002 section 4.2, Table 4.1: object recognition (2D / 2D + VFH, dominance normalisation)")
     rec.add_argument("--out", required=True, help="output directory (its views/ dataset is reused and completed)")

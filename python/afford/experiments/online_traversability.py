@@ -23,6 +23,7 @@ This module is the driver; the ROC evaluation is
 
 from __future__ import annotations
 
+import dataclasses
 import sys
 import time
 from collections.abc import Callable, Sequence
@@ -31,7 +32,7 @@ from typing import Any
 
 import numpy as np
 
-from afford import _fs
+from afford import _fs, backends
 from afford.data import online_runs, store
 from afford.exceptions import DatasetError, InvalidParameterError
 from afford.bench import versions
@@ -114,6 +115,48 @@ def what_stopped_the_robot(event: dict[str, Any], terrain: dict[str, Any], *, re
     return str(kind)
 
 
+@dataclasses.dataclass(frozen=True)
+class _Factories:
+    world: Any
+    camera: Any
+    terrain: Any
+    patch_features: Any
+
+
+@dataclasses.dataclass(frozen=True)
+class _RunOptions:
+    max_sim_time_s: float
+    frame_period_s: float
+    give_up_after_s: float
+    cost: CostConfig
+    snapshot_times_s: tuple[float, ...]
+    first_seed: int  # whose learning runs take the patch-prediction snapshots
+
+
+def _run_job(task: tuple[int, int, str, str, _Factories, _RunOptions]) -> online_runs.OnlineRun:
+    """One navigation run (a shard of OUT/runs); module-level so that a Ray task can run it."""
+    run_id, seed, scenario, mode, factories, options = task
+    world = factories.world(scenario, seed)
+    camera = factories.camera(seed)
+    terrain = factories.terrain(world.terrain_arrays()) if factories.terrain is not None else None
+    model = OnlineTraversability() if mode == "learning" else None
+    result = run_navigation(
+        world, camera, mode, model, max_sim_time_s=options.max_sim_time_s, frame_period_s=options.frame_period_s,
+        give_up_after_s=options.give_up_after_s, cost=options.cost, terrain=terrain, patch_features=factories.patch_features,
+        snapshot_times_s=options.snapshot_times_s if (mode == "learning" and seed == options.first_seed) else (),
+    )
+    clusters = None
+    if model is not None:
+        fitted = model.__sklearn_is_fitted__()
+        clusters = {
+            "n_clusters": model.n_clusters_ if fitted else 0,
+            "n_traversable": int(model.cluster_traversable_.sum()) if fitted else 0,
+            "n_seen": model.n_seen_ if fitted else 0,
+            "radius": model.radius_ if fitted else model.radius,
+        }
+    return online_runs.OnlineRun(run_id=run_id, seed=seed, scenario=scenario, result=result, clusters=clusters)
+
+
 def run_online_traversability(
     out: str | Path,
     *,
@@ -132,6 +175,9 @@ def run_online_traversability(
     terrain_factory: TerrainFactory | None = None,
     patch_features: PatchFeatures | None = None,
     progress: bool = True,
+    backend: str = "local",
+    address: str | None = None,
+    workers: int | None = None,
 ) -> dict[str, Any]:
     """Runs the experiment (see the module documentation), writes its files into ``out`` and
     returns the report.
@@ -166,6 +212,13 @@ def run_online_traversability(
         A feature extractor instead of the kernel's (test fakes).
     progress : bool
         A progress bar on stderr.
+    backend : {"local", "ray"}, default "local"
+        ``"ray"``: each run a Ray task (:mod:`afford.backends`); the runs and the report are the
+        local backend's apart from timings. Factories must then be module-level (picklable).
+    address : str, optional
+        The Ray cluster to use; default: a local one of ``workers`` CPUs started and stopped here.
+    workers : int, optional
+        CPUs of that local cluster (default: all); ignored by the local backend.
 
     Returns
     -------
@@ -191,6 +244,7 @@ def run_online_traversability(
         raise InvalidParameterError(f"invalid seed = {seed!r}: give either a first seed and a count, or the seeds themselves")
     else:
         seed_list = [int(s) for s in seeds]
+    backends.check_backend(backend, address)
     train_seeds, test_seeds = split_seeds(seed_list, test_fraction)
     if not test_seeds:
         raise InvalidParameterError(f"invalid seeds = {seeds!r}: the ROC needs at least two seeds (train on some, test on held-out ones)")
@@ -209,29 +263,13 @@ def run_online_traversability(
             print(line, file=sys.stderr)
         todo = writer.missing(store.plan_shards(len(jobs), 1))
         bar = _progress(len(todo), "online-traversability runs", progress)
-        for shard in todo:
-            seed, scenario, mode = jobs[shard.start]
-            world = make_world(scenario, seed)
-            camera = make_camera(seed)
-            terrain = terrain_factory(world.terrain_arrays()) if terrain_factory is not None else None
-            model = OnlineTraversability() if mode == "learning" else None
-            result = run_navigation(
-                world, camera, mode, model, max_sim_time_s=max_sim_time_s, frame_period_s=frame_period_s,
-                give_up_after_s=give_up_after_s, cost=cost, terrain=terrain, patch_features=patch_features,
-                snapshot_times_s=snapshot_times_s if (mode == "learning" and seed == seed_list[0]) else (),
-            )
-            clusters = None
-            if model is not None:
-                fitted = model.__sklearn_is_fitted__()
-                clusters = {
-                    "n_clusters": model.n_clusters_ if fitted else 0,
-                    "n_traversable": int(model.cluster_traversable_.sum()) if fitted else 0,
-                    "n_seen": model.n_seen_ if fitted else 0,
-                    "radius": model.radius_ if fitted else model.radius,
-                }
-            run = online_runs.OnlineRun(run_id=shard.start, seed=seed, scenario=scenario, result=result, clusters=clusters)
+        factories = _Factories(make_world, make_camera, terrain_factory, patch_features)
+        options = _RunOptions(max_sim_time_s, frame_period_s, give_up_after_s, cost, tuple(snapshot_times_s), seed_list[0])
+        tasks = [(shard.start, *jobs[shard.start], factories, options) for shard in todo]
+        for shard, run in zip(todo, backends.map_in_order(_run_job, tasks, backend=backend, address=address, cpus=workers)):
             writer.write(shard, online_runs.run_table(run))
-            bar(f"seed {seed} {scenario} {mode}: {'reached' if result.reached else result.reason}")
+            result = run.result
+            bar(f"seed {run.seed} {run.scenario} {result.mode}: {'reached' if result.reached else result.reason}")
     t_nav = time.perf_counter() - t_nav
 
     # Phase 2: the report, always from the stored runs (verified), so a resumed run and an
