@@ -78,12 +78,13 @@ def test_a_killed_driver_resumes_to_the_same_bytes(cluster: Any, tmp_path: Path)
         "--shard-size", "3", "--out", str(out), "--backend", "ray", "--address", cluster.address_info["address"],
     ]
     driver = subprocess.Popen(command, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
-    deadline = time.monotonic() + 120
+    deadline = time.monotonic() + 600  # a loaded machine starts Ray's workers slowly
     manifest = out / "manifest.jsonl"
-    while time.monotonic() < deadline and not (manifest.exists() and manifest.read_text().count("\n") >= 1):
+    while time.monotonic() < deadline and driver.poll() is None and not (manifest.exists() and manifest.read_text().count("\n") >= 1):
         time.sleep(0.05)
     driver.send_signal(signal.SIGKILL)
     driver.wait()
+    assert manifest.exists(), "the driver committed no shard in 600 s"
     committed = len(_hashes(out))
     assert 1 <= committed < 10
     subprocess.run(command, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL, timeout=300)
