@@ -873,3 +873,20 @@ def supervoxels(
     fpfh_radius_m: float | None = None,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+
+# Seed 002: the object tracker's kernels (crates/afford-py/src/tracking.rs).
+def track_search(
+    rgb: NDArray[np.uint8],
+    lut: NDArray[np.float32],
+    bins_per_channel: int,
+    window: tuple[int, int, int, int],
+    sizes: list[tuple[int, int]],
+    stride: int,
+    fine_scales: list[float],
+) -> tuple[tuple[int, int, int, int], float] | None: ...
+def track_histograms(
+    rgb: NDArray[np.uint8],
+    box_px: tuple[int, int, int, int],
+    ring_px: tuple[int, int],
+    bins_per_channel: int,
+) -> tuple[NDArray[np.uint64], NDArray[np.uint64]]: ...

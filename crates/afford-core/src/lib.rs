@@ -23,6 +23,7 @@
 //! | [`rgbd`] | [`rgbd::KinectCamera`], [`rgbd::ColorCamera`], [`rgbd::CameraRig`] -> [`rgbd::RgbdFrame`]: seed 002's calibrated Kinect + HD rig from any 6-DoF pose, the Kinect's depth effects, eqs. 3.7-3.12's box projection; fast analytic path (projected-box pixel bounds per part) + parry reference | 002 |
 //! | [`cloud::fpfh`], [`cloud::vfh`] | FPFH-33 per point, VFH-308 per object: PCL 1.13's definitions and bins | 001, 002 |
 //! | [`cloud::supervoxels`], [`cloud::mean_shift`] | VCCS supervoxels (PCL 1.13 SupervoxelClustering, labels equal to PCL's), seed 001's 39-D supervoxel features; mean shift equal to scikit-learn's MeanShift | 001 |
+//! | [`tracking`] | [`tracking::search_window`]: seed 002's model-based tracker's window search (colour likelihood, summed-area table, coarse-to-fine inside-minus-ring box score) and [`tracking::box_histograms`]; the tracker is `afford.grasping.tracker` | 002 |
 //! | [`error`] | [`CoreError`]: every variant names the offending input | all |
 //!
 //! Frames are right-handed with z up; the robot frame has x forward and y left. Units are SI
@@ -53,6 +54,7 @@ pub mod rgbd;
 pub mod scanner;
 pub mod scene;
 pub mod terrain;
+pub mod tracking;
 
 pub use error::CoreError;
 

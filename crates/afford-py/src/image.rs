@@ -252,7 +252,7 @@ impl From<PyDescriptorConfig> for Descriptor2dConfig {
     }
 }
 
-fn rgb_image<'a>(name: &str, a: &'a PyReadonlyArray3<'_, u8>) -> BindResult<RgbImage<'a>> {
+pub(crate) fn rgb_image<'a>(name: &str, a: &'a PyReadonlyArray3<'_, u8>) -> BindResult<RgbImage<'a>> {
     let s = a.shape();
     if s[2] != 3 {
         return Err(shape_error(name, s, "(H, W, 3)").into());

@@ -20,6 +20,7 @@ mod scene;
 mod sim;
 mod tabletop;
 mod threads;
+mod tracking;
 
 use pyo3::prelude::*;
 
@@ -46,5 +47,6 @@ fn _core(m: &Bound<'_, PyModule>) -> PyResult<()> {
     cloud::register(m)?;
     image::register(m)?;
     rgbd::register(m)?;
+    tracking::register(m)?;
     Ok(())
 }

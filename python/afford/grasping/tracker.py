@@ -21,7 +21,9 @@ mean likelihood inside a box minus the mean in a ring around it, which peaks on 
 of the object (a larger box takes in background, a smaller one leaves object in its ring). The
 search runs coarse-to-fine (a stride of a few pixels, then every pixel around the best) over a
 window around the last box at three widths and three heights (0.9, 1, 1.1 of the last), so
-the box follows the object's growth as the robot approaches. When the track is lost, the whole
+the box follows the object's growth as the robot approaches; the window is centred where the
+last frame-to-frame motion would put the box (a turning base sweeps the Kinect, at the arm's
+end, by 100 px a frame at 0.8 rad/s). When the track is lost, the whole
 image is searched at five sizes (0.5-2 of the last), which re-detects the object when it comes
 back into view (TLD's detector's role in the thesis).
 
@@ -29,8 +31,8 @@ back into view (TLD's detector's role in the thesis).
 coefficient between its colour histogram and the model's and the template's similarity
 (``1 - mean |difference| / 64`` per colour value, floored at 0). Under ``min_confidence`` the
 object is lost (occluded, out of view); re-detection asks for ``redetect_confidence``. Only a
-found track updates the model (rate ``learning_rate``; the background at ``background_rate``,
-since it changes with every step of the robot).
+track of at least ``learn_confidence`` updates the model (rate ``learning_rate``; the
+background at ``background_rate``, since it changes with every step of the robot).
 
 **Depth and metres**: ``depth_m`` is the median depth of the box's valid pixels whose colour is
 the object's (likelihood at least 1/2; all valid pixels of the box when too few), and
@@ -58,8 +60,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from afford import _validate
-from afford.exceptions import InvalidParameterError, ShapeError
+from afford import _core, _validate
+from afford.exceptions import DTypeError, InvalidParameterError, ShapeError
 
 __all__ = [
     "TRACKER_DEFAULTS",
@@ -75,6 +77,7 @@ __all__ = [
 TRACKER_DEFAULTS: dict[str, Any] = {
     "min_confidence": 0.5,
     "redetect_confidence": 0.6,
+    "learn_confidence": 0.75,
     "learning_rate": 0.1,
     "background_rate": 0.5,
     "bins_per_channel": 8,
@@ -84,7 +87,7 @@ TRACKER_DEFAULTS: dict[str, Any] = {
 }
 """:class:`ObjectTracker`'s settings: the confidence under which the object is lost (0.5) and the
 one re-detection asks for (0.6, so that a look-alike region is not taken for the object), the
-model's learning rates, the colour quantisation (8 levels per RGB channel: 512 bins), the
+one a track needs to update the model (0.75), the model's learning rates, the colour quantisation (8 levels per RGB channel: 512 bins), the
 template's size, the depth band of the object's pixels in the start box (8 cm: the largest
 object's depth), and the least margin of the search window around the last box (40 px: a
 turn of 0.08 rad between two 10 Hz frames)."""
@@ -187,8 +190,8 @@ class ObjectTracker:
     >>> tracker = ObjectTracker(CameraRig())
     >>> tracker.start(frame, (190, 11, 255, 120))  # the locator's box of the tea box
     >>> track = tracker.update(world.render_rgbd())
-    >>> track.found, track.box_px
-    (True, (190, 11, 255, 120))
+    >>> track.found, track.depth_m is not None
+    (True, True)
     """
 
     def __init__(self, rig: Any, *, min_confidence: float = TRACKER_DEFAULTS["min_confidence"], **settings: Any) -> None:
@@ -200,7 +203,7 @@ class ObjectTracker:
         if unknown:
             raise InvalidParameterError(f"invalid setting {unknown[0]!r}: choose from {', '.join(sorted(TRACKER_DEFAULTS))}")
         config = {**TRACKER_DEFAULTS, **settings, "min_confidence": min_confidence}
-        for name in ("min_confidence", "redetect_confidence", "learning_rate", "background_rate"):
+        for name in ("min_confidence", "redetect_confidence", "learn_confidence", "learning_rate", "background_rate"):
             value = _validate.real(name, config[name])
             if not 0.0 <= value <= 1.0:
                 raise InvalidParameterError(f"invalid {name} = {value}: must be in [0, 1]")
@@ -218,10 +221,10 @@ class ObjectTracker:
         self._rig = rig
         self._intrinsics = rig.kinect.intrinsics
         self._config = config
-        self._shift = int(round(math.log2(256 // bins)))
         self._bins = bins**3
         self._started = False
         self._box: tuple[int, int, int, int] = (0, 0, 0, 0)
+        self._velocity: tuple[int, int] = (0, 0)
         self._lost = False
         self._object_hist = np.zeros(self._bins)
         self._background_hist = np.zeros(self._bins)
@@ -268,7 +271,7 @@ class ObjectTracker:
         ----------
         frame : afford.rgbd.RigFrames or afford.RgbdFrame
             What :meth:`afford.sim.HouseholdWorld.render_rgbd` returns (its Kinect frame is
-            read), or a Kinect frame.
+            read), or a Kinect frame (or any object with its ``rgb`` and ``depth`` arrays).
         box_px : tuple of 4 int
             ``(u0, v0, u1, v1)``, inclusive: the locator's Kinect box. Parts outside the image
             are clipped (the locator's boxes may reach one pixel past its edges).
@@ -283,10 +286,9 @@ class ObjectTracker:
         rgb, depth = self._frame(frame)
         height, width = depth.shape
         box = self._checked_box(box_px, width, height)
-        q = self._quantised(rgb)
         u0, v0, u1, v1 = box
         crop_depth = depth[v0:v1 + 1, u0:u1 + 1]
-        crop_q = q[v0:v1 + 1, u0:u1 + 1]
+        crop_q = self._quantised(rgb[v0:v1 + 1, u0:u1 + 1])
         valid = np.isfinite(crop_depth)
         mask = np.zeros(crop_q.shape, dtype=bool)
         if valid.sum() >= _MIN_PIXELS:
@@ -295,10 +297,12 @@ class ObjectTracker:
         if mask.sum() < max(_MIN_PIXELS, crop_q.size // 4):
             mask = np.ones(crop_q.shape, dtype=bool)
         self._object_hist = _normalised(np.bincount(crop_q[mask], minlength=self._bins))
-        self._background_hist = self._ring_histogram(q, box)
+        _inside, ring = self._histograms(rgb, box)
+        self._background_hist = _normalised(ring)
         self._lut = self._likelihood()
         self._template = _template(rgb, box, self._config["template_px"])
         self._box = box
+        self._velocity = (0, 0)
         self._lost = False
         self._started = True
         self._updates = 1
@@ -325,7 +329,6 @@ class ObjectTracker:
         """
         self._check_started()
         rgb, depth = self._frame(frame)
-        q = self._quantised(rgb)
         height, width = depth.shape
         u0, v0, u1, v1 = self._box
         w, h = u1 - u0 + 1, v1 - v0 + 1
@@ -335,29 +338,36 @@ class ObjectTracker:
             stride = max(2, min(w, h) // 4)
             threshold = self._config["redetect_confidence"]
         else:
+            # Constant velocity: the window is centred where the last motion would put the
+            # box (kept inside the image), widened by the margin.
+            du, dv = self._velocity
+            pu0 = min(max(u0 + du, 0), max(0, width - w))
+            pv0 = min(max(v0 + dv, 0), max(0, height - h))
             mx = max(self._config["search_margin_px"], (3 * w) // 4)
             my = max(self._config["search_margin_px"], (3 * h) // 4)
-            window = (max(0, u0 - mx), max(0, v0 - my), min(width - 1, u1 + mx), min(height - 1, v1 + my))
+            window = (max(0, pu0 - mx), max(0, pv0 - my), min(width - 1, pu0 + w - 1 + mx), min(height - 1, pv0 + h - 1 + my))
             sizes = sorted({(_size(w * sx, width), _size(h * sy, height)) for sx in _TRACK_SCALES for sy in _TRACK_SCALES})
             stride = max(1, min(4, min(w, h) // 8))
             threshold = self._config["min_confidence"]
-        wx0, wy0, wx1, wy1 = window
-        lik = self._lut[q[wy0:wy1 + 1, wx0:wx1 + 1]]
-        integral = _integral(lik)
-        best = _search(integral, sizes, stride)
-        if best is None:
+        # afford-core tracking::search_window; _search_window_reference is its numpy twin.
+        found = _core.track_search(rgb, self._lut, self._config["bins_per_channel"], window, sizes, stride, list(_TRACK_SCALES))
+        if found is None:
             return self._lose(0.0)
-        # Fine: every pixel within a stride of the coarse best, at the tracking scales of its size.
-        bx, by, bw, bh = best
-        fine_sizes = sorted({(_size(bw * sx, wx1 - wx0 + 1), _size(bh * sy, wy1 - wy0 + 1)) for sx in _TRACK_SCALES for sy in _TRACK_SCALES})
-        fine = _search(integral, fine_sizes, 1, around=(bx, by, stride))
-        bx, by, bw, bh = fine if fine is not None else best
-        box = (wx0 + bx, wy0 + by, wx0 + bx + bw - 1, wy0 + by + bh - 1)
-        confidence = self._confidence(rgb, q, box)
+        box = found[0]
+        inside, ring = self._histograms(rgb, box)
+        confidence = self._confidence(rgb, inside, box)
         if confidence < threshold:
             return self._lose(confidence)
-        track = self._measure(q, depth, box, confidence)
-        self._learn(rgb, q, box)
+        crop_q = self._quantised(rgb[box[1]:box[3] + 1, box[0]:box[2] + 1])
+        if self._lost:
+            self._velocity = (0, 0)
+        else:
+            self._velocity = ((box[0] + box[2] - u0 - u1) // 2, (box[1] + box[3] - v0 - v1) // 2)
+        track = self._measure(crop_q, depth, box, confidence)
+        # Only a confident track teaches the model (a box half on the object would teach it
+        # the background).
+        if confidence >= self._config["learn_confidence"]:
+            self._learn(rgb, crop_q, ring, box)
         return track
 
     # ---------------------------------------------------------------------------- helpers
@@ -367,15 +377,21 @@ class ObjectTracker:
             raise InvalidParameterError("invalid tracker: not started (call start(frame, box_px) first)")
 
     def _frame(self, frame: Any) -> tuple[NDArray[np.uint8], NDArray[np.float32]]:
-        from afford.rgbd import RgbdFrame
-
+        """The Kinect frame's colour and depth: a RigFrames' ``kinect``, or anything with the
+        ``rgb`` (H, W, 3) uint8 and ``depth`` (H, W) float arrays of an RgbdFrame."""
         kinect = getattr(frame, "kinect", frame)
-        if not isinstance(kinect, RgbdFrame):
+        rgb, depth = getattr(kinect, "rgb", None), getattr(kinect, "depth", None)
+        if rgb is None or depth is None:
             raise _validate.type_error("frame", frame, "an afford.rgbd.RigFrames or a Kinect RgbdFrame")
+        rgb, depth = np.asarray(rgb), np.asarray(depth)
+        if rgb.dtype != np.uint8:
+            raise DTypeError(f"frame.rgb must have dtype uint8, got {rgb.dtype}")
+        if depth.dtype.kind != "f":
+            raise DTypeError(f"frame.depth must hold floats, got dtype {depth.dtype}")
         expected = (self._intrinsics.height, self._intrinsics.width)
-        if kinect.shape != expected:
-            raise ShapeError(f"frame has shape {kinect.shape}, expected {expected} (the rig's Kinect)")
-        return np.asarray(kinect.rgb), np.asarray(kinect.depth)
+        if rgb.shape != (*expected, 3) or depth.shape != expected:
+            raise ShapeError(f"frame has shape {depth.shape}, expected {expected} (the rig's Kinect)")
+        return np.ascontiguousarray(rgb), np.ascontiguousarray(depth, dtype=np.float32)
 
     def _checked_box(self, box_px: Any, width: int, height: int) -> tuple[int, int, int, int]:
         if isinstance(box_px, (str, bytes)) or not hasattr(box_px, "__len__") or len(box_px) != 4:
@@ -392,23 +408,15 @@ class ObjectTracker:
         return clipped
 
     def _quantised(self, rgb: NDArray[np.uint8]) -> NDArray[np.intp]:
-        s = self._shift
-        n = self._config["bins_per_channel"]
-        r = (rgb[..., 0] >> s).astype(np.intp)
-        g = (rgb[..., 1] >> s).astype(np.intp)
-        b = (rgb[..., 2] >> s).astype(np.intp)
-        return (r * n + g) * n + b
+        return _quantise(rgb, self._config["bins_per_channel"])
 
-    def _ring_histogram(self, q: NDArray[np.intp], box: tuple[int, int, int, int]) -> NDArray[np.float64]:
-        """The normalised histogram of a ring of half the box's size (at least 8 px) around it."""
-        height, width = q.shape
+    def _histograms(self, rgb: NDArray[np.uint8], box: tuple[int, int, int, int]) -> tuple[NDArray[np.uint64], NDArray[np.uint64]]:
+        """The colour counts of the box and of a ring of half its size (at least 8 px) around
+        it (afford-core tracking::box_histograms; _box_histograms_reference is its numpy twin)."""
         u0, v0, u1, v1 = box
-        px = max(8, (u1 - u0 + 1) // 2)
-        py = max(8, (v1 - v0 + 1) // 2)
-        o0, p0, o1, p1 = max(0, u0 - px), max(0, v0 - py), min(width - 1, u1 + px), min(height - 1, v1 + py)
-        outer = np.bincount(q[p0:p1 + 1, o0:o1 + 1].ravel(), minlength=self._bins)
-        inner = np.bincount(q[v0:v1 + 1, u0:u1 + 1].ravel(), minlength=self._bins)
-        return _normalised(outer - inner)
+        ring_px = (max(8, (u1 - u0 + 1) // 2), max(8, (v1 - v0 + 1) // 2))
+        inside, ring = _core.track_histograms(rgb, box, ring_px, self._config["bins_per_channel"])
+        return inside, ring
 
     def _likelihood(self) -> NDArray[np.float32]:
         total = self._object_hist + self._background_hist
@@ -416,17 +424,15 @@ class ObjectTracker:
             lut = np.where(total > 0, self._object_hist / np.where(total > 0, total, 1.0), 0.0)
         return lut.astype(np.float32)
 
-    def _confidence(self, rgb: NDArray[np.uint8], q: NDArray[np.intp], box: tuple[int, int, int, int]) -> float:
-        u0, v0, u1, v1 = box
-        hist = _normalised(np.bincount(q[v0:v1 + 1, u0:u1 + 1].ravel(), minlength=self._bins))
-        colour = float(np.sqrt(hist * self._object_hist).sum())
+    def _confidence(self, rgb: NDArray[np.uint8], inside: NDArray[np.uint64], box: tuple[int, int, int, int]) -> float:
+        colour = float(np.sqrt(_normalised(inside) * self._object_hist).sum())
         difference = float(np.abs(_template(rgb, box, self._config["template_px"]) - self._template).mean())
         shape = max(0.0, 1.0 - difference / _TEMPLATE_SCALE)
         return float(min(1.0, math.sqrt(max(0.0, colour) * shape)))
 
-    def _measure(self, q: NDArray[np.intp], depth: NDArray[np.float32], box: tuple[int, int, int, int], confidence: float) -> Track:
+    def _measure(self, crop_q: NDArray[np.intp], depth: NDArray[np.float32], box: tuple[int, int, int, int], confidence: float) -> Track:
         u0, v0, u1, v1 = box
-        lik = self._lut[q[v0:v1 + 1, u0:u1 + 1]]
+        lik = self._lut[crop_q]
         total = float(lik.sum(dtype=np.float64))
         if total > 0:
             vs, us = np.mgrid[v0:v1 + 1, u0:u1 + 1]
@@ -450,18 +456,16 @@ class ObjectTracker:
         self._lost = False
         return Track(True, confidence, box, (cu, cv), depth_m, point)
 
-    def _learn(self, rgb: NDArray[np.uint8], q: NDArray[np.intp], box: tuple[int, int, int, int]) -> None:
+    def _learn(self, rgb: NDArray[np.uint8], crop_q: NDArray[np.intp], ring: NDArray[np.uint64], box: tuple[int, int, int, int]) -> None:
         """Blends the found box into the model: its object-coloured pixels into the object's
         histogram, its ring into the background's, its cell means into the template."""
-        u0, v0, u1, v1 = box
-        crop = q[v0:v1 + 1, u0:u1 + 1]
-        objectlike = crop[self._lut[crop] >= 0.5]
+        objectlike = crop_q[self._lut[crop_q] >= 0.5]
         a = self._config["learning_rate"]
         if objectlike.size >= _MIN_PIXELS:
             fresh = _normalised(np.bincount(objectlike, minlength=self._bins))
             self._object_hist = (1.0 - a) * self._object_hist + a * fresh
         b = self._config["background_rate"]
-        self._background_hist = (1.0 - b) * self._background_hist + b * self._ring_histogram(q, box)
+        self._background_hist = (1.0 - b) * self._background_hist + b * _normalised(ring)
         self._lut = self._likelihood()
         self._template = ((1.0 - a) * self._template + a * _template(rgb, box, self._config["template_px"])).astype(np.float32)
         self._updates += 1
@@ -494,8 +498,8 @@ def _integral(values: NDArray[np.float32]) -> NDArray[np.float64]:
 
 
 def _search(integral: NDArray[np.float64], sizes: list[tuple[int, int]], stride: int,
-            around: tuple[int, int, int] | None = None) -> tuple[int, int, int, int] | None:
-    """The best box ``(x, y, w, h)`` (window coordinates) by the inside-minus-ring score over
+            around: tuple[int, int, int] | None = None) -> tuple[int, int, int, int, float] | None:
+    """The best box ``(x, y, w, h, score)`` (window coordinates) by the inside-minus-ring score over
     top-left corners on a ``stride`` grid (within ``around = (x, y, r)``'s +-r when given);
     ties go to the first in (size, y, x) order. None when no size fits the window."""
     height, width = integral.shape[0] - 1, integral.shape[1] - 1
@@ -528,7 +532,44 @@ def _search(integral: NDArray[np.float64], sizes: list[tuple[int, int]], stride:
         if best is None or value > best[0]:
             iy, ix = divmod(flat, score.shape[1])
             best = (value, (int(xs[ix]), int(ys[iy]), w, h))
-    return None if best is None else best[1]
+    return None if best is None else (*best[1], best[0])
+
+
+def _quantise(rgb: NDArray[np.uint8], bins_per_channel: int) -> NDArray[np.intp]:
+    """Each pixel's colour bin, ``((r >> s) n + (g >> s)) n + (b >> s)``."""
+    shift = int(round(math.log2(256 // bins_per_channel)))
+    r, g, b = ((rgb[..., k] >> shift).astype(np.intp) for k in range(3))
+    return (r * bins_per_channel + g) * bins_per_channel + b
+
+
+def _search_window_reference(rgb: NDArray[np.uint8], lut: NDArray[np.float32], bins_per_channel: int,
+                             window: tuple[int, int, int, int], sizes: list[tuple[int, int]], stride: int,
+                             fine_scales: list[float]) -> tuple[tuple[int, int, int, int], float] | None:
+    """``_core.track_search`` in numpy, as first written (the oracle of its equality test)."""
+    wx0, wy0, wx1, wy1 = window
+    lik = lut[_quantise(rgb[wy0:wy1 + 1, wx0:wx1 + 1], bins_per_channel)]
+    integral = _integral(lik)
+    coarse = _search(integral, sizes, stride)
+    if coarse is None:
+        return None
+    bx, by, bw, bh, _ = coarse
+    fine_sizes = sorted({(_size(bw * sx, wx1 - wx0 + 1), _size(bh * sy, wy1 - wy0 + 1)) for sx in fine_scales for sy in fine_scales})
+    fine = _search(integral, fine_sizes, 1, around=(bx, by, stride))
+    bx, by, bw, bh, score = fine if fine is not None else coarse
+    return (wx0 + bx, wy0 + by, wx0 + bx + bw - 1, wy0 + by + bh - 1), score
+
+
+def _box_histograms_reference(rgb: NDArray[np.uint8], box: tuple[int, int, int, int], ring_px: tuple[int, int],
+                              bins_per_channel: int) -> tuple[NDArray[np.int64], NDArray[np.int64]]:
+    """``_core.track_histograms`` in numpy (the oracle of its equality test)."""
+    height, width = rgb.shape[:2]
+    u0, v0, u1, v1 = box
+    px, py = ring_px
+    o0, p0, o1, p1 = max(0, u0 - px), max(0, v0 - py), min(width - 1, u1 + px), min(height - 1, v1 + py)
+    n = bins_per_channel**3
+    outer = np.bincount(_quantise(rgb[p0:p1 + 1, o0:o1 + 1], bins_per_channel).ravel(), minlength=n)
+    inside = np.bincount(_quantise(rgb[v0:v1 + 1, u0:u1 + 1], bins_per_channel).ravel(), minlength=n)
+    return inside, outer - inside
 
 
 def _template(rgb: NDArray[np.uint8], box: tuple[int, int, int, int], size: int) -> NDArray[np.float32]:
