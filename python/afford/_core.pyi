@@ -875,6 +875,8 @@ def supervoxels(
 ) -> dict[str, Any]: ...
 
 # Seed 002: the object tracker's kernels (crates/afford-py/src/tracking.rs).
+__all__ += ["track_histograms", "track_search"]
+
 def track_search(
     rgb: NDArray[np.uint8],
     lut: NDArray[np.float32],

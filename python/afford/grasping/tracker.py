@@ -83,14 +83,15 @@ TRACKER_DEFAULTS: dict[str, Any] = {
     "bins_per_channel": 8,
     "template_px": 16,
     "mask_depth_m": 0.08,
-    "search_margin_px": 40,
+    "search_margin_px": 64,
 }
 """:class:`ObjectTracker`'s settings: the confidence under which the object is lost (0.5) and the
 one re-detection asks for (0.6, so that a look-alike region is not taken for the object), the
 one a track needs to update the model (0.75), the model's learning rates, the colour quantisation (8 levels per RGB channel: 512 bins), the
 template's size, the depth band of the object's pixels in the start box (8 cm: the largest
-object's depth), and the least margin of the search window around the last box (40 px: a
-turn of 0.08 rad between two 10 Hz frames)."""
+object's depth), and the least margin of the search window around the predicted box (64 px;
+the margin is at least the box's own size: the motion's change between two 10 Hz frames, the
+turn's acceleration, stays within it)."""
 
 # Scales of a box's width and height searched around the last box while tracking, and of its
 # size (both sides) over the whole image while lost.
@@ -343,8 +344,8 @@ class ObjectTracker:
             du, dv = self._velocity
             pu0 = min(max(u0 + du, 0), max(0, width - w))
             pv0 = min(max(v0 + dv, 0), max(0, height - h))
-            mx = max(self._config["search_margin_px"], (3 * w) // 4)
-            my = max(self._config["search_margin_px"], (3 * h) // 4)
+            mx = max(self._config["search_margin_px"], w)
+            my = max(self._config["search_margin_px"], h)
             window = (max(0, pu0 - mx), max(0, pv0 - my), min(width - 1, pu0 + w - 1 + mx), min(height - 1, pv0 + h - 1 + my))
             sizes = sorted({(_size(w * sx, width), _size(h * sy, height)) for sx in _TRACK_SCALES for sy in _TRACK_SCALES})
             stride = max(1, min(4, min(w, h) // 8))
