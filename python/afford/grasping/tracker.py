@@ -356,7 +356,8 @@ class ObjectTracker:
             return self._lose(0.0)
         box = found[0]
         inside, ring = self._histograms(rgb, box)
-        confidence = self._confidence(rgb, inside, box)
+        template = _template(rgb, box, self._config["template_px"])
+        confidence = self._confidence(inside, template)
         if confidence < threshold:
             return self._lose(confidence)
         crop_q = self._quantised(rgb[box[1]:box[3] + 1, box[0]:box[2] + 1])
@@ -368,7 +369,7 @@ class ObjectTracker:
         # Only a confident track teaches the model (a box half on the object would teach it
         # the background).
         if confidence >= self._config["learn_confidence"]:
-            self._learn(rgb, crop_q, ring, box)
+            self._learn(crop_q, ring, template)
         return track
 
     # ---------------------------------------------------------------------------- helpers
@@ -425,9 +426,11 @@ class ObjectTracker:
             lut = np.where(total > 0, self._object_hist / np.where(total > 0, total, 1.0), 0.0)
         return lut.astype(np.float32)
 
-    def _confidence(self, rgb: NDArray[np.uint8], inside: NDArray[np.uint64], box: tuple[int, int, int, int]) -> float:
+    def _confidence(self, inside: NDArray[np.uint64], template: NDArray[np.float32]) -> float:
+        """The geometric mean of the colour histograms' Bhattacharyya coefficient and the
+        template's similarity, in [0, 1]."""
         colour = float(np.sqrt(_normalised(inside) * self._object_hist).sum())
-        difference = float(np.abs(_template(rgb, box, self._config["template_px"]) - self._template).mean())
+        difference = float(np.abs(template - self._template).mean())
         shape = max(0.0, 1.0 - difference / _TEMPLATE_SCALE)
         return float(min(1.0, math.sqrt(max(0.0, colour) * shape)))
 
@@ -457,7 +460,7 @@ class ObjectTracker:
         self._lost = False
         return Track(True, confidence, box, (cu, cv), depth_m, point)
 
-    def _learn(self, rgb: NDArray[np.uint8], crop_q: NDArray[np.intp], ring: NDArray[np.uint64], box: tuple[int, int, int, int]) -> None:
+    def _learn(self, crop_q: NDArray[np.intp], ring: NDArray[np.uint64], template: NDArray[np.float32]) -> None:
         """Blends the found box into the model: its object-coloured pixels into the object's
         histogram, its ring into the background's, its cell means into the template."""
         objectlike = crop_q[self._lut[crop_q] >= 0.5]
@@ -468,7 +471,7 @@ class ObjectTracker:
         b = self._config["background_rate"]
         self._background_hist = (1.0 - b) * self._background_hist + b * _normalised(ring)
         self._lut = self._likelihood()
-        self._template = ((1.0 - a) * self._template + a * _template(rgb, box, self._config["template_px"])).astype(np.float32)
+        self._template = ((1.0 - a) * self._template + a * template).astype(np.float32)
         self._updates += 1
 
     def _lose(self, confidence: float) -> Track:
