@@ -128,6 +128,28 @@ def test_the_tracked_point_follows_the_target_while_the_robot_turns_and_drives(r
         assert np.allclose(gripper, [offset @ right, offset @ down, offset @ forward], atol=0.01)
 
 
+def test_inside_the_blind_zone_the_track_holds_without_a_depth(rig: CameraRig) -> None:
+    # Drive at the target until the Kinect sees it nearer than 0.45 m: the box still follows
+    # it, the depth is None (never the table's behind it), and before that it is the target's.
+    world, tracker, index, _ = _started(rig, tilt_rad=-0.3)
+    blind_seen = False
+    for step in range(10):
+        world.step(0.3, 0.0, 0.0, "open")
+        frame = _render(world, rig, seed=step + 1)
+        track = tracker.update(frame)
+        truth_box = _truth_box(frame, index)
+        assert track.found and track.box_px is not None and truth_box is not None
+        assert box_iou(track.box_px, truth_box) > 0.6
+        target = frame.object_index == index
+        if frame.valid[target].mean() < 0.01:
+            assert track.depth_m is None and track.point_camera_m is None
+            blind_seen = True
+        elif frame.valid[target].mean() > 0.5:
+            assert track.depth_m is not None
+            assert abs(track.depth_m - float(np.median(frame.depth[target & frame.valid]))) < 0.01
+    assert blind_seen, "the drive never brought the target into the blind zone"
+
+
 def test_the_target_is_lost_out_of_view_and_redetected_when_it_comes_back(rig: CameraRig) -> None:
     world, tracker, index, _ = _started(rig)
     start_yaw = world.observe().odometry[2]

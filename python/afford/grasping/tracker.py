@@ -35,7 +35,8 @@ track of at least ``learn_confidence`` updates the model (rate ``learning_rate``
 background at ``background_rate``, since it changes with every step of the robot).
 
 **Depth and metres**: ``depth_m`` is the median depth of the box's valid pixels whose colour is
-the object's (likelihood at least 1/2; all valid pixels of the box when too few), and
+the object's (likelihood at least 1/2; None when under 1 in 20 of them has depth, never the
+table's depth behind; the box's central half when the colour model sees too few), and
 ``point_camera_m`` the tracked centroid at that depth through eq. 3.8-3.9:
 ``X = (u - c_x) / f_x Z``, ``Y = (v - c_y) / f_y Z``. Inside the Kinect's 0.45 m blind zone
 there is no depth: the track is still found, ``depth_m`` and ``point_camera_m`` are ``None``.
@@ -446,12 +447,21 @@ class ObjectTracker:
             cu, cv = 0.5 * (u0 + u1), 0.5 * (v0 + v1)
         crop = depth[v0:v1 + 1, u0:u1 + 1]
         valid = np.isfinite(crop)
-        chosen = valid & (lik >= 0.5)
-        if chosen.sum() < _MIN_PIXELS:
-            chosen = valid
+        objectlike = lik >= 0.5
+        if objectlike.sum() >= _MIN_PIXELS:
+            # The object's own pixels, or no depth: when they have none (inside the 0.45 m
+            # blind zone, a black surface), the box's other pixels are the table behind it.
+            chosen = valid & objectlike
+            enough = max(_MIN_PIXELS, int(objectlike.sum()) // 20)
+        else:
+            # A colour the model hardly tells from the background: the box's central half.
+            h, w = crop.shape
+            chosen = np.zeros_like(valid)
+            chosen[h // 4:h - h // 4, w // 4:w - w // 4] = valid[h // 4:h - h // 4, w // 4:w - w // 4]
+            enough = _MIN_PIXELS
         depth_m: float | None = None
         point: tuple[float, float, float] | None = None
-        if chosen.sum() >= _MIN_PIXELS:
+        if chosen.sum() >= enough:
             z = float(np.median(crop[chosen]))
             k = self._intrinsics
             depth_m = z
