@@ -20,12 +20,15 @@ frame's ``object_index``.
 mean likelihood inside a box minus the mean in a ring around it, which peaks on a box the size
 of the object (a larger box takes in background, a smaller one leaves object in its ring). The
 search runs coarse-to-fine (a stride of a few pixels, then every pixel around the best) over a
-window around the last box at three widths and three heights (0.9, 1, 1.1 of the last), so
-the box follows the object's growth as the robot approaches; the window is centred where the
-last frame-to-frame motion would put the box (a turning base sweeps the Kinect, at the arm's
-end, by 100 px a frame at 0.8 rad/s). When the track is lost, the whole
-image is searched at five sizes (0.5-2 of the last), which re-detects the object when it comes
-back into view (TLD's detector's role in the thesis).
+window at three widths and three heights (0.9, 1, 1.1 of the last box's), so the box follows
+the object's growth as the robot approaches; the window is centred where the last
+frame-to-frame motion would put the box and widened by the box's size (a turning base sweeps
+the Kinect, at the arm's end, by 100 px a frame at 0.8 rad/s). When the track is lost, the
+whole image is searched at five sizes (0.5-2 of the last), which re-detects the object when it
+comes back into view (TLD's detector's role in the thesis). The search and the box histograms
+run in afford-core (``tracking::search_window``, ``tracking::box_histograms``; their numpy
+twins ``_search_window_reference`` and ``_box_histograms_reference`` are the equality test's
+oracle); the rest is numpy on the box's pixels.
 
 **The confidence** of the best box, in [0, 1], is the geometric mean of the Bhattacharyya
 coefficient between its colour histogram and the model's and the template's similarity
