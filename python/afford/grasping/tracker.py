@@ -119,7 +119,9 @@ class Track:
     confidence : float
         The best candidate's confidence, in [0, 1] (also when lost: how close it came).
     box_px : tuple of 4 int or None
-        ``(u0, v0, u1, v1)``, inclusive, in the Kinect image; None when lost.
+        ``(u0, v0, u1, v1)``, inclusive, in the Kinect image; None when lost. The box the
+        score prefers is the one all object: for a rounded silhouette (a can seen from above)
+        it lies inside the object's bounding box, on its core.
     centroid_px : tuple of 2 float or None
         The tracked centroid ``(u, v)``: the object-likelihood-weighted mean pixel of the box.
     depth_m : float or None
