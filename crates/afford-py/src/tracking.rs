@@ -11,6 +11,8 @@ use crate::image::rgb_image;
 use crate::threads::detached;
 
 type BoxTuple = (usize, usize, usize, usize);
+/// The `(inside, ring)` colour counts, uint64 arrays.
+type CountPair<'py> = (Bound<'py, PyArray1<u64>>, Bound<'py, PyArray1<u64>>);
 
 fn pixel_box((u0, v0, u1, v1): BoxTuple) -> PixelBox {
     PixelBox { u0, v0, u1, v1 }
@@ -50,7 +52,7 @@ pub fn track_histograms<'py>(
     box_px: BoxTuple,
     ring_px: (usize, usize),
     bins_per_channel: usize,
-) -> BindResult<(Bound<'py, PyArray1<u64>>, Bound<'py, PyArray1<u64>>)> {
+) -> BindResult<CountPair<'py>> {
     let image = rgb_image("rgb", &rgb)?;
     let hist = detached(py, None, || box_histograms(&image, pixel_box(box_px), ring_px, bins_per_channel))?;
     Ok((PyArray1::from_vec(py, hist.inside), PyArray1::from_vec(py, hist.ring)))
