@@ -5,9 +5,10 @@ mod common;
 
 use afford_core::prelude::*;
 use afford_core::rgbd::{
-    look_at, CameraPose, CameraRig, ColorCamera, DepthNoise, Intrinsics, KinectCamera, KinectEffects, RenderOptions,
+    look_at, CameraPose, CameraRig, ColorCamera, DepthNoise, Intrinsics, KinectCamera, KinectEffects, Light, RenderOptions,
     RenderPath, RgbdFrame, HIT_FLOOR, HIT_NOTHING,
 };
+use afford_core::scene::{Appearance, Texture};
 use common::random_scene;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -397,4 +398,107 @@ fn bad_intrinsics_and_effects_are_refused_by_name() {
     let e = KinectCamera::new(Intrinsics::KINECT, KinectEffects { max_depth_m: 0.1, ..KinectEffects::default() })
         .expect_err("bad");
     assert!(e.to_string().contains("max_depth_m"), "{e}");
+}
+
+/// A random appearance: every texture kind, colours from black to white (so scenes with and
+/// without black surfaces both occur), random seeds.
+fn random_appearance(rng: &mut ChaCha8Rng) -> Appearance {
+    let colour = |rng: &mut ChaCha8Rng| {
+        let top = if rng.random_bool(0.3) { 0.15 } else { 1.0 };
+        [0, 1, 2].map(|_| rng.random_range(0.0..top))
+    };
+    let color = colour(rng);
+    let texture = match rng.random_range(0..5) {
+        0 => Texture::Uniform,
+        1 => Texture::Stripes { period_m: rng.random_range(0.005..0.5), color: colour(rng), axis: Default::default() },
+        2 => Texture::Checker { cell_m: rng.random_range(0.005..0.5), color: colour(rng) },
+        3 => Texture::Noise { scale_m: rng.random_range(0.003..0.5), amplitude: rng.random_range(0.0..1.0) },
+        _ => {
+            let z = rng.random_range(-0.3..0.3);
+            Texture::LabelBand { z_min_m: z, z_max_m: z + rng.random_range(0.01..0.3), color: colour(rng) }
+        }
+    };
+    Appearance { color, texture, seed: rng.random() }
+}
+
+/// Random Kinect effects: the defaults, all off, Nguyen's model (surface angles), and random
+/// ranges, disparity steps (powers of two and not, tiny ones that bypass the look-up) and
+/// dropout probabilities.
+fn random_effects(rng: &mut ChaCha8Rng) -> KinectEffects {
+    match rng.random_range(0..5) {
+        0 => KinectEffects::default(),
+        1 => KinectEffects::off(),
+        2 => KinectEffects { depth_noise: DepthNoise::Nguyen, ..KinectEffects::default() },
+        _ => {
+            let min_depth_m = rng.random_range(0.0..1.0);
+            KinectEffects {
+                min_depth_m,
+                max_depth_m: if rng.random_bool(0.2) { f64::INFINITY } else { min_depth_m + rng.random_range(0.5..9.0) },
+                depth_noise: DepthNoise::Khoshelham { coefficient_per_m: rng.random_range(0.0..0.01) },
+                disparity_step_px: [0.0, 0.125, 0.25, 0.1, 0.003, 1.0][rng.random_range(0..6)],
+                baseline_m: rng.random_range(0.02..0.2),
+                edge_jump_fraction: rng.random_range(0.005..0.2),
+                edge_dropout: [0.0, 1e-20, 0.5, 1.0][rng.random_range(0..4)],
+                black_albedo: rng.random_range(0.0..0.3),
+                black_dropout: [0.0, 1e-20, 0.95, 1.0][rng.random_range(0..4)],
+            }
+        }
+    }
+}
+
+fn assert_same_bits(new: &RgbdFrame, previous: &RgbdFrame, what: &str) {
+    let (a, b) = (frame_bits(new), frame_bits(previous));
+    for (i, (x, y)) in a.0.iter().zip(&b.0).enumerate() {
+        assert_eq!(x, y, "{what}: depth bits at pixel {i}");
+    }
+    assert!(a.1 == b.1 && a.2 == b.2 && a.3 == b.3, "{what}: rgb, object index or valid differ");
+}
+
+/// The renderer equals its previous twin (`render_previous`: the effects pass before it
+/// worked in place and quantised by look-up) bit for bit: every pixel and channel of 300
+/// random scenes with random textures, effects, floors, lights and seeds, Kinect and colour
+/// camera, and the standard tabletop at full size.
+#[test]
+fn the_renderer_equals_its_previous_twin_bit_for_bit() {
+    let mut rng = ChaCha8Rng::seed_from_u64(20261222_2);
+    let mut dark_floors = 0;
+    for case in 0..300 {
+        let intr = Intrinsics::KINECT.scaled(rng.random_range(0.05..0.2));
+        let n = rng.random_range(0..10);
+        let base = if case % 2 == 0 { random_scene(&mut rng, n) } else { household_scene(&mut rng, n) };
+        let objects: Vec<SceneObject> =
+            base.objects().iter().map(|o| o.clone().with_appearance(random_appearance(&mut rng))).collect();
+        let scene = Scene::new(objects).expect("the same objects, repainted");
+        let pose = random_pose(&mut rng);
+        let floor = if rng.random_bool(0.2) { 0.12 } else { 1.0 };
+        dark_floors += usize::from(floor < 1.0);
+        let options = RenderOptions {
+            floor_albedo: [0, 1, 2].map(|_| rng.random_range(0.0..floor)),
+            seed: rng.random(),
+            light: if rng.random_bool(0.3) {
+                Light { direction: [0.3, -0.2, 0.9], diffuse: 0.6, ambient: 0.4 }
+            } else {
+                Light::default()
+            },
+            ..RenderOptions::default()
+        };
+        let camera = KinectCamera::new(intr, random_effects(&mut rng)).expect("valid");
+        let what = format!("case {case} ({n} objects, {:?})", camera.effects());
+        let new = camera.render(&scene, &pose, &options).expect("render");
+        assert_same_bits(&new, &camera.render_previous(&scene, &pose, &options).expect("render"), &what);
+        let color = ColorCamera::new(intr).expect("valid");
+        let new = color.render(&scene, &pose, &options).expect("render");
+        assert_same_bits(&new, &color.render_previous(&scene, &pose, &options).expect("render"), &what);
+    }
+    assert!(dark_floors > 20);
+    let text = include_str!("../../../python/afford/data/standard_tabletop.json");
+    let scene = afford_core::scene::scene_from_json(text).expect("the standard tabletop loads");
+    let pose = look_at([0.0, 0.0, 1.4], [0.85, 0.0, 0.75], [0.0, 0.0, 1.0]).expect("valid");
+    for seed in [0, 1] {
+        let options = RenderOptions { seed, ..RenderOptions::default() };
+        let kinect = KinectCamera::default();
+        let new = kinect.render(&scene, &pose, &options).expect("render");
+        assert!(new.valid.iter().filter(|&&ok| ok).count() > 200_000);
+        assert_same_bits(&new, &kinect.render_previous(&scene, &pose, &options).expect("render"), "standard tabletop");
+    }
 }

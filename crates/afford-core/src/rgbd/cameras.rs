@@ -5,6 +5,7 @@ use super::effects::KinectEffects;
 use super::frame::RgbdFrame;
 use super::intrinsics::Intrinsics;
 use super::pose::CameraPose;
+use super::previous::{exact_frame_previous, kinect_frame_previous};
 use super::render::{exact_frame, kinect_frame, render_exact, RenderOptions};
 use crate::error::CoreError;
 use crate::scene::Scene;
@@ -46,8 +47,26 @@ impl KinectCamera {
     /// `options.seed`. Bit-identical for the same inputs at any rayon thread count.
     pub fn render(&self, scene: &Scene, pose: &CameraPose, options: &RenderOptions) -> Result<RgbdFrame, CoreError> {
         let e = &self.effects;
-        let exact = render_exact(&self.intrinsics, pose, scene, options, e.needs_normals(), e.black_dropout > 0.0)?;
+        let black = (e.black_dropout > 0.0).then_some(e.black_albedo);
+        let exact = render_exact(&self.intrinsics, pose, scene, options, e.needs_normals(), black)?;
         Ok(kinect_frame(&self.intrinsics, pose, exact, &self.effects, options.seed))
+    }
+
+    /// [`KinectCamera::render`] as it was before its effects pass worked in place, quantised
+    /// by look-up and skipped the luminance of scenes with no black surface: the twin the
+    /// bit-for-bit test and the bench compare it with. Not for use.
+    #[doc(hidden)]
+    pub fn render_previous(
+        &self,
+        scene: &Scene,
+        pose: &CameraPose,
+        options: &RenderOptions,
+    ) -> Result<RgbdFrame, CoreError> {
+        let e = &self.effects;
+        // Infinity: every surface "may be black", so the luminance is always filled, as then.
+        let black = (e.black_dropout > 0.0).then_some(f64::INFINITY);
+        let exact = render_exact(&self.intrinsics, pose, scene, options, e.needs_normals(), black)?;
+        Ok(kinect_frame_previous(&self.intrinsics, pose, exact, &self.effects, options.seed))
     }
 }
 
@@ -79,7 +98,20 @@ impl ColorCamera {
 
     /// Renders `scene` (and the floor) from `pose`.
     pub fn render(&self, scene: &Scene, pose: &CameraPose, options: &RenderOptions) -> Result<RgbdFrame, CoreError> {
-        let exact = render_exact(&self.intrinsics, pose, scene, options, false, false)?;
+        let exact = render_exact(&self.intrinsics, pose, scene, options, false, None)?;
         Ok(exact_frame(&self.intrinsics, pose, exact))
+    }
+
+    /// [`ColorCamera::render`] as it was before its frame reused the exact depth buffer: the
+    /// twin of the bit-for-bit test. Not for use.
+    #[doc(hidden)]
+    pub fn render_previous(
+        &self,
+        scene: &Scene,
+        pose: &CameraPose,
+        options: &RenderOptions,
+    ) -> Result<RgbdFrame, CoreError> {
+        let exact = render_exact(&self.intrinsics, pose, scene, options, false, None)?;
+        Ok(exact_frame_previous(&self.intrinsics, pose, exact))
     }
 }

@@ -170,7 +170,11 @@ impl KinectEffects {
         // A power of two divides exactly as its reciprocal multiplies (0.125, the default).
         let inv_step = (step.is_normal() && step.to_bits() & ((1u64 << 52) - 1) == 0).then(|| 1.0 / step);
         let table = if off { Vec::new() } else { (0..QUANTISER_TABLE).map(|s| fb / (s as f64 * step)).collect() };
-        Quantiser { off, fb, step, inv_step, table }
+        let mut q = Quantiser { off, fb, step, inv_step, table, buckets: None };
+        if !off {
+            q.buckets = Some(Buckets::cached(&q));
+        }
+        q
     }
 
     /// True when the depth-noise model needs each pixel's surface angle.
@@ -183,9 +187,10 @@ impl KinectEffects {
 /// Kinect needs about 700 for its 0.45-5 m range).
 const QUANTISER_TABLE: usize = 4096;
 
-/// [`KinectEffects::quantise_m`] at one focal length with the same bits and one division per
-/// depth instead of three: a power-of-two step multiplies by its exact reciprocal, and the
-/// depth of each whole number of steps below [`QUANTISER_TABLE`] is computed once.
+/// [`KinectEffects::quantise_m`] at one focal length with the same bits and no division for
+/// depths in [`Buckets`]' range (one division elsewhere instead of three: a power-of-two step
+/// multiplies by its exact reciprocal, and the depth of each whole number of steps below
+/// [`QUANTISER_TABLE`] is computed once).
 pub(crate) struct Quantiser {
     off: bool,
     fb: f64,
@@ -193,25 +198,147 @@ pub(crate) struct Quantiser {
     inv_step: Option<f64>,
     /// `fb / (s step)` for `s = 0, 1, ...`: the same expression as `quantise_m`'s.
     table: Vec<f64>,
+    /// The division-free look-up (`None` when quantisation is off).
+    buckets: Option<std::sync::Arc<Buckets>>,
 }
 
 impl Quantiser {
-    /// `z_m` after disparity quantisation (see [`KinectEffects::quantise_m`]).
+    /// The whole number of disparity steps `z_m` reads as (`z_m > 0`): the expression of
+    /// [`KinectEffects::quantise_m`], non-increasing in `z_m` (a correctly rounded division
+    /// and multiplication, then rounding, are each monotone).
     #[inline]
-    pub(crate) fn quantise_m(&self, z_m: f64) -> f64 {
-        if self.off || z_m <= 0.0 {
-            return z_m;
-        }
+    fn steps(&self, z_m: f64) -> f64 {
         let d = self.fb / z_m;
-        let steps = round_fast(match self.inv_step {
+        round_fast(match self.inv_step {
             Some(inv) => d * inv,
             None => d / self.step,
-        });
+        })
+    }
+
+    /// The depth of `steps` whole steps.
+    #[inline]
+    fn depth_of_steps(&self, steps: f64) -> f64 {
         if steps >= 0.0 && steps < self.table.len() as f64 {
             self.table[steps as usize]
         } else {
             self.fb / (steps * self.step)
         }
+    }
+
+    /// `z_m` after disparity quantisation (see [`KinectEffects::quantise_m`]), by the
+    /// division: what [`Quantiser::quantise_m`] was before its look-up, kept as its twin.
+    #[inline]
+    pub(crate) fn quantise_m_previous(&self, z_m: f64) -> f64 {
+        if self.off || z_m <= 0.0 {
+            return z_m;
+        }
+        self.depth_of_steps(self.steps(z_m))
+    }
+
+    /// `z_m` after disparity quantisation (see [`KinectEffects::quantise_m`]), the bits of
+    /// [`Quantiser::quantise_m_previous`]: a depth inside [`Buckets`]' range reads its bucket
+    /// (one comparison with the bucket's one step boundary), any other by the division.
+    #[inline]
+    pub(crate) fn quantise_m(&self, z_m: f64) -> f64 {
+        if let Some(b) = &self.buckets {
+            // Positive doubles order as their bits; negatives, NaN and infinities fall outside.
+            let offset = z_m.to_bits().wrapping_sub(b.lo_bits);
+            if offset < b.span_bits {
+                let e = &b.entries[(offset >> BUCKET_SHIFT) as usize];
+                let r = if z_m >= e.boundary_m { e.far_m } else { e.near_m };
+                if !r.is_nan() {
+                    return r;
+                }
+            }
+        }
+        self.quantise_m_previous(z_m)
+    }
+}
+
+/// Mantissa bits that pick a depth's bucket: 2^11 buckets per octave, 0.12 mm wide at 0.25 m,
+/// where a disparity step is 0.2 mm (every bucket holds at most one step boundary; one that
+/// holds more is marked and divides).
+const BUCKET_MANTISSA_BITS: u32 = 11;
+const BUCKET_SHIFT: u32 = 52 - BUCKET_MANTISSA_BITS;
+/// The depths the buckets cover (m): [0.25, 8), past the default 0.45-5 m range either side.
+const BUCKET_LO_M: f64 = 0.25;
+const BUCKET_HI_M: f64 = 8.0;
+
+/// One bucket: every depth below `boundary_m` reads `near_m`, every other `far_m` (NaN both
+/// when the bucket holds more than one step boundary: such a depth divides).
+#[derive(Debug, Clone, Copy)]
+struct Bucket {
+    boundary_m: f64,
+    near_m: f64,
+    far_m: f64,
+}
+
+/// The quantised depth of every depth in [[`BUCKET_LO_M`], [`BUCKET_HI_M`]), by buckets of
+/// the depth's bits: the exponent and top [`BUCKET_MANTISSA_BITS`] of the mantissa index a
+/// bucket, and each bucket's one step boundary (found with the quantiser's own arithmetic)
+/// splits it. Every value is [`Quantiser::quantise_m_previous`] of a depth in the bucket, so a
+/// look-up has its bits.
+#[derive(Debug)]
+pub(crate) struct Buckets {
+    lo_bits: u64,
+    span_bits: u64,
+    entries: Vec<Bucket>,
+}
+
+/// The last quantisers' buckets, by `(fb, step)` bits: a camera renders frame after frame with
+/// the same ones, and building them costs ~30k divisions.
+static BUCKET_CACHE: std::sync::Mutex<Vec<((u64, u64), std::sync::Arc<Buckets>)>> = std::sync::Mutex::new(Vec::new());
+
+impl Buckets {
+    /// The buckets of `q` from the cache, built on a miss.
+    fn cached(q: &Quantiser) -> std::sync::Arc<Buckets> {
+        let key = (q.fb.to_bits(), q.step.to_bits());
+        if let Ok(cache) = BUCKET_CACHE.lock() {
+            if let Some((_, b)) = cache.iter().find(|(k, _)| *k == key) {
+                return b.clone();
+            }
+        }
+        let built = std::sync::Arc::new(Buckets::new(q));
+        if let Ok(mut cache) = BUCKET_CACHE.lock() {
+            if cache.len() >= 8 {
+                cache.remove(0);
+            }
+            cache.push((key, built.clone()));
+        }
+        built
+    }
+
+    fn new(q: &Quantiser) -> Buckets {
+        let (lo_bits, hi_bits) = (BUCKET_LO_M.to_bits(), BUCKET_HI_M.to_bits());
+        let n = ((hi_bits - lo_bits) >> BUCKET_SHIFT) as usize;
+        let entries = (0..n as u64)
+            .map(|i| {
+                let first = lo_bits + (i << BUCKET_SHIFT);
+                let last = first + (1u64 << BUCKET_SHIFT) - 1;
+                let (z_first, z_last) = (f64::from_bits(first), f64::from_bits(last));
+                let (k_near, k_far) = (q.steps(z_first), q.steps(z_last));
+                let near_m = q.depth_of_steps(k_near);
+                if k_near == k_far {
+                    return Bucket { boundary_m: f64::INFINITY, near_m, far_m: near_m };
+                }
+                // Steps never grow with depth; one boundary means the far end is one step less.
+                if k_near - k_far != 1.0 {
+                    return Bucket { boundary_m: f64::NAN, near_m: f64::NAN, far_m: f64::NAN };
+                }
+                // The first depth (by bits) that reads k_far: bisection over the bucket's bits.
+                let (mut lo, mut hi) = (first, last); // steps(lo) = k_near, steps(hi) = k_far
+                while hi - lo > 1 {
+                    let mid = lo + (hi - lo) / 2;
+                    if q.steps(f64::from_bits(mid)) == k_near {
+                        lo = mid;
+                    } else {
+                        hi = mid;
+                    }
+                }
+                Bucket { boundary_m: f64::from_bits(hi), near_m, far_m: q.depth_of_steps(k_far) }
+            })
+            .collect();
+        Buckets { lo_bits, span_bits: hi_bits - lo_bits, entries }
     }
 }
 
@@ -275,6 +402,36 @@ mod tests {
                 let (a, b) = (q.quantise_m(z), e.quantise_m(z, fx));
                 assert!(a.to_bits() == b.to_bits() || (a.is_nan() && b.is_nan()), "step {step}, z {z}: {a} vs {b}");
             }
+        }
+    }
+
+    #[test]
+    fn the_bucket_look_up_has_the_bits_of_quantise_m_at_every_step_boundary() {
+        // Every bucket's ends and its boundary +- 2 ulps, for steps with one and with several
+        // boundaries per bucket (0.001: the look-up is bypassed) and two focal lengths.
+        for (fx, step) in [(521.1204, 0.125), (521.1204, 0.1), (990.2451, 0.125), (521.1204, 0.001), (60.0, 2.0)] {
+            let e = KinectEffects { disparity_step_px: step, ..KinectEffects::default() };
+            let q = e.quantiser(fx);
+            let b = q.buckets.as_ref().expect("quantisation is on");
+            let mut fast = 0;
+            let divides = b.entries.iter().filter(|e| e.near_m.is_nan()).count();
+            for (i, entry) in b.entries.iter().enumerate() {
+                let first = b.lo_bits + ((i as u64) << BUCKET_SHIFT);
+                let mut bits = vec![first, first + 1, first + (1 << BUCKET_SHIFT) - 1, first + (1 << (BUCKET_SHIFT - 1))];
+                if entry.boundary_m.is_finite() {
+                    let at = entry.boundary_m.to_bits();
+                    bits.extend([at - 2, at - 1, at, at + 1, at + 2]);
+                    fast += 1;
+                }
+                for z in bits.into_iter().map(f64::from_bits) {
+                    let (a, r) = (q.quantise_m(z), e.quantise_m(z, fx));
+                    assert_eq!(a.to_bits(), r.to_bits(), "fx {fx}, step {step}, z {z}: {a} vs {r}");
+                }
+            }
+            // The Kinect's buckets are all finer than a step (none divides); a tiny step's are not,
+            // nor the HD camera's focal length's nearest ones.
+            assert!(fast > 0 || step < 0.1, "fx {fx}, step {step}: no boundaries");
+            assert_eq!(divides == 0, fx < 600.0 && step >= 0.1, "fx {fx}, step {step}: {divides} buckets divide");
         }
     }
 

@@ -53,6 +53,7 @@ mod frame;
 mod intrinsics;
 mod light;
 mod pose;
+mod previous;
 mod render;
 mod rig;
 

@@ -14,7 +14,7 @@ use super::pose::CameraPose;
 use crate::error::CoreError;
 use crate::geometry::CastScene;
 use crate::scanner::noise::row_rng;
-use crate::scene::{NoiseCell, Scene};
+use crate::scene::{Appearance, NoiseCell, Scene, Texture};
 
 /// `object_index` of a pixel that sees the floor (the ground plane z = 0, part of every render).
 pub const HIT_FLOOR: i32 = -1;
@@ -240,15 +240,36 @@ fn to_bytes(albedo: [f64; 3], shade: f64) -> [u8; 3] {
     albedo.map(|a| round_byte((a * shade).clamp(0.0, 1.0) * 255.0))
 }
 
+/// A lower bound of the albedo luminance anywhere on a surface of appearance `a` (every
+/// texture mixes its colours or scales the base colour by at least `1 - amplitude`).
+fn luminance_floor(a: &Appearance) -> f64 {
+    match a.texture {
+        Texture::Uniform => luminance(a.color),
+        Texture::Stripes { color, .. } | Texture::Checker { color, .. } | Texture::LabelBand { color, .. } => {
+            luminance(a.color).min(luminance(color))
+        }
+        Texture::Noise { amplitude, .. } => luminance(a.color.map(|c| c * (1.0 - amplitude))),
+    }
+}
+
+/// True when some surface (a part or the floor) may read darker than `black_albedo`: only then
+/// does the black-surface dropout need each pixel's luminance. The margin covers the f32
+/// rounding of the stored luminance and the interpolation's last bits.
+fn may_be_black(parts: &[Part], floor_albedo: [f64; 3], black_albedo: f64) -> bool {
+    let dark = |l: f64| l * (1.0 - 1e-6) - 1e-9 < black_albedo;
+    dark(luminance(floor_albedo)) || parts.iter().any(|p| dark(luminance_floor(&p.inner.appearance)))
+}
+
 /// Casts and shades every pixel. `want_incidence`: fill `incidence_rad` (else it stays empty);
-/// `want_luminance`: fill `albedo_luminance` (else empty).
+/// `black_albedo`: fill `albedo_luminance` when some surface may be darker than it (else, and
+/// for `None`, it stays empty: no pixel could read black).
 pub(crate) fn render_exact(
     intr: &Intrinsics,
     pose: &CameraPose,
     scene: &Scene,
     options: &RenderOptions,
     want_incidence: bool,
-    want_luminance: bool,
+    black_albedo: Option<f64>,
 ) -> Result<ExactImage, CoreError> {
     intr.validate()?;
     let light = options.light.validated()?;
@@ -257,6 +278,7 @@ pub(crate) fn render_exact(
     let n = w * h;
     let cast_scene = CastScene::new(scene);
     let parts = parts(&cast_scene);
+    let want_luminance = black_albedo.is_some_and(|b| may_be_black(&parts, floor_albedo, b));
     let r = pose.rotation();
     let origin = pose.position_m();
     let columns = [[r[0][0], r[1][0], r[2][0]], [r[0][1], r[1][1], r[2][1]], [r[0][2], r[1][2], r[2][2]]];
@@ -463,16 +485,30 @@ pub(crate) fn render_exact(
     Ok(out)
 }
 
-/// A colour camera's frame: exact depth wherever a ray hits a surface in front of it.
+/// A colour camera's frame: exact depth wherever a ray hits a surface in front of it (the exact
+/// image's depth buffer becomes the frame's, NaN where not valid).
 pub(crate) fn exact_frame(intr: &Intrinsics, pose: &CameraPose, exact: ExactImage) -> RgbdFrame {
-    let valid: Vec<bool> = exact.depth_m.iter().map(|&z| z.is_finite() && z > 0.0).collect();
-    let depth_m = exact.depth_m.iter().zip(&valid).map(|(&z, &ok)| if ok { z } else { f32::NAN }).collect();
+    let mut depth_m = exact.depth_m;
+    let valid: Vec<bool> = depth_m
+        .iter_mut()
+        .map(|z| {
+            let ok = z.is_finite() && *z > 0.0;
+            if !ok {
+                *z = f32::NAN;
+            }
+            ok
+        })
+        .collect();
     RgbdFrame { intrinsics: *intr, pose: *pose, depth_m, rgb: exact.rgb, object_index: exact.code, valid }
 }
 
 /// The Kinect's frame: `effects` applied to the exact image, row `v` drawing from ChaCha8
 /// stream `v` of `seed` (a Gaussian for every pixel that hits a surface when depth noise is on,
 /// then a uniform for each edge or black pixel), so frames are bit-identical at any thread count.
+///
+/// The reading overwrites the exact depth in place (no second depth image): each band keeps a
+/// copy of the exact row it is on and the one above, and reads the row below its last from a
+/// copy made before any band ran.
 pub(crate) fn kinect_frame(
     intr: &Intrinsics,
     pose: &CameraPose,
@@ -481,62 +517,97 @@ pub(crate) fn kinect_frame(
     seed: u64,
 ) -> RgbdFrame {
     let (w, h) = (intr.width, intr.height);
-    let mut depth_m = vec![f32::NAN; w * h];
-    let mut valid = vec![false; w * h];
     let noisy = !matches!(effects.depth_noise, super::effects::DepthNoise::Off);
     let fraction = effects.edge_jump_fraction;
     let quantiser = effects.quantiser(intr.fx);
-    let exact_depth = &exact.depth_m;
-    depth_m.par_chunks_mut(w).zip(valid.par_chunks_mut(w)).enumerate().for_each(|(v, (depth_row, valid_row))| {
-        let mut rng = row_rng(seed, v as u64);
-        let row = &exact_depth[v * w..(v + 1) * w];
-        // The rows above and below (the image's own row stands in at its border: no jump).
-        let up = if v > 0 { &exact_depth[(v - 1) * w..v * w] } else { row };
-        let down = if v + 1 < h { &exact_depth[(v + 1) * w..(v + 2) * w] } else { row };
-        let luminance = exact.albedo_luminance.get(v * w..(v + 1) * w);
-        let incidence = exact.incidence_rad.get(v * w..(v + 1) * w);
-        for u in 0..w {
-            let z = f64::from(row[u]);
-            if !(z.is_finite() && z > 0.0) {
-                continue;
-            }
-            let mut measured = z;
-            if noisy {
-                let g: f64 = rng.sample(StandardNormal);
-                let theta = incidence.map_or(f64::NAN, |r| f64::from(r[u]));
-                measured += effects.depth_sigma_m(z, theta) * g;
-            }
-            measured = quantiser.quantise_m(measured);
-            if !(measured > 0.0 && measured >= effects.min_depth_m && measured <= effects.max_depth_m) {
-                continue;
-            }
-            // A depth edge: a 4-neighbour's exact depth jumps (or it sees nothing).
-            let jumps = |zn: f32| {
-                let zn = f64::from(zn);
-                !zn.is_finite() || (z - zn).abs() > fraction * z.min(zn)
-            };
-            let p_edge = if effects.edge_dropout > 0.0
-                && ((u > 0 && jumps(row[u - 1])) || (u + 1 < w && jumps(row[u + 1])) || jumps(up[u]) || jumps(down[u]))
-            {
-                effects.edge_dropout
-            } else {
-                0.0
-            };
-            let p_black =
-                if effects.black_dropout > 0.0 && luminance.is_some_and(|l| f64::from(l[u]) < effects.black_albedo) {
-                    effects.black_dropout
-                } else {
-                    0.0
-                };
-            if p_edge > 0.0 || p_black > 0.0 {
-                let x: f64 = rng.random();
-                if x >= (1.0 - p_edge) * (1.0 - p_black) {
-                    continue;
+    let mut depth_m = exact.depth_m;
+    let mut valid = vec![false; w * h];
+    let band_len = ROWS_PER_BAND * w;
+    // The exact rows just outside each band (above its first, below its last), copied before
+    // the bands overwrite them; the image's own border row stands in at its border (no jump).
+    let halos: Vec<(Vec<f32>, Vec<f32>)> = (0..h.div_ceil(ROWS_PER_BAND))
+        .map(|band| {
+            let (first, last) = (band * ROWS_PER_BAND, ((band + 1) * ROWS_PER_BAND).min(h) - 1);
+            let above = first.saturating_sub(1);
+            let below = (last + 1).min(h - 1);
+            (depth_m[above * w..(above + 1) * w].to_vec(), depth_m[below * w..(below + 1) * w].to_vec())
+        })
+        .collect();
+    let luminance_all = &exact.albedo_luminance;
+    let incidence_all = &exact.incidence_rad;
+    depth_m.par_chunks_mut(band_len).zip(valid.par_chunks_mut(band_len)).enumerate().for_each(
+        |(band, (depth_band, valid_band))| {
+            let rows = depth_band.len() / w;
+            let row0 = band * ROWS_PER_BAND;
+            let (halo_above, halo_below) = &halos[band];
+            let mut row = vec![0.0f32; w];
+            let mut up = halo_above.clone();
+            for k in 0..rows {
+                let v = row0 + k;
+                row.copy_from_slice(&depth_band[k * w..(k + 1) * w]);
+                if v == 0 {
+                    up.copy_from_slice(&row);
                 }
+                let mut rng = row_rng(seed, v as u64);
+                let luminance = luminance_all.get(v * w..(v + 1) * w);
+                let incidence = incidence_all.get(v * w..(v + 1) * w);
+                let (done, rest) = depth_band.split_at_mut((k + 1) * w);
+                let depth_row = &mut done[k * w..];
+                let down: &[f32] = if k + 1 < rows {
+                    &rest[..w]
+                } else if v + 1 < h {
+                    halo_below
+                } else {
+                    &row
+                };
+                let valid_row = &mut valid_band[k * w..(k + 1) * w];
+                for u in 0..w {
+                    depth_row[u] = f32::NAN;
+                    let z = f64::from(row[u]);
+                    if !(z.is_finite() && z > 0.0) {
+                        continue;
+                    }
+                    let mut measured = z;
+                    if noisy {
+                        let g: f64 = rng.sample(StandardNormal);
+                        let theta = incidence.map_or(f64::NAN, |r| f64::from(r[u]));
+                        measured += effects.depth_sigma_m(z, theta) * g;
+                    }
+                    measured = quantiser.quantise_m(measured);
+                    if !(measured > 0.0 && measured >= effects.min_depth_m && measured <= effects.max_depth_m) {
+                        continue;
+                    }
+                    // A depth edge: a 4-neighbour's exact depth jumps (or it sees nothing).
+                    let jumps = |zn: f32| {
+                        let zn = f64::from(zn);
+                        !zn.is_finite() || (z - zn).abs() > fraction * z.min(zn)
+                    };
+                    let p_edge = if effects.edge_dropout > 0.0
+                        && ((u > 0 && jumps(row[u - 1])) || (u + 1 < w && jumps(row[u + 1])) || jumps(up[u]) || jumps(down[u]))
+                    {
+                        effects.edge_dropout
+                    } else {
+                        0.0
+                    };
+                    let p_black = if effects.black_dropout > 0.0
+                        && luminance.is_some_and(|l| f64::from(l[u]) < effects.black_albedo)
+                    {
+                        effects.black_dropout
+                    } else {
+                        0.0
+                    };
+                    if p_edge > 0.0 || p_black > 0.0 {
+                        let x: f64 = rng.random();
+                        if x >= (1.0 - p_edge) * (1.0 - p_black) {
+                            continue;
+                        }
+                    }
+                    depth_row[u] = measured as f32;
+                    valid_row[u] = true;
+                }
+                std::mem::swap(&mut up, &mut row);
             }
-            depth_row[u] = measured as f32;
-            valid_row[u] = true;
-        }
-    });
+        },
+    );
     RgbdFrame { intrinsics: *intr, pose: *pose, depth_m, rgb: exact.rgb, object_index: exact.code, valid }
 }
