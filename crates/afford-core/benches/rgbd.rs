@@ -85,8 +85,10 @@ fn standard(c: &mut Criterion) {
     // CPU time per frame as well as criterion's wall time: on a machine shared with other work
     // the wall time counts the waits for a core.
     let exact = KinectCamera::new(*kinect.intrinsics(), KinectEffects::off()).expect("valid camera");
-    let renders: [(&str, &(dyn Fn() -> RgbdFrame + Sync)); 3] = [
+    let renders: [(&str, &(dyn Fn() -> RgbdFrame + Sync)); 4] = [
         ("kinect", &|| kinect.render(&scene, &pose, &options).expect("render")),
+        // The renderer before its effects pass worked in place and quantised by look-up.
+        ("kinect, previous", &|| kinect.render_previous(&scene, &pose, &options).expect("render")),
         ("kinect, effects off", &|| exact.render(&scene, &pose, &options).expect("render")),
         ("hd", &|| color.render(&scene, &pose, &options).expect("render")),
     ];
@@ -114,6 +116,9 @@ fn standard(c: &mut Criterion) {
     group.sample_size(30);
     group.bench_function("kinect_640x480_1_threads", |b| {
         pool.install(|| b.iter(|| kinect.render(black_box(&scene), black_box(&pose), &options).expect("render")))
+    });
+    group.bench_function("kinect_previous_640x480_1_threads", |b| {
+        pool.install(|| b.iter(|| kinect.render_previous(black_box(&scene), black_box(&pose), &options).expect("render")))
     });
     // The stages apart: casting and shading alone (no effects), and the HD camera.
     group.bench_function("kinect_effects_off_640x480_1_threads", |b| {

@@ -287,7 +287,10 @@ pub(crate) struct Buckets {
 
 /// The last quantisers' buckets, by `(fb, step)` bits: a camera renders frame after frame with
 /// the same ones, and building them costs ~30k divisions.
-static BUCKET_CACHE: std::sync::Mutex<Vec<((u64, u64), std::sync::Arc<Buckets>)>> = std::sync::Mutex::new(Vec::new());
+static BUCKET_CACHE: std::sync::Mutex<Vec<CachedBuckets>> = std::sync::Mutex::new(Vec::new());
+
+/// A cache entry: `(fb, step)` bits and their buckets.
+type CachedBuckets = ((u64, u64), std::sync::Arc<Buckets>);
 
 impl Buckets {
     /// The buckets of `q` from the cache, built on a miss.
