@@ -118,7 +118,9 @@ fn standard(c: &mut Criterion) {
         pool.install(|| b.iter(|| kinect.render(black_box(&scene), black_box(&pose), &options).expect("render")))
     });
     group.bench_function("kinect_previous_640x480_1_threads", |b| {
-        pool.install(|| b.iter(|| kinect.render_previous(black_box(&scene), black_box(&pose), &options).expect("render")))
+        pool.install(|| {
+            b.iter(|| kinect.render_previous(black_box(&scene), black_box(&pose), &options).expect("render"))
+        })
     });
     // The stages apart: casting and shading alone (no effects), and the HD camera.
     group.bench_function("kinect_effects_off_640x480_1_threads", |b| {

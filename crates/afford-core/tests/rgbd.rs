@@ -5,8 +5,8 @@ mod common;
 
 use afford_core::prelude::*;
 use afford_core::rgbd::{
-    look_at, CameraPose, CameraRig, ColorCamera, DepthNoise, Intrinsics, KinectCamera, KinectEffects, Light, RenderOptions,
-    RenderPath, RgbdFrame, HIT_FLOOR, HIT_NOTHING,
+    look_at, CameraPose, CameraRig, ColorCamera, DepthNoise, Intrinsics, KinectCamera, KinectEffects, Light,
+    RenderOptions, RenderPath, RgbdFrame, HIT_FLOOR, HIT_NOTHING,
 };
 use afford_core::scene::{Appearance, Texture};
 use common::random_scene;
@@ -433,7 +433,11 @@ fn random_effects(rng: &mut ChaCha8Rng) -> KinectEffects {
             let min_depth_m = rng.random_range(0.0..1.0);
             KinectEffects {
                 min_depth_m,
-                max_depth_m: if rng.random_bool(0.2) { f64::INFINITY } else { min_depth_m + rng.random_range(0.5..9.0) },
+                max_depth_m: if rng.random_bool(0.2) {
+                    f64::INFINITY
+                } else {
+                    min_depth_m + rng.random_range(0.5..9.0)
+                },
                 depth_noise: DepthNoise::Khoshelham { coefficient_per_m: rng.random_range(0.0..0.01) },
                 disparity_step_px: [0.0, 0.125, 0.25, 0.1, 0.003, 1.0][rng.random_range(0..6)],
                 baseline_m: rng.random_range(0.02..0.2),

@@ -420,7 +420,8 @@ mod tests {
             let divides = b.entries.iter().filter(|e| e.near_m.is_nan()).count();
             for (i, entry) in b.entries.iter().enumerate() {
                 let first = b.lo_bits + ((i as u64) << BUCKET_SHIFT);
-                let mut bits = vec![first, first + 1, first + (1 << BUCKET_SHIFT) - 1, first + (1 << (BUCKET_SHIFT - 1))];
+                let mut bits =
+                    vec![first, first + 1, first + (1 << BUCKET_SHIFT) - 1, first + (1 << (BUCKET_SHIFT - 1))];
                 if entry.boundary_m.is_finite() {
                     let at = entry.boundary_m.to_bits();
                     bits.extend([at - 2, at - 1, at, at + 1, at + 2]);

@@ -31,7 +31,11 @@
 //! [`RenderPath::Reference`] casts one unit ray per pixel through the core's parry twins
 //! (`CastScene::cast_reference`) and the ground half-space. They agree within 1e-4 m on every
 //! pixel (`tests/rgbd.rs`). Noise draws from ChaCha8 stream `v` of the seed for row `v`, so a
-//! frame is bit-identical at any thread count.
+//! frame is bit-identical at any thread count. The Kinect's effects overwrite the exact depth
+//! in place and quantise disparity by a look-up of the depth's bits (no division); the
+//! luminance image is made only when some surface may read black. The effects pass before
+//! those changes is kept in `previous.rs` (`KinectCamera::render_previous`, doc-hidden), which
+//! the renderer equals bit for bit (`tests/rgbd.rs`).
 //!
 //! # Example
 //! ```

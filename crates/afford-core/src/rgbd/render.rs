@@ -583,7 +583,10 @@ pub(crate) fn kinect_frame(
                         !zn.is_finite() || (z - zn).abs() > fraction * z.min(zn)
                     };
                     let p_edge = if effects.edge_dropout > 0.0
-                        && ((u > 0 && jumps(row[u - 1])) || (u + 1 < w && jumps(row[u + 1])) || jumps(up[u]) || jumps(down[u]))
+                        && ((u > 0 && jumps(row[u - 1]))
+                            || (u + 1 < w && jumps(row[u + 1]))
+                            || jumps(up[u])
+                            || jumps(down[u]))
                     {
                         effects.edge_dropout
                     } else {
