@@ -204,10 +204,13 @@ def _reproduce_affordances(args: argparse.Namespace) -> int:
 
 
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.experiments.online_traversability import run_online_traversability
 
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time)
+    r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time,
+                                  backend=args.backend, address=args.address, workers=args.workers)
     for scenario, modes in r["summary"].items():
         print(", ".join(f"{scenario} {mode}: reached {m['reached']}/{m['runs']}" for mode, m in modes.items()))
     print(f"TPR at 10 % FPR {r['roc']['tpr_at_fpr_0.10']}, AUC {r['roc']['auc']}")
@@ -216,6 +219,7 @@ def _reproduce_online_traversability(args: argparse.Namespace) -> int:
 
 
 def _collect_traversability(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.collect import TraversabilityCollectConfig, collect_traversability
     from afford.sim import OBJECT_KINDS, TraversabilityWorld
 
@@ -230,11 +234,25 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     # config, the output path, and that episode 0's objects can be placed (too many objects for
     # the distance range fail there, in every episode alike).
     config.validate()
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     TraversabilityWorld.random(seed=config.seed, n_objects=config.n_objects, kinds=config.kinds, episode_id=0)
-    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers))
+    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{config.episodes} episodes in {out} ({seconds:.1f} s)")
     return EXIT_OK
+
+
+def _backend_options(parser: argparse.ArgumentParser) -> None:
+    from afford.backends import BACKENDS
+
+    parser.add_argument(
+        "--backend", choices=BACKENDS, default="local",
+        help="where shards are computed: this process, or Ray tasks (pip install 'afford[ray]'; same bytes) (default local)",
+    )
+    parser.add_argument(
+        "--address", default=None,
+        help="Ray cluster address (with --backend ray; default: start a local cluster of --workers CPUs and stop it after)",
+    )
 
 
 def _collect_into(out: Path, collect: Callable[[], object]) -> float:
@@ -265,12 +283,14 @@ def _collect_objects(args: argparse.Namespace) -> int:
 
 
 def _collect_affordances(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.data.affordances import AffordancesCollectConfig, collect_affordances
 
     config = AffordancesCollectConfig(interactions=args.interactions, seed=args.seed)
     config.validate()
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers))
+    seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{config.interactions} interactions in {out} ({seconds:.1f} s)")
     return EXIT_OK
 
@@ -315,6 +335,12 @@ def _bench_episode(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_episodes
 
     return bench_episodes(episodes=args.episodes, repeats=args.repeats)
+
+
+def _bench_env(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_env
+
+    return bench_env(num_envs=args.envs, steps=args.steps, repeats=args.repeats)
 
 
 def _bench_relief(args: argparse.Namespace) -> dict[str, Any]:
@@ -407,6 +433,8 @@ def build_parser() -> argparse.ArgumentParser:
     online.add_argument("--seed", type=_int_in(0), default=0,
                         help="first seed S (default 0); the last 30 %% of the seeds are the held-out ROC seeds")
     online.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run, > 0 (default 240)")
+    online.add_argument("--workers", type=_positive_int, default=None, help="with --backend ray: CPUs of the local cluster (default: all cores)")
+    _backend_options(online)
     online.set_defaults(run=_reproduce_online_traversability)
     rec = sub(experiments, "recognition", "seed 002 section 4.2, Table 4.1: object recognition (2D / 2D + VFH, dominance normalisation)")
     rec.add_argument("--out", required=True, help="output directory (its views/ dataset is reused and completed)")
@@ -439,6 +467,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="object kinds, one or more of: %(choices)s (default: all four)",
     )
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard, >= 1 (default 100)")
+    _backend_options(trav)
     trav.set_defaults(run=_collect_traversability)
     objs = sub(datasets, "objects", "seed 002 turntable views of the household object set: boxes, descriptors (2D + VFH)")
     objs.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and RANSAC, in [0, 2**64) (default 0)")
@@ -452,6 +481,7 @@ def build_parser() -> argparse.ArgumentParser:
     aff.add_argument("--seed", type=_seed, default=0, help="root seed in [0, 2**64) (default 0)")
     aff.add_argument("--out", required=True, help="dataset directory (completed if it exists)")
     aff.add_argument("--workers", type=_positive_int, default=None, help="processes, >= 1 (default: all cores)")
+    _backend_options(aff)
     aff.set_defaults(run=_collect_affordances)
 
     # `afford data verify DIR` (issue 17): the logic lives in afford.data.
@@ -479,6 +509,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench_episode.add_argument("--episodes", type=_positive_int, default=300, help="episodes per repetition (default 300)")
     bench_episode.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per thread count (default 3)")
     _bench_output(bench_episode, _bench_episode)
+    bench_env = sub(kernels, "env", "Gymnasium Traversability-v0 steps per second, vectorised and looped (pip install 'afford[rl]')")
+    bench_env.add_argument("--envs", type=_positive_int, default=8, help="environments stepped together (default 8)")
+    bench_env.add_argument("--steps", type=_positive_int, default=10, help="steps of each environment per repetition (default 10)")
+    bench_env.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per case (default 3)")
+    _bench_output(bench_env, _bench_env)
     bench_relief = sub(kernels, "relief", "ReliefF weights (1,000 x 35,100), optionally against skrebate")
     bench_relief.add_argument("--samples", type=_positive_int, default=1000, help="rows (default 1000)")
     bench_relief.add_argument("--features", type=_positive_int, default=35100, help="columns (default 35100)")

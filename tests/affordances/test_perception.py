@@ -57,14 +57,19 @@ def test_the_blue_cube_is_blue_and_the_ball_a_sphere(confirmed_per_reset: list[l
     assert sum(h.size == "small" for h in cube) >= len(cube) - 1
     steel = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == "steel_block"]
     assert sum(h.size == "large" for h in steel) >= len(steel) - 1
+    # Every documented size class (PERCEPTION's thresholds, set from the objects' seen extents),
+    # the toy's aside (a view along its bar hides the bar behind its post: "small").
+    expected = {"ball": "small", "green_block": "medium"}
+    for name, size in expected.items():
+        views = [t.best for ts in confirmed_per_reset for t in ts if truth_name(t.hypothesis) == name]
+        assert len(views) >= RESETS - 1 and sum(h.size == size for h in views) >= len(views) - 1, (name, [h.size_m for h in views])
 
 
 def test_the_self_filter_box_holds_every_pixel_of_the_hand() -> None:
     camera = hyp.HeadCamera()
     world = TabletopWorld(seed=3)
-    x, y, z = world.tcp_m
-    # Bring the hand over the table (where the camera sees it whole), closed, then open.
-    world.act("lean_t", (x + 0.25, y + 0.05, z + 0.1))
+    # The hand at home, where every frame sees it (the arm returns there after each push; the
+    # camera sees it whole there), closed, then open.
     for action in ("close_g", "open_g"):
         world.act(action)
         frame = camera.look(world, seed=7)
