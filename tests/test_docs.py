@@ -148,6 +148,9 @@ def _public_modules() -> list[ModuleType]:
         m.name for m in pkgutil.walk_packages(afford.__path__, "afford.")
         if not any(part.startswith("_") for part in m.name.split("."))
     ]
+    # afford.envs needs the 'rl' extra (gymnasium); without it, its tests skip and so does it here.
+    if importlib.util.find_spec("gymnasium") is None:
+        names = [n for n in names if n != "afford.envs" and not n.startswith("afford.envs.")]
     return [importlib.import_module(n) for n in names]
 
 
