@@ -189,6 +189,24 @@ def _reproduce_recognition(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _reproduce_grasping(args: argparse.Namespace) -> int:
+    from afford.experiments.grasping import run_grasping
+
+    out = _output_dir(args.out)
+    r = run_grasping(out, trials=args.trials, seed=args.seed, workers=args.workers)
+    for location, cells in r["locations"].items():
+        t = cells["mean_time_s"]
+        print(f"{location}: simple {100 * cells['simple']['precision']:.0f} %, complex {100 * cells['complex']['precision']:.0f} % "
+              f"(thesis {100 * cells['simple']['paper_precision']:.0f} / {100 * cells['complex']['paper_precision']:.0f} %), "
+              f"mean time {'-' if t is None else f'{t:.1f}'} s (thesis {cells['paper_time_s']:.2f} s)")
+    inter = r["interactive"]
+    print(f"interactive: closed loop {100 * inter['closed_loop']['success_rate']:.0f} %, open loop "
+          f"{100 * inter['open_loop']['success_rate']:.0f} %; {r['speed']['sim_per_wall']:.1f}x simulated time")
+    print(f"wrote {out / 'report.json'}, report.md, phase_plot.png, height_convergence.png, interactive.png, "
+          f"grasp_sequence.png ({r['timings_s']['total']:.0f} s)")
+    return EXIT_OK
+
+
 def _reproduce_affordances(args: argparse.Namespace) -> int:
     from afford.experiments.affordances import run_affordances
 
@@ -416,6 +434,12 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
     rec.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
     rec.set_defaults(run=_reproduce_recognition)
+    grasp = sub(experiments, "grasping", "seed 002 chapter 5, Tables 5.1-5.2: closed-loop grasping at a table, a fridge and the floor")
+    grasp.add_argument("--out", required=True, help="output directory (its trials/ are reused: resumable per trial)")
+    grasp.add_argument("--trials", type=_positive_int, default=20, help="trials per location and class, and per interactive loop, >= 1 (default 20)")
+    grasp.add_argument("--seed", type=_int_in(0, 2**63 - 1), default=0, help="seed of the placements, starts and pushes (default 0)")
+    grasp.add_argument("--workers", type=_positive_int, default=1, help="trial processes, >= 1 (default 1); results do not depend on it")
+    grasp.set_defaults(run=_reproduce_grasping)
     aff = sub(experiments, "affordances", "seed 001 section V, Figs. 5-7 and Table I: affordances as a Bayesian network")
     aff.add_argument("--out", required=True, help="output directory (its dataset/ is reused and completed)")
     aff.add_argument("--interactions", type=_int_in(10), default=400, help="interactions, >= 10 (default 400)")

@@ -879,6 +879,22 @@ class HouseholdWorld:
         position, rotation = self.kinect_pose()
         return rig.render(self.scene(), position=position, rotation=rotation, seed=seed, path=path, threads=threads)  # type: ignore[arg-type]
 
+    def push_object(self, index: int, dx_m: float, dy_m: float) -> float:
+        """The experimenter moves placed object ``index`` (0 is the target) by ``(dx_m, dy_m)``
+        across its support (seed 002's interactive grasping, fig. 5.11): picked up and put down
+        displaced, same height and orientation, at rest. Into furniture or another object, the
+        next step's contacts push it out; off the support's edge, it falls. Returns the
+        displacement's length (m).
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            ``index`` not a placed object, a non-finite displacement or one longer than
+            ``HOUSEHOLD_CALIBRATION["max_push_m"]`` (0.5 m).
+        """
+        return float(self._native.push_object(
+            _validate.integer("index", index, maximum=2**32), _validate.real("dx_m", dx_m), _validate.real("dy_m", dy_m)))
+
     def held(self, duration_s: float = 2.0) -> int | None:
         """Evaluation (truth): the base stands, the hip holds and the gripper keeps its command
         for ``duration_s``; the placed object's index (into :attr:`object_names`) that stayed in

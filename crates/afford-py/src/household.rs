@@ -77,6 +77,11 @@ impl PyHouseholdWorld {
         self.inner.kinect_pose()
     }
 
+    /// The experimenter moves placed object `index` by `(dx_m, dy_m)`; returns the length (m).
+    fn push_object(&mut self, index: usize, dx_m: f64, dy_m: f64) -> BindResult<f64> {
+        Ok(self.inner.push_object(index, dx_m, dy_m)?)
+    }
+
     /// Evaluation: stands for `duration_s`; the placed index held throughout, or None.
     fn held(&mut self, py: Python<'_>, duration_s: f64) -> BindResult<Option<usize>> {
         let world = &mut self.inner;
@@ -190,6 +195,7 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     d.set_item("wheel_radius_true_m", cal::WHEEL_RADIUS_TRUE_M)?;
     d.set_item("wheel_radius_nominal_m", cal::WHEEL_RADIUS_NOMINAL_M)?;
     d.set_item("max_clutter", cal::MAX_CLUTTER)?;
+    d.set_item("max_push_m", cal::MAX_PUSH_M)?;
     m.add("HOUSEHOLD_CALIBRATION", d)?;
     Ok(())
 }

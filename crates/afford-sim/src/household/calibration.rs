@@ -198,6 +198,10 @@ pub const NECK_TILT_LIMITS_RAD: [f64; 2] = [-1.2, 0.6];
 /// The neck's start tilt (rad): looking 20 degrees down.
 pub const NECK_HOME_RAD: f64 = -0.35;
 
+/// Longest displacement [`super::HouseholdWorld::push_object`] takes (m): seed 002's pushes are
+/// 5-20 cm; half a metre still stays on the table.
+pub const MAX_PUSH_M: f64 = 0.5;
+
 /// Angular damping of every object (1/s): the tabletop's stand-in for rolling resistance.
 pub const ANGULAR_DAMPING_PER_S: f32 = 0.3;
 /// Settling time after placement, before a world is handed over (s): dropped-in contacts at

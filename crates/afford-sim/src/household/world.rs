@@ -614,6 +614,43 @@ impl HouseholdWorld {
             .collect()
     }
 
+    /// The experimenter moves placed object `index` (0 is the target) by `(dx_m, dy_m)` across
+    /// its support (seed 002's interactive grasping, fig. 5.11): the body is picked up and put
+    /// down displaced, same height and orientation, at rest. A displacement into furniture or
+    /// another object is resolved by the contacts of the next step (pushed out); one off the
+    /// support's edge makes the object fall. Returns the displacement's length (m).
+    ///
+    /// # Errors
+    /// An index not below the placed objects' count, a non-finite displacement or one longer
+    /// than [`MAX_PUSH_M`].
+    pub fn push_object(&mut self, index: usize, dx_m: f64, dy_m: f64) -> Result<f64, SimError> {
+        if index >= self.objects.len() {
+            return Err(CoreError::invalid("index", index, format!("must be below {}", self.objects.len())).into());
+        }
+        for (name, value) in [("dx_m", dx_m), ("dy_m", dy_m)] {
+            if !value.is_finite() {
+                return Err(CoreError::invalid(name, value, "must be finite").into());
+            }
+        }
+        let length_m = dx_m.hypot(dy_m);
+        if length_m > MAX_PUSH_M {
+            return Err(CoreError::invalid(
+                "dx_m, dy_m",
+                format!("({dx_m}, {dy_m})"),
+                format!("the displacement must be at most {MAX_PUSH_M} m long"),
+            )
+            .into());
+        }
+        let body = &mut self.sets.bodies[self.objects[index]];
+        let mut pose = *body.position();
+        pose.translation.x += dx_m as f32;
+        pose.translation.y += dy_m as f32;
+        body.set_position(pose, true);
+        body.set_linvel(Vector::ZERO, true);
+        body.set_angvel(Vector::ZERO, true);
+        Ok(length_m)
+    }
+
     /// Truth, for evaluation only: the placed object (index into the placed list) touching
     /// both fingers and nothing else but the robot: lifted off its support and in the hand.
     pub fn truth_held_object(&self) -> Option<usize> {
@@ -998,5 +1035,22 @@ mod tests {
         }
         assert!(w.set_neck_tilt(2.0).expect_err("tilt").to_string().contains("neck_tilt_rad"));
         assert!(w.held(-1.0).expect_err("duration").to_string().contains("duration_s"));
+        assert!(w.push_object(1, 0.1, 0.0).expect_err("index").to_string().contains("index"));
+        assert!(w.push_object(0, f64::NAN, 0.0).expect_err("dx").to_string().contains("dx_m"));
+        assert!(w.push_object(0, 0.4, 0.4).expect_err("long").to_string().contains("dx_m, dy_m"));
+    }
+
+    #[test]
+    fn a_push_moves_the_target_across_the_table_and_it_stays_there() {
+        let mut w = world(3, Location::Table, "soda_can", 0);
+        let before = w.truth_object_poses()[0].position_m;
+        assert!((w.push_object(0, 0.06, -0.08).expect("push") - 0.1).abs() < 1e-12);
+        for _ in 0..10 {
+            w.step(0.0, 0.0, 0.0, GripperCommand::Open).expect("settle");
+        }
+        let after = w.truth_object_poses()[0].position_m;
+        // f32 body poses: the displacement lands within a millimetre, the can still standing.
+        assert!((after[0] - before[0] - 0.06).abs() < 1e-3 && (after[1] - before[1] + 0.08).abs() < 1e-3, "{after:?}");
+        assert!((after[2] - before[2]).abs() < 1e-3, "{after:?}");
     }
 }
