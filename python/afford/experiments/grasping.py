@@ -213,13 +213,14 @@ def run_trial(trial: dict[str, Any], *, tracker_factory: Callable[[Any], Any] | 
 
 
 def _outside_view(world: Any) -> Any:
-    """An onlooker's colour image of the scene (fig. 5.10), from the robot's left and behind."""
+    """An onlooker's colour image of the scene (fig. 5.10): from the robot's left, behind and
+    above the middle between the gripper and the target."""
     from afford.rgbd import KinectCamera, look_at
 
     tcp = np.array(world.truth_tcp_m())
-    base = np.array(world.truth_base_pose())
-    eye = (base[0] - 0.6, base[1] + 1.6, 1.6)
-    position, rotation = look_at(eye, (0.5 * (base[0] + tcp[0]) + 0.3, 0.5 * (base[1] + tcp[1]), 0.7))
+    target = world.truth_object_poses()[0][:3]
+    middle = 0.5 * (tcp + target)
+    position, rotation = look_at((middle[0] - 0.5, middle[1] + 1.1, middle[2] + 0.6), middle)
     camera = KinectCamera(noise=False, width=320, height=240)
     return np.asarray(camera.render(world.scene(), position=position, rotation=rotation, threads=1).rgb)
 
@@ -499,7 +500,7 @@ def _figures(root: Path, records: list[dict[str, Any]], plan: list[dict[str, Any
     closed = next((r for r in records if r["kind"] == "interactive" and r["mode"] == "closed_loop" and r["success"]
                    and r["pushed"]), None)
     if closed is not None:
-        e = closed["errors"]
+        e = [row for row in closed["errors"] if row[4] in ("planar", "depth")]
         t = np.array([row[0] for row in e])
         for k, name in ((1, "x"), (2, "y"), (3, "z")):
             axes[0].plot(t, [row[k] for row in e], label=f"{name} error")

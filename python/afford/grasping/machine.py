@@ -11,8 +11,9 @@ The states, in fig. 5.3's order, each with the thesis's numbers:
 ``locate``
     The viewing pose of the location (hip, neck: "depending on the contextual requirements"),
     a Kinect frame, :func:`afford.tabletop.localise`'s pipeline (section 3.2; plane removal
-    down to :data:`REMAINING_FRACTION` of the points) and the candidate that is object-sized
-    (3-30 cm) nearest the gripper's axis: the locator. Its Kinect box starts the
+    down to :data:`REMAINING_FRACTIONS` of the points) and the candidate that is object-sized
+    (3-30 cm), within ``max_height_offset_m`` of the gripper's height, nearest the gripper's
+    axis: the locator. Its Kinect box starts the
     tracker (section 5.2). On the first attempt the robot first backs up
     :data:`GRASP_DEFAULTS` ``["view_back_m"]`` so the location lies beyond the Kinect's blind
     zone (the world starts the robot's gripper about 0.5 m from the target).
@@ -67,7 +68,7 @@ from afford.grasping.tracker import camera_to_gripper_m
 __all__ = [
     "GRASP_DEFAULTS",
     "LOCATION_POSES",
-    "REMAINING_FRACTION",
+    "REMAINING_FRACTIONS",
     "OpenLoopGrasp",
     "GraspConfig",
     "GraspResult",
@@ -107,6 +108,7 @@ GRASP_DEFAULTS: dict[str, Any] = {
     "lost_patience_steps": 10,
     "attempt_timeout_s": 60.0,
     "max_size_m": 0.30,
+    "max_height_offset_m": 0.15,
     "open_loop_extra_m": 0.02,
     "min_size_m": 0.03,
 }
@@ -124,11 +126,11 @@ LOCATION_POSES: dict[str, tuple[float, float]] = {
 near the support's height, the Kinect looking at it."""
 
 
-REMAINING_FRACTION: dict[str, float] = {"table": 0.4, "floor": 0.4, "fridge": 0.05}
+REMAINING_FRACTIONS: tuple[float, ...] = (0.4, 0.1, 0.05)
 """The locator's plane removal stops when this share of the points is left: section 3.2's 40 %
-at the table and the floor; an open fridge shows five planes (floor, front, shelf, side and
-back walls) and at 40 % its shelf stays and joins the object to the walls, so there planes are
-removed down to 5 %."""
+first; when that leaves no object-sized candidate (a table top or a fridge's shelf left in joins
+the object to the furniture: an open fridge shows five planes), again down to 10 %, then 5 %.
+Not lower first: a large box's face (400 points at 320 x 240) would go as a plane."""
 
 
 class TrackerLike(Protocol):
@@ -295,6 +297,14 @@ class GraspingMachine:
 
     def locate(self, kinect_frame: Any, rig: Any) -> tuple[tuple[int, int, int, int], tuple[float, float, float]] | None:
         """:meth:`locate_box`'s choice with its centroid in the gripper frame (m), or None."""
+        for fraction in REMAINING_FRACTIONS:
+            found = self._locate(kinect_frame, fraction)
+            if found is not None:
+                return found
+        return None
+
+    def _locate(self, kinect_frame: Any, remaining_fraction: float,
+                ) -> tuple[tuple[int, int, int, int], tuple[float, float, float]] | None:
         from afford import _core, cloud
         from afford.tabletop import LOCALISE_DEFAULTS as L
 
@@ -302,13 +312,13 @@ class GraspingMachine:
         intrinsics = kinect_frame.intrinsics
         width, height = intrinsics.width, intrinsics.height
         # afford.tabletop.localise's native pipeline with its settings, except the share of
-        # points left when plane removal stops: see REMAINING_FRACTION.
+        # points left when plane removal stops (REMAINING_FRACTIONS).
         found = _core.localise_frame(
             np.ascontiguousarray(kinect_frame.points(), dtype=np.float32),
             (float(intrinsics.fx), float(intrinsics.fy), float(intrinsics.cx), float(intrinsics.cy)),
             max_depth_m=float(L["max_depth_m"]), distance_m=float(L["distance_m"]),
             max_iterations=int(cloud.CLOUD_DEFAULTS["max_iterations"]), min_inliers=int(cloud.CLOUD_DEFAULTS["min_inliers"]),
-            remaining_fraction=REMAINING_FRACTION[self.location], seed=int(L["seed"]), voxel_m=float(L["voxel_m"]),
+            remaining_fraction=remaining_fraction, seed=int(L["seed"]), voxel_m=float(L["voxel_m"]),
             tolerance_m=float(L["tolerance_m"]), min_size=int(L["min_size"]), max_size=int(L["max_size"]), threads=1)
         for points, kinect_box, _depth in found:
             points = np.asarray(points, dtype=np.float64)
@@ -316,6 +326,10 @@ class GraspingMachine:
             if not self.config["min_size_m"] <= extent <= self.config["max_size_m"]:
                 continue
             point = camera_to_gripper_m(points.mean(axis=0), self.tilt)
+            # The viewing pose holds the gripper at the support's height: what is far below or
+            # above it (a table's legs, the fridge's top) is not on the support.
+            if abs(point[1]) > self.config["max_height_offset_m"]:
+                continue
             u0, v0, u1, v1 = kinect_box
             box = (max(0, u0), max(0, v0), min(width - 1, u1), min(height - 1, v1))
             if box[2] <= box[0] or box[3] <= box[1]:
@@ -560,7 +574,7 @@ class GraspingMachine:
 class OpenLoopGrasp(GraspingMachine):
     """The open-loop baseline of section 5.3's argument (fig. 5.1's paradigm): locate once, plan
     the motion to the located object (turn, hip, forward distance) and drive it blind on the
-    encoders, then close. Its own tracker is never used; the viewing pose, locator, lift and
+    encoders, then close; one attempt (no recovery: it has no feedback to notice a failure). Its own tracker is never used; the viewing pose, locator, lift and
     hold are the machine's, so only the loop differs.
 
     The plan: with ``(X, Y, Z)`` the located centroid in the gripper frame and ``lever`` the
@@ -571,6 +585,8 @@ class OpenLoopGrasp(GraspingMachine):
 
     def __init__(self, world: Any, **kwargs: Any) -> None:
         super().__init__(world, lambda rig: _NoTracker(), **kwargs)
+        # One attempt: recovery needs the feedback this baseline does without.
+        self.config = GraspConfig.make(**{**self.config.values, "max_attempts": 1})
         self.plan: dict[str, float] = {}
 
     def _attempt(self) -> None:
