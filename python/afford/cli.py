@@ -438,7 +438,7 @@ def build_parser() -> argparse.ArgumentParser:
     grasp.add_argument("--out", required=True, help="output directory (its trials/ are reused: resumable per trial)")
     grasp.add_argument("--trials", type=_positive_int, default=20, help="trials per location and class, and per interactive loop, >= 1 (default 20)")
     grasp.add_argument("--seed", type=_int_in(0, 2**63 - 1), default=0, help="seed of the placements, starts and pushes (default 0)")
-    grasp.add_argument("--workers", type=_positive_int, default=1, help="trial processes, >= 1 (default 1); results do not depend on it")
+    grasp.add_argument("--workers", type=_positive_int, default=None, help="trial processes, >= 1 (default: all cores); results do not depend on it")
     grasp.set_defaults(run=_reproduce_grasping)
     aff = sub(experiments, "affordances", "seed 001 section V, Figs. 5-7 and Table I: affordances as a Bayesian network")
     aff.add_argument("--out", required=True, help="output directory (its dataset/ is reused and completed)")

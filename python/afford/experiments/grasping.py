@@ -30,6 +30,7 @@ from __future__ import annotations
 import hashlib
 import json
 import math
+import os
 import sys
 import time
 from collections.abc import Callable
@@ -232,7 +233,7 @@ def _trial_worker(args: tuple[dict[str, Any], Path]) -> dict[str, Any]:
     return record
 
 
-def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: int = 1, progress: bool = True,
+def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: int | None = None, progress: bool = True,
                  tracker_factory: Callable[[Any], Any] | None = None, figures: bool = True) -> dict[str, Any]:
     """Runs (or completes) every trial of :func:`trial_plan` into ``out/trials``, then writes
     ``report.json``, ``report.md`` and the figures (``phase_plot.png``, ``height_convergence.png``,
@@ -246,8 +247,9 @@ def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: i
         Trials per location and class, and per loop of the interactive comparison (>= 1).
     seed : int, default 0
         Root seed of the placements, starts and pushes.
-    workers : int, default 1
-        Trial processes (the results do not depend on it).
+    workers : int, optional
+        Trial processes (default: all cores, one with a ``tracker_factory``); the results do
+        not depend on it.
     progress : bool, default True
     tracker_factory : callable, optional
         ``rig -> tracker`` (tests' fakes); default :class:`afford.grasping.tracker.ObjectTracker`.
@@ -262,6 +264,8 @@ def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: i
     """
     from afford.exceptions import DatasetError, InvalidParameterError
 
+    if workers is None:
+        workers = 1 if tracker_factory is not None else max(1, os.cpu_count() or 1)
     for name, value in (("trials", trials), ("workers", workers)):
         if not isinstance(value, int) or isinstance(value, bool) or value < 1:
             raise InvalidParameterError(f"invalid {name} = {value!r}: must be an integer >= 1")

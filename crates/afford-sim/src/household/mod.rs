@@ -5,7 +5,8 @@
 //! raising a level carriage with a force-limited two-finger gripper, a palm proximity sensor
 //! and the Kinect + HD rig on a tilting neck (eq. 5.4's offsets). Controlled at 10 Hz
 //! ([`HouseholdWorld::step`]); a grasp succeeds through contacts only
-//! ([`HouseholdWorld::held`]). Everything named `truth_*` is for evaluation, never for control.
+//! ([`HouseholdWorld::held`]). Everything named `truth_*` is for evaluation, never for control;
+//! [`HouseholdWorld::push_object`] is the experimenter's hand moving an object (fig. 5.11).
 //!
 //! Left out, on purpose: the Delft hand's three curling phalanges (two independent
 //! force-limited fingers stand in, see [`calibration`]); collisions of the arm beam and the
