@@ -253,6 +253,8 @@ def test_the_report_counts_precision_times_attempts_and_causes():
         _record(kind="interactive", mode="closed_loop", pushed={"time_s": 1.0}),
         _record(kind="interactive", mode="open_loop", success=False, cause="closed_on_nothing", time_s=None,
                 pushed={"time_s": 1.0}, failures=["closed_on_nothing"] * 3, attempts=3),
+        _record(kind="still", mode="open_loop"),
+        _record(kind="still", mode="open_loop", success=False, cause="closed_on_nothing", time_s=None),
     ]
     r = summarise(records, trials=4, seed=0, config={})
     cell = r["locations"]["table"]["simple"]
@@ -266,7 +268,8 @@ def test_the_report_counts_precision_times_attempts_and_causes():
     assert r["targets"]["mean_time_s.table"]["met"] is True
     assert r["interactive"]["closed_loop"]["success_rate"] == 1.0 and r["interactive"]["open_loop"]["success_rate"] == 0.0
     assert r["targets"]["interactive.closed_loop"]["met"] and r["targets"]["interactive.open_loop"]["met"]
-    assert r["speed"]["sim_per_wall"] == pytest.approx(84.0 / 21.0)
+    assert r["interactive"]["open_loop_unpushed"]["success_rate"] == 0.5
+    assert r["speed"]["sim_per_wall"] == pytest.approx(108.0 / 27.0)
     assert set(r["locations"]) == set(LOCATIONS) and r["locations"]["floor"]["simple"]["trials"] == 0
 
 

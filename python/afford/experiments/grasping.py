@@ -18,7 +18,8 @@ object in turn; at a random moment of the approach (0.3-1.5 s after the approach
 experimenter moves the target by 5-20 cm in a random direction away from or across the robot's
 path (:meth:`afford.sim.HouseholdWorld.push_object`). The closed-loop machine against the
 open-loop baseline (:class:`afford.grasping.machine.OpenLoopGrasp`: locate once, drive the
-planned motion blind, close); the same seeds, the same pushes.
+planned motion blind, close); the same seeds, the same pushes; and, as the control, the open
+loop on the same worlds with nothing pushed.
 
 **Resuming.** Each trial is written to ``OUT/trials/<name>.json`` when it ends (atomically) and
 skipped when present; ``OUT/trials/config.json`` records what a trial depends on and a
@@ -109,6 +110,12 @@ def trial_plan(trials: int, seed: int) -> list[dict[str, Any]]:
             plan.append({"name": f"interactive-{mode}-{k:03d}", "kind": "interactive", "location": "table",
                          "class": _class_of(obj), "object": obj, "mode": mode, "world_seed": _world_seed(seed, "interactive", k),
                          **push})
+    # The control: the open loop on the same worlds, nothing pushed (its misses under a push are
+    # the push's, not the plan's).
+    for k in range(trials):
+        obj = everything[k % len(everything)]
+        plan.append({"name": f"still-open_loop-{k:03d}", "kind": "still", "location": "table", "class": _class_of(obj),
+                     "object": obj, "mode": "open_loop", "world_seed": _world_seed(seed, "interactive", k)})
     return plan
 
 
@@ -336,6 +343,9 @@ def summarise(records: list[dict[str, Any]], *, trials: int, seed: int, config: 
         rows = [r for r in records if r["kind"] == "interactive" and r["mode"] == mode]
         interactive[mode] = {**_cell(rows), "success_rate": float(np.mean([r["success"] for r in rows])) if rows else 0.0,
                              "pushed": sum(r["pushed"] is not None for r in rows)}
+    still = [r for r in records if r["kind"] == "still"]
+    interactive["open_loop_unpushed"] = {**_cell(still), "success_rate": float(np.mean([r["success"] for r in still])) if still else 0.0,
+                                         "pushed": 0}
     sim = float(sum(r["sim_time_s"] for r in records))
     wall = float(sum(r["wall_s"] for r in records))
     targets: dict[str, Any] = {}
@@ -577,9 +587,9 @@ def render_report(r: dict[str, Any]) -> str:
     inter = r["interactive"]
     lines += ["", "## Interactive grasping (fig. 5.11): the target pushed 5-20 cm during the approach", "",
               "| loop | success | trials | pushed | failed trials' causes |", "|---|---|---|---|---|"]
-    for mode in ("closed_loop", "open_loop"):
+    for mode, label in (("closed_loop", "closed loop"), ("open_loop", "open loop"), ("open_loop_unpushed", "open loop, nothing pushed (control)")):
         c = inter[mode]
-        lines.append(f"| {mode.replace('_', ' ')} | {pct(c['success_rate'])} | {c['trials']} | {c['pushed']} | {c['failures'] or '-'} |")
+        lines.append(f"| {label} | {pct(c['success_rate'])} | {c['trials']} | {c['pushed']} | {c['failures'] or '-'} |")
     s = r["speed"]
     lines += ["", "## Targets", ""]
     for name, t in r["targets"].items():
