@@ -231,7 +231,7 @@ def test_one_real_trial_at_the_table_is_held():
     # Truth: the target lifted and held 2 s (HouseholdWorld.held), within Table 5.1's time.
     assert record["success"] and record["machine_success"] and record["cause"] is None
     assert record["attempts"] == 1 and 0 < record["time_s"] <= 24.51
-    assert record["frames"] > 10 and record["sim_time_s"] > record["time_s"]
+    assert record["frames"] > 10 and record["sim_time_s"] > record["time_s"] and record["cpu_s"] > 0
 
 
 def _record(**kw: Any) -> dict[str, Any]:
@@ -269,7 +269,10 @@ def test_the_report_counts_precision_times_attempts_and_causes():
     assert r["interactive"]["closed_loop"]["success_rate"] == 1.0 and r["interactive"]["open_loop"]["success_rate"] == 0.0
     assert r["targets"]["interactive.closed_loop"]["met"] and r["targets"]["interactive.open_loop"]["met"]
     assert r["interactive"]["open_loop_unpushed"]["success_rate"] == 0.5
-    assert r["speed"]["sim_per_wall"] == pytest.approx(108.0 / 27.0)
+    assert r["speed"]["sim_per_wall"] == pytest.approx(108.0 / 27.0) and r["speed"]["sim_per_cpu"] is None
+    assert r["targets"]["speed_ratio"]["basis"] == "wall"
+    timed = summarise([_record(cpu_s=0.5, sim_time_s=20.0), _record(cpu_s=1.5, sim_time_s=20.0)], trials=2, seed=0, config={})
+    assert timed["speed"]["sim_per_cpu"] == 20.0 and timed["targets"]["speed_ratio"]["met"]
     assert set(r["locations"]) == set(LOCATIONS) and r["locations"]["floor"]["simple"]["trials"] == 0
 
 
