@@ -284,3 +284,17 @@ def test_the_cli_checks_its_options_before_running(tmp_path, capsys):
         assert main(["reproduce", "grasping", "--out", str(out), *bad]) == 2
         assert "afford: error:" in capsys.readouterr().err
     assert not out.exists()
+
+
+def test_a_directory_of_other_trials_is_refused_before_any_trial(tmp_path):
+    from afford.exceptions import DatasetError
+    from afford.experiments.grasping import run_grasping
+
+    (tmp_path / "trials").mkdir()
+    (tmp_path / "trials" / "config.json").write_text('{"trials": 3}')
+    with pytest.raises(DatasetError, match="another config"):
+        run_grasping(tmp_path, trials=1, progress=False)
+    assert sorted(p.name for p in (tmp_path / "trials").iterdir()) == ["config.json"]
+    with pytest.raises(InvalidParameterError, match="trials"):
+        run_grasping(tmp_path / "new", trials=0)
+    assert not (tmp_path / "new").exists()
