@@ -13,8 +13,8 @@ The states, in fig. 5.3's order, each with the thesis's numbers:
     a Kinect frame, :func:`afford.tabletop.localise`'s pipeline (section 3.2; plane removal
     down to :data:`REMAINING_FRACTIONS` of the points) and the candidate that is object-sized
     (3-30 cm), within ``max_height_offset_m`` of the gripper's height, nearest the gripper's
-    axis: the locator. Its Kinect box starts the
-    tracker (section 5.2). On the first attempt the robot first backs up
+    axis: the locator. Its Kinect box starts the tracker (section 5.2). On the first attempt
+    the robot first backs up
     :data:`GRASP_DEFAULTS` ``["view_back_m"]`` so the location lies beyond the Kinect's blind
     zone (the world starts the robot's gripper about 0.5 m from the target).
 ``planar``
@@ -28,9 +28,9 @@ The states, in fig. 5.3's order, each with the thesis's numbers:
     eqs. 5.5-5.6 (the dead bands) still correcting, until the tracked depth falls within
     ``blind_zone_m + blind_margin_m`` of the Kinect (the 0.45 m blind zone and the distance one
     control period covers), or the tracker still finds the object but without depth within
-    ``blind_reach_m`` more (it is in the blind zone). ``Distance_blind`` is the last measured ``Z``. An error that
-    leaves :data:`GRASP_DEFAULTS` ``["replan_factor"]`` times the ellipse (the object was
-    moved) goes back to ``planar``.
+    ``blind_reach_m`` more (it is in the blind zone). ``Distance_blind`` is the last measured
+    ``Z``. An error that leaves :data:`GRASP_DEFAULTS` ``["replan_factor"]`` times the ellipse
+    (the object was moved) goes back to ``planar``.
 ``blind``
     Driving forward on wheel odometry: ``S_forward`` (eq. 5.7) counted from the blind zone's
     edge, ``v = Kz (Distance_blind - S)`` (never below ``creep_m_s``). The grasp starts when the
@@ -43,9 +43,11 @@ The states, in fig. 5.3's order, each with the thesis's numbers:
     with ``held(2 s)``), then ``return`` to the default pose: back ``return_back_m`` (out from
     under a shelf), hip and neck home.
 ``retrace``
-    Section 5.4, approach phase: a lost track makes the robot undo its commands since the
-    last tracked step, in reverse, until the tracker finds the object again; not regained,
-    the robot goes back to where the attempt started and to ``locate``. At most ``max_attempts``
+    Section 5.4, approach phase: a lost track makes the robot retrace its path, the tracked
+    approach's commands undone last first (the first undo brings it back to the pose of the
+    last tracked frame), until the tracker finds the object again; not regained once the path is undone and
+    more than ``lost_patience_steps`` frames were lost, the robot goes back to where the
+    attempt started and to ``locate``. At most ``max_attempts``
     (3) attempts, then "not graspable".
 
 A neck loop keeps the tracked point near the image's middle row (the thesis reads the tilt from
@@ -57,7 +59,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, field, replace
+from dataclasses import dataclass, field
 from typing import Any, Protocol
 
 import numpy as np
@@ -641,11 +643,6 @@ class _NoTracker:
 
     def update(self, frame: Any) -> Any:
         return None
-
-
-def with_config(machine_config: GraspConfig, **overrides: Any) -> GraspConfig:
-    """A copy of ``machine_config`` with ``overrides`` (checked as :meth:`GraspConfig.make`)."""
-    return replace(machine_config, values=GraspConfig.make(**{**machine_config.values, **overrides}).values)
 
 
 def __dir__() -> list[str]:
