@@ -27,6 +27,8 @@ __all__ = [
     "N_HEIGHT_BINS",
     "N_PATCH_DIMS",
     "N_TEXTURE_BINS",
+    "OUTDOOR_MAX_SPEED_M_S",
+    "OUTDOOR_MAX_YAW_RATE_RAD_S",
     "OUTDOOR_ROBOT_SIZE_M",
     "OUTDOOR_SCENARIOS",
     "OnlineClusterer",
@@ -75,6 +77,7 @@ __all__ = [
     "segment_planes",
     "relieff",
     "supervoxels",
+    "step_traversability_worlds",
     "traversability_features",
     "vfh",
     "voxel_downsample",
@@ -375,6 +378,8 @@ class HouseholdWorld:
 
 OUTDOOR_SCENARIOS: Final[list[str]]
 OUTDOOR_ROBOT_SIZE_M: Final[list[float]]
+OUTDOOR_MAX_SPEED_M_S: Final[float]
+OUTDOOR_MAX_YAW_RATE_RAD_S: Final[float]
 
 @final
 class OutdoorWorld:
@@ -413,6 +418,15 @@ def collect_traversability(
     max_distance_m: float | None = None,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+def step_traversability_worlds(
+    worlds: list[TraversabilityWorld],
+    actions: list[int],
+    scanner: Scanner,
+    out: NDArray[np.float32],
+    *,
+    observation: str = "features",
+    threads: int | None = None,
+) -> list[dict[str, Any] | None]: ...
 
 def relieff(
     x: NDArray[np.float32],
@@ -874,3 +888,22 @@ def supervoxels(
     fpfh_radius_m: float | None = None,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+
+# Seed 002: the object tracker's kernels (crates/afford-py/src/tracking.rs).
+__all__ += ["track_histograms", "track_search"]
+
+def track_search(
+    rgb: NDArray[np.uint8],
+    lut: NDArray[np.float32],
+    bins_per_channel: int,
+    window: tuple[int, int, int, int],
+    sizes: list[tuple[int, int]],
+    stride: int,
+    fine_scales: list[float],
+) -> tuple[tuple[int, int, int, int], float] | None: ...
+def track_histograms(
+    rgb: NDArray[np.uint8],
+    box_px: tuple[int, int, int, int],
+    ring_px: tuple[int, int],
+    bins_per_channel: int,
+) -> tuple[NDArray[np.uint64], NDArray[np.uint64]]: ...

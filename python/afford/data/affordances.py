@@ -26,7 +26,11 @@ independent and byte-identical whatever ``--workers`` is.
    frames, the largest hypothesis in reach of the latest frame stands in (``meta_target_confirmed``
    false); if there is none at all, the object variables are ``"none"`` and the action acts
    on the table's centre.
-3. *Act*: ``world.act(action, poi)`` with the target's centroid as the poi.
+3. *Act*: ``world.act(action, poi)`` with the target's centroid as the poi. A lean or poke
+   runs from its run-up pose, 12 cm before the poi on the line from the robot's base
+   (``afford-sim`` ``tabletop/calibration.rs`` ``APPROACH_STANDOFF_M``; the arm gets there
+   over the objects), and the arm returns home after it, so the frames after the action see
+   the objects without the hand in front of them and the next push starts in free space.
 4. *Detect effects* (section IV-B) from ``frames_after`` = 2 frames after the action (the
    first associated with the wide after-action gate): each confirmed track's poi movement,
    :func:`afford.hypotheses.displacement_m` between its hypothesis before and after (the
@@ -623,6 +627,8 @@ def collect_affordances(
     workers: int | None = None,
     progress: bool = True,
     note: Callable[[str], object] | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> Path:
     """Collects (or completes) the affordances dataset in ``out``.
 
@@ -639,18 +645,26 @@ def collect_affordances(
         A tqdm progress bar (in interactions).
     note : callable, optional
         Receives one line per repair; default: print.
+    backend : {"local", "ray"}, default "local"
+        ``"ray"``: each shard a Ray task (:mod:`afford.backends`; ``workers`` is then the local
+        cluster's CPUs); this process writes the shards, so the bytes are the local backend's.
+    address : str, optional
+        The Ray cluster to use; default: a local one started and shut down by the call.
 
     Raises
     ------
     afford.InvalidParameterError
-        A bad count, seed, shard size or ``workers``.
+        A bad count, seed, shard size, ``workers`` or ``backend``.
     afford.DatasetError, afford.DatasetLockedError, afford.StorageError
         As :func:`afford.collect.collect_traversability`.
     """
     from tqdm import tqdm
 
+    from afford import backends
+
     config.validate()
     _validate.workers(workers)
+    backends.check_backend(backend, address)
     say = note if note is not None else print
     with store.DatasetWriter(out, config.to_toml(), metadata=shard_metadata()) as writer:
         for line in writer.report.notes():
@@ -659,7 +673,12 @@ def collect_affordances(
         done = config.interactions - sum(shard.rows for shard in todo)
         processes = min(workers if workers is not None else (os.cpu_count() or 1), len(todo))
         with tqdm(total=config.interactions, initial=done, unit="interaction", disable=not progress, desc="collect affordances") as bar:
-            if processes <= 1:
+            if backend == "ray":
+                tasks = [(config, s.start, s.stop) for s in todo]
+                for shard, table in zip(todo, backends.map_in_order(_shard_table, tasks, backend=backend, address=address, cpus=workers)):
+                    writer.write(shard, table)
+                    bar.update(shard.rows)
+            elif processes <= 1:
                 for shard in todo:
                     writer.write(shard, _shard_table((config, shard.start, shard.stop)))
                     bar.update(shard.rows)
