@@ -13,10 +13,10 @@ without the import: ``gymnasium.make("afford.envs:afford/Traversability-v0")``):
 ``afford/Tabletop-v0``        seed 001's tabletop (:class:`TabletopEnv`): an action of
                               ``TABLETOP_ACTIONS`` on the point seen at a pixel of the
                               head Kinect's RGB-D frame, reward 1 when an object moved.
+``afford/Household-v0``       seed 002's mobile manipulator (:class:`HouseholdEnv`): base,
+                              hip and gripper commands at 10 Hz, the Kinect frame and the
+                              body's sensors, reward 1 for a grasp held 2 s.
 ============================  ==========================================================
-
-``afford/Household-v0`` (seed 002's grasping) is not here yet: it waits for the grasping state
-machine's world API to settle.
 
 :class:`TraversabilityVectorEnv` is its vectorised form: one Rust call per batch step acts,
 scans and computes features in every sub-environment in parallel
@@ -33,13 +33,14 @@ try:
 except ImportError as e:  # pragma: no cover - exercised only without the extra
     raise ImportError("afford.envs needs gymnasium: pip install 'afford[rl]'") from e
 
+from afford.envs.household import HouseholdEnv
 from afford.envs.outdoor import OutdoorEnv
 from afford.envs.tabletop import TabletopEnv
 from afford.envs.traversability import TraversabilityEnv, TraversabilityVectorEnv
 
-__all__ = ["ENV_IDS", "OutdoorEnv", "TabletopEnv", "TraversabilityEnv", "TraversabilityVectorEnv", "register_envs"]
+__all__ = ["ENV_IDS", "HouseholdEnv", "OutdoorEnv", "TabletopEnv", "TraversabilityEnv", "TraversabilityVectorEnv", "register_envs"]
 
-ENV_IDS: tuple[str, ...] = ("afford/Traversability-v0", "afford/Outdoor-v0", "afford/Tabletop-v0")
+ENV_IDS: tuple[str, ...] = ("afford/Traversability-v0", "afford/Outdoor-v0", "afford/Tabletop-v0", "afford/Household-v0")
 """The ids :func:`register_envs` registers."""
 
 
@@ -55,6 +56,8 @@ def register_envs() -> None:
         gymnasium.register(id="afford/Outdoor-v0", entry_point="afford.envs.outdoor:OutdoorEnv")
     if "afford/Tabletop-v0" not in gymnasium.registry:
         gymnasium.register(id="afford/Tabletop-v0", entry_point="afford.envs.tabletop:TabletopEnv")
+    if "afford/Household-v0" not in gymnasium.registry:
+        gymnasium.register(id="afford/Household-v0", entry_point="afford.envs.household:HouseholdEnv")
 
 
 register_envs()
