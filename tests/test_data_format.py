@@ -5,6 +5,7 @@ from __future__ import annotations
 
 import errno
 import json
+import math
 import re
 import tomllib
 from pathlib import Path
@@ -85,7 +86,12 @@ def test_values_are_what_the_columns_say(tmp_path: Path) -> None:
             outcome = outcomes[a]
             assert row[f"expected_displacement_m_{a}"] == outcome.expected_displacement_m
             assert row[f"displacement_m_{a}"] == outcome.displacement_m
-            assert row[f"success_{a}"] == (outcome.displacement_m >= SUCCESS_FRACTION * outcome.expected_displacement_m)
+            # The robot starts at yaw 0, so the end pose's yaw is the heading change.
+            moved = outcome.displacement_m >= SUCCESS_FRACTION * outcome.expected_displacement_m
+            turned = a == "forward" or row[f"final_pose_{a}"][2] * math.copysign(1.0, outcome.expected_heading_change_rad) >= (
+                SUCCESS_FRACTION * abs(outcome.expected_heading_change_rad)
+            )
+            assert row[f"success_{a}"] == (moved and turned) == outcome.success
             assert tuple(row[f"final_pose_{a}"]) == outcome.final_pose
             assert tuple(row[f"contacts_{a}"]) == outcome.contacts
             assert all(0 <= i < n_objects for i in row[f"contacts_{a}"])

@@ -122,7 +122,15 @@ def _reproduce_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.traversability import main_summary, run_traversability
 
     out = _output_dir(args.out)
-    report = run_traversability(out, episodes=args.episodes, seed=args.seed, workers=args.workers)
+    if args.layout == "both":
+        from afford.experiments.traversability import run_traversability_layouts
+
+        both = run_traversability_layouts(out, episodes=args.episodes, seed=args.seed, workers=args.workers)
+        for layout, report in both["reports"].items():
+            print(f"{layout}: {main_summary(report)}")
+        print(f"wrote {out / 'report.md'}, layouts.json and one run per layout in {out / 'balanced'} and {out / 'paper'}")
+        return EXIT_OK
+    report = run_traversability(out, episodes=args.episodes, seed=args.seed, workers=args.workers, layout=args.layout)
     print(main_summary(report))
     print(f"wrote {out / 'report.json'}, report.md, relevant_grids.png, range_image.png, model/")
     return EXIT_OK
@@ -135,10 +143,26 @@ def _reproduce_wander(args: argparse.Namespace) -> int:
     if not model.is_dir():
         raise StorageError(f"--model {args.model} does not exist or is not a directory (give the --out of `reproduce traversability`)")
     out = _output_dir(args.out)
-    r = run_wander(model, out, objects=args.objects, steps=args.steps, seed=args.seed, dead_end=args.dead_end)
+    if args.seeds > 1:
+        from afford.experiments.wander import CONTROLLERS, run_wander_seeds
+
+        controllers = ("remember_failures",) if args.remember_failures else CONTROLLERS
+        s = run_wander_seeds(model, out, seeds=args.seeds, first_seed=args.seed, objects=args.objects, steps=args.steps,
+                             dead_end=args.dead_end, controllers=controllers, workers=args.workers)
+        for name, v in s["controllers"].items():
+            print(
+                f"{name}: {v['success_rate_mean']:.1%} mean executed success over {args.seeds} seeds "
+                f"(sd {100 * v['success_rate_std']:.1f} pts, {v['success_rate_min']:.1%}-{v['success_rate_max']:.1%}), "
+                f"longest failure streak {v['longest_failure_streak']}: {'met' if v['met'] else 'missed'}"
+            )
+        print(f"wrote {out / 'wander.json'}, report.md and one run per controller and seed under {out}")
+        return EXIT_OK
+    r = run_wander(model, out, objects=args.objects, steps=args.steps, seed=args.seed, dead_end=args.dead_end,
+                   remember_failures=args.remember_failures)
     print(
         f"{r['steps']} steps: {r['actual_success_rate']:.1%} of executed actions succeeded, {r['stalls']} stalls, "
-        f"{r['random_actions']} random actions, {r['relocations']} relocations after dead ends, contacts {r['contacts']}"
+        f"longest failure streak {r['longest_failure_streak']}, {r['random_actions']} random actions, "
+        f"{r['relocations']} relocations after dead ends, contacts {r['contacts']}"
     )
     print(f"wrote {out / 'wander.json'}, report.md and trajectory.png")
     return EXIT_OK
@@ -219,7 +243,8 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     from afford.collect import TraversabilityCollectConfig, collect_traversability
     from afford.sim import OBJECT_KINDS, TraversabilityWorld
 
-    config = TraversabilityCollectConfig(
+    config = TraversabilityCollectConfig.for_layout(
+        args.layout,
         episodes=args.episodes,
         seed=args.seed,
         n_objects=args.objects,
@@ -377,6 +402,11 @@ def build_parser() -> argparse.ArgumentParser:
     trav_exp.add_argument("--episodes", type=_positive_int, default=3000, help="episodes, >= 1 (default 3000)")
     trav_exp.add_argument("--seed", type=_seed, default=0, help="root seed in [0, 2**64) (default 0)")
     trav_exp.add_argument("--workers", type=_positive_int, default=None, help="threads, >= 1 (default: all cores)")
+    trav_exp.add_argument(
+        "--layout", choices=("balanced", "paper", "both"), default="balanced",
+        help="episode layout (see `collect traversability --layout`); both: OUT/balanced and OUT/paper, and OUT/report.md "
+        "with the two side by side (default %(default)s)",
+    )
     trav_exp.set_defaults(run=_reproduce_traversability)
     wander = sub(experiments, "wander", "seed 000 section 5.2: wandering with the learned models")
     wander.add_argument("--model", required=True, help="output directory of `reproduce traversability` (or its model/)")
@@ -385,10 +415,20 @@ def build_parser() -> argparse.ArgumentParser:
     wander.add_argument("--steps", type=_positive_int, default=300, help="controller steps, >= 1 (default 300)")
     wander.add_argument("--seed", type=_seed, default=0, help="seed of the room and the random actions (default 0)")
     wander.add_argument(
-        "--dead-end", choices=("relocate", "stay"), default="relocate",
-        help="after a failed action from a state no action can leave: put the robot down at a random free spot "
-        "(relocate, counted in the report) or leave it there (stay) (choices: %(choices)s; default %(default)s)",
+        "--dead-end", choices=("stay", "relocate"), default="stay",
+        help="after a failed action from a state no action can leave: leave the robot there (stay, the paper's set-up) "
+        "or put it down at a random free spot (relocate, counted in the report) (choices: %(choices)s; default %(default)s)",
     )
+    wander.add_argument(
+        "--remember-failures", action="store_true",
+        help="beyond the paper: an action that just failed is not tried again until the robot has moved, and random "
+        "actions prefer those not yet failed there (with --seeds > 1: run only this controller)",
+    )
+    wander.add_argument(
+        "--seeds", type=_positive_int, default=1,
+        help="rooms SEED, SEED+1, ...; more than 1 runs both controllers side by side (default 1)",
+    )
+    wander.add_argument("--workers", type=_positive_int, default=1, help="runs in parallel with --seeds > 1 (default 1)")
     wander.set_defaults(run=_reproduce_wander)
     gen = sub(experiments, "generalization", "seed 000 section 5.3, Table 1: novel objects")
     gen.add_argument("--out", required=True, help="output directory")
@@ -439,6 +479,11 @@ def build_parser() -> argparse.ArgumentParser:
         help="object kinds, one or more of: %(choices)s (default: all four)",
     )
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard, >= 1 (default 100)")
+    trav.add_argument(
+        "--layout", choices=("balanced", "paper"), default="balanced",
+        help="object centres 0.5-2.0 m ahead, success rates kept in 30-70 %% (balanced) or the paper's sparser scatter "
+        "out to 3.5 m, no band on the rates (paper) (default %(default)s)",
+    )
     trav.set_defaults(run=_collect_traversability)
     objs = sub(datasets, "objects", "seed 002 turntable views of the household object set: boxes, descriptors (2D + VFH)")
     objs.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and RANSAC, in [0, 2**64) (default 0)")

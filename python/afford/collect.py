@@ -22,9 +22,10 @@ from afford import _core, _validate
 from afford.data import store, traversability
 from afford.exceptions import InvalidParameterError
 from afford.scanner import Scanner
-from afford.sim import ACTIONS, OBJECT_KINDS
+from afford.sim import ACTIONS, OBJECT_KINDS, WHEEL_SPEEDS_M_S
 
 __all__ = [
+    "LAYOUTS",
     "ObjectsCollectConfig",
     "TraversabilityCollectConfig",
     "collect_objects",
@@ -37,6 +38,23 @@ SHARD_SIZE = 100
 """Episodes per shard: small enough that a kill loses little, large enough for good Parquet."""
 
 _EPISODE_DEFAULTS: dict[str, Any] = dict(_core.TRAVERSABILITY_EPISODE_DEFAULTS)
+
+PAPER_LAYOUT_MAX_DISTANCE_M = 3.5
+"""Farthest object centre of the paper's scatter (m). The paper scatters its 10 objects "in
+[-90, +90] degrees of the robot's frontal area ... within a certain distance" and gives neither
+the distance nor the base rates; 3.5 m is about the reach of the seven actions' 1.3 m (0.8 m
+of travel plus the robot's half-length and an object's) times the balanced layout's 2.0 / 0.75,
+so most objects lie beyond anything an action touches, as in a room seen from the middle."""
+
+LAYOUTS: dict[str, dict[str, float]] = {
+    "balanced": {"min_distance_m": float(_EPISODE_DEFAULTS["min_distance_m"]), "max_distance_m": float(_EPISODE_DEFAULTS["max_distance_m"])},
+    "paper": {"min_distance_m": float(_EPISODE_DEFAULTS["min_distance_m"]), "max_distance_m": PAPER_LAYOUT_MAX_DISTANCE_M},
+}
+"""Where random episodes put their objects (centre distances in the frontal half-plane).
+``balanced`` (the default): 0.5-2.0 m, dense enough that every action succeeds in 30-70 % of
+the episodes (forward and the 30-degree turns) so that accuracy is not a base rate;
+``paper``: the same 10 objects out to :data:`PAPER_LAYOUT_MAX_DISTANCE_M`, no band on the
+rates, everything else equal."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -51,6 +69,20 @@ class TraversabilityCollectConfig:
     min_distance_m: float = float(_EPISODE_DEFAULTS["min_distance_m"])
     max_distance_m: float = float(_EPISODE_DEFAULTS["max_distance_m"])
     shard_size: int = SHARD_SIZE
+
+    @classmethod
+    def for_layout(cls, layout: str, **kwargs: Any) -> TraversabilityCollectConfig:
+        """The config with the object distances of ``layout`` (one of :data:`LAYOUTS`).
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            An unknown layout.
+        """
+        if layout not in LAYOUTS:
+            raise InvalidParameterError(f"invalid layout = {layout!r}: expected one of {', '.join(LAYOUTS)}")
+        distances = LAYOUTS[layout]
+        return cls(min_distance_m=distances["min_distance_m"], max_distance_m=distances["max_distance_m"], **kwargs)
 
     def validate(self) -> None:
         for name in ("episodes", "n_objects", "shard_size"):
@@ -81,6 +113,8 @@ class TraversabilityCollectConfig:
             },
             # The collection scans with the default scanner; record its geometry.
             "scanner": Scanner().config,
+            # And the actions the labels come from: a dataset of other actions is another config.
+            "actions": {a: list(WHEEL_SPEEDS_M_S[a]) for a in ACTIONS},
         }
 
 

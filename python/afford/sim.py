@@ -50,6 +50,7 @@ __all__ = [
     "TRAVERSABILITY_MAX_OBJECTS",
     "OUTDOOR_SCENARIOS",
     "SUCCESS_FRACTION",
+    "WHEEL_SPEEDS_M_S",
     "SURFACE_CLASSES",
     "TABLETOP_ACTIONS",
     "TABLETOP_CALIBRATION",
@@ -70,6 +71,13 @@ __all__ = [
 ACTIONS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_ACTIONS)
 """The seven actions in wandering priority order: ``forward``, then turns to either side by a
 heading change of 30, 60 and 90 degrees over the action (``left_30``, ``right_30``, ...)."""
+
+WHEEL_SPEEDS_M_S: dict[str, tuple[float, float]] = {
+    a: (float(l), float(r)) for a, (l, r) in zip(ACTIONS, _core.TRAVERSABILITY_WHEEL_SPEEDS_M_S, strict=True)
+}
+"""Each action's (left, right) wheel speeds (m/s), held for 2 s: forward and the 30-degree arcs
+at 0.4 m/s, the 60-degree turns pivoting about the stopped inner wheels, the 90-degree turns
+about a point 0.124 m from the centre (inner wheels reversed)."""
 
 OBJECT_KINDS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_OBJECT_KINDS)
 """The object kinds random episodes are drawn from (used to generate scenes and to break
@@ -104,11 +112,16 @@ class ActionOutcome:
     action : str
         The action's name.
     success : bool
-        ``displacement_m >= SUCCESS_FRACTION * expected_displacement_m`` (0.8).
+        ``displacement_m >= SUCCESS_FRACTION * expected_displacement_m`` (0.8) and, for a turn,
+        ``heading_change_rad`` at least ``SUCCESS_FRACTION`` of ``expected_heading_change_rad``.
     displacement_m : float
         Planar distance between the robot's start and end positions (m).
     expected_displacement_m : float
         The same action's displacement in free space (m).
+    heading_change_rad : float
+        Heading change from start to end (rad, positive left).
+    expected_heading_change_rad : float
+        The same action's heading change in free space (rad).
     contacts : tuple of int
         Indices (into the world's objects) of the objects the robot touched, ascending.
     final_pose : tuple of float
@@ -119,6 +132,8 @@ class ActionOutcome:
     success: bool
     displacement_m: float
     expected_displacement_m: float
+    heading_change_rad: float
+    expected_heading_change_rad: float
     contacts: tuple[int, ...]
     final_pose: tuple[float, float, float]
 
@@ -136,6 +151,8 @@ class ActionOutcome:
             success=bool(native["success"]),
             displacement_m=float(native["displacement_m"]),
             expected_displacement_m=float(native["expected_displacement_m"]),
+            heading_change_rad=float(native["heading_change_rad"]),
+            expected_heading_change_rad=float(native["expected_heading_change_rad"]),
             contacts=tuple(int(i) for i in native["contacts"]),
             final_pose=tuple(float(v) for v in native["final_pose"]),  # type: ignore[arg-type]
         )

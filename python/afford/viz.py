@@ -116,12 +116,15 @@ def save_trajectory_png(
     *,
     room_half_m: float | None = None,
     title: str = "",
+    instances: Mapping[str, str] | None = None,
 ) -> None:
     """Figure 5 of seed 000: the room from above, objects by kind (start: filled, end: outline),
     the robot's path, and markers where an executed action touched an object (drove over or
     pushed: circle) or failed (stalled: cross) and where no action was predicted afforded
     (random action: square). ``paths_xy`` holds one path per stretch the robot drove; a
-    stretch after the first begins where the robot was put down after a dead end (triangle)."""
+    stretch after the first begins where the robot was put down after a dead end (triangle).
+    ``instances`` (kind -> label, in order (a), (b), ...) marks every step whose
+    ``event["instance"]`` is that kind with a small coloured dot and the first with its letter."""
     plt = _pyplot()
     from matplotlib.lines import Line2D
     from matplotlib.patches import Rectangle
@@ -143,6 +146,16 @@ def save_trajectory_png(
             ax.plot(x, y, "x", color="black", ms=8, mew=2)
         elif e.get("contacts"):
             ax.plot(x, y, "o", mfc="none", mec="tab:cyan", ms=7, mew=1.5)
+    instance_colors = ("tab:green", "tab:orange", "tab:purple", "tab:red")
+    instance_handles = []
+    for (kind, label), color in zip((instances or {}).items(), instance_colors):
+        steps = [e for e in events if e.get("instance") == kind]
+        for e in steps:
+            ax.plot(e["pose"][0], e["pose"][1], ".", color=color, ms=6)
+        if steps:
+            x, y = steps[0]["pose"][0], steps[0]["pose"][1]
+            ax.annotate(label[:3], (x, y), xytext=(6, 6), textcoords="offset points", color=color, fontsize=9, weight="bold")
+        instance_handles.append(Line2D([], [], marker=".", ls="", color=color, label=f"{label} ({len(steps)})"))
     handles = [Line2D([], [], marker="s", ls="", color=c, label=k.replace("_", " ")) for k, c in KIND_COLORS.items()]
     handles += [
         Line2D([], [], color="tab:blue", label="path"),
@@ -151,6 +164,7 @@ def save_trajectory_png(
         Line2D([], [], marker="o", ls="", mfc="none", mec="tab:cyan", label="succeeded with contact (over / pushed)"),
         Line2D([], [], marker="x", ls="", color="black", label="failed (stalled)"),
         Line2D([], [], marker="s", ls="", mfc="none", mec="black", label="random action (none predicted)"),
+        *instance_handles,
     ]
     ax.legend(handles=handles, loc="upper left", bbox_to_anchor=(1.01, 1.0), fontsize=7)
     if room_half_m is not None:

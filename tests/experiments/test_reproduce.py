@@ -133,25 +133,101 @@ def test_wander(traversability: Path, tmp_path: Path) -> None:
     assert (out / "trajectory.png").read_bytes()[:8] == PNG
     wander_md = (out / "report.md").read_text()
     assert f"| executed actions that succeeded | {pct(w['actual_success_rate'])} " in wander_md
-    verdict = "Met:" if w["actual_success_rate"] >= w["target"]["actual_success_rate"] else "Missed:"
-    assert f"{verdict} {pct(w['actual_success_rate'])}" in wander_md and "{" not in wander_md
+    met = w["actual_success_rate"] >= w["target"]["actual_success_rate"] and w["longest_failure_streak"] <= 10
+    assert f"{'Met' if met else 'Missed'}: {pct(w['actual_success_rate'])}" in wander_md and "{" not in wander_md
     # The evaluation's copy-of-the-world outcome is the executed one (the world is deterministic).
     assert all(e["success"] == e["afforded"][e["action"]] for e in w["events"])
-    assert w["dead_end_policy"] == "relocate" and w["relocations"] == len(w["relocation_steps"]) <= w["dead_end_steps"]
+    # The paper's set-up by default: no relocation, the paper's controller.
+    assert w["dead_end_policy"] == "stay" and w["relocations"] == 0 and w["controller"] == "paper"
+    assert w["target"] == {"actual_success_rate": 0.90, "longest_failure_streak": 10}
     assert set(w["classifier_accuracy"]) == set(ACTIONS)
+    # Streak and instances recomputed from the events.
+    streak = run = 0
+    for e in events:
+        run = 0 if e["success"] else run + 1
+        streak = max(streak, run)
+    assert w["longest_failure_streak"] == streak
+    assert sum(w["instances"].values()) == sum(e["instance"] is not None for e in events)
+    assert w["instances"]["none_afforded"] == w["random_actions"]
+
+
+def test_instance_kinds_and_failure_streaks() -> None:
+    from afford.experiments.wander import instance_kind, longest_failure_streak
+
+    none = {a: False for a in ACTIONS}
+    base = {"random": False, "contacts": [], "predicted_full_scan": none}
+    assert instance_kind({**base, "action": "left_30", "random": True}) == "none_afforded"
+    assert instance_kind({**base, "action": "left_60"}) == "turn_afforded"
+    assert instance_kind({**base, "action": "forward", "contacts": ["box"]}) == "forward_despite_contact"
+    assert instance_kind({**base, "action": "forward"}) is None
+    only_left_90 = {**none, "left_90": True}
+    assert instance_kind({**base, "action": "left_90", "predicted_full_scan": only_left_90}) == "sharpest_only"
+    # The sharpest turn chosen while the other sharp turn is also predicted afforded: not "only".
+    both = {**only_left_90, "right_90": True}
+    assert instance_kind({**base, "action": "left_90", "predicted_full_scan": both}) == "turn_afforded"
+    assert longest_failure_streak([]) == 0
+    assert longest_failure_streak([True, False, False, True, False, False, False]) == 3
+    assert longest_failure_streak([False] * 4) == 4
+
+
+def test_wander_remember_failures(traversability: Path, tmp_path: Path) -> None:
+    """A failed action is not proposed again until one succeeds; random draws avoid failed ones."""
+    from afford.experiments.wander import run_wander
+
+    w = run_wander(traversability, tmp_path / "rf", objects=6, steps=12, seed=2, room_half_m=1.6, remember_failures=True, progress=False)
+    assert w["controller"] == "remember_failures" and w["target"]["actual_success_rate"] == 0.95
+    failed: set[str] = set()
+    for e in w["events"]:
+        queried = [a for a in ACTIONS if a in e["predictions"]]
+        assert not failed & set(queried), e
+        assert queried == [a for a in ACTIONS if a not in failed][: len(queried)], e
+        if e["random"]:
+            assert e["action"] not in failed or failed == set(ACTIONS), e
+        failed = set() if e["success"] else failed | {e["action"]}
+    with pytest.raises(afford.InvalidParameterError, match="remember_failures"):
+        run_wander(traversability, tmp_path / "bad", steps=1, remember_failures="yes", progress=False)  # type: ignore[arg-type]
+
+
+def test_wander_seeds_side_by_side(traversability: Path, tmp_path: Path) -> None:
+    out = tmp_path / "seeds"
+    assert main(["reproduce", "wander", "--model", str(traversability), "--objects", "4", "--steps", "2", "--seeds", "2",
+                 "--seed", "4", "--out", str(out)]) == 0
+    s = json.loads((out / "wander.json").read_text())
+    assert s["seeds"] == [4, 5] and set(s["controllers"]) == {"paper", "remember_failures"}
+    for controller, v in s["controllers"].items():
+        runs = [json.loads((out / controller / f"seed_{k}" / "wander.json").read_text()) for k in (4, 5)]
+        rates = [r["actual_success_rate"] for r in runs]
+        assert v["success_rate_mean"] == pytest.approx(float(np.mean(rates)))
+        assert v["success_rate_std"] == pytest.approx(float(np.std(rates, ddof=1)))
+        assert v["longest_failure_streak"] == max(r["longest_failure_streak"] for r in runs)
+        assert all(r["controller"] == controller and r["steps"] == 2 for r in runs)
+    md = (out / "report.md").read_text()
+    assert "paper's controller alone" in md and "remembered failures" in md and "{" not in md
+    # Run again: the finished runs of the same set-up are reused, not re-run.
+    stamps = {p: p.stat().st_mtime_ns for p in out.glob("*/seed_*/wander.json")}
+    assert len(stamps) == 4
+    assert main(["reproduce", "wander", "--model", str(traversability), "--objects", "4", "--steps", "2", "--seeds", "2",
+                 "--seed", "4", "--out", str(out)]) == 0
+    assert {p: p.stat().st_mtime_ns for p in out.glob("*/seed_*/wander.json")} == stamps
+    assert json.loads((out / "wander.json").read_text())["controllers"] == s["controllers"]
 
 
 def test_wander_dead_end_policies(traversability: Path, tmp_path: Path) -> None:
-    """A tight room traps the robot: staying there fails every later step, relocating does not."""
+    """A tight room leads the robot into dead ends: staying leaves it to get out (or not) by
+    itself, relocating lifts it out after each failure there."""
     from afford.experiments.wander import run_wander
 
     common = dict(objects=6, steps=25, seed=2, room_half_m=1.6, progress=False)
     stay = run_wander(traversability, tmp_path / "stay", dead_end="stay", **common)
     moved = run_wander(traversability, tmp_path / "moved", dead_end="relocate", **common)
-    assert stay["dead_end_steps"] > 0 and stay["relocations"] == 0
-    first = stay["first_dead_end_step"]
-    assert not any(e["success"] for e in stay["events"][first:])
-    assert moved["relocations"] > 0
+    assert stay["dead_end_steps"] > 0 and stay["relocations"] == 0 and stay["dead_end_entries"] >= 1
+    # No action succeeds from a dead end (the evaluation tried them all on a copy of the world).
+    for run in (stay, moved):
+        assert not any(e["success"] for e in run["events"] if not any(e["afforded"].values()))
+    # The same room and draws up to the first dead end; from there every dead-end step is
+    # followed by a relocation to a state some action can leave.
+    assert moved["first_dead_end_step"] == stay["first_dead_end_step"]
+    assert moved["relocations"] == moved["dead_end_steps"] > 0
     after = [e for e in moved["events"] if e["step"] - 1 in moved["relocation_steps"]]
     assert after and all(any(e["afforded"].values()) for e in after)
     with pytest.raises(afford.InvalidParameterError, match="dead_end"):
@@ -210,3 +286,19 @@ def test_errors_by_height_splits_in_thirds() -> None:
     assert [t["episodes"] for t in thirds] == [2, 2, 2]
     assert [t["error"] for t in thirds] == [1.0, 0.0, 0.5]
     assert thirds[0]["height_m"] == [0.1, 0.2]
+
+
+def test_layouts_side_by_side_render_each_layouts_own_figures(traversability: Path) -> None:
+    from afford.experiments.traversability import render_layouts_markdown
+
+    report = json.loads((traversability / "report.json").read_text())
+    assert report["layout"] == "balanced"
+    other = json.loads(json.dumps(report))
+    for a in other["actions"].values():
+        a["accuracy"], a["positive_rate"] = 0.9375, 0.8125
+    md = render_layouts_markdown({"balanced": report, "paper": other})
+    first = report["actions"]["forward"]
+    row = next(line for line in md.splitlines() if line.startswith("| forward |"))
+    assert row.startswith(f"| forward | {pct(first['accuracy'])} | {first['balanced_accuracy']:.3f} | {pct(first['positive_rate'])} |")
+    assert row.count("|") == 2 + 8 and f"| {pct(0.9375)} |" in row and f"| {pct(0.8125)} |" in row
+    assert "0.5-3.5 m" in md and "0.5-2.0 m" in md and "{" not in md

@@ -21,6 +21,8 @@ fn outcome_dict<'py>(py: Python<'py>, outcome: &ActionOutcome) -> PyResult<Bound
     d.set_item("success", outcome.success)?;
     d.set_item("displacement_m", outcome.displacement_m)?;
     d.set_item("expected_displacement_m", outcome.expected_displacement_m)?;
+    d.set_item("heading_change_rad", outcome.heading_change_rad)?;
+    d.set_item("expected_heading_change_rad", outcome.expected_heading_change_rad)?;
     d.set_item("contacts", outcome.contacts.clone())?;
     let p = outcome.final_pose;
     d.set_item("final_pose", (p.x, p.y, p.yaw))?;
@@ -186,6 +188,8 @@ pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("TRAVERSABILITY_ACTIONS", ACTIONS.iter().map(|a| a.name).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_OBJECT_KINDS", ObjectKind::ALL.iter().map(|k| k.name()).collect::<Vec<_>>())?;
     m.add("TRAVERSABILITY_SUCCESS_FRACTION", afford_sim::traversability::calibration::SUCCESS_FRACTION)?;
+    // Each action's (left, right) wheel speeds (m/s), in ACTIONS order.
+    m.add("TRAVERSABILITY_WHEEL_SPEEDS_M_S", ACTIONS.iter().map(|a| a.wheel_speeds_m_s()).collect::<Vec<_>>())?;
     // The seed-000 robot's body (length, width, height), read by the apertures experiment.
     m.add("TRAVERSABILITY_ROBOT_SIZE_M", afford_sim::traversability::calibration::ROBOT_SIZE_M.to_vec())?;
     let defaults = EpisodeConfig::default();

@@ -1,21 +1,50 @@
-//! Prints each action's success rate over random episodes and the collection speed.
+//! Prints each action's success rate over random episodes (physics only, no scan), and
+//! optionally that of candidate wheel-speed pairs, for calibrating the actions.
 //!
-//! `cargo run --release -p afford-sim --example episode_rates -- 3000`
+//! `cargo run --release -p afford-sim --example episode_rates -- 3000 [--max-distance-m D] [LEFT:RIGHT ...]`
 
-use afford_core::prelude::{Scanner, ScannerConfig};
-use afford_sim::traversability::{collect_episodes, EpisodeConfig, ACTIONS};
+use afford_sim::traversability::{episode_rng, random_objects, Action, EpisodeConfig, TraversabilityWorld, ACTIONS};
+use rayon::prelude::*;
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let n: u64 = std::env::args().nth(1).map(|s| s.parse()).transpose()?.unwrap_or(300);
-    let scanner = Scanner::new(ScannerConfig::default())?;
+    let mut args = std::env::args().skip(1);
+    let n: u64 = args.next().map(|s| s.parse()).transpose()?.unwrap_or(300);
+    let mut candidates = Vec::new();
+    let mut config = EpisodeConfig::default();
+    let mut args = args.peekable();
+    if args.peek().map(String::as_str) == Some("--max-distance-m") {
+        args.next();
+        config.max_distance_m = args.next().ok_or("--max-distance-m needs a value")?.parse()?;
+    }
+    for spec in args {
+        let (l, r) = spec.split_once(':').ok_or("candidates are LEFT:RIGHT wheel speeds (m/s)")?;
+        let name: &'static str = Box::leak(spec.clone().into_boxed_str());
+        candidates.push(Action::from_wheel_speeds(name, l.parse()?, r.parse()?));
+    }
     let ids: Vec<u64> = (0..n).collect();
     let start = std::time::Instant::now();
-    let records = collect_episodes(&EpisodeConfig::default(), 0, &ids, &scanner)?;
+    let rows: Vec<Vec<bool>> = ids
+        .par_iter()
+        .map(|&id| {
+            let objects = random_objects(&mut episode_rng(0, id), &config).expect("placeable");
+            let world = TraversabilityWorld::new(objects).expect("valid scene");
+            let mut row: Vec<bool> = world.try_all_actions().iter().map(|o| o.success).collect();
+            row.extend(candidates.iter().map(|a| world.try_custom_action(a).success));
+            row
+        })
+        .collect();
     let elapsed = start.elapsed().as_secs_f64();
     println!("{n} episodes in {elapsed:.2} s ({:.1} episodes/s)", n as f64 / elapsed);
-    for (i, action) in ACTIONS.iter().enumerate() {
-        let successes = records.iter().filter(|r| r.outcomes[i].success).count();
-        println!("{:>9}: {:.1} % success", action.name, 100.0 * successes as f64 / n as f64);
+    for (i, action) in ACTIONS.iter().chain(&candidates).enumerate() {
+        let successes = rows.iter().filter(|r| r[i]).count();
+        println!(
+            "{:>14} ({:+.3}, {:+.3} m/s, {:+.0} deg): {:.1} % success",
+            action.name,
+            action.left_m_s,
+            action.right_m_s,
+            action.heading_change_rad().to_degrees(),
+            100.0 * successes as f64 / n as f64
+        );
     }
     Ok(())
 }

@@ -23,12 +23,31 @@ fn cylinder(radius: f64, length: f64, lying: bool, x: f64, y: f64, yaw: f64) -> 
 #[test]
 fn free_space_every_action_succeeds() {
     let world = TraversabilityWorld::new(vec![]).expect("empty world");
-    for outcome in world.try_all_actions() {
+    for (outcome, action) in world.try_all_actions().iter().zip(&ACTIONS) {
         assert!(outcome.success, "{outcome:?}");
-        assert!(outcome.expected_displacement_m > 0.6, "{outcome:?}");
         assert!(outcome.contacts.is_empty());
+        // Against the kinematics of the wheel-speed pair held for 2 s: a chord of 2 R sin(theta / 2)
+        // (forward: v T), the heading change theta.
+        let theta = action.heading_change_rad();
+        let chord = if theta == 0.0 { 0.8 } else { 2.0 * action.turn_radius_m() * (0.5 * theta).sin().abs() };
+        assert!((outcome.expected_displacement_m - chord).abs() < 0.03, "{outcome:?} vs chord {chord}");
+        assert!((outcome.expected_heading_change_rad - theta).abs() < 0.05, "{outcome:?} vs {theta}");
+        assert!((outcome.heading_change_rad - theta).abs() < 0.05, "{outcome:?}");
     }
     assert_eq!(ACTIONS[0].name, "forward");
+}
+
+#[test]
+fn close_in_front_of_a_wall_the_sharpest_turns_still_turn_away() {
+    // A wall 0.15 m ahead of the robot's front (the robot's front face is 0.225 m from its centre).
+    let wall = boxed([0.2, 4.0, 0.5], 0.225 + 0.15 + 0.1, 0.0, 0.0);
+    let world = TraversabilityWorld::new(vec![wall]).expect("valid scene");
+    let outcomes = world.try_all_actions();
+    let success: Vec<bool> = outcomes.iter().map(|o| o.success).collect();
+    // Forward and the arcs drive into it; the pivots about the inner wheels (60) and about a point
+    // 0.124 m from the centre (90) sweep at most 0.40 m and 0.37 m ahead of the pivot.
+    assert_eq!(&success[..3], &[false, false, false], "{outcomes:?}");
+    assert!(success[5] && success[6], "{outcomes:?}");
 }
 
 #[test]

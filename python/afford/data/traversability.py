@@ -68,7 +68,7 @@ COLUMNS: tuple[Column, ...] = (
         "frame (origin at the robot's centre, x forward, y left, z up); kinds box, sphere, upright_cylinder, lying_cylinder",
     ),
     Column("features", "fixed_size_list<float32>[35100]", "m (distances), 1 (bin frequencies)", "the initial scan's features; layout in afford.feature_layout"),
-    Column("success_<a>", "bool", "", "action <a> succeeded: displacement_m_<a> >= 0.8 * expected_displacement_m_<a>"),
+    Column("success_<a>", "bool", "", "action <a> succeeded: displacement_m_<a> >= 0.8 * expected_displacement_m_<a> and, for a turn, a heading change >= 0.8 of its free-space one"),
     Column("displacement_m_<a>", "float64", "m", "straight-line distance the robot's centre moved in the plane during action <a>"),
     Column(
         "expected_displacement_m_<a>",

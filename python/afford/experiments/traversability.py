@@ -24,7 +24,7 @@ from afford.experiments._common import pct, write_json
 from afford.experiments.traversability_errors import CONTACT_GROUPS, errors_by_contact, kernel_svm_accuracy, label_sensitivity
 from afford.learn.protocol import ActionModel, ProtocolConfig, TraversabilityModel, fit_traversability, split_episodes
 
-__all__ = ["PAPER", "group_fractions", "relevance_grid", "relevant_intervals", "run_traversability"]
+__all__ = ["PAPER", "group_fractions", "relevance_grid", "relevant_intervals", "render_layouts_markdown", "run_traversability", "run_traversability_layouts"]
 
 PAPER = {
     "accuracy_range": [0.930, 0.951],
@@ -212,6 +212,7 @@ def run_traversability(
     economy_scenes: int = 10,
     sensitivity_episodes: int = 300,
     progress: bool = True,
+    layout: str = "balanced",
 ) -> dict[str, Any]:
     """Runs the experiment and writes its files into ``out``.
 
@@ -233,6 +234,8 @@ def run_traversability(
         Test episodes re-run with nudged objects for the label sensitivity.
     progress : bool, default True
         Show progress bars.
+    layout : str, default "balanced"
+        Where the episodes put their objects, one of :data:`afford.collect.LAYOUTS`.
 
     Returns
     -------
@@ -243,7 +246,7 @@ def run_traversability(
     Raises
     ------
     afford.InvalidParameterError
-        ``episodes`` below 6, a bad seed or worker count.
+        ``episodes`` below 6, a bad seed, worker count or layout.
     afford.DatasetError
         ``out/dataset`` holds a dataset of another config.
     """
@@ -253,7 +256,7 @@ def run_traversability(
 
     t0 = time.perf_counter()
     root = Path(out)
-    collect_config = TraversabilityCollectConfig(episodes=episodes, seed=seed)
+    collect_config = TraversabilityCollectConfig.for_layout(layout, episodes=episodes, seed=seed)
     # Refuse what cannot run before collecting anything: the config and the split's minimum size.
     collect_config.validate()
     split_episodes(np.arange(episodes))
@@ -295,13 +298,14 @@ def run_traversability(
         grids[name] = relevance_grid(m.selected)
 
     t_econ = time.perf_counter()
-    test_ids = episode_ids[splits.test][:economy_scenes]
-    scenes = [afford.Scene(objects=TraversabilityWorld.random(seed, episode_id=int(i)).objects) for i in test_ids]
+    # The test episodes' scenes as collected (whatever the layout).
+    test_rows = keep[splits.test]
+    scene_json = dataset.metadata.take(test_rows[: max(economy_scenes, 1)]).column("scene_json").to_pylist()
+    scenes = [afford.Scene.from_json(t) for t in scene_json[:economy_scenes]]
     economy = perceptual_economy(model, scenes)
     t_econ = time.perf_counter() - t_econ
 
     t_errors = time.perf_counter()
-    test_rows = keep[splits.test]
     n_sensitivity = min(sensitivity_episodes, test_rows.size)
     errors = {
         "by_contact": errors_by_contact(dataset, test_rows, model, features[splits.test], labels[splits.test]),
@@ -316,7 +320,7 @@ def run_traversability(
     t_errors = time.perf_counter() - t_errors
 
     first_test = int(episode_ids[splits.test][0])
-    world = TraversabilityWorld.random(seed, episode_id=first_test)
+    world = TraversabilityWorld(afford.Scene.from_json(scene_json[0]).objects, seed=seed)
     save_range_image_png(world.scan(), root / "range_image.png", title=f"range image, episode {first_test} (seed {seed})")
     save_relevance_grids_png(grids, root / "relevant_grids.png")
     _fs.atomic_write_with(root / "relevant_grids.npy", lambda f: np.save(f, np.stack([grids[a] for a in ACTIONS]), allow_pickle=False))
@@ -324,6 +328,7 @@ def run_traversability(
     t_total = time.perf_counter() - t0
     report: dict[str, Any] = {
         "experiment": "traversability",
+        "layout": layout,
         "n_features": n_features,
         "episodes": {"relief": int(splits.relief.size), "tuning": int(splits.tuning.size), "test": int(splits.test.size)},
         "episode_ranges": splits.episode_ranges(episode_ids),
@@ -368,7 +373,9 @@ def render_markdown(report: dict[str, Any]) -> str:
     lines = [
         "# Seed 000, section 5.1: learning to predict traversability",
         "",
-        f"{e['relief'] + e['tuning'] + e['test']} episodes (seed {report['seed']}): {e['relief']} for ReliefF, "
+        f"{e['relief'] + e['tuning'] + e['test']} episodes (seed {report['seed']}, layout `{report.get('layout', 'balanced')}`: object "
+        f"centres {report['config']['dataset']['episode']['min_distance_m']:.1f}-{report['config']['dataset']['episode']['max_distance_m']:.1f} m "
+        f"ahead): {e['relief']} for ReliefF, "
         f"{e['tuning']} to choose the threshold, both to train the final linear SVM (C = 1), {e['test']} held out for the "
         "accuracy below (never used for selection or tuning). Labels come from the physics simulation only.",
         "",
@@ -509,6 +516,84 @@ def _render_error_analysis(report: dict[str, Any]) -> list[str]:
             "",
         ]
     return lines
+
+
+def run_traversability_layouts(out: str | Path, **kwargs: Any) -> dict[str, Any]:
+    """:func:`run_traversability` for both layouts, into ``out/balanced`` and ``out/paper``, and
+    ``out/report.md`` / ``out/layouts.json`` with the two side by side.
+
+    Parameters
+    ----------
+    out : str or pathlib.Path
+        Output directory.
+    **kwargs
+        Passed to :func:`run_traversability` (not ``layout``).
+
+    Returns
+    -------
+    dict
+        ``{"reports": {layout: report}, "seconds": wall time}``.
+    """
+    from afford.collect import LAYOUTS
+
+    if "layout" in kwargs:
+        raise afford.InvalidParameterError(f"invalid layout = {kwargs['layout']!r}: run_traversability_layouts runs both")
+    t0 = time.perf_counter()
+    root = Path(out)
+    reports = {layout: run_traversability(root / layout, layout=layout, **kwargs) for layout in LAYOUTS}
+    summary = {
+        layout: {
+            "max_distance_m": LAYOUTS[layout]["max_distance_m"],
+            **{name: {k: a[k] for k in ("accuracy", "balanced_accuracy", "positive_rate", "majority_baseline", "n_selected")}
+               for name, a in r["actions"].items()},
+        }
+        for layout, r in reports.items()
+    }
+    both = {"reports": reports, "seconds": time.perf_counter() - t0}
+    write_json(root / "layouts.json", {"layouts": summary, "seconds": both["seconds"], "versions": versions()})
+    _fs.atomic_write_text(root / "report.md", render_layouts_markdown(reports))
+    return both
+
+
+def render_layouts_markdown(reports: dict[str, dict[str, Any]]) -> str:
+    """The two layouts' results side by side (``report.md`` of :func:`run_traversability_layouts`).
+
+    Parameters
+    ----------
+    reports : dict
+        Layout name -> what :func:`run_traversability` returned for it.
+
+    Returns
+    -------
+    str
+        Markdown.
+    """
+    from afford.collect import LAYOUTS
+
+    lines = [
+        "# Seed 000, section 5.1: both episode layouts side by side",
+        "",
+        "Same robot, actions, objects (10 per episode, kinds uniform), protocol and seed; only the object centres differ: "
+        + "; ".join(f"`{k}` {v['min_distance_m']:.1f}-{v['max_distance_m']:.1f} m ahead" for k, v in LAYOUTS.items())
+        + ". The paper (93.0-95.1 % accuracy) states no base rates. A layout whose actions mostly succeed makes accuracy "
+        "close to its majority baseline; balanced accuracy says what the classifier adds.",
+        "",
+        "| action | " + " | ".join(f"{k}: accuracy | balanced acc. | positive rate | majority baseline" for k in reports) + " |",
+        "|---|" + "---|---|---|---|" * len(reports),
+    ]
+    names = list(next(iter(reports.values()))["actions"])
+    for name in names:
+        cells = []
+        for r in reports.values():
+            a = r["actions"][name]
+            cells.append(f"{pct(a['accuracy'])} | {a['balanced_accuracy']:.3f} | {pct(a['positive_rate'])} | {pct(a['majority_baseline'])}")
+        lines.append(f"| {name} | " + " | ".join(cells) + " |")
+    lines += ["", "Targets: `paper` accuracy >= 93 % on every action (the paper: 93.0-95.1 %); `balanced` not below 83.1-86.8 %.", ""]
+    for layout, r in reports.items():
+        accs = [a["accuracy"] for a in r["actions"].values()]
+        lines.append(f"- `{layout}`: accuracy {pct(min(accs))}-{pct(max(accs))}; each run's full report in `{layout}/report.md`.")
+    lines.append("")
+    return "\n".join(lines)
 
 
 def main_summary(report: dict[str, Any]) -> str:

@@ -1,29 +1,56 @@
-use super::calibration::{ACTION_DURATION_S, ACTION_SPEED_M_S, WHEEL_TRACK_M};
+use super::calibration::{
+    ACTION_SPEED_M_S, ARC_30_INNER_M_S, PIVOT_60_INNER_M_S, PIVOT_90_INNER_M_S, TURN_60_OUTER_M_S,
+    TURN_90_OUTER_M_S, WHEEL_TRACK_M,
+};
 use crate::SimError;
 
-/// One of the seven hand-coded moves: a wheel-speed pair held for the action's duration.
+/// One of the seven hand-coded moves: a (left, right) wheel-speed pair held for the action's
+/// duration (seed 000, section 4: "the wheel speeds are set to a certain value for a certain
+/// duration"). Kurt3D is skid-steered, three wheels a side driven together, so one speed per
+/// side is the whole command.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Action {
     /// The name, e.g. `"forward"` or `"left_30"`.
     pub name: &'static str,
-    /// Heading change over the whole action (rad, positive turns left).
-    pub heading_change_rad: f64,
+    /// Speed of the left wheels (m/s).
+    pub left_m_s: f64,
+    /// Speed of the right wheels (m/s).
+    pub right_m_s: f64,
+}
+
+/// A turn to the left by wheel speeds (inner, outer); the right turn mirrors it.
+const fn left(name: &'static str, inner_m_s: f64, outer_m_s: f64) -> Action {
+    Action { name, left_m_s: inner_m_s, right_m_s: outer_m_s }
+}
+
+/// A turn to the right by wheel speeds (inner, outer).
+const fn right(name: &'static str, inner_m_s: f64, outer_m_s: f64) -> Action {
+    Action { name, left_m_s: outer_m_s, right_m_s: inner_m_s }
 }
 
 /// The seven actions in wandering priority order: forward, then turns to either side by a
-/// heading change of 30, 60 and 90 degrees over the action (their displacement points half
-/// that far to the side: the chord of the arc).
+/// heading change of 30, 60 and 90 degrees over the action, left before right.
+///
+/// Forward and the 30-degree turns drive at 0.4 m/s (the 30-degree turn on an arc of 1.5 m
+/// radius); the 60-degree turns pivot about the inner wheels (stopped), the 90-degree turns
+/// about a point between the centre and the inner wheels (the inner wheels reversed), so a robot close in front of an obstacle can still turn
+/// away when its side is free. The speeds are in [`super::calibration`].
 pub const ACTIONS: [Action; 7] = [
-    Action { name: "forward", heading_change_rad: 0.0 },
-    Action { name: "left_30", heading_change_rad: std::f64::consts::FRAC_PI_6 },
-    Action { name: "right_30", heading_change_rad: -std::f64::consts::FRAC_PI_6 },
-    Action { name: "left_60", heading_change_rad: std::f64::consts::FRAC_PI_3 },
-    Action { name: "right_60", heading_change_rad: -std::f64::consts::FRAC_PI_3 },
-    Action { name: "left_90", heading_change_rad: std::f64::consts::FRAC_PI_2 },
-    Action { name: "right_90", heading_change_rad: -std::f64::consts::FRAC_PI_2 },
+    Action { name: "forward", left_m_s: ACTION_SPEED_M_S, right_m_s: ACTION_SPEED_M_S },
+    left("left_30", ARC_30_INNER_M_S, 2.0 * ACTION_SPEED_M_S - ARC_30_INNER_M_S),
+    right("right_30", ARC_30_INNER_M_S, 2.0 * ACTION_SPEED_M_S - ARC_30_INNER_M_S),
+    left("left_60", PIVOT_60_INNER_M_S, TURN_60_OUTER_M_S),
+    right("right_60", PIVOT_60_INNER_M_S, TURN_60_OUTER_M_S),
+    left("left_90", PIVOT_90_INNER_M_S, TURN_90_OUTER_M_S),
+    right("right_90", PIVOT_90_INNER_M_S, TURN_90_OUTER_M_S),
 ];
 
 impl Action {
+    /// A move by wheel speeds, for calibration (the seven [`ACTIONS`] are the robot's).
+    pub const fn from_wheel_speeds(name: &'static str, left_m_s: f64, right_m_s: f64) -> Action {
+        Action { name, left_m_s, right_m_s }
+    }
+
     /// Looks an action up by name.
     pub fn by_name(name: &str) -> Result<(usize, Action), SimError> {
         ACTIONS.iter().enumerate().find(|(_, a)| a.name == name).map(|(i, a)| (i, *a)).ok_or_else(|| {
@@ -34,14 +61,64 @@ impl Action {
         })
     }
 
-    /// Commanded yaw rate (rad/s).
-    pub fn yaw_rate_rad_s(&self) -> f64 {
-        self.heading_change_rad / ACTION_DURATION_S
+    /// Commanded speed of the body's centre along its heading (m/s): the mean wheel speed.
+    pub fn speed_m_s(&self) -> f64 {
+        0.5 * (self.left_m_s + self.right_m_s)
     }
 
-    /// The (left, right) wheel speeds (m/s) that produce this move.
+    /// Commanded yaw rate (rad/s, positive turns left): the wheel-speed difference over the track.
+    pub fn yaw_rate_rad_s(&self) -> f64 {
+        (self.right_m_s - self.left_m_s) / WHEEL_TRACK_M
+    }
+
+    /// Commanded heading change over the whole action (rad, positive turns left).
+    pub fn heading_change_rad(&self) -> f64 {
+        self.yaw_rate_rad_s() * super::calibration::ACTION_DURATION_S
+    }
+
+    /// The (left, right) wheel speeds (m/s).
     pub fn wheel_speeds_m_s(&self) -> (f64, f64) {
-        let half = 0.5 * self.yaw_rate_rad_s() * WHEEL_TRACK_M;
-        (ACTION_SPEED_M_S - half, ACTION_SPEED_M_S + half)
+        (self.left_m_s, self.right_m_s)
+    }
+
+    /// Distance from the body's centre to the point it turns about (m; infinite going straight).
+    pub fn turn_radius_m(&self) -> f64 {
+        let w = self.yaw_rate_rad_s();
+        if w == 0.0 {
+            f64::INFINITY
+        } else {
+            (self.speed_m_s() / w).abs()
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::traversability::calibration::ACTION_DURATION_S;
+
+    #[test]
+    fn the_turns_change_the_heading_their_names_say_and_mirror_each_other() {
+        for (action, degrees) in ACTIONS.iter().zip([0.0, 30.0, -30.0, 60.0, -60.0, 90.0, -90.0_f64]) {
+            let want = degrees.to_radians();
+            assert!((action.heading_change_rad() - want).abs() < 1e-9, "{action:?}");
+        }
+        for pair in ACTIONS[1..].chunks(2) {
+            assert_eq!((pair[0].left_m_s, pair[0].right_m_s), (pair[1].right_m_s, pair[1].left_m_s));
+        }
+    }
+
+    #[test]
+    fn the_sharpest_turns_pivot_near_the_centre() {
+        // Inner wheels stopped for 60, reversed for 90: the turn centre lies within half the track.
+        let half_track = 0.5 * WHEEL_TRACK_M;
+        let (_, l60) = Action::by_name("left_60").expect("known");
+        let (_, l90) = Action::by_name("left_90").expect("known");
+        assert!(l60.left_m_s.abs() < 1e-12 && (l60.turn_radius_m() - half_track).abs() < 1e-9);
+        assert!(l90.left_m_s < 0.0 && l90.turn_radius_m() < half_track);
+        // Forward covers 0.8 m; the 30-degree arc the same path length.
+        let (_, l30) = Action::by_name("left_30").expect("known");
+        assert!((l30.speed_m_s() * ACTION_DURATION_S - 0.8).abs() < 1e-9);
+        assert!(ACTIONS[0].turn_radius_m().is_infinite());
     }
 }

@@ -41,12 +41,41 @@ pub const DRIVE_TIME_CONSTANT_S: f32 = 0.05;
 pub const MAX_DRIVE_FORCE_N: f32 = 80.0;
 /// Largest yaw torque (N m).
 pub const MAX_YAW_TORQUE_NM: f32 = 13.2;
-/// Forward speed of every action (m/s).
+/// Wheel speed of forward, and mean wheel speed of the 30-degree arcs (m/s): 0.8 m per action,
+/// about two body lengths, so forward's 80 % rule separates "stopped by an object" from "pushed
+/// it aside" in the 0.5-2.0 m episodes.
 pub const ACTION_SPEED_M_S: f64 = 0.4;
 /// Duration of every action (s).
 pub const ACTION_DURATION_S: f64 = 2.0;
+/// Inner wheel speed of the 30-degree turns (m/s): the outer wheels run `0.8 - inner`, so the
+/// centre keeps forward's 0.4 m/s on an arc of 1.53 m radius (the turns that replace forward
+/// when it is not afforded, keeping the robot moving ahead).
+pub const ARC_30_INNER_M_S: f64 =
+    ACTION_SPEED_M_S - 0.5 * (std::f64::consts::FRAC_PI_6 / ACTION_DURATION_S) * WHEEL_TRACK_M;
+/// Inner wheel speed of the 60-degree turns (m/s): stopped, so the robot pivots about its
+/// inner wheels (turn radius half the track, 0.165 m).
+pub const PIVOT_60_INNER_M_S: f64 = 0.0;
+/// Outer wheel speed of the 60-degree turns (m/s): 60 degrees in 2 s with the inner wheels
+/// stopped.
+pub const TURN_60_OUTER_M_S: f64 = (std::f64::consts::FRAC_PI_3 / ACTION_DURATION_S) * WHEEL_TRACK_M;
+/// Distance from the centre to the point the 90-degree turns pivot about (m): 3/8 of the
+/// track, between the centre and the inner wheels, so the inner wheels run slowly backwards
+/// and the outer front corner sweeps 0.35 m about the pivot, against 0.40 m with the inner
+/// wheels stopped. Not zero: an on-the-spot pivot has no displacement to judge success by
+/// (section 4: "the expected displacement ... as its success criteria"). Measured over 400
+/// episodes of seed 0 (`examples/episode_rates`): a quarter of the track put the 90-degree turns
+/// at 89.5-90.5 % success, on the edge of the 20-90 % band; 3/8 at 86 %; the inner wheels
+/// stopped at 81 %.
+pub const PIVOT_90_RADIUS_M: f64 = 0.375 * WHEEL_TRACK_M;
+/// Inner wheel speed of the 90-degree turns (m/s): `w (r - track / 2)`, negative.
+pub const PIVOT_90_INNER_M_S: f64 =
+    (std::f64::consts::FRAC_PI_2 / ACTION_DURATION_S) * (PIVOT_90_RADIUS_M - 0.5 * WHEEL_TRACK_M);
+/// Outer wheel speed of the 90-degree turns (m/s): `w (r + track / 2)`.
+pub const TURN_90_OUTER_M_S: f64 =
+    (std::f64::consts::FRAC_PI_2 / ACTION_DURATION_S) * (PIVOT_90_RADIUS_M + 0.5 * WHEEL_TRACK_M);
 /// An action succeeds when the robot achieves at least this fraction of the displacement the
-/// same action achieves in free space.
+/// same action achieves in free space and, for a turn, at least this fraction of its
+/// free-space heading change (a pivot blocked from turning can still slide its 0.1-0.2 m).
 pub const SUCCESS_FRACTION: f64 = 0.8;
 
 /// Physics steps per action.

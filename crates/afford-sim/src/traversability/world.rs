@@ -8,7 +8,7 @@ use parry3d_f64::shape::Cuboid;
 use rapier3d::prelude::{CCDSolver, PhysicsPipeline, Vector};
 
 use super::actions::{Action, ACTIONS};
-use super::calibration::{action_steps, ACTION_SPEED_M_S, ROBOT_SIZE_M, SUCCESS_FRACTION};
+use super::calibration::{action_steps, ROBOT_SIZE_M, SUCCESS_FRACTION};
 use super::physics::PhysicsState;
 use crate::SimError;
 
@@ -17,12 +17,17 @@ use crate::SimError;
 pub struct ActionOutcome {
     /// The action's name.
     pub action: &'static str,
-    /// `displacement_m >= SUCCESS_FRACTION * expected_displacement_m`.
+    /// `displacement_m >= SUCCESS_FRACTION * expected_displacement_m` and, for a turn, the
+    /// heading changed by at least `SUCCESS_FRACTION` of `expected_heading_change_rad`.
     pub success: bool,
     /// Planar distance between the robot's start and end positions (m).
     pub displacement_m: f64,
     /// The same action's displacement in free space (m).
     pub expected_displacement_m: f64,
+    /// Heading change from start to end (rad, positive left, wrapped to (-pi, pi]).
+    pub heading_change_rad: f64,
+    /// The same action's heading change in free space (rad).
+    pub expected_heading_change_rad: f64,
     /// Indices of the objects the robot touched, ascending.
     pub contacts: Vec<usize>,
     /// The robot's pose at the end of the action.
@@ -154,6 +159,16 @@ impl TraversabilityWorld {
         Ok(clone.run(index))
     }
 
+    /// Tries a move that is not one of the seven (any wheel-speed pair, for calibrating the
+    /// actions) on a clone of the world, judged against its own free-space run; `self` is
+    /// unchanged.
+    pub fn try_custom_action(&self, action: &Action) -> ActionOutcome {
+        let mut free = TraversabilityWorld { state: PhysicsState::new(&[], (0.0, 0.0, 0.0)), placed: vec![] };
+        let (expected_displacement_m, _, expected_end) = free.simulate(action);
+        let mut clone = self.clone();
+        clone.judge(action, (expected_displacement_m, expected_end.yaw))
+    }
+
     /// Tries all seven actions from the current state, in `ACTIONS` order.
     pub fn try_all_actions(&self) -> Vec<ActionOutcome> {
         (0..ACTIONS.len()).map(|i| self.clone().run(i)).collect()
@@ -180,32 +195,44 @@ impl TraversabilityWorld {
     }
 
     fn run(&mut self, index: usize) -> ActionOutcome {
-        let (displacement_m, contacts, final_pose) = self.simulate(index);
-        let expected_displacement_m = free_space_displacement_m(index);
+        self.judge(&ACTIONS[index], free_space_motion(index))
+    }
+
+    /// Runs `action` and judges it against its free-space `(displacement, heading change)`.
+    fn judge(&mut self, action: &Action, (expected_displacement_m, expected_heading_change_rad): (f64, f64)) -> ActionOutcome {
+        let start_yaw = self.state.robot_pose().2;
+        let (displacement_m, contacts, final_pose) = self.simulate(action);
+        let heading_change_rad = wrap_angle_rad(final_pose.yaw - start_yaw);
+        let moved = displacement_m >= SUCCESS_FRACTION * expected_displacement_m;
+        // Forward has no heading to achieve (its free-space heading change is 0 or rounding).
+        let turned = action.heading_change_rad() == 0.0
+            || heading_change_rad * expected_heading_change_rad.signum()
+                >= SUCCESS_FRACTION * expected_heading_change_rad.abs();
         ActionOutcome {
-            action: ACTIONS[index].name,
-            success: displacement_m >= SUCCESS_FRACTION * expected_displacement_m,
+            action: action.name,
+            success: moved && turned,
             displacement_m,
             expected_displacement_m,
+            heading_change_rad,
+            expected_heading_change_rad,
             contacts,
             final_pose,
         }
     }
 
-    /// Drives action `index` for its whole duration: (displacement, objects touched, end pose).
+    /// Drives `action` for its whole duration: (displacement, objects touched, end pose).
     ///
     /// No early stop: neither a stall nor being clear of every object makes the outcome
     /// certain, since a pushed object can come to rest against another and stop the robot
     /// later, and a stalled robot can still slide off a corner; the full 2 s is always run.
-    fn simulate(&mut self, index: usize) -> (f64, Vec<usize>, RobotPose) {
-        let action = ACTIONS[index];
+    fn simulate(&mut self, action: &Action) -> (f64, Vec<usize>, RobotPose) {
         let start = self.state.robot_pose();
         let robot_collider = self.state.sets.bodies[self.state.robot].colliders()[0];
         let mut touched = BTreeSet::new();
         // A fresh pipeline and CCD solver per action: they are workspaces, not state.
         let (mut pipeline, mut ccd) = (PhysicsPipeline::new(), CCDSolver::new());
         for _ in 0..action_steps() {
-            self.state.drive_step(&mut pipeline, &mut ccd, ACTION_SPEED_M_S as f32, action.yaw_rate_rad_s() as f32);
+            self.state.drive_step(&mut pipeline, &mut ccd, action.speed_m_s() as f32, action.yaw_rate_rad_s() as f32);
             for pair in self.state.sets.narrow_phase.contact_pairs_with(robot_collider) {
                 if !pair.has_any_active_contact() {
                     continue;
@@ -248,14 +275,28 @@ pub(crate) fn overlaps_robot_at(object: &SceneObject, pose: RobotPose) -> bool {
     overlaps_robot_at_origin(&in_robot_frame)
 }
 
-/// The displacement action `index` achieves in an empty world, computed once per process.
-fn free_space_displacement_m(index: usize) -> f64 {
-    static CACHE: OnceLock<Vec<f64>> = OnceLock::new();
+/// `angle` wrapped to (-pi, pi].
+fn wrap_angle_rad(angle: f64) -> f64 {
+    let tau = std::f64::consts::TAU;
+    let wrapped = angle - tau * (angle / tau).round();
+    if wrapped <= -std::f64::consts::PI {
+        wrapped + tau
+    } else {
+        wrapped
+    }
+}
+
+/// The (displacement, heading change) action `index` achieves in an empty world from the
+/// origin facing +x, computed once per process.
+fn free_space_motion(index: usize) -> (f64, f64) {
+    static CACHE: OnceLock<Vec<(f64, f64)>> = OnceLock::new();
     CACHE.get_or_init(|| {
-        (0..ACTIONS.len())
-            .map(|i| {
+        ACTIONS
+            .iter()
+            .map(|action| {
                 let mut world = TraversabilityWorld { state: PhysicsState::new(&[], (0.0, 0.0, 0.0)), placed: vec![] };
-                world.simulate(i).0
+                let (displacement_m, _, end) = world.simulate(action);
+                (displacement_m, end.yaw)
             })
             .collect()
     })[index]
