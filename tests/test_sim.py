@@ -109,14 +109,15 @@ def test_every_action_succeeds_within_its_band_of_random_episodes() -> None:
     of the episodes, the pivoting 60- and 90-degree turns in 20-90 %, so that no classifier is
     a majority vote of an action that almost always or almost never succeeds.
 
-    What this asserts is the sample's rate over episodes 0..299 of root seed 0 (the first
-    episodes of ``afford reproduce traversability``'s default dataset), not that the true rate
-    is inside the band with confidence: the calibration sits near the edges (over 3,000
-    episodes forward 52.3 %, the arcs 39.9 / 40.5 %, the 60-degree pivots 89.0 / 89.4 %, the
-    90-degree ones 87.3 / 87.9 %), and at n = 300 the exact 99.9 % intervals reach 0.28
-    (left_30) and 0.93 (right_90). The independent check is the count itself: a wrong sign,
-    pivot point or success rule moves a rate out of its band by far more than that.
+    Margin: over n = 300 episodes a rate's binomial standard error is at most
+    sqrt(0.25 / 300) = 2.9 points, and the exact (Clopper-Pearson) 99.9 % interval about
+    +-9.5 points; asserting that whole interval inside each action's band for each of the seven
+    actions (99.3 % jointly, Bonferroni) says the true rate is in the band, not only the
+    sample's. Episodes 0..299 of root seed 0 are the first episodes of
+    ``afford reproduce traversability``'s default dataset.
     """
+    from scipy.stats import binomtest
+
     n = 300
     successes = np.zeros(len(ACTIONS), dtype=int)
     for episode in range(n):
@@ -124,4 +125,7 @@ def test_every_action_succeeds_within_its_band_of_random_episodes() -> None:
         successes += [outcomes[a].success for a in ACTIONS]
     for action, k in zip(ACTIONS, successes):
         low, high = (0.2, 0.9) if action.endswith(("_60", "_90")) else (0.3, 0.7)
-        assert low <= k / n <= high, f"{action}: {k}/{n} = {k / n:.3f} succeeded, band [{low}, {high}]"
+        interval = binomtest(int(k), n).proportion_ci(confidence_level=0.999)
+        assert low <= interval.low and interval.high <= high, (
+            f"{action}: {k}/{n} = {k / n:.3f} succeeded, 99.9 % interval [{interval.low:.3f}, {interval.high:.3f}], band [{low}, {high}]"
+        )

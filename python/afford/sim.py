@@ -76,8 +76,8 @@ WHEEL_SPEEDS_M_S: dict[str, tuple[float, float]] = {
     a: (float(l), float(r)) for a, (l, r) in zip(ACTIONS, _core.TRAVERSABILITY_WHEEL_SPEEDS_M_S, strict=True)
 }
 """Each action's (left, right) wheel speeds (m/s), held for 2 s: forward and the 30-degree arcs
-at 0.4 m/s, the 60-degree turns pivoting about the stopped inner wheels, the 90-degree turns
-about a point 0.124 m from the centre (inner wheels reversed)."""
+at 0.4 m/s, the 60-degree turns about a point 0.25 m from the centre (inner wheels creeping
+forward), the 90-degree turns pivoting about the stopped inner wheels."""
 
 OBJECT_KINDS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_OBJECT_KINDS)
 """The object kinds random episodes are drawn from (used to generate scenes and to break

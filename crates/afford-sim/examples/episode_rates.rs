@@ -1,7 +1,7 @@
 //! Prints each action's success rate over random episodes (physics only, no scan), and
 //! optionally that of candidate wheel-speed pairs, for calibrating the actions.
 //!
-//! `cargo run --release -p afford-sim --example episode_rates -- 3000 [--max-distance-m D] [LEFT:RIGHT ...]`
+//! `cargo run --release -p afford-sim --example episode_rates -- 3000 [--min-distance-m D] [--max-distance-m D] [LEFT:RIGHT ...]`
 
 use afford_sim::traversability::{episode_rng, random_objects, Action, EpisodeConfig, TraversabilityWorld, ACTIONS};
 use rayon::prelude::*;
@@ -12,9 +12,14 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let mut candidates = Vec::new();
     let mut config = EpisodeConfig::default();
     let mut args = args.peekable();
-    if args.peek().map(String::as_str) == Some("--max-distance-m") {
+    while let Some(flag) = args.peek().filter(|a| a.starts_with("--")).cloned() {
         args.next();
-        config.max_distance_m = args.next().ok_or("--max-distance-m needs a value")?.parse()?;
+        let value: f64 = args.next().ok_or(format!("{flag} needs a value"))?.parse()?;
+        match flag.as_str() {
+            "--max-distance-m" => config.max_distance_m = value,
+            "--min-distance-m" => config.min_distance_m = value,
+            _ => return Err(format!("unknown flag {flag}").into()),
+        }
     }
     for spec in args {
         let (l, r) = spec.split_once(':').ok_or("candidates are LEFT:RIGHT wheel speeds (m/s)")?;

@@ -44,10 +44,28 @@ fn close_in_front_of_a_wall_the_sharpest_turns_still_turn_away() {
     let world = TraversabilityWorld::new(vec![wall]).expect("valid scene");
     let outcomes = world.try_all_actions();
     let success: Vec<bool> = outcomes.iter().map(|o| o.success).collect();
-    // Forward and the arcs drive into it; the pivots about the inner wheels (60) and about a point
-    // 0.124 m from the centre (90) sweep at most 0.40 m and 0.37 m ahead of the pivot.
+    // Forward and the arcs drive into it; the 90-degree pivots about the inner wheels sweep the
+    // outer front corner 0.40 m about the pivot, 0.175 m beyond the front face: they graze the
+    // wall and still turn; the 60-degree turns about a point 0.25 m out reach farther ahead.
     assert_eq!(&success[..3], &[false, false, false], "{outcomes:?}");
     assert!(success[5] && success[6], "{outcomes:?}");
+}
+
+#[test]
+fn flush_against_a_wall_no_action_succeeds() {
+    // The dead end of issue 15: every turn about a point off the centre drives the outer front
+    // corner forward, into the wall; forward and the arcs push it. Only a pivot about the centre
+    // (not one of the seven) slides back as its corner pushes and turns away.
+    let wall = boxed([0.2, 4.0, 0.5], 0.225 + 0.1, 0.0, 0.0);
+    let world = TraversabilityWorld::new(vec![wall]).expect("valid scene");
+    let outcomes = world.try_all_actions();
+    assert!(outcomes.iter().all(|o| !o.success), "{outcomes:?}");
+    let pivot = afford_sim::traversability::Action::from_wheel_speeds("pivot_90", -0.1296, 0.1296);
+    let outcome = world.try_custom_action(&pivot);
+    assert!(outcome.success && outcome.heading_change_rad > 0.8 * outcome.expected_heading_change_rad, "{outcome:?}");
+    // It got there by being pushed back, not through the wall.
+    let end = outcome.final_pose;
+    assert!(end.x < -0.02, "{outcome:?}");
 }
 
 #[test]

@@ -1,5 +1,5 @@
 use super::calibration::{
-    ACTION_SPEED_M_S, ARC_30_INNER_M_S, PIVOT_60_INNER_M_S, PIVOT_90_INNER_M_S, TURN_60_OUTER_M_S,
+    ACTION_SPEED_M_S, ARC_30_INNER_M_S, PIVOT_90_INNER_M_S, TURN_60_INNER_M_S, TURN_60_OUTER_M_S,
     TURN_90_OUTER_M_S, WHEEL_TRACK_M,
 };
 use crate::SimError;
@@ -31,16 +31,17 @@ const fn right(name: &'static str, inner_m_s: f64, outer_m_s: f64) -> Action {
 /// The seven actions in wandering priority order: forward, then turns to either side by a
 /// heading change of 30, 60 and 90 degrees over the action, left before right.
 ///
-/// Forward and the 30-degree turns drive at 0.4 m/s (the 30-degree turn on an arc of 1.5 m
-/// radius); the 60-degree turns pivot about the inner wheels (stopped), the 90-degree turns
-/// about a point between the centre and the inner wheels (the inner wheels reversed), so a robot close in front of an obstacle can still turn
-/// away when its side is free. The speeds are in [`super::calibration`].
+/// Forward and the 30-degree turns drive at 0.4 m/s (the 30-degree turn on an arc of 1.53 m
+/// radius); the 60-degree turns turn about a point 0.25 m from the centre, just outside the
+/// inner wheels (which creep forward), and the 90-degree turns pivot about the inner wheels
+/// (stopped). Why not about the centre: see [`super::calibration::PIVOT_90_INNER_M_S`]. The
+/// speeds are in [`super::calibration`].
 pub const ACTIONS: [Action; 7] = [
     Action { name: "forward", left_m_s: ACTION_SPEED_M_S, right_m_s: ACTION_SPEED_M_S },
     left("left_30", ARC_30_INNER_M_S, 2.0 * ACTION_SPEED_M_S - ARC_30_INNER_M_S),
     right("right_30", ARC_30_INNER_M_S, 2.0 * ACTION_SPEED_M_S - ARC_30_INNER_M_S),
-    left("left_60", PIVOT_60_INNER_M_S, TURN_60_OUTER_M_S),
-    right("right_60", PIVOT_60_INNER_M_S, TURN_60_OUTER_M_S),
+    left("left_60", TURN_60_INNER_M_S, TURN_60_OUTER_M_S),
+    right("right_60", TURN_60_INNER_M_S, TURN_60_OUTER_M_S),
     left("left_90", PIVOT_90_INNER_M_S, TURN_90_OUTER_M_S),
     right("right_90", PIVOT_90_INNER_M_S, TURN_90_OUTER_M_S),
 ];
@@ -81,6 +82,12 @@ impl Action {
         (self.left_m_s, self.right_m_s)
     }
 
+    /// Whether the move turns about a point closer than [`super::calibration::SHARP_TURN_RADIUS_M`]
+    /// to the centre: such a turn covers little ground, so its success also needs its heading.
+    pub fn is_sharp_turn(&self) -> bool {
+        self.turn_radius_m() < super::calibration::SHARP_TURN_RADIUS_M
+    }
+
     /// Distance from the body's centre to the point it turns about (m; infinite going straight).
     pub fn turn_radius_m(&self) -> f64 {
         let w = self.yaw_rate_rad_s();
@@ -109,16 +116,19 @@ mod tests {
     }
 
     #[test]
-    fn the_sharpest_turns_pivot_near_the_centre() {
-        // Inner wheels stopped for 60, reversed for 90: the turn centre lies within half the track.
+    fn the_sharp_turns_turn_about_points_near_the_inner_wheels() {
+        // The 90-degree turns stop the inner wheels: the turn centre is half the track out.
         let half_track = 0.5 * WHEEL_TRACK_M;
         let (_, l60) = Action::by_name("left_60").expect("known");
         let (_, l90) = Action::by_name("left_90").expect("known");
-        assert!(l60.left_m_s.abs() < 1e-12 && (l60.turn_radius_m() - half_track).abs() < 1e-9);
-        assert!(l90.left_m_s < 0.0 && l90.turn_radius_m() < half_track);
+        assert!(l90.left_m_s.abs() < 1e-12 && (l90.turn_radius_m() - half_track).abs() < 1e-9);
+        assert!(l60.left_m_s > 0.0 && (l60.turn_radius_m() - 0.25).abs() < 1e-9);
         // Forward covers 0.8 m; the 30-degree arc the same path length.
         let (_, l30) = Action::by_name("left_30").expect("known");
         assert!((l30.speed_m_s() * ACTION_DURATION_S - 0.8).abs() < 1e-9);
         assert!(ACTIONS[0].turn_radius_m().is_infinite());
+        // Only the 60- and 90-degree turns are judged by their heading too.
+        let sharp: Vec<bool> = ACTIONS.iter().map(Action::is_sharp_turn).collect();
+        assert_eq!(sharp, [false, false, false, true, true, true, true]);
     }
 }

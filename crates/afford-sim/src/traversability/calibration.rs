@@ -52,31 +52,33 @@ pub const ACTION_DURATION_S: f64 = 2.0;
 /// when it is not afforded, keeping the robot moving ahead).
 pub const ARC_30_INNER_M_S: f64 =
     ACTION_SPEED_M_S - 0.5 * (std::f64::consts::FRAC_PI_6 / ACTION_DURATION_S) * WHEEL_TRACK_M;
-/// Inner wheel speed of the 60-degree turns (m/s): stopped, so the robot pivots about its
-/// inner wheels (turn radius half the track, 0.165 m).
-pub const PIVOT_60_INNER_M_S: f64 = 0.0;
-/// Outer wheel speed of the 60-degree turns (m/s): 60 degrees in 2 s with the inner wheels
-/// stopped.
-pub const TURN_60_OUTER_M_S: f64 = (std::f64::consts::FRAC_PI_3 / ACTION_DURATION_S) * WHEEL_TRACK_M;
-/// Distance from the centre to the point the 90-degree turns pivot about (m): 3/8 of the
-/// track, between the centre and the inner wheels, so the inner wheels run slowly backwards
-/// and the outer front corner sweeps 0.35 m about the pivot, against 0.40 m with the inner
-/// wheels stopped. Not zero: an on-the-spot pivot has no displacement to judge success by
-/// (section 4: "the expected displacement ... as its success criteria"). Measured over 400
-/// episodes of seed 0 (`examples/episode_rates`): a quarter of the track put the 90-degree turns
-/// at 89.5-90.5 % success, on the edge of the 20-90 % band; 3/8 at 86 %; the inner wheels
-/// stopped at 81 %.
-pub const PIVOT_90_RADIUS_M: f64 = 0.375 * WHEEL_TRACK_M;
-/// Inner wheel speed of the 90-degree turns (m/s): `w (r - track / 2)`, negative.
-pub const PIVOT_90_INNER_M_S: f64 =
-    (std::f64::consts::FRAC_PI_2 / ACTION_DURATION_S) * (PIVOT_90_RADIUS_M - 0.5 * WHEEL_TRACK_M);
-/// Outer wheel speed of the 90-degree turns (m/s): `w (r + track / 2)`.
-pub const TURN_90_OUTER_M_S: f64 =
-    (std::f64::consts::FRAC_PI_2 / ACTION_DURATION_S) * (PIVOT_90_RADIUS_M + 0.5 * WHEEL_TRACK_M);
+/// Distance from the centre to the point the 60-degree turns turn about (m): just outside the
+/// inner wheels (half the track is 0.165 m), so the inner wheels creep forward. Measured over
+/// episodes 0..299 of seed 0 (`examples/episode_rates`, with the sharp-turn rule): about the
+/// inner wheels (stopped) the 60-degree turns succeed in 86.3 / 86.7 %, whose 99.9 % interval
+/// leaves the 20-90 % band; about 0.23 m in 78.7 %, about 0.30 m in 71.7 %.
+pub const TURN_60_RADIUS_M: f64 = 0.25;
+/// Inner wheel speed of the 60-degree turns (m/s): `w (r - track / 2)`.
+pub const TURN_60_INNER_M_S: f64 =
+    (std::f64::consts::FRAC_PI_3 / ACTION_DURATION_S) * (TURN_60_RADIUS_M - 0.5 * WHEEL_TRACK_M);
+/// Outer wheel speed of the 60-degree turns (m/s): `w (r + track / 2)`.
+pub const TURN_60_OUTER_M_S: f64 =
+    (std::f64::consts::FRAC_PI_3 / ACTION_DURATION_S) * (TURN_60_RADIUS_M + 0.5 * WHEEL_TRACK_M);
+/// Inner wheel speed of the 90-degree turns (m/s): stopped, so the robot pivots about its inner
+/// wheels (turn radius half the track). Measured over episodes 0..299 of seed 0: 80.0 %
+/// success; about a point 0.124 m from the centre (inner wheels reversed) 85.7 / 87.3 %, whose
+/// 99.9 % interval leaves the 20-90 % band; about the centre (a pure pivot) 99.0 %.
+pub const PIVOT_90_INNER_M_S: f64 = 0.0;
+/// Outer wheel speed of the 90-degree turns (m/s): 90 degrees in 2 s about the inner wheels.
+pub const TURN_90_OUTER_M_S: f64 = (std::f64::consts::FRAC_PI_2 / ACTION_DURATION_S) * WHEEL_TRACK_M;
 /// An action succeeds when the robot achieves at least this fraction of the displacement the
 /// same action achieves in free space and, for a turn, at least this fraction of its
 /// free-space heading change (a pivot blocked from turning can still slide its 0.1-0.2 m).
 pub const SUCCESS_FRACTION: f64 = 0.8;
+
+/// Turns about a point closer than this to the centre (m) are sharp turns, judged by their
+/// heading too: the 60- and 90-degree turns (0-0.3 m), not the 30-degree arcs (1.53 m).
+pub const SHARP_TURN_RADIUS_M: f64 = 0.5;
 
 /// Physics steps per action.
 pub fn action_steps() -> usize {

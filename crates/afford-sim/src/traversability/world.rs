@@ -17,8 +17,9 @@ use crate::SimError;
 pub struct ActionOutcome {
     /// The action's name.
     pub action: &'static str,
-    /// `displacement_m >= SUCCESS_FRACTION * expected_displacement_m` and, for a turn, the
-    /// heading changed by at least `SUCCESS_FRACTION` of `expected_heading_change_rad`.
+    /// `displacement_m >= SUCCESS_FRACTION * expected_displacement_m` and, for a sharp turn
+    /// ([`Action::is_sharp_turn`]), the heading changed by at least `SUCCESS_FRACTION` of
+    /// `expected_heading_change_rad`.
     pub success: bool,
     /// Planar distance between the robot's start and end positions (m).
     pub displacement_m: f64,
@@ -204,8 +205,9 @@ impl TraversabilityWorld {
         let (displacement_m, contacts, final_pose) = self.simulate(action);
         let heading_change_rad = wrap_angle_rad(final_pose.yaw - start_yaw);
         let moved = displacement_m >= SUCCESS_FRACTION * expected_displacement_m;
-        // Forward has no heading to achieve (its free-space heading change is 0 or rounding).
-        let turned = action.heading_change_rad() == 0.0
+        // Only a sharp turn is also judged by its heading: its 0.1-0.2 m of displacement could be
+        // had by being shoved aside, an arc's 0.8 m only by driving its path (the paper's rule).
+        let turned = !action.is_sharp_turn()
             || heading_change_rad * expected_heading_change_rad.signum()
                 >= SUCCESS_FRACTION * expected_heading_change_rad.abs();
         ActionOutcome {
