@@ -86,9 +86,10 @@ def test_values_are_what_the_columns_say(tmp_path: Path) -> None:
             outcome = outcomes[a]
             assert row[f"expected_displacement_m_{a}"] == outcome.expected_displacement_m
             assert row[f"displacement_m_{a}"] == outcome.displacement_m
-            # The robot starts at yaw 0, so the end pose's yaw is the heading change.
+            # The robot starts at yaw 0, so the end pose's yaw is the heading change. Only the
+            # sharp turns (60 and 90 degrees) are judged by their heading too.
             moved = outcome.displacement_m >= SUCCESS_FRACTION * outcome.expected_displacement_m
-            turned = a == "forward" or row[f"final_pose_{a}"][2] * math.copysign(1.0, outcome.expected_heading_change_rad) >= (
+            turned = not a.endswith(("_60", "_90")) or row[f"final_pose_{a}"][2] * math.copysign(1.0, outcome.expected_heading_change_rad) >= (
                 SUCCESS_FRACTION * abs(outcome.expected_heading_change_rad)
             )
             assert row[f"success_{a}"] == (moved and turned) == outcome.success

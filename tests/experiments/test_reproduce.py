@@ -171,7 +171,10 @@ def test_instance_kinds_and_failure_streaks() -> None:
 
 
 def test_wander_remember_failures(traversability: Path, tmp_path: Path) -> None:
-    """A failed action is not proposed again until one succeeds; random draws avoid failed ones."""
+    """A failed action is not proposed again until the robot has moved (a success, or a failed
+    action that still moved it 0.05 m or turned it 10 degrees); random draws avoid failed ones."""
+    import math
+
     from afford.experiments.wander import run_wander
 
     w = run_wander(traversability, tmp_path / "rf", objects=6, steps=12, seed=2, room_half_m=1.6, remember_failures=True, progress=False)
@@ -183,7 +186,12 @@ def test_wander_remember_failures(traversability: Path, tmp_path: Path) -> None:
         assert queried == [a for a in ACTIONS if a not in failed][: len(queried)], e
         if e["random"]:
             assert e["action"] not in failed or failed == set(ACTIONS), e
-        failed = set() if e["success"] else failed | {e["action"]}
+        after = next((n["pose"] for n in w["events"] if n["step"] == e["step"] + 1), None)
+        if after is None:
+            break
+        turn = abs(math.remainder(after[2] - e["pose"][2], 2 * math.pi))
+        moved = math.dist(after[:2], e["pose"][:2]) >= 0.05 or turn >= math.radians(10.0)
+        failed = set() if e["success"] or moved else failed | {e["action"]}
     with pytest.raises(afford.InvalidParameterError, match="remember_failures"):
         run_wander(traversability, tmp_path / "bad", steps=1, remember_failures="yes", progress=False)  # type: ignore[arg-type]
 
@@ -302,3 +310,19 @@ def test_layouts_side_by_side_render_each_layouts_own_figures(traversability: Pa
     assert row.startswith(f"| forward | {pct(first['accuracy'])} | {first['balanced_accuracy']:.3f} | {pct(first['positive_rate'])} |")
     assert row.count("|") == 2 + 8 and f"| {pct(0.9375)} |" in row and f"| {pct(0.8125)} |" in row
     assert "0.5-3.5 m" in md and "0.5-2.0 m" in md and "{" not in md
+
+
+def test_remembering_forgets_once_the_robot_has_moved() -> None:
+    """A failed action is remembered only where it failed: a pose change of ``MOVED_M`` or
+    ``MOVED_RAD`` (wrapped across +-pi) is somewhere new."""
+    import math
+
+    from afford.experiments.wander import MOVED_M, MOVED_RAD, _moved
+
+    start = (1.0, 2.0, math.pi - 0.05)
+    assert not _moved(start, start)
+    assert not _moved(start, (1.0 + 0.9 * MOVED_M, 2.0, start[2]))
+    assert _moved(start, (1.0, 2.0 + 1.01 * MOVED_M, start[2]))
+    # 0.05 rad to the far side of +-pi is a small turn, not a 2 pi - 0.1 one.
+    assert not _moved(start, (1.0, 2.0, -math.pi + 0.05))
+    assert _moved(start, (1.0, 2.0, start[2] - 1.01 * MOVED_RAD))

@@ -13,8 +13,9 @@ action predicted afforded is executed; if none is, a random action. Nothing but 
 the learned models decides the action; the physics decides what happens.
 
 Beyond the paper, ``remember_failures=True``: the robot knows when an executed action failed
-(it did not get its expected displacement); such an action is not proposed again until an
-executed action has succeeded (the robot has moved), and a random action is drawn among those
+(it did not get its expected displacement); such an action is not proposed again until the
+robot has moved (an executed action succeeded, or a failed one still moved it ``MOVED_M`` or
+turned it ``MOVED_RAD``), and a random action is drawn among those
 not yet failed there (among all seven once all have).
 
 Dead ends: for the evaluation (never for the controller) every step also tries all seven
@@ -147,6 +148,18 @@ def instance_kind(event: dict[str, Any]) -> str | None:
     if event["contacts"]:
         return "forward_despite_contact"
     return None
+
+
+MOVED_M = 0.05
+"""A failed action that moves the robot's centre this far (m) leaves it somewhere new."""
+MOVED_RAD = math.radians(10.0)
+"""... or that turns it this far (rad)."""
+
+
+def _moved(before: tuple[float, float, float], after: tuple[float, float, float]) -> bool:
+    """Whether the robot is somewhere new: its centre moved ``MOVED_M`` or it turned ``MOVED_RAD``."""
+    turn = (after[2] - before[2] + math.pi) % (2 * math.pi) - math.pi
+    return math.hypot(after[0] - before[0], after[1] - before[1]) >= MOVED_M or abs(turn) >= MOVED_RAD
 
 
 def longest_failure_streak(successes: list[bool]) -> int:
@@ -297,8 +310,9 @@ def run_wander(
         outcome = world.step_action(chosen)
         t_act += time.perf_counter() - start
         if remember_failures:
-            # The robot knows its expected displacement: a failure is remembered until it has moved.
-            failed_here = set() if outcome.success else failed_here | {chosen}
+            # The robot knows its expected displacement: a failure is remembered until it has
+            # moved (a success, or a failed action that still changed its pose).
+            failed_here = set() if outcome.success or _moved(pose, world.robot_pose) else failed_here | {chosen}
         touched = sorted({kinds[i] for i in outcome.contacts})
         for kind in touched:
             contacts[kind] += 1
