@@ -27,6 +27,8 @@ __all__ = [
     "N_HEIGHT_BINS",
     "N_PATCH_DIMS",
     "N_TEXTURE_BINS",
+    "OUTDOOR_MAX_SPEED_M_S",
+    "OUTDOOR_MAX_YAW_RATE_RAD_S",
     "OUTDOOR_ROBOT_SIZE_M",
     "OUTDOOR_SCENARIOS",
     "OnlineClusterer",
@@ -52,6 +54,7 @@ __all__ = [
     "TRAVERSABILITY_OBJECT_KINDS",
     "TRAVERSABILITY_ROBOT_SIZE_M",
     "TRAVERSABILITY_SUCCESS_FRACTION",
+    "TRAVERSABILITY_WHEEL_SPEEDS_M_S",
     "TabletopWorld",
     "Terrain",
     "TraversabilityWorld",
@@ -75,6 +78,7 @@ __all__ = [
     "segment_planes",
     "relieff",
     "supervoxels",
+    "step_traversability_worlds",
     "traversability_features",
     "vfh",
     "voxel_downsample",
@@ -304,6 +308,7 @@ TRAVERSABILITY_ACTIONS: Final[list[str]]
 TRAVERSABILITY_OBJECT_KINDS: Final[list[str]]
 TRAVERSABILITY_SUCCESS_FRACTION: Final[float]
 TRAVERSABILITY_ROBOT_SIZE_M: Final[list[float]]
+TRAVERSABILITY_WHEEL_SPEEDS_M_S: Final[list[tuple[float, float]]]
 TRAVERSABILITY_EPISODE_DEFAULTS: Final[dict[str, Any]]
 TRAVERSABILITY_MAX_OBJECTS: Final[int]
 
@@ -354,6 +359,7 @@ class HouseholdWorld:
     def observe(self) -> dict[str, Any]: ...
     def set_neck_tilt(self, tilt_rad: float) -> None: ...
     def kinect_pose(self) -> tuple[list[float], list[list[float]]]: ...
+    def push_object(self, index: int, dx_m: float, dy_m: float) -> float: ...
     def held(self, duration_s: float) -> int | None: ...
     def scene(self) -> Scene: ...
     def truth_base_pose(self) -> list[float]: ...
@@ -374,6 +380,8 @@ class HouseholdWorld:
 
 OUTDOOR_SCENARIOS: Final[list[str]]
 OUTDOOR_ROBOT_SIZE_M: Final[list[float]]
+OUTDOOR_MAX_SPEED_M_S: Final[float]
+OUTDOOR_MAX_YAW_RATE_RAD_S: Final[float]
 
 @final
 class OutdoorWorld:
@@ -412,6 +420,15 @@ def collect_traversability(
     max_distance_m: float | None = None,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+def step_traversability_worlds(
+    worlds: list[TraversabilityWorld],
+    actions: list[int],
+    scanner: Scanner,
+    out: NDArray[np.float32],
+    *,
+    observation: str = "features",
+    threads: int | None = None,
+) -> list[dict[str, Any] | None]: ...
 
 def relieff(
     x: NDArray[np.float32],
@@ -873,3 +890,22 @@ def supervoxels(
     fpfh_radius_m: float | None = None,
     threads: int | None = None,
 ) -> dict[str, Any]: ...
+
+# Seed 002: the object tracker's kernels (crates/afford-py/src/tracking.rs).
+__all__ += ["track_histograms", "track_search"]
+
+def track_search(
+    rgb: NDArray[np.uint8],
+    lut: NDArray[np.float32],
+    bins_per_channel: int,
+    window: tuple[int, int, int, int],
+    sizes: list[tuple[int, int]],
+    stride: int,
+    fine_scales: list[float],
+) -> tuple[tuple[int, int, int, int], float] | None: ...
+def track_histograms(
+    rgb: NDArray[np.uint8],
+    box_px: tuple[int, int, int, int],
+    ring_px: tuple[int, int],
+    bins_per_channel: int,
+) -> tuple[NDArray[np.uint64], NDArray[np.uint64]]: ...

@@ -122,7 +122,15 @@ def _reproduce_traversability(args: argparse.Namespace) -> int:
     from afford.experiments.traversability import main_summary, run_traversability
 
     out = _output_dir(args.out)
-    report = run_traversability(out, episodes=args.episodes, seed=args.seed, workers=args.workers)
+    if args.layout == "both":
+        from afford.experiments.traversability import run_traversability_layouts
+
+        both = run_traversability_layouts(out, episodes=args.episodes, seed=args.seed, workers=args.workers)
+        for layout, report in both["reports"].items():
+            print(f"{layout}: {main_summary(report)}")
+        print(f"wrote {out / 'report.md'}, layouts.json and one run per layout in {out / 'balanced'} and {out / 'paper'}")
+        return EXIT_OK
+    report = run_traversability(out, episodes=args.episodes, seed=args.seed, workers=args.workers, layout=args.layout)
     print(main_summary(report))
     print(f"wrote {out / 'report.json'}, report.md, relevant_grids.png, range_image.png, model/")
     return EXIT_OK
@@ -135,10 +143,26 @@ def _reproduce_wander(args: argparse.Namespace) -> int:
     if not model.is_dir():
         raise StorageError(f"--model {args.model} does not exist or is not a directory (give the --out of `reproduce traversability`)")
     out = _output_dir(args.out)
-    r = run_wander(model, out, objects=args.objects, steps=args.steps, seed=args.seed, dead_end=args.dead_end)
+    if args.seeds > 1:
+        from afford.experiments.wander import CONTROLLERS, run_wander_seeds
+
+        controllers = ("remember_failures",) if args.remember_failures else CONTROLLERS
+        s = run_wander_seeds(model, out, seeds=args.seeds, first_seed=args.seed, objects=args.objects, steps=args.steps,
+                             dead_end=args.dead_end, controllers=controllers, workers=args.workers)
+        for name, v in s["controllers"].items():
+            print(
+                f"{name}: {v['success_rate_mean']:.1%} mean executed success over {args.seeds} seeds "
+                f"(sd {100 * v['success_rate_std']:.1f} pts, {v['success_rate_min']:.1%}-{v['success_rate_max']:.1%}), "
+                f"longest failure streak {v['longest_failure_streak']}: {'met' if v['met'] else 'missed'}"
+            )
+        print(f"wrote {out / 'wander.json'}, report.md and one run per controller and seed under {out}")
+        return EXIT_OK
+    r = run_wander(model, out, objects=args.objects, steps=args.steps, seed=args.seed, dead_end=args.dead_end,
+                   remember_failures=args.remember_failures)
     print(
         f"{r['steps']} steps: {r['actual_success_rate']:.1%} of executed actions succeeded, {r['stalls']} stalls, "
-        f"{r['random_actions']} random actions, {r['relocations']} relocations after dead ends, contacts {r['contacts']}"
+        f"longest failure streak {r['longest_failure_streak']}, {r['random_actions']} random actions, "
+        f"{r['relocations']} relocations after dead ends, contacts {r['contacts']}"
     )
     print(f"wrote {out / 'wander.json'}, report.md and trajectory.png")
     return EXIT_OK
@@ -189,6 +213,24 @@ def _reproduce_recognition(args: argparse.Namespace) -> int:
     return EXIT_OK
 
 
+def _reproduce_grasping(args: argparse.Namespace) -> int:
+    from afford.experiments.grasping import run_grasping
+
+    out = _output_dir(args.out)
+    r = run_grasping(out, trials=args.trials, seed=args.seed, workers=args.workers)
+    for location, cells in r["locations"].items():
+        t = cells["mean_time_s"]
+        print(f"{location}: simple {100 * cells['simple']['precision']:.0f} %, complex {100 * cells['complex']['precision']:.0f} % "
+              f"(thesis {100 * cells['simple']['paper_precision']:.0f} / {100 * cells['complex']['paper_precision']:.0f} %), "
+              f"mean time {'-' if t is None else f'{t:.1f}'} s (thesis {cells['paper_time_s']:.2f} s)")
+    inter = r["interactive"]
+    print(f"interactive: closed loop {100 * inter['closed_loop']['success_rate']:.0f} %, open loop "
+          f"{100 * inter['open_loop']['success_rate']:.0f} %; {r['speed']['sim_per_wall']:.1f}x simulated time")
+    print(f"wrote {out / 'report.json'}, report.md, phase_plot.png, height_convergence.png, interactive.png, "
+          f"grasp_sequence.png ({r['timings_s']['total']:.0f} s)")
+    return EXIT_OK
+
+
 def _reproduce_affordances(args: argparse.Namespace) -> int:
     from afford.experiments.affordances import run_affordances
 
@@ -204,10 +246,13 @@ def _reproduce_affordances(args: argparse.Namespace) -> int:
 
 
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.experiments.online_traversability import run_online_traversability
 
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time)
+    r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time,
+                                  backend=args.backend, address=args.address, workers=args.workers)
     for scenario, modes in r["summary"].items():
         print(", ".join(f"{scenario} {mode}: reached {m['reached']}/{m['runs']}" for mode, m in modes.items()))
     print(f"TPR at 10 % FPR {r['roc']['tpr_at_fpr_0.10']}, AUC {r['roc']['auc']}")
@@ -216,10 +261,12 @@ def _reproduce_online_traversability(args: argparse.Namespace) -> int:
 
 
 def _collect_traversability(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.collect import TraversabilityCollectConfig, collect_traversability
     from afford.sim import OBJECT_KINDS, TraversabilityWorld
 
-    config = TraversabilityCollectConfig(
+    config = TraversabilityCollectConfig.for_layout(
+        args.layout,
         episodes=args.episodes,
         seed=args.seed,
         n_objects=args.objects,
@@ -230,11 +277,25 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     # config, the output path, and that episode 0's objects can be placed (too many objects for
     # the distance range fail there, in every episode alike).
     config.validate()
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     TraversabilityWorld.random(seed=config.seed, n_objects=config.n_objects, kinds=config.kinds, episode_id=0)
-    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers))
+    seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{config.episodes} episodes in {out} ({seconds:.1f} s)")
     return EXIT_OK
+
+
+def _backend_options(parser: argparse.ArgumentParser) -> None:
+    from afford.backends import BACKENDS
+
+    parser.add_argument(
+        "--backend", choices=BACKENDS, default="local",
+        help="where shards are computed: this process, or Ray tasks (pip install 'afford[ray]'; same bytes) (default local)",
+    )
+    parser.add_argument(
+        "--address", default=None,
+        help="Ray cluster address (with --backend ray; default: start a local cluster of --workers CPUs and stop it after)",
+    )
 
 
 def _collect_into(out: Path, collect: Callable[[], object]) -> float:
@@ -265,12 +326,14 @@ def _collect_objects(args: argparse.Namespace) -> int:
 
 
 def _collect_affordances(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.data.affordances import AffordancesCollectConfig, collect_affordances
 
     config = AffordancesCollectConfig(interactions=args.interactions, seed=args.seed)
     config.validate()
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers))
+    seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{config.interactions} interactions in {out} ({seconds:.1f} s)")
     return EXIT_OK
 
@@ -315,6 +378,12 @@ def _bench_episode(args: argparse.Namespace) -> dict[str, Any]:
     from afford.bench import bench_episodes
 
     return bench_episodes(episodes=args.episodes, repeats=args.repeats)
+
+
+def _bench_env(args: argparse.Namespace) -> dict[str, Any]:
+    from afford.bench import bench_env
+
+    return bench_env(num_envs=args.envs, steps=args.steps, repeats=args.repeats)
 
 
 def _bench_relief(args: argparse.Namespace) -> dict[str, Any]:
@@ -377,6 +446,11 @@ def build_parser() -> argparse.ArgumentParser:
     trav_exp.add_argument("--episodes", type=_positive_int, default=3000, help="episodes, >= 1 (default 3000)")
     trav_exp.add_argument("--seed", type=_seed, default=0, help="root seed in [0, 2**64) (default 0)")
     trav_exp.add_argument("--workers", type=_positive_int, default=None, help="threads, >= 1 (default: all cores)")
+    trav_exp.add_argument(
+        "--layout", choices=("balanced", "paper", "both"), default="balanced",
+        help="episode layout (see `collect traversability --layout`); both: OUT/balanced and OUT/paper, and OUT/report.md "
+        "with the two side by side (default %(default)s)",
+    )
     trav_exp.set_defaults(run=_reproduce_traversability)
     wander = sub(experiments, "wander", "seed 000 section 5.2: wandering with the learned models")
     wander.add_argument("--model", required=True, help="output directory of `reproduce traversability` (or its model/)")
@@ -385,10 +459,20 @@ def build_parser() -> argparse.ArgumentParser:
     wander.add_argument("--steps", type=_positive_int, default=300, help="controller steps, >= 1 (default 300)")
     wander.add_argument("--seed", type=_seed, default=0, help="seed of the room and the random actions (default 0)")
     wander.add_argument(
-        "--dead-end", choices=("relocate", "stay"), default="relocate",
-        help="after a failed action from a state no action can leave: put the robot down at a random free spot "
-        "(relocate, counted in the report) or leave it there (stay) (choices: %(choices)s; default %(default)s)",
+        "--dead-end", choices=("stay", "relocate"), default="stay",
+        help="after a failed action from a state no action can leave: leave the robot there (stay, the paper's set-up) "
+        "or put it down at a random free spot (relocate, counted in the report) (choices: %(choices)s; default %(default)s)",
     )
+    wander.add_argument(
+        "--remember-failures", action="store_true",
+        help="beyond the paper: an action that just failed is not tried again until the robot has moved, and random "
+        "actions prefer those not yet failed there (with --seeds > 1: run only this controller)",
+    )
+    wander.add_argument(
+        "--seeds", type=_positive_int, default=1,
+        help="rooms SEED, SEED+1, ...; more than 1 runs both controllers side by side (default 1)",
+    )
+    wander.add_argument("--workers", type=_positive_int, default=1, help="runs in parallel with --seeds > 1 (default 1)")
     wander.set_defaults(run=_reproduce_wander)
     gen = sub(experiments, "generalization", "seed 000 section 5.3, Table 1: novel objects")
     gen.add_argument("--out", required=True, help="output directory")
@@ -407,6 +491,8 @@ def build_parser() -> argparse.ArgumentParser:
     online.add_argument("--seed", type=_int_in(0), default=0,
                         help="first seed S (default 0); the last 30 %% of the seeds are the held-out ROC seeds")
     online.add_argument("--max-sim-time", type=_positive_float, default=240.0, help="simulated seconds per run, > 0 (default 240)")
+    online.add_argument("--workers", type=_positive_int, default=None, help="with --backend ray: CPUs of the local cluster (default: all cores)")
+    _backend_options(online)
     online.set_defaults(run=_reproduce_online_traversability)
     rec = sub(experiments, "recognition", "seed 002 section 4.2, Table 4.1: object recognition (2D / 2D + VFH, dominance normalisation)")
     rec.add_argument("--out", required=True, help="output directory (its views/ dataset is reused and completed)")
@@ -416,6 +502,12 @@ def build_parser() -> argparse.ArgumentParser:
     rec.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
     rec.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
     rec.set_defaults(run=_reproduce_recognition)
+    grasp = sub(experiments, "grasping", "seed 002 chapter 5, Tables 5.1-5.2: closed-loop grasping at a table, a fridge and the floor")
+    grasp.add_argument("--out", required=True, help="output directory (its trials/ are reused: resumable per trial)")
+    grasp.add_argument("--trials", type=_positive_int, default=20, help="trials per location and class, and per interactive loop, >= 1 (default 20)")
+    grasp.add_argument("--seed", type=_int_in(0, 2**63 - 1), default=0, help="seed of the placements, starts and pushes (default 0)")
+    grasp.add_argument("--workers", type=_positive_int, default=None, help="trial processes, >= 1 (default: all cores); results do not depend on it")
+    grasp.set_defaults(run=_reproduce_grasping)
     aff = sub(experiments, "affordances", "seed 001 section V, Figs. 5-7 and Table I: affordances as a Bayesian network")
     aff.add_argument("--out", required=True, help="output directory (its dataset/ is reused and completed)")
     aff.add_argument("--interactions", type=_int_in(10), default=400, help="interactions, >= 10 (default 400)")
@@ -439,6 +531,12 @@ def build_parser() -> argparse.ArgumentParser:
         help="object kinds, one or more of: %(choices)s (default: all four)",
     )
     trav.add_argument("--shard-size", type=_positive_int, default=100, help="episodes per shard, >= 1 (default 100)")
+    trav.add_argument(
+        "--layout", choices=("balanced", "paper"), default="balanced",
+        help="object centres 0.5-2.0 m ahead, success rates kept in 30-70 %% (balanced) or the paper's sparser scatter "
+        "out to 3.5 m, no band on the rates (paper) (default %(default)s)",
+    )
+    _backend_options(trav)
     trav.set_defaults(run=_collect_traversability)
     objs = sub(datasets, "objects", "seed 002 turntable views of the household object set: boxes, descriptors (2D + VFH)")
     objs.add_argument("--seed", type=_seed, default=0, help="seed of the views' Kinect noise and RANSAC, in [0, 2**64) (default 0)")
@@ -452,6 +550,7 @@ def build_parser() -> argparse.ArgumentParser:
     aff.add_argument("--seed", type=_seed, default=0, help="root seed in [0, 2**64) (default 0)")
     aff.add_argument("--out", required=True, help="dataset directory (completed if it exists)")
     aff.add_argument("--workers", type=_positive_int, default=None, help="processes, >= 1 (default: all cores)")
+    _backend_options(aff)
     aff.set_defaults(run=_collect_affordances)
 
     # `afford data verify DIR` (issue 17): the logic lives in afford.data.
@@ -479,6 +578,11 @@ def build_parser() -> argparse.ArgumentParser:
     bench_episode.add_argument("--episodes", type=_positive_int, default=300, help="episodes per repetition (default 300)")
     bench_episode.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per thread count (default 3)")
     _bench_output(bench_episode, _bench_episode)
+    bench_env = sub(kernels, "env", "Gymnasium Traversability-v0 steps per second, vectorised and looped (pip install 'afford[rl]')")
+    bench_env.add_argument("--envs", type=_positive_int, default=8, help="environments stepped together (default 8)")
+    bench_env.add_argument("--steps", type=_positive_int, default=10, help="steps of each environment per repetition (default 10)")
+    bench_env.add_argument("--repeats", type=_positive_int, default=3, help="repetitions per case (default 3)")
+    _bench_output(bench_env, _bench_env)
     bench_relief = sub(kernels, "relief", "ReliefF weights (1,000 x 35,100), optionally against skrebate")
     bench_relief.add_argument("--samples", type=_positive_int, default=1000, help="rows (default 1000)")
     bench_relief.add_argument("--features", type=_positive_int, default=35100, help="columns (default 35100)")

@@ -10,7 +10,7 @@ whatever ``workers`` is, and a run killed at any point resumes where it stopped.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Iterable, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
@@ -22,9 +22,10 @@ from afford import _core, _validate
 from afford.data import store, traversability
 from afford.exceptions import InvalidParameterError
 from afford.scanner import Scanner
-from afford.sim import ACTIONS, OBJECT_KINDS
+from afford.sim import ACTIONS, OBJECT_KINDS, WHEEL_SPEEDS_M_S
 
 __all__ = [
+    "LAYOUTS",
     "ObjectsCollectConfig",
     "TraversabilityCollectConfig",
     "collect_objects",
@@ -37,6 +38,23 @@ SHARD_SIZE = 100
 """Episodes per shard: small enough that a kill loses little, large enough for good Parquet."""
 
 _EPISODE_DEFAULTS: dict[str, Any] = dict(_core.TRAVERSABILITY_EPISODE_DEFAULTS)
+
+PAPER_LAYOUT_MAX_DISTANCE_M = 3.5
+"""Farthest object centre of the paper's scatter (m). The paper scatters its 10 objects "in
+[-90, +90] degrees of the robot's frontal area ... within a certain distance" and gives neither
+the distance nor the base rates; 3.5 m is about the reach of the seven actions' 1.3 m (0.8 m
+of travel plus the robot's half-length and an object's) times the balanced layout's 2.0 / 0.75,
+so most objects lie beyond anything an action touches, as in a room seen from the middle."""
+
+LAYOUTS: dict[str, dict[str, float]] = {
+    "balanced": {"min_distance_m": float(_EPISODE_DEFAULTS["min_distance_m"]), "max_distance_m": float(_EPISODE_DEFAULTS["max_distance_m"])},
+    "paper": {"min_distance_m": float(_EPISODE_DEFAULTS["min_distance_m"]), "max_distance_m": PAPER_LAYOUT_MAX_DISTANCE_M},
+}
+"""Where random episodes put their objects (centre distances in the frontal half-plane).
+``balanced`` (the default): 0.5-2.0 m, dense enough that every action succeeds in 30-70 % of
+the episodes (forward and the 30-degree turns) so that accuracy is not a base rate;
+``paper``: the same 10 objects out to :data:`PAPER_LAYOUT_MAX_DISTANCE_M`, no band on the
+rates, everything else equal."""
 
 
 @dataclass(frozen=True, kw_only=True)
@@ -51,6 +69,20 @@ class TraversabilityCollectConfig:
     min_distance_m: float = float(_EPISODE_DEFAULTS["min_distance_m"])
     max_distance_m: float = float(_EPISODE_DEFAULTS["max_distance_m"])
     shard_size: int = SHARD_SIZE
+
+    @classmethod
+    def for_layout(cls, layout: str, **kwargs: Any) -> TraversabilityCollectConfig:
+        """The config with the object distances of ``layout`` (one of :data:`LAYOUTS`).
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            An unknown layout.
+        """
+        if layout not in LAYOUTS:
+            raise InvalidParameterError(f"invalid layout = {layout!r}: expected one of {', '.join(LAYOUTS)}")
+        distances = LAYOUTS[layout]
+        return cls(min_distance_m=distances["min_distance_m"], max_distance_m=distances["max_distance_m"], **kwargs)
 
     def validate(self) -> None:
         for name in ("episodes", "n_objects", "shard_size"):
@@ -81,6 +113,8 @@ class TraversabilityCollectConfig:
             },
             # The collection scans with the default scanner; record its geometry.
             "scanner": Scanner().config,
+            # And the actions the labels come from: a dataset of other actions is another config.
+            "actions": {a: list(WHEEL_SPEEDS_M_S[a]) for a in ACTIONS},
         }
 
 
@@ -103,6 +137,12 @@ def _collect_batch(config: TraversabilityCollectConfig, episode_ids: list[int], 
     )
 
 
+def _collect_shard(args: tuple[TraversabilityCollectConfig, int, int]) -> dict[str, Any]:
+    """One shard's episodes on one thread: a Ray task of :func:`collect_traversability`."""
+    config, start, stop = args
+    return _collect_batch(config, list(range(start, stop)), 1)
+
+
 def collect_traversability(
     out: str | os.PathLike[str],
     config: TraversabilityCollectConfig = TraversabilityCollectConfig(),
@@ -110,6 +150,8 @@ def collect_traversability(
     workers: int | None = None,
     progress: bool = True,
     note: Callable[[str], object] | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> Path:
     """Collects (or completes) the traversability dataset in ``out``.
 
@@ -120,12 +162,19 @@ def collect_traversability(
         config, they are verified and only the missing or bad ones are (re)collected.
     config : TraversabilityCollectConfig
     workers : int, optional
-        Threads to simulate on (default: all cores). The result does not depend on it.
+        Threads to simulate on (default: all cores); with ``backend="ray"`` and no
+        ``address``, the CPUs of the local cluster started. The result does not depend on it.
     progress : bool, default True
         Show a tqdm progress bar (in episodes).
     note : callable, optional
         Receives one line per repair (a corrupt, truncated or missing shard regenerated, a
         torn manifest line dropped, temporary files removed); default: print to stdout.
+    backend : {"local", "ray"}, default "local"
+        ``"ray"`` computes each shard as a single-threaded Ray task (:mod:`afford.backends`);
+        this process still writes every shard, so the bytes are the local backend's.
+    address : str, optional
+        The Ray cluster to use (``ray.init(address=...)``); default: a local cluster started
+        and shut down by the call.
 
     Returns
     -------
@@ -148,8 +197,11 @@ def collect_traversability(
     """
     from tqdm import tqdm
 
+    from afford import backends
+
     config.validate()
     _validate.workers(workers)
+    backends.check_backend(backend, address)
     say = note if note is not None else print
     with store.DatasetWriter(out, config.to_toml(), metadata=traversability.shard_metadata()) as writer:
         for line in writer.report.notes():
@@ -157,8 +209,15 @@ def collect_traversability(
         todo = writer.missing(store.plan_shards(config.episodes, config.shard_size))
         done_episodes = config.episodes - sum(shard.rows for shard in todo)
         with tqdm(total=config.episodes, initial=done_episodes, unit="episode", disable=not progress, desc="collect") as bar:
-            for shard in todo:
-                batch = _collect_batch(config, list(range(shard.start, shard.stop)), workers)
+            if backend == "local":
+                batches: Iterable[dict[str, Any]] = (
+                    _collect_batch(config, list(range(shard.start, shard.stop)), workers) for shard in todo
+                )
+            else:
+                batches = backends.map_in_order(
+                    _collect_shard, [(config, s.start, s.stop) for s in todo], backend=backend, address=address, cpus=workers
+                )
+            for shard, batch in zip(todo, batches):
                 writer.write(shard, episode_table(batch, int(config.seed)))
                 bar.update(shard.rows)
     return Path(out)

@@ -50,6 +50,7 @@ __all__ = [
     "TRAVERSABILITY_MAX_OBJECTS",
     "OUTDOOR_SCENARIOS",
     "SUCCESS_FRACTION",
+    "WHEEL_SPEEDS_M_S",
     "SURFACE_CLASSES",
     "TABLETOP_ACTIONS",
     "TABLETOP_CALIBRATION",
@@ -70,6 +71,13 @@ __all__ = [
 ACTIONS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_ACTIONS)
 """The seven actions in wandering priority order: ``forward``, then turns to either side by a
 heading change of 30, 60 and 90 degrees over the action (``left_30``, ``right_30``, ...)."""
+
+WHEEL_SPEEDS_M_S: dict[str, tuple[float, float]] = {
+    a: (float(l), float(r)) for a, (l, r) in zip(ACTIONS, _core.TRAVERSABILITY_WHEEL_SPEEDS_M_S, strict=True)
+}
+"""Each action's (left, right) wheel speeds (m/s), held for 2 s: forward and the 30-degree arcs
+at 0.4 m/s, the 60-degree turns about a point 0.25 m from the centre (inner wheels creeping
+forward), the 90-degree turns pivoting about the stopped inner wheels."""
 
 OBJECT_KINDS: tuple[str, ...] = tuple(_core.TRAVERSABILITY_OBJECT_KINDS)
 """The object kinds random episodes are drawn from (used to generate scenes and to break
@@ -104,11 +112,16 @@ class ActionOutcome:
     action : str
         The action's name.
     success : bool
-        ``displacement_m >= SUCCESS_FRACTION * expected_displacement_m`` (0.8).
+        ``displacement_m >= SUCCESS_FRACTION * expected_displacement_m`` (0.8) and, for a turn,
+        ``heading_change_rad`` at least ``SUCCESS_FRACTION`` of ``expected_heading_change_rad``.
     displacement_m : float
         Planar distance between the robot's start and end positions (m).
     expected_displacement_m : float
         The same action's displacement in free space (m).
+    heading_change_rad : float
+        Heading change from start to end (rad, positive left).
+    expected_heading_change_rad : float
+        The same action's heading change in free space (rad).
     contacts : tuple of int
         Indices (into the world's objects) of the objects the robot touched, ascending.
     final_pose : tuple of float
@@ -119,6 +132,8 @@ class ActionOutcome:
     success: bool
     displacement_m: float
     expected_displacement_m: float
+    heading_change_rad: float
+    expected_heading_change_rad: float
     contacts: tuple[int, ...]
     final_pose: tuple[float, float, float]
 
@@ -136,6 +151,8 @@ class ActionOutcome:
             success=bool(native["success"]),
             displacement_m=float(native["displacement_m"]),
             expected_displacement_m=float(native["expected_displacement_m"]),
+            heading_change_rad=float(native["heading_change_rad"]),
+            expected_heading_change_rad=float(native["expected_heading_change_rad"]),
             contacts=tuple(int(i) for i in native["contacts"]),
             final_pose=tuple(float(v) for v in native["final_pose"]),  # type: ignore[arg-type]
         )
@@ -447,8 +464,11 @@ TABLETOP_ACTIONS: tuple[str, ...] = tuple(_core.TABLETOP_ACTIONS)
 TABLETOP_CALIBRATION: dict[str, Any] = dict(_core.TABLETOP_CALIBRATION)
 """The tabletop's fixed action parameters and hand limits (afford-sim's
 ``tabletop/calibration.rs``, their one home): table height, ``lean_t``'s speed, ``poke``'s
-acceleration and speed cap, the finger force, the end effector's force cap, the finger gaps and
-the hand's home point."""
+acceleration and speed cap, the finger force, the end effector's force cap, the finger gaps,
+the hand's home point (where the arm rests between actions), and the pushes' run-up
+(``approach_standoff_m``: a lean or poke starts that far before its poi, on the line from the
+robot's base) with the positioning moves' height and speed (``transit_z_m``,
+``transit_speed_m_s``)."""
 
 Pose7 = tuple[float, float, float, float, float, float, float]
 
@@ -464,14 +484,16 @@ class TabletopOutcome:
     poi : tuple of float or None
         The point of interest given (m).
     steps : int
-        Physics steps of 1/240 s the action ran (the 0.5 s of settling after it excluded).
+        Physics steps of 1/240 s the action proper ran (the positioning moves of a lean or poke
+        to its run-up and back home, and the 0.5 s of settling, excluded).
     end_effector_force_max_n, end_effector_force_mean_n : float
         Largest and mean magnitude of the net contact force on the hand during the action (N),
         as a wrist force sensor reads it.
     finger_gap_before_m, finger_gap_after_m : float
         Gap between the fingers' inner faces before and after (m).
     tcp_before_m, tcp_after_m : tuple of float
-        The tool centre point (between the fingertips) before and after (m).
+        The tool centre point (between the fingertips) when the action proper starts (a lean's
+        or poke's run-up pose) and after it and its settling, before the arm returns home (m).
     end_effector_moved_m : float
         Distance between those two points (m).
     reached_poi : bool
@@ -586,10 +608,13 @@ class TabletopWorld:
         """Runs action ``name`` from the current state and reports what it did.
 
         ``lean_t`` moves the tool centre point straight to ``poi`` at 0.1 m/s, ``poke`` the same
-        from rest at 1 m/s^2 (capped at 0.5 m/s); a blocked move gives up 1 s after its nominal
-        duration. ``open_g`` and ``close_g`` drive the fingers with the fixed force for 1 s (the
-        poi is ignored). The hand then holds still for 0.5 s; objects that left the table are
-        put back (where the last reset placed them if clear, else at a random clear spot).
+        from rest at 1 m/s^2 (capped at 0.5 m/s), each from its run-up pose 12 cm before the poi
+        on the line from the robot's base (the arm gets there over the objects first); a
+        blocked move gives up 1 s after its nominal duration; the hand holds still for 0.5 s,
+        then the arm returns home over the objects and settles. ``open_g`` and ``close_g`` drive
+        the fingers with the fixed force for 1 s where the hand is (the poi is ignored), then
+        hold still for 0.5 s. Objects that left the table are put back (where the last reset
+        placed them if clear, else at a random clear spot).
 
         Parameters
         ----------
@@ -878,6 +903,22 @@ class HouseholdWorld:
             raise _validate.type_error("rig", rig, "an afford.CameraRig")
         position, rotation = self.kinect_pose()
         return rig.render(self.scene(), position=position, rotation=rotation, seed=seed, path=path, threads=threads)  # type: ignore[arg-type]
+
+    def push_object(self, index: int, dx_m: float, dy_m: float) -> float:
+        """The experimenter moves placed object ``index`` (0 is the target) by ``(dx_m, dy_m)``
+        across its support (seed 002's interactive grasping, fig. 5.11): picked up and put down
+        displaced, same height and orientation, at rest. Into furniture or another object, the
+        next step's contacts push it out; off the support's edge, it falls. Returns the
+        displacement's length (m).
+
+        Raises
+        ------
+        afford.InvalidParameterError
+            ``index`` not a placed object, a non-finite displacement or one longer than
+            ``HOUSEHOLD_CALIBRATION["max_push_m"]`` (0.5 m).
+        """
+        return float(self._native.push_object(
+            _validate.integer("index", index, maximum=2**32), _validate.real("dx_m", dx_m), _validate.real("dy_m", dy_m)))
 
     def held(self, duration_s: float = 2.0) -> int | None:
         """Evaluation (truth): the base stands, the hip holds and the gripper keeps its command

@@ -20,9 +20,10 @@
 //! | [`planning`] | [`planning::plan_grid_path`]: A* on an 8-connected cost grid | 003 |
 //! | [`cloud`] | PCL's point-cloud kernels over `[f64; 3]` rows, NaN rows skipped: [`cloud::neighbors::NeighborIndex`] (k nearest, radius) and [`cloud::neighbors::GridIndex`] (the same neighbourhoods per voxel bucket, for normals and FPFH) and [`cloud::organised::OrganisedIndex`] (the same, from a pixel rectangle of an organised frame: [`cloud::normals::normals_organised`]), [`cloud::voxel::voxel_downsample`], [`cloud::normals::normals`], [`cloud::ransac::segment_planes`] (and [`cloud::ransac::off_plane_rows`], the rows left), [`cloud::euclidean::euclidean_clusters`]; [`cloud::localise::localise_frame`], seed 002's frame-to-Kinect-boxes pipeline in one call ([`cloud::localise::localise_depth`]: from the depth image) | 001, 002 |
 //! | [`image`] | [`image::descriptor_2d`]: the 256-D 2D descriptor (HSV histograms, GLCM properties, Canny edge orientations), each part equal to scikit-image; [`image::object_descriptor`], the 564-D 2D + VFH descriptor of one object (the halves in a rayon join) | 002 |
-//! | [`rgbd`] | [`rgbd::KinectCamera`], [`rgbd::ColorCamera`], [`rgbd::CameraRig`] -> [`rgbd::RgbdFrame`]: seed 002's calibrated Kinect + HD rig from any 6-DoF pose, the Kinect's depth effects, eqs. 3.7-3.12's box projection; fast analytic path (projected-box pixel bounds per part) + parry reference | 002 |
+//! | [`rgbd`] | [`rgbd::KinectCamera`], [`rgbd::ColorCamera`], [`rgbd::CameraRig`] -> [`rgbd::RgbdFrame`]: seed 002's calibrated Kinect + HD rig from any 6-DoF pose, the Kinect's depth effects, eqs. 3.7-3.12's box projection; fast analytic path (projected-box pixel bounds per part) + parry reference; effects in place, disparity quantisation by look-up | 002 |
 //! | [`cloud::fpfh`], [`cloud::vfh`] | FPFH-33 per point, VFH-308 per object: PCL 1.13's definitions and bins | 001, 002 |
 //! | [`cloud::supervoxels`], [`cloud::mean_shift`] | VCCS supervoxels (PCL 1.13 SupervoxelClustering, labels equal to PCL's), seed 001's 39-D supervoxel features; mean shift equal to scikit-learn's MeanShift | 001 |
+//! | [`tracking`] | [`tracking::search_window`]: seed 002's model-based tracker's window search (colour likelihood, summed-area table, coarse-to-fine inside-minus-ring box score) and [`tracking::box_histograms`]; the tracker is `afford.grasping.tracker` | 002 |
 //! | [`error`] | [`CoreError`]: every variant names the offending input | all |
 //!
 //! Frames are right-handed with z up; the robot frame has x forward and y left. Units are SI
@@ -53,6 +54,7 @@ pub mod rgbd;
 pub mod scanner;
 pub mod scene;
 pub mod terrain;
+pub mod tracking;
 
 pub use error::CoreError;
 
