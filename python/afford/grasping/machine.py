@@ -315,8 +315,8 @@ class GraspingMachine:
         width, height = intrinsics.width, intrinsics.height
         # afford.tabletop.localise's native pipeline with its settings, except the share of
         # points left when plane removal stops (REMAINING_FRACTIONS).
-        found = _core.localise_frame(
-            np.ascontiguousarray(kinect_frame.points(), dtype=np.float32),
+        found = _core.localise_depth(
+            np.ascontiguousarray(kinect_frame.depth, dtype=np.float32),
             (float(intrinsics.fx), float(intrinsics.fy), float(intrinsics.cx), float(intrinsics.cy)),
             max_depth_m=float(L["max_depth_m"]), distance_m=float(L["distance_m"]),
             max_iterations=int(cloud.CLOUD_DEFAULTS["max_iterations"]), min_inliers=int(cloud.CLOUD_DEFAULTS["min_inliers"]),
