@@ -5,8 +5,8 @@
 
 use std::hint::black_box;
 
-use afford_core::camera::{Camera, CameraConfig};
 use afford_core::camera::testing::bench_terrain;
+use afford_core::camera::{Camera, CameraConfig};
 use criterion::{criterion_main, Criterion};
 
 fn camera(c: &mut Criterion) {

@@ -23,7 +23,11 @@ fn picture(object: PixelBox) -> Vec<u8> {
                 data[p..p + 3].copy_from_slice(&[40, 200, 60]);
             } else {
                 let hash = (u as u32).wrapping_mul(2_654_435_761) ^ (v as u32).wrapping_mul(40_503);
-                data[p..p + 3].copy_from_slice(&[(hash >> 8) as u8 | 0x80, (hash >> 16) as u8 & 0x7f, (hash >> 24) as u8]);
+                data[p..p + 3].copy_from_slice(&[
+                    (hash >> 8) as u8 | 0x80,
+                    (hash >> 16) as u8 & 0x7f,
+                    (hash >> 24) as u8,
+                ]);
             }
         }
     }
@@ -37,11 +41,24 @@ fn benches(c: &mut Criterion) {
     let mut lut = vec![0.0_f32; 512];
     lut[colour_bin([40, 200, 60], 5, 8)] = 1.0;
     let scales = [0.9, 1.0, 1.1];
-    let track_sizes: Vec<(usize, usize)> =
-        scales.iter().flat_map(|sx| scales.iter().map(move |sy| ((60.0 * sx) as usize, (100.0 * sy) as usize))).collect();
-    let track = WindowSearch { window: PixelBox { u0: 255, v0: 75, u1: 404, v1: 324 }, sizes: &track_sizes, stride: 4, fine_scales: &scales };
-    let detect_sizes: Vec<(usize, usize)> = [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|s| ((60.0 * s) as usize, (100.0 * s) as usize)).collect();
-    let detect = WindowSearch { window: PixelBox { u0: 0, v0: 0, u1: W - 1, v1: H - 1 }, sizes: &detect_sizes, stride: 15, fine_scales: &scales };
+    let track_sizes: Vec<(usize, usize)> = scales
+        .iter()
+        .flat_map(|sx| scales.iter().map(move |sy| ((60.0 * sx) as usize, (100.0 * sy) as usize)))
+        .collect();
+    let track = WindowSearch {
+        window: PixelBox { u0: 255, v0: 75, u1: 404, v1: 324 },
+        sizes: &track_sizes,
+        stride: 4,
+        fine_scales: &scales,
+    };
+    let detect_sizes: Vec<(usize, usize)> =
+        [0.5, 0.7, 1.0, 1.4, 2.0].iter().map(|s| ((60.0 * s) as usize, (100.0 * s) as usize)).collect();
+    let detect = WindowSearch {
+        window: PixelBox { u0: 0, v0: 0, u1: W - 1, v1: H - 1 },
+        sizes: &detect_sizes,
+        stride: 15,
+        fine_scales: &scales,
+    };
     let mut group = c.benchmark_group("tracking");
     group.throughput(Throughput::Elements(1));
     group.bench_function("track", |b| b.iter(|| search_window(&image, &lut, 8, &track)));

@@ -30,12 +30,8 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         // (0.225, +-0.165) is `0.225 cos a + 0.165 |sin a|` from the centre along the normal.
         let reach = 0.225 * angle.cos() + 0.165 * angle.sin().abs();
         let centre = reach + gap_m + 0.1;
-        let wall = SceneObject::new(
-            Shape::Box { size: [0.2, 6.0, 0.5] },
-            centre * angle.cos(),
-            centre * angle.sin(),
-            angle,
-        );
+        let wall =
+            SceneObject::new(Shape::Box { size: [0.2, 6.0, 0.5] }, centre * angle.cos(), centre * angle.sin(), angle);
         let world = TraversabilityWorld::new(vec![wall])?;
         println!("wall gap {gap_m:.3} m, angle {angle_deg:+.0} deg:");
         let outcomes = world.try_all_actions();

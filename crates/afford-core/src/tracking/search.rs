@@ -151,14 +151,21 @@ impl Integral {
 
     /// The best `(x, y, w, h, score)` over `sizes` and corners on a `stride` grid (or every
     /// corner within `around = (x, y, r)`'s +-r); ties go to the first in (size, y, x) order.
-    fn best(&self, sizes: &[(usize, usize)], stride: usize, around: Option<(usize, usize, usize)>) -> Option<(usize, usize, usize, usize, f64)> {
+    fn best(
+        &self,
+        sizes: &[(usize, usize)],
+        stride: usize,
+        around: Option<(usize, usize, usize)>,
+    ) -> Option<(usize, usize, usize, usize, f64)> {
         let mut best: Option<(usize, usize, usize, usize, f64)> = None;
         for &(w, h) in sizes {
             if w > self.width || h > self.height || w == 0 || h == 0 {
                 continue;
             }
             let (xs, ys): (Vec<usize>, Vec<usize>) = match around {
-                None => ((0..=self.width - w).step_by(stride).collect(), (0..=self.height - h).step_by(stride).collect()),
+                None => {
+                    ((0..=self.width - w).step_by(stride).collect(), (0..=self.height - h).step_by(stride).collect())
+                }
                 Some((cx, cy, r)) => {
                     let xs = cx.saturating_sub(r)..=(self.width - w).min(cx + r);
                     let ys = cy.saturating_sub(r)..=(self.height - h).min(cy + r);
@@ -193,12 +200,21 @@ fn scaled_size(value: f64, limit: usize) -> usize {
 /// # Errors
 /// A bad image, `bins_per_channel` not a power of two in [2, 64], a `lut` of the wrong length,
 /// a window not inside the image, a zero stride, a non-finite or negative scale.
-pub fn search_window(image: &RgbImage<'_>, lut: &[f32], bins_per_channel: usize, search: &WindowSearch<'_>) -> Result<Option<Candidate>, CoreError> {
+pub fn search_window(
+    image: &RgbImage<'_>,
+    lut: &[f32],
+    bins_per_channel: usize,
+    search: &WindowSearch<'_>,
+) -> Result<Option<Candidate>, CoreError> {
     image.validate("rgb")?;
     let shift = shift_of(bins_per_channel)?;
     let bins = bins_per_channel.pow(3);
     if lut.len() != bins {
-        return Err(CoreError::Shape { name: "lut".into(), got: format!("({},)", lut.len()), expected: format!("({bins},)") });
+        return Err(CoreError::Shape {
+            name: "lut".into(),
+            got: format!("({},)", lut.len()),
+            expected: format!("({bins},)"),
+        });
     }
     search.window.check("window", image)?;
     if search.stride == 0 {
@@ -232,7 +248,12 @@ pub fn search_window(image: &RgbImage<'_>, lut: &[f32], bins_per_channel: usize,
 ///
 /// # Errors
 /// A bad image, `bins_per_channel` not a power of two in [2, 64], `bounds` not inside the image.
-pub fn box_histograms(image: &RgbImage<'_>, bounds: PixelBox, ring_px: (usize, usize), bins_per_channel: usize) -> Result<BoxHistograms, CoreError> {
+pub fn box_histograms(
+    image: &RgbImage<'_>,
+    bounds: PixelBox,
+    ring_px: (usize, usize),
+    bins_per_channel: usize,
+) -> Result<BoxHistograms, CoreError> {
     image.validate("rgb")?;
     let shift = shift_of(bins_per_channel)?;
     bounds.check("box_px", image)?;
@@ -307,7 +328,12 @@ mod tests {
         // Start from a box of the wrong size and place: the coarse pass at stride 4 and three
         // sizes, then the fine pass, must land on the rectangle itself.
         let sizes = [(18, 23), (20, 25)];
-        let search = WindowSearch { window: PixelBox { u0: 0, v0: 0, u1: w - 1, v1: h - 1 }, sizes: &sizes, stride: 4, fine_scales: &[0.9, 1.0, 1.1] };
+        let search = WindowSearch {
+            window: PixelBox { u0: 0, v0: 0, u1: w - 1, v1: h - 1 },
+            sizes: &sizes,
+            stride: 4,
+            fine_scales: &[0.9, 1.0, 1.1],
+        };
         let found = search_window(&image, &red_lut(8), 8, &search)?.expect("a size fits");
         assert_eq!(found.bounds, red);
         assert_eq!(found.score, 1.0);
@@ -360,7 +386,12 @@ mod tests {
         let data = vec![0_u8; 10 * 10 * 3];
         let image = RgbImage { width: 10, height: 10, data: &data };
         let sizes = [(3, 3)];
-        let ok = WindowSearch { window: PixelBox { u0: 0, v0: 0, u1: 9, v1: 9 }, sizes: &sizes, stride: 1, fine_scales: &[1.0] };
+        let ok = WindowSearch {
+            window: PixelBox { u0: 0, v0: 0, u1: 9, v1: 9 },
+            sizes: &sizes,
+            stride: 1,
+            fine_scales: &[1.0],
+        };
         assert!(search_window(&image, &red_lut(8), 6, &ok).is_err());
         assert!(search_window(&image, &red_lut(4), 8, &ok).is_err());
         let outside = WindowSearch { window: PixelBox { u0: 0, v0: 0, u1: 10, v1: 9 }, ..ok };

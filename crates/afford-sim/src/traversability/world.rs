@@ -200,7 +200,11 @@ impl TraversabilityWorld {
     }
 
     /// Runs `action` and judges it against its free-space `(displacement, heading change)`.
-    fn judge(&mut self, action: &Action, (expected_displacement_m, expected_heading_change_rad): (f64, f64)) -> ActionOutcome {
+    fn judge(
+        &mut self,
+        action: &Action,
+        (expected_displacement_m, expected_heading_change_rad): (f64, f64),
+    ) -> ActionOutcome {
         let start_yaw = self.state.robot_pose().2;
         let (displacement_m, contacts, final_pose) = self.simulate(action);
         let heading_change_rad = wrap_angle_rad(final_pose.yaw - start_yaw);
