@@ -453,6 +453,21 @@ def _progress(total: int, enabled: bool) -> Callable[[str], None]:
     return advance
 
 
+
+def _approach_errors(records: list[dict[str, Any]], location: str, n: int = 3) -> list[list[Any]]:
+    """The visual approach's error rows (planar and depth phases) of the first ``n`` held
+    trials at ``location`` that have any: the trajectories of figs. 5.5 and 5.9."""
+    out: list[list[Any]] = []
+    for r in records:
+        if len(out) >= n:
+            break
+        if r["kind"] != "location" or r["location"] != location or not r["success"]:
+            continue
+        e = [row for row in r["errors"] if row[4] in ("planar", "depth")]
+        if e:
+            out.append(e)
+    return out
+
 def _figures(root: Path, records: list[dict[str, Any]], plan: list[dict[str, Any]],
              tracker_factory: Callable[[Any], Any] | None) -> None:
     import matplotlib
@@ -469,18 +484,11 @@ def _figures(root: Path, records: list[dict[str, Any]], plan: list[dict[str, Any
     fig, axes = plt.subplots(1, 2, figsize=(12, 5.5))
     for ax, zoom in zip(axes, (False, True)):
         for location in LOCATIONS:
-            shown = 0
-            for r in records:
-                if r["kind"] != "location" or r["location"] != location or not r["success"] or shown >= 3:
-                    continue
-                e = [row for row in r["errors"] if row[4] in ("planar", "depth")]
-                if not e:
-                    continue
+            for shown, e in enumerate(_approach_errors(records, location)):
                 x = 1e3 * np.array([row[1] for row in e])
                 y = 1e3 * np.array([row[2] for row in e])
                 ax.plot(x, y, "-", color=colours[location], alpha=0.7, lw=1, label=location if shown == 0 else None)
                 ax.plot(x[:1], y[:1], "o", color=colours[location], ms=4)
-                shown += 1
         ax.add_patch(Ellipse((0, 0), 2e3 * xt, 2e3 * yt, fill=False, color="k", lw=1.5))
         ax.axhline(0, color="0.8", lw=0.5)
         ax.axvline(0, color="0.8", lw=0.5)
@@ -500,17 +508,10 @@ def _figures(root: Path, records: list[dict[str, Any]], plan: list[dict[str, Any
     # fig. 5.9: the height error converging at each location.
     fig, ax = plt.subplots(figsize=(8, 5))
     for location in LOCATIONS:
-        shown = 0
-        for r in records:
-            if r["kind"] != "location" or r["location"] != location or not r["success"] or shown >= 3:
-                continue
-            e = [row for row in r["errors"] if row[4] in ("planar", "depth")]
-            if not e:
-                continue
+        for shown, e in enumerate(_approach_errors(records, location)):
             t = np.array([row[0] for row in e])
             ax.plot(t - t[0], 1e3 * np.array([row[2] for row in e]), color=colours[location], alpha=0.8,
                     label=location if shown == 0 else None)
-            shown += 1
     ax.axhspan(-1e3 * yt, 1e3 * yt, color="0.9")
     ax.set_xlabel("time since tracking started (s)")
     ax.set_ylabel("height (y) error (mm, + object below the gripper)")
