@@ -109,3 +109,18 @@ def test_online_traversability_on_ray_is_the_local_experiment(cluster: Any, tmp_
 
     assert run(tmp_path / "ray", "ray") == run(tmp_path / "local", "local")
     assert _hashes(tmp_path / "ray" / "runs") == _hashes(tmp_path / "local" / "runs")
+
+
+def test_grasping_on_ray_is_the_local_experiment(cluster: Any, tmp_path: Path) -> None:
+    from afford.experiments.grasping import run_grasping
+
+    def run(out: Path, backend: str) -> list[dict[str, Any]]:
+        run_grasping(out, trials=1, workers=2, progress=False, figures=False, backend=backend)
+        # Every trial record, less what the clock measures.
+        records = [json.loads(p.read_text()) for p in sorted((out / "trials").glob("*-*.json"))]
+        return [{k: v for k, v in r.items() if k not in ("wall_s", "cpu_s")} for r in records]
+
+    from afford.experiments.grasping import trial_plan
+
+    ray_records = run(tmp_path / "ray", "ray")
+    assert ray_records == run(tmp_path / "local", "local") and len(ray_records) == len(trial_plan(1, 0))

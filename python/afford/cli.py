@@ -21,7 +21,7 @@ from typing import Any, NoReturn
 
 import afford
 from afford import _fs
-from afford.exceptions import AffordError, DatasetError, DatasetLockedError, StorageError
+from afford.exceptions import AffordError, DatasetError, DatasetLockedError, InvalidParameterError, StorageError
 
 __all__ = ["EXIT_CODES", "build_parser", "main"]
 
@@ -137,8 +137,12 @@ def _reproduce_traversability(args: argparse.Namespace) -> int:
 
 
 def _reproduce_wander(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.experiments.wander import run_wander
 
+    check_backend(args.backend, args.address)
+    if args.backend != "local" and args.seeds == 1:
+        raise InvalidParameterError(f"invalid backend = {args.backend!r}: a single wander run has no tasks to spread (use --seeds N > 1)")
     model = Path(args.model)
     if not model.is_dir():
         raise StorageError(f"--model {args.model} does not exist or is not a directory (give the --out of `reproduce traversability`)")
@@ -148,7 +152,8 @@ def _reproduce_wander(args: argparse.Namespace) -> int:
 
         controllers = ("remember_failures",) if args.remember_failures else CONTROLLERS
         s = run_wander_seeds(model, out, seeds=args.seeds, first_seed=args.seed, objects=args.objects, steps=args.steps,
-                             dead_end=args.dead_end, controllers=controllers, workers=args.workers)
+                             dead_end=args.dead_end, controllers=controllers, workers=args.workers, backend=args.backend,
+                             address=args.address)
         for name, v in s["controllers"].items():
             print(
                 f"{name}: {v['success_rate_mean']:.1%} mean executed success over {args.seeds} seeds "
@@ -214,10 +219,12 @@ def _reproduce_recognition(args: argparse.Namespace) -> int:
 
 
 def _reproduce_grasping(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.experiments.grasping import run_grasping
 
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    r = run_grasping(out, trials=args.trials, seed=args.seed, workers=args.workers)
+    r = run_grasping(out, trials=args.trials, seed=args.seed, workers=args.workers, backend=args.backend, address=args.address)
     for location, cells in r["locations"].items():
         t = cells["mean_time_s"]
         print(f"{location}: simple {100 * cells['simple']['precision']:.0f} %, complex {100 * cells['complex']['precision']:.0f} % "
@@ -473,6 +480,7 @@ def build_parser() -> argparse.ArgumentParser:
         help="rooms SEED, SEED+1, ...; more than 1 runs both controllers side by side (default 1)",
     )
     wander.add_argument("--workers", type=_positive_int, default=1, help="runs in parallel with --seeds > 1 (default 1)")
+    _backend_options(wander)
     wander.set_defaults(run=_reproduce_wander)
     gen = sub(experiments, "generalization", "seed 000 section 5.3, Table 1: novel objects")
     gen.add_argument("--out", required=True, help="output directory")
@@ -507,6 +515,7 @@ def build_parser() -> argparse.ArgumentParser:
     grasp.add_argument("--trials", type=_positive_int, default=20, help="trials per location and class, and per interactive loop, >= 1 (default 20)")
     grasp.add_argument("--seed", type=_int_in(0, 2**63 - 1), default=0, help="seed of the placements, starts and pushes (default 0)")
     grasp.add_argument("--workers", type=_positive_int, default=None, help="trial processes, >= 1 (default: all cores); results do not depend on it")
+    _backend_options(grasp)
     grasp.set_defaults(run=_reproduce_grasping)
     aff = sub(experiments, "affordances", "seed 001 section V, Figs. 5-7 and Table I: affordances as a Bayesian network")
     aff.add_argument("--out", required=True, help="output directory (its dataset/ is reused and completed)")

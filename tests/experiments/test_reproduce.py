@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 from pathlib import Path
+from typing import Any
 
 import numpy as np
 import pytest
@@ -218,6 +219,24 @@ def test_wander_seeds_side_by_side(traversability: Path, tmp_path: Path) -> None
                  "--seed", "4", "--out", str(out)]) == 0
     assert {p: p.stat().st_mtime_ns for p in out.glob("*/seed_*/wander.json")} == stamps
     assert json.loads((out / "wander.json").read_text())["controllers"] == s["controllers"]
+
+
+def test_wander_seeds_on_ray_are_the_local_runs(traversability: Path, tmp_path: Path) -> None:
+    ray = pytest.importorskip("ray", reason="the 'ray' extra is not installed")
+    from afford.experiments.wander import run_wander_seeds
+
+    def run(out: Path, backend: str) -> dict[str, Any]:
+        s = run_wander_seeds(traversability, out, seeds=2, first_seed=4, objects=4, steps=2, backend=backend, workers=2)
+        return {c: [{k: v for k, v in r.items() if k != "seconds"} for r in s["controllers"][c]["runs"]] for c in s["controllers"]}
+
+    started = not ray.is_initialized()
+    try:
+        on_ray = run(tmp_path / "ray", "ray")
+    finally:
+        if started and ray.is_initialized():
+            ray.shutdown()
+    assert on_ray == run(tmp_path / "local", "local")
+    assert sorted(on_ray) == ["paper", "remember_failures"] and all(len(v) == 2 for v in on_ray.values())
 
 
 def test_wander_dead_end_policies(traversability: Path, tmp_path: Path) -> None:

@@ -245,7 +245,8 @@ def _trial_worker(args: tuple[dict[str, Any], Path]) -> dict[str, Any]:
 
 
 def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: int | None = None, progress: bool = True,
-                 tracker_factory: Callable[[Any], Any] | None = None, figures: bool = True) -> dict[str, Any]:
+                 tracker_factory: Callable[[Any], Any] | None = None, figures: bool = True, backend: str = "local",
+                 address: str | None = None) -> dict[str, Any]:
     """Runs (or completes) every trial of :func:`trial_plan` into ``out/trials``, then writes
     ``report.json``, ``report.md`` and the figures (``phase_plot.png``, ``height_convergence.png``,
     ``interactive.png``, ``grasp_sequence.png``).
@@ -266,6 +267,12 @@ def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: i
         ``rig -> tracker`` (tests' fakes); default :class:`afford.grasping.tracker.ObjectTracker`.
         Only with ``workers = 1``.
     figures : bool, default True
+    backend : {"local", "ray"}, default "local"
+        ``"ray"``: each trial a Ray task (:mod:`afford.backends`; ``workers`` is then the local
+        cluster's CPUs); this process writes every trial record, so the results are the local
+        backend's apart from timings.
+    address : str, optional
+        The Ray cluster to use; default: a local one started and stopped here.
 
     Raises
     ------
@@ -284,6 +291,11 @@ def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: i
         raise InvalidParameterError(f"invalid seed = {seed!r}: must be an integer in [0, 2**63)")
     if tracker_factory is not None and workers != 1:
         raise InvalidParameterError(f"invalid workers = {workers}: a tracker_factory runs in this process only (workers = 1)")
+    from afford import backends
+
+    backends.check_backend(backend, address)
+    if tracker_factory is not None and backend != "local":
+        raise InvalidParameterError(f"invalid backend = {backend!r}: a tracker_factory runs in this process only (backend 'local')")
     from afford.grasping.machine import GRASP_DEFAULTS, LOCATION_POSES
 
     root = _fs.ensure_directory(out)
@@ -304,7 +316,11 @@ def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: i
     t0 = time.perf_counter()
     todo = [t for t in plan if not (trial_dir / f"{t['name']}.json").exists()]
     bar = _progress(len(todo), progress)
-    if workers == 1 or len(todo) <= 1:
+    if backend == "ray":
+        for trial, record in zip(todo, backends.map_in_order(run_trial, todo, backend=backend, address=address, cpus=workers)):
+            write_json(trial_dir / f"{trial['name']}.json", record)
+            bar(f"{trial['name']}: {'held' if record['success'] else record['cause']}")
+    elif workers == 1 or len(todo) <= 1:
         for trial in todo:
             record = run_trial(trial, tracker_factory=tracker_factory)
             write_json(trial_dir / f"{trial['name']}.json", record)

@@ -505,6 +505,8 @@ def run_wander_seeds(
     dead_end: str = "stay",
     controllers: tuple[str, ...] = CONTROLLERS,
     workers: int = 1,
+    backend: str = "local",
+    address: str | None = None,
 ) -> dict[str, Any]:
     """Both controllers over ``seeds`` rooms; writes ``out/<controller>/seed_<k>/`` (each a
     :func:`run_wander` output), ``out/wander.json`` and ``out/report.md`` side by side.
@@ -524,7 +526,14 @@ def run_wander_seeds(
     controllers : tuple of str, default CONTROLLERS
         Which of :data:`CONTROLLERS` to run.
     workers : int, default 1
-        Runs in parallel (processes).
+        Runs in parallel (processes); with ``backend="ray"`` and no ``address``, the CPUs of
+        the local cluster started.
+    backend : {"local", "ray"}, default "local"
+        ``"ray"``: each run a Ray task (:mod:`afford.backends`); the figures are the local
+        backend's apart from timings. Each task writes its run's directory under ``out``, so
+        with ``address`` ``out`` must be on a filesystem every node shares.
+    address : str, optional
+        The Ray cluster to use; default: a local one started and stopped here.
 
     Returns
     -------
@@ -546,6 +555,9 @@ def run_wander_seeds(
         raise afford.InvalidParameterError(f"invalid controllers = {controllers!r}: expected some of {', '.join(CONTROLLERS)}")
     if dead_end not in DEAD_END_POLICIES:
         raise afford.InvalidParameterError(f"invalid dead_end = {dead_end!r}: expected one of {', '.join(DEAD_END_POLICIES)}")
+    from afford import backends
+
+    backends.check_backend(backend, address)
     t0 = time.perf_counter()
     root = Path(out)
     # Seed by seed, so a study stopped part-way has both controllers on its first rooms; a
@@ -555,7 +567,9 @@ def run_wander_seeds(
         for s in range(first_seed, first_seed + seeds)
         for c in controllers
     ]
-    if workers == 1:
+    if backend == "ray":
+        runs = list(backends.map_in_order(_run_one, jobs, backend=backend, address=address, cpus=workers))
+    elif workers == 1:
         runs = [_run_one(j) for j in jobs]
     else:
         import concurrent.futures
