@@ -124,3 +124,17 @@ def test_grasping_on_ray_is_the_local_experiment(cluster: Any, tmp_path: Path) -
 
     ray_records = run(tmp_path / "ray", "ray")
     assert ray_records == run(tmp_path / "local", "local") and len(ray_records) == len(trial_plan(1, 0))
+
+
+def test_objects_and_affordances_on_ray_are_the_local_bytes(cluster: Any, tmp_path: Path) -> None:
+    from afford.collect import ObjectsCollectConfig, collect_objects
+    from afford.data.affordances import AffordancesCollectConfig, collect_affordances
+
+    objects = ObjectsCollectConfig(seed=3, instances=1, turn_step_deg=360.0, elevations_deg=(45.0,))
+    collect_objects(tmp_path / "o_local", objects, progress=False)
+    collect_objects(tmp_path / "o_ray", objects, progress=False, backend="ray")
+    assert _hashes(tmp_path / "o_ray") == _hashes(tmp_path / "o_local") and len(_hashes(tmp_path / "o_local")) > 1
+    affordances = AffordancesCollectConfig(interactions=4, seed=1, interactions_per_episode=2, shard_size=2)
+    collect_affordances(tmp_path / "a_local", affordances, progress=False, workers=1)
+    collect_affordances(tmp_path / "a_ray", affordances, progress=False, backend="ray")
+    assert _hashes(tmp_path / "a_ray") == _hashes(tmp_path / "a_local") and len(_hashes(tmp_path / "a_local")) == 2

@@ -322,12 +322,14 @@ def _collect_into(out: Path, collect: Callable[[], object]) -> float:
 
 
 def _collect_objects(args: argparse.Namespace) -> int:
+    from afford.backends import check_backend
     from afford.collect import ObjectsCollectConfig, collect_objects
 
     config = ObjectsCollectConfig(seed=args.seed, instances=args.instances, turn_step_deg=args.turn_step)
     config.validate()
+    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
-    seconds = _collect_into(out, lambda: collect_objects(out, config, workers=args.workers))
+    seconds = _collect_into(out, lambda: collect_objects(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{len(config.views())} views in {out} ({seconds:.1f} s)")
     return EXIT_OK
 
@@ -553,6 +555,7 @@ def build_parser() -> argparse.ArgumentParser:
     objs.add_argument("--turn-step", type=_positive_float, default=15.0, help="turntable step in degrees, dividing 360 (default 15)")
     objs.add_argument("--instances", type=_int_in(1, 6), default=5, help="instances per category, 1-6 (default 5)")
     objs.add_argument("--workers", type=_positive_int, default=None, help="render threads, >= 1 (default: all cores)")
+    _backend_options(objs)
     objs.set_defaults(run=_collect_objects)
     aff = sub(datasets, "affordances", "seed 001 tabletop interactions: perceived object, action, detected effects")
     aff.add_argument("--interactions", type=_positive_int, default=400, help="interactions, >= 1 (default 400)")

@@ -377,6 +377,15 @@ def _truth_box(object_index: Any, index: int, window: tuple[int, int, int, int],
     return box
 
 
+def _objects_shard(args: tuple[ObjectsCollectConfig, int, int]) -> list[dict[str, Any]]:
+    """One shard's views on one thread: a Ray task of :func:`collect_objects`."""
+    from afford.rgbd import CameraRig
+
+    config, start, stop = args
+    rig = CameraRig()
+    return [observe_view(view, config, rig=rig, threads=1) for view in config.views()[start:stop]]
+
+
 def collect_objects(
     out: str | os.PathLike[str],
     config: ObjectsCollectConfig = ObjectsCollectConfig(),
@@ -384,12 +393,17 @@ def collect_objects(
     workers: int | None = None,
     progress: bool = True,
     note: Callable[[str], object] | None = None,
+    backend: str = "local",
+    address: str | None = None,
 ) -> Path:
     """Collects (or completes) the object-views dataset in ``out``, a shard per instance.
 
     Every view is a pure function of the config and its ``view_id`` (renders are bit-identical
     for any thread count), so shards are byte-identical whatever ``workers`` is and a run
     killed at any point resumes where it stopped, losing at most the shard in flight.
+
+    ``backend`` and ``address`` are :func:`collect_traversability`'s: with ``"ray"`` each shard
+    (an instance's views) is a single-threaded Ray task and this process writes the shards.
 
     Raises
     ------
@@ -398,11 +412,13 @@ def collect_objects(
     """
     from tqdm import tqdm
 
+    from afford import backends
     from afford.data import objects as objects_data
     from afford.rgbd import CameraRig
 
     config.validate()
     _validate.workers(workers)
+    backends.check_backend(backend, address)
     say = note if note is not None else print
     views = config.views()
     rig = CameraRig()
@@ -413,6 +429,12 @@ def collect_objects(
         todo = writer.missing(store.plan_shards(len(views), toml["dataset"]["shard_size"]))
         done = len(views) - sum(shard.rows for shard in todo)
         with tqdm(total=len(views), initial=done, unit="view", disable=not progress, desc="collect objects") as bar:
+            if backend == "ray":
+                tasks = [(config, s.start, s.stop) for s in todo]
+                for shard, rows in zip(todo, backends.map_in_order(_objects_shard, tasks, backend=backend, address=address, cpus=workers)):
+                    writer.write(shard, objects_data.view_table(rows))
+                    bar.update(shard.rows)
+                todo = []
             for shard in todo:
                 rows = []
                 for view in views[shard.start:shard.stop]:
