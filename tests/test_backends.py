@@ -115,7 +115,8 @@ def test_grasping_on_ray_is_the_local_experiment(cluster: Any, tmp_path: Path) -
     from afford.experiments.grasping import run_grasping
 
     def run(out: Path, backend: str) -> list[dict[str, Any]]:
-        run_grasping(out, trials=1, workers=2, progress=False, figures=False, backend=backend)
+        # The local run in this process (workers=1): no process pool beside the Ray connection.
+        run_grasping(out, trials=1, workers=1 if backend == "local" else 2, progress=False, figures=False, backend=backend)
         # Every trial record, less what the clock measures.
         records = [json.loads(p.read_text()) for p in sorted((out / "trials").glob("*-*.json"))]
         return [{k: v for k, v in r.items() if k not in ("wall_s", "cpu_s")} for r in records]

@@ -326,9 +326,11 @@ def run_grasping(out: str | Path, *, trials: int = 20, seed: int = 0, workers: i
             write_json(trial_dir / f"{trial['name']}.json", record)
             bar(f"{trial['name']}: {'held' if record['success'] else record['cause']}")
     else:
+        import multiprocessing
         from concurrent.futures import ProcessPoolExecutor
 
-        with ProcessPoolExecutor(max_workers=workers) as pool:
+        # spawn: the children start clean (no inherited rayon pool, Ray connection or locks).
+        with ProcessPoolExecutor(max_workers=workers, mp_context=multiprocessing.get_context("spawn")) as pool:
             for record in pool.map(_trial_worker, [(t, trial_dir / f"{t['name']}.json") for t in todo]):
                 bar(f"{record['name']}: {'held' if record['success'] else record['cause']}")
     t_trials = time.perf_counter() - t0
