@@ -26,6 +26,7 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from afford import _core, _validate
+from afford.envs._common import check_render_mode, draw_seed, rgbd_observation, rgbd_space
 from afford.exceptions import InvalidParameterError
 from afford.sim import HouseholdObservation, HouseholdWorld
 
@@ -35,7 +36,6 @@ _CALIBRATION: dict[str, Any] = dict(_core.HOUSEHOLD_CALIBRATION)
 _OBJECTS: tuple[str, ...] = tuple(_core.HOUSEHOLD_OBJECTS)
 _LOCATIONS: tuple[str, ...] = tuple(_core.HOUSEHOLD_LOCATIONS)
 _PROXIMITY_RANGE_M = 0.3  # the palm sensor's range (HouseholdObservation.proximity_m)
-_WORLD_SEED_BOUND = 2**63
 
 GRASP_SETTLE_STEPS = 10
 """Control steps (1 s) the gripper stays closed before the grasp is judged: the fingers close
@@ -82,21 +82,17 @@ class HouseholdEnv(gymnasium.Env[dict[str, NDArray[np.float32]], NDArray[np.floa
         self.location, self.target = location, target
         self.clutter = _validate.integer("clutter", clutter, maximum=int(_CALIBRATION["max_clutter"]))
         self.max_steps = _validate.integer("max_steps", max_steps, minimum=1)
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise InvalidParameterError(f"invalid render_mode = {render_mode!r}: must be 'rgb_array' or None")
-        self.render_mode = render_mode
-        from afford.rgbd import RGBD_DEFAULTS, CameraRig, KinectCamera
+        self.render_mode = check_render_mode(render_mode, self.metadata)
+        from afford.rgbd import CameraRig, KinectCamera
 
         # The grasping machine's Kinect size (afford.grasping.machine): 320 x 240.
         self.rig = CameraRig(kinect=KinectCamera(width=320, height=240))
-        max_depth_m = np.float32(RGBD_DEFAULTS["kinect_effects"]["max_depth_m"])
         self.action_space = spaces.Box(-1.0, 1.0, (4,), np.float32)  # type: ignore[assignment]
-        high = np.broadcast_to(np.array([1.0, 1.0, 1.0, max_depth_m], np.float32), (240, 320, 4)).copy()
         big = np.float32(100.0)  # odometry stays within the room; forces below the fingers' stall
         sensors_high = np.array([big, big, np.pi, np.pi, 1.0, big, big, _PROXIMITY_RANGE_M], np.float32)
         sensors_low = np.array([-big, -big, -np.pi, -np.pi, 0.0, 0.0, 0.0, 0.0], np.float32)
         self.observation_space = spaces.Dict({  # type: ignore[assignment]
-            "rgbd": spaces.Box(np.zeros_like(high), high, (240, 320, 4), np.float32),
+            "rgbd": rgbd_space(240, 320),
             "sensors": spaces.Box(sensors_low, sensors_high, (8,), np.float32),
         })
         self.world: HouseholdWorld | None = None
@@ -108,8 +104,7 @@ class HouseholdEnv(gymnasium.Env[dict[str, NDArray[np.float32]], NDArray[np.floa
         assert self.world is not None
         kinect = self.world.render_rgbd(self.rig, seed=self._steps, threads=1).kinect
         self._rgb = np.array(kinect.rgb, dtype=np.uint8)
-        depth = np.where(kinect.valid, np.nan_to_num(kinect.depth, nan=0.0), 0.0)
-        rgbd = np.concatenate([kinect.rgb.astype(np.float32) / 255.0, depth[:, :, None]], axis=2).astype(np.float32)
+        rgbd = rgbd_observation(kinect)
         x, y, yaw = sensed.odometry
         proximity = _PROXIMITY_RANGE_M if sensed.proximity_m is None else sensed.proximity_m
         yaw_wrapped = (yaw + np.pi) % (2 * np.pi) - np.pi
@@ -122,7 +117,7 @@ class HouseholdEnv(gymnasium.Env[dict[str, NDArray[np.float32]], NDArray[np.floa
         """A new world from the environment's generator (reseeded by ``seed``); ``info`` names it
         (``world_seed``, ``location``, ``target``): ``HouseholdWorld(world_seed, location, target, clutter)``."""
         super().reset(seed=seed)
-        world_seed = int(self.np_random.integers(_WORLD_SEED_BOUND))
+        world_seed = draw_seed(self.np_random)
         location = self.location or _LOCATIONS[int(self.np_random.integers(len(_LOCATIONS)))]
         target = self.target or _OBJECTS[int(self.np_random.integers(len(_OBJECTS)))]
         self.world = HouseholdWorld(seed=world_seed, location=location, target=target, clutter=self.clutter)

@@ -31,6 +31,7 @@ from numpy.typing import NDArray
 
 from afford import _core, _validate
 from afford.camera import StereoCamera
+from afford.envs._common import check_render_mode, draw_seed
 from afford.exceptions import InvalidParameterError
 from afford.sim import OUTDOOR_SCENARIOS, OutdoorStepReport, OutdoorWorld
 
@@ -42,8 +43,6 @@ OBSERVATIONS: tuple[str, ...] = ("state", "camera")
 MAX_SPEED_M_S: float = float(_core.OUTDOOR_MAX_SPEED_M_S)
 MAX_YAW_RATE_RAD_S: float = float(_core.OUTDOOR_MAX_YAW_RATE_RAD_S)
 
-#: The world's seed is drawn from the environment's generator in [0, this).
-_WORLD_SEED_BOUND = 2**63
 #: Distances in the state observation are bounded by the terrain's 24 m x 16 m extent.
 _FIELD_DIAGONAL_M = math.hypot(24.0, 16.0)
 
@@ -103,9 +102,7 @@ class OutdoorEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.float32]]):
         if self.goal_tolerance_m <= 0.0:
             raise InvalidParameterError(f"invalid goal_tolerance_m = {goal_tolerance_m!r}: must be > 0 (m)")
         self.goal_reward = _validate.real("goal_reward", goal_reward)
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise InvalidParameterError(f"invalid render_mode = {render_mode!r}: must be 'rgb_array' or None")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, self.metadata)
         self.camera = StereoCamera()
         self.action_space = spaces.Box(-1.0, 1.0, (2,), np.float32)  # type: ignore[assignment]
         if self.observation == "state":
@@ -153,7 +150,7 @@ class OutdoorEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.float32]]):
         ``info["world_seed"]`` names it: ``afford.sim.OutdoorWorld(scenario, world_seed)``.
         """
         super().reset(seed=seed)
-        world_seed = int(self.np_random.integers(_WORLD_SEED_BOUND))
+        world_seed = draw_seed(self.np_random)
         self.world = OutdoorWorld(self.scenario, world_seed)
         self._steps = 0
         self._frame_index = 0

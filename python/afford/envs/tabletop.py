@@ -23,9 +23,10 @@ from gymnasium import spaces
 from numpy.typing import NDArray
 
 from afford import _validate
+from afford.envs._common import check_render_mode, draw_seed, rgbd_observation, rgbd_space
 from afford.exceptions import InvalidParameterError
 from afford.hypotheses import PERCEPTION, HeadCamera
-from afford.rgbd import RGBD_DEFAULTS, RgbdFrame
+from afford.rgbd import RgbdFrame
 from afford.sim import TABLETOP_ACTIONS, TabletopWorld
 
 __all__ = ["EFFECT_MOVED_M", "TabletopEnv"]
@@ -33,8 +34,6 @@ __all__ = ["EFFECT_MOVED_M", "TabletopEnv"]
 EFFECT_MOVED_M = 0.02
 """An object moved by more than this (m) is an effect: the poi-moved threshold of
 :mod:`afford.data.affordances`' effect detectors."""
-
-_WORLD_SEED_BOUND = 2**63
 
 
 class TabletopEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.int64]]):
@@ -57,15 +56,11 @@ class TabletopEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.int64]]):
 
     def __init__(self, *, max_steps: int = 20, render_mode: str | None = None) -> None:
         self.max_steps = _validate.integer("max_steps", max_steps, minimum=1)
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise InvalidParameterError(f"invalid render_mode = {render_mode!r}: must be 'rgb_array' or None")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, self.metadata)
         self.head = HeadCamera()
         h, w = int(PERCEPTION["height"]), int(PERCEPTION["width"])
-        max_depth_m = np.float32(RGBD_DEFAULTS["kinect_effects"]["max_depth_m"])
         self.action_space = spaces.MultiDiscrete([len(TABLETOP_ACTIONS), h, w])  # type: ignore[assignment]
-        high = np.broadcast_to(np.array([1.0, 1.0, 1.0, max_depth_m], np.float32), (h, w, 4))
-        self.observation_space = spaces.Box(np.zeros((h, w, 4), np.float32), high.copy(), (h, w, 4), np.float32)  # type: ignore[assignment]
+        self.observation_space = rgbd_space(h, w)  # type: ignore[assignment]
         self.world: TabletopWorld | None = None
         self._frame: RgbdFrame | None = None
         self._steps = 0
@@ -74,8 +69,7 @@ class TabletopEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.int64]]):
         assert self.world is not None
         # The frame's noise is keyed by the step, so a replay sees the same frames.
         self._frame = self.head.look(self.world, seed=self._steps)
-        depth = np.where(self._frame.valid, np.nan_to_num(self._frame.depth, nan=0.0), 0.0)
-        return np.concatenate([self._frame.rgb.astype(np.float32) / 255.0, depth[:, :, None]], axis=2).astype(np.float32)
+        return rgbd_observation(self._frame)
 
     def reset(
         self, *, seed: int | None = None, options: dict[str, Any] | None = None
@@ -83,7 +77,7 @@ class TabletopEnv(gymnasium.Env[NDArray[np.float32], NDArray[np.int64]]):
         """A new world from the environment's generator (reseeded by ``seed``);
         ``info["world_seed"]`` names it: ``afford.sim.TabletopWorld(world_seed)``."""
         super().reset(seed=seed)
-        world_seed = int(self.np_random.integers(_WORLD_SEED_BOUND))
+        world_seed = draw_seed(self.np_random)
         self.world = TabletopWorld(world_seed)
         self._steps = 0
         return self._observe(), {"world_seed": world_seed}

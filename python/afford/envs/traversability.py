@@ -25,6 +25,7 @@ from gymnasium.vector import AutoresetMode, VectorEnv
 from numpy.typing import NDArray
 
 from afford import _core, _validate
+from afford.envs._common import check_render_mode, draw_seed
 from afford.exceptions import InvalidParameterError
 from afford.features import N_FEATURES, traversability, traversability_layout
 from afford.scanner import Scanner
@@ -34,9 +35,6 @@ __all__ = ["OBSERVATIONS", "TraversabilityEnv", "TraversabilityVectorEnv"]
 
 OBSERVATIONS: tuple[str, ...] = ("features", "ranges")
 """The values of the ``observation`` option."""
-
-#: A room's seed is drawn from the environment's generator in [0, this).
-_ROOM_SEED_BOUND = 2**63
 
 
 def _options(observation: Any, n_objects: Any, max_steps: Any, room_half_m: Any) -> tuple[str, int, int, float]:
@@ -66,7 +64,7 @@ def _room(rng: np.random.Generator, n_objects: int, room_half_m: float) -> tuple
     # Imported here: the experiments package pulls in plotting that the env does not need.
     from afford.experiments.wander import room_objects
 
-    room_seed = int(rng.integers(_ROOM_SEED_BOUND))
+    room_seed = draw_seed(rng)
     objects, _kinds = room_objects(n_objects, room_seed, room_half_m=room_half_m)
     return TraversabilityWorld(objects), room_seed
 
@@ -132,9 +130,7 @@ class TraversabilityEnv(gymnasium.Env[NDArray[np.float32], np.int64]):
         self.observation, self.n_objects, self.max_steps, self.room_half_m = _options(
             observation, n_objects, max_steps, room_half_m
         )
-        if render_mode not in (None, *self.metadata["render_modes"]):
-            raise InvalidParameterError(f"invalid render_mode = {render_mode!r}: must be 'rgb_array' or None")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, self.metadata)
         self.scanner = Scanner()
         self.action_space = spaces.Discrete(len(ACTIONS))  # type: ignore[assignment]
         self.observation_space = _observation_space(self.observation, self.scanner)  # type: ignore[assignment]
@@ -215,9 +211,7 @@ class TraversabilityVectorEnv(VectorEnv[NDArray[np.float32], NDArray[np.int64], 
         self.observation, self.n_objects, self.max_steps, self.room_half_m = _options(
             observation, n_objects, max_steps, room_half_m
         )
-        if render_mode not in (None, "rgb_array"):
-            raise InvalidParameterError(f"invalid render_mode = {render_mode!r}: must be 'rgb_array' or None")
-        self.render_mode = render_mode
+        self.render_mode = check_render_mode(render_mode, self.metadata)
         self.threads = _validate.threads(threads)
         self.scanner = Scanner()
         self.single_action_space = spaces.Discrete(len(ACTIONS))
