@@ -5,6 +5,7 @@ point into the gripper's and the base's frames.
 
 from __future__ import annotations
 
+from afford.grasping import tracker as _tracker
 from afford.grasping.tracker import (
     TRACKER_DEFAULTS,
     ObjectTracker,
@@ -16,17 +17,8 @@ from afford.grasping.tracker import (
     camera_to_world_m,
 )
 
-__all__ = [
-    "TRACKER_DEFAULTS",
-    "ObjectTracker",
-    "Track",
-    "TrackerModel",
-    "camera_to_base_m",
-    "camera_to_gripper_m",
-    "camera_to_neck_m",
-    "camera_to_world_m",
-]
-
+# The package's public names are the tracker module's (one list, kept there).
+__all__ = list(_tracker.__all__)
 
 def __dir__() -> list[str]:
     return sorted(__all__)
