@@ -137,10 +137,8 @@ def _reproduce_traversability(args: argparse.Namespace) -> int:
 
 
 def _reproduce_wander(args: argparse.Namespace) -> int:
-    from afford.backends import check_backend
     from afford.experiments.wander import run_wander
 
-    check_backend(args.backend, args.address)
     if args.backend != "local" and args.seeds == 1:
         raise InvalidParameterError(f"invalid backend = {args.backend!r}: a single wander run has no tasks to spread (use --seeds N > 1)")
     model = Path(args.model)
@@ -219,10 +217,8 @@ def _reproduce_recognition(args: argparse.Namespace) -> int:
 
 
 def _reproduce_grasping(args: argparse.Namespace) -> int:
-    from afford.backends import check_backend
     from afford.experiments.grasping import run_grasping
 
-    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     r = run_grasping(out, trials=args.trials, seed=args.seed, workers=args.workers, backend=args.backend, address=args.address)
     for location, cells in r["locations"].items():
@@ -253,10 +249,8 @@ def _reproduce_affordances(args: argparse.Namespace) -> int:
 
 
 def _reproduce_online_traversability(args: argparse.Namespace) -> int:
-    from afford.backends import check_backend
     from afford.experiments.online_traversability import run_online_traversability
 
-    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     r = run_online_traversability(out, seeds=args.seeds, seed=args.seed, max_sim_time_s=args.max_sim_time,
                                   backend=args.backend, address=args.address, workers=args.workers)
@@ -268,7 +262,6 @@ def _reproduce_online_traversability(args: argparse.Namespace) -> int:
 
 
 def _collect_traversability(args: argparse.Namespace) -> int:
-    from afford.backends import check_backend
     from afford.collect import TraversabilityCollectConfig, collect_traversability
     from afford.sim import OBJECT_KINDS, TraversabilityWorld
 
@@ -284,7 +277,6 @@ def _collect_traversability(args: argparse.Namespace) -> int:
     # config, the output path, and that episode 0's objects can be placed (too many objects for
     # the distance range fail there, in every episode alike).
     config.validate()
-    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     TraversabilityWorld.random(seed=config.seed, n_objects=config.n_objects, kinds=config.kinds, episode_id=0)
     seconds = _collect_into(out, lambda: collect_traversability(out, config, workers=args.workers, backend=args.backend, address=args.address))
@@ -322,12 +314,10 @@ def _collect_into(out: Path, collect: Callable[[], object]) -> float:
 
 
 def _collect_objects(args: argparse.Namespace) -> int:
-    from afford.backends import check_backend
     from afford.collect import ObjectsCollectConfig, collect_objects
 
     config = ObjectsCollectConfig(seed=args.seed, instances=args.instances, turn_step_deg=args.turn_step)
     config.validate()
-    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     seconds = _collect_into(out, lambda: collect_objects(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{len(config.views())} views in {out} ({seconds:.1f} s)")
@@ -335,12 +325,10 @@ def _collect_objects(args: argparse.Namespace) -> int:
 
 
 def _collect_affordances(args: argparse.Namespace) -> int:
-    from afford.backends import check_backend
     from afford.data.affordances import AffordancesCollectConfig, collect_affordances
 
     config = AffordancesCollectConfig(interactions=args.interactions, seed=args.seed)
     config.validate()
-    check_backend(args.backend, args.address)
     out = _output_dir(args.out)
     seconds = _collect_into(out, lambda: collect_affordances(out, config, workers=args.workers, backend=args.backend, address=args.address))
     print(f"{config.interactions} interactions in {out} ({seconds:.1f} s)")
@@ -660,6 +648,11 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         parser = build_parser()
         args = parser.parse_args(argv)
+        if getattr(args, "backend", None) is not None:  # the commands of _backend_options
+            from afford.backends import check_backend
+
+            # Before the command creates anything: a bad backend or a missing extra leaves no OUT.
+            check_backend(args.backend, args.address)
         return int(args.run(args))
     except SystemExit as e:  # argparse: --help, --version, usage errors
         return e.code if isinstance(e.code, int) else EXIT_USAGE
