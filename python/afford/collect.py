@@ -434,13 +434,13 @@ def collect_objects(
                 for shard, rows in zip(todo, backends.map_in_order(_objects_shard, tasks, backend=backend, address=address, cpus=workers)):
                     writer.write(shard, objects_data.view_table(rows))
                     bar.update(shard.rows)
-                todo = []
-            for shard in todo:
-                rows = []
-                for view in views[shard.start:shard.stop]:
-                    rows.append(observe_view(view, config, rig=rig, threads=workers))
-                    bar.update(1)
-                writer.write(shard, objects_data.view_table(rows))
+            else:
+                for shard in todo:
+                    rows = []
+                    for view in views[shard.start:shard.stop]:
+                        rows.append(observe_view(view, config, rig=rig, threads=workers))
+                        bar.update(1)
+                    writer.write(shard, objects_data.view_table(rows))
     return Path(out)
 
 
